@@ -1,0 +1,82 @@
+"""Fixed-wing aircraft parameters and the limits derived from them."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from .errors import AgriflyInputError, require_finite, require_positive
+
+#: Standard gravity (m/s^2).
+G = 9.80665
+
+
+@dataclass(frozen=True)
+class FixedWing:
+    """A small agricultural fixed-wing UAV.
+
+    Parameters
+    ----------
+    airspeed_mps : float
+        Cruise airspeed V (m/s). Default 15 m/s (54 km/h), a slow spraying cruise of
+        a 2-4 m span agricultural fixed-wing.
+    max_bank_deg : float
+        Largest bank angle in a coordinated turn (degrees, 0 < bank < 90). Default 35.
+    max_climb_deg : float
+        Largest flight-path climb angle (degrees). Default 15.
+    max_dive_deg : float
+        Largest flight-path descent angle, as a positive number (degrees). Default 15.
+    min_clearance_m : float
+        Safety floor: the path must stay at least this high above the terrain (m).
+        Default 5.
+    spray_agl_min_m, spray_agl_max_m : float
+        Height-above-ground band in which spraying is effective (m). Defaults 8 and 30.
+        Leaving the band is a quality figure, not a safety one.
+    swath_m : float
+        Effective spray swath width across the flight direction (m). Default 20, the
+        width the paper's coverage figures imply (DESIGN.md item 13).
+
+    Notes
+    -----
+    The minimum turning radius of a coordinated level turn is
+    ``R_min = V^2 / (g tan(bank_max))``; with the defaults about 32.7 m.
+    """
+
+    airspeed_mps: float = 15.0
+    max_bank_deg: float = 35.0
+    max_climb_deg: float = 15.0
+    max_dive_deg: float = 15.0
+    min_clearance_m: float = 5.0
+    spray_agl_min_m: float = 8.0
+    spray_agl_max_m: float = 30.0
+    swath_m: float = 20.0
+
+    def __post_init__(self):
+        require_positive("airspeed_mps", self.airspeed_mps)
+        require_positive("swath_m", self.swath_m)
+        for name in ("max_bank_deg", "max_climb_deg", "max_dive_deg"):
+            value = float(require_finite(name, getattr(self, name)))
+            if not 0.0 < value < 90.0:
+                raise AgriflyInputError(f"{name} must lie in (0, 90) degrees, got {value:g}")
+        for name in ("min_clearance_m", "spray_agl_min_m", "spray_agl_max_m"):
+            value = float(require_finite(name, getattr(self, name)))
+            if value < 0:
+                raise AgriflyInputError(f"{name} must be >= 0, got {value:g}")
+        if not self.spray_agl_max_m > self.spray_agl_min_m:
+            raise AgriflyInputError(
+                f"spray_agl_max_m ({self.spray_agl_max_m:g}) must exceed "
+                f"spray_agl_min_m ({self.spray_agl_min_m:g})"
+            )
+
+    @property
+    def r_min_m(self) -> float:
+        """Minimum turning radius ``V^2 / (g tan(bank_max))`` in metres."""
+        return self.airspeed_mps**2 / (G * math.tan(math.radians(self.max_bank_deg)))
+
+    @property
+    def max_climb_rad(self) -> float:
+        return math.radians(self.max_climb_deg)
+
+    @property
+    def max_dive_rad(self) -> float:
+        return math.radians(self.max_dive_deg)

@@ -1,0 +1,182 @@
+"""The ``agrifly`` command line: a thin layer over the public API.
+
+Exit status: 0 success; 2 a user mistake (one line on stderr); 3 the best plan found
+is infeasible (unless ``--allow-infeasible``); 1 an internal error (a bug; the
+traceback only with ``--debug``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import traceback
+
+from .errors import AgriflyInputError
+
+EXIT_USAGE = 2
+EXIT_INFEASIBLE = 3
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports a usage mistake as one line and exit status 2."""
+
+    def error(self, message):  # noqa: D401 - argparse API
+        raise AgriflyInputError(message)
+
+
+def _triple(text: str) -> tuple[float, float, float]:
+    parts = text.split(",")
+    try:
+        values = tuple(float(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected three numbers X,Y,Z, got {text!r}") from None
+    if len(values) != 3:
+        raise argparse.ArgumentTypeError(f"expected three numbers X,Y,Z, got {text!r}")
+    return values
+
+
+def _algorithm_names():
+    from .optimizers import algorithm_names
+
+    return algorithm_names()
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from .maps import preset_names
+
+    parser = _Parser(prog="agrifly", description="3D flight planning for fixed-wing irrigation UAVs.")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    p = sub.add_parser("plan", help="plan one flight and write path.csv, summary.json, plan.png")
+    p.add_argument("--map", default="map1", choices=preset_names(), help="preset map (default map1)")
+    p.add_argument("--start", type=_triple, default=(0.0, 0.0, 10.0), metavar="X,Y,Z",
+                   help="start in metres, z above the datum (default 0,0,10)")
+    p.add_argument("--end", type=_triple, default=(200.0, 200.0, 30.0), metavar="X,Y,Z",
+                   help="end in metres (default 200,200,30)")
+    p.add_argument("--algorithm", default="mdbo", metavar="NAME",
+                   help="optimiser; one of: " + ", ".join(_algorithm_names()) + " (default mdbo)")
+    p.add_argument("--pop", type=int, default=50, help="population size (default 50)")
+    p.add_argument("--iters", type=int, default=50, help="iterations (default 50)")
+    p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--weights", default="0.3,0.3,0.65,1.0", metavar="W1,W2,W3,W4",
+                   help="weights of F1..F4 (default 0.3,0.3,0.65,1.0)")
+    p.add_argument("--no-kinematic-penalty", action="store_true",
+                   help="do not penalise turn radius and climb/dive limits (Fig. 3 'without')")
+    p.add_argument("--out", default="agrifly-out", metavar="DIR", help="output directory (default agrifly-out)")
+    p.add_argument("--no-figure", action="store_true", help="skip plan.png")
+    p.add_argument("--allow-infeasible", action="store_true",
+                   help="exit 0 even when the best path found is infeasible (default: exit 3)")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON instead of text")
+
+    sub.add_parser("algorithms", help="list the registered optimisers")
+    sub.add_parser("maps", help="list the preset maps")
+    return parser
+
+
+def _human_summary(result, written) -> str:
+    s = result.summary()
+    f = result.feasibility
+    t = s["terms"]
+    radius = "straight" if f.min_turn_radius_m is None else f"{f.min_turn_radius_m:.1f} m"
+    lines = [
+        f"{s['algorithm']} on {s['map']} (seed {s['seed']}, pop {s['pop']}, iters {s['iters']}): "
+        f"{s['evaluations']} evaluations in {s['wall_time_s']:.2f} s",
+        f"objective F = {s['objective']:.3f}   (F1 length {t['F1']:.2f} m, F2 altitude {t['F2']:.2f} m, "
+        f"F3 turning {t['F3']:.3f}, F4 pitch {t['F4']:.3f} rad)",
+        f"path length {s['length_m']:.1f} m, flight time {f.flight_time_s:.1f} s",
+        f"min clearance {f.min_clearance_m:.1f} m (limit {f.min_clearance_limit_m:g}), "
+        f"tightest turn {radius} (R_min {f.r_min_m:.1f} m), "
+        f"max climb {f.max_climb_deg:.1f} deg / dive {f.max_dive_deg:.1f} deg "
+        f"(limits {f.max_climb_limit_deg:g}/{f.max_dive_limit_deg:g})",
+        f"outside the spraying band {f.spray_band_m[0]:g}-{f.spray_band_m[1]:g} m AGL: "
+        f"{f.distance_outside_spray_band_m:.1f} m ({100 * f.fraction_outside_spray_band:.0f}% of the path)",
+        "FEASIBLE" if f.feasible else "INFEASIBLE: " + "; ".join(f.problems()),
+        "wrote " + ", ".join(str(p) for p in written.values()),
+    ]
+    return "\n".join(lines)
+
+
+def _cmd_plan(args) -> int:
+    from .outputs import summary_json, write_plan_outputs
+    from .planner import plan
+
+    result = plan(
+        args.map, args.start, args.end, algorithm=args.algorithm, pop=args.pop, iters=args.iters,
+        seed=args.seed, weights=args.weights, kinematic_penalty=not args.no_kinematic_penalty,
+    )
+    written = write_plan_outputs(result, args.out, figure=not args.no_figure)
+    if args.json:
+        sys.stdout.write(summary_json(result.summary()))
+    else:
+        print(_human_summary(result, written))
+    if not result.feasibility.feasible and not args.allow_infeasible:
+        print("agrifly: the best path found is infeasible (" + "; ".join(result.feasibility.problems())
+              + "); use --allow-infeasible to accept it", file=sys.stderr)
+        return EXIT_INFEASIBLE
+    return 0
+
+
+def _cmd_algorithms(args) -> int:
+    from .optimizers import get_algorithm
+
+    for name in _algorithm_names():
+        print(f"{name}\t{get_algorithm(name).description}")
+    return 0
+
+
+def _cmd_maps(args) -> int:
+    from .maps import PRESETS
+
+    for name, (text, rows) in PRESETS.items():
+        print(f"{name}\t200 x 200 m, {text}")
+    return 0
+
+
+#: options whose values may start with a minus sign (negative coordinates or weights)
+_SIGNED_VALUE_OPTIONS = ("--start", "--end", "--weights")
+
+
+def _join_signed_values(argv: list[str]) -> list[str]:
+    """Turn ``--start -5,0,10`` into ``--start=-5,0,10`` so argparse takes it as a value."""
+    out, i = [], 0
+    while i < len(argv):
+        token = argv[i]
+        nxt = argv[i + 1] if i + 1 < len(argv) else ""
+        if token in _SIGNED_VALUE_OPTIONS and len(nxt) > 1 and nxt[0] == "-" and (nxt[1].isdigit() or nxt[1] == "."):
+            out.append(f"{token}={nxt}")
+            i += 2
+        else:
+            out.append(token)
+            i += 1
+    return out
+
+
+def main(argv=None) -> int:
+    argv = _join_signed_values(list(sys.argv[1:] if argv is None else argv))
+    debug = "--debug" in argv
+    try:
+        parser = build_parser()
+        args = parser.parse_args(argv)
+        if args.command is None:
+            parser.print_help()
+            return EXIT_USAGE
+        handler = {"plan": _cmd_plan, "algorithms": _cmd_algorithms, "maps": _cmd_maps}[args.command]
+        return handler(args)
+    except AgriflyInputError as exc:
+        print(f"agrifly: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        print("agrifly: interrupted", file=sys.stderr)
+        return 130
+    except Exception as exc:  # a bug, not a user mistake
+        if debug:
+            traceback.print_exc()
+        print(f"agrifly: internal error: {type(exc).__name__}: {exc} (this is a bug; rerun with --debug "
+              "for the traceback)", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

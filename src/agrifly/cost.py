@@ -1,0 +1,200 @@
+"""The paper's objective (Eq. 2-6) on sampled paths, and the penalties that rank infeasible ones.
+
+All functions are batched: a path array ``(..., M, 3)`` gives values ``(...)``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .aircraft import FixedWing
+from .errors import AgriflyInputError, require_finite
+from .geometry import climb_angles, segment_lengths, turn_cosines, turn_radii
+from .path import PathEncoding
+from .terrain import height_clamped
+
+#: The paper's final weights for F1..F4 (length, altitude, turning, pitch).
+DEFAULT_WEIGHTS = (0.3, 0.3, 0.65, 1.0)
+
+
+def path_length(path) -> np.ndarray:
+    """F1, Eq. 2: total 3D length of the sampled path (m)."""
+    return np.sum(segment_lengths(path), axis=-1)
+
+
+def altitude_fluctuation(path) -> np.ndarray:
+    """F2, Eq. 3: ``sum_i |z_i - mean(z)|`` over the samples (m)."""
+    z = np.asarray(path, dtype=float)[..., 2]
+    return np.sum(np.abs(z - np.mean(z, axis=-1, keepdims=True)), axis=-1)
+
+
+def turning_cost(path) -> np.ndarray:
+    """F3, Eq. 4: ``sum_i (cos(pi/2) - cos(angle_i))`` over interior vertices.
+
+    ``cos(pi/2) = 0`` so this is ``-sum cos(turn angle)``: a smoothness term lying in
+    ``[-(M-2), M-2]``, smallest (most negative) for a straight path.  Despite the
+    paper's name it does not involve a radius; the radius is checked by the
+    kinematic penalty and the feasibility report.
+    """
+    return np.sum(math.cos(math.pi / 2) - turn_cosines(path), axis=-1)
+
+
+def pitch_cost(path) -> np.ndarray:
+    """F4, Eq. 5 applied to every segment and summed: ``sum_i |atan(dz_i / dxy_i)|`` (rad).
+
+    The paper prints Eq. 5 for a single segment; agrifly sums the absolute pitch of
+    all segments (DESIGN.md item 3).
+    """
+    return np.sum(np.abs(climb_angles(path)), axis=-1)
+
+
+TERMS = {"F1": path_length, "F2": altitude_fluctuation, "F3": turning_cost, "F4": pitch_cost}
+
+
+@dataclass(frozen=True)
+class Weights:
+    """Weights ``w1..w4`` of Eq. 6, each finite and >= 0, not all zero."""
+
+    w1: float = DEFAULT_WEIGHTS[0]
+    w2: float = DEFAULT_WEIGHTS[1]
+    w3: float = DEFAULT_WEIGHTS[2]
+    w4: float = DEFAULT_WEIGHTS[3]
+
+    def __post_init__(self):
+        values = self.as_tuple()
+        for i, w in enumerate(values, start=1):
+            if isinstance(w, bool) or not np.isfinite(w):
+                raise AgriflyInputError(f"weight w{i} must be a finite number, got {w!r}")
+            if w < 0:
+                raise AgriflyInputError(f"weight w{i} must be >= 0, got {w:g}")
+        if not any(w > 0 for w in values):
+            raise AgriflyInputError("at least one weight must be > 0")
+
+    @classmethod
+    def parse(cls, values) -> "Weights":
+        """From a sequence of four numbers or a ``"w1,w2,w3,w4"`` string."""
+        if isinstance(values, Weights):
+            return values
+        if isinstance(values, str):
+            parts = [p.strip() for p in values.split(",")]
+            try:
+                values = [float(p) for p in parts]
+            except ValueError:
+                raise AgriflyInputError(f"weights must be four numbers W1,W2,W3,W4, got {values!r}") from None
+        values = list(values)
+        if len(values) != 4:
+            raise AgriflyInputError(f"weights must be four numbers W1,W2,W3,W4, got {len(values)}")
+        return cls(*(float(v) for v in values))
+
+    def as_tuple(self) -> tuple[float, float, float, float]:
+        return (self.w1, self.w2, self.w3, self.w4)
+
+
+@dataclass(frozen=True)
+class Penalty:
+    """How constraint violations enter the cost.
+
+    An infeasible path costs ``F + constant + per_unit * violation``, where the
+    violation (always >= 0) adds
+
+    * safety: the clearance deficit ``sum_i max(0, min_clearance - agl_i)`` (m) over
+      samples, plus ``sum_i`` of the horizontal distance of samples outside the map (m);
+    * kinematic (if enabled): ``sum_v max(0, R_min - r_v) / R_min`` over vertices
+      (turn radius shortfall as a fraction of R_min) and the excess of each segment's
+      climb or dive angle over its limit (rad).
+
+    ``constant`` (default 1e4) exceeds the objective of any reasonable path, so a
+    feasible path beats an infeasible one; ``per_unit`` (default 1e3) keeps ranking
+    infeasible paths by how infeasible they are.
+    """
+
+    constant: float = 1.0e4
+    per_unit: float = 1.0e3
+
+    def __post_init__(self):
+        for name in ("constant", "per_unit"):
+            v = float(require_finite(name, getattr(self, name)))
+            if v < 0:
+                raise AgriflyInputError(f"penalty {name} must be >= 0, got {v:g}")
+
+
+@dataclass(frozen=True)
+class PathProblem:
+    """A planning problem as an optimiser sees it: bounds and a batched cost.
+
+    Parameters
+    ----------
+    encoding : PathEncoding
+        Decision vector -> sampled path.
+    aircraft : FixedWing
+        Limits used by the penalties.
+    weights : Weights
+        Eq. 6 weights.
+    kinematic_penalty : bool
+        Penalise turn radius below R_min and climb/dive beyond the limits (default
+        True).  Terrain clearance is always penalised.
+    penalty : Penalty
+        Size of the penalties.
+    """
+
+    encoding: PathEncoding
+    aircraft: FixedWing = field(default_factory=FixedWing)
+    weights: Weights = field(default_factory=Weights)
+    kinematic_penalty: bool = True
+    penalty: Penalty = field(default_factory=Penalty)
+
+    @property
+    def lower(self) -> np.ndarray:
+        return self.encoding.lower
+
+    @property
+    def upper(self) -> np.ndarray:
+        return self.encoding.upper
+
+    @property
+    def dim(self) -> int:
+        return self.encoding.dim
+
+    def evaluate(self, X) -> np.ndarray:
+        """Cost of each decision vector: ``(..., D) -> (...)``."""
+        return self.cost_of_paths(self.encoding.decode(X))
+
+    __call__ = evaluate
+
+    def terms_of_paths(self, paths) -> dict[str, np.ndarray]:
+        """F1..F4 of sampled paths ``(..., M, 3)``, each shaped ``(...)``."""
+        return {name: fn(paths) for name, fn in TERMS.items()}
+
+    def objective_of_paths(self, paths) -> np.ndarray:
+        """Eq. 6, ``sum_i w_i F_i``, with no penalty: ``(...)``."""
+        total = 0.0
+        for w, fn in zip(self.weights.as_tuple(), TERMS.values()):
+            if w != 0.0:
+                total = total + w * fn(paths)
+        return np.broadcast_to(total, np.asarray(paths).shape[:-2]).astype(float)
+
+    def violation_of_paths(self, paths) -> np.ndarray:
+        """Total constraint violation of each path (>= 0; 0 means feasible): ``(...)``."""
+        paths = np.asarray(paths, dtype=float)
+        terrain = self.encoding.terrain
+        x, y, z = paths[..., 0], paths[..., 1], paths[..., 2]
+        agl = z - height_clamped(terrain, x, y)
+        v = np.sum(np.maximum(self.aircraft.min_clearance_m - agl, 0.0), axis=-1)
+        v = v + np.sum(terrain.bounds.distance_outside(x, y), axis=-1)
+        if self.kinematic_penalty:
+            r_min = self.aircraft.r_min_m
+            radii = turn_radii(paths)
+            v = v + np.sum(np.maximum(r_min - radii, 0.0), axis=-1) / r_min
+            gamma = climb_angles(paths)
+            v = v + np.sum(np.maximum(gamma - self.aircraft.max_climb_rad, 0.0), axis=-1)
+            v = v + np.sum(np.maximum(-gamma - self.aircraft.max_dive_rad, 0.0), axis=-1)
+        return v
+
+    def cost_of_paths(self, paths) -> np.ndarray:
+        """Objective plus penalty of sampled paths ``(..., M, 3) -> (...)``."""
+        f = self.objective_of_paths(paths)
+        v = self.violation_of_paths(paths)
+        return f + np.where(v > 0, self.penalty.constant + self.penalty.per_unit * v, 0.0)

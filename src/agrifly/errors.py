@@ -1,0 +1,64 @@
+"""Exceptions raised at agrifly's boundaries.
+
+Every mistake a user can make (a bad number, a point outside the map, an unknown
+algorithm) raises :class:`AgriflyInputError`, a subclass of :class:`ValueError`.
+The command line turns it into one line on stderr and exit status 2.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class AgriflyInputError(ValueError):
+    """Bad input from the user: a value, a file or a combination that cannot work."""
+
+
+class OutsideTerrainError(AgriflyInputError):
+    """A point lies outside the area a terrain is defined on."""
+
+
+def require_finite(name: str, value) -> np.ndarray:
+    """Return ``value`` as a float array, refusing NaN or infinite entries.
+
+    Parameters
+    ----------
+    name : str
+        What the value is, for the error message.
+    value : array_like
+        Number or array of numbers.
+    """
+    arr = np.asarray(value, dtype=float)
+    if not np.all(np.isfinite(arr)):
+        raise AgriflyInputError(f"{name} must be finite, got {_show(value)}")
+    return arr
+
+
+def require_positive(name: str, value: float) -> float:
+    """Return ``value`` as a float, refusing anything not finite and > 0."""
+    v = float(require_finite(name, value))
+    if not v > 0:
+        raise AgriflyInputError(f"{name} must be > 0, got {_show(value)}")
+    return v
+
+
+def require_int_at_least(name: str, value, minimum: int) -> int:
+    """Return ``value`` as an int, refusing non-integers and values below ``minimum``."""
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+        if isinstance(value, float) and math.isfinite(value) and value == int(value):
+            value = int(value)
+        else:
+            raise AgriflyInputError(f"{name} must be an integer, got {_show(value)}")
+    if value < minimum:
+        raise AgriflyInputError(f"{name} must be >= {minimum}, got {value}")
+    return int(value)
+
+
+def _show(value) -> str:
+    arr = np.asarray(value)
+    if arr.ndim == 0:
+        return repr(value)
+    text = np.array2string(arr, threshold=8, precision=4)
+    return text

@@ -1,0 +1,127 @@
+"""Hard checks of a finished path: is it safe and flyable by the aircraft?"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .aircraft import FixedWing
+from .geometry import climb_angles, segment_lengths, turn_radii
+from .terrain import Terrain, height_clamped
+
+_TOL = 1e-9
+
+
+@dataclass(frozen=True)
+class FeasibilityReport:
+    """Safety and flyability of one sampled path.
+
+    ``feasible`` is True when the path stays inside the map, never comes closer to
+    the terrain than ``min_clearance_limit_m``, needs no turn tighter than ``r_min_m``
+    and never climbs or dives more steeply than the limits.  The spraying band
+    figures are quality figures and do not affect ``feasible``.
+
+    Attributes (lengths in m, angles in degrees, times in s)
+    ----------
+    min_turn_radius_m : float or None
+        Radius of the tightest turn the path needs (fillet model of
+        :func:`agrifly.geometry.turn_radii`); None for a straight path.
+    """
+
+    feasible: bool
+    inside_map: bool
+    clearance_ok: bool
+    turn_ok: bool
+    climb_ok: bool
+    dive_ok: bool
+    min_clearance_m: float
+    min_clearance_limit_m: float
+    min_turn_radius_m: float | None
+    r_min_m: float
+    max_climb_deg: float
+    max_climb_limit_deg: float
+    max_dive_deg: float
+    max_dive_limit_deg: float
+    length_m: float
+    flight_time_s: float
+    distance_outside_spray_band_m: float
+    time_outside_spray_band_s: float
+    fraction_outside_spray_band: float
+    spray_band_m: tuple[float, float]
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["spray_band_m"] = list(self.spray_band_m)
+        return d
+
+    def problems(self) -> list[str]:
+        """Human-readable reasons the path is infeasible (empty when feasible)."""
+        out = []
+        if not self.inside_map:
+            out.append("leaves the map")
+        if not self.clearance_ok:
+            out.append(f"clearance {self.min_clearance_m:.1f} m < {self.min_clearance_limit_m:g} m")
+        if not self.turn_ok:
+            out.append(f"turn radius {self.min_turn_radius_m:.1f} m < R_min {self.r_min_m:.1f} m")
+        if not self.climb_ok:
+            out.append(f"climb {self.max_climb_deg:.1f} deg > {self.max_climb_limit_deg:g} deg")
+        if not self.dive_ok:
+            out.append(f"dive {self.max_dive_deg:.1f} deg > {self.max_dive_limit_deg:g} deg")
+        return out
+
+
+def check_path(path, terrain: Terrain, aircraft: FixedWing) -> FeasibilityReport:
+    """Feasibility report of one sampled path.
+
+    Parameters
+    ----------
+    path : array_like, shape (M, 3)
+        Samples ``(x, y, z)`` in metres, z above the terrain datum.
+    terrain : Terrain
+    aircraft : FixedWing
+    """
+    path = np.asarray(path, dtype=float)
+    if path.ndim != 2 or path.shape[1] != 3 or path.shape[0] < 2:
+        raise ValueError(f"a path is an (M >= 2, 3) array, got shape {path.shape}")
+    x, y, z = path.T
+    inside = bool(np.all(terrain.bounds.contains(x, y)))
+    agl = z - height_clamped(terrain, x, y)
+    radii = turn_radii(path)
+    min_radius = float(np.min(radii)) if radii.size else math.inf
+    gamma = climb_angles(path)
+    max_climb = float(np.degrees(max(np.max(gamma), 0.0)))
+    max_dive = float(np.degrees(max(-np.min(gamma), 0.0)))
+    seg = segment_lengths(path)
+    # a segment is outside the band where its mean height above ground is
+    agl_mid = 0.5 * (agl[1:] + agl[:-1])
+    outside = (agl_mid < aircraft.spray_agl_min_m) | (agl_mid > aircraft.spray_agl_max_m)
+    length = float(np.sum(seg))
+    dist_out = float(np.sum(seg[outside]))
+    clearance_ok = bool(np.min(agl) >= aircraft.min_clearance_m - _TOL)
+    turn_ok = bool(min_radius >= aircraft.r_min_m - _TOL)
+    climb_ok = bool(max_climb <= aircraft.max_climb_deg + _TOL)
+    dive_ok = bool(max_dive <= aircraft.max_dive_deg + _TOL)
+    return FeasibilityReport(
+        feasible=inside and clearance_ok and turn_ok and climb_ok and dive_ok,
+        inside_map=inside,
+        clearance_ok=clearance_ok,
+        turn_ok=turn_ok,
+        climb_ok=climb_ok,
+        dive_ok=dive_ok,
+        min_clearance_m=float(np.min(agl)),
+        min_clearance_limit_m=aircraft.min_clearance_m,
+        min_turn_radius_m=None if math.isinf(min_radius) else min_radius,
+        r_min_m=aircraft.r_min_m,
+        max_climb_deg=max_climb,
+        max_climb_limit_deg=aircraft.max_climb_deg,
+        max_dive_deg=max_dive,
+        max_dive_limit_deg=aircraft.max_dive_deg,
+        length_m=length,
+        flight_time_s=length / aircraft.airspeed_mps,
+        distance_outside_spray_band_m=dist_out,
+        time_outside_spray_band_s=dist_out / aircraft.airspeed_mps,
+        fraction_outside_spray_band=dist_out / length if length > 0 else 0.0,
+        spray_band_m=(aircraft.spray_agl_min_m, aircraft.spray_agl_max_m),
+    )

@@ -1,0 +1,84 @@
+"""The three preset maps: 200 m x 200 m of Gaussian hills (Eq. 1) of increasing complexity.
+
+``map1`` is the seven-peak map of the widely used public MATLAB path-planning code
+that the paper's cost terms match (DESIGN.md item 2).  ``map2`` and ``map3`` are
+agrifly's own: more, higher and closer hills, leaving narrower passes.  The paper's
+own maps are not published; these are documented stand-ins (see ``agrifly maps``
+and ``docs/maps.md``).
+
+Each row is ``x_c, y_c, h, x_r, y_r`` in metres.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import AgriflyInputError
+from .terrain import Bounds, GaussianHills
+
+MAP_BOUNDS = Bounds(0.0, 200.0, 0.0, 200.0)
+
+_MAP1 = [
+    # seven peaks: centres, heights 50..80 m, round spreads 15..35 m
+    (60, 60, 50, 20, 20),
+    (100, 100, 60, 35, 35),
+    (180, 160, 80, 20, 20),
+    (50, 140, 70, 20, 20),
+    (150, 45, 65, 15, 15),
+    (110, 150, 54, 19, 19),
+    (170, 120, 50, 15, 15),
+]
+
+_MAP2 = [
+    # ten hills, 55..95 m, some elongated; the direct diagonal is blocked twice
+    (55, 55, 60, 22, 18),
+    (100, 100, 85, 30, 26),
+    (150, 150, 75, 22, 22),
+    (45, 135, 80, 20, 24),
+    (140, 45, 70, 18, 22),
+    (105, 160, 65, 18, 16),
+    (170, 100, 60, 16, 20),
+    (95, 40, 55, 16, 14),
+    (20, 90, 65, 14, 20),
+    (75, 190, 95, 25, 14),
+]
+
+_MAP3 = [
+    # fourteen hills, 55..115 m, close together: passes of a few tens of metres
+    (50, 50, 75, 20, 16),
+    (95, 95, 110, 26, 24),
+    (145, 145, 90, 20, 22),
+    (40, 120, 95, 18, 24),
+    (125, 40, 90, 24, 18),
+    (95, 150, 80, 16, 18),
+    (155, 95, 85, 18, 16),
+    (85, 35, 70, 14, 14),
+    (15, 80, 75, 14, 18),
+    (75, 190, 115, 24, 14),
+    (190, 75, 100, 14, 24),
+    (130, 185, 70, 16, 14),
+    (185, 125, 75, 12, 16),
+    (60, 90, 65, 12, 12),
+]
+
+PRESETS: dict[str, tuple[str, list]] = {
+    "map1": ("7 hills, 50-80 m (the public MATLAB code's map)", _MAP1),
+    "map2": ("10 hills, 55-95 m, diagonal blocked twice", _MAP2),
+    "map3": ("14 hills, 65-115 m, narrow passes", _MAP3),
+}
+
+
+def preset_names() -> list[str]:
+    """Names of the preset maps, in order of complexity."""
+    return list(PRESETS)
+
+
+def get_map(name: str) -> GaussianHills:
+    """The preset map ``name`` (``map1``, ``map2`` or ``map3``) as a :class:`GaussianHills`."""
+    try:
+        _, rows = PRESETS[name]
+    except KeyError:
+        raise AgriflyInputError(
+            f"unknown map {name!r}; choose one of {', '.join(PRESETS)}"
+        ) from None
+    return GaussianHills(np.array(rows, dtype=float), MAP_BOUNDS, name=name)

@@ -1,0 +1,295 @@
+"""The optimiser base: batched populations, one generator per run, step()/run(), one result type.
+
+An :class:`Algorithm` is an immutable configuration (its name and parameters).  A
+:class:`Search` is one use of it on a problem for a batch of independent runs: it
+owns the random generators, the state arrays shaped ``(runs, pop, dim)``, the
+evaluation counts and the best-so-far record.  Nothing survives from one
+:class:`Search` to the next.
+
+A run's result depends only on (problem, algorithm, pop, iters, seed): every random
+draw comes from that run's own generator with a shape that does not depend on the
+other runs of the batch.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Callable, Protocol, Sequence
+
+import numpy as np
+
+from ..errors import AgriflyInputError, require_finite, require_int_at_least
+
+
+class Problem(Protocol):
+    """What an optimiser needs: box bounds and a batched objective to minimise."""
+
+    @property
+    def lower(self) -> np.ndarray:  # pragma: no cover - protocol
+        """Lower bounds, shape (D,)."""
+
+    @property
+    def upper(self) -> np.ndarray:  # pragma: no cover - protocol
+        """Upper bounds, shape (D,)."""
+
+    def evaluate(self, X: np.ndarray) -> np.ndarray:  # pragma: no cover - protocol
+        """Costs of decision vectors: ``(..., D) -> (...)``."""
+
+
+@dataclass(frozen=True)
+class Result:
+    """The outcome of one run.
+
+    Attributes
+    ----------
+    algorithm : str
+        Registered name of the algorithm.
+    seed : int
+        The run's seed.
+    x : ndarray, shape (D,)
+        Best decision vector found.
+    cost : float
+        Its cost.
+    curve : ndarray, shape (iterations,)
+        Best-so-far cost after each iteration (non-increasing).
+    evaluations : int
+        Objective evaluations spent by this run (points, not calls).
+    iterations : int
+        Iterations completed.
+    wall_time_s : float
+        Wall time of the :class:`Search` that produced it (shared by all runs
+        batched together; see ``runs_in_batch``).
+    runs_in_batch : int
+        How many runs were advanced together.
+    stopped_early : bool
+        True if a callback stopped the run before ``iters``.
+    """
+
+    algorithm: str
+    seed: int
+    x: np.ndarray
+    cost: float
+    curve: np.ndarray
+    evaluations: int
+    iterations: int
+    wall_time_s: float
+    runs_in_batch: int = 1
+    stopped_early: bool = False
+
+
+class Algorithm:
+    """Base of every optimiser.  Subclasses implement :meth:`initialize` and :meth:`iterate`.
+
+    Both receive the :class:`Search` (bounds, random draws, evaluation) and the
+    algorithm's own state, a ``dict`` of arrays created by :meth:`initialize`.
+    """
+
+    #: Registered name; set by the instance.
+    name: str = "algorithm"
+    #: Smallest population the algorithm works with.
+    min_pop: int = 2
+
+    @property
+    def description(self) -> str:
+        """One line saying what the algorithm is (``agrifly algorithms`` prints it)."""
+        doc = (type(self).__doc__ or type(self).__name__).strip()
+        return doc.splitlines()[0]
+
+    def initialize(self, search: "Search") -> dict:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def iterate(self, search: "Search", state: dict) -> None:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def __repr__(self) -> str:
+        return f"<{type(self).__name__} {self.name!r}>"
+
+
+#: A callback receives the search after each iteration; returning True stops it.
+Callback = Callable[["Search"], "bool | None"]
+
+
+class Search:
+    """One batch of independent runs of an algorithm on a problem.
+
+    Parameters
+    ----------
+    algorithm : Algorithm
+    problem : Problem
+    pop : int
+        Population size (>= ``algorithm.min_pop``, at least 2).
+    iters : int
+        Iterations (>= 1).
+    seeds : int or sequence of int
+        One seed per run; ``numpy.random.default_rng(seed)`` is that run's generator.
+    callback : callable, optional
+        ``callback(search)`` after every iteration; a true return value stops all runs.
+
+    Attributes
+    ----------
+    t : int
+        Iterations completed so far.
+    best_x : ndarray, shape (runs, D)
+        Best point evaluated so far in each run.
+    best_cost : ndarray, shape (runs,)
+    evaluations : ndarray of int, shape (runs,)
+    """
+
+    def __init__(
+        self,
+        algorithm: Algorithm,
+        problem: Problem,
+        pop: int,
+        iters: int,
+        seeds: int | Sequence[int] = 0,
+        callback: Callback | None = None,
+    ):
+        if not isinstance(algorithm, Algorithm):
+            raise AgriflyInputError(f"not an algorithm: {algorithm!r}")
+        self.algorithm = algorithm
+        self.problem = problem
+        self.pop = require_int_at_least("pop (population size)", pop, max(2, algorithm.min_pop))
+        self.iters = require_int_at_least("iters (iterations)", iters, 1)
+        seed_list = [seeds] if np.ndim(seeds) == 0 else list(seeds)
+        if not seed_list:
+            raise AgriflyInputError("at least one seed is needed")
+        self.seeds = [require_int_at_least("seed", s, 0) for s in seed_list]
+        self.rngs = [np.random.default_rng(s) for s in self.seeds]
+        self.lower = require_finite("lower bounds", problem.lower).reshape(-1)
+        self.upper = require_finite("upper bounds", problem.upper).reshape(-1)
+        if self.lower.shape != self.upper.shape or np.any(self.upper <= self.lower):
+            raise AgriflyInputError("every upper bound must exceed its lower bound")
+        self.dim = self.lower.size
+        self.callback = callback
+        self.t = 0
+        self.best_x = np.zeros((self.runs, self.dim))
+        self.best_cost = np.full(self.runs, np.inf)
+        self.evaluations = np.zeros(self.runs, dtype=np.int64)
+        self.curve: list[np.ndarray] = []
+        self.stopped_early = False
+        self._elapsed = 0.0
+        self._state: dict | None = None
+
+    # ----- shape and randomness helpers -------------------------------------------
+    @property
+    def runs(self) -> int:
+        return len(self.seeds)
+
+    @property
+    def span(self) -> np.ndarray:
+        """``upper - lower``, shape (D,)."""
+        return self.upper - self.lower
+
+    def uniform(self, *shape: int) -> np.ndarray:
+        """U[0, 1) draws, shape ``(runs, *shape)``, each run from its own generator."""
+        return np.stack([rng.random(shape) for rng in self.rngs])
+
+    def normal(self, *shape: int) -> np.ndarray:
+        """Standard normal draws, shape ``(runs, *shape)``."""
+        return np.stack([rng.standard_normal(shape) for rng in self.rngs])
+
+    def cauchy(self, *shape: int) -> np.ndarray:
+        """Standard Cauchy draws, shape ``(runs, *shape)``."""
+        return np.stack([rng.standard_cauchy(shape) for rng in self.rngs])
+
+    def integers(self, low: int, high: int, *shape: int) -> np.ndarray:
+        """Integers in ``[low, high)``, shape ``(runs, *shape)``."""
+        return np.stack([rng.integers(low, high, shape) for rng in self.rngs])
+
+    def random_population(self, n: int | None = None) -> np.ndarray:
+        """Uniform points in the box, shape ``(runs, n, D)`` (n defaults to pop)."""
+        n = self.pop if n is None else n
+        return self.lower + self.uniform(n, self.dim) * self.span
+
+    def clip(self, X: np.ndarray) -> np.ndarray:
+        """Points moved back into the box."""
+        return np.clip(X, self.lower, self.upper)
+
+    # ----- evaluation --------------------------------------------------------------
+    def evaluate(self, X: np.ndarray) -> np.ndarray:
+        """Costs of ``X`` shaped ``(runs, k, D)``; counts ``k`` evaluations per run and
+        updates the best-so-far record.  Returns shape ``(runs, k)``."""
+        X = np.asarray(X, dtype=float)
+        if X.ndim != 3 or X.shape[0] != self.runs or X.shape[2] != self.dim:
+            raise ValueError(f"expected points shaped (runs={self.runs}, k, D={self.dim}), got {X.shape}")
+        costs = np.asarray(self.problem.evaluate(X), dtype=float)
+        if costs.shape != X.shape[:2]:
+            raise ValueError(f"objective returned shape {costs.shape}, expected {X.shape[:2]}")
+        costs = np.where(np.isnan(costs), np.inf, costs)  # NaN never wins
+        self.evaluations += X.shape[1]
+        idx = np.argmin(costs, axis=1)
+        cand = costs[np.arange(self.runs), idx]
+        better = cand < self.best_cost
+        self.best_cost = np.where(better, cand, self.best_cost)
+        self.best_x = np.where(better[:, None], X[np.arange(self.runs), idx], self.best_x)
+        return costs
+
+    # ----- iteration ---------------------------------------------------------------
+    @property
+    def done(self) -> bool:
+        return self.stopped_early or self.t >= self.iters
+
+    def step(self) -> bool:
+        """Advance one iteration (initialising first if needed).  Returns False once done."""
+        if self.done:
+            return False
+        began = time.perf_counter()
+        if self._state is None:
+            self._state = self.algorithm.initialize(self)
+        self.t += 1
+        self.algorithm.iterate(self, self._state)
+        self.curve.append(self.best_cost.copy())
+        self._elapsed += time.perf_counter() - began
+        if self.callback is not None and self.callback(self):
+            self.stopped_early = True
+        return not self.done
+
+    def run(self) -> list[Result]:
+        """Iterate until ``iters`` or a stop, and return one :class:`Result` per seed."""
+        while self.step():
+            pass
+        return self.results()
+
+    def results(self) -> list[Result]:
+        """The results so far, one per seed."""
+        curve = np.array(self.curve).reshape(len(self.curve), self.runs)
+        return [
+            Result(
+                algorithm=self.algorithm.name,
+                seed=seed,
+                x=self.best_x[r].copy(),
+                cost=float(self.best_cost[r]),
+                curve=curve[:, r].copy(),
+                evaluations=int(self.evaluations[r]),
+                iterations=self.t,
+                wall_time_s=self._elapsed,
+                runs_in_batch=self.runs,
+                stopped_early=self.stopped_early,
+            )
+            for r, seed in enumerate(self.seeds)
+        ]
+
+
+def minimize(
+    algorithm: Algorithm,
+    problem: Problem,
+    pop: int = 30,
+    iters: int = 100,
+    seed: int = 0,
+    callback: Callback | None = None,
+) -> Result:
+    """Run one seed of ``algorithm`` on ``problem`` and return its :class:`Result`."""
+    return Search(algorithm, problem, pop, iters, [seed], callback).run()[0]
+
+
+def run_batch(
+    algorithm: Algorithm,
+    problem: Problem,
+    pop: int,
+    iters: int,
+    seeds: Sequence[int],
+    callback: Callback | None = None,
+) -> list[Result]:
+    """Run several seeds advanced together as one ``(runs, pop, dim)`` array."""
+    return Search(algorithm, problem, pop, iters, seeds, callback).run()

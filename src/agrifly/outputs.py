@@ -1,0 +1,99 @@
+"""Writing a plan's files atomically: ``path.csv``, ``summary.json``, ``plan.png``.
+
+Every file is first written under a temporary name in the same directory and then
+renamed into place, so a reader sees the old file or the new one, never half of
+one.  A plan whose outputs cannot all be produced leaves no new directory behind.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import shutil
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .errors import AgriflyInputError
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file and a rename."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def atomic_write_text(path: str | os.PathLike, text: str) -> None:
+    """Write ``text`` (UTF-8) to ``path`` atomically."""
+    atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def path_csv(path: np.ndarray, agl: np.ndarray) -> str:
+    """CSV text with header ``x,y,z,agl``, one row per sample, metres (mm precision)."""
+    buf = io.StringIO()
+    buf.write("x,y,z,agl\n")
+    np.savetxt(buf, np.column_stack([path, agl]), fmt="%.3f", delimiter=",")
+    return buf.getvalue()
+
+
+def _json_safe(value):
+    """Replace non-finite floats (which JSON cannot hold) by None, recursively."""
+    if isinstance(value, dict):
+        return {k: _json_safe(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    if isinstance(value, (float, np.floating)):
+        return float(value) if np.isfinite(value) else None
+    if isinstance(value, np.integer):
+        return int(value)
+    if isinstance(value, np.bool_):
+        return bool(value)
+    return value
+
+
+def summary_json(summary: dict) -> str:
+    """The summary as indented JSON (non-finite numbers become null)."""
+    return json.dumps(_json_safe(summary), indent=2) + "\n"
+
+
+def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = True) -> dict[str, Path]:
+    """Write ``path.csv``, ``summary.json`` and (optionally) ``plan.png`` into ``out_dir``.
+
+    All contents are produced before anything is written; ``out_dir`` is created only
+    then.  Returns the written paths by name.
+    """
+    out_dir = Path(out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise AgriflyInputError(f"output path {str(out_dir)!r} exists and is not a directory")
+    contents: dict[str, bytes] = {
+        "path.csv": path_csv(result.path, result.agl).encode(),
+        "summary.json": summary_json(result.summary()).encode(),
+    }
+    if figure:
+        from .plot import plan_figure_png  # matplotlib only when a figure is wanted
+
+        contents["plan.png"] = plan_figure_png(result)
+    created = not out_dir.exists()
+    try:
+        out_dir.mkdir(parents=True, exist_ok=True)
+        written = {}
+        for name, data in contents.items():
+            atomic_write_bytes(out_dir / name, data)
+            written[name] = out_dir / name
+    except OSError as exc:
+        if created:
+            shutil.rmtree(out_dir, ignore_errors=True)
+        raise AgriflyInputError(f"cannot write outputs to {str(out_dir)!r}: {exc.strerror or exc}") from None
+    return written

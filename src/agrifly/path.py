@@ -1,0 +1,248 @@
+"""Path encoding: decision vectors -> control nodes -> a smooth sampled 3D path (batched).
+
+The encoding generalises the public MATLAB code the paper's costs match (DESIGN.md
+item 2): there, node x's were fixed at even spacing and the decision vector held the
+nodes' y's and z's.  Here the ``n_nodes`` control nodes sit at fixed *stations*
+``s_k = k / (n_nodes + 1)`` along the horizontal start-end line; each node has two
+decision variables:
+
+* a cross-track offset ``c_k`` (m), perpendicular to the start-end line, to the left
+  when looking from start to end;
+* a height above ground ``h_k`` (m) at the node's horizontal position.
+
+Decision vector layout (``D = 2 * n_nodes``): ``[c_1 .. c_n, h_1 .. h_n]``.
+
+The offsets and the heights (converted to altitudes ``z = terrain + h``) are
+interpolated by a natural cubic spline in the station parameter ``s`` through
+``s = 0`` (start, offset 0) and ``s = 1`` (end, offset 0), and sampled at
+``n_samples`` evenly spaced ``s``.  The along-track coordinate is therefore exactly
+linear in ``s``; the first and last samples are exactly the start and end.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import AgriflyInputError, require_finite, require_int_at_least
+from .terrain import Terrain, height_clamped
+
+#: Default number of control nodes (decision dimension is twice this).
+DEFAULT_NODES = 5
+#: Default number of samples along the path (the "nodes" of Eq. 2-5).
+DEFAULT_SAMPLES = 100
+
+
+def natural_spline_basis(knots: np.ndarray, at: np.ndarray) -> np.ndarray:
+    """Matrix mapping knot values to natural-cubic-spline values.
+
+    Parameters
+    ----------
+    knots : ndarray, shape (K,)
+        Strictly increasing knot positions, K >= 2.
+    at : ndarray, shape (M,)
+        Where to evaluate, within ``[knots[0], knots[-1]]``.
+
+    Returns
+    -------
+    ndarray, shape (M, K)
+        ``B`` with ``spline(at) = B @ values`` for any knot values (zero second
+        derivative at both ends).  Rows at the end knots are exact unit vectors.
+    """
+    knots = np.asarray(knots, dtype=float)
+    at = np.asarray(at, dtype=float)
+    k = knots.size
+    h = np.diff(knots)
+    # second derivatives m = S @ y, with m_0 = m_{K-1} = 0 (natural end conditions)
+    second = np.zeros((k, k))
+    if k > 2:
+        a = np.zeros((k - 2, k - 2))
+        c = np.zeros((k - 2, k))
+        for i in range(1, k - 1):
+            r = i - 1
+            a[r, r] = 2.0 * (h[i - 1] + h[i])
+            if r > 0:
+                a[r, r - 1] = h[i - 1]
+            if r < k - 3:
+                a[r, r + 1] = h[i]
+            c[r, i - 1] += 6.0 / h[i - 1]
+            c[r, i] += -6.0 / h[i - 1] - 6.0 / h[i]
+            c[r, i + 1] += 6.0 / h[i]
+        second[1:-1] = np.linalg.solve(a, c)
+    seg = np.clip(np.searchsorted(knots, at, side="right") - 1, 0, k - 2)
+    s0, s1, hs = knots[seg], knots[seg + 1], h[seg]
+    left = (s1 - at) / hs
+    right = (at - s0) / hs
+    eye = np.eye(k)
+    basis = (
+        left[:, None] * eye[seg] + right[:, None] * eye[seg + 1]
+        + ((left**3 - left) * hs**2 / 6.0)[:, None] * second[seg]
+        + ((right**3 - right) * hs**2 / 6.0)[:, None] * second[seg + 1]
+    )
+    basis[np.isclose(at, knots[0], rtol=0, atol=1e-15)] = eye[0]
+    basis[np.isclose(at, knots[-1], rtol=0, atol=1e-15)] = eye[-1]
+    return basis
+
+
+def apply_basis(basis: np.ndarray, values: np.ndarray) -> np.ndarray:
+    """``values (..., K) -> (..., M)`` through ``basis (M, K)``.
+
+    Accumulates knot by knot (K is small) so that the result for one path does not
+    depend on how many paths are batched with it (BLAS matmul may reorder sums).
+    """
+    out = np.zeros(values.shape[:-1] + (basis.shape[0],))
+    for k in range(basis.shape[1]):
+        out = out + values[..., k, None] * basis[:, k]
+    return out
+
+
+@dataclass(frozen=True)
+class PathEncoding:
+    """Decision vector <-> sampled path for one mission (start, end) over a terrain.
+
+    Parameters
+    ----------
+    terrain : Terrain
+        The map; start, end and control nodes lie inside its bounds.
+    start, end : array_like, shape (3,)
+        ``(x, y, z)`` in metres, z above the terrain datum.  Must differ horizontally.
+    n_nodes : int
+        Control nodes between start and end (>= 1). Default 5, so ``D = 10``.
+    n_samples : int
+        Samples of the sampled path including start and end (>= 3). Default 100.
+    height_bounds : (float, float)
+        Range of the per-node height above ground (m). Default ``(8, 30)``, the default
+        aircraft's spraying band.
+
+    Attributes
+    ----------
+    lower, upper : ndarray, shape (D,)
+        Decision bounds.  Each offset's range keeps its node inside the map.
+    """
+
+    terrain: Terrain
+    start: np.ndarray
+    end: np.ndarray
+    n_nodes: int = DEFAULT_NODES
+    n_samples: int = DEFAULT_SAMPLES
+    height_bounds: tuple[float, float] = (8.0, 30.0)
+    lower: np.ndarray = field(init=False, repr=False)
+    upper: np.ndarray = field(init=False, repr=False)
+    stations: np.ndarray = field(init=False, repr=False)
+    sample_stations: np.ndarray = field(init=False, repr=False)
+    basis: np.ndarray = field(init=False, repr=False)
+    normal: np.ndarray = field(init=False, repr=False)
+
+    def __post_init__(self):
+        set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 (frozen dataclass)
+        start = require_finite("start", self.start).reshape(-1)
+        end = require_finite("end", self.end).reshape(-1)
+        if start.shape != (3,) or end.shape != (3,):
+            raise AgriflyInputError("start and end must be three numbers x,y,z")
+        n_nodes = require_int_at_least("n_nodes", self.n_nodes, 1)
+        n_samples = require_int_at_least("n_samples", self.n_samples, 3)
+        lo_h, hi_h = (float(v) for v in require_finite("height_bounds", self.height_bounds))
+        if not hi_h > lo_h:
+            raise AgriflyInputError(f"height_bounds must be (low, high) with high > low, got {self.height_bounds}")
+        b = self.terrain.bounds
+        for label, p in (("start", start), ("end", end)):
+            if not bool(b.contains(p[0], p[1])):
+                raise AgriflyInputError(
+                    f"{label} ({p[0]:g}, {p[1]:g}) is outside the map "
+                    f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])"
+                )
+        delta = end[:2] - start[:2]
+        dist = float(np.hypot(*delta))
+        if dist < 1e-6:
+            raise AgriflyInputError("start and end must differ horizontally")
+        along = delta / dist
+        normal = np.array([-along[1], along[0]])
+        stations = np.arange(1, n_nodes + 1) / (n_nodes + 1)
+        # offset range keeping each node p_k + t * normal inside the map
+        base = start[:2] + stations[:, None] * delta
+        t_lo = np.full(n_nodes, -np.inf)
+        t_hi = np.full(n_nodes, np.inf)
+        for axis, (lo, hi) in enumerate(((b.xmin, b.xmax), (b.ymin, b.ymax))):
+            nv = normal[axis]
+            if abs(nv) > 1e-12:
+                a1 = (lo - base[:, axis]) / nv
+                a2 = (hi - base[:, axis]) / nv
+                t_lo = np.maximum(t_lo, np.minimum(a1, a2))
+                t_hi = np.minimum(t_hi, np.maximum(a1, a2))
+        set_("start", start)
+        set_("end", end)
+        set_("n_nodes", n_nodes)
+        set_("n_samples", n_samples)
+        set_("height_bounds", (lo_h, hi_h))
+        set_("normal", normal)
+        set_("stations", stations)
+        set_("lower", np.concatenate([t_lo, np.full(n_nodes, lo_h)]))
+        set_("upper", np.concatenate([t_hi, np.full(n_nodes, hi_h)]))
+        knots = np.concatenate([[0.0], stations, [1.0]])
+        samples = np.linspace(0.0, 1.0, n_samples)
+        set_("sample_stations", samples)
+        set_("basis", natural_spline_basis(knots, samples))
+
+    @property
+    def dim(self) -> int:
+        """Decision dimension ``D = 2 * n_nodes``."""
+        return 2 * self.n_nodes
+
+    def _split(self, X) -> tuple[np.ndarray, np.ndarray]:
+        X = np.asarray(X, dtype=float)
+        if X.shape[-1:] != (self.dim,):
+            raise AgriflyInputError(f"decision vectors must end in dimension {self.dim}, got shape {X.shape}")
+        return X[..., : self.n_nodes], X[..., self.n_nodes :]
+
+    def nodes(self, X) -> np.ndarray:
+        """Control nodes including start and end.
+
+        Parameters
+        ----------
+        X : array_like, shape (..., D)
+
+        Returns
+        -------
+        ndarray, shape (..., n_nodes + 2, 3)
+            ``(x, y, z)`` per node, z = terrain height + decision height.
+        """
+        offsets, heights = self._split(X)
+        delta = self.end[:2] - self.start[:2]
+        xy = (
+            self.start[:2] + self.stations[:, None] * delta
+            + offsets[..., :, None] * self.normal
+        )
+        z = height_clamped(self.terrain, xy[..., 0], xy[..., 1]) + heights
+        inner = np.concatenate([xy, z[..., None]], axis=-1)
+        lead = inner.shape[:-2]
+        first = np.broadcast_to(self.start, lead + (1, 3))
+        last = np.broadcast_to(self.end, lead + (1, 3))
+        return np.concatenate([first, inner, last], axis=-2)
+
+    def decode(self, X) -> np.ndarray:
+        """Sampled path of each decision vector.
+
+        Parameters
+        ----------
+        X : array_like, shape (..., D)
+
+        Returns
+        -------
+        ndarray, shape (..., n_samples, 3)
+            Samples ``(x, y, z)`` in metres; sample 0 is ``start``, the last is ``end``.
+        """
+        offsets, heights = self._split(X)
+        nodes = self.nodes(X)
+        zeros = np.zeros(offsets.shape[:-1] + (1,))
+        offset_knots = np.concatenate([zeros, offsets, zeros], axis=-1)
+        cross = apply_basis(self.basis, offset_knots)  # (..., M)
+        alt = apply_basis(self.basis, nodes[..., 2])  # (..., M)
+        s = self.sample_stations
+        delta = self.end[:2] - self.start[:2]
+        x = self.start[0] + s * delta[0] + cross * self.normal[0]
+        y = self.start[1] + s * delta[1] + cross * self.normal[1]
+        path = np.stack([x, y, alt], axis=-1)
+        path[..., 0, :] = self.start
+        path[..., -1, :] = self.end
+        return path

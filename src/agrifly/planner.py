@@ -1,0 +1,289 @@
+"""``plan(...)``: the one function the CLI and the experiment harness call."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Sequence
+
+import numpy as np
+
+from .aircraft import FixedWing
+from .cost import PathProblem, Penalty, Weights
+from .errors import AgriflyInputError, require_finite
+from .feasibility import FeasibilityReport, check_path
+from .maps import get_map
+from .optimizers import Result, Search, get_algorithm
+from .optimizers.base import Algorithm, Callback
+from .path import DEFAULT_NODES, DEFAULT_SAMPLES, PathEncoding
+from .terrain import Terrain
+
+DEFAULT_START = (0.0, 0.0, 10.0)
+DEFAULT_END = (200.0, 200.0, 30.0)
+
+
+@dataclass(frozen=True)
+class PlanResult:
+    """A finished plan.
+
+    Attributes
+    ----------
+    problem : PathProblem
+        The problem that was optimised (terrain, mission, aircraft, weights).
+    result : Result
+        The optimiser's result (best vector, cost, convergence, evaluations, time).
+    path : ndarray, shape (M, 3)
+        The best path, sampled; ``x, y, z`` in metres, z above the terrain datum.
+    agl : ndarray, shape (M,)
+        Height above ground of each sample (m).
+    terms : dict
+        F1..F4 of the best path (Eq. 2-5).
+    objective : float
+        Eq. 6, ``sum w_i F_i``, without penalties.
+    feasibility : FeasibilityReport
+    pop, iters : int
+    """
+
+    problem: PathProblem
+    result: Result
+    path: np.ndarray
+    agl: np.ndarray
+    terms: dict
+    objective: float
+    feasibility: FeasibilityReport
+    pop: int
+    iters: int
+    map_name: str = field(default="")
+
+    @property
+    def terrain(self) -> Terrain:
+        return self.problem.encoding.terrain
+
+    @property
+    def length_m(self) -> float:
+        """Geometric 3D length of the sampled path (m); equal to F1."""
+        return float(self.terms["F1"])
+
+    def summary(self) -> dict:
+        """JSON-ready summary (the content of ``summary.json``)."""
+        enc = self.problem.encoding
+        ac = self.problem.aircraft
+        return {
+            "map": self.map_name or getattr(self.terrain, "name", ""),
+            "algorithm": self.result.algorithm,
+            "seed": self.result.seed,
+            "pop": self.pop,
+            "iters": self.iters,
+            "start": enc.start.tolist(),
+            "end": enc.end.tolist(),
+            "weights": list(self.problem.weights.as_tuple()),
+            "kinematic_penalty": self.problem.kinematic_penalty,
+            "objective": self.objective,
+            "cost": self.result.cost,
+            "penalised": bool(self.result.cost != self.objective),
+            "terms": {k: float(v) for k, v in self.terms.items()},
+            "length_m": self.length_m,
+            "evaluations": self.result.evaluations,
+            "wall_time_s": self.result.wall_time_s,
+            "convergence": [float(c) for c in self.result.curve],
+            "feasibility": self.feasibility.to_dict(),
+            "aircraft": {
+                "airspeed_mps": ac.airspeed_mps,
+                "max_bank_deg": ac.max_bank_deg,
+                "max_climb_deg": ac.max_climb_deg,
+                "max_dive_deg": ac.max_dive_deg,
+                "min_clearance_m": ac.min_clearance_m,
+                "spray_agl_band_m": [ac.spray_agl_min_m, ac.spray_agl_max_m],
+                "swath_m": ac.swath_m,
+                "r_min_m": ac.r_min_m,
+            },
+            "encoding": {
+                "n_nodes": enc.n_nodes,
+                "n_samples": enc.n_samples,
+                "layout": "cross-track offsets c_1..c_n (m, left of start->end), then heights above ground h_1..h_n (m)",
+            },
+            "best_vector": self.result.x.tolist(),
+        }
+
+
+def _resolve_terrain(terrain) -> tuple[Terrain, str]:
+    if isinstance(terrain, str):
+        return get_map(terrain), terrain
+    if not hasattr(terrain, "height") or not hasattr(terrain, "bounds"):
+        raise AgriflyInputError(f"terrain must be a map name or a Terrain, got {terrain!r}")
+    return terrain, getattr(terrain, "name", "")
+
+
+def _resolve_algorithm(algorithm) -> Algorithm:
+    if isinstance(algorithm, Algorithm):
+        return algorithm
+    return get_algorithm(str(algorithm))
+
+
+def _check_endpoint(label: str, point: np.ndarray, terrain: Terrain, aircraft: FixedWing) -> None:
+    ground = float(terrain.height(point[0], point[1]))
+    agl = point[2] - ground
+    if agl < 0:
+        raise AgriflyInputError(
+            f"{label} ({point[0]:g}, {point[1]:g}, {point[2]:g}) is under the terrain "
+            f"(ground at {ground:.2f} m there)"
+        )
+    if agl < aircraft.min_clearance_m:
+        raise AgriflyInputError(
+            f"{label} ({point[0]:g}, {point[1]:g}, {point[2]:g}) is only {agl:.2f} m above the "
+            f"terrain; the aircraft needs at least {aircraft.min_clearance_m:g} m (min clearance)"
+        )
+
+
+def make_problem(
+    terrain="map1",
+    start=DEFAULT_START,
+    end=DEFAULT_END,
+    *,
+    weights=None,
+    kinematic_penalty: bool = True,
+    aircraft: FixedWing | None = None,
+    n_nodes: int = DEFAULT_NODES,
+    n_samples: int = DEFAULT_SAMPLES,
+    height_bounds: tuple[float, float] | None = None,
+    penalty: Penalty | None = None,
+) -> PathProblem:
+    """Build the :class:`PathProblem` that :func:`plan` optimises (same parameters)."""
+    terrain, _ = _resolve_terrain(terrain)
+    aircraft = aircraft or FixedWing()
+    start = require_finite("start", start).reshape(-1)
+    end = require_finite("end", end).reshape(-1)
+    encoding = PathEncoding(
+        terrain, start, end, n_nodes=n_nodes, n_samples=n_samples,
+        height_bounds=height_bounds or (aircraft.spray_agl_min_m, aircraft.spray_agl_max_m),
+    )
+    _check_endpoint("start", encoding.start, terrain, aircraft)
+    _check_endpoint("end", encoding.end, terrain, aircraft)
+    return PathProblem(
+        encoding=encoding,
+        aircraft=aircraft,
+        weights=Weights() if weights is None else Weights.parse(weights),
+        kinematic_penalty=bool(kinematic_penalty),
+        penalty=penalty or Penalty(),
+    )
+
+
+def finish(problem: PathProblem, result: Result, pop: int, iters: int, map_name: str = "") -> PlanResult:
+    """Turn an optimiser :class:`Result` into a :class:`PlanResult`."""
+    path = problem.encoding.decode(result.x)
+    terrain = problem.encoding.terrain
+    agl = path[:, 2] - terrain.height(*problem.encoding.terrain.bounds.clip(path[:, 0], path[:, 1]))
+    terms = {k: float(v) for k, v in problem.terms_of_paths(path).items()}
+    return PlanResult(
+        problem=problem,
+        result=result,
+        path=path,
+        agl=agl,
+        terms=terms,
+        objective=float(problem.objective_of_paths(path)),
+        feasibility=check_path(path, terrain, problem.aircraft),
+        pop=pop,
+        iters=iters,
+        map_name=map_name,
+    )
+
+
+def plan(
+    terrain="map1",
+    start=DEFAULT_START,
+    end=DEFAULT_END,
+    *,
+    algorithm="mdbo",
+    pop: int = 50,
+    iters: int = 50,
+    seed: int = 0,
+    weights=None,
+    kinematic_penalty: bool = True,
+    aircraft: FixedWing | None = None,
+    n_nodes: int = DEFAULT_NODES,
+    n_samples: int = DEFAULT_SAMPLES,
+    height_bounds: tuple[float, float] | None = None,
+    penalty: Penalty | None = None,
+    callback: Callback | None = None,
+) -> PlanResult:
+    """Plan one flight from ``start`` to ``end`` over ``terrain``.
+
+    Parameters
+    ----------
+    terrain : str or Terrain
+        A preset name (``"map1"``, ``"map2"``, ``"map3"``) or any :class:`~agrifly.terrain.Terrain`.
+    start, end : (float, float, float)
+        Mission end points ``(x, y, z)`` in metres, z above the terrain datum.
+        Defaults ``(0, 0, 10)`` and ``(200, 200, 30)`` (the paper's).  Both must lie on
+        the map, at least ``aircraft.min_clearance_m`` above the ground.
+    algorithm : str or Algorithm
+        A registered name (see :func:`agrifly.algorithm_names`), default ``"mdbo"``.
+    pop, iters : int
+        Population size (>= 2) and iterations (>= 1); defaults 50 and 50 (the paper's).
+    seed : int
+        Seed of the run's random generator (>= 0).
+    weights : sequence of 4 floats or str, optional
+        Eq. 6 weights w1..w4; default ``(0.3, 0.3, 0.65, 1.0)``.
+    kinematic_penalty : bool
+        Penalise turns tighter than R_min and climbs/dives beyond the limits.
+    aircraft : FixedWing, optional
+        Aircraft parameters; default :class:`FixedWing()`.
+    n_nodes, n_samples : int
+        Control nodes (decision dimension ``2 n_nodes``) and path samples.
+    height_bounds : (float, float), optional
+        Range of node heights above ground; default the aircraft's spraying band.
+    penalty : Penalty, optional
+        Size of the constraint penalties.
+    callback : callable, optional
+        Called with the :class:`~agrifly.optimizers.Search` after every iteration;
+        returning True stops the run.
+
+    Returns
+    -------
+    PlanResult
+
+    Examples
+    --------
+    >>> from agrifly import plan
+    >>> result = plan("map1", iters=5, pop=10, seed=1)
+    >>> result.path.shape
+    (100, 3)
+    """
+    return plan_batch(
+        terrain, start, end, algorithm=algorithm, pop=pop, iters=iters, seeds=[seed],
+        weights=weights, kinematic_penalty=kinematic_penalty, aircraft=aircraft,
+        n_nodes=n_nodes, n_samples=n_samples, height_bounds=height_bounds,
+        penalty=penalty, callback=callback,
+    )[0]
+
+
+def plan_batch(
+    terrain="map1",
+    start=DEFAULT_START,
+    end=DEFAULT_END,
+    *,
+    algorithm="mdbo",
+    pop: int = 50,
+    iters: int = 50,
+    seeds: Sequence[int] = (0,),
+    weights=None,
+    kinematic_penalty: bool = True,
+    aircraft: FixedWing | None = None,
+    n_nodes: int = DEFAULT_NODES,
+    n_samples: int = DEFAULT_SAMPLES,
+    height_bounds: tuple[float, float] | None = None,
+    penalty: Penalty | None = None,
+    callback: Callback | None = None,
+) -> list[PlanResult]:
+    """Like :func:`plan` for several seeds, advanced together as one batch.
+
+    Each seed's plan is identical to ``plan(..., seed=s)``.
+    """
+    terrain_obj, map_name = _resolve_terrain(terrain)
+    problem = make_problem(
+        terrain_obj, start, end, weights=weights, kinematic_penalty=kinematic_penalty,
+        aircraft=aircraft, n_nodes=n_nodes, n_samples=n_samples,
+        height_bounds=height_bounds, penalty=penalty,
+    )
+    algo = _resolve_algorithm(algorithm)
+    results = Search(algo, problem, pop, iters, list(seeds), callback).run()
+    return [finish(problem, r, pop, iters, map_name) for r in results]

@@ -1,0 +1,77 @@
+"""Figures of a plan: 3D terrain with the path beside a top view with contours."""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+
+
+def _pyplot():
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def terrain_grid(terrain, n: int = 121):
+    """``(X, Y, Z)`` arrays of shape (n, n) covering the terrain's bounds."""
+    b = terrain.bounds
+    xs = np.linspace(b.xmin, b.xmax, n)
+    ys = np.linspace(b.ymin, b.ymax, n)
+    X, Y = np.meshgrid(xs, ys)
+    return X, Y, terrain.height(X, Y)
+
+
+def plan_figure(result):
+    """Matplotlib figure of a :class:`~agrifly.planner.PlanResult`."""
+    plt = _pyplot()
+    X, Y, Z = terrain_grid(result.terrain)
+    path = result.path
+    f = result.feasibility
+    fig = plt.figure(figsize=(13, 5.6))
+    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
+    ax3.plot_surface(X, Y, Z, cmap="terrain", linewidth=0, antialiased=True, alpha=0.75, rstride=2, cstride=2)
+    ax3.plot(path[:, 0], path[:, 1], path[:, 2], color="crimson", lw=2.2, label="planned path")
+    ax3.scatter(*path[0], color="green", s=40, label="start")
+    ax3.scatter(*path[-1], color="black", marker="^", s=40, label="end")
+    ax3.set_xlabel("x (m)")
+    ax3.set_ylabel("y (m)")
+    ax3.set_zlabel("z (m)")
+    ax3.view_init(elev=35, azim=-125)
+    ax3.legend(loc="upper left", fontsize=8)
+
+    ax = fig.add_subplot(1, 2, 2)
+    cs = ax.contourf(X, Y, Z, levels=18, cmap="terrain")
+    ax.contour(X, Y, Z, levels=18, colors="k", linewidths=0.3, alpha=0.5)
+    fig.colorbar(cs, ax=ax, label="terrain height (m)")
+    ax.plot(path[:, 0], path[:, 1], color="crimson", lw=2.2)
+    nodes = result.problem.encoding.nodes(result.result.x)
+    ax.plot(nodes[1:-1, 0], nodes[1:-1, 1], "o", ms=4, mfc="white", mec="crimson", label="control nodes")
+    ax.plot(*path[0, :2], "o", color="green", ms=8, label="start")
+    ax.plot(*path[-1, :2], "^", color="black", ms=8, label="end")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="lower right", fontsize=8)
+    status = "feasible" if f.feasible else "INFEASIBLE: " + "; ".join(f.problems())
+    fig.suptitle(
+        f"{result.map_name or 'terrain'} - {result.result.algorithm}, seed {result.result.seed}: "
+        f"objective {result.objective:.1f}, length {result.length_m:.1f} m, "
+        f"min clearance {f.min_clearance_m:.1f} m - {status}",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    return fig
+
+
+def plan_figure_png(result, dpi: int = 110) -> bytes:
+    """The plan figure as PNG bytes."""
+    plt = _pyplot()
+    fig = plan_figure(result)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    plt.close(fig)
+    return buf.getvalue()

@@ -1,0 +1,135 @@
+import csv
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from agrifly.cli import main
+
+
+def run_cli(*args, cwd=None):
+    """Run the real console entry point in a subprocess (exit status, stdout, stderr)."""
+    proc = subprocess.run(
+        [sys.executable, "-m", "agrifly", *args], capture_output=True, text=True, cwd=cwd, timeout=120,
+        env={**os.environ, "MPLBACKEND": "Agg"},
+    )
+    return proc.returncode, proc.stdout, proc.stderr
+
+
+def test_plan_writes_its_files(tmp_path):
+    out = tmp_path / "run"
+    code, stdout, stderr = run_cli("plan", "--map", "map1", "--pop", "20", "--iters", "10", "--out", str(out),
+                                   "--allow-infeasible")
+    assert code == 0, stderr
+    assert "objective F =" in stdout and "wrote" in stdout
+    assert sorted(p.name for p in out.iterdir()) == ["path.csv", "plan.png", "summary.json"]
+    with open(out / "path.csv") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0] == ["x", "y", "z", "agl"]
+    assert len(rows) == 101
+    assert [float(v) for v in rows[1][:3]] == [0.0, 0.0, 10.0]
+    assert [float(v) for v in rows[-1][:3]] == [200.0, 200.0, 30.0]
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["algorithm"] == "mdbo" and summary["seed"] == 0 and summary["pop"] == 20
+    assert summary["iters"] == 10 and len(summary["convergence"]) == 10
+    assert set(summary["terms"]) == {"F1", "F2", "F3", "F4"}
+    assert summary["length_m"] == pytest.approx(summary["terms"]["F1"])
+    assert (out / "plan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_plan_json_output_matches_the_file(tmp_path):
+    out = tmp_path / "j"
+    code, stdout, _ = run_cli("plan", "--pop", "10", "--iters", "3", "--seed", "5", "--out", str(out),
+                              "--json", "--no-figure", "--allow-infeasible")
+    assert code == 0
+    printed = json.loads(stdout)
+    assert printed == json.loads((out / "summary.json").read_text())
+    assert printed["seed"] == 5
+    assert not (out / "plan.png").exists()
+
+
+def test_same_seed_same_files(tmp_path):
+    args = ["plan", "--map", "map2", "--pop", "10", "--iters", "5", "--no-figure", "--allow-infeasible"]
+    assert main(args + ["--out", str(tmp_path / "a")]) == 0
+    assert main(args + ["--out", str(tmp_path / "b")]) == 0
+    assert (tmp_path / "a" / "path.csv").read_text() == (tmp_path / "b" / "path.csv").read_text()
+
+
+def test_weights_and_no_kinematic_penalty_reach_the_plan(tmp_path):
+    out = tmp_path / "w"
+    assert main(["plan", "--weights", "1,0,0,0", "--no-kinematic-penalty", "--pop", "10", "--iters", "3",
+                 "--no-figure", "--allow-infeasible", "--out", str(out)]) == 0
+    s = json.loads((out / "summary.json").read_text())
+    assert s["weights"] == [1.0, 0.0, 0.0, 0.0] and s["kinematic_penalty"] is False
+
+
+def test_infeasible_plan_exits_3(tmp_path, capsys):
+    # map3 with a tiny budget: the best path found is not flyable
+    code = main(["plan", "--map", "map3", "--pop", "4", "--iters", "1", "--no-figure", "--out", str(tmp_path / "x")])
+    assert code == 3
+    assert "infeasible" in capsys.readouterr().err
+    assert (tmp_path / "x" / "summary.json").exists()  # written, but not presented as good
+
+
+def test_listings():
+    code, out, _ = run_cli("algorithms")
+    names = [line.split("\t")[0] for line in out.splitlines()]
+    assert code == 0 and {"dbo", "mdbo", "dbo123", "dbo124", "dbo134", "dbo234"} <= set(names)
+    code, out, _ = run_cli("maps")
+    assert code == 0 and [line.split("\t")[0] for line in out.splitlines()] == ["map1", "map2", "map3"]
+
+
+BAD = [
+    (["plan", "--pop", "1"], "pop (population size) must be >= 2, got 1"),
+    (["plan", "--iters", "0"], "iters (iterations) must be >= 1, got 0"),
+    (["plan", "--algorithm", "nope"], "unknown algorithm 'nope'"),
+    (["plan", "--map", "map9"], "invalid choice: 'map9'"),
+    (["plan", "--start", "300,0,10"], "start (300, 0) is outside the map"),
+    (["plan", "--start", "-5,0,10"], "start (-5, 0) is outside the map"),
+    (["plan", "--start", "100,100,20"], "is under the terrain"),
+    (["plan", "--start", "0,0,2"], "only 2.00 m above the terrain"),
+    (["plan", "--weights", "-1,0.3,0.65,1"], "weight w1 must be >= 0, got -1"),
+    (["plan", "--weights", "0.3,0.3"], "weights must be four numbers"),
+    (["plan", "--weights", "nan,0.3,0.65,1"], "w1 must be a finite number"),
+    (["plan", "--start", "1,2"], "expected three numbers X,Y,Z"),
+    (["plan", "--pop", "ten"], "invalid int value: 'ten'"),
+    (["frobnicate"], "invalid choice: 'frobnicate'"),
+]
+
+
+@pytest.mark.parametrize("args, fragment", BAD)
+def test_bad_invocations_one_line_exit_2_no_output_dir(tmp_path, args, fragment):
+    out = tmp_path / "never"
+    code, stdout, stderr = run_cli(*args, "--out", str(out)) if args[0] == "plan" else run_cli(*args)
+    assert code == 2
+    lines = stderr.strip().splitlines()
+    assert len(lines) == 1, stderr
+    assert lines[0].startswith("agrifly: error: ")
+    assert fragment in lines[0]
+    assert "Traceback" not in stderr
+    assert not out.exists()
+
+
+def test_output_path_that_is_a_file(tmp_path, capsys):
+    target = tmp_path / "file.txt"
+    target.write_text("keep me")
+    assert main(["plan", "--pop", "4", "--iters", "1", "--no-figure", "--out", str(target)]) == 2
+    assert "exists and is not a directory" in capsys.readouterr().err
+    assert target.read_text() == "keep me"
+
+
+def test_internal_errors_are_not_user_errors(monkeypatch, capsys):
+    import agrifly.planner
+
+    def broken(*a, **k):
+        raise RuntimeError("boom")
+
+    monkeypatch.setattr(agrifly.planner, "plan", broken)
+    assert main(["plan"]) == 1
+    err = capsys.readouterr().err
+    assert "internal error" in err and "Traceback" not in err
+    assert main(["--debug", "plan"]) == 1
+    assert "Traceback" in capsys.readouterr().err

@@ -1,0 +1,105 @@
+import numpy as np
+import pytest
+from scipy.stats import mannwhitneyu
+
+from agrifly import AgriflyInputError, FixedWing, make_problem, plan, plan_batch
+from agrifly.feasibility import check_path
+from agrifly.maps import get_map
+from agrifly.optimizers import get_algorithm, run_batch
+
+
+def test_plan_result_is_consistent():
+    r = plan("map1", pop=20, iters=10, seed=3)
+    assert r.path.shape == (100, 3)
+    assert r.path[0].tolist() == [0.0, 0.0, 10.0] and r.path[-1].tolist() == [200.0, 200.0, 30.0]
+    assert r.length_m == pytest.approx(r.terms["F1"])
+    assert r.objective == pytest.approx(0.3 * r.terms["F1"] + 0.3 * r.terms["F2"] + 0.65 * r.terms["F3"] + r.terms["F4"])
+    assert np.allclose(r.agl, r.path[:, 2] - get_map("map1").height(r.path[:, 0], r.path[:, 1]))
+    assert r.result.evaluations == 20 + 10 * 21
+    s = r.summary()
+    for key in ("algorithm", "seed", "pop", "iters", "objective", "terms", "length_m", "evaluations",
+                "wall_time_s", "convergence", "feasibility"):
+        assert key in s
+    for key in ("feasible", "min_clearance_m", "min_turn_radius_m", "r_min_m", "max_climb_deg", "max_dive_deg"):
+        assert key in s["feasibility"]
+    assert len(s["convergence"]) == 10
+
+
+def test_plan_is_deterministic_and_batch_equals_single():
+    a = plan("map2", pop=15, iters=8, seed=4)
+    b = plan("map2", pop=15, iters=8, seed=4)
+    assert np.array_equal(a.path, b.path)
+    batch = plan_batch("map2", pop=15, iters=8, seeds=[9, 4])
+    assert np.array_equal(batch[1].path, a.path)
+    assert batch[1].result.cost == a.result.cost
+
+
+def test_feasibility_report_agrees_with_the_penalty():
+    problem = make_problem("map1")
+    for r in run_batch(get_algorithm("dbo"), problem, 20, 10, range(6)):
+        path = problem.encoding.decode(r.x)
+        report = check_path(path, problem.encoding.terrain, problem.aircraft)
+        assert report.feasible == (problem.violation_of_paths(path) == 0)
+
+
+def test_feasibility_report_by_hand():
+    from agrifly import Bounds, GaussianHills
+
+    flat = GaussianHills(np.zeros((0, 5)), Bounds(0, 100, 0, 100))
+    ac = FixedWing(spray_agl_min_m=8, spray_agl_max_m=30)
+    # 10 m along x at 10 m AGL, then a 90-degree turn, then 10 m up a 45-degree climb
+    path = np.array([[0.0, 0, 10], [10, 0, 10], [10, 10, 10], [10, 20, 20]])
+    f = check_path(path, flat, ac)
+    assert f.min_clearance_m == 10.0 and f.clearance_ok
+    assert f.min_turn_radius_m == pytest.approx(5.0)  # 90 deg with 10 m legs
+    assert not f.turn_ok and not f.climb_ok and f.dive_ok and not f.feasible
+    assert f.max_climb_deg == pytest.approx(45.0)
+    assert f.length_m == pytest.approx(20 + 10 * np.sqrt(2))
+    # the last segment's mean AGL is 15 m: inside the band; nothing is outside
+    assert f.distance_outside_spray_band_m == 0.0
+    high = path.copy()
+    high[:, 2] += 25  # 35..45 m AGL: everything above the band
+    f2 = check_path(high, flat, ac)
+    assert f2.fraction_outside_spray_band == pytest.approx(1.0)
+    assert f2.time_outside_spray_band_s == pytest.approx(f2.length_m / ac.airspeed_mps)
+    assert "turn radius 5.0 m < R_min" in "; ".join(f.problems())
+
+
+def test_mdbo_beats_random_search_on_map1():
+    problem = make_problem("map1")
+    seeds = list(range(20))
+    mdbo = run_batch(get_algorithm("mdbo"), problem, 50, 50, seeds)
+    # random search gets at least as many evaluations: 50 + 51 * 50 = 2600
+    rand = run_batch(get_algorithm("random"), problem, 50, 51, seeds)
+    assert min(r.evaluations for r in rand) >= max(r.evaluations for r in mdbo)
+    ours = [r.cost for r in mdbo]
+    theirs = [r.cost for r in rand]
+    assert mannwhitneyu(ours, theirs, alternative="less").pvalue < 0.01
+    assert np.median(ours) < np.median(theirs)
+
+
+def test_no_kinematic_penalty_gives_tighter_turns_or_steeper_climbs():
+    on = plan_batch("map1", pop=30, iters=30, seeds=range(4))
+    off = plan_batch("map1", pop=30, iters=30, seeds=range(4), kinematic_penalty=False)
+    assert all(not r.problem.kinematic_penalty for r in off)
+    # without the penalty the optimiser is free to trade flyability for objective
+    assert np.mean([r.objective for r in off]) <= np.mean([r.objective for r in on])
+
+
+@pytest.mark.parametrize(
+    "kwargs, fragment",
+    [
+        ({"start": (250, 0, 10)}, "start \\(250, 0\\) is outside the map"),
+        ({"start": (100, 100, 20)}, "start .* is under the terrain"),
+        ({"end": (200, 200, 3)}, "end .* only 2.46 m above the terrain"),
+        ({"weights": (0.3, -1, 0.65, 1)}, "w2 must be >= 0"),
+        ({"pop": 1}, "pop .* must be >= 2"),
+        ({"iters": 0}, "iters .* must be >= 1"),
+        ({"algorithm": "nope"}, "unknown algorithm 'nope'"),
+        ({"terrain": "map7"}, "unknown map 'map7'"),
+    ],
+)
+def test_bad_plans_refused(kwargs, fragment):
+    args = {"terrain": "map1", "pop": 5, "iters": 2} | kwargs
+    with pytest.raises(AgriflyInputError, match=fragment):
+        plan(**args)
