@@ -12,7 +12,7 @@ import numpy as np
 
 from .aircraft import FixedWing
 from .errors import AgriflyInputError, require_finite
-from .geometry import climb_angles, segment_lengths, turn_cosines, turn_radii
+from .geometry import Segments
 from .path import PathEncoding
 from .terrain import height_clamped
 
@@ -22,7 +22,11 @@ DEFAULT_WEIGHTS = (0.3, 0.3, 0.65, 1.0)
 
 def path_length(path) -> np.ndarray:
     """F1, Eq. 2: total 3D length of the sampled path (m)."""
-    return np.sum(segment_lengths(path), axis=-1)
+    return _length(Segments.of(path))
+
+
+def _length(seg: Segments) -> np.ndarray:
+    return np.sum(seg.length, axis=-1)
 
 
 def altitude_fluctuation(path) -> np.ndarray:
@@ -39,7 +43,11 @@ def turning_cost(path) -> np.ndarray:
     paper's name it does not involve a radius; the radius is checked by the
     kinematic penalty and the feasibility report.
     """
-    return np.sum(math.cos(math.pi / 2) - turn_cosines(path), axis=-1)
+    return _turning(Segments.of(path))
+
+
+def _turning(seg: Segments) -> np.ndarray:
+    return np.sum(math.cos(math.pi / 2) - seg.turn_cosines(), axis=-1)
 
 
 def pitch_cost(path) -> np.ndarray:
@@ -48,7 +56,11 @@ def pitch_cost(path) -> np.ndarray:
     The paper prints Eq. 5 for a single segment; agrifly sums the absolute pitch of
     all segments (DESIGN.md item 3).
     """
-    return np.sum(np.abs(climb_angles(path)), axis=-1)
+    return _pitch(Segments.of(path).climb_angles())
+
+
+def _pitch(gamma: np.ndarray) -> np.ndarray:
+    return np.sum(np.abs(gamma), axis=-1)
 
 
 TERMS = {"F1": path_length, "F2": altitude_fluctuation, "F3": turning_cost, "F4": pitch_cost}
@@ -166,19 +178,31 @@ class PathProblem:
 
     def terms_of_paths(self, paths) -> dict[str, np.ndarray]:
         """F1..F4 of sampled paths ``(..., M, 3)``, each shaped ``(...)``."""
-        return {name: fn(paths) for name, fn in TERMS.items()}
+        seg = Segments.of(paths)
+        return self._terms(paths, seg, seg.climb_angles())
+
+    @staticmethod
+    def _terms(paths, seg: Segments, gamma: np.ndarray) -> dict[str, np.ndarray]:
+        return {
+            "F1": _length(seg),
+            "F2": altitude_fluctuation(paths),
+            "F3": _turning(seg),
+            "F4": _pitch(gamma),
+        }
+
+    def _objective(self, terms: dict[str, np.ndarray], shape) -> np.ndarray:
+        total = np.zeros(shape)
+        for w, name in zip(self.weights.as_tuple(), TERMS):
+            if w != 0.0:
+                total = total + w * terms[name]
+        return total
 
     def objective_of_paths(self, paths) -> np.ndarray:
         """Eq. 6, ``sum_i w_i F_i``, with no penalty: ``(...)``."""
-        total = 0.0
-        for w, fn in zip(self.weights.as_tuple(), TERMS.values()):
-            if w != 0.0:
-                total = total + w * fn(paths)
-        return np.broadcast_to(total, np.asarray(paths).shape[:-2]).astype(float)
-
-    def violation_of_paths(self, paths) -> np.ndarray:
-        """Total constraint violation of each path (>= 0; 0 means feasible): ``(...)``."""
         paths = np.asarray(paths, dtype=float)
+        return self._objective(self.terms_of_paths(paths), paths.shape[:-2])
+
+    def _violation(self, paths, seg: Segments, gamma: np.ndarray) -> np.ndarray:
         terrain = self.encoding.terrain
         x, y, z = paths[..., 0], paths[..., 1], paths[..., 2]
         agl = z - height_clamped(terrain, x, y)
@@ -186,15 +210,22 @@ class PathProblem:
         v = v + np.sum(terrain.bounds.distance_outside(x, y), axis=-1)
         if self.kinematic_penalty:
             r_min = self.aircraft.r_min_m
-            radii = turn_radii(paths)
-            v = v + np.sum(np.maximum(r_min - radii, 0.0), axis=-1) / r_min
-            gamma = climb_angles(paths)
+            v = v + np.sum(np.maximum(r_min - seg.turn_radii(), 0.0), axis=-1) / r_min
             v = v + np.sum(np.maximum(gamma - self.aircraft.max_climb_rad, 0.0), axis=-1)
             v = v + np.sum(np.maximum(-gamma - self.aircraft.max_dive_rad, 0.0), axis=-1)
         return v
 
+    def violation_of_paths(self, paths) -> np.ndarray:
+        """Total constraint violation of each path (>= 0; 0 means feasible): ``(...)``."""
+        paths = np.asarray(paths, dtype=float)
+        seg = Segments.of(paths)
+        return self._violation(paths, seg, seg.climb_angles())
+
     def cost_of_paths(self, paths) -> np.ndarray:
         """Objective plus penalty of sampled paths ``(..., M, 3) -> (...)``."""
-        f = self.objective_of_paths(paths)
-        v = self.violation_of_paths(paths)
+        paths = np.asarray(paths, dtype=float)
+        seg = Segments.of(paths)
+        gamma = seg.climb_angles()
+        f = self._objective(self._terms(paths, seg, gamma), paths.shape[:-2])
+        v = self._violation(paths, seg, gamma)
         return f + np.where(v > 0, self.penalty.constant + self.penalty.per_unit * v, 0.0)

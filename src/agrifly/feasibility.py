@@ -8,7 +8,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .aircraft import FixedWing
-from .geometry import climb_angles, segment_lengths, turn_radii
+from .geometry import Segments
 from .terrain import Terrain, height_clamped
 
 _TOL = 1e-9
@@ -88,12 +88,13 @@ def check_path(path, terrain: Terrain, aircraft: FixedWing) -> FeasibilityReport
     x, y, z = path.T
     inside = bool(np.all(terrain.bounds.contains(x, y)))
     agl = z - height_clamped(terrain, x, y)
-    radii = turn_radii(path)
+    segs = Segments.of(path)
+    radii = segs.turn_radii()
     min_radius = float(np.min(radii)) if radii.size else math.inf
-    gamma = climb_angles(path)
+    gamma = segs.climb_angles()
     max_climb = float(np.degrees(max(np.max(gamma), 0.0)))
     max_dive = float(np.degrees(max(-np.min(gamma), 0.0)))
-    seg = segment_lengths(path)
+    seg = segs.length
     # a segment is outside the band where its mean height above ground is
     agl_mid = 0.5 * (agl[1:] + agl[:-1])
     outside = (agl_mid < aircraft.spray_agl_min_m) | (agl_mid > aircraft.spray_agl_max_m)
