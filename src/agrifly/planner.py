@@ -261,29 +261,21 @@ def plan_batch(
     start=DEFAULT_START,
     end=DEFAULT_END,
     *,
+    seeds: Sequence[int] = (0,),
     algorithm="mdbo",
     pop: int = 50,
     iters: int = 50,
-    seeds: Sequence[int] = (0,),
-    weights=None,
-    kinematic_penalty: bool = True,
-    aircraft: FixedWing | None = None,
-    n_nodes: int = DEFAULT_NODES,
-    n_samples: int = DEFAULT_SAMPLES,
-    height_bounds: tuple[float, float] | None = None,
-    penalty: Penalty | None = None,
     callback: Callback | None = None,
+    **problem_options,
 ) -> list[PlanResult]:
-    """Like :func:`plan` for several seeds, advanced together as one batch.
+    """Like :func:`plan` for several seeds, advanced together as one ``(runs, pop, dim)`` batch.
 
-    Each seed's plan is identical to ``plan(..., seed=s)``.
+    ``problem_options`` are :func:`make_problem`'s keyword arguments (``weights``,
+    ``kinematic_penalty``, ``aircraft``, ``n_nodes``, ``n_samples``, ``height_bounds``,
+    ``penalty``).  Each seed's plan is identical to ``plan(..., seed=s)``.
     """
     terrain_obj, map_name = _resolve_terrain(terrain)
-    problem = make_problem(
-        terrain_obj, start, end, weights=weights, kinematic_penalty=kinematic_penalty,
-        aircraft=aircraft, n_nodes=n_nodes, n_samples=n_samples,
-        height_bounds=height_bounds, penalty=penalty,
-    )
+    problem = make_problem(terrain_obj, start, end, **problem_options)
     algo = _resolve_algorithm(algorithm)
     results = Search(algo, problem, pop, iters, list(seeds), callback).run()
     return [finish(problem, r, pop, iters, map_name) for r in results]
