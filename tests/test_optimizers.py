@@ -162,8 +162,7 @@ def test_result_fields(name):
     assert np.all(np.diff(res.curve) <= 0)  # best-so-far never worsens
     assert res.cost == res.curve[-1] == pytest.approx(prob.evaluate(res.x))
     assert np.all(res.x >= prob.lower) and np.all(res.x <= prob.upper)
-    extra = 1 if get_algorithm(name).__dict__.get("gauss_cauchy") else 0
-    assert res.evaluations == 10 + 20 * (10 + extra)
+    assert res.evaluations == 10 + 20 * get_algorithm(name).evaluations_per_iteration(10)
     assert res.wall_time_s > 0
 
 

@@ -70,6 +70,15 @@ def build_parser() -> argparse.ArgumentParser:
                    help="exit 0 even when the best path found is infeasible (default: exit 3)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON instead of text")
 
+    b = sub.add_parser("bench", help="run optimisers on the paper's test functions F1-F9 (Table 2/3)")
+    b.add_argument("--function", default="all", metavar="F1..F9|all", help="function(s), comma list or all")
+    b.add_argument("--algorithm", default="all", metavar="NAME|all", help="algorithm(s), comma list or all")
+    b.add_argument("--runs", type=int, default=30, help="runs per function and algorithm (default 30)")
+    b.add_argument("--pop", type=int, default=30, help="population size (default 30)")
+    b.add_argument("--iters", type=int, default=500, help="iterations (default 500)")
+    b.add_argument("--seed", type=int, default=0, help="base seed; run k uses a seed derived from it (default 0)")
+    b.add_argument("--json", action="store_true", help="print records {function, algorithm, seed, best, curve}")
+
     sub.add_parser("algorithms", help="list the registered optimisers")
     sub.add_parser("maps", help="list the preset maps")
     return parser
@@ -118,6 +127,17 @@ def _cmd_plan(args) -> int:
     return 0
 
 
+def _cmd_bench(args) -> int:
+    from .bench import run_bench, summary_table
+
+    records = run_bench(args.function, args.algorithm, args.runs, args.pop, args.iters, args.seed)
+    if args.json:
+        sys.stdout.write(json.dumps([r.to_dict() for r in records]) + "\n")
+    else:
+        print(summary_table(records))
+    return 0
+
+
 def _cmd_algorithms(args) -> int:
     from .optimizers import get_algorithm
 
@@ -162,7 +182,7 @@ def main(argv=None) -> int:
         if args.command is None:
             parser.print_help()
             return EXIT_USAGE
-        handler = {"plan": _cmd_plan, "algorithms": _cmd_algorithms, "maps": _cmd_maps}[args.command]
+        handler = {"plan": _cmd_plan, "bench": _cmd_bench, "algorithms": _cmd_algorithms, "maps": _cmd_maps}[args.command]
         return handler(args)
     except AgriflyInputError as exc:
         print(f"agrifly: error: {exc}", file=sys.stderr)

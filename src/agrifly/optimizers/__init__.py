@@ -1,11 +1,17 @@
 """Optimisers: the base, the registry and the registered algorithms.
 
 Registered names: ``dbo``, ``mdbo``, the ablations ``dbo123``, ``dbo124``,
-``dbo134``, ``dbo234`` (Table 6: the digits are the strategies kept), and ``random``.
+``dbo134``, ``dbo234`` (Table 6: the digits are the strategies kept), the peers
+``pso``, ``coa``, ``ngo``, ``woa``, ``ssa``, and ``random`` (pure random search).
 """
 
 from .base import Algorithm, Problem, Result, Search, minimize, run_batch
+from .coa import COA
 from .dbo import DBO, RandomSearch
+from .ngo import NGO
+from .pso import PSO
+from .ssa import SSA
+from .woa import WOA
 from .registry import algorithm_names, get_algorithm, register
 
 
@@ -24,9 +30,14 @@ register(DBO(name="dbo"))
 register(DBO(name="mdbo", chaotic_init=True, golden_sine=True, dynamic_weight=True, gauss_cauchy=True))
 for _digits in ("123", "124", "134", "234"):
     register(_ablation(_digits))
+register(PSO(name="pso"))
+register(COA(name="coa"))
+register(NGO(name="ngo"))
+register(WOA(name="woa"))
+register(SSA(name="ssa"))
 register(RandomSearch(name="random"))
 
 __all__ = [
     "Algorithm", "Problem", "Result", "Search", "minimize", "run_batch",
-    "DBO", "RandomSearch", "algorithm_names", "get_algorithm", "register",
+    "COA", "DBO", "NGO", "PSO", "RandomSearch", "SSA", "WOA", "algorithm_names", "get_algorithm", "register",
 ]

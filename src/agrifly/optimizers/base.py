@@ -96,6 +96,10 @@ class Algorithm:
         doc = (type(self).__doc__ or type(self).__name__).strip()
         return doc.splitlines()[0]
 
+    def evaluations_per_iteration(self, pop: int) -> int:
+        """Objective evaluations one iteration spends (the initial population costs ``pop``)."""
+        return pop
+
     def initialize(self, search: "Search") -> dict:  # pragma: no cover - abstract
         raise NotImplementedError
 
@@ -213,7 +217,10 @@ class Search:
         X = np.asarray(X, dtype=float)
         if X.ndim != 3 or X.shape[0] != self.runs or X.shape[2] != self.dim:
             raise ValueError(f"expected points shaped (runs={self.runs}, k, D={self.dim}), got {X.shape}")
-        costs = np.asarray(self.problem.evaluate(X), dtype=float)
+        if getattr(self.problem, "stochastic", False):  # noise from each run's own generator
+            costs = np.asarray(self.problem.evaluate(X, rngs=self.rngs), dtype=float)
+        else:
+            costs = np.asarray(self.problem.evaluate(X), dtype=float)
         if costs.shape != X.shape[:2]:
             raise ValueError(f"objective returned shape {costs.shape}, expected {X.shape[:2]}")
         costs = np.where(np.isnan(costs), np.inf, costs)  # NaN never wins

@@ -197,6 +197,9 @@ class DBO(Algorithm):
             return "basic dung beetle optimizer (Xue & Shen 2022)"
         return "DBO + " + ", ".join(on)
 
+    def evaluations_per_iteration(self, pop: int) -> int:
+        return pop + (1 if self.gauss_cauchy else 0)
+
     # -- initial population ---------------------------------------------------------
     def _bernoulli_population(self, search: Search) -> np.ndarray:
         """Eq. 10 iterated along the population, one chaotic sequence per dimension."""

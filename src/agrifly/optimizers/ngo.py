@@ -1,0 +1,63 @@
+"""Northern goshawk optimisation, Dehghani, Hubalovsky & Trojovsky (2021), IEEE Access 9.
+
+Phase 1, prey identification (exploration, Eq. 4-5): each goshawk picks a random other
+member as prey P; ``x + r (P - I x)`` if the prey is better, else ``x + r (x - P)``,
+r uniform per element, I in {1, 2} per goshawk; kept if better.
+Phase 2, chase (exploitation, Eq. 6-7): ``x + R (2 r - 1) x`` with
+``R = 0.02 (1 - t/T)``; kept if better.  Two evaluations per member per iteration.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .base import Algorithm, Search
+
+
+def prey_attack(position, cost, prey, prey_cost, r, intensity):
+    """Eq. 4: toward a better prey, away from a worse one."""
+    toward = position + r * (prey - intensity * position)
+    away = position + r * (position - prey)
+    return np.where(prey_cost < cost, toward, away)
+
+
+def chase(position, r, t, iters, radius=0.02):
+    """Eq. 6: ``x + R (2 r - 1) x`` with ``R = 0.02 (1 - t/T)``."""
+    return position + radius * (1.0 - t / iters) * (2.0 * r - 1.0) * position
+
+
+def greedy(state: dict, candidates: np.ndarray, costs: np.ndarray) -> None:
+    """Replace positions whose candidate is better (in place)."""
+    better = costs < state["cost"]
+    state["x"][...] = np.where(better[..., None], candidates, state["x"])
+    state["cost"][...] = np.where(better, costs, state["cost"])
+
+
+@dataclass(frozen=True, repr=False)
+class NGO(Algorithm):
+    """Northern goshawk optimisation (R = 0.02 (1 - t/T))."""
+
+    name: str = "ngo"
+    radius: float = 0.02
+
+    def evaluations_per_iteration(self, pop: int) -> int:
+        return 2 * pop
+
+    def initialize(self, search: Search) -> dict:
+        x = search.random_population()
+        return {"x": x, "cost": search.evaluate(x)}
+
+    def iterate(self, search: Search, state: dict) -> None:
+        runs, pop, dim = search.runs, search.pop, search.dim
+        ar = np.arange(runs)[:, None]
+        x, cost = state["x"], state["cost"]
+        prey_index = (np.arange(pop) + search.integers(1, pop, pop)) % pop  # never itself
+        prey, prey_cost = x[ar, prey_index], cost[ar, prey_index]
+        intensity = search.integers(1, 3, pop)[..., None].astype(float)
+        cand = search.clip(prey_attack(x, cost[..., None], prey, prey_cost[..., None],
+                                       search.uniform(pop, dim), intensity))
+        greedy(state, cand, search.evaluate(cand))
+        cand = search.clip(chase(state["x"], search.uniform(pop, dim), search.t, search.iters, self.radius))
+        greedy(state, cand, search.evaluate(cand))
