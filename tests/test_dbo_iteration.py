@@ -80,7 +80,7 @@ def test_basic_dbo_iteration_by_roles():
     assert np.allclose(state["pbest"][0], np.where(keep[:, None], x1, X0))
     assert np.allclose(state["pcost"][0], np.minimum(new_cost, cost0))
     assert s.best_cost[0] == min(cost0.min(), new_cost.min())
-    assert s.evaluations[0] == 5 + 5 + 5  # initialise, hand-set, one iteration
+    assert s.evaluations == 5 + 5 + 5  # initialise, hand-set, one iteration
 
 
 def test_mdbo_iteration_golden_sine_weighted_thieves_and_mutation():
@@ -125,5 +125,5 @@ def test_mdbo_iteration_golden_sine_weighted_thieves_and_mutation():
         assert np.allclose(state["pbest"][0][bi], mutant)
     else:
         assert np.allclose(state["pbest"][0][bi], pbest[bi])
-    assert s.evaluations[0] == 5 + 5 + 6
+    assert s.evaluations == 5 + 5 + 6
     assert shared.shape == (1,)

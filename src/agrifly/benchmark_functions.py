@@ -22,30 +22,31 @@ from .errors import AgriflyInputError
 
 def sphere(X):
     """F1: ``sum x_i^2``."""
-    return np.sum(X * X, axis=-1)
+    return (X * X).sum(axis=-1)
 
 
 def schwefel_2_22(X):
     """F2: ``sum |x_i| + prod |x_i|``."""
     a = np.abs(X)
-    return np.sum(a, axis=-1) + np.prod(a, axis=-1)
+    return a.sum(axis=-1) + a.prod(axis=-1)
 
 
 def schwefel_1_2(X):
     """F3: ``sum_i (sum_{j<=i} x_j)^2``."""
     c = np.cumsum(X, axis=-1)
-    return np.sum(c * c, axis=-1)
+    return (c * c).sum(axis=-1)
 
 
 def quartic(X):
     """F4 without its noise: ``sum i x_i^4`` (i from 1)."""
     i = np.arange(1, X.shape[-1] + 1)
-    return np.sum(i * X**4, axis=-1)
+    X2 = X * X
+    return (i * (X2 * X2)).sum(axis=-1)
 
 
 def rastrigin(X):
     """F5: ``sum (x_i^2 - 10 cos(2 pi x_i) + 10)``."""
-    return np.sum(X * X - 10.0 * np.cos(2.0 * math.pi * X) + 10.0, axis=-1)
+    return (X * X - 10.0 * np.cos(2.0 * math.pi * X) + 10.0).sum(axis=-1)
 
 
 def ackley(X):

@@ -137,7 +137,8 @@ class Search:
     best_x : ndarray, shape (runs, D)
         Best point evaluated so far in each run.
     best_cost : ndarray, shape (runs,)
-    evaluations : ndarray of int, shape (runs,)
+    evaluations : int
+        Evaluations spent by each run so far (all runs advance in lockstep).
     """
 
     def __init__(
@@ -169,7 +170,9 @@ class Search:
         self.t = 0
         self.best_x = np.zeros((self.runs, self.dim))
         self.best_cost = np.full(self.runs, np.inf)
-        self.evaluations = np.zeros(self.runs, dtype=np.int64)
+        self.evaluations = 0  # per run: runs advance in lockstep
+        self._ar = np.arange(self.runs)
+        self._stochastic = bool(getattr(problem, "stochastic", False))
         self.curve: list[np.ndarray] = []
         self.stopped_early = False
         self._elapsed = 0.0
@@ -185,21 +188,38 @@ class Search:
         """``upper - lower``, shape (D,)."""
         return self.upper - self.lower
 
+    def _draw(self, method: str, shape: tuple) -> np.ndarray:
+        if self.runs == 1:  # the common case: no stacking
+            return getattr(self.rngs[0], method)(shape)[None]
+        out = np.empty((self.runs,) + shape)
+        if method == "standard_cauchy":  # the only draw without an out= argument
+            for r, rng in enumerate(self.rngs):
+                out[r] = rng.standard_cauchy(shape)
+        else:
+            for r, rng in enumerate(self.rngs):
+                getattr(rng, method)(out=out[r])
+        return out
+
     def uniform(self, *shape: int) -> np.ndarray:
         """U[0, 1) draws, shape ``(runs, *shape)``, each run from its own generator."""
-        return np.stack([rng.random(shape) for rng in self.rngs])
+        return self._draw("random", shape)
 
     def normal(self, *shape: int) -> np.ndarray:
         """Standard normal draws, shape ``(runs, *shape)``."""
-        return np.stack([rng.standard_normal(shape) for rng in self.rngs])
+        return self._draw("standard_normal", shape)
 
     def cauchy(self, *shape: int) -> np.ndarray:
         """Standard Cauchy draws, shape ``(runs, *shape)``."""
-        return np.stack([rng.standard_cauchy(shape) for rng in self.rngs])
+        return self._draw("standard_cauchy", shape)
 
     def integers(self, low: int, high: int, *shape: int) -> np.ndarray:
-        """Integers in ``[low, high)``, shape ``(runs, *shape)``."""
-        return np.stack([rng.integers(low, high, shape) for rng in self.rngs])
+        """Integers in ``[low, high)``, shape ``(runs, *shape)``.
+
+        ``low + floor(u (high - low))`` from uniform draws: many times cheaper per call
+        than ``Generator.integers`` for the small arrays optimisers draw.
+        """
+        u = self._draw("random", shape)
+        return np.minimum(low + np.floor(u * (high - low)).astype(np.intp), high - 1)
 
     def random_population(self, n: int | None = None) -> np.ndarray:
         """Uniform points in the box, shape ``(runs, n, D)`` (n defaults to pop)."""
@@ -207,30 +227,34 @@ class Search:
         return self.lower + self.uniform(n, self.dim) * self.span
 
     def clip(self, X: np.ndarray) -> np.ndarray:
-        """Points moved back into the box."""
-        return np.clip(X, self.lower, self.upper)
+        """Points moved back into the box (a new array)."""
+        return np.minimum(np.maximum(X, self.lower), self.upper)
 
     # ----- evaluation --------------------------------------------------------------
     def evaluate(self, X: np.ndarray) -> np.ndarray:
         """Costs of ``X`` shaped ``(runs, k, D)``; counts ``k`` evaluations per run and
-        updates the best-so-far record.  Returns shape ``(runs, k)``."""
-        X = np.asarray(X, dtype=float)
+        updates the best-so-far record.  Returns shape ``(runs, k)``; NaN costs count
+        as ``+inf`` (they never win)."""
         if X.ndim != 3 or X.shape[0] != self.runs or X.shape[2] != self.dim:
             raise ValueError(f"expected points shaped (runs={self.runs}, k, D={self.dim}), got {X.shape}")
-        if getattr(self.problem, "stochastic", False):  # noise from each run's own generator
-            costs = np.asarray(self.problem.evaluate(X, rngs=self.rngs), dtype=float)
-        else:
-            costs = np.asarray(self.problem.evaluate(X), dtype=float)
+        costs = self._objective(X)
         if costs.shape != X.shape[:2]:
             raise ValueError(f"objective returned shape {costs.shape}, expected {X.shape[:2]}")
-        costs = np.where(np.isnan(costs), np.inf, costs)  # NaN never wins
+        if np.isnan(costs).any():
+            costs = np.where(np.isnan(costs), np.inf, costs)
         self.evaluations += X.shape[1]
-        idx = np.argmin(costs, axis=1)
-        cand = costs[np.arange(self.runs), idx]
+        idx = costs.argmin(axis=1)
+        cand = costs[self._ar, idx]
         better = cand < self.best_cost
-        self.best_cost = np.where(better, cand, self.best_cost)
-        self.best_x = np.where(better[:, None], X[np.arange(self.runs), idx], self.best_x)
+        if better.any():
+            self.best_cost[better] = cand[better]
+            self.best_x[better] = X[self._ar[better], idx[better]]
         return costs
+
+    def _objective(self, X: np.ndarray) -> np.ndarray:
+        if self._stochastic:  # noise from each run's own generator
+            return np.asarray(self.problem.evaluate(X, rngs=self.rngs), dtype=float)
+        return np.asarray(self.problem.evaluate(X), dtype=float)
 
     # ----- iteration ---------------------------------------------------------------
     @property
@@ -268,7 +292,7 @@ class Search:
                 x=self.best_x[r].copy(),
                 cost=float(self.best_cost[r]),
                 curve=curve[:, r].copy(),
-                evaluations=int(self.evaluations[r]),
+                evaluations=int(self.evaluations),
                 iterations=self.t,
                 wall_time_s=self._elapsed,
                 runs_in_batch=self.runs,

@@ -57,16 +57,16 @@ class COA(Algorithm):
         half = pop // 2
         x, cost = state["x"], state["cost"]
         intensity = search.integers(1, 3, pop)[..., None].astype(float)
-        r = search.uniform(pop, dim)
+        u = search.uniform(4, pop, dim)  # r of phase 1, the fallen iguanas, r1 and r2 of phase 2
+        r = u[:, 0]
         cand = np.empty_like(x)
         cand[:, :half] = climb(x[:, :half], search.best_x[:, None], r[:, :half], intensity[:, :half])
         n_ground = pop - half
-        fallen = search.random_population(n_ground)
+        fallen = search.lower + u[:, 1, :n_ground] * search.span
         fallen_cost = search.evaluate(fallen)
         cand[:, half:] = ground_attack(x[:, half:], cost[:, half:, None], fallen, fallen_cost[..., None],
                                        r[:, half:], intensity[:, half:])
         cand = search.clip(cand)
         greedy(state, cand, search.evaluate(cand))
-        cand = search.clip(escape(state["x"], search.lower, search.upper, search.t,
-                                  search.uniform(pop, dim), search.uniform(pop, dim)))
+        cand = search.clip(escape(state["x"], search.lower, search.upper, search.t, u[:, 2], u[:, 3]))
         greedy(state, cand, search.evaluate(cand))

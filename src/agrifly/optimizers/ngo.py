@@ -56,8 +56,8 @@ class NGO(Algorithm):
         prey_index = (np.arange(pop) + search.integers(1, pop, pop)) % pop  # never itself
         prey, prey_cost = x[ar, prey_index], cost[ar, prey_index]
         intensity = search.integers(1, 3, pop)[..., None].astype(float)
-        cand = search.clip(prey_attack(x, cost[..., None], prey, prey_cost[..., None],
-                                       search.uniform(pop, dim), intensity))
+        u = search.uniform(2, pop, dim)  # r of phase 1 and of phase 2
+        cand = search.clip(prey_attack(x, cost[..., None], prey, prey_cost[..., None], u[:, 0], intensity))
         greedy(state, cand, search.evaluate(cand))
-        cand = search.clip(chase(state["x"], search.uniform(pop, dim), search.t, search.iters, self.radius))
+        cand = search.clip(chase(state["x"], u[:, 1], search.t, search.iters, self.radius))
         greedy(state, cand, search.evaluate(cand))

@@ -46,13 +46,15 @@ class WOA(Algorithm):
         x = state["x"]
         runs, pop = search.runs, search.pop
         a = 2.0 * (1.0 - (search.t - 1) / search.iters)  # 2 at the first iteration, 2/T at the last
-        A = (2.0 * a * search.uniform(pop) - a)[..., None]
-        C = (2.0 * search.uniform(pop))[..., None]
-        p = search.uniform(pop)[..., None]
-        l = (2.0 * search.uniform(pop) - 1.0)[..., None]
+        u = search.uniform(4, pop, 1)  # one draw per whale for r1, r2, p and l
+        A = 2.0 * a * u[:, 0] - a
+        C = 2.0 * u[:, 1]
+        p = u[:, 2]
+        l = 2.0 * u[:, 3] - 1.0
         partner = search.integers(0, pop, pop)
         best = search.best_x[:, None]
         random_whale = x[np.arange(runs)[:, None], partner]
-        towards = np.where(np.abs(A) < 1.0, encircle(best, x, A, C), encircle(random_whale, x, A, C))
+        # |A| < 1: encircle the best (Eq. 2.1-2.2); otherwise a random whale (Eq. 2.7-2.8)
+        towards = encircle(np.where(np.abs(A) < 1.0, best, random_whale), x, A, C)
         x[...] = search.clip(np.where(p < 0.5, towards, spiral(best, x, l, self.b)))
         search.evaluate(x)
