@@ -25,7 +25,7 @@ def test_plan_writes_its_files(tmp_path):
                                    "--allow-infeasible")
     assert code == 0, stderr
     assert "objective F =" in stdout and "wrote" in stdout
-    assert sorted(p.name for p in out.iterdir()) == ["path.csv", "plan.png", "summary.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["coverage.png", "path.csv", "plan.png", "summary.json"]
     with open(out / "path.csv") as fh:
         rows = list(csv.reader(fh))
     assert rows[0] == ["x", "y", "z", "agl"]

@@ -79,6 +79,21 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--seed", type=int, default=0, help="base seed; run k uses a seed derived from it (default 0)")
     b.add_argument("--json", action="store_true", help="print records {function, algorithm, seed, best, curve}")
 
+    e = sub.add_parser("evaluate", help="irrigation metrics of an existing path file (CSV with x,y,z)")
+    e.add_argument("path_csv", metavar="PATH_CSV", help="CSV file with a header naming x, y and z (m)")
+    e.add_argument("--map", default="map1", choices=preset_names(), help="preset map (default map1)")
+    e.add_argument("--swath", type=float, default=None, metavar="M", help="swath width in m (default: the aircraft's, 20)")
+    e.add_argument("--cell", type=float, default=1.0, metavar="M", help="grid cell size in m (default 1)")
+    e.add_argument("--counting", default="passes", choices=["passes", "samples"], help="counting mode (default passes)")
+    e.add_argument("--c-ideal", type=float, default=1.0, metavar="N", help="ideal spray count of Eq. 8 (default 1)")
+    e.add_argument("--swath-model", default="fixed", choices=["fixed", "cone"],
+                   help="fixed swath, or one growing with height above ground (default fixed)")
+    e.add_argument("--profile", default="gaussian", choices=["gaussian", "trapezoid"],
+                   help="cross-track deposit profile (default gaussian)")
+    e.add_argument("--polygon", default=None, metavar="X1,Y1;X2,Y2;...",
+                   help="target crop area as polygon vertices in m (default: the whole map)")
+    e.add_argument("--json", action="store_true", help="print the irrigation object as JSON")
+
     sub.add_parser("algorithms", help="list the registered optimisers")
     sub.add_parser("maps", help="list the preset maps")
     return parser
@@ -138,6 +153,47 @@ def _cmd_bench(args) -> int:
     return 0
 
 
+def _polygon(text: str):
+    try:
+        vertices = [tuple(float(v) for v in pair.split(",")) for pair in text.split(";") if pair.strip()]
+    except ValueError:
+        raise AgriflyInputError(f"--polygon: expected X1,Y1;X2,Y2;..., got {text!r}") from None
+    if len(vertices) < 3 or any(len(v) != 2 for v in vertices):
+        raise AgriflyInputError(f"--polygon needs at least three X,Y vertices, got {text!r}")
+    return vertices
+
+
+def _cmd_evaluate(args) -> int:
+    from .irrigation import IrrigationSettings, evaluate_irrigation
+    from .maps import get_map
+    from .outputs import summary_json
+    from .pathfile import read_path_csv
+
+    terrain = get_map(args.map)
+    path = read_path_csv(args.path_csv)
+    if not terrain.bounds.contains(path[:, 0], path[:, 1]).any():
+        b = terrain.bounds
+        raise AgriflyInputError(f"the path in {args.path_csv!r} lies entirely outside the map "
+                                f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])")
+    settings = IrrigationSettings(swath_m=args.swath, cell_m=args.cell, counting=args.counting,
+                                  c_ideal=args.c_ideal, swath_model=args.swath_model, profile=args.profile)
+    report = evaluate_irrigation(path, terrain, settings=settings,
+                                 polygon=_polygon(args.polygon) if args.polygon else None)
+    if args.json:
+        sys.stdout.write(summary_json(report))
+        return 0
+    dep = report["deposition"]
+    print(f"{args.path_csv}: {path.shape[0]} samples on {args.map}; counting {report['counting']}, "
+          f"swath {report['swath_m']:g} m ({report['swath_model']}), cell {report['cell_m']:g} m, "
+          f"c_ideal {report['c_ideal']:g}, {report['target_cells']} target cells")
+    print(f"coverage rate {report['coverage_rate']:.4f}  overlap ratio {report['overlap_ratio']:.4f}  "
+          f"uniformity {report['uniformity']:.4f}")
+    print(f"deposition ({dep['profile']}, {dep['flow_lpm']:g} L/min, nominal {dep['nominal_lpha']:.2f} L/ha): "
+          f"mean {dep['mean_lpha']:.2f} L/ha, CV {dep['cv']:.3f}, CU {dep['cu']:.3f}, "
+          f"under-dosed {100 * dep['underdosed_share']:.1f}% (< {dep['underdose_threshold_lpha']:.2f} L/ha)")
+    return 0
+
+
 def _cmd_algorithms(args) -> int:
     from .optimizers import get_algorithm
 
@@ -182,7 +238,8 @@ def main(argv=None) -> int:
         if args.command is None:
             parser.print_help()
             return EXIT_USAGE
-        handler = {"plan": _cmd_plan, "bench": _cmd_bench, "algorithms": _cmd_algorithms, "maps": _cmd_maps}[args.command]
+        handler = {"plan": _cmd_plan, "bench": _cmd_bench, "evaluate": _cmd_evaluate,
+                   "algorithms": _cmd_algorithms, "maps": _cmd_maps}[args.command]
         return handler(args)
     except AgriflyInputError as exc:
         print(f"agrifly: error: {exc}", file=sys.stderr)

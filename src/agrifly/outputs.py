@@ -1,4 +1,4 @@
-"""Writing a plan's files atomically: ``path.csv``, ``summary.json``, ``plan.png``.
+"""Writing a plan's files atomically: ``path.csv``, ``summary.json``, ``plan.png``, ``coverage.png``.
 
 Every file is first written under a temporary name in the same directory and then
 renamed into place, so a reader sees the old file or the new one, never half of
@@ -69,7 +69,7 @@ def summary_json(summary: dict) -> str:
 
 
 def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = True) -> dict[str, Path]:
-    """Write ``path.csv``, ``summary.json`` and (optionally) ``plan.png`` into ``out_dir``.
+    """Write ``path.csv``, ``summary.json`` and (optionally) ``plan.png`` and ``coverage.png`` into ``out_dir``.
 
     All contents are produced before anything is written; ``out_dir`` is created only
     then.  Returns the written paths by name.
@@ -82,9 +82,14 @@ def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = Tru
         "summary.json": summary_json(result.summary()).encode(),
     }
     if figure:
-        from .plot import plan_figure_png  # matplotlib only when a figure is wanted
+        from .irrigation import evaluate_irrigation
+        from .plot import coverage_figure, figure_png, plan_figure_png  # matplotlib only when wanted
 
         contents["plan.png"] = plan_figure_png(result)
+        report, (grid, counts, _, _) = evaluate_irrigation(result.path, result.terrain, result.problem.aircraft,
+                                                            return_grids=True)
+        title = f"{result.map_name or 'terrain'} - {result.result.algorithm}, seed {result.result.seed}"
+        contents["coverage.png"] = figure_png(coverage_figure(result.terrain, result.path, counts, grid, report, title))
     created = not out_dir.exists()
     try:
         out_dir.mkdir(parents=True, exist_ok=True)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Sequence
 
 import numpy as np
@@ -58,6 +59,14 @@ class PlanResult:
     def terrain(self) -> Terrain:
         return self.problem.encoding.terrain
 
+    @cached_property
+    def irrigation(self) -> dict:
+        """The irrigation report (:func:`agrifly.irrigation.evaluate_irrigation`) with
+        default settings, computed on first use."""
+        from .irrigation import evaluate_irrigation
+
+        return evaluate_irrigation(self.path, self.terrain, self.problem.aircraft)
+
     @property
     def length_m(self) -> float:
         """Geometric 3D length of the sampled path (m); equal to F1."""
@@ -102,6 +111,7 @@ class PlanResult:
                 "layout": "cross-track offsets c_1..c_n (m, left of start->end), then heights above ground h_1..h_n (m)",
             },
             "best_vector": self.result.x.tolist(),
+            "irrigation": self.irrigation,
         }
 
 

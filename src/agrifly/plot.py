@@ -69,8 +69,42 @@ def plan_figure(result):
 
 def plan_figure_png(result, dpi: int = 110) -> bytes:
     """The plan figure as PNG bytes."""
+    return figure_png(plan_figure(result), dpi)
+
+
+def coverage_figure(terrain, path, counts, grid, report: dict, title: str = ""):
+    """Heat map of spray counts over the terrain contours, with the path."""
     plt = _pyplot()
-    fig = plan_figure(result)
+    X, Y, Z = terrain_grid(terrain)
+    fig, ax = plt.subplots(figsize=(7.2, 6.2))
+    b = grid.bounds
+    extent = (b.xmin, b.xmin + grid.nx * grid.cell_m, b.ymin, b.ymin + grid.ny * grid.cell_m)
+    shown = np.ma.masked_equal(counts, 0)
+    im = ax.imshow(shown, origin="lower", extent=extent, cmap="viridis", interpolation="nearest",
+                   vmin=1, vmax=max(2, int(counts.max())))
+    ax.contour(X, Y, Z, levels=12, colors="0.35", linewidths=0.5)
+    ax.plot(path[:, 0], path[:, 1], color="crimson", lw=1.4, label="path")
+    cb = fig.colorbar(im, ax=ax, shrink=0.85)
+    cb.set_label(f"spray count ({report['counting']})")
+    ax.set_xlim(b.xmin, b.xmax)
+    ax.set_ylim(b.ymin, b.ymax)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.legend(loc="lower right", fontsize=8)
+    ax.set_title(
+        (title + "\n" if title else "")
+        + f"CR {report['coverage_rate']:.3f}  OR {report['overlap_ratio']:.3f}  U {report['uniformity']:.3f}  "
+        f"(swath {report['swath_m']:g} m, cell {report['cell_m']:g} m, c_ideal {report['c_ideal']:g})",
+        fontsize=9,
+    )
+    fig.tight_layout()
+    return fig
+
+
+def figure_png(fig, dpi: int = 110) -> bytes:
+    """PNG bytes of a figure (the figure is closed)."""
+    plt = _pyplot()
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)
     plt.close(fig)

@@ -1,0 +1,154 @@
+"""Irrigation quality of a flown path: the paper's indicators and deposition, in one report.
+
+:func:`evaluate_irrigation` is what ``agrifly plan`` (the ``irrigation`` object of
+``summary.json``) and ``agrifly evaluate`` call.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .aircraft import FixedWing
+from .errors import AgriflyInputError, require_finite, require_positive
+from .spray import (COUNTING_MODES, PROFILES, SWATH_MODELS, CoverageGrid, coverage_counts, deposition,
+                    deposition_stats, indicators, polygon_mask)
+from .terrain import Terrain, height_clamped
+
+
+@dataclass(frozen=True)
+class IrrigationSettings:
+    """How a path's spraying is scored.
+
+    Parameters
+    ----------
+    swath_m : float, optional
+        Swath width (m); default the aircraft's (20 m).
+    cell_m : float
+        Grid cell size (m); default 1 m (a 200 x 200 grid on the preset maps).
+    counting : {"passes", "samples"}
+        See :mod:`agrifly.spray`; default ``passes``.
+    c_ideal : float
+        Ideal count of Eq. 8; cells counted more often are overlap. Default 1.
+    swath_model : {"fixed", "cone"}
+        ``fixed``: the swath is ``swath_m`` everywhere.  ``cone``: it grows linearly
+        with height above ground, ``swath_m * agl / reference_agl_m`` (a spray cone
+        whose width is ``swath_m`` at ``reference_agl_m``).
+    reference_agl_m : float
+        Height above ground at which the cone's width is ``swath_m`` (default 15 m).
+    profile : {"gaussian", "trapezoid"}
+        Cross-track deposit profile for the deposition figures.
+    flow_lpm : float
+        Boom flow (L/min); default 18, i.e. 10 L/ha at 15 m/s over a 20 m swath.
+    underdose_fraction : float
+        A cell is under-dosed below this fraction of the nominal rate (default 0.5).
+    """
+
+    swath_m: float | None = None
+    cell_m: float = 1.0
+    counting: str = "passes"
+    c_ideal: float = 1.0
+    swath_model: str = "fixed"
+    reference_agl_m: float = 15.0
+    profile: str = "gaussian"
+    flow_lpm: float = 18.0
+    underdose_fraction: float = 0.5
+
+    def __post_init__(self):
+        if self.swath_m is not None:
+            require_positive("swath", self.swath_m)
+        require_positive("cell size", self.cell_m)
+        require_positive("reference_agl_m", self.reference_agl_m)
+        require_positive("flow_lpm", self.flow_lpm)
+        c = float(require_finite("c_ideal", self.c_ideal))
+        if c < 0:
+            raise AgriflyInputError(f"c_ideal must be >= 0, got {c:g}")
+        u = float(require_finite("underdose_fraction", self.underdose_fraction))
+        if not 0 <= u <= 1:
+            raise AgriflyInputError(f"underdose_fraction must lie in [0, 1], got {u:g}")
+        for name, value, allowed in (("counting", self.counting, COUNTING_MODES),
+                                     ("swath_model", self.swath_model, SWATH_MODELS),
+                                     ("profile", self.profile, PROFILES)):
+            if value not in allowed:
+                raise AgriflyInputError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
+
+
+def target_mask(grid: CoverageGrid, polygon=None, mask=None) -> np.ndarray | None:
+    """The target cells: a polygon (vertices in m), a boolean ``(ny, nx)`` mask, or None (all)."""
+    if polygon is not None and mask is not None:
+        raise AgriflyInputError("give a target polygon or a target mask, not both")
+    if polygon is not None:
+        m = polygon_mask(grid, polygon)
+    elif mask is not None:
+        m = np.asarray(mask, dtype=bool)
+        if m.shape != grid.shape:
+            raise AgriflyInputError(f"the target mask must have the grid's shape {grid.shape}, got {m.shape}")
+    else:
+        return None
+    if not m.any():
+        raise AgriflyInputError("the target area holds no grid cell")
+    return m
+
+
+def swath_along(path: np.ndarray, terrain: Terrain, settings: IrrigationSettings, aircraft: FixedWing) -> np.ndarray:
+    """Swath width at each sample (m), shape (M,)."""
+    width = settings.swath_m if settings.swath_m is not None else aircraft.swath_m
+    if settings.swath_model == "fixed":
+        return np.full(path.shape[0], width)
+    agl = path[:, 2] - height_clamped(terrain, path[:, 0], path[:, 1])
+    return width * np.maximum(agl, 0.0) / settings.reference_agl_m
+
+
+def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = None,
+                        settings: IrrigationSettings | None = None, polygon=None, mask=None,
+                        return_grids: bool = False):
+    """The ``irrigation`` report of one sampled path.
+
+    Parameters
+    ----------
+    path : array_like, shape (M, 3)
+        Samples ``x, y, z`` (m), z above the terrain datum.
+    terrain : Terrain
+        Gives the grid's extent (its bounds) and the height above ground.
+    aircraft : FixedWing, optional
+        Airspeed and default swath.
+    settings : IrrigationSettings, optional
+    polygon, mask : optional
+        Target crop area (see :func:`target_mask`); default the whole map.
+    return_grids : bool
+        Also return ``(grid, counts, dose, target)`` for plotting.
+
+    Returns
+    -------
+    dict
+        ``coverage_rate``, ``overlap_ratio``, ``uniformity``, ``counting``, ``swath_m``,
+        ``cell_m``, ``c_ideal``, ``swath_model``, ``target_cells``, ``covered_cells``
+        and ``deposition`` {``profile``, ``flow_lpm``, ``nominal_lpha``, ``mean_lpha``,
+        ``cv``, ``cu``, ``underdosed_share``, ``underdose_threshold_lpha``}.
+    """
+    aircraft = aircraft or FixedWing()
+    settings = settings or IrrigationSettings()
+    path = require_finite("path", path)
+    if path.ndim != 2 or path.shape[1] != 3 or path.shape[0] < 2:
+        raise AgriflyInputError(f"a path needs at least two x,y,z samples, got shape {path.shape}")
+    grid = CoverageGrid(terrain.bounds, settings.cell_m)
+    target = target_mask(grid, polygon, mask)
+    swath = swath_along(path, terrain, settings, aircraft)
+    counts = coverage_counts(path, grid, swath, settings.counting)
+    dose = deposition(path, grid, swath, settings.flow_lpm, aircraft.airspeed_mps, settings.profile)
+    width = settings.swath_m if settings.swath_m is not None else aircraft.swath_m
+    nominal = settings.flow_lpm / 60.0 / aircraft.airspeed_mps / width * 1e4
+    report = indicators(counts, target, settings.c_ideal)
+    report.update(
+        counting=settings.counting,
+        swath_m=width,
+        swath_model=settings.swath_model,
+        cell_m=settings.cell_m,
+        c_ideal=settings.c_ideal,
+        deposition={"profile": settings.profile, "flow_lpm": settings.flow_lpm, "nominal_lpha": nominal,
+                    **deposition_stats(dose, target, nominal, settings.underdose_fraction)},
+    )
+    if return_grids:
+        return report, (grid, counts, dose, target)
+    return report

@@ -1,0 +1,400 @@
+"""Spray coverage and deposition of flown paths on a grid (the paper's Eq. 7-9 and beyond).
+
+Geometry.  The aircraft sprays a swath of width ``w`` across its flight direction.
+The footprint of a path segment is its rectangle (points whose projection falls on
+the segment, within ``w/2`` across it) plus, at its end vertex, the wedge on the
+outer side of the turn that the boom sweeps while turning (points past the end of
+this segment and before the start of the next, within ``w/2`` of the vertex).  A
+straight pass of length L therefore covers exactly an L x w rectangle, and the
+footprints of consecutive segments meet without gaps.  A cell is sprayed by a segment
+when the cell's *centre* lies in the segment's footprint.
+
+Counting modes (named in every output):
+
+* ``passes`` (the physical meaning): a cell counts once for each pass over it, a pass
+  being a maximal run of consecutive segments whose footprints hold the cell.  A path
+  that doubles back over a cell counts it twice; sampling density does not matter.
+* ``samples`` (what the paper's figures suggest, DESIGN.md item 13): a cell counts
+  once for every path sample within ``w/2`` of its centre.  Denser sampling gives
+  higher counts.
+
+Indicators on the target cells (the whole grid, a polygon or a raster mask), Eq. 7-9:
+``CR = #(c >= 1) / N``, ``OR = #(c > c_ideal) / N`` and ``U = 1 - std(c) / mean(c)``
+over the covered cells.  Degenerate cases are defined: with no covered cell
+``CR = OR = 0`` and ``U = 0``.
+
+Deposition (beyond the paper): the boom's flow ``Q`` (L/min) is spread across the
+flight direction by a profile ``p(y)`` of unit integral whose full width at half
+maximum is the swath (Gaussian, sigma = w / 2.3548; or trapezoid with a flat top of
+w/2 and a base of 3w/2).  Flying at airspeed V the ground below receives
+``Q p(y) / V`` litres per square metre; each cell receives it from the segment whose
+along-track slice holds the cell's centre.  Reported in L/ha, with the coefficient of
+variation CV, Christiansen's uniformity coefficient
+``CU = 1 - sum|d - mean| / (n mean)`` and the share of target cells dosed below a
+threshold (default half of the nominal rate ``Q / (V w)``).  Paths are resampled to
+at most half a cell between samples first.
+"""
+
+from __future__ import annotations
+
+import math
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import AgriflyInputError, require_finite, require_positive
+from .terrain import Bounds
+
+COUNTING_MODES = ("passes", "samples")
+PROFILES = ("gaussian", "trapezoid")
+SWATH_MODELS = ("fixed", "cone")
+
+
+@dataclass(frozen=True)
+class CoverageGrid:
+    """A regular grid of square cells over ``bounds``.
+
+    Cell ``(j, i)`` (row j along y, column i along x) has its centre at
+    ``(xmin + (i + 0.5) cell, ymin + (j + 0.5) cell)``.  The grid has
+    ``nx = ceil(width / cell)`` columns (the last one may extend past xmax).
+    """
+
+    bounds: Bounds
+    cell_m: float = 1.0
+    nx: int = field(init=False)
+    ny: int = field(init=False)
+
+    def __post_init__(self):
+        cell = require_positive("cell size", self.cell_m)
+        nx = int(math.ceil((self.bounds.xmax - self.bounds.xmin) / cell - 1e-9))
+        ny = int(math.ceil((self.bounds.ymax - self.bounds.ymin) / cell - 1e-9))
+        if nx * ny > 25_000_000:
+            raise AgriflyInputError(f"a coverage grid of {nx} x {ny} cells is too large (limit 25 million); use a larger cell")
+        object.__setattr__(self, "cell_m", cell)
+        object.__setattr__(self, "nx", nx)
+        object.__setattr__(self, "ny", ny)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return (self.ny, self.nx)
+
+    def centres(self) -> tuple[np.ndarray, np.ndarray]:
+        """Cell centre coordinates ``(X, Y)``, each shaped ``(ny, nx)`` (m)."""
+        xs = self.bounds.xmin + (np.arange(self.nx) + 0.5) * self.cell_m
+        ys = self.bounds.ymin + (np.arange(self.ny) + 0.5) * self.cell_m
+        return np.meshgrid(xs, ys)
+
+    def to_cells(self, xy: np.ndarray) -> np.ndarray:
+        """Metres -> grid units (cell centres at half-integers)."""
+        origin = np.array([self.bounds.xmin, self.bounds.ymin])
+        return (np.asarray(xy, dtype=float) - origin) / self.cell_m
+
+
+def polygon_mask(grid: CoverageGrid, vertices) -> np.ndarray:
+    """Boolean ``(ny, nx)`` mask of the cells whose centre lies inside a polygon.
+
+    Parameters
+    ----------
+    vertices : array_like, shape (K, 2)
+        Polygon corners in metres, K >= 3, in order (either orientation); even-odd rule.
+    """
+    v = require_finite("polygon vertices", vertices)
+    if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3:
+        raise AgriflyInputError(f"a polygon needs at least 3 (x, y) vertices, got shape {v.shape}")
+    X, Y = grid.centres()
+    inside = np.zeros(X.shape, dtype=bool)
+    x0, y0 = v[:, 0], v[:, 1]
+    x1, y1 = np.roll(x0, -1), np.roll(y0, -1)
+    for ax, ay, bx, by in zip(x0, y0, x1, y1):  # one edge at a time, all cells at once
+        crosses = (ay > Y) != (by > Y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x_at = ax + (Y - ay) * (bx - ax) / (by - ay)
+        inside ^= crosses & (X < x_at)
+    return inside
+
+
+def _resample(xy: np.ndarray, max_step: float) -> np.ndarray:
+    """Resample polylines ``(P, M, k)`` so that no horizontal step (the first two
+    columns) exceeds ``max_step``; further columns are interpolated linearly.
+
+    Every original vertex is kept; each segment is split into the same number of
+    pieces across the batch (the largest needed), so shapes stay rectangular.
+    """
+    seg = np.diff(xy, axis=1)
+    length = np.hypot(seg[..., 0], seg[..., 1])
+    pieces = max(1, int(np.ceil(np.max(length, initial=0.0) / max_step)))
+    if pieces == 1:
+        return xy
+    frac = (np.arange(pieces) / pieces)[None, None, :, None]
+    body = xy[:, :-1, None, :] + frac * seg[:, :, None, :]
+    return np.concatenate([body.reshape(xy.shape[0], -1, xy.shape[2]), xy[:, -1:, :]], axis=1)
+
+
+def _window(radius_cells: float, extent_cells: float) -> tuple[np.ndarray, np.ndarray]:
+    size = int(math.ceil(2 * radius_cells + extent_cells)) + 2
+    oy, ox = np.mgrid[0:size, 0:size]
+    return ox.ravel(), oy.ravel()
+
+
+def _segment_pass(counts, last, xy, j, r, ox, oy, nx, ny, next_d, kind, dose_scale=None, profile=None):
+    """Process segment j of every path (in place): ``passes`` counts or deposition.
+
+    Works in the segment's frame: ``s`` along the segment from its start, ``q``
+    across it.  ``next_d`` is the next segment's vector ``(P, 2)``, or None for the
+    last segment.  Coordinates are float32 (grid units), exact for grids below
+    ~10^5 cells a side at the resolution that matters (cell centres vs. lines).
+    """
+    P = xy.shape[0]
+    a = xy[:, j]
+    d = xy[:, j + 1] - a
+    length = np.hypot(d[:, 0], d[:, 1])
+    safe = np.where(length > 0, length, 1.0)
+    ux = (d[:, 0] / safe).astype(np.float32)[:, None]
+    uy = (d[:, 1] / safe).astype(np.float32)[:, None]
+    lo = np.floor(np.minimum(a, a + d) - r[:, None]).astype(np.intp)  # window corner (P, 2)
+    ix = lo[:, 0:1] + ox
+    iy = lo[:, 1:2] + oy
+    cx = (ix + 0.5 - a[:, 0:1]).astype(np.float32)
+    cy = (iy + 0.5 - a[:, 1:2]).astype(np.float32)
+    s = cx * ux + cy * uy  # along-track (grid units)
+    q = cy * ux - cx * uy  # cross-track
+    L = length.astype(np.float32)[:, None]
+    rc = r.astype(np.float32)[:, None]
+    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny) & (L > 0)
+    if kind == "dose":
+        # along-track slice [0, L) of this segment; the profile of the cross-track distance
+        ok = inside & (s >= 0.0) & (s < L)
+        pidx, k = np.nonzero(ok)
+        flat = pidx * (ny * nx) + iy[pidx, k] * nx + ix[pidx, k]
+        values = profile(np.abs(q[pidx, k]).astype(float), pidx) * dose_scale[pidx]
+        np.add.at(counts.reshape(-1), flat, values)
+        return
+    # the segment's rectangle ...
+    within = (s >= 0.0) & (s <= L) & (np.abs(q) <= rc)
+    if next_d is not None:
+        # ... and the joint wedge at its end, on the outer side of the turn: past the
+        # end of this segment, before the start of the next, within r of the vertex
+        nxt = next_d.astype(np.float32)
+        ex = cx - d[:, 0:1].astype(np.float32)
+        ey = cy - d[:, 1:2].astype(np.float32)
+        within |= (s > L) & (ex * nxt[:, 0:1] + ey * nxt[:, 1:2] < 0.0) & (ex * ex + ey * ey <= rc * rc)
+    within &= inside
+    pidx, k = np.nonzero(within)
+    flat = pidx * (ny * nx) + iy[pidx, k] * nx + ix[pidx, k]
+    lastf = last.reshape(-1)
+    new = lastf[flat] != j - 1
+    countsf = counts.reshape(-1)
+    countsf[flat] += new
+    lastf[flat] = j
+
+
+def _sample_disc(counts, xy, i, r, ox, oy, nx, ny):
+    P = xy.shape[0]
+    a = xy[:, i]
+    lo = np.floor(a - r[:, None]).astype(np.intp)
+    ix = lo[:, 0:1] + ox
+    iy = lo[:, 1:2] + oy
+    cx = ix + 0.5 - a[:, 0:1]
+    cy = iy + 0.5 - a[:, 1:2]
+    within = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny) & (cx * cx + cy * cy <= (r * r)[:, None])
+    flat = (np.arange(P)[:, None] * (ny * nx) + iy * nx + ix)[within]
+    counts.reshape(-1)[flat] += 1
+
+
+def _as_batch(paths) -> tuple[np.ndarray, tuple]:
+    p = require_finite("path", paths)
+    if p.ndim < 2 or p.shape[-1] not in (2, 3) or p.shape[-2] < 2:
+        raise AgriflyInputError(f"paths must be shaped (..., M >= 2, 2 or 3), got {p.shape}")
+    lead = p.shape[:-2]
+    return p.reshape((-1,) + p.shape[-2:]), lead
+
+
+def _swath_per_sample(swath, batch: np.ndarray) -> np.ndarray:
+    """Swath width per sample ``(P, M)`` from a scalar or an array shaped like the samples."""
+    w = np.asarray(swath, dtype=float)
+    if w.ndim == 0:
+        w = np.full(batch.shape[:2], float(w))
+    else:
+        w = w.reshape(batch.shape[:2])
+    if not np.all(np.isfinite(w)) or np.any(w < 0):
+        raise AgriflyInputError("swath widths must be finite and >= 0")
+    return w
+
+
+def _threads(n_paths: int) -> int:
+    return 2 if n_paths >= 64 else 1
+
+
+def coverage_counts(paths, grid: CoverageGrid, swath_m, counting: str = "passes") -> np.ndarray:
+    """Spray counts per cell.
+
+    Parameters
+    ----------
+    paths : array_like, shape (..., M, 2 or 3)
+        Horizontal path samples in metres (z ignored).
+    grid : CoverageGrid
+    swath_m : float or array_like shaped (..., M)
+        Swath width (m), one value or one per sample (segments use the mean of
+        their two samples).
+    counting : {"passes", "samples"}
+
+    Returns
+    -------
+    ndarray of int32, shape (..., ny, nx)
+    """
+    if counting not in COUNTING_MODES:
+        raise AgriflyInputError(f"counting must be one of {', '.join(COUNTING_MODES)}, got {counting!r}")
+    batch, lead = _as_batch(paths)
+    w = _swath_per_sample(swath_m, batch) / grid.cell_m
+    xy = grid.to_cells(batch[..., :2])
+    P, M = xy.shape[:2]
+    counts = np.zeros((P, grid.ny, grid.nx), dtype=np.int32)
+
+    def work(sl: slice) -> None:
+        sub, wsub = xy[sl], w[sl]
+        if counting == "samples":
+            ox, oy = _window(float(np.max(wsub, initial=0.0)) / 2, 0.0)
+            for i in range(M):
+                _sample_disc(counts[sl], sub, i, wsub[:, i] / 2, ox, oy, grid.nx, grid.ny)
+            return
+        seg = np.diff(sub, axis=1)
+        extent = float(np.max(np.abs(seg), initial=0.0))
+        r_seg = 0.25 * (wsub[:, 1:] + wsub[:, :-1])  # half the mean swath of the two samples
+        ox, oy = _window(float(np.max(r_seg, initial=0.0)), extent)
+        last = np.full((sub.shape[0], grid.ny, grid.nx), -2, dtype=np.int16 if M < 30000 else np.int32)
+        for j in range(M - 1):
+            _segment_pass(counts[sl], last, sub, j, r_seg[:, j], ox, oy, grid.nx, grid.ny,
+                          next_d=seg[:, j + 1] if j < M - 2 else None, kind="passes")
+
+    _run_chunks(work, P)
+    return counts.reshape(lead + grid.shape)
+
+
+def _run_chunks(work, n: int) -> None:
+    k = _threads(n)
+    if k == 1:
+        work(slice(0, n))
+        return
+    bounds = np.linspace(0, n, k + 1).astype(int)
+    with ThreadPoolExecutor(max_workers=k) as pool:  # numpy releases the GIL in the kernels
+        list(pool.map(work, [slice(a, b) for a, b in zip(bounds[:-1], bounds[1:])]))
+
+
+def _gaussian(y, r):
+    sigma = (2 * r) / 2.3548200450309493  # FWHM = swath = 2 r (grid units)
+    return np.exp(-0.5 * (y / sigma) ** 2) / (sigma * math.sqrt(2 * math.pi))
+
+
+def _trapezoid(y, r):
+    w = 2 * r
+    top, base = 0.5 * w, 1.5 * w  # FWHM = (top + base) / 2 = w; area = (top + base) / 2 * height
+    height = 1.0 / w
+    ramp = (base / 2 - y) / ((base - top) / 2)
+    return height * np.clip(ramp, 0.0, 1.0)
+
+
+def deposition(paths, grid: CoverageGrid, swath_m, flow_lpm: float, airspeed_mps: float,
+               profile: str = "gaussian") -> np.ndarray:
+    """Deposit per cell (L/ha) of paths flown at ``airspeed_mps`` spraying ``flow_lpm``.
+
+    Parameters
+    ----------
+    paths : array_like, shape (..., M, 2 or 3)
+    grid : CoverageGrid
+    swath_m : float or array_like shaped (..., M)
+        Swath width (full width at half maximum of the profile), m.
+    flow_lpm : float
+        Boom flow (L/min).
+    airspeed_mps : float
+    profile : {"gaussian", "trapezoid"}
+
+    Returns
+    -------
+    ndarray, shape (..., ny, nx), L/ha.  See the module docstring for the model.
+    """
+    if profile not in PROFILES:
+        raise AgriflyInputError(f"profile must be one of {', '.join(PROFILES)}, got {profile!r}")
+    flow = require_positive("flow_lpm", flow_lpm)
+    speed = require_positive("airspeed_mps", airspeed_mps)
+    batch, lead = _as_batch(paths)
+    w = _swath_per_sample(swath_m, batch) / grid.cell_m
+    # resample (with the swath) so that slices are at most half a cell long (limits aliasing in turns)
+    fine = _resample(np.concatenate([grid.to_cells(batch[..., :2]), w[..., None]], axis=-1), 0.5)
+    xy, r_samples = fine[..., :2], fine[..., 2] / 2
+    P, M = xy.shape[:2]
+    r_seg = 0.5 * (r_samples[:, 1:] + r_samples[:, :-1])
+    kernel = _gaussian if profile == "gaussian" else _trapezoid
+    # litres per m^2 = Q p(y) / V with p in 1/cell -> divide by the cell size; x 1e4 for L/ha
+    scale = np.full(P, flow / 60.0 / speed / grid.cell_m * 1e4)
+    dose = np.zeros((P, grid.ny, grid.nx))
+    extent = float(np.max(np.abs(np.diff(xy, axis=1)), initial=0.0))
+    spread = 1.5 if profile == "trapezoid" else 3.5  # beyond: p(y) = 0 (trapezoid) or 4e-5 of the mass (Gaussian, 4.1 sigma)
+    reach = float(np.max(r_seg, initial=0.0)) * spread
+    ox, oy = _window(reach, extent)
+
+    def work(sl: slice) -> None:
+        n = sl.stop - sl.start
+        for j in range(M - 1):
+            rs = r_seg[sl, j]
+            _segment_pass(dose[sl], None, xy[sl], j, np.full(n, reach), ox, oy, grid.nx, grid.ny,
+                          next_d=None, kind="dose", dose_scale=scale[sl],
+                          profile=lambda y, pidx, rs=rs: kernel(y, rs[pidx]))
+
+    _run_chunks(work, P)
+    return dose.reshape(lead + grid.shape)
+
+
+def indicators(counts, target=None, c_ideal: float = 1.0) -> dict:
+    """CR, OR and U (Eq. 7-9) of one count grid over the target cells.
+
+    Parameters
+    ----------
+    counts : ndarray, shape (ny, nx)
+    target : ndarray of bool, shape (ny, nx), optional
+        Cells that count (default: all).
+    c_ideal : float
+        The ideal count of Eq. 8 (default 1: any repeat is overlap).
+    """
+    counts = np.asarray(counts)
+    mask = np.ones(counts.shape, dtype=bool) if target is None else np.asarray(target, dtype=bool)
+    n = int(mask.sum())
+    if n == 0:
+        raise AgriflyInputError("the target area holds no grid cell")
+    c = counts[mask]
+    covered = c[c >= 1]
+    if covered.size:
+        mu = float(covered.mean())
+        uniformity = 1.0 - float(covered.std()) / mu
+    else:
+        uniformity = 0.0
+    return {
+        "coverage_rate": covered.size / n,
+        "overlap_ratio": int(np.count_nonzero(c > c_ideal)) / n,
+        "uniformity": uniformity,
+        "target_cells": n,
+        "covered_cells": int(covered.size),
+    }
+
+
+def deposition_stats(dose, target=None, nominal_lpha: float | None = None, underdose_fraction: float = 0.5) -> dict:
+    """CV, Christiansen CU and under-dosed share of a deposit grid over the target cells.
+
+    With no deposit at all, ``cv = 0``, ``cu = 0`` and ``underdosed_share = 1``.
+    """
+    dose = np.asarray(dose, dtype=float)
+    mask = np.ones(dose.shape, dtype=bool) if target is None else np.asarray(target, dtype=bool)
+    d = dose[mask]
+    if d.size == 0:
+        raise AgriflyInputError("the target area holds no grid cell")
+    mean = float(d.mean())
+    threshold = underdose_fraction * (nominal_lpha if nominal_lpha is not None else mean)
+    if mean <= 0:
+        return {"mean_lpha": 0.0, "cv": 0.0, "cu": 0.0, "underdosed_share": 1.0, "underdose_threshold_lpha": threshold}
+    return {
+        "mean_lpha": mean,
+        "cv": float(d.std()) / mean,
+        "cu": 1.0 - float(np.abs(d - mean).sum()) / (d.size * mean),
+        "underdosed_share": float(np.count_nonzero(d < threshold)) / d.size,
+        "underdose_threshold_lpha": threshold,
+    }

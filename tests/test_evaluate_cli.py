@@ -1,0 +1,93 @@
+import json
+
+import numpy as np
+import pytest
+
+from agrifly.cli import main
+from agrifly.pathfile import read_path_csv
+
+
+def write_line(tmp_path, rows, header="x,y,z"):
+    f = tmp_path / "p.csv"
+    f.write_text(header + "\n" + "\n".join(",".join(str(v) for v in r) for r in rows) + "\n")
+    return f
+
+
+def test_evaluate_json_on_a_hand_made_pass(tmp_path, capsys):
+    f = write_line(tmp_path, [(10, 100, 20), (60, 100, 20), (110, 100, 20)])
+    assert main(["evaluate", str(f), "--map", "map1", "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["coverage_rate"] == 2000 / 40000
+    assert report["counting"] == "passes" and report["swath_m"] == 20 and report["cell_m"] == 1
+    assert set(report["deposition"]) >= {"cv", "cu", "underdosed_share", "mean_lpha"}
+
+
+def test_evaluate_options_reach_the_report(tmp_path, capsys):
+    f = write_line(tmp_path, [(10, 100, 20), (110, 100, 20)])
+    assert main(["evaluate", str(f), "--swath", "10", "--cell", "2", "--counting", "samples", "--c-ideal", "3",
+                 "--json"]) == 0
+    r = json.loads(capsys.readouterr().out)
+    assert (r["swath_m"], r["cell_m"], r["counting"], r["c_ideal"]) == (10, 2, "samples", 3)
+    assert r["target_cells"] == 100 * 100
+
+
+def test_evaluate_reads_a_plan_output(tmp_path, capsys):
+    out = tmp_path / "plan"
+    assert main(["plan", "--pop", "10", "--iters", "3", "--no-figure", "--allow-infeasible", "--out", str(out)]) == 0
+    capsys.readouterr()
+    assert main(["evaluate", str(out / "path.csv"), "--json"]) == 0
+    evaluated = json.loads(capsys.readouterr().out)
+    summary = json.loads((out / "summary.json").read_text())
+    assert evaluated["coverage_rate"] == pytest.approx(summary["irrigation"]["coverage_rate"], abs=2e-4)
+
+
+def test_evaluate_human_output(tmp_path, capsys):
+    f = write_line(tmp_path, [(10, 100, 20), (110, 100, 20)], header="agl,z,y,x")
+    f.write_text("agl,z,y,x\n5,20,100,10\n5,20,100,110\n")
+    assert main(["evaluate", str(f), "--polygon", "0,90;200,90;200,110;0,110"]) == 0
+    out = capsys.readouterr().out
+    assert "coverage rate 0.5000" in out and "4000 target cells" in out
+
+
+@pytest.mark.parametrize(
+    "content, fragment",
+    [
+        ("x,y\n1,2\n3,4\n", "needs a header with columns x,y,z; missing z"),
+        ("x,y,z\n1,2,3\n", "has 1 sample(s)"),
+        ("x,y,z\n1,2,3\na,b,c\n", "line 3: expected numbers"),
+        ("x,y,z\n1,2,3\n4,nan,6\n", "line 3: NaN or infinite"),
+        ("", "is empty"),
+        ("x,y,z\n500,500,3\n600,600,3\n", "entirely outside the map"),
+    ],
+)
+def test_evaluate_bad_files(tmp_path, capsys, content, fragment):
+    f = tmp_path / "bad.csv"
+    f.write_text(content)
+    assert main(["evaluate", str(f)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and fragment in err[0]
+
+
+def test_evaluate_binary_and_missing(tmp_path, capsys):
+    f = tmp_path / "bin.csv"
+    f.write_bytes(b"\x00\x01\x02\xff\xfe")
+    assert main(["evaluate", str(f)]) == 2
+    assert "is not UTF-8 text" in capsys.readouterr().err
+    assert main(["evaluate", str(tmp_path / "none.csv")]) == 2
+    assert "does not exist" in capsys.readouterr().err
+    assert main(["evaluate", str(tmp_path)]) == 2
+    assert "is a directory" in capsys.readouterr().err
+
+
+def test_evaluate_bad_numbers(tmp_path, capsys):
+    f = write_line(tmp_path, [(10, 100, 20), (110, 100, 20)])
+    for args, fragment in ((["--swath", "-1"], "swath must be > 0"), (["--cell", "0"], "cell size must be > 0"),
+                           (["--c-ideal", "-2"], "c_ideal must be >= 0"), (["--polygon", "1,2;3"], "--polygon")):
+        assert main(["evaluate", str(f), *args]) == 2
+        assert fragment in capsys.readouterr().err
+
+
+def test_read_path_csv_extra_columns(tmp_path):
+    f = tmp_path / "p.csv"
+    f.write_text("\ufeffX, Y ,z,agl\n0,0,10,10\n\n1,2,3,4\n")
+    assert read_path_csv(f).tolist() == [[0, 0, 10], [1, 2, 3]]

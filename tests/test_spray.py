@@ -1,0 +1,163 @@
+import math
+
+import numpy as np
+import pytest
+
+from agrifly import AgriflyInputError, Bounds, FixedWing, GaussianHills
+from agrifly.irrigation import IrrigationSettings, evaluate_irrigation
+from agrifly.spray import CoverageGrid, coverage_counts, deposition, deposition_stats, indicators, polygon_mask
+
+GRID = CoverageGrid(Bounds(0, 200, 0, 200), 1.0)
+FLAT = GaussianHills(np.zeros((0, 5)), Bounds(0, 200, 0, 200), name="flat")
+
+
+def line(a, b, n):
+    return np.linspace(a, b, n)
+
+
+@pytest.mark.parametrize("n", [2, 11, 37, 201])
+def test_one_straight_pass_covers_its_rectangle_exactly(n):
+    # 100 m long, 20 m swath: cell centres x in 10.5..109.5, y in 40.5..59.5
+    counts = coverage_counts(line([10, 50], [110, 50], n), GRID, 20.0, "passes")
+    assert counts.sum() == 2000 and counts.max() == 1
+    assert counts[40:60, 10:110].all()
+    r = indicators(counts)
+    assert r["coverage_rate"] == 2000 / 40000
+    assert r["overlap_ratio"] == 0.0
+    assert r["uniformity"] == 1.0
+
+
+def test_diagonal_pass_counts_the_cell_centres_in_its_rectangle():
+    a, b = np.array([30.0, 30.0]), np.array([170.0, 170.0])
+    X, Y = GRID.centres()
+    u = (b - a) / np.linalg.norm(b - a)
+    s = (X - a[0]) * u[0] + (Y - a[1]) * u[1]
+    q = (Y - a[1]) * u[0] - (X - a[0]) * u[1]
+    brute = np.count_nonzero((s >= 0) & (s <= np.linalg.norm(b - a)) & (np.abs(q) <= 10))
+    for n in (2, 7, 50):
+        counts = coverage_counts(line(a, b, n), GRID, 20.0)
+        assert counts.sum() == brute
+    assert brute == pytest.approx(140 * math.sqrt(2) * 20, rel=0.03)  # the area, up to lattice effects
+
+
+def test_two_parallel_passes_overlapping_by_8_m():
+    passes = np.stack([line([10, 50], [110, 50], 21), line([110, 62], [10, 62], 21)])
+    counts = coverage_counts(passes, GRID, 20.0).sum(axis=0)  # two spray lines of one mission
+    r = indicators(counts, c_ideal=1)
+    assert r["covered_cells"] == 100 * (20 + 20 - 8)
+    assert r["overlap_ratio"] == 100 * 8 / 40000
+    assert r["coverage_rate"] == 3200 / 40000
+    mu = (2400 * 1 + 800 * 2) / 3200
+    sigma = math.sqrt((2400 * (1 - mu) ** 2 + 800 * (2 - mu) ** 2) / 3200)
+    assert r["uniformity"] == pytest.approx(1 - sigma / mu)
+    assert indicators(counts, c_ideal=2)["overlap_ratio"] == 0.0
+
+
+def test_doubling_back_counts_twice_in_passes_mode():
+    out = line([10, 50], [110, 50], 26)
+    back = np.concatenate([out, out[::-1][1:]])
+    counts = coverage_counts(back, GRID, 20.0, "passes")
+    assert counts[50, 50] == 2 and counts[45, 30] == 2
+    # beyond the turn point the boom sweeps once, continuously
+    assert counts[50, 115] == 1
+    assert counts.max() == 2
+
+
+def test_sample_spacing_changes_samples_counts_but_not_passes():
+    coarse = line([10, 50], [110, 50], 11)
+    fine = line([10, 50], [110, 50], 101)
+    assert np.array_equal(coverage_counts(coarse, GRID, 20.0, "passes"), coverage_counts(fine, GRID, 20.0, "passes"))
+    c_coarse = coverage_counts(coarse, GRID, 20.0, "samples")
+    c_fine = coverage_counts(fine, GRID, 20.0, "samples")
+    assert c_fine.max() > c_coarse.max()
+    # the cell centred at (60.5, 50.5) has the samples at x = 51..70 within 10 m (1 m spacing),
+    # but only those at x = 60 and 70 when they are 10 m apart
+    assert c_fine[50, 60] == 20 and c_coarse[50, 60] == 2
+
+
+def test_quarter_circle_turn_has_no_gaps_and_the_annulus_area():
+    a = np.linspace(0, math.pi / 2, 80)
+    arc = np.column_stack([100 + 50 * np.cos(a), 100 + 50 * np.sin(a)])
+    counts = coverage_counts(arc, GRID, 20.0)
+    assert counts.max() == 1
+    assert counts.sum() == pytest.approx(math.pi / 4 * (60**2 - 40**2), rel=0.01)
+
+
+def test_batched_equals_single():
+    rng = np.random.default_rng(0)
+    paths = np.cumsum(rng.normal(0, 3, (70, 40, 2)), axis=1) + 100  # 70 random walks: threaded path
+    batch = coverage_counts(paths, GRID, 12.0)
+    for k in (0, 33, 69):
+        assert np.array_equal(batch[k], coverage_counts(paths[k], GRID, 12.0))
+
+
+def test_polygon_target():
+    square = [(50, 50), (150, 50), (150, 150), (50, 150)]
+    mask = polygon_mask(GRID, square)
+    assert mask.sum() == 100 * 100
+    counts = coverage_counts(line([0, 100], [200, 100], 41), GRID, 20.0)
+    r = indicators(counts, mask)
+    assert r["target_cells"] == 10000 and r["coverage_rate"] == 100 * 20 / 10000
+    triangle = polygon_mask(GRID, [(0, 0), (200, 0), (0, 200)])
+    assert triangle.sum() == pytest.approx(20000, abs=200)
+
+
+def test_degenerate_inputs():
+    counts = coverage_counts(line([300, 300], [400, 300], 5), GRID, 20.0)  # entirely off the map
+    r = indicators(counts)
+    assert r == {"coverage_rate": 0.0, "overlap_ratio": 0.0, "uniformity": 0.0, "target_cells": 40000,
+                 "covered_cells": 0}
+    with pytest.raises(AgriflyInputError, match="holds no grid cell"):
+        indicators(counts, np.zeros(GRID.shape, bool))
+    with pytest.raises(AgriflyInputError, match="counting must be one of passes, samples"):
+        coverage_counts(line([0, 0], [1, 1], 3), GRID, 20.0, "cells")
+    with pytest.raises(AgriflyInputError, match="at least 3"):
+        polygon_mask(GRID, [(0, 0), (1, 1)])
+    with pytest.raises(AgriflyInputError, match="too large"):
+        CoverageGrid(Bounds(0, 1e5, 0, 1e5), 1.0)
+
+
+def test_deposition_integral_and_trapezoid_overlap_is_flat():
+    q, v = 18.0, 15.0
+    dose = deposition(line([10, 100], [190, 100], 60), GRID, 20.0, q, v, "gaussian")
+    # across the track, the deposit integrates to Q / V (L/m) -> in L/ha x m: Q/60/V x 1e4
+    assert dose[:, 100].sum() * 1.0 == pytest.approx(q / 60 / v * 1e4, rel=1e-3)
+    sigma = 20 / 2.3548200450309493  # full width at half maximum = swath
+    peak = q / 60 / v * 1e4 / (sigma * math.sqrt(2 * math.pi))
+    assert dose[100, 100] == pytest.approx(peak * math.exp(-0.5 * (0.5 / sigma) ** 2), rel=1e-9)  # centre 0.5 m off
+    # trapezoid passes exactly one swath apart sum to a flat deposit equal to the nominal rate
+    passes = np.stack([line([10, 80], [190, 80], 40), line([10, 100], [190, 100], 40), line([10, 120], [190, 120], 40)])
+    total = deposition(passes, GRID, 20.0, q, v, "trapezoid").sum(axis=0)
+    nominal = q / 60 / v / 20 * 1e4
+    assert total[85:115, 50:150] == pytest.approx(np.full((30, 100), nominal), rel=1e-6)
+
+
+def test_deposition_stats_by_hand():
+    s = deposition_stats(np.array([[2.0, 2.0], [2.0, 2.0]]), nominal_lpha=2.0)
+    assert s["cv"] == 0.0 and s["cu"] == 1.0 and s["underdosed_share"] == 0.0
+    s = deposition_stats(np.array([0.0, 2.0, 1.0, 1.0]), nominal_lpha=2.0)
+    assert s["mean_lpha"] == 1.0
+    assert s["cu"] == pytest.approx(1 - (1 + 1 + 0 + 0) / 4)
+    assert s["cv"] == pytest.approx(math.sqrt(0.5))
+    assert s["underdosed_share"] == 0.25  # below 1.0 = half the nominal
+    zero = deposition_stats(np.zeros(4))
+    assert zero["cv"] == 0.0 and zero["cu"] == 0.0 and zero["underdosed_share"] == 1.0
+
+
+def test_irrigation_report_and_cone_swath():
+    path3 = np.column_stack([line([10, 100], [110, 100], 21), np.full(21, 15.0)])
+    fixed = evaluate_irrigation(path3, FLAT, FixedWing())
+    assert fixed["coverage_rate"] == 2000 / 40000 and fixed["counting"] == "passes"
+    for key in ("coverage_rate", "overlap_ratio", "uniformity", "counting", "swath_m", "cell_m", "c_ideal"):
+        assert key in fixed
+    assert fixed["deposition"]["nominal_lpha"] == pytest.approx(10.0)
+    high = path3.copy()
+    high[:, 2] = 30.0  # twice the cone's reference height: twice the swath
+    cone = evaluate_irrigation(high, FLAT, FixedWing(), IrrigationSettings(swath_model="cone", reference_agl_m=15))
+    assert cone["covered_cells"] == 4000
+    samples = evaluate_irrigation(path3, FLAT, FixedWing(), IrrigationSettings(counting="samples"))
+    assert samples["counting"] == "samples" and samples["overlap_ratio"] > 0
+    with pytest.raises(AgriflyInputError, match="c_ideal must be >= 0"):
+        IrrigationSettings(c_ideal=-1)
+    with pytest.raises(AgriflyInputError, match="swath must be > 0"):
+        IrrigationSettings(swath_m=0)
