@@ -11,6 +11,9 @@ import argparse
 import json
 import sys
 import traceback
+import warnings
+
+import numpy as np
 
 from .errors import AgriflyInputError
 
@@ -36,6 +39,73 @@ def _triple(text: str) -> tuple[float, float, float]:
     return values
 
 
+def _terrain_arguments(p, presets) -> None:
+    p.add_argument("--map", default=None, choices=presets, help="preset map (default map1 unless --dem)")
+    p.add_argument("--dem", default=None, metavar="FILE", help="elevation model: .tif (extra geo), .asc, .npy, .npz")
+    p.add_argument("--dem-cell", dest="dem_cell", type=float, default=None, metavar="M",
+                   help="cell size of a .npy/.npz DEM that does not say it")
+    p.add_argument("--dem-origin", dest="grid_origin", default=None, metavar="X,Y",
+                   help="x,y of the first node of a .npy/.npz DEM that does not say it")
+    p.add_argument("--window", default=None, metavar="XMIN,YMIN,XMAX,YMAX", help="plan inside this part of the DEM (m)")
+    p.add_argument("--origin", default=None, metavar="LAT,LON[,ALT]",
+                   help="place a preset map on Earth: its (0,0) and datum altitude (default 25.0,102.7,1900)")
+
+
+def _numbers(text: str, n: int, what: str) -> tuple[float, ...]:
+    try:
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        values = ()
+    if len(values) != n:
+        raise AgriflyInputError(f"{what}: expected {n} comma-separated numbers, got {text!r}")
+    return values
+
+
+def _terrain(args):
+    """(terrain, geo, name) from --map/--dem/--window/--origin."""
+    from .geo import DEFAULT_ORIGIN, GeoReference, parse_lat_lon
+    from .maps import get_map
+
+    if args.dem and args.map:
+        raise AgriflyInputError("give --map or --dem, not both")
+    if args.dem:
+        from .dem import load_dem
+
+        if args.origin:
+            raise AgriflyInputError("--origin places preset maps; a DEM carries its own georeference")
+        origin = _numbers(args.grid_origin, 2, "--dem-origin") if args.grid_origin else None
+        window = _numbers(args.window, 4, "--window") if args.window else None
+        dem = load_dem(args.dem, cell=args.dem_cell, origin=origin, window=window)
+        return dem.terrain, dem.geo, dem.terrain.name
+    if args.window or args.grid_origin or args.dem_cell is not None:
+        raise AgriflyInputError("--window, --dem-origin and --dem-cell apply to --dem only")
+    name = args.map or "map1"
+    origin = parse_lat_lon(args.origin, "--origin", with_height=False) if args.origin else DEFAULT_ORIGIN
+    return get_map(name), GeoReference(*origin), name
+
+
+def _endpoint(label, local, geo_text, terrain, geo, default):
+    from .geo import parse_lat_lon
+
+    if local is not None and geo_text is not None:
+        raise AgriflyInputError(f"give --{label} or --{label}-geo, not both")
+    if geo_text is not None:
+        if geo is None:
+            raise AgriflyInputError(f"--{label}-geo needs a georeferenced terrain (this DEM has no CRS)")
+        lat, lon, agl = parse_lat_lon(geo_text, f"--{label}-geo", with_height=True)
+        x, y = geo.from_geo(lat, lon)
+        b = terrain.bounds
+        if not bool(b.contains(x, y)):
+            raise AgriflyInputError(f"--{label}-geo {lat:g},{lon:g} is outside the terrain "
+                                    f"(local x {float(x):.1f}, y {float(y):.1f} m)")
+        return (float(x), float(y), float(terrain.height(x, y)) + agl)
+    if local is not None:
+        return local
+    if default is None:
+        raise AgriflyInputError(f"with --dem, give --{label} X,Y,Z or --{label}-geo LAT,LON,AGL")
+    return default
+
+
 def _algorithm_names():
     from .optimizers import algorithm_names
 
@@ -49,12 +119,18 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
-    p = sub.add_parser("plan", help="plan one flight and write path.csv, summary.json, plan.png")
-    p.add_argument("--map", default="map1", choices=preset_names(), help="preset map (default map1)")
-    p.add_argument("--start", type=_triple, default=(0.0, 0.0, 10.0), metavar="X,Y,Z",
-                   help="start in metres, z above the datum (default 0,0,10)")
-    p.add_argument("--end", type=_triple, default=(200.0, 200.0, 30.0), metavar="X,Y,Z",
-                   help="end in metres (default 200,200,30)")
+    p = sub.add_parser("plan", help="plan one flight and write path.csv, summary.json, figures and mission files")
+    _terrain_arguments(p, preset_names())
+    p.add_argument("--start", type=_triple, default=None, metavar="X,Y,Z",
+                   help="start in local metres, z above the datum (preset maps: default 0,0,10)")
+    p.add_argument("--end", type=_triple, default=None, metavar="X,Y,Z",
+                   help="end in local metres (preset maps: default 200,200,30)")
+    p.add_argument("--start-geo", default=None, metavar="LAT,LON,AGL", help="start in degrees, height above ground in m")
+    p.add_argument("--end-geo", default=None, metavar="LAT,LON,AGL", help="end in degrees, height above ground in m")
+    p.add_argument("--export", default="all", metavar="FORMATS",
+                   help="mission files: comma list of plan,waypoints,geojson,kml, or all (default) or none")
+    p.add_argument("--waypoint-tolerance", type=float, default=1.0, metavar="M",
+                   help="waypoints thinned from the path stay within this distance of it (default 1 m)")
     p.add_argument("--algorithm", default="mdbo", metavar="NAME",
                    help="optimiser; one of: " + ", ".join(_algorithm_names()) + " (default mdbo)")
     p.add_argument("--pop", type=int, default=50, help="population size (default 50)")
@@ -81,7 +157,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     e = sub.add_parser("evaluate", help="irrigation metrics of an existing path file (CSV with x,y,z)")
     e.add_argument("path_csv", metavar="PATH_CSV", help="CSV file with a header naming x, y and z (m)")
-    e.add_argument("--map", default="map1", choices=preset_names(), help="preset map (default map1)")
+    _terrain_arguments(e, preset_names())
     e.add_argument("--swath", type=float, default=None, metavar="M", help="swath width in m (default: the aircraft's, 20)")
     e.add_argument("--cell", type=float, default=1.0, metavar="M", help="grid cell size in m (default 1)")
     e.add_argument("--counting", default="passes", choices=["passes", "samples"], help="counting mode (default passes)")
@@ -93,6 +169,13 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument("--polygon", default=None, metavar="X1,Y1;X2,Y2;...",
                    help="target crop area as polygon vertices in m (default: the whole map)")
     e.add_argument("--json", action="store_true", help="print the irrigation object as JSON")
+
+    x = sub.add_parser("export", help="convert a path CSV (x,y,z) into mission and geometry files")
+    x.add_argument("path_csv", metavar="PATH_CSV", help="CSV file with a header naming x, y and z (m)")
+    _terrain_arguments(x, preset_names())
+    x.add_argument("--out", default="agrifly-export", metavar="DIR", help="output directory (default agrifly-export)")
+    x.add_argument("--export", default="all", metavar="FORMATS", help="plan,waypoints,geojson,kml or all (default)")
+    x.add_argument("--waypoint-tolerance", type=float, default=1.0, metavar="M", help="thinning tolerance (default 1 m)")
 
     sub.add_parser("algorithms", help="list the registered optimisers")
     sub.add_parser("maps", help="list the preset maps")
@@ -123,14 +206,23 @@ def _human_summary(result, written) -> str:
 
 
 def _cmd_plan(args) -> int:
+    from .export import parse_formats
     from .outputs import summary_json, write_plan_outputs
-    from .planner import plan
+    from .planner import DEFAULT_END, DEFAULT_START, plan
 
+    terrain, geo, name = _terrain(args)
+    preset = not args.dem
+    start = _endpoint("start", args.start, args.start_geo, terrain, geo, DEFAULT_START if preset else None)
+    end = _endpoint("end", args.end, args.end_geo, terrain, geo, DEFAULT_END if preset else None)
+    exports = parse_formats(args.export)
+    if exports and geo is None:
+        raise AgriflyInputError("mission exports need a georeferenced DEM; this one has no CRS (use --export none)")
     result = plan(
-        args.map, args.start, args.end, algorithm=args.algorithm, pop=args.pop, iters=args.iters,
-        seed=args.seed, weights=args.weights, kinematic_penalty=not args.no_kinematic_penalty,
+        terrain, start, end, algorithm=args.algorithm, pop=args.pop, iters=args.iters,
+        seed=args.seed, weights=args.weights, kinematic_penalty=not args.no_kinematic_penalty, geo=geo,
     )
-    written = write_plan_outputs(result, args.out, figure=not args.no_figure)
+    written = write_plan_outputs(result, args.out, figure=not args.no_figure, exports=exports,
+                                 waypoint_tolerance_m=args.waypoint_tolerance)
     if args.json:
         sys.stdout.write(summary_json(result.summary()))
     else:
@@ -165,11 +257,10 @@ def _polygon(text: str):
 
 def _cmd_evaluate(args) -> int:
     from .irrigation import IrrigationSettings, evaluate_irrigation
-    from .maps import get_map
     from .outputs import summary_json
     from .pathfile import read_path_csv
 
-    terrain = get_map(args.map)
+    terrain, _, name = _terrain(args)
     path = read_path_csv(args.path_csv)
     if not terrain.bounds.contains(path[:, 0], path[:, 1]).any():
         b = terrain.bounds
@@ -183,7 +274,7 @@ def _cmd_evaluate(args) -> int:
         sys.stdout.write(summary_json(report))
         return 0
     dep = report["deposition"]
-    print(f"{args.path_csv}: {path.shape[0]} samples on {args.map}; counting {report['counting']}, "
+    print(f"{args.path_csv}: {path.shape[0]} samples on {name}; counting {report['counting']}, "
           f"swath {report['swath_m']:g} m ({report['swath_model']}), cell {report['cell_m']:g} m, "
           f"c_ideal {report['c_ideal']:g}, {report['target_cells']} target cells")
     print(f"coverage rate {report['coverage_rate']:.4f}  overlap ratio {report['overlap_ratio']:.4f}  "
@@ -191,6 +282,36 @@ def _cmd_evaluate(args) -> int:
     print(f"deposition ({dep['profile']}, {dep['flow_lpm']:g} L/min, nominal {dep['nominal_lpha']:.2f} L/ha): "
           f"mean {dep['mean_lpha']:.2f} L/ha, CV {dep['cv']:.3f}, CU {dep['cu']:.3f}, "
           f"under-dosed {100 * dep['underdosed_share']:.1f}% (< {dep['underdose_threshold_lpha']:.2f} L/ha)")
+    return 0
+
+
+def _cmd_export(args) -> int:
+    from .export import export_files, max_deviation, parse_formats, thin
+    from .outputs import write_files
+    from .pathfile import read_path_csv
+    from .terrain import height_clamped
+
+    terrain, geo, name = _terrain(args)
+    formats = parse_formats(args.export)
+    if not formats:
+        raise AgriflyInputError("nothing to export: --export none")
+    if geo is None:
+        raise AgriflyInputError("exports need a georeferenced terrain; this DEM has no CRS")
+    path = read_path_csv(args.path_csv)
+    inside = terrain.bounds.contains(path[:, 0], path[:, 1])
+    if not inside.all():
+        k = int(np.argmin(inside))
+        raise AgriflyInputError(f"sample {k + 1} of {args.path_csv!r} ({path[k, 0]:g}, {path[k, 1]:g}) is outside {name}")
+    agl = path[:, 2] - height_clamped(terrain, path[:, 0], path[:, 1])
+    from .aircraft import FixedWing
+
+    contents = export_files(path, agl, geo, formats, cruise_speed=FixedWing().airspeed_mps,
+                            tolerance=args.waypoint_tolerance, properties={"source": str(args.path_csv), "map": name},
+                            name=f"agrifly path on {name}")
+    written = write_files(args.out, contents)
+    kept = thin(path, args.waypoint_tolerance)
+    print(f"{len(kept)} waypoints from {path.shape[0]} samples (within {max_deviation(path, kept):.2f} m of the path, "
+          f"tolerance {args.waypoint_tolerance:g} m); wrote " + ", ".join(str(p) for p in written.values()))
     return 0
 
 
@@ -211,7 +332,8 @@ def _cmd_maps(args) -> int:
 
 
 #: options whose values may start with a minus sign (negative coordinates or weights)
-_SIGNED_VALUE_OPTIONS = ("--start", "--end", "--weights")
+_SIGNED_VALUE_OPTIONS = ("--start", "--end", "--weights", "--start-geo", "--end-geo", "--origin", "--window",
+                         "--dem-origin", "--polygon")
 
 
 def _join_signed_values(argv: list[str]) -> list[str]:
@@ -229,16 +351,21 @@ def _join_signed_values(argv: list[str]) -> list[str]:
     return out
 
 
+def _show_warning(message, category, filename, lineno, file=None, line=None):
+    print(f"agrifly: warning: {message}", file=sys.stderr)
+
+
 def main(argv=None) -> int:
     argv = _join_signed_values(list(sys.argv[1:] if argv is None else argv))
     debug = "--debug" in argv
+    warnings.showwarning = _show_warning
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
         if args.command is None:
             parser.print_help()
             return EXIT_USAGE
-        handler = {"plan": _cmd_plan, "bench": _cmd_bench, "evaluate": _cmd_evaluate,
+        handler = {"plan": _cmd_plan, "bench": _cmd_bench, "evaluate": _cmd_evaluate, "export": _cmd_export,
                    "algorithms": _cmd_algorithms, "maps": _cmd_maps}[args.command]
         return handler(args)
     except AgriflyInputError as exc:

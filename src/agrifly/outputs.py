@@ -40,11 +40,18 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> None:
     atomic_write_bytes(path, text.encode("utf-8"))
 
 
-def path_csv(path: np.ndarray, agl: np.ndarray) -> str:
-    """CSV text with header ``x,y,z,agl``, one row per sample, metres (mm precision)."""
+def path_csv(path: np.ndarray, agl: np.ndarray, geo=None) -> str:
+    """CSV text, one row per sample: ``x,y,z,agl`` in metres (mm precision), plus
+    ``lat,lon,alt_amsl`` (degrees to 1e-8, metres) when a geographic reference is given."""
     buf = io.StringIO()
-    buf.write("x,y,z,agl\n")
-    np.savetxt(buf, np.column_stack([path, agl]), fmt="%.3f", delimiter=",")
+    if geo is None:
+        buf.write("x,y,z,agl\n")
+        np.savetxt(buf, np.column_stack([path, agl]), fmt="%.3f", delimiter=",")
+        return buf.getvalue()
+    lat, lon = geo.to_geo(path[:, 0], path[:, 1])
+    buf.write("x,y,z,agl,lat,lon,alt_amsl\n")
+    table = np.column_stack([path, agl, lat, lon, geo.amsl(path[:, 2])])
+    np.savetxt(buf, table, fmt=["%.3f"] * 4 + ["%.8f", "%.8f", "%.3f"], delimiter=",")
     return buf.getvalue()
 
 
@@ -68,28 +75,14 @@ def summary_json(summary: dict) -> str:
     return json.dumps(_json_safe(summary), indent=2) + "\n"
 
 
-def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = True) -> dict[str, Path]:
-    """Write ``path.csv``, ``summary.json`` and (optionally) ``plan.png`` and ``coverage.png`` into ``out_dir``.
+def write_files(out_dir: str | os.PathLike, contents: dict[str, bytes]) -> dict[str, Path]:
+    """Write prepared contents into ``out_dir`` (created if needed), each file atomically.
 
-    All contents are produced before anything is written; ``out_dir`` is created only
-    then.  Returns the written paths by name.
+    If ``out_dir`` did not exist and a write fails, it is removed again.
     """
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
         raise AgriflyInputError(f"output path {str(out_dir)!r} exists and is not a directory")
-    contents: dict[str, bytes] = {
-        "path.csv": path_csv(result.path, result.agl).encode(),
-        "summary.json": summary_json(result.summary()).encode(),
-    }
-    if figure:
-        from .irrigation import evaluate_irrigation
-        from .plot import coverage_figure, figure_png, plan_figure_png  # matplotlib only when wanted
-
-        contents["plan.png"] = plan_figure_png(result)
-        report, (grid, counts, _, _) = evaluate_irrigation(result.path, result.terrain, result.problem.aircraft,
-                                                            return_grids=True)
-        title = f"{result.map_name or 'terrain'} - {result.result.algorithm}, seed {result.result.seed}"
-        contents["coverage.png"] = figure_png(coverage_figure(result.terrain, result.path, counts, grid, report, title))
     created = not out_dir.exists()
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
@@ -102,3 +95,42 @@ def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = Tru
             shutil.rmtree(out_dir, ignore_errors=True)
         raise AgriflyInputError(f"cannot write outputs to {str(out_dir)!r}: {exc.strerror or exc}") from None
     return written
+
+
+def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = True, exports=(),
+                       waypoint_tolerance_m: float = 1.0) -> dict[str, Path]:
+    """Write ``path.csv``, ``summary.json`` and (optionally) ``plan.png`` and ``coverage.png`` into ``out_dir``.
+
+    All contents are produced before anything is written; ``out_dir`` is created only
+    then.  Returns the written paths by name.
+    """
+    out_dir = Path(out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise AgriflyInputError(f"output path {str(out_dir)!r} exists and is not a directory")
+    exports = list(exports)
+    if exports and result.geo is None:
+        raise AgriflyInputError("mission exports need a geographic reference: give a georeferenced DEM or --origin")
+    contents: dict[str, bytes] = {
+        "path.csv": path_csv(result.path, result.agl, result.geo).encode(),
+        "summary.json": summary_json(result.summary()).encode(),
+    }
+    if exports:
+        from .export import export_files
+
+        s = result.summary()
+        props = {k: s[k] for k in ("map", "algorithm", "seed", "objective", "length_m")}
+        props["feasible"] = s["feasibility"]["feasible"]
+        contents.update(export_files(result.path, result.agl, result.geo, exports,
+                                     cruise_speed=result.problem.aircraft.airspeed_mps,
+                                     tolerance=waypoint_tolerance_m, properties=props,
+                                     name=f"agrifly {s['algorithm']} on {s['map']}"))
+    if figure:
+        from .irrigation import evaluate_irrigation
+        from .plot import coverage_figure, figure_png, plan_figure_png  # matplotlib only when wanted
+
+        contents["plan.png"] = plan_figure_png(result)
+        report, (grid, counts, _, _) = evaluate_irrigation(result.path, result.terrain, result.problem.aircraft,
+                                                            return_grids=True)
+        title = f"{result.map_name or 'terrain'} - {result.result.algorithm}, seed {result.result.seed}"
+        contents["coverage.png"] = figure_png(coverage_figure(result.terrain, result.path, counts, grid, report, title))
+    return write_files(out_dir, contents)

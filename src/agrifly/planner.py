@@ -12,6 +12,7 @@ from .aircraft import FixedWing
 from .cost import PathProblem, Penalty, Weights
 from .errors import AgriflyInputError, require_finite
 from .feasibility import FeasibilityReport, check_path
+from .geo import DEFAULT_ORIGIN, GeoReference
 from .maps import get_map
 from .optimizers import Result, Search, get_algorithm
 from .optimizers.base import Algorithm, Callback
@@ -54,6 +55,7 @@ class PlanResult:
     pop: int
     iters: int
     map_name: str = field(default="")
+    geo: GeoReference | None = None
 
     @property
     def terrain(self) -> Terrain:
@@ -112,6 +114,7 @@ class PlanResult:
             },
             "best_vector": self.result.x.tolist(),
             "irrigation": self.irrigation,
+            "geo": None if self.geo is None else {"lat0": self.geo.lat0, "lon0": self.geo.lon0, "alt0_m": self.geo.alt0},
         }
 
 
@@ -177,7 +180,8 @@ def make_problem(
     )
 
 
-def finish(problem: PathProblem, result: Result, pop: int, iters: int, map_name: str = "") -> PlanResult:
+def finish(problem: PathProblem, result: Result, pop: int, iters: int, map_name: str = "",
+           geo: GeoReference | None = None) -> PlanResult:
     """Turn an optimiser :class:`Result` into a :class:`PlanResult`."""
     path = problem.encoding.decode(result.x)
     terrain = problem.encoding.terrain
@@ -194,6 +198,7 @@ def finish(problem: PathProblem, result: Result, pop: int, iters: int, map_name:
         pop=pop,
         iters=iters,
         map_name=map_name,
+        geo=geo,
     )
 
 
@@ -214,6 +219,7 @@ def plan(
     height_bounds: tuple[float, float] | None = None,
     penalty: Penalty | None = None,
     callback: Callback | None = None,
+    geo: GeoReference | None = None,
 ) -> PlanResult:
     """Plan one flight from ``start`` to ``end`` over ``terrain``.
 
@@ -246,6 +252,9 @@ def plan(
     callback : callable, optional
         Called with the :class:`~agrifly.optimizers.Search` after every iteration;
         returning True stops the run.
+    geo : GeoReference, optional
+        Where the local frame lies on Earth (for geographic outputs). Preset maps
+        default to :data:`agrifly.geo.DEFAULT_ORIGIN`; other terrains have none.
 
     Returns
     -------
@@ -262,7 +271,7 @@ def plan(
         terrain, start, end, algorithm=algorithm, pop=pop, iters=iters, seeds=[seed],
         weights=weights, kinematic_penalty=kinematic_penalty, aircraft=aircraft,
         n_nodes=n_nodes, n_samples=n_samples, height_bounds=height_bounds,
-        penalty=penalty, callback=callback,
+        penalty=penalty, callback=callback, geo=geo,
     )[0]
 
 
@@ -276,6 +285,7 @@ def plan_batch(
     pop: int = 50,
     iters: int = 50,
     callback: Callback | None = None,
+    geo: GeoReference | None = None,
     **problem_options,
 ) -> list[PlanResult]:
     """Like :func:`plan` for several seeds, advanced together as one ``(runs, pop, dim)`` batch.
@@ -287,5 +297,7 @@ def plan_batch(
     terrain_obj, map_name = _resolve_terrain(terrain)
     problem = make_problem(terrain_obj, start, end, **problem_options)
     algo = _resolve_algorithm(algorithm)
+    if geo is None and isinstance(terrain, str):
+        geo = GeoReference(*DEFAULT_ORIGIN)
     results = Search(algo, problem, pop, iters, list(seeds), callback).run()
-    return [finish(problem, r, pop, iters, map_name) for r in results]
+    return [finish(problem, r, pop, iters, map_name, geo) for r in results]

@@ -185,6 +185,11 @@ class GridTerrain:
         object.__setattr__(self, "_cells", (cx, cy))
 
     @property
+    def cells(self) -> tuple[float, float]:
+        """Node spacing ``(cell_x, cell_y)`` in metres."""
+        return self._cells
+
+    @property
     def bounds(self) -> Bounds:
         ny, nx = self.heights.shape
         cx, cy = self._cells

@@ -1,0 +1,221 @@
+"""Mission and geometry files of a path: QGroundControl ``.plan``, MAVLink ``QGC WPL 110``,
+GeoJSON and KML.
+
+Waypoints are thinned from the sampled path by the Douglas-Peucker rule in 3D with a
+tolerance (default 1 m): every dropped sample lies within the tolerance of the
+straight leg between the kept waypoints around it, so the thinned polyline never
+departs from the sampled path by more than the tolerance.
+
+Altitudes: waypoints are flown at absolute altitude (AMSL, MAVLink frame 0); the
+``.plan`` items carry QGroundControl's "calculated above terrain" mode (AltitudeMode 3)
+with ``Altitude`` the height above ground from agrifly's terrain and
+``AMSLAltAboveTerrain`` the AMSL altitude that ``params[6]`` also holds.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from xml.sax.saxutils import escape
+
+import numpy as np
+
+from .errors import AgriflyInputError, require_positive
+from .geo import GeoReference
+
+EXPORT_FORMATS = ("plan", "waypoints", "geojson", "kml")
+FILE_NAMES = {"plan": "mission.plan", "waypoints": "mission.waypoints", "geojson": "path.geojson", "kml": "path.kml"}
+
+MAV_CMD_NAV_WAYPOINT = 16
+MAV_FRAME_GLOBAL = 0
+MAV_TYPE_FIXED_WING = 1
+MAV_AUTOPILOT_PX4 = 12
+QGC_ALTITUDE_CALC_ABOVE_TERRAIN = 3
+
+
+def thin(points: np.ndarray, tolerance: float) -> np.ndarray:
+    """Indices of the samples kept by Douglas-Peucker in 3D (first and last always kept).
+
+    Parameters
+    ----------
+    points : ndarray, shape (M, 3)
+    tolerance : float
+        Largest allowed distance (m) of a dropped sample from its leg.
+    """
+    tol = require_positive("waypoint tolerance", tolerance)
+    pts = np.asarray(points, dtype=float)
+    keep = np.zeros(len(pts), dtype=bool)
+    keep[[0, -1]] = True
+    stack = [(0, len(pts) - 1)]
+    while stack:  # iterative, so long paths do not hit the recursion limit
+        a, b = stack.pop()
+        if b - a < 2:
+            continue
+        d = distance_to_segment(pts[a + 1 : b], pts[a], pts[b])
+        k = int(np.argmax(d))
+        if d[k] > tol:
+            m = a + 1 + k
+            keep[m] = True
+            stack.extend(((a, m), (m, b)))
+    return np.nonzero(keep)[0]
+
+
+def distance_to_segment(p: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance of points ``p (K, 3)`` to the segment ``a``-``b``."""
+    ab = b - a
+    l2 = float(ab @ ab)
+    t = np.zeros(len(p)) if l2 == 0 else np.clip((p - a) @ ab / l2, 0.0, 1.0)
+    return np.linalg.norm(p - (a + t[:, None] * ab), axis=1)
+
+
+def max_deviation(path: np.ndarray, kept: np.ndarray) -> float:
+    """Largest distance of any sample of ``path`` from the thinned polyline through ``kept``."""
+    worst = 0.0
+    for a, b in zip(kept[:-1], kept[1:]):
+        if b - a > 1:
+            worst = max(worst, float(distance_to_segment(path[a + 1 : b], path[a], path[b]).max()))
+    return worst
+
+
+@dataclass(frozen=True)
+class GeoPath:
+    """A path with its geographic coordinates.
+
+    Attributes (arrays of shape (M,))
+    ----------
+    x, y, z, agl : local metres, z above the local datum, agl above the terrain
+    lat, lon : degrees (WGS84)
+    alt_amsl : metres above mean sea level
+    """
+
+    x: np.ndarray
+    y: np.ndarray
+    z: np.ndarray
+    agl: np.ndarray
+    lat: np.ndarray
+    lon: np.ndarray
+    alt_amsl: np.ndarray
+
+    @classmethod
+    def of(cls, path: np.ndarray, agl: np.ndarray, geo: GeoReference) -> "GeoPath":
+        lat, lon = geo.to_geo(path[:, 0], path[:, 1])
+        return cls(path[:, 0], path[:, 1], path[:, 2], np.asarray(agl, float), lat, lon, geo.amsl(path[:, 2]))
+
+    def take(self, idx) -> "GeoPath":
+        return GeoPath(*(getattr(self, f)[idx] for f in ("x", "y", "z", "agl", "lat", "lon", "alt_amsl")))
+
+
+def qgc_plan(wp: GeoPath, cruise_speed: float, home: GeoPath | None = None) -> str:
+    """QGroundControl plan JSON: waypoints as NAV_WAYPOINT items at absolute altitude."""
+    home = home or wp.take([0])
+    items = []
+    for k in range(len(wp.x)):
+        amsl = round(float(wp.alt_amsl[k]), 3)
+        items.append({
+            "AMSLAltAboveTerrain": amsl,
+            "Altitude": round(float(wp.agl[k]), 3),
+            "AltitudeMode": QGC_ALTITUDE_CALC_ABOVE_TERRAIN,
+            "autoContinue": True,
+            "command": MAV_CMD_NAV_WAYPOINT,
+            "doJumpId": k + 1,
+            "frame": MAV_FRAME_GLOBAL,
+            "params": [0, 0, 0, None, round(float(wp.lat[k]), 8), round(float(wp.lon[k]), 8), amsl],
+            "type": "SimpleItem",
+        })
+    plan = {
+        "fileType": "Plan",
+        "geoFence": {"circles": [], "polygons": [], "version": 2},
+        "groundStation": "agrifly",
+        "mission": {
+            "cruiseSpeed": float(cruise_speed),
+            "firmwareType": MAV_AUTOPILOT_PX4,
+            "globalPlanAltitudeMode": QGC_ALTITUDE_CALC_ABOVE_TERRAIN,
+            "hoverSpeed": 5,
+            "items": items,
+            "plannedHomePosition": [round(float(home.lat[0]), 8), round(float(home.lon[0]), 8),
+                                    round(float(home.alt_amsl[0] - home.agl[0]), 3)],
+            "vehicleType": MAV_TYPE_FIXED_WING,
+            "version": 2,
+        },
+        "rallyPoints": {"points": [], "version": 2},
+        "version": 1,
+    }
+    return json.dumps(plan, indent=2) + "\n"
+
+
+def qgc_wpl(wp: GeoPath, home: GeoPath | None = None) -> str:
+    """MAVLink plain-text mission ``QGC WPL 110``: item 0 is home, then the waypoints (AMSL)."""
+    home = home or wp.take([0])
+    lines = ["QGC WPL 110"]
+    ground = float(home.alt_amsl[0] - home.agl[0])
+    rows = [(0, 1, float(home.lat[0]), float(home.lon[0]), ground)]
+    rows += [(k + 1, 0, float(wp.lat[k]), float(wp.lon[k]), float(wp.alt_amsl[k])) for k in range(len(wp.x))]
+    for index, current, lat, lon, alt in rows:
+        fields = [index, current, MAV_FRAME_GLOBAL, MAV_CMD_NAV_WAYPOINT, 0, 0, 0, 0,
+                  f"{lat:.8f}", f"{lon:.8f}", f"{alt:.3f}", 1]
+        lines.append("\t".join(str(f) for f in fields))
+    return "\n".join(lines) + "\n"
+
+
+def geojson(gp: GeoPath, properties: dict) -> str:
+    """GeoJSON Feature: a LineString of ``[lon, lat, alt_amsl]`` and the summary as properties."""
+    coords = [[round(float(lo), 8), round(float(la), 8), round(float(al), 3)]
+              for lo, la, al in zip(gp.lon, gp.lat, gp.alt_amsl)]
+    feature = {"type": "FeatureCollection", "features": [
+        {"type": "Feature", "geometry": {"type": "LineString", "coordinates": coords}, "properties": properties}
+    ]}
+    return json.dumps(feature, indent=1) + "\n"
+
+
+def kml(gp: GeoPath, name: str, description: str = "") -> str:
+    """KML document with the path as an absolute-altitude LineString (lon,lat,alt)."""
+    coords = " ".join(f"{lo:.8f},{la:.8f},{al:.3f}" for lo, la, al in zip(gp.lon, gp.lat, gp.alt_amsl))
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        '<kml xmlns="http://www.opengis.net/kml/2.2">\n'
+        f"<Document><name>{escape(name)}</name>\n"
+        '<Style id="path"><LineStyle><color>ff0000ff</color><width>3</width></LineStyle></Style>\n'
+        f"<Placemark><name>{escape(name)}</name><description>{escape(description)}</description>"
+        "<styleUrl>#path</styleUrl>\n"
+        "<LineString><extrude>0</extrude><tessellate>0</tessellate><altitudeMode>absolute</altitudeMode>\n"
+        f"<coordinates>{coords}</coordinates></LineString></Placemark>\n"
+        "</Document></kml>\n"
+    )
+
+
+def parse_formats(text: str) -> list[str]:
+    """``"plan,waypoints"`` -> ``["plan", "waypoints"]``; ``"all"`` or ``""`` -> all; ``"none"`` -> []."""
+    if text in ("all", ""):
+        return list(EXPORT_FORMATS)
+    if text == "none":
+        return []
+    out = []
+    for part in text.split(","):
+        part = part.strip().lower()
+        if part not in EXPORT_FORMATS:
+            raise AgriflyInputError(f"unknown export format {part!r}; choose from {', '.join(EXPORT_FORMATS)}, all or none")
+        if part not in out:
+            out.append(part)
+    return out
+
+
+def export_files(path: np.ndarray, agl: np.ndarray, geo: GeoReference, formats, *, cruise_speed: float,
+                 tolerance: float = 1.0, properties: dict | None = None, name: str = "agrifly path") -> dict[str, bytes]:
+    """The contents of the requested export files, by file name (nothing is written)."""
+    gp = GeoPath.of(path, agl, geo)
+    kept = thin(path, tolerance)
+    wp = gp.take(kept)
+    props = dict(properties or {})
+    props.setdefault("waypoint_tolerance_m", tolerance)
+    out = {}
+    for fmt in formats:
+        if fmt == "plan":
+            out[FILE_NAMES[fmt]] = qgc_plan(wp, cruise_speed, gp.take([0])).encode()
+        elif fmt == "waypoints":
+            out[FILE_NAMES[fmt]] = qgc_wpl(wp, gp.take([0])).encode()
+        elif fmt == "geojson":
+            out[FILE_NAMES[fmt]] = geojson(gp, props).encode()
+        elif fmt == "kml":
+            out[FILE_NAMES[fmt]] = kml(gp, name, json.dumps({k: v for k, v in props.items()
+                                                              if isinstance(v, (int, float, str, bool))})).encode()
+    return out

@@ -1,0 +1,92 @@
+"""Geographic reference: local metres (x east, y north) <-> WGS84 latitude/longitude.
+
+A :class:`GeoReference` places a local frame on Earth: its origin ``(0, 0)`` is at
+``(lat0, lon0)`` and the local datum ``z = 0`` at ``alt0`` metres above mean sea level.
+The mapping is the local tangent plane of the WGS84 ellipsoid at the origin
+(east = N cos(lat0) dlon, north = M dlat, with M and N the meridional and
+prime-vertical radii of curvature): within a few kilometres of the origin it agrees
+with a full ellipsoidal computation to better than 0.1 m.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import AgriflyInputError, require_finite
+
+WGS84_A = 6378137.0
+WGS84_F = 1.0 / 298.257223563
+WGS84_E2 = WGS84_F * (2.0 - WGS84_F)
+
+#: Where the preset Gaussian maps are placed unless ``--origin`` says otherwise:
+#: hill farmland near Kunming, Yunnan (25.0 N, 102.7 E), datum 1,900 m above sea level.
+DEFAULT_ORIGIN = (25.0, 102.7, 1900.0)
+
+
+def radii_of_curvature(lat_deg: float) -> tuple[float, float]:
+    """Meridional (M) and prime-vertical (N) radii of curvature (m) at a latitude."""
+    s = math.sin(math.radians(lat_deg))
+    w = math.sqrt(1.0 - WGS84_E2 * s * s)
+    return WGS84_A * (1.0 - WGS84_E2) / w**3, WGS84_A / w
+
+
+@dataclass(frozen=True)
+class GeoReference:
+    """Local frame origin ``(lat0, lon0)`` in degrees and datum altitude ``alt0`` (m AMSL)."""
+
+    lat0: float
+    lon0: float
+    alt0: float = 0.0
+
+    def __post_init__(self):
+        lat, lon, alt = (float(v) for v in require_finite("geographic origin", [self.lat0, self.lon0, self.alt0]))
+        if not -85.0 <= lat <= 85.0:
+            raise AgriflyInputError(f"origin latitude must lie in [-85, 85] degrees, got {lat:g}")
+        if not -180.0 <= lon <= 180.0:
+            raise AgriflyInputError(f"origin longitude must lie in [-180, 180] degrees, got {lon:g}")
+        object.__setattr__(self, "lat0", lat)
+        object.__setattr__(self, "lon0", lon)
+        object.__setattr__(self, "alt0", alt)
+
+    @property
+    def metres_per_degree(self) -> tuple[float, float]:
+        """(east metres per degree of longitude, north metres per degree of latitude) at the origin."""
+        m, n = radii_of_curvature(self.lat0)
+        return n * math.cos(math.radians(self.lat0)) * math.pi / 180.0, m * math.pi / 180.0
+
+    def to_geo(self, x, y) -> tuple[np.ndarray, np.ndarray]:
+        """Local metres -> (latitude, longitude) in degrees."""
+        ex, ny = self.metres_per_degree
+        return self.lat0 + np.asarray(y, dtype=float) / ny, self.lon0 + np.asarray(x, dtype=float) / ex
+
+    def from_geo(self, lat, lon) -> tuple[np.ndarray, np.ndarray]:
+        """(latitude, longitude) in degrees -> local metres (x east, y north)."""
+        lat = require_finite("latitude", lat)
+        lon = require_finite("longitude", lon)
+        if np.any(np.abs(lat) > 90) or np.any(np.abs(lon) > 180):
+            raise AgriflyInputError("latitude must lie in [-90, 90] and longitude in [-180, 180] degrees")
+        ex, ny = self.metres_per_degree
+        return (lon - self.lon0) * ex, (lat - self.lat0) * ny
+
+    def amsl(self, z) -> np.ndarray:
+        """Altitude above mean sea level (m) of local heights ``z``."""
+        return self.alt0 + np.asarray(z, dtype=float)
+
+
+def parse_lat_lon(text: str, what: str, with_height: bool) -> tuple[float, ...]:
+    """``"LAT,LON"`` or ``"LAT,LON,H"`` -> floats, with a clear error."""
+    parts = text.split(",")
+    n = 3 if with_height else 2
+    try:
+        values = tuple(float(p) for p in parts)
+    except ValueError:
+        values = ()
+    if len(values) != n:
+        form = "LAT,LON,AGL" if with_height else "LAT,LON[,ALT]"
+        if not with_height and len(values) == 3:
+            return values
+        raise AgriflyInputError(f"{what}: expected {form} in degrees (and metres), got {text!r}")
+    return values
