@@ -25,10 +25,11 @@ def test_plan_writes_its_files(tmp_path):
                                    "--allow-infeasible")
     assert code == 0, stderr
     assert "objective F =" in stdout and "wrote" in stdout
-    assert sorted(p.name for p in out.iterdir()) == ["coverage.png", "path.csv", "plan.png", "summary.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["coverage.png", "mission.plan", "mission.waypoints", "path.csv",
+                                                     "path.geojson", "path.kml", "plan.png", "summary.json"]
     with open(out / "path.csv") as fh:
         rows = list(csv.reader(fh))
-    assert rows[0] == ["x", "y", "z", "agl"]
+    assert rows[0] == ["x", "y", "z", "agl", "lat", "lon", "alt_amsl"]
     assert len(rows) == 101
     assert [float(v) for v in rows[1][:3]] == [0.0, 0.0, 10.0]
     assert [float(v) for v in rows[-1][:3]] == [200.0, 200.0, 30.0]

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import AgriflyInputError, require_finite, require_positive
-from .geo import GeoReference
+from .geo import GeoReference, ProjectedReference
 from .terrain import GridTerrain
 
 MAX_DEM_CELLS = 25_000_000
@@ -166,8 +166,8 @@ def _read_npz(name: str, cell, origin, ext: str):
             z = data[key]
     except AgriflyInputError:
         raise
-    except (ValueError, OSError, EOFError) as exc:
-        raise AgriflyInputError(f"{name!r} is not a readable NumPy file ({exc})") from None
+    except Exception as exc:  # numpy raises many types for corrupt files (ValueError, BadZipFile, EOFError ...)
+        raise AgriflyInputError(f"{name!r} is not a readable NumPy file ({type(exc).__name__})") from None
     if z.ndim != 2:
         raise AgriflyInputError(f"the heights in {name!r} must be a 2-D array, got shape {z.shape}")
     _check_size(name, *z.shape)
@@ -227,16 +227,12 @@ def _read_geotiff(name: str):
     return z, bad, (x0, y0), (cx, cy), geographic, (crs.to_string() if crs is not None else "")
 
 
-def _projected_reference(crs: str, x: float, y: float) -> GeoReference | None:
-    """Geographic reference of a projected grid's point (x, y), through pyproj if available."""
-    if not crs:
-        return None
+def _projected_reference(crs: str):
+    """Geographic reference of a projected grid through pyproj, or None without pyproj."""
     try:
-        from pyproj import Transformer
-    except ImportError:
+        return ProjectedReference(crs)
+    except AgriflyInputError:
         return None
-    lon, lat = Transformer.from_crs(crs, "EPSG:4326", always_xy=True).transform(x, y)
-    return GeoReference(lat, lon, 0.0)
 
 
 def load_dem(filename, *, cell=None, origin=None, window=None) -> DEM:
@@ -291,7 +287,7 @@ def load_dem(filename, *, cell=None, origin=None, window=None) -> DEM:
     if window is not None:
         terrain = crop(terrain, window)
     if geo is None and crs and not geographic:
-        geo = _projected_reference(crs, 0.0, 0.0)
+        geo = _projected_reference(crs)
     return DEM(terrain=terrain, geo=geo, source=name, filled_cells=filled, crs=crs)
 
 

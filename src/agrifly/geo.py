@@ -90,3 +90,44 @@ def parse_lat_lon(text: str, what: str, with_height: bool) -> tuple[float, ...]:
             return values
         raise AgriflyInputError(f"{what}: expected {form} in degrees (and metres), got {text!r}")
     return values
+
+
+class ProjectedReference:
+    """Geographic reference of a grid in a projected CRS (metres), through pyproj.
+
+    The local frame is the CRS's own easting/northing; heights are metres above mean
+    sea level (``alt0 = 0``).  Same interface as :class:`GeoReference`.
+    """
+
+    alt0 = 0.0
+
+    def __init__(self, crs: str):
+        try:
+            from pyproj import Transformer
+        except ImportError:  # pragma: no cover - depends on the environment
+            raise AgriflyInputError("geographic output for a projected DEM needs pyproj: pip install 'agrifly[geo]'") from None
+        self.crs = crs
+        self._to_geo = Transformer.from_crs(crs, "EPSG:4326", always_xy=True)
+        self._from_geo = Transformer.from_crs("EPSG:4326", crs, always_xy=True)
+
+    def to_geo(self, x, y) -> tuple[np.ndarray, np.ndarray]:
+        lon, lat = self._to_geo.transform(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        return np.asarray(lat), np.asarray(lon)
+
+    def from_geo(self, lat, lon) -> tuple[np.ndarray, np.ndarray]:
+        lat = require_finite("latitude", lat)
+        lon = require_finite("longitude", lon)
+        if np.any(np.abs(lat) > 90) or np.any(np.abs(lon) > 180):
+            raise AgriflyInputError("latitude must lie in [-90, 90] and longitude in [-180, 180] degrees")
+        x, y = self._from_geo.transform(lon, lat)
+        return np.asarray(x), np.asarray(y)
+
+    def amsl(self, z) -> np.ndarray:
+        return np.asarray(z, dtype=float)
+
+    @property
+    def lat0(self) -> float:
+        return float("nan")
+
+    def __repr__(self) -> str:
+        return f"ProjectedReference({self.crs!r})"

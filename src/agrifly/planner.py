@@ -74,6 +74,13 @@ class PlanResult:
         """Geometric 3D length of the sampled path (m); equal to F1."""
         return float(self.terms["F1"])
 
+    def _geo_summary(self) -> dict | None:
+        if self.geo is None:
+            return None
+        if isinstance(self.geo, GeoReference):
+            return {"lat0": self.geo.lat0, "lon0": self.geo.lon0, "alt0_m": self.geo.alt0}
+        return {"crs": getattr(self.geo, "crs", "")}
+
     def summary(self) -> dict:
         """JSON-ready summary (the content of ``summary.json``)."""
         enc = self.problem.encoding
@@ -114,7 +121,7 @@ class PlanResult:
             },
             "best_vector": self.result.x.tolist(),
             "irrigation": self.irrigation,
-            "geo": None if self.geo is None else {"lat0": self.geo.lat0, "lon0": self.geo.lon0, "alt0_m": self.geo.alt0},
+            "geo": self._geo_summary(),
         }
 
 

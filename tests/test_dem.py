@@ -1,0 +1,141 @@
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+from agrifly import AgriflyInputError
+from agrifly.dem import NodataWarning, crop, load_dem
+from agrifly.geo import GeoReference
+
+# a 4 x 5 grid, row 0 = south, nodes 10 m apart, first node at (1000, 2000)
+Z = np.array([[100.0, 101, 102, 103, 104],
+              [110, 111, 112, 113, 114],
+              [120, 121, 122, 123, 124],
+              [130, 131, 132, 133, 134]])
+POINTS = (np.array([1000.0, 1025.0, 1040.0, 1013.0]), np.array([2000.0, 2015.0, 2030.0, 2022.5]))
+
+
+def expected(x, y):
+    return 100 + (x - 1000) / 10 + (y - 2000)  # the grid is a plane: 1 m per 10 m in x, 10 m per 10 m in y
+
+
+def write_asc(path, z=Z, nodata=None):
+    rows = "\n".join(" ".join(f"{v:g}" for v in row) for row in z[::-1])  # north first
+    extra = f"NODATA_value {nodata}\n" if nodata is not None else ""
+    path.write_text(f"ncols {z.shape[1]}\nnrows {z.shape[0]}\nxllcorner 995\nyllcorner 1995\ncellsize 10\n{extra}{rows}\n")
+    return path
+
+
+def write_tif(path, z=Z, crs="EPSG:32648", nodata=None):
+    import rasterio
+    from affine import Affine
+
+    transform = Affine(10, 0, 995, 0, -10, 2035)  # west edge 995, north edge 2035, 10 m pixels
+    with rasterio.open(path, "w", driver="GTiff", height=z.shape[0], width=z.shape[1], count=1, dtype="float64",
+                       crs=crs, transform=transform, nodata=nodata) as dst:
+        dst.write(z[::-1], 1)
+    return path
+
+
+def test_three_formats_give_the_same_heights(tmp_path):
+    np.savez(tmp_path / "d.npz", heights=Z, cell=10.0, origin=(1000.0, 2000.0))
+    np.save(tmp_path / "d.npy", Z)
+    dems = [
+        load_dem(write_asc(tmp_path / "d.asc")),
+        load_dem(write_tif(tmp_path / "d.tif")),
+        load_dem(tmp_path / "d.npz"),
+        load_dem(tmp_path / "d.npy", cell=10.0, origin=(1000.0, 2000.0)),
+    ]
+    for dem in dems:
+        assert dem.terrain.bounds.xmin == 1000 and dem.terrain.bounds.ymax == 2030
+        assert dem.terrain.height(*POINTS) == pytest.approx(expected(*POINTS))
+    assert dems[1].geo is not None  # projected CRS -> georeferenced through pyproj
+    assert dems[0].geo is None  # ESRI ASCII carries no CRS
+
+
+def test_geotiff_geo_reference_round_trip(tmp_path):
+    from pyproj import Transformer
+
+    dem = load_dem(write_tif(tmp_path / "d.tif"))
+    lon, lat = Transformer.from_crs("EPSG:32648", "EPSG:4326", always_xy=True).transform(1000.0, 2000.0)
+    la, lo = dem.geo.to_geo(1000.0, 2000.0)
+    assert la == pytest.approx(lat, abs=2e-7) and lo == pytest.approx(lon, abs=2e-7)
+
+
+def test_geographic_grid_is_converted_to_metres(tmp_path):
+    # 0.01 degree nodes around 45 N: north spacing = M(45) * pi/180 * 0.01
+    z = np.arange(25.0).reshape(5, 5)
+    np.savez(tmp_path / "geo.npz", heights=z, cell=0.01, origin=(7.0, 44.98), crs="geographic")
+    dem = load_dem(tmp_path / "geo.npz")
+    assert dem.geo.lat0 == pytest.approx(45.0) and dem.geo.lon0 == pytest.approx(7.02)
+    cx, cy = dem.terrain.cells
+    assert cy == pytest.approx(1111.33, abs=0.05)  # 1 degree of latitude at 45 N is 111,132 m
+    assert cx == pytest.approx(788.47, abs=0.05)  # 1 degree of longitude at 45 N is 78,847 m
+    assert dem.terrain.bounds.xmin == pytest.approx(-2 * cx) and dem.terrain.bounds.ymax == pytest.approx(2 * cy)
+    # a known distance: the grid centre to the node 0.01 degree north
+    x, y = dem.geo.from_geo(45.01, 7.02)
+    assert math.hypot(x, y) == pytest.approx(1111.3, abs=0.5)
+
+
+def test_geo_reference_metres_per_degree():
+    g = GeoReference(0.0, 0.0)
+    ex, ny = g.metres_per_degree
+    assert ny == pytest.approx(110574.3, abs=1.0) and ex == pytest.approx(111319.5, abs=1.0)
+    lat, lon = g.to_geo(1000.0, -500.0)
+    assert g.from_geo(lat, lon) == pytest.approx((1000.0, -500.0))
+
+
+def test_nodata_few_filled_many_refused(tmp_path):
+    big = np.add.outer(np.arange(20.0), np.arange(20.0))
+    holed = big.copy()
+    holed[5, 5] = -9999
+    with pytest.warns(NodataWarning, match="filled 1 nodata cell"):
+        dem = load_dem(write_asc(tmp_path / "few.asc", holed, nodata=-9999))
+    assert dem.filled_cells == 1
+    assert dem.terrain.heights[5, 5] == pytest.approx(big[5, 5])  # mean of the neighbours of a plane
+    many = big.copy()
+    many[:3, :3] = np.nan
+    np.savez(tmp_path / "many.npz", heights=many, cell=1.0, origin=(0.0, 0.0))
+    with pytest.raises(AgriflyInputError, match="9 nodata cells .* at most 1%"):
+        load_dem(tmp_path / "many.npz")
+
+
+def test_window(tmp_path):
+    dem = load_dem(write_asc(tmp_path / "d.asc"), window=(1010, 2010, 1030, 2030))
+    b = dem.terrain.bounds
+    assert (b.xmin, b.xmax, b.ymin, b.ymax) == (1010, 1030, 2010, 2030)
+    assert dem.terrain.height(1025.0, 2015.0) == pytest.approx(expected(1025.0, 2015.0))
+    with pytest.raises(AgriflyInputError, match="not inside the DEM"):
+        crop(dem.terrain, (0, 0, 10, 10))
+
+
+@pytest.mark.parametrize(
+    "name, content, fragment",
+    [
+        ("x.dem", b"1 2 3", "unknown DEM extension '.dem'"),
+        ("bad.asc", b"ncols 3\nnrows 2\ncellsize 1\nxllcorner 0\nyllcorner 0\n1 2 3\n4 5\n", "declares 2 x 3 = 6 values but holds 5"),
+        ("bad2.asc", b"ncols 3\nnrows 2\n1 2 3\n", "lacks the header field"),
+        ("bad3.asc", b"\x00\x01\x02garbage", "binary"),
+        ("huge.asc", b"ncols 100000\nnrows 100000\ncellsize 1\nxllcorner 0\nyllcorner 0\n1\n", "the limit is"),
+        ("bad.tif", b"not a tiff at all", "not a readable GeoTIFF"),
+        ("bad.npz", b"PK\x03\x04garbage", "not a readable NumPy file"),
+        ("bad.npy", b"\x93NUMPY garbage", "not a readable NumPy file"),
+    ],
+)
+def test_corrupt_files_refused(tmp_path, name, content, fragment):
+    f = tmp_path / name
+    f.write_bytes(content)
+    with pytest.raises(AgriflyInputError, match=fragment):
+        load_dem(f)
+
+
+def test_missing_file_and_missing_cell(tmp_path):
+    with pytest.raises(AgriflyInputError, match="does not exist"):
+        load_dem(tmp_path / "none.tif")
+    np.save(tmp_path / "bare.npy", Z)
+    with pytest.raises(AgriflyInputError, match="does not say its cell size and origin"):
+        load_dem(tmp_path / "bare.npy")
+    np.savez(tmp_path / "nokey.npz", other=Z)
+    with pytest.raises(AgriflyInputError, match="has no 'heights' array"):
+        load_dem(tmp_path / "nokey.npz")

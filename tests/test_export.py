@@ -1,0 +1,174 @@
+import json
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+from agrifly import plan
+from agrifly.cli import main
+from agrifly.export import max_deviation, thin
+from agrifly.geo import GeoReference
+
+
+@pytest.fixture(scope="module")
+def planned(tmp_path_factory):
+    out = tmp_path_factory.mktemp("plan")
+    assert main(["plan", "--pop", "20", "--iters", "10", "--no-figure", "--allow-infeasible", "--out", str(out),
+                 "--origin", "46.5,7.5,600"]) == 0
+    header, *rows = (out / "path.csv").read_text().splitlines()
+    table = np.array([[float(v) for v in r.split(",")] for r in rows])
+    return out, header.split(","), table
+
+
+def test_thinning_stays_within_the_tolerance():
+    rng = np.random.default_rng(0)
+    path = np.cumsum(rng.normal(0, 1, (300, 3)), axis=0)
+    for tol in (0.2, 1.0, 5.0):
+        kept = thin(path, tol)
+        assert kept[0] == 0 and kept[-1] == 299
+        assert max_deviation(path, kept) <= tol
+    straight = np.linspace([0, 0, 0], [100, 50, 10], 50)
+    assert thin(straight, 0.01).tolist() == [0, 49]
+
+
+def test_path_csv_geographic_columns(planned):
+    out, header, table = planned
+    assert header == ["x", "y", "z", "agl", "lat", "lon", "alt_amsl"]
+    geo = GeoReference(46.5, 7.5, 600)
+    lat, lon = geo.to_geo(table[:, 0], table[:, 1])
+    assert table[:, 4] == pytest.approx(lat, abs=2e-8) and table[:, 5] == pytest.approx(lon, abs=2e-8)  # x, y in mm
+    assert table[:, 6] == pytest.approx(table[:, 2] + 600, abs=1e-3)
+
+
+def test_waypoints_read_by_pymavlink(planned):
+    from pymavlink import mavwp
+
+    out, _, table = planned
+    loader = mavwp.MAVWPLoader()
+    n = loader.load(str(out / "mission.waypoints"))
+    lines = (out / "mission.waypoints").read_text().splitlines()
+    assert lines[0] == "QGC WPL 110"
+    assert all(len(line.split("\t")) == 12 for line in lines[1:])
+    home = loader.wp(0)
+    assert (home.x, home.y) == pytest.approx((table[0, 4], table[0, 5]), abs=1e-7)
+    assert home.z == pytest.approx(table[0, 6] - table[0, 3], abs=1e-3)  # home at ground level
+    wps = [loader.wp(i) for i in range(1, n)]
+    assert all(w.command == 16 and w.frame == 0 for w in wps)
+    assert (wps[0].x, wps[0].y, wps[0].z) == pytest.approx(tuple(table[0, 4:7]), abs=1e-6)
+    assert (wps[-1].x, wps[-1].y, wps[-1].z) == pytest.approx(tuple(table[-1, 4:7]), abs=1e-6)
+    # every waypoint is a sample of the path
+    samples = {(round(a, 6), round(b, 6)) for a, b in table[:, 4:6]}
+    assert all((round(w.x, 6), round(w.y, 6)) in samples for w in wps)
+
+
+def test_qgc_plan_fields(planned):
+    out, _, table = planned
+    plan_ = json.loads((out / "mission.plan").read_text())
+    assert plan_["fileType"] == "Plan" and plan_["version"] == 1 and isinstance(plan_["groundStation"], str)
+    m = plan_["mission"]
+    assert m["version"] == 2 and isinstance(m["firmwareType"], int) and m["vehicleType"] == 1
+    assert m["cruiseSpeed"] == 15.0 and isinstance(m["hoverSpeed"], (int, float))
+    home = m["plannedHomePosition"]
+    assert len(home) == 3 and home[:2] == pytest.approx(list(table[0, 4:6]), abs=1e-7)
+    assert plan_["geoFence"]["polygons"] == [] and plan_["geoFence"]["circles"] == []
+    assert plan_["rallyPoints"]["points"] == []
+    for k, item in enumerate(m["items"]):
+        assert item["type"] == "SimpleItem" and item["command"] == 16 and isinstance(item["frame"], int)
+        assert len(item["params"]) == 7 and item["autoContinue"] is True and item["doJumpId"] == k + 1
+        assert {"AltitudeMode", "Altitude", "AMSLAltAboveTerrain"} <= set(item)
+        assert item["params"][6] == item["AMSLAltAboveTerrain"]
+    first, last = m["items"][0], m["items"][-1]
+    assert first["params"][4:7] == pytest.approx(list(table[0, 4:7]), abs=1e-6)
+    assert last["params"][4:7] == pytest.approx(list(table[-1, 4:7]), abs=1e-6)
+    assert first["Altitude"] == pytest.approx(table[0, 3], abs=1e-3)
+
+
+def test_geojson_and_kml_hold_the_path(planned):
+    out, _, table = planned
+    fc = json.loads((out / "path.geojson").read_text())
+    feature = fc["features"][0]
+    assert feature["geometry"]["type"] == "LineString"
+    coords = np.array(feature["geometry"]["coordinates"])
+    assert coords.shape == (len(table), 3)
+    assert coords[:, 0] == pytest.approx(table[:, 5], abs=1e-7) and coords[:, 1] == pytest.approx(table[:, 4], abs=1e-7)
+    assert coords[:, 2] == pytest.approx(table[:, 6], abs=1e-3)
+    assert feature["properties"]["algorithm"] == "mdbo"
+    ns = {"k": "http://www.opengis.net/kml/2.2"}
+    root = ET.parse(out / "path.kml").getroot()
+    text = root.find(".//k:LineString/k:coordinates", ns).text.split()
+    kml = np.array([[float(v) for v in c.split(",")] for c in text])
+    assert kml == pytest.approx(coords, abs=1e-6)
+    assert root.find(".//k:altitudeMode", ns).text == "absolute"
+
+
+def test_export_command_and_formats(tmp_path, capsys, planned):
+    src, _, _ = planned
+    out = tmp_path / "x"
+    assert main(["export", str(src / "path.csv"), "--origin", "46.5,7.5,600", "--export", "waypoints,kml",
+                 "--waypoint-tolerance", "0.5", "--out", str(out)]) == 0
+    assert sorted(p.name for p in out.iterdir()) == ["mission.waypoints", "path.kml"]
+    assert "within" in capsys.readouterr().out
+    assert main(["export", str(src / "path.csv"), "--export", "gpx", "--out", str(tmp_path / "y")]) == 2
+    assert "unknown export format 'gpx'" in capsys.readouterr().err
+    assert not (tmp_path / "y").exists()
+
+
+def test_plan_on_a_dem_with_geographic_endpoints(tmp_path, capsys):
+    import rasterio
+    from affine import Affine
+
+    # a 400 m x 400 m valley in UTM 32N (Switzerland), 10 m cells
+    xs = np.arange(41) * 10.0
+    z = 500 + 0.002 * (xs[None, :] - 200) ** 2 + 0 * xs[:, None]
+    with rasterio.open(tmp_path / "v.tif", "w", driver="GTiff", height=41, width=41, count=1, dtype="float64",
+                       crs="EPSG:32632", transform=Affine(10, 0, 400000 - 5, 0, -10, 5200000 + 405)) as dst:
+        dst.write(z, 1)
+    from agrifly.dem import load_dem
+
+    dem = load_dem(tmp_path / "v.tif")
+    lat_s, lon_s = dem.geo.to_geo(400050.0, 5200050.0)
+    lat_e, lon_e = dem.geo.to_geo(400350.0, 5200350.0)
+    out = tmp_path / "p"
+    code = main(["plan", "--dem", str(tmp_path / "v.tif"), "--start-geo", f"{lat_s},{lon_s},15",
+                 "--end-geo", f"{lat_e},{lon_e},20", "--pop", "20", "--iters", "20", "--no-figure",
+                 "--allow-infeasible", "--out", str(out)])
+    assert code == 0, capsys.readouterr().err
+    s = json.loads((out / "summary.json").read_text())
+    assert s["start"][:2] == pytest.approx([400050.0, 5200050.0], abs=0.2)
+    assert s["start"][2] == pytest.approx(500 + 0.002 * (400050 - 400000 - 200) ** 2 + 15, abs=0.2)
+    assert (out / "mission.plan").exists()
+
+
+@pytest.mark.parametrize(
+    "args, fragment",
+    [
+        (["--dem", "/nonexistent.tif", "--start", "0,0,10", "--end", "5,5,10"], "does not exist"),
+        (["--dem", "__ASC__", "--start-geo", "46,7,10", "--end", "1020,2020,150"], "needs a georeferenced terrain"),
+        (["--dem", "__ASC__", "--start", "1005,2005,150", "--end", "1030,2025,150"], "mission exports need a georeferenced DEM"),
+        (["--dem", "__ASC__"], "give --start"),
+        (["--dem", "__ASC__", "--window", "0,0,10,10", "--start", "0,0,1", "--end", "5,5,1"], "not inside the DEM"),
+        (["--dem", "__ASC__", "--map", "map1"], "not both"),
+        (["--origin", "95,7"], "latitude must lie in"),
+        (["--start-geo", "1,2"], "expected LAT,LON,AGL"),
+    ],
+)
+def test_bad_geo_invocations(tmp_path, capsys, args, fragment):
+    from test_dem import write_asc
+
+    asc = write_asc(tmp_path / "d.asc")
+    args = [str(asc) if a == "__ASC__" else a for a in args]
+    out = tmp_path / "never"
+    assert main(["plan", *args, "--pop", "4", "--iters", "1", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and fragment in err[0], err
+    assert not out.exists()
+
+
+def test_plan_on_an_asc_dem_without_exports(tmp_path):
+    from test_dem import write_asc
+
+    asc = write_asc(tmp_path / "d.asc")
+    out = tmp_path / "ok"
+    assert main(["plan", "--dem", str(asc), "--start", "1005,2005,140", "--end", "1035,2025,150", "--export", "none",
+                 "--pop", "6", "--iters", "2", "--no-figure", "--allow-infeasible", "--out", str(out)]) == 0
+    assert (out / "path.csv").read_text().splitlines()[0] == "x,y,z,agl"
