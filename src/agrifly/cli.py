@@ -177,6 +177,16 @@ def build_parser() -> argparse.ArgumentParser:
     x.add_argument("--export", default="all", metavar="FORMATS", help="plan,waypoints,geojson,kml or all (default)")
     x.add_argument("--waypoint-tolerance", type=float, default=1.0, metavar="M", help="thinning tolerance (default 1 m)")
 
+    r = sub.add_parser("reproduce", help="re-run the paper's tables and figures, with statistics, into DIR")
+    r.add_argument("--out", default="agrifly-reproduce", metavar="DIR", help="output directory (default agrifly-reproduce)")
+    r.add_argument("--runs", type=int, default=None, help="runs per configuration (default 30; 3 with --quick)")
+    r.add_argument("--only", default=None, metavar="NAMES",
+                   help="comma list of table3,table5,table7,table8,weights,constraints,terrain (default all)")
+    r.add_argument("--jobs", type=int, default=None, help="local worker processes (default: the machine's cores)")
+    r.add_argument("--executor", default="local", choices=["local", "dask"], help="local process pool or Dask")
+    r.add_argument("--scheduler", default=None, metavar="ADDRESS", help="a running Dask scheduler (default: a local cluster)")
+    r.add_argument("--quick", action="store_true", help="few runs and a small budget (for tests)")
+
     sub.add_parser("algorithms", help="list the registered optimisers")
     sub.add_parser("maps", help="list the preset maps")
     return parser
@@ -315,6 +325,19 @@ def _cmd_export(args) -> int:
     return 0
 
 
+def _cmd_reproduce(args) -> int:
+    from .experiments import reproduce
+
+    res = reproduce(args.out, runs=args.runs, only=args.only, jobs=args.jobs, executor=args.executor,
+                    scheduler=args.scheduler, quick=args.quick)
+    for s in res["sections"]:
+        verdicts = [b for b in s.blocks if b[0] == "verdict"]
+        print(f"{s.name:<12} {s.runs_total:>5} runs ({s.runs_computed} computed) {s.seconds:6.1f} s"
+              + "".join(f"\n    {v[2].upper()}: {v[1]}" for v in verdicts))
+    print(f"{res['computed']} runs computed in {res['seconds']:.1f} s; wrote {args.out}/report.md and report.html")
+    return 0
+
+
 def _cmd_algorithms(args) -> int:
     from .optimizers import get_algorithm
 
@@ -365,7 +388,7 @@ def main(argv=None) -> int:
         if args.command is None:
             parser.print_help()
             return EXIT_USAGE
-        handler = {"plan": _cmd_plan, "bench": _cmd_bench, "evaluate": _cmd_evaluate, "export": _cmd_export,
+        handler = {"plan": _cmd_plan, "bench": _cmd_bench, "evaluate": _cmd_evaluate, "export": _cmd_export, "reproduce": _cmd_reproduce,
                    "algorithms": _cmd_algorithms, "maps": _cmd_maps}[args.command]
         return handler(args)
     except AgriflyInputError as exc:
