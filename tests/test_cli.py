@@ -98,13 +98,36 @@ BAD = [
     (["plan", "--start", "1,2"], "expected three numbers X,Y,Z"),
     (["plan", "--pop", "ten"], "invalid int value: 'ten'"),
     (["frobnicate"], "invalid choice: 'frobnicate'"),
+    (["plan", "--end", "100,100,30"], "end (100, 100, 30) is under the terrain (ground at 60.06 m there)"),
+    (["plan", "--start", "0,0,4.9"], "start (0, 0, 4.9) is only 4.90 m above the terrain; the aircraft needs at least 5 m"),
+    (["plan", "--start", "0,0,10", "--end", "0,0,30"], "start and end must differ horizontally"),
+    (["plan", "--airspeed", "nan"], "airspeed_mps must be finite, got nan"),
+    (["plan", "--airspeed", "-3"], "airspeed_mps must be > 0, got -3"),
+    (["plan", "--max-bank", "95"], "max_bank_deg must lie in (0, 90) degrees, got 95"),
+    (["plan", "--spray-band", "30,8"], "spray_agl_max_m (8) must exceed spray_agl_min_m (30)"),
+    (["plan", "--spray-band", "8"], "--spray-band: expected 2 comma-separated numbers"),
+    (["plan", "--swath", "0"], "swath_m must be > 0, got 0"),
+    (["plan", "--weights", "0,0,0,0"], "at least one weight must be > 0"),
+    (["plan", "--weights", "inf,0,0,1"], "w1 must be a finite number, got inf"),
+    (["plan", "--start", "nan,0,10"], "start must be finite"),
+    (["plan", "--seed", "-1"], "seed must be >= 0, got -1"),
+    (["plan", "--export", "gpx"], "unknown export format 'gpx'"),
+    (["plan", "--dem", "/no/such.tif", "--start", "0,0,1", "--end", "1,1,1"], "DEM file '/no/such.tif' does not exist"),
+    (["plan", "--dem", "x.xyz", "--start", "0,0,1", "--end", "1,1,1"], "does not exist"),
+    (["plan", "--window", "0,0,10,10"], "--window, --dem-origin and --dem-cell apply to --dem only"),
+    (["plan", "--origin", "0,200"], "origin longitude must lie in [-180, 180] degrees, got 200"),
+    (["evaluate", "/no/path.csv"], "path file '/no/path.csv' does not exist"),
+    (["export", "/no/path.csv"], "path file '/no/path.csv' does not exist"),
+    (["bench", "--function", "F0"], "unknown function 'F0'"),
+    (["reproduce", "--only", "fig99"], "unknown experiment 'fig99'"),
+    (["plan", "--pop", "1", "--json"], "pop (population size) must be >= 2, got 1"),
 ]
 
 
 @pytest.mark.parametrize("args, fragment", BAD)
 def test_bad_invocations_one_line_exit_2_no_output_dir(tmp_path, args, fragment):
     out = tmp_path / "never"
-    code, stdout, stderr = run_cli(*args, "--out", str(out)) if args[0] == "plan" else run_cli(*args)
+    code, stdout, stderr = run_cli(*args, "--out", str(out)) if args[0] in ("plan", "export", "reproduce") else run_cli(*args)
     assert code == 2
     lines = stderr.strip().splitlines()
     assert len(lines) == 1, stderr

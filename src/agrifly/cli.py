@@ -138,6 +138,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     p.add_argument("--weights", default="0.3,0.3,0.65,1.0", metavar="W1,W2,W3,W4",
                    help="weights of F1..F4 (default 0.3,0.3,0.65,1.0)")
+    p.add_argument("--airspeed", type=float, default=15.0, metavar="M/S", help="cruise airspeed (default 15 m/s)")
+    p.add_argument("--max-bank", type=float, default=35.0, metavar="DEG", help="largest bank angle (default 35 deg)")
+    p.add_argument("--max-climb", type=float, default=15.0, metavar="DEG", help="largest climb angle (default 15 deg)")
+    p.add_argument("--max-dive", type=float, default=15.0, metavar="DEG", help="largest dive angle (default 15 deg)")
+    p.add_argument("--min-clearance", type=float, default=5.0, metavar="M", help="safety height above ground (default 5 m)")
+    p.add_argument("--spray-band", default="8,30", metavar="MIN,MAX", help="spraying height band above ground (default 8,30 m)")
+    p.add_argument("--swath", type=float, default=20.0, metavar="M", help="spray swath width (default 20 m)")
     p.add_argument("--no-kinematic-penalty", action="store_true",
                    help="do not penalise turn radius and climb/dive limits (Fig. 3 'without')")
     p.add_argument("--out", default="agrifly-out", metavar="DIR", help="output directory (default agrifly-out)")
@@ -227,9 +234,16 @@ def _cmd_plan(args) -> int:
     exports = parse_formats(args.export)
     if exports and geo is None:
         raise AgriflyInputError("mission exports need a georeferenced DEM; this one has no CRS (use --export none)")
+    from .aircraft import FixedWing
+
+    band = _numbers(args.spray_band, 2, "--spray-band")
+    aircraft = FixedWing(airspeed_mps=args.airspeed, max_bank_deg=args.max_bank, max_climb_deg=args.max_climb,
+                         max_dive_deg=args.max_dive, min_clearance_m=args.min_clearance, spray_agl_min_m=band[0],
+                         spray_agl_max_m=band[1], swath_m=args.swath)
     result = plan(
         terrain, start, end, algorithm=args.algorithm, pop=args.pop, iters=args.iters,
         seed=args.seed, weights=args.weights, kinematic_penalty=not args.no_kinematic_penalty, geo=geo,
+        aircraft=aircraft,
     )
     written = write_plan_outputs(result, args.out, figure=not args.no_figure, exports=exports,
                                  waypoint_tolerance_m=args.waypoint_tolerance)

@@ -152,12 +152,35 @@ def _read_asc(name: str):
     return z, bad, (x0, y0), (cx, cy), False
 
 
+def _safe_npy_header(fh, name: str) -> None:
+    """Refuse an .npy stream whose header declares a non-numeric or oversized array (before reading it)."""
+    version = np.lib.format.read_magic(fh)
+    if version == (1, 0):
+        shape, _, dtype = np.lib.format.read_array_header_1_0(fh)
+    else:
+        shape, _, dtype = np.lib.format.read_array_header_2_0(fh)
+    if dtype.hasobject:
+        raise AgriflyInputError(f"{name!r} holds Python objects, not numbers")
+    if int(np.prod(shape, dtype=np.float64)) > 4 * MAX_DEM_CELLS:
+        raise AgriflyInputError(f"{name!r} declares an array of shape {shape}; the limit is {MAX_DEM_CELLS} cells")
+
+
 def _read_npz(name: str, cell, origin, ext: str):
+    import zipfile
+
     try:
         if ext == ".npy":
+            with open(name, "rb") as fh:
+                _safe_npy_header(fh, name)
             z = np.load(name, allow_pickle=False, mmap_mode="r")
             data = {}
         else:
+            with zipfile.ZipFile(name) as zf:  # check every member's declared size first (no zip bombs)
+                for info in zf.infolist():
+                    if info.file_size > 8 * 4 * MAX_DEM_CELLS:
+                        raise AgriflyInputError(f"{name!r} holds a member of {info.file_size} bytes; too large")
+                    with zf.open(info) as fh:
+                        _safe_npy_header(fh, name)
             with np.load(name, allow_pickle=False) as f:
                 data = {k: f[k] for k in f.files}
             key = next((k for k in ("heights", "z", "elevation", "dem") if k in data), None)
@@ -166,7 +189,7 @@ def _read_npz(name: str, cell, origin, ext: str):
             z = data[key]
     except AgriflyInputError:
         raise
-    except Exception as exc:  # numpy raises many types for corrupt files (ValueError, BadZipFile, EOFError ...)
+    except Exception as exc:  # numpy and zipfile raise many types for corrupt files
         raise AgriflyInputError(f"{name!r} is not a readable NumPy file ({type(exc).__name__})") from None
     if z.ndim != 2:
         raise AgriflyInputError(f"the heights in {name!r} must be a 2-D array, got shape {z.shape}")
@@ -184,9 +207,16 @@ def _read_npz(name: str, cell, origin, ext: str):
     bad = ~np.isfinite(z)
     if "nodata" in data:
         bad |= z == float(data["nodata"])
-    cells = np.atleast_1d(np.asarray(cell, dtype=float))
-    cx, cy = (float(cells[0]), float(cells[-1]))
-    ox, oy = (float(v) for v in require_finite("grid origin", np.asarray(origin, dtype=float).reshape(-1)[:2]))
+    try:
+        cells = np.atleast_1d(np.asarray(cell, dtype=float)).reshape(-1)
+        org = np.asarray(origin, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise AgriflyInputError(f"the cell size and origin of {name!r} must be numbers") from None
+    if cells.size not in (1, 2) or org.size != 2:
+        raise AgriflyInputError(f"{name!r}: cell must be one or two numbers and origin two, got {cells.size} and {org.size}")
+    cx = require_positive("cell size", cells[0])
+    cy = require_positive("cell size", cells[-1])
+    ox, oy = (float(v) for v in require_finite("grid origin", org))
     return z, bad, (ox, oy), (cx, cy), geographic
 
 

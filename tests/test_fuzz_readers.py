@@ -1,0 +1,135 @@
+"""Malformed input files give a clear error, never a crash, a hang or a memory blow-up."""
+
+import io
+import struct
+import zipfile
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from agrifly import AgriflyInputError
+from agrifly.dem import load_dem
+from agrifly.pathfile import read_path_csv
+
+FUZZ = settings(max_examples=40, deadline=None)
+
+
+def _only_clear_errors(fn):
+    try:
+        fn()
+    except AgriflyInputError as exc:
+        assert str(exc) and "\n" not in str(exc)
+
+
+@FUZZ
+@given(st.binary(max_size=2000), st.sampled_from([".asc", ".npz", ".npy", ".tif"]))
+def test_garbage_dem_files(tmp_path_factory, data, ext):
+    f = tmp_path_factory.mktemp("fz") / f"g{ext}"
+    f.write_bytes(data)
+    _only_clear_errors(lambda: load_dem(f, cell=1.0, origin=(0.0, 0.0)))
+
+
+@FUZZ
+@given(st.binary(max_size=2000))
+def test_garbage_csv_files(tmp_path_factory, data):
+    f = tmp_path_factory.mktemp("fz") / "g.csv"
+    f.write_bytes(data)
+    _only_clear_errors(lambda: read_path_csv(f))
+
+
+@FUZZ
+@given(st.text(alphabet="xyz,0123456789.-e\n naN", max_size=300))
+def test_csv_like_text(tmp_path_factory, text):
+    f = tmp_path_factory.mktemp("fz") / "t.csv"
+    f.write_text(text)
+    _only_clear_errors(lambda: read_path_csv(f))
+
+
+def _asc(tmp_path, header, body):
+    f = tmp_path / "a.asc"
+    f.write_text(header + body)
+    return f
+
+
+@pytest.mark.parametrize("header, body, fragment", [
+    ("ncols 3\nnrows 3\nxllcorner 0\nyllcorner 0\ncellsize 1\n", "1 2 3\n4 5 6\n7 8", "holds 8"),  # truncated
+    ("ncols 3\nnrows 3\nxllcorner 0\nyllcorner 0\ncellsize 1\n", "1 2 3\n4 x 6\n7 8 9", "not a number"),
+    ("ncols three\nnrows 3\nxllcorner 0\nyllcorner 0\ncellsize 1\n", "1", "malformed header"),
+    ("ncols 3\nnrows 3\nxllcorner 0\nyllcorner 0\ncellsize -1\n", "1 2 3 4 5 6 7 8 9", "cellsize must be > 0"),
+    ("ncols 200000\nnrows 200000\nxllcorner 0\nyllcorner 0\ncellsize 1\n", "1", "the limit is"),
+    ("ncols 1\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1\n", "1", "at least 2 x 2"),
+    ("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n", "-9999 -9999\n-9999 1", "nodata cells"),
+])
+def test_malformed_asc(tmp_path, header, body, fragment):
+    with pytest.raises(AgriflyInputError, match=fragment):
+        load_dem(_asc(tmp_path, header, body))
+
+
+def _npy_bytes(shape, dtype="<f8", payload=b""):
+    header = {"descr": dtype, "fortran_order": False, "shape": shape}
+    text = repr(header).encode("latin1")
+    pad = 64 - (10 + len(text) + 1) % 64
+    text = text + b" " * pad + b"\n"
+    return b"\x93NUMPY\x01\x00" + struct.pack("<H", len(text)) + text + payload
+
+
+def test_npy_declaring_a_huge_array_is_refused_without_allocating(tmp_path):
+    f = tmp_path / "huge.npy"
+    f.write_bytes(_npy_bytes((100000, 100000)))
+    with pytest.raises(AgriflyInputError, match="the limit is"):
+        load_dem(f, cell=1.0, origin=(0, 0))
+
+
+def test_npz_declaring_a_huge_array_is_refused_without_allocating(tmp_path):
+    f = tmp_path / "huge.npz"
+    with zipfile.ZipFile(f, "w") as zf:
+        zf.writestr("heights.npy", _npy_bytes((200000, 200000)))
+    with pytest.raises(AgriflyInputError, match="the limit is"):
+        load_dem(f)
+
+
+@pytest.mark.parametrize("arrays, fragment", [
+    ({"heights": np.array(["a", "b", "c", "d"]).reshape(2, 2), "cell": 1.0, "origin": [0, 0]}, "not numbers"),
+    ({"heights": np.zeros((2, 2)), "cell": 0.0, "origin": [0, 0]}, "cell size must be > 0"),
+    ({"heights": np.zeros((2, 2)), "cell": 1.0, "origin": [0, 0, 0]}, "origin two"),
+    ({"heights": np.zeros(5), "cell": 1.0, "origin": [0, 0]}, "2-D"),
+    ({"heights": np.full((3, 3), np.inf), "cell": 1.0, "origin": [0, 0]}, "nodata cells"),
+])
+def test_npz_with_wrong_types(tmp_path, arrays, fragment):
+    f = tmp_path / "w.npz"
+    np.savez(f, **arrays)
+    with pytest.raises(AgriflyInputError, match=fragment):
+        load_dem(f)
+
+
+def test_npy_of_python_objects_is_refused(tmp_path):
+    f = tmp_path / "obj.npy"
+    np.save(f, np.array([[1, None], [2, 3]], dtype=object), allow_pickle=True)
+    with pytest.raises(AgriflyInputError, match="Python objects"):
+        load_dem(f, cell=1.0, origin=(0, 0))
+
+
+def test_truncated_geotiff(tmp_path):
+    import rasterio
+    from affine import Affine
+
+    f = tmp_path / "t.tif"
+    with rasterio.open(f, "w", driver="GTiff", height=50, width=50, count=1, dtype="float64",
+                       transform=Affine(1, 0, 0, 0, -1, 50)) as dst:
+        dst.write(np.ones((50, 50)), 1)
+    data = f.read_bytes()
+    f.write_bytes(data[: len(data) // 3])
+    with pytest.raises(AgriflyInputError, match="GeoTIFF"):
+        load_dem(f)
+
+
+def test_csv_with_a_huge_line_count_limit(tmp_path, monkeypatch):
+    import agrifly.pathfile as pf
+
+    monkeypatch.setattr(pf, "MAX_PATH_SAMPLES", 10)
+    f = tmp_path / "long.csv"
+    f.write_text("x,y,z\n" + "1,2,3\n" * 20)
+    with pytest.raises(AgriflyInputError, match="more than 10 samples"):
+        read_path_csv(f)
