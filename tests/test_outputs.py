@@ -1,0 +1,68 @@
+"""Nothing half-written: outputs appear whole or not at all."""
+
+import os
+
+import pytest
+
+import agrifly.outputs as outputs
+from agrifly import AgriflyInputError, plan
+from agrifly.outputs import atomic_write_bytes, write_plan_outputs
+
+
+@pytest.fixture(scope="module")
+def result():
+    return plan("map1", pop=6, iters=2, seed=0)
+
+
+def test_atomic_write_leaves_old_content_when_interrupted(tmp_path, monkeypatch):
+    target = tmp_path / "f.txt"
+    target.write_text("old")
+
+    def interrupted(fd, *a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(outputs.os, "fsync", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        atomic_write_bytes(target, b"new content")
+    assert target.read_text() == "old"
+    assert os.listdir(tmp_path) == ["f.txt"]  # no temporary file left
+
+
+def test_failed_plan_output_leaves_no_new_directory(tmp_path, monkeypatch, result):
+    calls = []
+    real = outputs.atomic_write_bytes
+
+    def fail_second(path, data):
+        calls.append(path)
+        if len(calls) == 2:
+            raise OSError(28, "No space left on device")
+        real(path, data)
+
+    monkeypatch.setattr(outputs, "atomic_write_bytes", fail_second)
+    out = tmp_path / "new"
+    with pytest.raises(AgriflyInputError, match="No space left on device"):
+        write_plan_outputs(result, out, figure=False)
+    assert not out.exists()
+
+
+def test_existing_directory_keeps_whole_files(tmp_path, monkeypatch, result):
+    out = tmp_path / "old"
+    write_plan_outputs(result, out, figure=False)
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    real = outputs.atomic_write_bytes
+    calls = []
+
+    def fail_second(path, data):
+        calls.append(path)
+        if len(calls) == 2:
+            raise OSError(5, "Input/output error")
+        real(path, data)
+
+    monkeypatch.setattr(outputs, "atomic_write_bytes", fail_second)
+    other = plan("map1", pop=6, iters=2, seed=1)
+    with pytest.raises(AgriflyInputError, match="Input/output error"):
+        write_plan_outputs(other, out, figure=False)
+    assert sorted(p.name for p in out.iterdir()) == ["path.csv", "summary.json"]  # no temporary files
+    # path.csv is the complete new file, summary.json the complete old one: never a truncated file
+    assert (out / "path.csv").read_text() == outputs.path_csv(other.path, other.agl, other.geo)
+    assert (out / "summary.json").read_bytes() == before["summary.json"]
