@@ -64,6 +64,7 @@ def main() -> None:
     ap.add_argument("--pop", type=int, default=30)
     ap.add_argument("--iters", type=int, default=500)
     ap.add_argument("--out", default=str(ROOT / "docs" / "peers-vs-mealpy.md"))
+    ap.add_argument("--json", default=None, help="also write the rows as JSON to this file")
     args = ap.parse_args()
 
     theirs = {
@@ -122,6 +123,12 @@ def main() -> None:
                      f"{tm / ts:.0f}x | {tm / tb:.0f}x |")
     Path(args.out).write_text("\n".join(lines) + "\n")
     print(f"wrote {args.out}")
+    if args.json:
+        import json
+
+        keys = ("function", "algorithm", "ours_median", "mealpy_median", "p", "ours_single_s", "ours_batched_s", "mealpy_s")
+        Path(args.json).write_text(json.dumps([dict(zip(keys, map(lambda v: v if isinstance(v, str) else float(v), r)))
+                                               for r in rows], indent=1))
 
 
 if __name__ == "__main__":

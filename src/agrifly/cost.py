@@ -31,7 +31,10 @@ def _length(seg: Segments) -> np.ndarray:
 
 def altitude_fluctuation(path) -> np.ndarray:
     """F2, Eq. 3: ``sum_i |z_i - mean(z)|`` over the samples (m)."""
-    z = np.asarray(path, dtype=float)[..., 2]
+    return _fluctuation(np.asarray(path, dtype=float)[..., 2])
+
+
+def _fluctuation(z: np.ndarray) -> np.ndarray:
     return np.sum(np.abs(z - np.mean(z, axis=-1, keepdims=True)), axis=-1)
 
 
@@ -172,20 +175,21 @@ class PathProblem:
 
     def evaluate(self, X) -> np.ndarray:
         """Cost of each decision vector: ``(..., D) -> (...)``."""
-        return self.cost_of_paths(self.encoding.decode(X))
+        return self._cost(*self.encoding.decode_components(X))
 
     __call__ = evaluate
 
     def terms_of_paths(self, paths) -> dict[str, np.ndarray]:
         """F1..F4 of sampled paths ``(..., M, 3)``, each shaped ``(...)``."""
+        paths = np.asarray(paths, dtype=float)
         seg = Segments.of(paths)
-        return self._terms(paths, seg, seg.climb_angles())
+        return self._terms(paths[..., 2], seg, seg.climb_angles())
 
     @staticmethod
-    def _terms(paths, seg: Segments, gamma: np.ndarray) -> dict[str, np.ndarray]:
+    def _terms(z, seg: Segments, gamma: np.ndarray) -> dict[str, np.ndarray]:
         return {
             "F1": _length(seg),
-            "F2": altitude_fluctuation(paths),
+            "F2": _fluctuation(z),
             "F3": _turning(seg),
             "F4": _pitch(gamma),
         }
@@ -202,9 +206,8 @@ class PathProblem:
         paths = np.asarray(paths, dtype=float)
         return self._objective(self.terms_of_paths(paths), paths.shape[:-2])
 
-    def _violation(self, paths, seg: Segments, gamma: np.ndarray) -> np.ndarray:
+    def _violation(self, x, y, z, seg: Segments, gamma: np.ndarray) -> np.ndarray:
         terrain = self.encoding.terrain
-        x, y, z = paths[..., 0], paths[..., 1], paths[..., 2]
         agl = z - height_clamped(terrain, x, y)
         v = np.sum(np.maximum(self.aircraft.min_clearance_m - agl, 0.0), axis=-1)
         v = v + np.sum(terrain.bounds.distance_outside(x, y), axis=-1)
@@ -219,13 +222,16 @@ class PathProblem:
         """Total constraint violation of each path (>= 0; 0 means feasible): ``(...)``."""
         paths = np.asarray(paths, dtype=float)
         seg = Segments.of(paths)
-        return self._violation(paths, seg, seg.climb_angles())
+        return self._violation(paths[..., 0], paths[..., 1], paths[..., 2], seg, seg.climb_angles())
 
     def cost_of_paths(self, paths) -> np.ndarray:
         """Objective plus penalty of sampled paths ``(..., M, 3) -> (...)``."""
         paths = np.asarray(paths, dtype=float)
-        seg = Segments.of(paths)
+        return self._cost(paths[..., 0], paths[..., 1], paths[..., 2])
+
+    def _cost(self, x, y, z) -> np.ndarray:
+        seg = Segments.of_components(x, y, z)
         gamma = seg.climb_angles()
-        f = self._objective(self._terms(paths, seg, gamma), paths.shape[:-2])
-        v = self._violation(paths, seg, gamma)
+        f = self._objective(self._terms(z, seg, gamma), x.shape[:-1])
+        v = self._violation(x, y, z, seg, gamma)
         return f + np.where(v > 0, self.penalty.constant + self.penalty.per_unit * v, 0.0)

@@ -10,6 +10,7 @@ never over a length-3 axis.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -37,7 +38,11 @@ class Segments:
     @classmethod
     def of(cls, path) -> "Segments":
         path = np.asarray(path, dtype=float)
-        x, y, z = path[..., 0], path[..., 1], path[..., 2]
+        return cls.of_components(path[..., 0], path[..., 1], path[..., 2])
+
+    @classmethod
+    def of_components(cls, x, y, z) -> "Segments":
+        """From sample coordinates ``x, y, z`` each shaped ``(..., M)``."""
         dx = x[..., 1:] - x[..., :-1]
         dy = y[..., 1:] - y[..., :-1]
         dz = z[..., 1:] - z[..., :-1]
@@ -45,8 +50,9 @@ class Segments:
         length = np.sqrt(dx * dx + dy * dy + dz * dz)
         return cls(dx, dy, dz, horizontal, length)
 
+    @cached_property
     def _dot_cross(self) -> tuple[np.ndarray, np.ndarray]:
-        """``u.v`` and ``|u x v|`` of consecutive segments u, v: each ``(..., M-2)``."""
+        """``u.v`` and ``|u x v|`` of consecutive segments u, v: each ``(..., M-2)`` (computed once)."""
         ax, ay, az = self.dx[..., :-1], self.dy[..., :-1], self.dz[..., :-1]
         bx, by, bz = self.dx[..., 1:], self.dy[..., 1:], self.dz[..., 1:]
         dot = ax * bx + ay * by + az * bz
@@ -60,7 +66,7 @@ class Segments:
 
         A zero-length segment counts as no turn (cosine 1).
         """
-        dot, _ = self._dot_cross()
+        dot, _ = self._dot_cross
         denom = self.length[..., :-1] * self.length[..., 1:]
         cos = np.divide(dot, denom, out=np.ones_like(dot), where=denom > 0)
         return np.clip(cos, -1.0, 1.0)
@@ -74,7 +80,7 @@ class Segments:
         ``R = min(L1, L2) / (2 tan(a/2))``.  Straight vertices give ``inf``, a reversal
         0.  For densely sampled smooth curves this tends to the radius of curvature.
         """
-        dot, cross = self._dot_cross()
+        dot, cross = self._dot_cross
         lu, lv = self.length[..., :-1], self.length[..., 1:]
         denom = lu * lv + dot
         # tan(a/2) = |u x v| / (|u||v| + u.v): accurate for small angles, inf for a reversal

@@ -102,7 +102,7 @@ def swath_along(path: np.ndarray, terrain: Terrain, settings: IrrigationSettings
 
 def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = None,
                         settings: IrrigationSettings | None = None, polygon=None, mask=None,
-                        return_grids: bool = False):
+                        return_grids: bool = False, with_deposition: bool = True):
     """The ``irrigation`` report of one sampled path.
 
     Parameters
@@ -118,6 +118,9 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
         Target crop area (see :func:`target_mask`); default the whole map.
     return_grids : bool
         Also return ``(grid, counts, dose, target)`` for plotting.
+    with_deposition : bool
+        Compute the deposition figures (the costlier part); without them the report
+        has no ``deposition`` entry and ``dose`` is None.
 
     Returns
     -------
@@ -136,19 +139,16 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
     target = target_mask(grid, polygon, mask)
     swath = swath_along(path, terrain, settings, aircraft)
     counts = coverage_counts(path, grid, swath, settings.counting)
-    dose = deposition(path, grid, swath, settings.flow_lpm, aircraft.airspeed_mps, settings.profile)
     width = settings.swath_m if settings.swath_m is not None else aircraft.swath_m
-    nominal = settings.flow_lpm / 60.0 / aircraft.airspeed_mps / width * 1e4
     report = indicators(counts, target, settings.c_ideal)
-    report.update(
-        counting=settings.counting,
-        swath_m=width,
-        swath_model=settings.swath_model,
-        cell_m=settings.cell_m,
-        c_ideal=settings.c_ideal,
-        deposition={"profile": settings.profile, "flow_lpm": settings.flow_lpm, "nominal_lpha": nominal,
-                    **deposition_stats(dose, target, nominal, settings.underdose_fraction)},
-    )
+    report.update(counting=settings.counting, swath_m=width, swath_model=settings.swath_model,
+                  cell_m=settings.cell_m, c_ideal=settings.c_ideal)
+    dose = None
+    if with_deposition:
+        dose = deposition(path, grid, swath, settings.flow_lpm, aircraft.airspeed_mps, settings.profile)
+        nominal = settings.flow_lpm / 60.0 / aircraft.airspeed_mps / width * 1e4
+        report["deposition"] = {"profile": settings.profile, "flow_lpm": settings.flow_lpm, "nominal_lpha": nominal,
+                                **deposition_stats(dose, target, nominal, settings.underdose_fraction)}
     if return_grids:
         return report, (grid, counts, dose, target)
     return report

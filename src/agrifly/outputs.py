@@ -130,7 +130,7 @@ def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = Tru
 
         contents["plan.png"] = plan_figure_png(result)
         report, (grid, counts, _, _) = evaluate_irrigation(result.path, result.terrain, result.problem.aircraft,
-                                                            return_grids=True)
+                                                            return_grids=True, with_deposition=False)
         title = f"{result.map_name or 'terrain'} - {result.result.algorithm}, seed {result.result.seed}"
         contents["coverage.png"] = figure_png(coverage_figure(result.terrain, result.path, counts, grid, report, title))
     return write_files(out_dir, contents)

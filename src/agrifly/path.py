@@ -220,6 +220,23 @@ class PathEncoding:
         last = np.broadcast_to(self.end, lead + (1, 3))
         return np.concatenate([first, inner, last], axis=-2)
 
+    def decode_components(self, X) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Like :meth:`decode`, as three arrays ``x, y, z`` each shaped ``(..., n_samples)``."""
+        offsets, heights = self._split(X)
+        nodes = self.nodes(X)
+        zeros = np.zeros(offsets.shape[:-1] + (1,))
+        offset_knots = np.concatenate([zeros, offsets, zeros], axis=-1)
+        cross = apply_basis(self.basis, offset_knots)  # (..., M)
+        alt = apply_basis(self.basis, nodes[..., 2])  # (..., M)
+        s = self.sample_stations
+        delta = self.end[:2] - self.start[:2]
+        x = self.start[0] + s * delta[0] + cross * self.normal[0]
+        y = self.start[1] + s * delta[1] + cross * self.normal[1]
+        for arr, k in ((x, 0), (y, 1), (alt, 2)):  # exact end points
+            arr[..., 0] = self.start[k]
+            arr[..., -1] = self.end[k]
+        return x, y, alt
+
     def decode(self, X) -> np.ndarray:
         """Sampled path of each decision vector.
 
@@ -232,17 +249,4 @@ class PathEncoding:
         ndarray, shape (..., n_samples, 3)
             Samples ``(x, y, z)`` in metres; sample 0 is ``start``, the last is ``end``.
         """
-        offsets, heights = self._split(X)
-        nodes = self.nodes(X)
-        zeros = np.zeros(offsets.shape[:-1] + (1,))
-        offset_knots = np.concatenate([zeros, offsets, zeros], axis=-1)
-        cross = apply_basis(self.basis, offset_knots)  # (..., M)
-        alt = apply_basis(self.basis, nodes[..., 2])  # (..., M)
-        s = self.sample_stations
-        delta = self.end[:2] - self.start[:2]
-        x = self.start[0] + s * delta[0] + cross * self.normal[0]
-        y = self.start[1] + s * delta[1] + cross * self.normal[1]
-        path = np.stack([x, y, alt], axis=-1)
-        path[..., 0, :] = self.start
-        path[..., -1, :] = self.end
-        return path
+        return np.stack(self.decode_components(X), axis=-1)

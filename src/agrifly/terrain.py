@@ -45,6 +45,8 @@ class Bounds:
         """Horizontal distance (m) from each point to the rectangle; 0 inside."""
         x = np.asarray(x, dtype=float)
         y = np.asarray(y, dtype=float)
+        if x.size and x.min() >= self.xmin and x.max() <= self.xmax and y.min() >= self.ymin and y.max() <= self.ymax:
+            return np.zeros(np.broadcast_shapes(x.shape, y.shape))  # the common case: all inside
         dx = np.maximum(self.xmin - x, 0.0) + np.maximum(x - self.xmax, 0.0)
         dy = np.maximum(self.ymin - y, 0.0) + np.maximum(y - self.ymax, 0.0)
         return np.hypot(dx, dy)

@@ -100,7 +100,8 @@ def execute(config: RunConfig, seeds: list[int]) -> list[dict]:
             from ..irrigation import IrrigationSettings, evaluate_irrigation
 
             for mode in ("passes", "samples"):
-                rep = evaluate_irrigation(plan.path, plan.terrain, problem.aircraft, IrrigationSettings(counting=mode))
+                rep = evaluate_irrigation(plan.path, plan.terrain, problem.aircraft, IrrigationSettings(counting=mode),
+                                          with_deposition=False)
                 rec[f"irrigation_{mode}"] = {k: rep[k] for k in ("coverage_rate", "overlap_ratio", "uniformity")}
         records.append(rec)
     return records
