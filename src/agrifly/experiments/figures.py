@@ -112,7 +112,7 @@ def constraints_figure(runs: dict, configs, seed: int, out: Path) -> str:
     terrain = get_map("map1")
     X, Y, Z = terrain_grid(terrain, 101)
     fig, axes = plt.subplots(1, 2, figsize=(13, 5))
-    for cfg, label, color in zip(configs, ("(a) without constraints", "(b) with constraints"), ("tab:orange", "tab:blue")):
+    for cfg, label, color in zip(configs, ("(a) without constraints", "(b) with constraints"), ("darkorange", "black")):
         rec = runs[cfg][seed]
         p = decode_path(cfg, rec["x"])
         axes[0].plot(p[:, 0], p[:, 1], color=color, lw=1.6, label=label)
