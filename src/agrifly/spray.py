@@ -47,6 +47,9 @@ from .errors import AgriflyInputError, require_finite, require_positive
 from .terrain import Bounds
 
 COUNTING_MODES = ("passes", "samples")
+#: Up to this many paths per thread, ``passes`` scans a square window around each segment
+#: (few numpy calls); above it, only the cells near each segment's rectangle (few cells).
+SMALL_BATCH = 8
 PROFILES = ("gaussian", "trapezoid")
 SWATH_MODELS = ("fixed", "cone")
 
@@ -137,6 +140,59 @@ def _window(radius_cells: float, extent_cells: float) -> tuple[np.ndarray, np.nd
     return ox.ravel(), oy.ravel()
 
 
+def _rectangle_candidates(a, d, r, ext, nx, ny):
+    """Cells whose centres may lie in the segment's rectangle extended by ``ext`` past its end.
+
+    For each path the cells are enumerated line by line along the grid axis closest to
+    the segment's normal (rows for a mostly east-west segment, columns otherwise); on
+    each line the extended rectangle cuts an interval of at most ``sqrt(2) (L + ext)``,
+    so only a few cells per line are candidates.  Returns ``(ix, iy, valid)`` shaped
+    ``(P, K)``; intervals are padded by 1e-3 cell so that the exact test decides every
+    borderline cell.
+    """
+    P = a.shape[0]
+    length = np.hypot(d[:, 0], d[:, 1])
+    safe = np.where(length > 0, length, 1.0)
+    u = d / safe[:, None]
+    rows = np.abs(u[:, 0]) >= np.abs(u[:, 1])  # lines are rows (constant y)
+    A = np.where(rows, 1, 0)  # index of the line axis
+    B = 1 - A
+    ar = np.arange(P)
+    aA, aB = a[ar, A], a[ar, B]
+    uA, uB = u[ar, A], u[ar, B]
+    nA, nB = (np.where(rows, u[:, 0], -u[:, 1]), np.where(rows, -u[:, 1], u[:, 0]))  # n = (-u_y, u_x) in (A, B)
+    S = length + ext
+    corners = aA[:, None] + np.stack([0 * S, S, 0 * S, S], 1) * uA[:, None] + np.stack([-r, -r, r, r], 1) * nA[:, None]
+    pad = 1e-3
+    j0 = np.ceil(corners.min(1) - 0.5 - pad).astype(np.intp)
+    j1 = np.floor(corners.max(1) - 0.5 + pad).astype(np.intp)
+    n_lines = int(np.max(j1 - j0 + 1, initial=1))
+    lines = j0[:, None] + np.arange(n_lines)  # (P, n_lines)
+    cA = lines + 0.5 - aA[:, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s_lo = (0.0 - cA * uA[:, None]) / uB[:, None]
+        s_hi = (S[:, None] - cA * uA[:, None]) / uB[:, None]
+        q_lo = (-r[:, None] - cA * nA[:, None]) / nB[:, None]
+        q_hi = (r[:, None] - cA * nA[:, None]) / nB[:, None]
+    big = 1e9
+    s_lo, s_hi = np.minimum(s_lo, s_hi), np.maximum(s_lo, s_hi)
+    flat_q = np.abs(nB)[:, None] < 1e-12
+    q_lo, q_hi = np.where(flat_q, -big, np.minimum(q_lo, q_hi)), np.where(flat_q, big, np.maximum(q_lo, q_hi))
+    b_lo = np.maximum(s_lo, q_lo) + aB[:, None]
+    b_hi = np.minimum(s_hi, q_hi) + aB[:, None]
+    i0 = np.ceil(b_lo - 0.5 - pad).astype(np.intp)
+    i1 = np.floor(b_hi - 0.5 + pad).astype(np.intp)
+    ok_line = (lines <= j1[:, None]) & (i1 >= i0)
+    width = int(np.max(np.where(ok_line, i1 - i0 + 1, 0), initial=1))
+    width = max(width, 1)
+    cols = i0[:, :, None] + np.arange(width)  # (P, n_lines, width)
+    valid = ok_line[:, :, None] & (cols <= i1[:, :, None])
+    line_idx = np.broadcast_to(lines[:, :, None], cols.shape)
+    ix = np.where(rows[:, None, None], cols, line_idx).reshape(P, -1)
+    iy = np.where(rows[:, None, None], line_idx, cols).reshape(P, -1)
+    return ix, iy, valid.reshape(P, -1)
+
+
 def _segment_pass(counts, last, xy, j, r, ox, oy, nx, ny, next_d, kind, dose_scale=None, profile=None):
     """Process segment j of every path (in place): ``passes`` counts or deposition.
 
@@ -152,16 +208,28 @@ def _segment_pass(counts, last, xy, j, r, ox, oy, nx, ny, next_d, kind, dose_sca
     safe = np.where(length > 0, length, 1.0)
     ux = (d[:, 0] / safe).astype(np.float32)[:, None]
     uy = (d[:, 1] / safe).astype(np.float32)[:, None]
-    lo = np.floor(np.minimum(a, a + d) - r[:, None]).astype(np.intp)  # window corner (P, 2)
-    ix = lo[:, 0:1] + ox
-    iy = lo[:, 1:2] + oy
+    if ox is not None:  # a square window of fixed offsets: fewest operations, for few paths
+        lo = np.floor(np.minimum(a, a + d) - r[:, None]).astype(np.intp)  # window corner (P, 2)
+        ix = lo[:, 0:1] + ox
+        iy = lo[:, 1:2] + oy
+        valid = True
+    else:  # candidates line by line: fewest cells, for large batches
+        if next_d is None:
+            ext = np.zeros(P)
+        else:  # the outer-turn wedge reaches r sin(turn angle) past the end (r beyond 90 degrees)
+            nl = np.hypot(next_d[:, 0], next_d[:, 1])
+            with np.errstate(divide="ignore", invalid="ignore"):
+                cos_a = (d[:, 0] * next_d[:, 0] + d[:, 1] * next_d[:, 1]) / (safe * np.where(nl > 0, nl, 1.0))
+            sin_a = np.sqrt(np.clip(1.0 - cos_a * cos_a, 0.0, 1.0))
+            ext = np.where(cos_a <= 0, r, r * sin_a) + 1e-3
+        ix, iy, valid = _rectangle_candidates(a, d, r, ext, nx, ny)
     cx = (ix + 0.5 - a[:, 0:1]).astype(np.float32)
     cy = (iy + 0.5 - a[:, 1:2]).astype(np.float32)
     s = cx * ux + cy * uy  # along-track (grid units)
     q = cy * ux - cx * uy  # cross-track
     L = length.astype(np.float32)[:, None]
     rc = r.astype(np.float32)[:, None]
-    inside = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny) & (L > 0)
+    inside = valid & (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny) & (L > 0)
     if kind == "dose":
         # along-track slice [0, L) of this segment; the profile of the cross-track distance
         ok = inside & (s >= 0.0) & (s < L)
@@ -259,9 +327,10 @@ def coverage_counts(paths, grid: CoverageGrid, swath_m, counting: str = "passes"
                 _sample_disc(counts[sl], sub, i, wsub[:, i] / 2, ox, oy, grid.nx, grid.ny)
             return
         seg = np.diff(sub, axis=1)
-        extent = float(np.max(np.abs(seg), initial=0.0))
         r_seg = 0.25 * (wsub[:, 1:] + wsub[:, :-1])  # half the mean swath of the two samples
-        ox, oy = _window(float(np.max(r_seg, initial=0.0)), extent)
+        ox = oy = None  # large batches enumerate their candidate cells line by line
+        if sub.shape[0] <= SMALL_BATCH:
+            ox, oy = _window(float(np.max(r_seg, initial=0.0)), float(np.max(np.abs(seg), initial=0.0)))
         last = np.full((sub.shape[0], grid.ny, grid.nx), -2, dtype=np.int16 if M < 30000 else np.int32)
         for j in range(M - 1):
             _segment_pass(counts[sl], last, sub, j, r_seg[:, j], ox, oy, grid.nx, grid.ny,
