@@ -132,9 +132,21 @@ class GaussianHills:
         x = np.asarray(x, dtype=float)
         y = np.asarray(y, dtype=float)
         z = np.full(np.broadcast_shapes(x.shape, y.shape), self.base)
-        # one term per hill: N is small (< 20), the arrays are large
+        # one term per hill (N is small, the arrays large), in place to spare temporaries
+        a = np.empty_like(z)
+        b = np.empty_like(z)
         for xc, yc, h, xr, yr in self.peaks:
-            z = z + h * np.exp(-(((x - xc) / xr) ** 2) - ((y - yc) / yr) ** 2)
+            np.subtract(x, xc, out=a)
+            a /= xr
+            a *= a
+            np.subtract(y, yc, out=b)
+            b /= yr
+            b *= b
+            a += b
+            np.negative(a, out=a)
+            np.exp(a, out=a)
+            a *= h
+            z += a
         return z
 
 
@@ -229,7 +241,12 @@ def height_clamped(terrain: Terrain, x, y) -> np.ndarray:
     Used inside the objective, where a sampled spline may overshoot the map a little;
     the overshoot itself is penalised separately.
     """
-    xc, yc = terrain.bounds.clip(x, y)
+    b = terrain.bounds
+    x = np.asarray(x, dtype=float)
+    y = np.asarray(y, dtype=float)
+    if x.size and (x.min() < b.xmin or x.max() > b.xmax or y.min() < b.ymin or y.max() > b.ymax):
+        x, y = b.clip(x, y)
+    xc, yc = x, y
     unchecked = getattr(terrain, "height_unchecked", None)
     if unchecked is not None:
         return unchecked(xc, yc)
