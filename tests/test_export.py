@@ -172,3 +172,23 @@ def test_plan_on_an_asc_dem_without_exports(tmp_path):
     assert main(["plan", "--dem", str(asc), "--start", "1005,2005,140", "--end", "1035,2025,150", "--export", "none",
                  "--pop", "6", "--iters", "2", "--no-figure", "--allow-infeasible", "--out", str(out)]) == 0
     assert (out / "path.csv").read_text().splitlines()[0] == "x,y,z,agl"
+
+
+def test_evaluate_and_export_on_a_dem(tmp_path, capsys):
+    import rasterio
+    from affine import Affine
+
+    z = np.full((41, 41), 700.0)
+    with rasterio.open(tmp_path / "flat.tif", "w", driver="GTiff", height=41, width=41, count=1, dtype="float64",
+                       crs="EPSG:32632", transform=Affine(10, 0, 400000 - 5, 0, -10, 5200000 + 405)) as dst:
+        dst.write(z, 1)
+    csv = tmp_path / "p.csv"
+    csv.write_text("x,y,z\n400050,5200200,720\n400150,5200200,720\n")  # 100 m at 20 m AGL
+    assert main(["evaluate", str(csv), "--dem", str(tmp_path / "flat.tif"), "--json"]) == 0
+    report = json.loads(capsys.readouterr().out)
+    assert report["covered_cells"] == 100 * 20 and report["target_cells"] == 400 * 400
+    out = tmp_path / "x"
+    assert main(["export", str(csv), "--dem", str(tmp_path / "flat.tif"), "--out", str(out)]) == 0
+    plan_ = json.loads((out / "mission.plan").read_text())
+    assert [i["Altitude"] for i in plan_["mission"]["items"]] == [20.0, 20.0]
+    assert [i["AMSLAltAboveTerrain"] for i in plan_["mission"]["items"]] == [720.0, 720.0]
