@@ -17,7 +17,7 @@ from .maps import get_map
 from .optimizers import Result, Search, get_algorithm
 from .optimizers.base import Algorithm, Callback
 from .path import DEFAULT_NODES, DEFAULT_SAMPLES, PathEncoding
-from .terrain import Terrain
+from .terrain import Terrain, height_clamped
 
 DEFAULT_START = (0.0, 0.0, 10.0)
 DEFAULT_END = (200.0, 200.0, 30.0)
@@ -192,7 +192,7 @@ def finish(problem: PathProblem, result: Result, pop: int, iters: int, map_name:
     """Turn an optimiser :class:`Result` into a :class:`PlanResult`."""
     path = problem.encoding.decode(result.x)
     terrain = problem.encoding.terrain
-    agl = path[:, 2] - terrain.height(*problem.encoding.terrain.bounds.clip(path[:, 0], path[:, 1]))
+    agl = path[:, 2] - height_clamped(terrain, path[:, 0], path[:, 1])
     terms = {k: float(v) for k, v in problem.terms_of_paths(path).items()}
     return PlanResult(
         problem=problem,

@@ -13,6 +13,7 @@ other runs of the batch.
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass, field
 from typing import Callable, Protocol, Sequence
@@ -100,14 +101,21 @@ class Algorithm:
         """Objective evaluations one iteration spends (the initial population costs ``pop``)."""
         return pop
 
-    def initialize(self, search: "Search") -> dict:  # pragma: no cover - abstract
-        raise NotImplementedError
+    def initialize(self, search: "Search") -> dict:
+        """Default start: a uniform random population and its costs, ``{"x", "cost"}``."""
+        x = search.random_population()
+        return {"x": x, "cost": search.evaluate(x)}
 
     def iterate(self, search: "Search", state: dict) -> None:  # pragma: no cover - abstract
         raise NotImplementedError
 
     def __repr__(self) -> str:
         return f"<{type(self).__name__} {self.name!r}>"
+
+
+def round_half_up(value: float) -> int:
+    """MATLAB's ``round`` (halves away from zero for the non-negative counts used here)."""
+    return int(math.floor(value + 0.5))
 
 
 #: A callback receives the search after each iteration; returning True stops it.

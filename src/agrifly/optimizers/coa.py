@@ -48,10 +48,6 @@ class COA(Algorithm):
     def evaluations_per_iteration(self, pop: int) -> int:
         return pop + (pop - pop // 2) + pop
 
-    def initialize(self, search: Search) -> dict:
-        x = search.random_population()
-        return {"x": x, "cost": search.evaluate(x)}
-
     def iterate(self, search: Search, state: dict) -> None:
         pop, dim = search.pop, search.dim
         half = pop // 2

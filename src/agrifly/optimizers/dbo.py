@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .base import Algorithm, Search
+from .base import Algorithm, Search, round_half_up
 
 GOLDEN_TAU = (math.sqrt(5.0) - 1.0) / 2.0
 # golden section points on [a, b] = [-pi, pi] (Gold-SA; DESIGN.md item 5)
@@ -118,12 +118,9 @@ def role_counts(pop, roller_share, breeder_share, forager_share):
     With the reference shares (0.2, 0.2, 7/30) a population of 30 splits 6/6/7/11 and
     one of 50 splits 10/10/12/18.  There is always at least one roller.
     """
-    def half_up(v):
-        return int(math.floor(v + 0.5))
-
-    rollers = max(1, half_up(pop * roller_share))
-    breeders = min(half_up(pop * breeder_share), pop - rollers)
-    foragers = min(half_up(pop * forager_share), pop - rollers - breeders)
+    rollers = max(1, round_half_up(pop * roller_share))
+    breeders = min(round_half_up(pop * breeder_share), pop - rollers)
+    foragers = min(round_half_up(pop * forager_share), pop - rollers - breeders)
     return rollers, breeders, foragers, pop - rollers - breeders - foragers
 
 
@@ -303,10 +300,6 @@ class RandomSearch(Algorithm):
     """Pure random search: pop uniform points per iteration (a baseline)."""
 
     name: str = "random"
-
-    def initialize(self, search: Search) -> dict:
-        search.evaluate(search.random_population())
-        return {}
 
     def iterate(self, search: Search, state: dict) -> None:
         search.evaluate(search.random_population())

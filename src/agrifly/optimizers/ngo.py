@@ -45,10 +45,6 @@ class NGO(Algorithm):
     def evaluations_per_iteration(self, pop: int) -> int:
         return 2 * pop
 
-    def initialize(self, search: Search) -> dict:
-        x = search.random_population()
-        return {"x": x, "cost": search.evaluate(x)}
-
     def iterate(self, search: Search, state: dict) -> None:
         runs, pop, dim = search.runs, search.pop, search.dim
         ar = np.arange(runs)[:, None]

@@ -21,12 +21,11 @@ iteration costs ``pop + SD pop`` evaluations.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from .base import Algorithm, Search
+from .base import Algorithm, Search, round_half_up
 
 
 def producer_safe(position, rank, alpha, iters):
@@ -62,17 +61,13 @@ class SSA(Algorithm):
     sd: float = 0.2
 
     def evaluations_per_iteration(self, pop: int) -> int:
-        return pop + max(1, int(math.floor(self.sd * pop + 0.5)))
-
-    def initialize(self, search: Search) -> dict:
-        x = search.random_population()
-        return {"x": x, "cost": search.evaluate(x)}
+        return pop + max(1, round_half_up(self.sd * pop))
 
     def iterate(self, search: Search, state: dict) -> None:
         runs, pop, dim = search.runs, search.pop, search.dim
         ar = np.arange(runs)[:, None]
-        n_prod = max(1, int(math.floor(self.pd * pop + 0.5)))
-        n_scout = max(1, int(math.floor(self.sd * pop + 0.5)))
+        n_prod = max(1, round_half_up(self.pd * pop))
+        n_scout = max(1, round_half_up(self.sd * pop))
         order = np.argsort(state["cost"], axis=1, kind="stable")
         X = state["x"][ar, order]  # ranked positions (runs, pop, D), best first
         F = state["cost"][ar, order]

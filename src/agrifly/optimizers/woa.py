@@ -37,11 +37,6 @@ class WOA(Algorithm):
     name: str = "woa"
     b: float = 1.0
 
-    def initialize(self, search: Search) -> dict:
-        x = search.random_population()
-        search.evaluate(x)
-        return {"x": x}
-
     def iterate(self, search: Search, state: dict) -> None:
         x = state["x"]
         runs, pop = search.runs, search.pop
