@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 from scipy.interpolate import CubicSpline
 
-from agrifly import get_map, make_problem, plan
+from agrifly import make_problem, plan
 from agrifly.optimizers import Search, get_algorithm, run_batch
 
 ROOT = Path(__file__).resolve().parents[1]

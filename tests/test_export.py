@@ -4,7 +4,6 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
-from agrifly import plan
 from agrifly.cli import main
 from agrifly.export import max_deviation, thin
 from agrifly.geo import GeoReference

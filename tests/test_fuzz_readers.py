@@ -1,6 +1,5 @@
 """Malformed input files give a clear error, never a crash, a hang or a memory blow-up."""
 
-import io
 import struct
 import zipfile
 

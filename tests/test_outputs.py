@@ -28,17 +28,22 @@ def test_atomic_write_leaves_old_content_when_interrupted(tmp_path, monkeypatch)
     assert os.listdir(tmp_path) == ["f.txt"]  # no temporary file left
 
 
-def test_failed_plan_output_leaves_no_new_directory(tmp_path, monkeypatch, result):
+def fail_on_write(monkeypatch, n: int, error: OSError) -> None:
+    """Make the n-th atomic write of the outputs module fail with ``error``."""
     calls = []
     real = outputs.atomic_write_bytes
 
-    def fail_second(path, data):
+    def failing(path, data):
         calls.append(path)
-        if len(calls) == 2:
-            raise OSError(28, "No space left on device")
+        if len(calls) == n:
+            raise error
         real(path, data)
 
-    monkeypatch.setattr(outputs, "atomic_write_bytes", fail_second)
+    monkeypatch.setattr(outputs, "atomic_write_bytes", failing)
+
+
+def test_failed_plan_output_leaves_no_new_directory(tmp_path, monkeypatch, result):
+    fail_on_write(monkeypatch, 2, OSError(28, "No space left on device"))
     out = tmp_path / "new"
     with pytest.raises(AgriflyInputError, match="No space left on device"):
         write_plan_outputs(result, out, figure=False)
@@ -49,16 +54,7 @@ def test_existing_directory_keeps_whole_files(tmp_path, monkeypatch, result):
     out = tmp_path / "old"
     write_plan_outputs(result, out, figure=False)
     before = {p.name: p.read_bytes() for p in out.iterdir()}
-    real = outputs.atomic_write_bytes
-    calls = []
-
-    def fail_second(path, data):
-        calls.append(path)
-        if len(calls) == 2:
-            raise OSError(5, "Input/output error")
-        real(path, data)
-
-    monkeypatch.setattr(outputs, "atomic_write_bytes", fail_second)
+    fail_on_write(monkeypatch, 2, OSError(5, "Input/output error"))
     other = plan("map1", pop=6, iters=2, seed=1)
     with pytest.raises(AgriflyInputError, match="Input/output error"):
         write_plan_outputs(other, out, figure=False)

@@ -1,12 +1,9 @@
 """The reproduction harness: quick end to end, resume, repair, executors, statistics."""
 
-import json
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-from agrifly import AgriflyInputError
 from agrifly.cli import main
 from agrifly.experiments import reproduce
 from agrifly.experiments.configs import RunConfig, code_fingerprint, execute

@@ -225,7 +225,7 @@ class DBO(Algorithm):
     # -- one iteration --------------------------------------------------------------
     def iterate(self, search: Search, state: dict) -> None:
         t, T = search.t, search.iters
-        runs, pop, dim = search.runs, search.pop, search.dim
+        runs, dim = search.runs, search.dim
         ar = np.arange(runs)
         x, cost, pbest, pcost, prev = state["x"], state["cost"], state["pbest"], state["pcost"], state["prev"]
         n_roll, n_breed, n_forage, n_thief = state["roles"]
