@@ -248,7 +248,7 @@ class Search:
         costs = self._objective(X)
         if costs.shape != X.shape[:2]:
             raise ValueError(f"objective returned shape {costs.shape}, expected {X.shape[:2]}")
-        if np.isnan(costs).any():
+        if np.isnan(costs.min()):  # min propagates NaN: one reduction in the common case
             costs = np.where(np.isnan(costs), np.inf, costs)
         self.evaluations += X.shape[1]
         idx = costs.argmin(axis=1)

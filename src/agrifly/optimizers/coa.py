@@ -52,8 +52,10 @@ class COA(Algorithm):
         pop, dim = search.pop, search.dim
         half = pop // 2
         x, cost = state["x"], state["cost"]
-        intensity = search.integers(1, 3, pop)[..., None].astype(float)
-        u = search.uniform(4, pop, dim)  # r of phase 1, the fallen iguanas, r1 and r2 of phase 2
+        # one draw per iteration: r of phase 1, the fallen iguanas, r1 and r2 of phase 2, and I
+        draw = search.uniform(4 * pop * dim + pop)
+        u = draw[:, : 4 * pop * dim].reshape(search.runs, 4, pop, dim)
+        intensity = np.where(draw[:, 4 * pop * dim :] < 0.5, 1.0, 2.0)[..., None]  # I in {1, 2}
         r = u[:, 0]
         cand = np.empty_like(x)
         cand[:, :half] = climb(x[:, :half], search.best_x[:, None], r[:, :half], intensity[:, :half])

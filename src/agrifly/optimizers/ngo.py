@@ -49,11 +49,16 @@ class NGO(Algorithm):
         runs, pop, dim = search.runs, search.pop, search.dim
         ar = np.arange(runs)[:, None]
         x, cost = state["x"], state["cost"]
-        prey_index = (np.arange(pop) + search.integers(1, pop, pop)) % pop  # never itself
+        # one draw per iteration: r of phase 1 and of phase 2, the prey, and I
+        u = search.uniform(2 * pop * dim + 2 * pop)
+        r1 = u[:, : pop * dim].reshape(runs, pop, dim)
+        r2 = u[:, pop * dim : 2 * pop * dim].reshape(runs, pop, dim)
+        pick = u[:, 2 * pop * dim :].reshape(runs, 2, pop)
+        offset = np.minimum(1 + np.floor(pick[:, 0] * (pop - 1)).astype(np.intp), pop - 1)
+        prey_index = (np.arange(pop) + offset) % pop  # a random other member, never itself
+        intensity = np.where(pick[:, 1] < 0.5, 1.0, 2.0)[..., None]  # I in {1, 2}
         prey, prey_cost = x[ar, prey_index], cost[ar, prey_index]
-        intensity = search.integers(1, 3, pop)[..., None].astype(float)
-        u = search.uniform(2, pop, dim)  # r of phase 1 and of phase 2
-        cand = search.clip(prey_attack(x, cost[..., None], prey, prey_cost[..., None], u[:, 0], intensity))
+        cand = search.clip(prey_attack(x, cost[..., None], prey, prey_cost[..., None], r1, intensity))
         greedy(state, cand, search.evaluate(cand))
-        cand = search.clip(chase(state["x"], u[:, 1], search.t, search.iters, self.radius))
+        cand = search.clip(chase(state["x"], r2, search.t, search.iters, self.radius))
         greedy(state, cand, search.evaluate(cand))
