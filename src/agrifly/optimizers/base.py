@@ -80,10 +80,12 @@ class Result:
 
 
 class Algorithm:
-    """Base of every optimiser.  Subclasses implement :meth:`initialize` and :meth:`iterate`.
+    """Base of every optimiser.  Subclasses implement :meth:`iterate` and, when a
+    uniform random start is not what they need, :meth:`initialize`.
 
-    Both receive the :class:`Search` (bounds, random draws, evaluation) and the
-    algorithm's own state, a ``dict`` of arrays created by :meth:`initialize`.
+    Both receive the :class:`Search` (bounds, random draws, evaluation); ``iterate``
+    also receives the algorithm's own state, the ``dict`` of arrays that
+    ``initialize`` returned.  Algorithms hold only their (immutable) parameters.
     """
 
     #: Registered name; set by the instance.
