@@ -102,3 +102,20 @@ def test_reproduce_cli_and_bad_input(tmp_path, capsys):
                            (["--jobs", "0"], "jobs must be >= 1")):
         assert main(["reproduce", "--quick", *args, "--out", str(tmp_path / "bad")]) == 2
         assert fragment in capsys.readouterr().err
+
+
+def test_progress_bar_on_a_terminal_only():
+    import io
+
+    from agrifly.experiments.runner import Progress
+
+    out = io.StringIO()
+    bar = Progress(20, "table5", stream=out, enabled=True)
+    bar.advance(10)
+    bar.advance(10)
+    bar.close()
+    text = out.getvalue()
+    assert "\r" in text and "10/20 runs" in text and "20/20 runs" in text and "#" * 30 in text
+    quiet = io.StringIO()
+    Progress(20, "x", stream=quiet).advance(5)  # a StringIO is not a terminal: silent
+    assert quiet.getvalue() == ""
