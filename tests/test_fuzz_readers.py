@@ -1,5 +1,6 @@
 """Malformed input files give a clear error, never a crash, a hang or a memory blow-up."""
 
+import os
 import struct
 import zipfile
 
@@ -12,7 +13,9 @@ from agrifly import AgriflyInputError
 from agrifly.dem import load_dem
 from agrifly.pathfile import read_path_csv
 
-FUZZ = settings(max_examples=40, deadline=None)
+# deterministic examples in CI; AGRIFLY_HYPOTHESIS_EXAMPLES=N searches N fresh random examples instead
+_EXAMPLES = os.environ.get("AGRIFLY_HYPOTHESIS_EXAMPLES")
+FUZZ = settings(max_examples=int(_EXAMPLES or 40), deadline=None, derandomize=not _EXAMPLES)
 
 
 def _only_clear_errors(fn):

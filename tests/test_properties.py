@@ -1,6 +1,7 @@
 """Property-based tests (hypothesis): for any valid input, outputs are finite, shaped right,
 invariant where they must be, and deterministic."""
 
+import os
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -16,7 +17,9 @@ from agrifly.spray import CoverageGrid, coverage_counts, indicators
 coord = st.integers(-1_000_000, 1_000_000).map(lambda v: v / 1000.0)
 paths = arrays(np.float64, st.tuples(st.integers(3, 40), st.just(3)), elements=coord)
 FLAT = GaussianHills(np.zeros((0, 5)), Bounds(-2000, 2000, -2000, 2000), name="flat")
-SETTINGS = settings(max_examples=60, deadline=None)
+# deterministic examples in CI; AGRIFLY_HYPOTHESIS_EXAMPLES=N searches N fresh random examples instead
+_EXAMPLES = os.environ.get("AGRIFLY_HYPOTHESIS_EXAMPLES")
+SETTINGS = settings(max_examples=int(_EXAMPLES or 60), deadline=None, derandomize=not _EXAMPLES)
 
 
 @SETTINGS
