@@ -2,6 +2,7 @@
 invariant where they must be, and deterministic."""
 
 import os
+
 import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
