@@ -13,7 +13,6 @@ import sys
 import traceback
 import warnings
 
-import numpy as np
 
 from .errors import AgriflyInputError
 
@@ -92,13 +91,10 @@ def _endpoint(label, local, geo_text, terrain, geo, default):
     if geo_text is not None:
         if geo is None:
             raise AgriflyInputError(f"--{label}-geo needs a georeferenced terrain (this DEM has no CRS)")
-        lat, lon, agl = parse_lat_lon(geo_text, f"--{label}-geo", with_height=True)
-        x, y = geo.from_geo(lat, lon)
-        b = terrain.bounds
-        if not bool(b.contains(x, y)):
-            raise AgriflyInputError(f"--{label}-geo {lat:g},{lon:g} is outside the terrain "
-                                    f"(local x {float(x):.1f}, y {float(y):.1f} m)")
-        return (float(x), float(y), float(terrain.height(x, y)) + agl)
+        from .planner import endpoint_from_geo
+
+        return endpoint_from_geo(terrain, geo, *parse_lat_lon(geo_text, f"--{label}-geo", with_height=True),
+                                 label=f"--{label}-geo")
     if local is not None:
         return local
     if default is None:
@@ -310,10 +306,10 @@ def _cmd_evaluate(args) -> int:
 
 
 def _cmd_export(args) -> int:
-    from .export import export_files, max_deviation, parse_formats, thin
+    from .aircraft import FixedWing
+    from .export import export_files, max_deviation, parse_formats, path_agl, thin
     from .outputs import write_files
     from .pathfile import read_path_csv
-    from .terrain import height_clamped
 
     terrain, geo, name = _terrain(args)
     formats = parse_formats(args.export)
@@ -322,18 +318,12 @@ def _cmd_export(args) -> int:
     if geo is None:
         raise AgriflyInputError("exports need a georeferenced terrain; this DEM has no CRS")
     path = read_path_csv(args.path_csv)
-    inside = terrain.bounds.contains(path[:, 0], path[:, 1])
-    if not inside.all():
-        k = int(np.argmin(inside))
-        raise AgriflyInputError(f"sample {k + 1} of {args.path_csv!r} ({path[k, 0]:g}, {path[k, 1]:g}) is outside {name}")
-    agl = path[:, 2] - height_clamped(terrain, path[:, 0], path[:, 1])
-    from .aircraft import FixedWing
-
+    agl = path_agl(path, terrain, repr(str(args.path_csv)))
+    kept = thin(path, args.waypoint_tolerance)
     contents = export_files(path, agl, geo, formats, cruise_speed=FixedWing().airspeed_mps,
                             tolerance=args.waypoint_tolerance, properties={"source": str(args.path_csv), "map": name},
-                            name=f"agrifly path on {name}")
+                            name=f"agrifly path on {name}", kept=kept)
     written = write_files(args.out, contents)
-    kept = thin(path, args.waypoint_tolerance)
     print(f"{len(kept)} waypoints from {path.shape[0]} samples (within {max_deviation(path, kept):.2f} m of the path, "
           f"tolerance {args.waypoint_tolerance:g} m); wrote " + ", ".join(str(p) for p in written.values()))
     return 0

@@ -199,11 +199,26 @@ def parse_formats(text: str) -> list[str]:
     return out
 
 
+def path_agl(path: np.ndarray, terrain, label: str = "the path") -> np.ndarray:
+    """Height above ground (m) of every sample of a path that must lie on the terrain."""
+    from .terrain import height_clamped
+
+    inside = terrain.bounds.contains(path[:, 0], path[:, 1])
+    if not inside.all():
+        k = int(np.argmin(inside))
+        raise AgriflyInputError(f"sample {k + 1} of {label} ({path[k, 0]:g}, {path[k, 1]:g}) is outside the terrain")
+    return path[:, 2] - height_clamped(terrain, path[:, 0], path[:, 1])
+
+
 def export_files(path: np.ndarray, agl: np.ndarray, geo: GeoReference, formats, *, cruise_speed: float,
-                 tolerance: float = 1.0, properties: dict | None = None, name: str = "agrifly path") -> dict[str, bytes]:
-    """The contents of the requested export files, by file name (nothing is written)."""
+                 tolerance: float = 1.0, properties: dict | None = None, name: str = "agrifly path",
+                 kept: np.ndarray | None = None) -> dict[str, bytes]:
+    """The contents of the requested export files, by file name (nothing is written).
+
+    ``kept`` are the waypoint indices if already thinned (default: :func:`thin` with ``tolerance``).
+    """
     gp = GeoPath.of(path, agl, geo)
-    kept = thin(path, tolerance)
+    kept = thin(path, tolerance) if kept is None else kept
     wp = gp.take(kept)
     props = dict(properties or {})
     props.setdefault("waypoint_tolerance_m", tolerance)

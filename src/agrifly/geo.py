@@ -26,6 +26,14 @@ WGS84_E2 = WGS84_F * (2.0 - WGS84_F)
 DEFAULT_ORIGIN = (25.0, 102.7, 1900.0)
 
 
+def _checked_lat_lon(lat, lon) -> tuple[np.ndarray, np.ndarray]:
+    lat = require_finite("latitude", lat)
+    lon = require_finite("longitude", lon)
+    if np.any(np.abs(lat) > 90) or np.any(np.abs(lon) > 180):
+        raise AgriflyInputError("latitude must lie in [-90, 90] and longitude in [-180, 180] degrees")
+    return lat, lon
+
+
 def radii_of_curvature(lat_deg: float) -> tuple[float, float]:
     """Meridional (M) and prime-vertical (N) radii of curvature (m) at a latitude."""
     s = math.sin(math.radians(lat_deg))
@@ -64,10 +72,7 @@ class GeoReference:
 
     def from_geo(self, lat, lon) -> tuple[np.ndarray, np.ndarray]:
         """(latitude, longitude) in degrees -> local metres (x east, y north)."""
-        lat = require_finite("latitude", lat)
-        lon = require_finite("longitude", lon)
-        if np.any(np.abs(lat) > 90) or np.any(np.abs(lon) > 180):
-            raise AgriflyInputError("latitude must lie in [-90, 90] and longitude in [-180, 180] degrees")
+        lat, lon = _checked_lat_lon(lat, lon)
         ex, ny = self.metres_per_degree
         return (lon - self.lon0) * ex, (lat - self.lat0) * ny
 
@@ -115,10 +120,7 @@ class ProjectedReference:
         return np.asarray(lat), np.asarray(lon)
 
     def from_geo(self, lat, lon) -> tuple[np.ndarray, np.ndarray]:
-        lat = require_finite("latitude", lat)
-        lon = require_finite("longitude", lon)
-        if np.any(np.abs(lat) > 90) or np.any(np.abs(lon) > 180):
-            raise AgriflyInputError("latitude must lie in [-90, 90] and longitude in [-180, 180] degrees")
+        lat, lon = _checked_lat_lon(lat, lon)
         x, y = self._from_geo.transform(lon, lat)
         return np.asarray(x), np.asarray(y)
 

@@ -110,27 +110,25 @@ def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = Tru
     exports = list(exports)
     if exports and result.geo is None:
         raise AgriflyInputError("mission exports need a geographic reference: give a georeferenced DEM or --origin")
+    summary = result.summary()
     contents: dict[str, bytes] = {
         "path.csv": path_csv(result.path, result.agl, result.geo).encode(),
-        "summary.json": summary_json(result.summary()).encode(),
+        "summary.json": summary_json(summary).encode(),
     }
     if exports:
         from .export import export_files
 
-        s = result.summary()
-        props = {k: s[k] for k in ("map", "algorithm", "seed", "objective", "length_m")}
-        props["feasible"] = s["feasibility"]["feasible"]
+        props = {k: summary[k] for k in ("map", "algorithm", "seed", "objective", "length_m")}
+        props["feasible"] = summary["feasibility"]["feasible"]
         contents.update(export_files(result.path, result.agl, result.geo, exports,
                                      cruise_speed=result.problem.aircraft.airspeed_mps,
                                      tolerance=waypoint_tolerance_m, properties=props,
-                                     name=f"agrifly {s['algorithm']} on {s['map']}"))
+                                     name=f"agrifly {summary['algorithm']} on {summary['map']}"))
     if figure:
-        from .irrigation import evaluate_irrigation
         from .plot import coverage_figure, figure_png, plan_figure_png  # matplotlib only when wanted
 
         contents["plan.png"] = plan_figure_png(result)
-        report, (grid, counts, _, _) = evaluate_irrigation(result.path, result.terrain, result.problem.aircraft,
-                                                            return_grids=True, with_deposition=False)
-        title = f"{result.map_name or 'terrain'} - {result.result.algorithm}, seed {result.result.seed}"
+        report, (grid, counts, _, _) = result.irrigation_grids  # the counts behind summary.json
+        title = f"{summary['map'] or 'terrain'} - {summary['algorithm']}, seed {summary['seed']}"
         contents["coverage.png"] = figure_png(coverage_figure(result.terrain, result.path, counts, grid, report, title))
     return write_files(out_dir, contents)

@@ -62,12 +62,17 @@ class PlanResult:
         return self.problem.encoding.terrain
 
     @cached_property
-    def irrigation(self) -> dict:
-        """The irrigation report (:func:`agrifly.irrigation.evaluate_irrigation`) with
-        default settings, computed on first use."""
+    def irrigation_grids(self) -> tuple[dict, tuple]:
+        """``(report, (grid, counts, dose, target))`` of
+        :func:`agrifly.irrigation.evaluate_irrigation` with default settings, computed once."""
         from .irrigation import evaluate_irrigation
 
-        return evaluate_irrigation(self.path, self.terrain, self.problem.aircraft)
+        return evaluate_irrigation(self.path, self.terrain, self.problem.aircraft, return_grids=True)
+
+    @property
+    def irrigation(self) -> dict:
+        """The irrigation report with default settings (the ``irrigation`` of ``summary.json``)."""
+        return self.irrigation_grids[0]
 
     @property
     def length_m(self) -> float:
@@ -137,6 +142,16 @@ def _resolve_algorithm(algorithm) -> Algorithm:
     if isinstance(algorithm, Algorithm):
         return algorithm
     return get_algorithm(str(algorithm))
+
+
+def endpoint_from_geo(terrain: Terrain, geo, lat: float, lon: float, agl: float,
+                      label: str = "end point") -> tuple[float, float, float]:
+    """Local ``(x, y, z)`` of a point given in degrees with a height above ground (m)."""
+    x, y = geo.from_geo(lat, lon)
+    if not bool(terrain.bounds.contains(x, y)):
+        raise AgriflyInputError(f"{label} {lat:g},{lon:g} is outside the terrain "
+                                f"(local x {float(x):.1f}, y {float(y):.1f} m)")
+    return float(x), float(y), float(terrain.height(x, y)) + float(agl)
 
 
 def _check_endpoint(label: str, point: np.ndarray, terrain: Terrain, aircraft: FixedWing) -> None:
