@@ -61,12 +61,12 @@ def test_basic_dbo_iteration_by_roles():
     costs_now = cost0.copy()
     costs_now[0] = f(expect0)
     local = np.vstack([expect0, X0[1:]])[np.argmin(costs_now)]
-    lo_b, hi_b = np.clip(np.minimum(local * (1 - R), local * (1 + R)), -10, 10), np.clip(np.maximum(local * (1 - R), local * (1 + R)), -10, 10)
+    # the corners in DBO.m's order, never sorted; Bounds: lower corner first, then upper
+    lo_b, hi_b = np.clip(local * (1 - R), -10, 10), np.clip(local * (1 + R), -10, 10)
     b1, b2 = rng.random((1, 2)), rng.random((1, 2))
-    expect1 = np.clip(local + b1[0] * (X0[1] - lo_b) + b2[0] * (X0[1] - hi_b), lo_b, hi_b)
+    expect1 = np.minimum(np.maximum(local + b1[0] * (X0[1] - lo_b) + b2[0] * (X0[1] - hi_b), lo_b), hi_b)
     assert np.allclose(x1[1], expect1)
-    lo_f = np.clip(np.minimum(best0 * (1 - R), best0 * (1 + R)), -10, 10)
-    hi_f = np.clip(np.maximum(best0 * (1 - R), best0 * (1 + R)), -10, 10)
+    lo_f, hi_f = np.clip(best0 * (1 - R), -10, 10), np.clip(best0 * (1 + R), -10, 10)
     c1, c2 = rng.standard_normal((1, 1)), rng.random((1, 2))
     expect2 = np.clip(X0[2] + c1[0] * (X0[2] - lo_f) + c2[0] * (X0[2] - hi_f), -10, 10)
     assert np.allclose(x1[2], expect2)

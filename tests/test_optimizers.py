@@ -17,6 +17,7 @@ from agrifly.optimizers.dbo import (
     golden_sine,
     role_counts,
     roll,
+    bound,
     shrinking_box,
     steal,
     weighted_steal,
@@ -68,19 +69,29 @@ def test_roll_by_hand():
     assert np.allclose(roll(x, prev, worst, -1.0), [[1 - 0.05 + 0.6, -2 - 0.1 + 0.6]])
 
 
-def test_dance_by_hand_and_its_skipped_angles():
+def test_dance_by_hand_at_every_angle_as_the_reference_code():
     x = np.array([[1.0, 2.0]])
     prev = np.array([[0.0, 4.0]])
     assert np.allclose(dance(x, prev, 45), [[2.0, 4.0]])  # tan 45 = 1
     assert np.allclose(dance(x, prev, 135), [[0.0, 0.0]])
-    assert dance(x, prev, 90).tolist() == [[1.0, 2.0]]
-    assert dance(x, prev, 180).tolist() == [[1.0, 2.0]]
+    # DBO.m's x = pX at 90 and 180 degrees is overwritten by Eq. 2 on the next line
+    assert np.allclose(dance(x, prev, 180), [[1.0, 2.0]], rtol=0, atol=1e-15)  # tan(pi) = -1.2e-16
+    assert np.all(dance(x, prev, 90) > 1e15)  # tan(pi/2) = 1.6e16: the bounds catch it
+    assert dance(x, x, 90).tolist() == [[1.0, 2.0]]  # no distance, no move
 
 
-def test_shrinking_box_orders_corners_for_negative_centres():
-    lo, hi = shrinking_box(np.array([-4.0, 4.0]), 0.5, np.array([-10.0, -10.0]), np.array([10.0, 5.0]))
-    assert lo.tolist() == [-6.0, 2.0]
-    assert hi.tolist() == [-2.0, 5.0]  # 6 clipped to the upper bound 5
+def test_shrinking_box_keeps_the_reference_corner_order():
+    first, second = shrinking_box(np.array([-4.0, 4.0]), 0.5, np.array([-10.0, -10.0]), np.array([10.0, 5.0]))
+    assert first.tolist() == [-2.0, 2.0]  # centre (1 - R): above centre (1 + R) when negative
+    assert second.tolist() == [-6.0, 5.0]  # 6 clipped to the upper bound 5
+
+
+def test_bound_applies_the_lower_then_the_upper_corner():
+    # Bounds(x, Lb, Ub) of DBO.m: with Lb > Ub every coordinate ends on Ub
+    first, second = np.array([-2.0, 2.0]), np.array([-6.0, 5.0])
+    assert bound(np.array([-9.0, 1.0]), first, second).tolist() == [-6.0, 2.0]
+    assert bound(np.array([0.0, 9.0]), first, second).tolist() == [-6.0, 5.0]
+    assert bound(np.array([-4.0, 3.0]), first, second).tolist() == [-6.0, 3.0]
 
 
 def test_breed_forage_steal_by_hand():

@@ -36,32 +36,41 @@ def roll(position, previous, worst, alpha, b=0.3, k=0.1):
 
 
 def dance(position, previous, theta_deg):
-    """DBO Eq. 2, dancing: ``x + tan(theta) |x - x(t-1)|``.
+    """DBO Eq. 2, dancing: ``x + tan(theta) |x - x(t-1)|``, for every theta.
 
-    ``theta_deg`` are whole degrees in 1..180; at 90 and 180 the beetle stays put
-    (the reference code's intent: tan is undefined or zero there).
+    ``theta_deg`` are whole degrees in 1..180.  ``DBO.m`` sets ``x = pX`` for 90 and
+    180 degrees and then overwrites it with Eq. 2 on the next line, so Eq. 2 applies
+    at every angle: at 180 degrees ``tan`` is -1.2e-16 (the beetle stays, to
+    rounding), at 90 degrees it is 1.6e16 (the beetle flies to the bound, where the
+    bounds put it, unless ``x = x(t-1)``).
     """
-    theta_deg = np.asarray(theta_deg)
-    moved = position + np.tan(np.deg2rad(theta_deg)) * np.abs(position - previous)
-    stay = (theta_deg == 90) | (theta_deg == 180)
-    return np.where(stay, position, moved)
+    return position + np.tan(np.deg2rad(theta_deg)) * np.abs(position - previous)
 
 
 def shrinking_box(centre, shrink, lower, upper):
-    """DBO Eq. 3 and 5: the box ``centre (1 -/+ R)`` clipped to the bounds.
+    """DBO Eq. 3 and 5: the corners ``centre (1 - R)`` and ``centre (1 + R)``, each clipped to the bounds.
 
-    The two corners are ordered per dimension so that the box is valid when the
-    centre is negative.  Returns ``(box_lower, box_upper)``.
+    The corners are **not** re-ordered, as in ``DBO.m``: for a negative centre the
+    first exceeds the second.  Eq. 6 weighs ``x - first`` by a normal draw and
+    ``x - second`` by a uniform one, which keeps the foragers' move symmetric under
+    ``x -> -x`` only in this order; sorting the corners per coordinate swaps the two
+    weights wherever the best is negative and drifts the search toward the upper
+    bound.  Returns ``(first, second)``.
     """
-    a = centre * (1.0 - shrink)
-    b = centre * (1.0 + shrink)
-    lo = np.clip(np.minimum(a, b), lower, upper)
-    hi = np.clip(np.maximum(a, b), lower, upper)
-    return lo, hi
+    return np.clip(centre * (1.0 - shrink), lower, upper), np.clip(centre * (1.0 + shrink), lower, upper)
+
+
+def bound(x, first, second):
+    """``Bounds(x, Lb, Ub)`` of ``DBO.m``: the lower bound applied first, then the upper.
+
+    ``min(max(x, first), second)``; where ``first > second`` (a negative centre) every
+    coordinate ends on ``second``, as in the reference code.
+    """
+    return np.minimum(np.maximum(x, first), second)
 
 
 def breed(local_best, position, box_lower, box_upper, b1, b2):
-    """DBO Eq. 4, brood balls: ``X* + b1 (B - Lb*) + b2 (B - Ub*)`` (clip to the box after)."""
+    """DBO Eq. 4, brood balls: ``X* + b1 (B - Lb*) + b2 (B - Ub*)`` (then :func:`bound` to the box)."""
     return local_best + b1 * (position - box_lower) + b2 * (position - box_upper)
 
 
@@ -260,7 +269,7 @@ class DBO(Algorithm):
         a, b = n_roll, n_roll + n_breed
         pb = pbest[:, a:b]
         bred = breed(local_best, pb, lo_breed, hi_breed, search.uniform(n_breed, dim), search.uniform(n_breed, dim))
-        x[:, a:b] = np.clip(bred, lo_breed, hi_breed)
+        x[:, a:b] = bound(bred, lo_breed, hi_breed)
 
         a, b = b, b + n_forage
         pf = pbest[:, a:b]
