@@ -9,7 +9,7 @@ from agrifly.optimizers import get_algorithm, run_batch
 
 
 def test_plan_result_is_consistent():
-    r = plan("map1", pop=20, iters=10, seed=3)
+    r = plan("map1", algorithm="mdbo", pop=20, iters=10, seed=3, restarts=0, patience=None)
     assert r.path.shape == (100, 3)
     assert r.path[0].tolist() == [0.0, 0.0, 10.0] and r.path[-1].tolist() == [200.0, 200.0, 30.0]
     assert r.length_m == pytest.approx(r.terms["F1"])
@@ -25,13 +25,33 @@ def test_plan_result_is_consistent():
     assert len(s["convergence"]) == 10
 
 
-def test_plan_is_deterministic_and_batch_equals_single():
-    a = plan("map2", pop=15, iters=8, seed=4)
-    b = plan("map2", pop=15, iters=8, seed=4)
+@pytest.mark.parametrize("formulation", ["terrain-following", "paper"])
+@pytest.mark.parametrize("terrain", ["map2", "map3"])
+def test_plan_is_deterministic_and_batch_equals_single(formulation, terrain):
+    # small budgets: on map2 runs stop early once flyable, on map3 they restart
+    kw = dict(pop=12, iters=15, formulation=formulation, restarts=2, patience=3)
+    a = plan(terrain, seed=4, **kw)
+    b = plan(terrain, seed=4, **kw)
     assert np.array_equal(a.path, b.path)
-    batch = plan_batch("map2", pop=15, iters=8, seeds=[9, 4])
+    seeds = [9, 4, 11, 2]
+    batch = plan_batch(terrain, seeds=seeds, **kw)
     assert np.array_equal(batch[1].path, a.path)
-    assert batch[1].result.cost == a.result.cost
+    assert batch[1].result.cost == a.result.cost and batch[1].attempts == a.attempts
+    for s, r in zip(seeds, batch):
+        alone = plan(terrain, seed=s, **kw)
+        assert np.array_equal(alone.path, r.path) and alone.result.evaluations == r.result.evaluations
+        assert alone.attempts == r.attempts and alone.result.iterations == r.result.iterations
+    if terrain == "map2" and formulation == "terrain-following":
+        assert any(r.result.stopped_early and r.feasibility.feasible for r in batch)
+    if terrain == "map3":
+        assert any(r.attempts > 1 for r in batch)
+        assert all(r.attempts == 3 for r in batch if not r.feasibility.feasible)
+
+
+def test_restarts_count_every_attempts_evaluations():
+    r = plan("map3", pop=10, iters=4, seed=0, restarts=2, patience=None)
+    assert r.attempts == 3 and not r.feasibility.feasible
+    assert r.result.evaluations == 3 * (10 + 4 * 10)
 
 
 def test_feasibility_report_agrees_with_the_penalty():

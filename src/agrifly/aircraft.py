@@ -35,6 +35,9 @@ class FixedWing:
     swath_m : float
         Effective spray swath width across the flight direction (m). Default 20, the
         width the paper's coverage figures imply (DESIGN.md item 13).
+    max_agl_m : float
+        Ceiling: the highest the path may fly above the ground (m). Default 120 m
+        (400 ft), the usual regulatory limit for small unmanned aircraft.
 
     Notes
     -----
@@ -50,6 +53,7 @@ class FixedWing:
     spray_agl_min_m: float = 8.0
     spray_agl_max_m: float = 30.0
     swath_m: float = 20.0
+    max_agl_m: float = 120.0
 
     def __post_init__(self):
         require_positive("airspeed_mps", self.airspeed_mps)
@@ -62,6 +66,10 @@ class FixedWing:
             value = float(require_finite(name, getattr(self, name)))
             if value < 0:
                 raise AgriflyInputError(f"{name} must be >= 0, got {value:g}")
+        if not float(require_finite("max_agl_m", self.max_agl_m)) > self.min_clearance_m:
+            raise AgriflyInputError(
+                f"max_agl_m ({self.max_agl_m:g}) must exceed min_clearance_m ({self.min_clearance_m:g})"
+            )
         if not self.spray_agl_max_m > self.spray_agl_min_m:
             raise AgriflyInputError(
                 f"spray_agl_max_m ({self.spray_agl_max_m:g}) must exceed "

@@ -16,6 +16,8 @@ from .geometry import Segments
 from .path import PathEncoding
 from .terrain import height_clamped
 
+#: Cost of an infeasible path before its violation under Deb's rules (:class:`Penalty`).
+FEASIBILITY_FIRST_BASE = 1.0e9
 #: The paper's final weights for F1..F4 (length, altitude, turning, pitch).
 DEFAULT_WEIGHTS = (0.3, 0.3, 0.65, 1.0)
 
@@ -116,7 +118,11 @@ class Penalty:
     violation (always >= 0) adds
 
     * safety: the clearance deficit ``sum_i max(0, min_clearance - agl_i)`` (m) over
-      samples, plus ``sum_i`` of the horizontal distance of samples outside the map (m);
+      samples, the excess over the ceiling ``sum_i max(0, agl_i - max_agl)`` (m), plus
+      ``sum_i`` of the horizontal distance of samples outside the map (m);
+    * the formulation's own violation (m): for the terrain-following formulation, how
+      far its end points would have to rise for the climb and dive limits to hold
+      (:class:`agrifly.path.TerrainFollowingEncoding`);
     * kinematic (if enabled): ``sum_v max(0, R_min - r_v) / R_min`` over vertices
       (turn radius shortfall as a fraction of R_min) and the excess of each segment's
       climb or dive angle over its limit (rad).
@@ -124,10 +130,18 @@ class Penalty:
     ``constant`` (default 1e4) exceeds the objective of any reasonable path, so a
     feasible path beats an infeasible one; ``per_unit`` (default 1e3) keeps ranking
     infeasible paths by how infeasible they are.
+
+    With ``feasibility_first`` (Deb 2000, "An efficient constraint handling method
+    for genetic algorithms", CMAME 186: feasible beats infeasible, infeasible ones
+    compare by violation alone, feasible ones by objective) an infeasible path costs
+    ``FEASIBILITY_FIRST_BASE + per_unit * violation`` whatever its objective; every
+    optimiser that compares costs then follows Deb's rules.  The terrain-following
+    formulation uses it.
     """
 
     constant: float = 1.0e4
     per_unit: float = 1.0e3
+    feasibility_first: bool = False
 
     def __post_init__(self):
         for name in ("constant", "per_unit"):
@@ -173,9 +187,14 @@ class PathProblem:
     def dim(self) -> int:
         return self.encoding.dim
 
+    def initial_points(self) -> np.ndarray | None:
+        """Points every search starts from (``(k, D)``), or None: the encoding's seed routes."""
+        seeds = getattr(self.encoding, "seed_routes", None)
+        return None if seeds is None else seeds()
+
     def evaluate(self, X) -> np.ndarray:
         """Cost of each decision vector: ``(..., D) -> (...)``."""
-        return self._cost(*self.encoding.decode_components(X))
+        return self._cost(*self.encoding.decode_parts(X))
 
     __call__ = evaluate
 
@@ -210,6 +229,7 @@ class PathProblem:
         terrain = self.encoding.terrain
         agl = z - height_clamped(terrain, x, y)
         v = np.sum(np.maximum(self.aircraft.min_clearance_m - agl, 0.0), axis=-1)
+        v = v + np.sum(np.maximum(agl - self.aircraft.max_agl_m, 0.0), axis=-1)
         v = v + np.sum(terrain.bounds.distance_outside(x, y), axis=-1)
         if self.kinematic_penalty:
             r_min = self.aircraft.r_min_m
@@ -217,6 +237,12 @@ class PathProblem:
             v = v + np.sum(np.maximum(gamma - self.aircraft.max_climb_rad, 0.0), axis=-1)
             v = v + np.sum(np.maximum(-gamma - self.aircraft.max_dive_rad, 0.0), axis=-1)
         return v
+
+    def violation(self, X) -> np.ndarray:
+        """Total constraint violation of decision vectors ``(..., D) -> (...)`` (0: feasible)."""
+        x, y, z, extra = self.encoding.decode_parts(X)
+        seg = Segments.of_components(x, y, z)
+        return self._violation(x, y, z, seg, seg.climb_angles()) + extra
 
     def violation_of_paths(self, paths) -> np.ndarray:
         """Total constraint violation of each path (>= 0; 0 means feasible): ``(...)``."""
@@ -229,9 +255,13 @@ class PathProblem:
         paths = np.asarray(paths, dtype=float)
         return self._cost(paths[..., 0], paths[..., 1], paths[..., 2])
 
-    def _cost(self, x, y, z) -> np.ndarray:
+    def _cost(self, x, y, z, extra=None) -> np.ndarray:
         seg = Segments.of_components(x, y, z)
         gamma = seg.climb_angles()
         f = self._objective(self._terms(z, seg, gamma), x.shape[:-1])
         v = self._violation(x, y, z, seg, gamma)
+        if extra is not None:
+            v = v + extra
+        if self.penalty.feasibility_first:
+            return np.where(v > 0, FEASIBILITY_FIRST_BASE + self.penalty.per_unit * v, f)
         return f + np.where(v > 0, self.penalty.constant + self.penalty.per_unit * v, 0.0)

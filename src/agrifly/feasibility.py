@@ -19,7 +19,8 @@ class FeasibilityReport:
     """Safety and flyability of one sampled path.
 
     ``feasible`` is True when the path stays inside the map, never comes closer to
-    the terrain than ``min_clearance_limit_m``, needs no turn tighter than ``r_min_m``
+    the terrain than ``min_clearance_limit_m`` nor rises above the ceiling
+    ``max_agl_limit_m``, needs no turn tighter than ``r_min_m``
     and never climbs or dives more steeply than the limits.  The spraying band
     figures are quality figures and do not affect ``feasible``.
 
@@ -33,11 +34,14 @@ class FeasibilityReport:
     feasible: bool
     inside_map: bool
     clearance_ok: bool
+    ceiling_ok: bool
     turn_ok: bool
     climb_ok: bool
     dive_ok: bool
     min_clearance_m: float
     min_clearance_limit_m: float
+    max_agl_m: float
+    max_agl_limit_m: float
     min_turn_radius_m: float | None
     r_min_m: float
     max_climb_deg: float
@@ -63,6 +67,8 @@ class FeasibilityReport:
             out.append("leaves the map")
         if not self.clearance_ok:
             out.append(f"clearance {self.min_clearance_m:.1f} m < {self.min_clearance_limit_m:g} m")
+        if not self.ceiling_ok:
+            out.append(f"height above ground {self.max_agl_m:.1f} m > ceiling {self.max_agl_limit_m:g} m")
         if not self.turn_ok:
             out.append(f"turn radius {self.min_turn_radius_m:.1f} m < R_min {self.r_min_m:.1f} m")
         if not self.climb_ok:
@@ -101,18 +107,22 @@ def check_path(path, terrain: Terrain, aircraft: FixedWing) -> FeasibilityReport
     length = float(np.sum(seg))
     dist_out = float(np.sum(seg[outside]))
     clearance_ok = bool(np.min(agl) >= aircraft.min_clearance_m - _TOL)
+    ceiling_ok = bool(np.max(agl) <= aircraft.max_agl_m + _TOL)
     turn_ok = bool(min_radius >= aircraft.r_min_m - _TOL)
     climb_ok = bool(max_climb <= aircraft.max_climb_deg + _TOL)
     dive_ok = bool(max_dive <= aircraft.max_dive_deg + _TOL)
     return FeasibilityReport(
-        feasible=inside and clearance_ok and turn_ok and climb_ok and dive_ok,
+        feasible=inside and clearance_ok and ceiling_ok and turn_ok and climb_ok and dive_ok,
         inside_map=inside,
         clearance_ok=clearance_ok,
+        ceiling_ok=ceiling_ok,
         turn_ok=turn_ok,
         climb_ok=climb_ok,
         dive_ok=dive_ok,
         min_clearance_m=float(np.min(agl)),
         min_clearance_limit_m=aircraft.min_clearance_m,
+        max_agl_m=float(np.max(agl)),
+        max_agl_limit_m=aircraft.max_agl_m,
         min_turn_radius_m=None if math.isinf(min_radius) else min_radius,
         r_min_m=aircraft.r_min_m,
         max_climb_deg=max_climb,

@@ -21,11 +21,14 @@ linear in ``s``; the first and last samples are exactly the start and end.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
+from .aircraft import FixedWing
 from .errors import AgriflyInputError, require_finite, require_int_at_least
+from .profile import lowest_slope_profile, pin_ends, smooth_profile, smooth_track
 from .terrain import Terrain, height_clamped
 
 #: Default number of control nodes (decision dimension is twice this).
@@ -220,22 +223,42 @@ class PathEncoding:
         last = np.broadcast_to(self.end, lead + (1, 3))
         return np.concatenate([first, inner, last], axis=-2)
 
-    def decode_components(self, X) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Like :meth:`decode`, as three arrays ``x, y, z`` each shaped ``(..., n_samples)``."""
-        offsets, heights = self._split(X)
-        nodes = self.nodes(X)
-        zeros = np.zeros(offsets.shape[:-1] + (1,))
-        offset_knots = np.concatenate([zeros, offsets, zeros], axis=-1)
-        cross = apply_basis(self.basis, offset_knots)  # (..., M)
-        alt = apply_basis(self.basis, nodes[..., 2])  # (..., M)
+    @property
+    def formulation(self) -> str:
+        """``"paper"``: the spline through the nodes is the path (the paper's formulation)."""
+        return "paper"
+
+    def cross_track(self, offsets) -> np.ndarray:
+        """Spline of the cross-track offsets at the samples: ``(..., n) -> (..., M)`` (m)."""
+        zeros = np.zeros(np.shape(offsets)[:-1] + (1,))
+        return apply_basis(self.basis, np.concatenate([zeros, offsets, zeros], axis=-1))
+
+    def track(self, cross) -> tuple[np.ndarray, np.ndarray]:
+        """Horizontal samples ``x, y`` (each ``(..., M)``) of cross-track offsets ``(..., M)``."""
         s = self.sample_stations
         delta = self.end[:2] - self.start[:2]
         x = self.start[0] + s * delta[0] + cross * self.normal[0]
         y = self.start[1] + s * delta[1] + cross * self.normal[1]
-        for arr, k in ((x, 0), (y, 1), (alt, 2)):  # exact end points
+        for arr, k in ((x, 0), (y, 1)):  # exact end points
             arr[..., 0] = self.start[k]
             arr[..., -1] = self.end[k]
-        return x, y, alt
+        return x, y
+
+    def decode_parts(self, X) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``x, y, z`` (each ``(..., M)``) and the formulation's own violation ``(...)``.
+
+        The paper's formulation has none (zeros); see :class:`TerrainFollowingEncoding`.
+        """
+        offsets, _ = self._split(X)
+        x, y = self.track(self.cross_track(offsets))
+        alt = apply_basis(self.basis, self.nodes(X)[..., 2])  # (..., M)
+        alt[..., 0] = self.start[2]
+        alt[..., -1] = self.end[2]
+        return x, y, alt, np.zeros(x.shape[:-1])
+
+    def decode_components(self, X) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Like :meth:`decode`, as three arrays ``x, y, z`` each shaped ``(..., n_samples)``."""
+        return self.decode_parts(X)[:3]
 
     def decode(self, X) -> np.ndarray:
         """Sampled path of each decision vector.
@@ -250,3 +273,134 @@ class PathEncoding:
             Samples ``(x, y, z)`` in metres; sample 0 is ``start``, the last is ``end``.
         """
         return np.stack(self.decode_components(X), axis=-1)
+
+
+#: Radius of the derived path's horizontal and vertical curves, as a multiple of R_min.
+#: Both curvatures at 1/(1.5 R_min) combine to a 3D turn within R_min
+#: (sqrt(2) / 1.5 = 0.94); see :class:`TerrainFollowingEncoding`.
+CURVE_RADIUS_FACTOR = 1.5
+#: Gradient margin (degrees) kept below the climb and dive limits by the derived profile.
+GRADIENT_MARGIN_DEG = 0.5
+#: Height (m) kept above the minimum clearance by the derived profile.
+CLEARANCE_MARGIN_M = 1.0
+
+
+@dataclass(frozen=True)
+class TerrainFollowingEncoding(PathEncoding):
+    """The terrain-following formulation: the path is derived so that it can be flown.
+
+    The decision vector is the paper's (cross-track offsets, then heights above
+    ground per node, ``D = 2 n_nodes``), and so are the bounds, but a node height is
+    the *wanted* height above ground: the path flies the lowest profile at or above
+    it that the aircraft can fly (:mod:`agrifly.profile`):
+
+    1. the offset spline is smoothed to curves of radius
+       ``CURVE_RADIUS_FACTOR * R_min`` (:func:`~agrifly.profile.smooth_track`),
+       and its end points kept on the mission's;
+    2. the floor is the ground plus ``max(h(s), min_clearance + CLEARANCE_MARGIN_M)``,
+       ``h(s)`` the spline of the node heights (ends: the start's and end's heights
+       above ground), pinned to the start and end altitudes;
+    3. the lowest profile over the floor within the climb and dive limits, less
+       ``GRADIENT_MARGIN_DEG`` (:func:`~agrifly.profile.lowest_slope_profile`);
+    4. pull-ups and push-overs rounded to the same radius
+       (:func:`~agrifly.profile.smooth_profile`), ends pinned
+       (:func:`~agrifly.profile.pin_ends`).
+
+    A route over which no such profile exists (terrain that rises faster than the
+    aircraft can climb out of the start, or falls toward the end) has its end points
+    raised by step 3; the raise (m) is this formulation's violation, and the path is
+    then pinned back to the end points, where the usual checks see the too steep
+    legs.  The path may rise above the spraying band where the terrain demands it,
+    up to the aircraft's ceiling ``max_agl_m`` (checked and penalised like the other
+    limits).
+
+    Parameters
+    ----------
+    aircraft : FixedWing
+        The limits the derived path is built to respect.
+    Other parameters as :class:`PathEncoding`.
+    """
+
+    aircraft: FixedWing = field(default_factory=FixedWing)
+
+    @property
+    def formulation(self) -> str:
+        return "terrain-following"
+
+    def seed_routes(self) -> np.ndarray:
+        """Structured starting points: routes that swing left or right of the direct line.
+
+        Offset shapes ``A phi(s)`` at the node stations: one swing peaking at a quarter,
+        half and three quarters of the way (``phi = sin(pi s^q)`` with ``q`` chosen so),
+        amplitudes of 1/3, 2/3 and all of the offset range on either side, the direct
+        line, and S-shaped routes ``A sin(2 pi s)`` of half and all of the range on
+        either side (23 in all).  Node heights at the bottom of their range: the lowest
+        wanted profile, which the derivation raises where the terrain demands.  Clipped
+        to the bounds.  Optimisers put them in the first rows of their initial
+        population (:meth:`agrifly.optimizers.Search.seeded`), so that every search
+        starts with each way around the terrain represented.
+
+        Returns
+        -------
+        ndarray, shape (23, D)
+        """
+        st = self.stations
+        n = self.n_nodes
+        reach = max(float(np.max(self.upper[:n])), float(-np.min(self.lower[:n])), 1e-9)
+        shapes = [np.sin(np.pi * st ** (math.log(0.5) / math.log(peak))) for peak in (0.25, 0.5, 0.75)]
+        offsets = [np.zeros(n)]
+        offsets += [a * reach * shape for shape in shapes for a in (-1.0, -2 / 3, -1 / 3, 1 / 3, 2 / 3, 1.0)]
+        offsets += [a * reach * np.sin(2 * np.pi * st) for a in (-1.0, -0.5, 0.5, 1.0)]
+        X = np.array([np.concatenate([o, np.full(n, self.height_bounds[0])]) for o in offsets])
+        return np.clip(X, self.lower, self.upper)
+
+    @property
+    def curve_radius_m(self) -> float:
+        return CURVE_RADIUS_FACTOR * self.aircraft.r_min_m
+
+    def _window(self, gradient: float) -> int:
+        """Samples each side a point of the envelope can reach: ``4 R G / spacing``."""
+        spacing = float(np.hypot(*(self.end[:2] - self.start[:2]))) / (self.n_samples - 1)
+        return max(1, min(self.n_samples, math.ceil(4.0 * self.curve_radius_m * gradient / spacing)))
+
+    def decode_parts(self, X):
+        offsets, heights = self._split(X)
+        ac = self.aircraft
+        radius = self.curve_radius_m
+        delta = self.end[:2] - self.start[:2]
+        along = self.sample_stations * float(np.hypot(*delta))
+        cross = smooth_track(self.cross_track(offsets), along, radius, self._window(0.3))
+        cross = pin_ends(cross, along, 0.0, 0.0, 2.0 * radius)
+        x, y = self.track(cross)
+        ground = height_clamped(self.terrain, x, y)
+        zeros = np.zeros(x.shape[:-1] + (1,))
+        s = np.concatenate([zeros, np.cumsum(np.hypot(np.diff(x, axis=-1), np.diff(y, axis=-1)), axis=-1)], axis=-1)
+        ends_agl = [self.start[2] - ground[..., :1], self.end[2] - ground[..., -1:]]
+        wanted = apply_basis(self.basis, np.concatenate([ends_agl[0], heights, ends_agl[1]], axis=-1))
+        floor = ground + np.maximum(wanted, ac.min_clearance_m + CLEARANCE_MARGIN_M)
+        floor[..., 0] = self.start[2]
+        floor[..., -1] = self.end[2]
+        # the profile's gradient limits, a margin below the aircraft's; where smoothing
+        # still exceeds the aircraft's (the blend of the two tilted envelopes adds a
+        # little), that profile is derived once more with the margin widened by the excess
+        climb_limit, dive_limit = math.tan(ac.max_climb_rad), math.tan(ac.max_dive_rad)
+        climb = math.tan(math.radians(ac.max_climb_deg - GRADIENT_MARGIN_DEG))
+        dive = math.tan(math.radians(ac.max_dive_deg - GRADIENT_MARGIN_DEG))
+        window = self._window(max(climb_limit, dive_limit))
+
+        def derive(floor, s, climb, dive):
+            lowest = lowest_slope_profile(floor, s, climb, dive)
+            z = pin_ends(smooth_profile(lowest, s, radius, window), s, self.start[2], self.end[2], 2.0 * radius)
+            grad = np.diff(z, axis=-1) / np.maximum(np.diff(s, axis=-1), 1e-9)
+            excess = np.maximum(np.max(grad, axis=-1) - climb_limit, np.max(-grad, axis=-1) - dive_limit)
+            return lowest, z, excess
+
+        lowest, z, excess = derive(floor, s, climb, dive)
+        redo = excess > 0
+        if np.any(redo):
+            tighter = np.maximum(1.5 * excess[redo], 0.0)[:, None]
+            lowest2, z2, _ = derive(floor[redo], s[redo], np.maximum(climb - tighter, 0.5 * climb),
+                                    np.maximum(dive - tighter, 0.5 * dive))
+            lowest[redo], z[redo] = lowest2, z2
+        raised = (lowest[..., 0] - self.start[2]) + (lowest[..., -1] - self.end[2])
+        return x, y, z, raised

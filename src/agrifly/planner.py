@@ -6,6 +6,9 @@ from dataclasses import dataclass, field
 from functools import cached_property
 from typing import Sequence
 
+import time
+from dataclasses import replace
+
 import numpy as np
 
 from .aircraft import FixedWing
@@ -16,11 +19,20 @@ from .geo import DEFAULT_ORIGIN, GeoReference
 from .maps import get_map
 from .optimizers import Result, Search, get_algorithm
 from .optimizers.base import Algorithm, Callback
-from .path import DEFAULT_NODES, DEFAULT_SAMPLES, PathEncoding
+from .path import DEFAULT_NODES, DEFAULT_SAMPLES, PathEncoding, TerrainFollowingEncoding
 from .terrain import Terrain, height_clamped
 
 DEFAULT_START = (0.0, 0.0, 10.0)
 DEFAULT_END = (200.0, 200.0, 30.0)
+#: The formulations :func:`make_problem` offers: the derived, flyable path (default)
+#: and the paper's spline through the nodes.
+FORMULATIONS = ("terrain-following", "paper")
+#: Defaults of :func:`plan` (and ``agrifly plan``); ``benchmarks/flyable.py`` measures them.
+DEFAULT_ALGORITHM = "dbo"
+DEFAULT_POP = 100
+DEFAULT_ITERS = 25
+DEFAULT_RESTARTS = 4
+DEFAULT_PATIENCE = 10
 
 
 @dataclass(frozen=True)
@@ -56,6 +68,7 @@ class PlanResult:
     iters: int
     map_name: str = field(default="")
     geo: GeoReference | None = None
+    attempts: int = 1
 
     @property
     def terrain(self) -> Terrain:
@@ -181,16 +194,21 @@ def make_problem(
     n_samples: int = DEFAULT_SAMPLES,
     height_bounds: tuple[float, float] | None = None,
     penalty: Penalty | None = None,
+    formulation: str = "terrain-following",
 ) -> PathProblem:
     """Build the :class:`PathProblem` that :func:`plan` optimises (same parameters)."""
     terrain, _ = _resolve_terrain(terrain)
     aircraft = aircraft or FixedWing()
     start = require_finite("start", start).reshape(-1)
     end = require_finite("end", end).reshape(-1)
-    encoding = PathEncoding(
-        terrain, start, end, n_nodes=n_nodes, n_samples=n_samples,
-        height_bounds=height_bounds or (aircraft.spray_agl_min_m, aircraft.spray_agl_max_m),
-    )
+    if formulation not in FORMULATIONS:
+        raise AgriflyInputError(f"formulation must be one of {', '.join(FORMULATIONS)}, got {formulation!r}")
+    options = dict(n_nodes=n_nodes, n_samples=n_samples,
+                   height_bounds=height_bounds or (aircraft.spray_agl_min_m, aircraft.spray_agl_max_m))
+    if formulation == "paper":
+        encoding = PathEncoding(terrain, start, end, **options)
+    else:
+        encoding = TerrainFollowingEncoding(terrain, start, end, aircraft=aircraft, **options)
     _check_endpoint("start", encoding.start, terrain, aircraft)
     _check_endpoint("end", encoding.end, terrain, aircraft)
     return PathProblem(
@@ -198,12 +216,97 @@ def make_problem(
         aircraft=aircraft,
         weights=Weights() if weights is None else Weights.parse(weights),
         kinematic_penalty=bool(kinematic_penalty),
-        penalty=penalty or Penalty(),
+        penalty=penalty or Penalty(feasibility_first=formulation != "paper"),
     )
 
 
+class _Anytime:
+    """Per-run early stop for a batch: a run is done once its best is flyable and has
+    not improved (relatively by more than ``1e-9``) for ``patience`` iterations; its
+    result is taken at that iteration, as if it had run alone.  All runs stop at the
+    deadline (``time.perf_counter()`` value) if one is given.
+    """
+
+    def __init__(self, problem, patience: int | None, deadline: float | None, callback: Callback | None):
+        self.problem, self.patience, self.deadline, self.callback = problem, patience, deadline, callback
+        self.done: dict[int, Result] = {}
+        self.last_best: np.ndarray | None = None
+        self.since: np.ndarray | None = None
+
+    def __call__(self, search: Search) -> bool:
+        stop = bool(self.callback(search)) if self.callback is not None else False
+        if self.deadline is not None and time.perf_counter() > self.deadline:
+            return True
+        if self.patience is None:
+            return stop
+        best = search.best_cost
+        if self.last_best is None:
+            self.last_best, self.since = best.copy(), np.zeros(search.runs, dtype=int)
+        improved = best < self.last_best - 1e-9 * np.abs(self.last_best)
+        self.since = np.where(improved, 0, self.since + 1)
+        self.last_best = np.where(improved, best, self.last_best)
+        waiting = [r for r in range(search.runs) if r not in self.done and self.since[r] >= self.patience]
+        if waiting:
+            flyable = self.problem.violation(search.best_x[waiting]) <= 0
+            snapshot = search.results()
+            for r, ok in zip(waiting, flyable):
+                if ok:
+                    self.done[r] = replace(snapshot[r], stopped_early=True)
+        return stop or len(self.done) == search.runs
+
+
+def solve(problem: PathProblem, algorithm: Algorithm, pop: int, iters: int, seeds: Sequence[int], *,
+          restarts: int = 0, patience: int | None = None, time_limit: float | None = None,
+          callback: Callback | None = None) -> list[tuple[Result, int]]:
+    """Run ``algorithm`` on ``problem`` for each seed, restarting runs that end unflyable.
+
+    Parameters
+    ----------
+    restarts : int
+        Further attempts for a seed whose best path is still infeasible after
+        ``iters`` iterations, each from a new population drawn from the generator
+        ``default_rng([seed, k])`` (attempt ``k``).  The best attempt is kept (flyable
+        first, then lower cost); its result counts the evaluations of every attempt.
+    patience : int, optional
+        Stop a run once its best is flyable and has not improved for this many
+        iterations (the anytime budget).  None: always run ``iters`` iterations.
+    time_limit : float, optional
+        Wall-clock seconds for the whole call: no restart starts after it, and a
+        running search stops at it.  Only when this limit cuts a search does a
+        run's result depend on the machine; otherwise every seed's result is the
+        same alone or batched.
+
+    Returns
+    -------
+    list of (Result, attempts)
+        One per seed, in order.
+    """
+    deadline = None if time_limit is None else time.perf_counter() + float(time_limit)
+    seeds = list(seeds)
+    best: list[Result | None] = [None] * len(seeds)
+    flyable = [False] * len(seeds)
+    spent = [0] * len(seeds)
+    attempts = [0] * len(seeds)
+    todo = list(range(len(seeds)))
+    for k in range(int(restarts) + 1):
+        if not todo or (k > 0 and deadline is not None and time.perf_counter() > deadline):
+            break
+        watch = _Anytime(problem, patience, deadline, callback)
+        search = Search(algorithm, problem, pop, iters, [seeds[i] for i in todo], watch, restart=k)
+        results = search.run()
+        results = [watch.done.get(r, res) for r, res in enumerate(results)]
+        ok = problem.violation(np.array([res.x for res in results])) <= 0
+        for i, res, good in zip(todo, results, ok):
+            spent[i] += res.evaluations
+            attempts[i] += 1
+            if best[i] is None or (good and not flyable[i]) or (good == flyable[i] and res.cost < best[i].cost):
+                best[i], flyable[i] = res, bool(good)
+        todo = [i for i in todo if not flyable[i]]
+    return [(replace(b, evaluations=spent[i]), attempts[i]) for i, b in enumerate(best)]
+
+
 def finish(problem: PathProblem, result: Result, pop: int, iters: int, map_name: str = "",
-           geo: GeoReference | None = None) -> PlanResult:
+           geo: GeoReference | None = None, attempts: int = 1) -> PlanResult:
     """Turn an optimiser :class:`Result` into a :class:`PlanResult`."""
     path = problem.encoding.decode(result.x)
     terrain = problem.encoding.terrain
@@ -221,6 +324,7 @@ def finish(problem: PathProblem, result: Result, pop: int, iters: int, map_name:
         iters=iters,
         map_name=map_name,
         geo=geo,
+        attempts=attempts,
     )
 
 
@@ -229,10 +333,14 @@ def plan(
     start=DEFAULT_START,
     end=DEFAULT_END,
     *,
-    algorithm="mdbo",
-    pop: int = 50,
-    iters: int = 50,
+    algorithm=DEFAULT_ALGORITHM,
+    pop: int = DEFAULT_POP,
+    iters: int = DEFAULT_ITERS,
     seed: int = 0,
+    formulation: str = "terrain-following",
+    restarts: int = DEFAULT_RESTARTS,
+    patience: int | None = DEFAULT_PATIENCE,
+    time_limit: float | None = None,
     weights=None,
     kinematic_penalty: bool = True,
     aircraft: FixedWing | None = None,
@@ -254,11 +362,29 @@ def plan(
         Defaults ``(0, 0, 10)`` and ``(200, 200, 30)`` (the paper's).  Both must lie on
         the map, at least ``aircraft.min_clearance_m`` above the ground.
     algorithm : str or Algorithm
-        A registered name (see :func:`agrifly.algorithm_names`), default ``"mdbo"``.
+        A registered name (see :func:`agrifly.algorithm_names`), default ``"dbo"``
+        (basic DBO: under the terrain-following formulation it is flyable more often
+        than MDBO, ``docs/results.md``).
     pop, iters : int
-        Population size (>= 2) and iterations (>= 1); defaults 50 and 50 (the paper's).
+        Population size (>= 2) and iterations per attempt (>= 1); defaults 100 and 25
+        (2,600 evaluations, about the paper's 50 x 50).
     seed : int
         Seed of the run's random generator (>= 0).
+    formulation : {"terrain-following", "paper"}
+        ``"terrain-following"`` (default): the path is derived from the decision
+        variables so that it is flyable by construction where the terrain allows
+        (:class:`~agrifly.path.TerrainFollowingEncoding`), with Deb's
+        feasibility-first comparison.  ``"paper"``: the paper's spline through the
+        nodes with penalties (what ``agrifly reproduce`` uses for the paper's tables).
+    restarts : int
+        Further attempts, each from a fresh population, while the best path is not
+        flyable (default 4).
+    patience : int or None
+        Stop once the best path is flyable and has not improved for this many
+        iterations (default 10); None runs every iteration.
+    time_limit : float, optional
+        Wall-clock limit in seconds on the search (restarts included); results then
+        depend on the machine only when the limit cuts a search.
     weights : sequence of 4 floats or str, optional
         Eq. 6 weights w1..w4; default ``(0.3, 0.3, 0.65, 1.0)``.
     kinematic_penalty : bool
@@ -291,6 +417,7 @@ def plan(
     """
     return plan_batch(
         terrain, start, end, algorithm=algorithm, pop=pop, iters=iters, seeds=[seed],
+        formulation=formulation, restarts=restarts, patience=patience, time_limit=time_limit,
         weights=weights, kinematic_penalty=kinematic_penalty, aircraft=aircraft,
         n_nodes=n_nodes, n_samples=n_samples, height_bounds=height_bounds,
         penalty=penalty, callback=callback, geo=geo,
@@ -303,23 +430,28 @@ def plan_batch(
     end=DEFAULT_END,
     *,
     seeds: Sequence[int] = (0,),
-    algorithm="mdbo",
-    pop: int = 50,
-    iters: int = 50,
+    algorithm=DEFAULT_ALGORITHM,
+    pop: int = DEFAULT_POP,
+    iters: int = DEFAULT_ITERS,
+    restarts: int = DEFAULT_RESTARTS,
+    patience: int | None = DEFAULT_PATIENCE,
+    time_limit: float | None = None,
     callback: Callback | None = None,
     geo: GeoReference | None = None,
     **problem_options,
 ) -> list[PlanResult]:
     """Like :func:`plan` for several seeds, advanced together as one ``(runs, pop, dim)`` batch.
 
-    ``problem_options`` are :func:`make_problem`'s keyword arguments (``weights``,
-    ``kinematic_penalty``, ``aircraft``, ``n_nodes``, ``n_samples``, ``height_bounds``,
-    ``penalty``).  Each seed's plan is identical to ``plan(..., seed=s)``.
+    ``problem_options`` are :func:`make_problem`'s keyword arguments (``formulation``,
+    ``weights``, ``kinematic_penalty``, ``aircraft``, ``n_nodes``, ``n_samples``,
+    ``height_bounds``, ``penalty``).  Each seed's plan is identical to
+    ``plan(..., seed=s)`` (unless ``time_limit`` cuts a search).
     """
     terrain_obj, map_name = _resolve_terrain(terrain)
     problem = make_problem(terrain_obj, start, end, **problem_options)
     algo = _resolve_algorithm(algorithm)
     if geo is None and isinstance(terrain, str):
         geo = GeoReference(*DEFAULT_ORIGIN)
-    results = Search(algo, problem, pop, iters, list(seeds), callback).run()
-    return [finish(problem, r, pop, iters, map_name, geo) for r in results]
+    solved = solve(problem, algo, pop, iters, list(seeds), restarts=restarts, patience=patience,
+                   time_limit=time_limit, callback=callback)
+    return [finish(problem, r, pop, iters, map_name, geo, attempts) for r, attempts in solved]

@@ -17,7 +17,7 @@ import numpy as np
 
 _PACKAGE = Path(__file__).resolve().parents[1]
 #: Modules whose code decides a run's numbers (report formatting is not among them).
-_COMPUTING = ["optimizers", "aircraft.py", "benchmark_functions.py", "cost.py", "feasibility.py", "geometry.py",
+_COMPUTING = ["optimizers", "aircraft.py", "benchmark_functions.py", "cost.py", "feasibility.py", "geometry.py", "profile.py",
               "irrigation.py", "maps.py", "path.py", "planner.py", "spray.py", "terrain.py", "experiments/configs.py"]
 
 
@@ -52,6 +52,8 @@ class RunConfig:
     start: tuple = (0.0, 0.0, 10.0)
     end: tuple = (200.0, 200.0, 30.0)
     metrics: str = ""
+    formulation: str = "paper"
+    restarts: int = 0
 
     def key(self, code: str) -> str:
         """Fingerprint of this configuration under code fingerprint ``code``."""
@@ -79,22 +81,23 @@ def execute(config: RunConfig, seeds: list[int]) -> list[dict]:
         return [{"seed": r.seed, "cost": r.cost, "curve": r.curve.tolist(), "evaluations": r.evaluations,
                  "time_s": elapsed / len(seeds)} for r in results]
 
-    from ..planner import finish, make_problem
+    from ..planner import finish
 
-    problem = make_problem(config.problem, config.start, config.end, weights=config.weights,
-                           kinematic_penalty=config.kinematic_penalty)
-    results = run_batch(algo, problem, config.pop, config.iters, seeds)
+    from ..planner import solve
+
+    problem = _problem(config)
+    solved = solve(problem, algo, config.pop, config.iters, seeds, restarts=config.restarts)
     elapsed = time.perf_counter() - began
     records = []
-    for r in results:
-        plan = finish(problem, r, config.pop, config.iters, config.problem)
+    for r, attempts in solved:
+        plan = finish(problem, r, config.pop, config.iters, config.problem, attempts=attempts)
         f = plan.feasibility
         rec = {
             "seed": r.seed, "cost": r.cost, "objective": plan.objective, "terms": plan.terms,
             "length_m": plan.length_m, "feasible": f.feasible, "min_clearance_m": f.min_clearance_m,
             "min_turn_radius_m": f.min_turn_radius_m, "max_climb_deg": f.max_climb_deg,
             "max_dive_deg": f.max_dive_deg, "curve": r.curve.tolist(), "x": r.x.tolist(),
-            "evaluations": r.evaluations, "time_s": elapsed / len(seeds),
+            "evaluations": r.evaluations, "time_s": elapsed / len(seeds), "attempts": attempts,
         }
         if config.metrics == "irrigation":
             from ..irrigation import IrrigationSettings, evaluate_irrigation
@@ -107,10 +110,13 @@ def execute(config: RunConfig, seeds: list[int]) -> list[dict]:
     return records
 
 
-def decode_path(config: RunConfig, x) -> np.ndarray:
-    """The sampled path of a stored plan run's best vector."""
+def _problem(config: RunConfig):
     from ..planner import make_problem
 
-    problem = make_problem(config.problem, config.start, config.end, weights=config.weights,
-                           kinematic_penalty=config.kinematic_penalty)
-    return problem.encoding.decode(np.asarray(x, dtype=float))
+    return make_problem(config.problem, config.start, config.end, weights=config.weights,
+                        kinematic_penalty=config.kinematic_penalty, formulation=config.formulation)
+
+
+def decode_path(config: RunConfig, x) -> np.ndarray:
+    """The sampled path of a stored plan run's best vector."""
+    return _problem(config).encoding.decode(np.asarray(x, dtype=float))

@@ -105,7 +105,7 @@ class Algorithm:
 
     def initialize(self, search: "Search") -> dict:
         """Default start: a uniform random population and its costs, ``{"x", "cost"}``."""
-        x = search.random_population()
+        x = search.seeded(search.random_population())
         return {"x": x, "cost": search.evaluate(x)}
 
     def iterate(self, search: "Search", state: dict) -> None:  # pragma: no cover - abstract
@@ -139,6 +139,10 @@ class Search:
         One seed per run; ``numpy.random.default_rng(seed)`` is that run's generator.
     callback : callable, optional
         ``callback(search)`` after every iteration; a true return value stops all runs.
+    restart : int
+        0 (default): run ``r`` draws from ``default_rng(seed_r)``.  ``k > 0``: from
+        ``default_rng([seed_r, k])``, an independent stream for the k-th restart of
+        the same seed.
 
     Attributes
     ----------
@@ -159,6 +163,7 @@ class Search:
         iters: int,
         seeds: int | Sequence[int] = 0,
         callback: Callback | None = None,
+        restart: int = 0,
     ):
         if not isinstance(algorithm, Algorithm):
             raise AgriflyInputError(f"not an algorithm: {algorithm!r}")
@@ -170,7 +175,8 @@ class Search:
         if not seed_list:
             raise AgriflyInputError("at least one seed is needed")
         self.seeds = [require_int_at_least("seed", s, 0) for s in seed_list]
-        self.rngs = [np.random.default_rng(s) for s in self.seeds]
+        self.restart = require_int_at_least("restart", restart, 0)
+        self.rngs = [np.random.default_rng(s if self.restart == 0 else [s, self.restart]) for s in self.seeds]
         self.lower = require_finite("lower bounds", problem.lower).reshape(-1)
         self.upper = require_finite("upper bounds", problem.upper).reshape(-1)
         if self.lower.shape != self.upper.shape or np.any(self.upper <= self.lower):
@@ -235,6 +241,21 @@ class Search:
         """Uniform points in the box, shape ``(runs, n, D)`` (n defaults to pop)."""
         n = self.pop if n is None else n
         return self.lower + self.uniform(n, self.dim) * self.span
+
+    def seeded(self, X: np.ndarray) -> np.ndarray:
+        """An initial population with the problem's own starting points in its first rows.
+
+        A problem may offer ``initial_points() -> (k, D)`` (structured starts such as
+        the planner's seed routes); they replace rows ``0..k-1`` of ``X`` in every run
+        (at most ``pop // 2`` of them, so that half the population stays random).
+        ``X`` is changed in place and returned.
+        """
+        get = getattr(self.problem, "initial_points", None)
+        points = None if get is None else get()
+        if points is not None and len(points):
+            k = min(len(points), self.pop // 2)
+            X[:, :k] = self.clip(np.asarray(points, dtype=float)[:k])
+        return X
 
     def clip(self, X: np.ndarray) -> np.ndarray:
         """Points moved back into the box (a new array)."""

@@ -220,7 +220,7 @@ class DBO(Algorithm):
         return search.lower + out * search.span
 
     def initialize(self, search: Search) -> dict:
-        X = self._bernoulli_population(search) if self.chaotic_init else search.random_population()
+        X = search.seeded(self._bernoulli_population(search) if self.chaotic_init else search.random_population())
         cost = search.evaluate(X)
         return {
             "x": X,  # current positions (runs, pop, D)

@@ -32,7 +32,7 @@ class PSO(Algorithm):
     vmax_fraction: float = 0.2
 
     def initialize(self, search: Search) -> dict:
-        x = search.random_population()
+        x = search.seeded(search.random_population())
         cost = search.evaluate(x)
         return {"x": x, "v": np.zeros_like(x), "pbest": x.copy(), "pcost": cost}
 

@@ -1,0 +1,329 @@
+"""Paths derived from the decision variables so that they are flyable by construction.
+
+The *terrain-following* formulation (the default of :func:`agrifly.plan`) keeps the
+paper's decision variables, a cross-track offset and a height above ground per
+control node, but does not fly the raw spline through them.  It derives:
+
+1. **The horizontal track.**  The offset spline ``c(a)`` (``a`` the along-track
+   distance) is smoothed by :func:`smooth_track` so that ``|c''| <= 1/R``; the
+   track's curvature ``c'' / (1 + c'^2)^(3/2)`` is then at most ``1/R`` too.
+2. **A floor.**  The ground under the track plus the larger of the minimum
+   clearance (with a margin) and the node heights' spline, pinned to the mission's
+   start and end altitudes at the two ends.
+3. **The lowest slope-limited profile** over that floor, :func:`lowest_slope_profile`:
+   two raise-only passes (forward for the dive limit, backward for the climb
+   limit), as QGroundControl's terrain adjustment of survey altitudes does.  Each
+   pass is one cumulative maximum: exact and vectorised over any batch.  If the
+   passes raise an end point above its fixed altitude, no profile over this track
+   can meet the climb or dive limits; by how much is the track's violation.
+4. **Rounded pull-ups and push-overs**, :func:`smooth_profile`: the profile is
+   raised (never lowered) so that ``|z''| <= 1/R`` in the vertical plane.
+
+Both smoothings use the Lasry-Lions double envelope (Lasry & Lions 1986, "A remark
+on regularization in Hilbert spaces", Israel J. Math. 55, 257-266): a
+sup-convolution with the parabola ``-(a - b)^2 / (4R)`` followed by an
+inf-convolution with ``(a - b)^2 / (2R)``,
+
+    ``E(a) = min_b [ max_c ( z(c) - (b - c)^2 / (4R) ) + (a - b)^2 / (2R) ]``.
+
+``E >= z``, ``-1/R <= E'' <= 1/R`` (sup- then inf-convolution with parameters
+``2R > R``), and both convolutions preserve gradient bounds, so the climb and dive
+limits of step 3 survive.  On a straight leg of gradient ``g`` the envelope lifts the
+profile by ``R g^2 / 2``; :func:`smooth_profile` removes that lift at the fixed end
+points by smoothing in frames tilted to the end gradients, and the symmetric
+:func:`smooth_track` (the mean of the upper and the lower envelope) leaves straight
+legs exactly where they are.
+
+A sample ``b`` can win the max or the min of the envelope at ``a`` only within a
+band ``|a - b| <= 4 R G`` (``G`` the largest gradient), so the convolutions are
+computed over a window of neighbouring samples; the window, not the path length,
+sets the cost.  The combination (3D turn of the path: horizontal and vertical
+curvature together) is judged by :func:`agrifly.feasibility.check_path` on the
+result, exactly as for any other path.
+
+Every function takes arrays shaped ``(..., M)`` and returns the same shape.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.lib.stride_tricks import sliding_window_view
+
+try:  # the compiled kernel (numba, a dependency); NumPy is the reference and the fallback
+    import numba
+except ImportError:  # pragma: no cover - numba has wheels wherever agrifly is tested
+    numba = None
+
+
+def lowest_slope_profile(floor, s, climb_tan: float, dive_tan: float) -> np.ndarray:
+    """The lowest altitudes ``z >= floor`` with ``-dive_tan <= dz/ds <= climb_tan``.
+
+    Parameters
+    ----------
+    floor : ndarray, shape (..., M)
+        Lowest allowed altitude of each sample (m).
+    s : ndarray, shape (..., M) or (M,)
+        Along-track horizontal distance of each sample (m), non-decreasing.
+    climb_tan, dive_tan : float
+        Tangents of the largest climb and dive angles (> 0).
+
+    Returns
+    -------
+    ndarray, shape (..., M)
+        ``z_i = max_j (floor_j - cost of the gradient limit from j to i)``.
+
+    Notes
+    -----
+    Forward pass (dive): ``z_i = max_{j <= i} (floor_j - dive_tan (s_i - s_j))``, one
+    cumulative maximum of ``floor + dive_tan s``.  Backward pass (climb):
+    ``z_i = max_{j >= i} (z_j - climb_tan (s_j - s_i))``.  A sample raised in the
+    backward pass still meets the dive limit toward the sample that raised it, so
+    after both passes both limits hold; both passes only raise, so the result is
+    the smallest profile that does.
+    """
+    floor = np.asarray(floor, dtype=float)
+    s = np.broadcast_to(np.asarray(s, dtype=float), floor.shape)
+    forward = np.maximum.accumulate(floor + dive_tan * s, axis=-1) - dive_tan * s
+    back = np.flip(np.maximum.accumulate(np.flip(forward - climb_tan * s, axis=-1), axis=-1), axis=-1)
+    return back + climb_tan * s
+
+
+def _extended(z, s, k: int, odd: bool = False):
+    """``z`` and ``s`` continued ``k`` samples past each end.
+
+    Along the end gradients (straight lines), or with ``odd`` by point reflection
+    through each end sample: ``z(s_0 - t) = 2 z(s_0) - z(s_0 + t)``, so that an
+    operator that commutes with ``z -> -z`` and with reflection keeps the end values.
+    """
+    n = z.shape[-1]
+    if odd:
+        k = min(k, n - 1)
+        head = slice(k, 0, -1)
+        tail = slice(n - 2, n - 2 - k, -1)
+        before = 2.0 * s[..., :1] - s[..., head]
+        after = 2.0 * s[..., -1:] - s[..., tail]
+        zb = 2.0 * z[..., :1] - z[..., head]
+        za = 2.0 * z[..., -1:] - z[..., tail]
+        return (np.concatenate([zb, z, za], axis=-1), np.concatenate([before, s, after], axis=-1))
+    ds0 = s[..., 1:2] - s[..., :1]
+    ds1 = s[..., -1:] - s[..., -2:-1]
+    g0 = (z[..., 1:2] - z[..., :1]) / np.where(ds0 > 0, ds0, 1.0)
+    g1 = (z[..., -1:] - z[..., -2:-1]) / np.where(ds1 > 0, ds1, 1.0)
+    steps = np.arange(k, 0, -1)
+    before = s[..., :1] - steps * np.maximum(ds0, 1e-9)
+    after = s[..., -1:] + steps[::-1] * np.maximum(ds1, 1e-9)
+    se = np.concatenate([before, s, after], axis=-1)
+    ze = np.concatenate([z[..., :1] + g0 * (before - s[..., :1]), z, z[..., -1:] + g1 * (after - s[..., -1:])], axis=-1)
+    return ze, se
+
+
+def _envelope_numpy(ze, se, s, radius: float, k: int) -> np.ndarray:
+    """Both convolutions over windows of ``2k + 1`` samples (the reference; also the fallback)."""
+    width = 2 * k + 1
+    zw = sliding_window_view(ze, width, axis=-1)  # (..., M + 2k, 2k + 1)
+    sw = sliding_window_view(se, width, axis=-1)
+    gap = se[..., k:-k, None] - sw
+    dilated = np.max(zw - gap * gap * (0.25 / radius), axis=-1)  # (..., M + 2k), on se[k:-k]
+    dw = sliding_window_view(dilated, width, axis=-1)  # (..., M, 2k + 1)
+    gap = s[..., None] - sliding_window_view(se[..., k:-k], width, axis=-1)
+    return np.min(dw + gap * gap * (0.5 / radius), axis=-1)
+
+
+def _lower_envelope_py(p, g, alpha, q, out, v, zb):  # pragma: no cover - compiled by numba
+    """``out_j = min_i g_i + alpha (q_j - p_i)^2`` for sorted ``p`` and ``q``, in O(n).
+
+    The lower envelope of parabolas of Felzenszwalb & Huttenlocher (2012), "Distance
+    transforms of sampled functions", Theory of Computing 8, for arbitrary sorted
+    sample positions.  ``v`` and ``zb`` are work arrays of ``len(p)`` and ``len(p) + 1``.
+    """
+    n = p.shape[0]
+    k = 0
+    v[0] = 0
+    zb[0] = -np.inf
+    zb[1] = np.inf
+    for i in range(1, n):
+        while True:
+            j = v[k]
+            dp = p[i] - p[j]
+            if dp <= 0.0:  # same position: keep the lower value
+                if g[i] < g[j]:
+                    if k == 0:
+                        v[0] = i
+                        break
+                    k -= 1
+                    continue
+                i = -1
+                break
+            cut = ((g[i] + alpha * p[i] * p[i]) - (g[j] + alpha * p[j] * p[j])) / (2.0 * alpha * dp)
+            if cut <= zb[k]:
+                if k == 0:
+                    v[0] = i
+                    break
+                k -= 1
+                continue
+            k += 1
+            v[k] = i
+            zb[k] = cut
+            zb[k + 1] = np.inf
+            break
+    k = 0
+    for j in range(q.shape[0]):
+        while zb[k + 1] < q[j]:
+            k += 1
+        d = q[j] - p[v[k]]
+        out[j] = g[v[k]] + alpha * d * d
+
+
+def _envelope_batch_py(ze, se, s, radius, out):  # pragma: no cover - compiled by numba
+    """Exact double envelope of each row of ``(B, N)`` arrays (``s`` rows of M queries)."""
+    n = ze.shape[1]
+    v = np.empty(n, dtype=np.int64)
+    zb = np.empty(n + 1)
+    neg = np.empty(n)
+    dil = np.empty(n)
+    for b in range(ze.shape[0]):
+        for i in range(n):
+            neg[i] = -ze[b, i]
+        _lower_envelope(se[b], neg, 0.25 / radius, se[b], dil, v, zb)
+        for i in range(n):
+            dil[i] = -dil[i]
+        _lower_envelope(se[b], dil, 0.5 / radius, s[b], out[b], v, zb)
+
+
+if numba is not None:
+    _lower_envelope = numba.njit(cache=True, nogil=True)(_lower_envelope_py)
+    _envelope_batch = numba.njit(cache=True, nogil=True)(_envelope_batch_py)
+else:  # pragma: no cover
+    _lower_envelope = _envelope_batch = None
+
+
+def upper_envelope(z, s, radius: float, window: int, exact: bool | None = None, odd: bool = False) -> np.ndarray:
+    """The Lasry-Lions double envelope ``E >= z`` with ``|E''| <= 1/radius`` (module docstring).
+
+    Parameters
+    ----------
+    z : ndarray, shape (..., M)
+        Values (m) at the samples.
+    s : ndarray, shape (..., M)
+        Sample positions (m), increasing.
+    radius : float
+        R (m).
+    window : int
+        The profile is continued ``2 window`` samples past both ends along its end
+        gradients; the NumPy path also limits each convolution to ``window``
+        samples each side (exact when no farther sample can win, see the module
+        docstring).
+    exact : bool, optional
+        True: the compiled linear-time kernel over all samples; False: the NumPy
+        windowed reference.  Default: the kernel when numba is installed.
+    odd : bool
+        Continue the profile past its ends by point reflection instead (see
+        :func:`_extended`).
+
+    Returns
+    -------
+    ndarray, shape (..., M)
+    """
+    z = np.asarray(z, dtype=float)
+    s = np.broadcast_to(np.asarray(s, dtype=float), z.shape)
+    k = max(1, int(window))
+    ze, se = _extended(z, s, 2 * k, odd)
+    if ze.shape[-1] < z.shape[-1] + 4 * k:  # a short path: reflection gives fewer samples
+        k = (ze.shape[-1] - z.shape[-1]) // 4
+        ze, se = _extended(z, s, 2 * k, odd)
+    if exact is None:
+        exact = _envelope_batch is not None
+    if not exact:
+        return _envelope_numpy(ze, se, s, radius, k)
+    if _envelope_batch is None:  # pragma: no cover
+        raise RuntimeError("the exact envelope needs numba (pip install numba)")
+    lead = z.shape[:-1]
+    out = np.empty((int(np.prod(lead, dtype=int)), z.shape[-1]))
+    _envelope_batch(np.ascontiguousarray(ze.reshape(-1, ze.shape[-1])),
+                    np.ascontiguousarray(se.reshape(-1, se.shape[-1])),
+                    np.ascontiguousarray(s.reshape(-1, s.shape[-1])), float(radius), out)
+    return out.reshape(z.shape)
+
+
+def smooth_track(c, a, radius: float, window: int) -> np.ndarray:
+    """Cross-track offsets with ``|c''| <= 1/radius``: mean of the upper and lower envelopes.
+
+    The mean commutes with ``c -> -c``; with the track continued past its ends by
+    point reflection it therefore keeps the end offsets (exactly while no sample
+    beyond the window wins a convolution), and straight legs stay where they are.
+    Curves tighter than the radius are eased.  Shapes as :func:`upper_envelope`.
+    """
+    c = np.asarray(c, dtype=float)
+    a = np.broadcast_to(np.asarray(a, dtype=float), c.shape)
+    return 0.5 * (upper_envelope(c, a, radius, window, odd=True) - upper_envelope(-c, a, radius, window, odd=True))
+
+
+def smooth_profile(z, s, radius: float, window: int) -> np.ndarray:
+    """Altitudes raised so that pull-ups and push-overs have radius >= ``radius``.
+
+    The upper envelope is taken in two frames, tilted to the gradient of the first
+    and of the last segment, and the two are blended linearly along the path: a
+    straight first or last leg is then not lifted, so the fixed end altitudes are
+    kept where the path leaves and reaches them in a straight line.  A tilt adds a
+    straight line, which changes neither ``z''`` nor the bound ``E >= z``; the blend
+    of two such envelopes keeps both (its weight's own gradient adds
+    ``|E_1 - E_0| / L``, a small fraction of the limits).
+
+    Parameters
+    ----------
+    z : ndarray, shape (..., M)
+        A slope-limited profile (m), e.g. from :func:`lowest_slope_profile`.
+    s : ndarray, shape (..., M)
+        Along-track horizontal distance (m), increasing from 0.
+    radius : float
+        Vertical radius R (m).
+    window : int
+        See :func:`upper_envelope`.
+
+    Returns
+    -------
+    ndarray, shape (..., M)
+        ``>= z``; its end values may still exceed ``z``'s where an end leg is curved
+        (see :func:`pin_ends`).
+    """
+    z = np.asarray(z, dtype=float)
+    s = np.broadcast_to(np.asarray(s, dtype=float), z.shape)
+    length = s[..., -1:] - s[..., :1]
+    g0 = (z[..., 1:2] - z[..., :1]) / np.maximum(s[..., 1:2] - s[..., :1], 1e-9)
+    g1 = (z[..., -1:] - z[..., -2:-1]) / np.maximum(s[..., -1:] - s[..., -2:-1], 1e-9)
+    e0 = upper_envelope(z - g0 * s, s, radius, window) + g0 * s
+    e1 = upper_envelope(z - g1 * s, s, radius, window) + g1 * s
+    w = (s - s[..., :1]) / np.maximum(length, 1e-9)
+    return (1.0 - w) * e0 + w * e1
+
+
+def pin_ends(z, s, z_start, z_end, blend_m: float) -> np.ndarray:
+    """Set the two end samples to fixed values, blending the change in smoothly.
+
+    ``z + (z_start - z_0) w(s / b) + (z_end - z_M) w((L - s) / b)`` with
+    ``w(t) = (1 - t)^2 (1 + 2 t)`` on ``[0, 1]`` (0 beyond): ``w(0) = 1``, and ``w``
+    and its slope vanish at ``t = 1``, so the path keeps its shape past the blend
+    distance ``b`` (m).  A change ``d`` adds at most ``1.5 d / b`` to the gradient
+    and ``6 d / b^2`` to the curvature.
+
+    Parameters
+    ----------
+    z, s : ndarray, shape (..., M)
+    z_start, z_end : float or ndarray, shape (...)
+    blend_m : float
+    """
+    z = np.asarray(z, dtype=float)
+    s = np.broadcast_to(np.asarray(s, dtype=float), z.shape)
+    length = s[..., -1:] - s[..., :1]
+    b = np.maximum(np.minimum(blend_m, 0.5 * length), 1e-9)
+
+    def w(t):
+        t = np.clip(t, 0.0, 1.0)
+        return (1.0 - t) ** 2 * (1.0 + 2.0 * t)
+
+    d0 = np.asarray(z_start, dtype=float)[..., None] - z[..., :1]
+    d1 = np.asarray(z_end, dtype=float)[..., None] - z[..., -1:]
+    out = z + d0 * w((s - s[..., :1]) / b) + d1 * w((s[..., -1:] - s) / b)
+    out[..., 0] = z_start
+    out[..., -1] = z_end
+    return out
