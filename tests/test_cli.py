@@ -21,7 +21,7 @@ def run_cli(*args, cwd=None):
 def test_plan_writes_its_files(tmp_path):
     out = tmp_path / "run"
     code, stdout, stderr = run_cli("plan", "--map", "map1", "--pop", "20", "--iters", "10", "--out", str(out),
-                                   "--allow-infeasible")
+                                   "--patience", "0", "--allow-infeasible")
     assert code == 0, stderr
     assert "objective F =" in stdout and "wrote" in stdout
     assert sorted(p.name for p in out.iterdir()) == ["coverage.png", "mission.plan", "mission.waypoints", "path.csv",
@@ -33,7 +33,8 @@ def test_plan_writes_its_files(tmp_path):
     assert [float(v) for v in rows[1][:3]] == [0.0, 0.0, 10.0]
     assert [float(v) for v in rows[-1][:3]] == [200.0, 200.0, 30.0]
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["algorithm"] == "mdbo" and summary["seed"] == 0 and summary["pop"] == 20
+    assert summary["algorithm"] == "dbo" and summary["seed"] == 0 and summary["pop"] == 20
+    assert summary["formulation"] == "terrain-following" and summary["attempts"] >= 1
     assert summary["iters"] == 10 and len(summary["convergence"]) == 10
     assert set(summary["terms"]) == {"F1", "F2", "F3", "F4"}
     assert summary["length_m"] == pytest.approx(summary["terms"]["F1"])
@@ -67,11 +68,34 @@ def test_weights_and_no_kinematic_penalty_reach_the_plan(tmp_path):
 
 
 def test_infeasible_plan_exits_3(tmp_path, capsys):
-    # map3 with a tiny budget: the best path found is not flyable
-    code = main(["plan", "--map", "map3", "--pop", "4", "--iters", "1", "--no-figure", "--out", str(tmp_path / "x")])
+    # map3 with a tiny budget and no restart: the best path found is not flyable
+    code = main(["plan", "--map", "map3", "--pop", "4", "--iters", "1", "--restarts", "0", "--no-figure",
+                 "--out", str(tmp_path / "x")])
     assert code == 3
-    assert "infeasible" in capsys.readouterr().err
+    err = capsys.readouterr().err.strip()
+    assert "not flyable" in err and len(err.splitlines()) == 1
     assert (tmp_path / "x" / "summary.json").exists()  # written, but not presented as good
+
+
+def test_no_flyable_path_is_explained_in_one_line(tmp_path, capsys):
+    # 40 m to lose 53 m of height: steeper than the 15 deg dive limit over any route the encoding has
+    code = main(["plan", "--map", "map1", "--start", "100,20,80", "--end", "100,60,27", "--no-figure",
+                 "--export", "none", "--out", str(tmp_path / "x")])
+    assert code == 3
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1
+    assert "15 deg dive limit" in err[0] and "the end would have to be" in err[0] and "along the path" in err[0]
+    summary = json.loads((tmp_path / "x" / "summary.json").read_text())
+    assert not summary["feasibility"]["feasible"] and "dive" in summary["feasibility"]["where"]
+    assert summary["attempts"] == 5  # the default 4 restarts were spent
+
+
+@pytest.mark.parametrize("typo", ["--win", "--seed=1 --iter", "--no-fig", "--wind"])
+def test_abbreviated_or_unknown_options_are_refused(typo, capsys):
+    code = main(["plan", *typo.split(), "3"])
+    assert code == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("agrifly: error: unrecognized arguments:") and typo.split()[-1] in err
 
 
 def test_listings():

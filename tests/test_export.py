@@ -91,7 +91,7 @@ def test_geojson_and_kml_hold_the_path(planned):
     assert coords.shape == (len(table), 3)
     assert coords[:, 0] == pytest.approx(table[:, 5], abs=1e-7) and coords[:, 1] == pytest.approx(table[:, 4], abs=1e-7)
     assert coords[:, 2] == pytest.approx(table[:, 6], abs=1e-3)
-    assert feature["properties"]["algorithm"] == "mdbo"
+    assert feature["properties"]["algorithm"] == "dbo"
     ns = {"k": "http://www.opengis.net/kml/2.2"}
     root = ET.parse(out / "path.kml").getroot()
     text = root.find(".//k:LineString/k:coordinates", ns).text.split()

@@ -21,7 +21,12 @@ EXIT_INFEASIBLE = 3
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse that reports a usage mistake as one line and exit status 2."""
+    """argparse that reports a usage mistake as one line and exit status 2, and takes
+    options only spelled out in full (no abbreviations: ``--win`` is not ``--window``)."""
+
+    def __init__(self, *args, **kwargs):
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
 
     def error(self, message):  # noqa: D401 - argparse API
         raise AgriflyInputError(message)
@@ -110,6 +115,8 @@ def _algorithm_names():
 
 def build_parser() -> argparse.ArgumentParser:
     from .maps import preset_names
+    from .planner import (DEFAULT_ALGORITHM, DEFAULT_ITERS, DEFAULT_PATIENCE, DEFAULT_POP, DEFAULT_RESTARTS,
+                          FORMULATIONS)
 
     parser = _Parser(prog="agrifly", description="3D flight planning for fixed-wing irrigation UAVs.")
     parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
@@ -127,11 +134,19 @@ def build_parser() -> argparse.ArgumentParser:
                    help="mission files: comma list of plan,waypoints,geojson,kml, or all (default) or none")
     p.add_argument("--waypoint-tolerance", type=float, default=1.0, metavar="M",
                    help="waypoints thinned from the path stay within this distance of it (default 1 m)")
-    p.add_argument("--algorithm", default="mdbo", metavar="NAME",
-                   help="optimiser; one of: " + ", ".join(_algorithm_names()) + " (default mdbo)")
-    p.add_argument("--pop", type=int, default=50, help="population size (default 50)")
-    p.add_argument("--iters", type=int, default=50, help="iterations (default 50)")
+    p.add_argument("--algorithm", default=DEFAULT_ALGORITHM, metavar="NAME",
+                   help="optimiser; one of: " + ", ".join(_algorithm_names()) + f" (default {DEFAULT_ALGORITHM})")
+    p.add_argument("--pop", type=int, default=DEFAULT_POP, help=f"population size (default {DEFAULT_POP})")
+    p.add_argument("--iters", type=int, default=DEFAULT_ITERS, help=f"iterations per attempt (default {DEFAULT_ITERS})")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    p.add_argument("--formulation", default="terrain-following", choices=FORMULATIONS,
+                   help="terrain-following: a path derived to be flyable (default); paper: the paper's spline")
+    p.add_argument("--restarts", type=int, default=DEFAULT_RESTARTS,
+                   help=f"further attempts while no flyable path is found (default {DEFAULT_RESTARTS})")
+    p.add_argument("--patience", type=int, default=DEFAULT_PATIENCE,
+                   help=f"stop once flyable and not improving for this many iterations, 0 never (default {DEFAULT_PATIENCE})")
+    p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
+                   help="wall-clock limit on the search, restarts included (default none)")
     p.add_argument("--weights", default="0.3,0.3,0.65,1.0", metavar="W1,W2,W3,W4",
                    help="weights of F1..F4 (default 0.3,0.3,0.65,1.0)")
     p.add_argument("--airspeed", type=float, default=15.0, metavar="M/S", help="cruise airspeed (default 15 m/s)")
@@ -141,6 +156,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--min-clearance", type=float, default=5.0, metavar="M", help="safety height above ground (default 5 m)")
     p.add_argument("--spray-band", default="8,30", metavar="MIN,MAX", help="spraying height band above ground (default 8,30 m)")
     p.add_argument("--swath", type=float, default=20.0, metavar="M", help="spray swath width (default 20 m)")
+    p.add_argument("--max-agl", type=float, default=120.0, metavar="M",
+                   help="ceiling above ground the path may rise to where the terrain demands (default 120 m)")
     p.add_argument("--no-kinematic-penalty", action="store_true",
                    help="do not penalise turn radius and climb/dive limits (Fig. 3 'without')")
     p.add_argument("--out", default="agrifly-out", metavar="DIR", help="output directory (default agrifly-out)")
@@ -200,9 +217,11 @@ def _human_summary(result, written) -> str:
     f = result.feasibility
     t = s["terms"]
     radius = "straight" if f.min_turn_radius_m is None else f"{f.min_turn_radius_m:.1f} m"
+    attempts = "" if s["attempts"] == 1 else f", {s['attempts']} attempts"
+    early = f", stopped at iteration {s['iterations_run']} once flyable" if s["stopped_early"] else ""
     lines = [
-        f"{s['algorithm']} on {s['map']} (seed {s['seed']}, pop {s['pop']}, iters {s['iters']}): "
-        f"{s['evaluations']} evaluations in {s['wall_time_s']:.2f} s",
+        f"{s['algorithm']} on {s['map']} ({s['formulation']} formulation, seed {s['seed']}, pop {s['pop']}, "
+        f"iters {s['iters']}{attempts}{early}): {s['evaluations']} evaluations in {s['wall_time_s']:.2f} s",
         f"objective F = {s['objective']:.3f}   (F1 length {t['F1']:.2f} m, F2 altitude {t['F2']:.2f} m, "
         f"F3 turning {t['F3']:.3f}, F4 pitch {t['F4']:.3f} rad)",
         f"path length {s['length_m']:.1f} m, flight time {f.flight_time_s:.1f} s",
@@ -212,7 +231,7 @@ def _human_summary(result, written) -> str:
         f"(limits {f.max_climb_limit_deg:g}/{f.max_dive_limit_deg:g})",
         f"outside the spraying band {f.spray_band_m[0]:g}-{f.spray_band_m[1]:g} m AGL: "
         f"{f.distance_outside_spray_band_m:.1f} m ({100 * f.fraction_outside_spray_band:.0f}% of the path)",
-        "FEASIBLE" if f.feasible else "INFEASIBLE: " + "; ".join(f.problems()),
+        "FEASIBLE" if f.feasible else "INFEASIBLE: " + result.why_not_flyable(),
         "wrote " + ", ".join(str(p) for p in written.values()),
     ]
     return "\n".join(lines)
@@ -235,11 +254,16 @@ def _cmd_plan(args) -> int:
     band = _numbers(args.spray_band, 2, "--spray-band")
     aircraft = FixedWing(airspeed_mps=args.airspeed, max_bank_deg=args.max_bank, max_climb_deg=args.max_climb,
                          max_dive_deg=args.max_dive, min_clearance_m=args.min_clearance, spray_agl_min_m=band[0],
-                         spray_agl_max_m=band[1], swath_m=args.swath)
+                         spray_agl_max_m=band[1], swath_m=args.swath, max_agl_m=args.max_agl)
+    if args.restarts < 0 or args.patience < 0:
+        raise AgriflyInputError("--restarts and --patience must be >= 0")
+    if args.time_limit is not None and not args.time_limit > 0:
+        raise AgriflyInputError(f"--time-limit must be > 0 seconds, got {args.time_limit:g}")
     result = plan(
         terrain, start, end, algorithm=args.algorithm, pop=args.pop, iters=args.iters,
         seed=args.seed, weights=args.weights, kinematic_penalty=not args.no_kinematic_penalty, geo=geo,
-        aircraft=aircraft,
+        aircraft=aircraft, formulation=args.formulation, restarts=args.restarts,
+        patience=args.patience or None, time_limit=args.time_limit,
     )
     written = write_plan_outputs(result, args.out, figure=not args.no_figure, exports=exports,
                                  waypoint_tolerance_m=args.waypoint_tolerance)
@@ -248,8 +272,8 @@ def _cmd_plan(args) -> int:
     else:
         print(_human_summary(result, written))
     if not result.feasibility.feasible and not args.allow_infeasible:
-        print("agrifly: the best path found is infeasible (" + "; ".join(result.feasibility.problems())
-              + "); use --allow-infeasible to accept it", file=sys.stderr)
+        print("agrifly: the best path found is not flyable: " + result.why_not_flyable()
+              + " (--allow-infeasible accepts it)", file=sys.stderr)
         return EXIT_INFEASIBLE
     return 0
 

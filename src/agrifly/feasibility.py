@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
@@ -29,6 +29,10 @@ class FeasibilityReport:
     min_turn_radius_m : float or None
         Radius of the tightest turn the path needs (fillet model of
         :func:`agrifly.geometry.turn_radii`); None for a straight path.
+    where : dict
+        For each failed check (``inside_map``, ``clearance``, ``ceiling``, ``turn``,
+        ``climb``, ``dive``): where along the path it fails worst,
+        ``{"sample", "along_m", "x", "y"}`` (``along_m`` horizontal distance from the start).
     """
 
     feasible: bool
@@ -54,27 +58,35 @@ class FeasibilityReport:
     time_outside_spray_band_s: float
     fraction_outside_spray_band: float
     spray_band_m: tuple[float, float]
+    where: dict = field(default_factory=dict)
 
     def to_dict(self) -> dict:
         d = asdict(self)
         d["spray_band_m"] = list(self.spray_band_m)
         return d
 
+    def _at(self, check: str) -> str:
+        w = self.where.get(check)
+        if not w:
+            return ""
+        return f" at {w['along_m']:.0f} m along the path (x {w['x']:.1f}, y {w['y']:.1f})"
+
     def problems(self) -> list[str]:
         """Human-readable reasons the path is infeasible (empty when feasible)."""
         out = []
         if not self.inside_map:
-            out.append("leaves the map")
+            out.append("leaves the map" + self._at("inside_map"))
         if not self.clearance_ok:
-            out.append(f"clearance {self.min_clearance_m:.1f} m < {self.min_clearance_limit_m:g} m")
+            out.append(f"clearance {self.min_clearance_m:.1f} m < {self.min_clearance_limit_m:g} m" + self._at("clearance"))
         if not self.ceiling_ok:
-            out.append(f"height above ground {self.max_agl_m:.1f} m > ceiling {self.max_agl_limit_m:g} m")
+            out.append(f"height above ground {self.max_agl_m:.1f} m > ceiling {self.max_agl_limit_m:g} m"
+                       + self._at("ceiling"))
         if not self.turn_ok:
-            out.append(f"turn radius {self.min_turn_radius_m:.1f} m < R_min {self.r_min_m:.1f} m")
+            out.append(f"turn radius {self.min_turn_radius_m:.1f} m < R_min {self.r_min_m:.1f} m" + self._at("turn"))
         if not self.climb_ok:
-            out.append(f"climb {self.max_climb_deg:.1f} deg > {self.max_climb_limit_deg:g} deg")
+            out.append(f"climb {self.max_climb_deg:.1f} deg > {self.max_climb_limit_deg:g} deg" + self._at("climb"))
         if not self.dive_ok:
-            out.append(f"dive {self.max_dive_deg:.1f} deg > {self.max_dive_limit_deg:g} deg")
+            out.append(f"dive {self.max_dive_deg:.1f} deg > {self.max_dive_limit_deg:g} deg" + self._at("dive"))
         return out
 
 
@@ -111,6 +123,20 @@ def check_path(path, terrain: Terrain, aircraft: FixedWing) -> FeasibilityReport
     turn_ok = bool(min_radius >= aircraft.r_min_m - _TOL)
     climb_ok = bool(max_climb <= aircraft.max_climb_deg + _TOL)
     dive_ok = bool(max_dive <= aircraft.max_dive_deg + _TOL)
+    along = np.concatenate([[0.0], np.cumsum(segs.horizontal)])
+    worst = {  # sample index of the worst place of each failed check
+        "inside_map": (not inside, lambda: int(np.argmax(terrain.bounds.distance_outside(x, y)))),
+        "clearance": (not clearance_ok, lambda: int(np.argmin(agl))),
+        "ceiling": (not ceiling_ok, lambda: int(np.argmax(agl))),
+        "turn": (not turn_ok, lambda: int(np.argmin(radii)) + 1),  # vertex i joins segments i, i+1
+        "climb": (not climb_ok, lambda: int(np.argmax(gamma))),  # a segment: its first sample
+        "dive": (not dive_ok, lambda: int(np.argmin(gamma))),
+    }
+    where = {}
+    for check, (failed, index) in worst.items():
+        if failed:
+            i = index()
+            where[check] = {"sample": i, "along_m": float(along[i]), "x": float(x[i]), "y": float(y[i])}
     return FeasibilityReport(
         feasible=inside and clearance_ok and ceiling_ok and turn_ok and climb_ok and dive_ok,
         inside_map=inside,
@@ -135,4 +161,5 @@ def check_path(path, terrain: Terrain, aircraft: FixedWing) -> FeasibilityReport
         time_outside_spray_band_s=dist_out / aircraft.airspeed_mps,
         fraction_outside_spray_band=dist_out / length if length > 0 else 0.0,
         spray_band_m=(aircraft.spray_agl_min_m, aircraft.spray_agl_max_m),
+        where=where,
     )

@@ -327,6 +327,15 @@ class TerrainFollowingEncoding(PathEncoding):
     def formulation(self) -> str:
         return "terrain-following"
 
+    def end_raises(self, X) -> tuple[np.ndarray, np.ndarray]:
+        """How far (m) the start and the end would have to rise for a flyable profile to
+        exist over each vector's track: 0 and 0 where one exists.  Shapes ``(...)``."""
+        return self._derive(X)[3:]
+
+    def decode_parts(self, X):
+        x, y, z, up_start, up_end = self._derive(X)
+        return x, y, z, up_start + up_end
+
     def seed_routes(self) -> np.ndarray:
         """Structured starting points: routes that swing left or right of the direct line.
 
@@ -363,7 +372,17 @@ class TerrainFollowingEncoding(PathEncoding):
         spacing = float(np.hypot(*(self.end[:2] - self.start[:2]))) / (self.n_samples - 1)
         return max(1, min(self.n_samples, math.ceil(4.0 * self.curve_radius_m * gradient / spacing)))
 
-    def decode_parts(self, X):
+    def _derive(self, X):
+        """``x, y, z`` (each ``(..., M)``) and the start's and end's raises ``(...)``."""
+        X = np.asarray(X, dtype=float)
+        lead = X.shape[:-1]
+        x, y, z, up_start, up_end = self._derive_rows(X.reshape(-1, X.shape[-1]) if X.ndim != 2 else X)
+        m = x.shape[-1]
+        return (x.reshape(lead + (m,)), y.reshape(lead + (m,)), z.reshape(lead + (m,)),
+                up_start.reshape(lead), up_end.reshape(lead))
+
+    def _derive_rows(self, X):
+        """:meth:`_derive` of vectors ``(B, D)``."""
         offsets, heights = self._split(X)
         ac = self.aircraft
         radius = self.curve_radius_m
@@ -381,8 +400,9 @@ class TerrainFollowingEncoding(PathEncoding):
         floor[..., 0] = self.start[2]
         floor[..., -1] = self.end[2]
         # the profile's gradient limits, a margin below the aircraft's; where smoothing
-        # still exceeds the aircraft's (the blend of the two tilted envelopes adds a
-        # little), that profile is derived once more with the margin widened by the excess
+        # and pinning still exceed the aircraft's (the blend of the two tilted envelopes
+        # and the pinned ends add a little), that profile is derived again with the
+        # margin widened by the excess (at most three times)
         climb_limit, dive_limit = math.tan(ac.max_climb_rad), math.tan(ac.max_dive_rad)
         climb = math.tan(math.radians(ac.max_climb_deg - GRADIENT_MARGIN_DEG))
         dive = math.tan(math.radians(ac.max_dive_deg - GRADIENT_MARGIN_DEG))
@@ -390,17 +410,27 @@ class TerrainFollowingEncoding(PathEncoding):
 
         def derive(floor, s, climb, dive):
             lowest = lowest_slope_profile(floor, s, climb, dive)
-            z = pin_ends(smooth_profile(lowest, s, radius, window), s, self.start[2], self.end[2], 2.0 * radius)
+            smooth = smooth_profile(lowest, s, radius, window)
+            # blend the ends' lift out over a distance whose added gradient, 1.5 lift / blend,
+            # stays within the margin (and never over less than two radii)
+            lift = np.maximum(np.abs(smooth[..., 0] - self.start[2]), np.abs(smooth[..., -1] - self.end[2]))
+            slack = np.minimum(climb_limit - np.asarray(climb), dive_limit - np.asarray(dive))
+            slack = np.broadcast_to(np.squeeze(slack, axis=-1) if np.ndim(slack) else slack, lift.shape)
+            blend = np.maximum(2.0 * radius, 1.5 * lift / np.maximum(slack, 1e-6))
+            z = pin_ends(smooth, s, self.start[2], self.end[2], blend)
             grad = np.diff(z, axis=-1) / np.maximum(np.diff(s, axis=-1), 1e-9)
             excess = np.maximum(np.max(grad, axis=-1) - climb_limit, np.max(-grad, axis=-1) - dive_limit)
             return lowest, z, excess
 
         lowest, z, excess = derive(floor, s, climb, dive)
-        redo = excess > 0
-        if np.any(redo):
-            tighter = np.maximum(1.5 * excess[redo], 0.0)[:, None]
-            lowest2, z2, _ = derive(floor[redo], s[redo], np.maximum(climb - tighter, 0.5 * climb),
-                                    np.maximum(dive - tighter, 0.5 * dive))
-            lowest[redo], z[redo] = lowest2, z2
-        raised = (lowest[..., 0] - self.start[2]) + (lowest[..., -1] - self.end[2])
-        return x, y, z, raised
+        up_start, up_end = lowest[..., 0] - self.start[2], lowest[..., -1] - self.end[2]
+        climb = np.full(excess.shape, climb)
+        dive = np.full(excess.shape, dive)
+        for _ in range(3):  # only where a profile exists: elsewhere the raise is the verdict
+            redo = (excess > 0) & (up_start <= 0) & (up_end <= 0)
+            if not np.any(redo):
+                break
+            climb[redo] = np.maximum(climb[redo] - 1.5 * excess[redo], 0.5 * climb[redo])
+            dive[redo] = np.maximum(dive[redo] - 1.5 * excess[redo], 0.5 * dive[redo])
+            lowest[redo], z[redo], excess[redo] = derive(floor[redo], s[redo], climb[redo, None], dive[redo, None])
+        return x, y, z, np.maximum(up_start, 0.0), np.maximum(up_end, 0.0)

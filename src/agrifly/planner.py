@@ -87,6 +87,23 @@ class PlanResult:
         """The irrigation report with default settings (the ``irrigation`` of ``summary.json``)."""
         return self.irrigation_grids[0]
 
+    def why_not_flyable(self) -> str:
+        """One line saying which constraint fails and where ("" when the plan is flyable)."""
+        if self.feasibility.feasible:
+            return ""
+        enc = self.problem.encoding
+        text = "; ".join(self.feasibility.problems())
+        if isinstance(enc, TerrainFollowingEncoding):
+            up_start, up_end = (float(v) for v in enc.end_raises(self.result.x))
+            ac = self.problem.aircraft
+            if up_start > 0:
+                text = (f"no profile within the {ac.max_climb_deg:g} deg climb limit leaves the start over the best "
+                        f"route found: the start would have to be {up_start:.1f} m higher ({text})")
+            elif up_end > 0:
+                text = (f"no profile within the {ac.max_dive_deg:g} deg dive limit reaches the end over the best "
+                        f"route found: the end would have to be {up_end:.1f} m higher ({text})")
+        return text
+
     @property
     def length_m(self) -> float:
         """Geometric 3D length of the sampled path (m); equal to F1."""
@@ -109,6 +126,10 @@ class PlanResult:
             "seed": self.result.seed,
             "pop": self.pop,
             "iters": self.iters,
+            "formulation": enc.formulation,
+            "attempts": self.attempts,
+            "iterations_run": self.result.iterations,
+            "stopped_early": self.result.stopped_early,
             "start": enc.start.tolist(),
             "end": enc.end.tolist(),
             "weights": list(self.problem.weights.as_tuple()),
@@ -121,7 +142,7 @@ class PlanResult:
             "evaluations": self.result.evaluations,
             "wall_time_s": self.result.wall_time_s,
             "convergence": [float(c) for c in self.result.curve],
-            "feasibility": self.feasibility.to_dict(),
+            "feasibility": {**self.feasibility.to_dict(), "why_not": self.why_not_flyable()},
             "aircraft": {
                 "airspeed_mps": ac.airspeed_mps,
                 "max_bank_deg": ac.max_bank_deg,
@@ -131,6 +152,7 @@ class PlanResult:
                 "spray_agl_band_m": [ac.spray_agl_min_m, ac.spray_agl_max_m],
                 "swath_m": ac.swath_m,
                 "r_min_m": ac.r_min_m,
+                "max_agl_m": ac.max_agl_m,
             },
             "encoding": {
                 "n_nodes": enc.n_nodes,

@@ -310,12 +310,13 @@ def pin_ends(z, s, z_start, z_end, blend_m: float) -> np.ndarray:
     ----------
     z, s : ndarray, shape (..., M)
     z_start, z_end : float or ndarray, shape (...)
-    blend_m : float
+    blend_m : float or ndarray, shape (...)
+        Blend distance ``b`` (m), at most half the path.
     """
     z = np.asarray(z, dtype=float)
     s = np.broadcast_to(np.asarray(s, dtype=float), z.shape)
     length = s[..., -1:] - s[..., :1]
-    b = np.maximum(np.minimum(blend_m, 0.5 * length), 1e-9)
+    b = np.maximum(np.minimum(np.asarray(blend_m, dtype=float)[..., None], 0.5 * length), 1e-9)
 
     def w(t):
         t = np.clip(t, 0.0, 1.0)
