@@ -2,7 +2,9 @@
 
 Registered names: ``dbo``, ``mdbo``, the ablations ``dbo123``, ``dbo124``,
 ``dbo134``, ``dbo234`` (Table 6: the digits are the strategies kept), the peers
-``pso``, ``coa``, ``ngo``, ``woa``, ``ssa``, and ``random`` (pure random search).
+``pso``, ``coa``, ``ngo``, ``woa``, ``ssa``, the reference optimisers ``cmaes``
+(CMA-ES, the ``cma`` package) and ``de`` (SciPy's differential evolution), and
+``random`` (pure random search).
 """
 
 from .base import Algorithm, Problem, Result, Search, minimize, run_batch
@@ -10,6 +12,7 @@ from .coa import COA
 from .dbo import DBO, RandomSearch
 from .ngo import NGO
 from .pso import PSO
+from .reference import CMAES, DifferentialEvolution
 from .ssa import SSA
 from .woa import WOA
 from .registry import algorithm_names, get_algorithm, register
@@ -35,9 +38,11 @@ register(COA(name="coa"))
 register(NGO(name="ngo"))
 register(WOA(name="woa"))
 register(SSA(name="ssa"))
+register(CMAES(name="cmaes"))
+register(DifferentialEvolution(name="de"))
 register(RandomSearch(name="random"))
 
 __all__ = [
     "Algorithm", "Problem", "Result", "Search", "minimize", "run_batch",
-    "COA", "DBO", "NGO", "PSO", "RandomSearch", "SSA", "WOA", "algorithm_names", "get_algorithm", "register",
+    "CMAES", "COA", "DBO", "DifferentialEvolution", "NGO", "PSO", "RandomSearch", "SSA", "WOA", "algorithm_names", "get_algorithm", "register",
 ]

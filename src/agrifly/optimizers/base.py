@@ -268,7 +268,20 @@ class Search:
         as ``+inf`` (they never win)."""
         if X.ndim != 3 or X.shape[0] != self.runs or X.shape[2] != self.dim:
             raise ValueError(f"expected points shaped (runs={self.runs}, k, D={self.dim}), got {X.shape}")
-        costs = self._objective(X)
+        return self.record(X, self._objective(X))
+
+    def objective_of_run(self, run: int, X: np.ndarray) -> np.ndarray:
+        """Costs of one run's points ``(k, D) -> (k,)``, *not* recorded: for libraries
+        that evaluate run by run; pass what they evaluated to :meth:`record`."""
+        X = np.asarray(X, dtype=float)
+        if self._stochastic:
+            return np.asarray(self.problem.evaluate(X[None], rngs=[self.rngs[run]]), dtype=float)[0]
+        return np.asarray(self.problem.evaluate(X), dtype=float)
+
+    def record(self, X: np.ndarray, costs: np.ndarray) -> np.ndarray:
+        """Count ``k`` evaluations per run of points ``X (runs, k, D)`` with ``costs
+        (runs, k)`` and update the best-so-far record; returns the costs (NaN -> inf)."""
+        costs = np.asarray(costs, dtype=float)
         if costs.shape != X.shape[:2]:
             raise ValueError(f"objective returned shape {costs.shape}, expected {X.shape[:2]}")
         if np.isnan(costs.min()):  # min propagates NaN: one reduction in the common case
