@@ -9,7 +9,7 @@ from agrifly.optimizers import get_algorithm, run_batch
 
 
 def test_plan_result_is_consistent():
-    r = plan("map1", algorithm="mdbo", pop=20, iters=10, seed=3, restarts=0, patience=None)
+    r = plan("map1", algorithm="mdbo", pop=20, iters=10, seed=3, restarts=0, patience=None, polish_evaluations=0)
     assert r.path.shape == (100, 3)
     assert r.path[0].tolist() == [0.0, 0.0, 10.0] and r.path[-1].tolist() == [200.0, 200.0, 30.0]
     assert r.length_m == pytest.approx(r.terms["F1"])
@@ -48,8 +48,17 @@ def test_plan_is_deterministic_and_batch_equals_single(formulation, terrain):
         assert all(r.attempts == 3 for r in batch if not r.feasibility.feasible)
 
 
+def test_polish_never_worsens_and_counts_its_evaluations():
+    kw = dict(pop=20, iters=10, seed=2, restarts=0, patience=None)
+    raw = plan("map1", polish_evaluations=0, **kw)
+    polished = plan("map1", polish_evaluations=150, **kw)
+    assert polished.result.cost <= raw.result.cost
+    assert raw.result.evaluations < polished.result.evaluations <= raw.result.evaluations + 152
+    assert polished.feasibility.feasible or not raw.feasibility.feasible  # Deb's rules: never flyable -> not
+
+
 def test_restarts_count_every_attempts_evaluations():
-    r = plan("map3", pop=10, iters=4, seed=0, restarts=2, patience=None)
+    r = plan("map3", pop=10, iters=4, seed=0, restarts=2, patience=None, polish_evaluations=0)
     assert r.attempts == 3 and not r.feasibility.feasible
     assert r.result.evaluations == 3 * (10 + 4 * 10)
 
@@ -99,8 +108,9 @@ def test_mdbo_beats_random_search_on_map1():
 
 
 def test_no_kinematic_penalty_gives_tighter_turns_or_steeper_climbs():
-    on = plan_batch("map1", pop=30, iters=30, seeds=range(4))
-    off = plan_batch("map1", pop=30, iters=30, seeds=range(4), kinematic_penalty=False)
+    kw = dict(pop=30, iters=30, seeds=range(4), formulation="paper", restarts=0, patience=None, polish_evaluations=0)
+    on = plan_batch("map1", **kw)
+    off = plan_batch("map1", kinematic_penalty=False, **kw)
     assert all(not r.problem.kinematic_penalty for r in off)
     # without the penalty the optimiser is free to trade flyability for objective
     assert np.mean([r.objective for r in off]) <= np.mean([r.objective for r in on])

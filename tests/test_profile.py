@@ -115,7 +115,7 @@ def test_derived_paths_are_flyable_wherever_a_profile_exists():
                            Bounds(0, 200, 0, 200), name="gentle")
     problem = make_problem(gentle)
     X = problem.lower + np.random.default_rng(0).random((400, 10)) * (problem.upper - problem.lower)
-    x, y, z, raised = problem.encoding.decode_parts(X)
+    x, y, z, raised, _ = problem.encoding.decode_parts(X)
     ok = flyable = 0
     for i in np.flatnonzero(raised == 0):
         report = check_path(np.stack([x[i], y[i], z[i]], -1), gentle, problem.aircraft)

@@ -201,7 +201,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--out", default="agrifly-reproduce", metavar="DIR", help="output directory (default agrifly-reproduce)")
     r.add_argument("--runs", type=int, default=None, help="runs per configuration (default 30; 3 with --quick)")
     r.add_argument("--only", default=None, metavar="NAMES",
-                   help="comma list of table3,table5,table7,table8,weights,constraints,terrain (default all)")
+                   help="comma list of table3,table5,table7,table8,weights,constraints,terrain,evaluations,flyable (default all)")
     r.add_argument("--jobs", type=int, default=None, help="local worker processes (default: the machine's cores)")
     r.add_argument("--executor", default="local", choices=["local", "dask"], help="local process pool or Dask")
     r.add_argument("--scheduler", default=None, metavar="ADDRESS", help="a running Dask scheduler (default: a local cluster)")

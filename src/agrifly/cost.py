@@ -225,9 +225,9 @@ class PathProblem:
         paths = np.asarray(paths, dtype=float)
         return self._objective(self.terms_of_paths(paths), paths.shape[:-2])
 
-    def _violation(self, x, y, z, seg: Segments, gamma: np.ndarray) -> np.ndarray:
+    def _violation(self, x, y, z, seg: Segments, gamma: np.ndarray, ground=None) -> np.ndarray:
         terrain = self.encoding.terrain
-        agl = z - height_clamped(terrain, x, y)
+        agl = z - (height_clamped(terrain, x, y) if ground is None else ground)
         v = np.sum(np.maximum(self.aircraft.min_clearance_m - agl, 0.0), axis=-1)
         v = v + np.sum(np.maximum(agl - self.aircraft.max_agl_m, 0.0), axis=-1)
         v = v + np.sum(terrain.bounds.distance_outside(x, y), axis=-1)
@@ -240,9 +240,9 @@ class PathProblem:
 
     def violation(self, X) -> np.ndarray:
         """Total constraint violation of decision vectors ``(..., D) -> (...)`` (0: feasible)."""
-        x, y, z, extra = self.encoding.decode_parts(X)
+        x, y, z, extra, ground = self.encoding.decode_parts(X)
         seg = Segments.of_components(x, y, z)
-        return self._violation(x, y, z, seg, seg.climb_angles()) + extra
+        return self._violation(x, y, z, seg, seg.climb_angles(), ground) + extra
 
     def violation_of_paths(self, paths) -> np.ndarray:
         """Total constraint violation of each path (>= 0; 0 means feasible): ``(...)``."""
@@ -255,11 +255,11 @@ class PathProblem:
         paths = np.asarray(paths, dtype=float)
         return self._cost(paths[..., 0], paths[..., 1], paths[..., 2])
 
-    def _cost(self, x, y, z, extra=None) -> np.ndarray:
+    def _cost(self, x, y, z, extra=None, ground=None) -> np.ndarray:
         seg = Segments.of_components(x, y, z)
         gamma = seg.climb_angles()
         f = self._objective(self._terms(z, seg, gamma), x.shape[:-1])
-        v = self._violation(x, y, z, seg, gamma)
+        v = self._violation(x, y, z, seg, gamma, ground)
         if extra is not None:
             v = v + extra
         if self.penalty.feasibility_first:

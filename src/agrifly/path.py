@@ -244,17 +244,20 @@ class PathEncoding:
             arr[..., -1] = self.end[k]
         return x, y
 
-    def decode_parts(self, X) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """``x, y, z`` (each ``(..., M)``) and the formulation's own violation ``(...)``.
+    def decode_parts(self, X) -> tuple:
+        """``x, y, z`` (each ``(..., M)``), the formulation's own violation ``(...)``, and
+        the ground height under the samples ``(..., M)`` when the decoding computed it
+        (else None).
 
-        The paper's formulation has none (zeros); see :class:`TerrainFollowingEncoding`.
+        The paper's formulation has no violation of its own (zeros) and does not look
+        at the ground between nodes; see :class:`TerrainFollowingEncoding`.
         """
         offsets, _ = self._split(X)
         x, y = self.track(self.cross_track(offsets))
         alt = apply_basis(self.basis, self.nodes(X)[..., 2])  # (..., M)
         alt[..., 0] = self.start[2]
         alt[..., -1] = self.end[2]
-        return x, y, alt, np.zeros(x.shape[:-1])
+        return x, y, alt, np.zeros(x.shape[:-1]), None
 
     def decode_components(self, X) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Like :meth:`decode`, as three arrays ``x, y, z`` each shaped ``(..., n_samples)``."""
@@ -330,11 +333,11 @@ class TerrainFollowingEncoding(PathEncoding):
     def end_raises(self, X) -> tuple[np.ndarray, np.ndarray]:
         """How far (m) the start and the end would have to rise for a flyable profile to
         exist over each vector's track: 0 and 0 where one exists.  Shapes ``(...)``."""
-        return self._derive(X)[3:]
+        return self._derive(X)[3:5]
 
     def decode_parts(self, X):
-        x, y, z, up_start, up_end = self._derive(X)
-        return x, y, z, up_start + up_end
+        x, y, z, up_start, up_end, ground = self._derive(X)
+        return x, y, z, up_start + up_end, ground
 
     def seed_routes(self) -> np.ndarray:
         """Structured starting points: routes that swing left or right of the direct line.
@@ -376,13 +379,13 @@ class TerrainFollowingEncoding(PathEncoding):
         """``x, y, z`` (each ``(..., M)``) and the start's and end's raises ``(...)``."""
         X = np.asarray(X, dtype=float)
         lead = X.shape[:-1]
-        x, y, z, up_start, up_end = self._derive_rows(X.reshape(-1, X.shape[-1]) if X.ndim != 2 else X)
+        x, y, z, up_start, up_end, ground = self._derive_rows(X.reshape(-1, X.shape[-1]) if X.ndim != 2 else X)
         m = x.shape[-1]
         return (x.reshape(lead + (m,)), y.reshape(lead + (m,)), z.reshape(lead + (m,)),
-                up_start.reshape(lead), up_end.reshape(lead))
+                up_start.reshape(lead), up_end.reshape(lead), ground.reshape(lead + (m,)))
 
     def _derive_rows(self, X):
-        """:meth:`_derive` of vectors ``(B, D)``."""
+        """:meth:`_derive` of vectors ``(B, D)``; also returns the ground under the samples."""
         offsets, heights = self._split(X)
         ac = self.aircraft
         radius = self.curve_radius_m
@@ -394,9 +397,9 @@ class TerrainFollowingEncoding(PathEncoding):
         ground = height_clamped(self.terrain, x, y)
         zeros = np.zeros(x.shape[:-1] + (1,))
         s = np.concatenate([zeros, np.cumsum(np.hypot(np.diff(x, axis=-1), np.diff(y, axis=-1)), axis=-1)], axis=-1)
-        ends_agl = [self.start[2] - ground[..., :1], self.end[2] - ground[..., -1:]]
-        wanted = apply_basis(self.basis, np.concatenate([ends_agl[0], heights, ends_agl[1]], axis=-1))
-        floor = ground + np.maximum(wanted, ac.min_clearance_m + CLEARANCE_MARGIN_M)
+        # the paper's altitude spline through the nodes (ground at the node + its height)
+        wanted = apply_basis(self.basis, self.nodes(X)[..., 2])
+        floor = np.maximum(wanted, ground + ac.min_clearance_m + CLEARANCE_MARGIN_M)
         floor[..., 0] = self.start[2]
         floor[..., -1] = self.end[2]
         # the profile's gradient limits, a margin below the aircraft's; where smoothing
@@ -433,4 +436,4 @@ class TerrainFollowingEncoding(PathEncoding):
             climb[redo] = np.maximum(climb[redo] - 1.5 * excess[redo], 0.5 * climb[redo])
             dive[redo] = np.maximum(dive[redo] - 1.5 * excess[redo], 0.5 * dive[redo])
             lowest[redo], z[redo], excess[redo] = derive(floor[redo], s[redo], climb[redo, None], dive[redo, None])
-        return x, y, z, np.maximum(up_start, 0.0), np.maximum(up_end, 0.0)
+        return x, y, z, np.maximum(up_start, 0.0), np.maximum(up_end, 0.0), ground

@@ -33,6 +33,7 @@ DEFAULT_POP = 100
 DEFAULT_ITERS = 25
 DEFAULT_RESTARTS = 4
 DEFAULT_PATIENCE = 10
+DEFAULT_POLISH = 400
 
 
 @dataclass(frozen=True)
@@ -327,6 +328,40 @@ def solve(problem: PathProblem, algorithm: Algorithm, pop: int, iters: int, seed
     return [(replace(b, evaluations=spent[i]), attempts[i]) for i, b in enumerate(best)]
 
 
+def polish(problem: PathProblem, result: Result, evaluations: int, step: float = 0.05) -> Result:
+    """Refine a run's best vector by Nelder-Mead (SciPy), keeping it only if it is better.
+
+    A local polish of the best path: the simplex starts at the best vector with edges of
+    ``step`` of each coordinate's range, within the bounds, for at most ``evaluations``
+    cost evaluations (counted in the result).  Deterministic.  Under Deb's rules a
+    flyable vector is never exchanged for an unflyable one (every flyable cost is below
+    every unflyable one).
+    """
+    from scipy.optimize import minimize as scipy_minimize
+
+    if evaluations <= 0:
+        return result
+    lower, upper = problem.lower, problem.upper
+    x0 = np.asarray(result.x, dtype=float)
+    simplex = np.vstack([x0] + [x0 + np.eye(x0.size)[i] * step * (upper[i] - lower[i])
+                                * (1 if x0[i] + step * (upper[i] - lower[i]) <= upper[i] else -1)
+                                for i in range(x0.size)])
+    counted = [0]
+
+    def cost(x):
+        counted[0] += 1
+        return float(problem.evaluate(np.clip(x, lower, upper)[None])[0])
+
+    found = scipy_minimize(cost, x0, method="Nelder-Mead", bounds=list(zip(lower, upper)),
+                           options={"maxfev": int(evaluations), "initial_simplex": simplex,
+                                    "xatol": 1e-4, "fatol": 1e-6})
+    x = np.clip(found.x, lower, upper)
+    value = float(problem.evaluate(x[None])[0])
+    better = value < result.cost
+    return replace(result, x=x if better else result.x, cost=value if better else result.cost,
+                   evaluations=result.evaluations + counted[0] + 1)
+
+
 def finish(problem: PathProblem, result: Result, pop: int, iters: int, map_name: str = "",
            geo: GeoReference | None = None, attempts: int = 1) -> PlanResult:
     """Turn an optimiser :class:`Result` into a :class:`PlanResult`."""
@@ -363,6 +398,7 @@ def plan(
     restarts: int = DEFAULT_RESTARTS,
     patience: int | None = DEFAULT_PATIENCE,
     time_limit: float | None = None,
+    polish_evaluations: int = DEFAULT_POLISH,
     weights=None,
     kinematic_penalty: bool = True,
     aircraft: FixedWing | None = None,
@@ -407,6 +443,9 @@ def plan(
     time_limit : float, optional
         Wall-clock limit in seconds on the search (restarts included); results then
         depend on the machine only when the limit cuts a search.
+    polish_evaluations : int
+        Evaluations of a final Nelder-Mead polish of the best path (:func:`polish`;
+        default 400, 0 for none).
     weights : sequence of 4 floats or str, optional
         Eq. 6 weights w1..w4; default ``(0.3, 0.3, 0.65, 1.0)``.
     kinematic_penalty : bool
@@ -440,7 +479,7 @@ def plan(
     return plan_batch(
         terrain, start, end, algorithm=algorithm, pop=pop, iters=iters, seeds=[seed],
         formulation=formulation, restarts=restarts, patience=patience, time_limit=time_limit,
-        weights=weights, kinematic_penalty=kinematic_penalty, aircraft=aircraft,
+        polish_evaluations=polish_evaluations, weights=weights, kinematic_penalty=kinematic_penalty, aircraft=aircraft,
         n_nodes=n_nodes, n_samples=n_samples, height_bounds=height_bounds,
         penalty=penalty, callback=callback, geo=geo,
     )[0]
@@ -458,6 +497,7 @@ def plan_batch(
     restarts: int = DEFAULT_RESTARTS,
     patience: int | None = DEFAULT_PATIENCE,
     time_limit: float | None = None,
+    polish_evaluations: int = DEFAULT_POLISH,
     callback: Callback | None = None,
     geo: GeoReference | None = None,
     **problem_options,
@@ -476,4 +516,5 @@ def plan_batch(
         geo = GeoReference(*DEFAULT_ORIGIN)
     solved = solve(problem, algo, pop, iters, list(seeds), restarts=restarts, patience=patience,
                    time_limit=time_limit, callback=callback)
-    return [finish(problem, r, pop, iters, map_name, geo, attempts) for r, attempts in solved]
+    return [finish(problem, polish(problem, r, polish_evaluations), pop, iters, map_name, geo, attempts)
+            for r, attempts in solved]

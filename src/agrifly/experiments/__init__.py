@@ -1,7 +1,9 @@
 """``agrifly reproduce``: re-run the paper's experiments and report ours beside its numbers.
 
 Experiments: ``table3``, ``table5``, ``table7``, ``table8``, ``weights``, ``constraints``
-and ``terrain`` (Fig. 1).  Each writes ``NAME.csv`` and ``NAME.md`` into the output
+and ``terrain`` (Fig. 1) under the paper's formulation; beyond the paper, ``evaluations``
+(the paper's comparison at equal evaluations, with CMA-ES and differential evolution)
+and ``flyable`` (every algorithm under agrifly's default terrain-following formulation).  Each writes ``NAME.csv`` and ``NAME.md`` into the output
 directory; ``report.md`` and ``report.html`` assemble everything with the figures.
 Runs are stored as they finish (``DIR/runs``) and reused on the next invocation.
 """
@@ -20,7 +22,7 @@ from .report import Section, to_html, to_markdown
 from .runner import default_jobs, run_all
 from .store import RunStore
 
-EXPERIMENTS = ("table3", "table5", "table7", "table8", "weights", "constraints", "terrain")
+EXPERIMENTS = ("table3", "table5", "table7", "table8", "weights", "constraints", "terrain", "evaluations", "flyable")
 TITLES = {
     "table3": "Table 3 and Fig. 4: DBO vs MDBO on the test functions",
     "table5": "Table 5 and Figs. 9-10: seven algorithms on three maps",
@@ -29,6 +31,8 @@ TITLES = {
     "weights": "Figs. 5-8: single-factor weight study",
     "constraints": "Fig. 3: with and without the kinematic constraints",
     "terrain": "Fig. 1: the terrain",
+    "evaluations": "Beyond the paper: equal iterations vs equal evaluations, with CMA-ES and DE",
+    "flyable": "Beyond the paper: flyable plans under the terrain-following formulation",
 }
 
 
@@ -95,6 +99,12 @@ def reproduce(out="agrifly-reproduce", *, runs: int | None = None, only: str | N
             res = tables.weights_table(got, seeds, budget, out, section)
             for i in range(4):
                 section.figure(weights_figure(res["data"], i, tables.WEIGHT_VALUES, out), f"Fig. {5 + i}: weight w{i + 1}")
+        elif name == "evaluations":
+            got, n_done = run_all(store, tables.evaluations_configs(budget), seeds, label=name, **opts)
+            tables.evaluations_table(got, seeds, budget, out, section)
+        elif name == "flyable":
+            got, n_done = run_all(store, tables.flyable_configs(budget), seeds, label=name, **opts)
+            tables.flyable_table(got, seeds, budget, out, section)
         elif name == "constraints":
             cfgs = tables.constraints_configs(budget)
             got, n_done = run_all(store, cfgs, seeds, label=name, **opts)
@@ -127,4 +137,6 @@ def _n_configs(name: str, budget) -> int:
         "table8": tables.table8_configs,
         "weights": tables.weights_configs,
         "constraints": tables.constraints_configs,
+        "evaluations": tables.evaluations_configs,
+        "flyable": tables.flyable_configs,
     }[name](budget)))

@@ -54,6 +54,7 @@ class RunConfig:
     metrics: str = ""
     formulation: str = "paper"
     restarts: int = 0
+    patience: int = 0  # 0: every iteration
 
     def key(self, code: str) -> str:
         """Fingerprint of this configuration under code fingerprint ``code``."""
@@ -86,7 +87,8 @@ def execute(config: RunConfig, seeds: list[int]) -> list[dict]:
     from ..planner import solve
 
     problem = _problem(config)
-    solved = solve(problem, algo, config.pop, config.iters, seeds, restarts=config.restarts)
+    solved = solve(problem, algo, config.pop, config.iters, seeds, restarts=config.restarts,
+                   patience=config.patience or None)
     elapsed = time.perf_counter() - began
     records = []
     for r, attempts in solved:
@@ -98,6 +100,7 @@ def execute(config: RunConfig, seeds: list[int]) -> list[dict]:
             "min_turn_radius_m": f.min_turn_radius_m, "max_climb_deg": f.max_climb_deg,
             "max_dive_deg": f.max_dive_deg, "curve": r.curve.tolist(), "x": r.x.tolist(),
             "evaluations": r.evaluations, "time_s": elapsed / len(seeds), "attempts": attempts,
+            "iterations": r.iterations,
         }
         if config.metrics == "irrigation":
             from ..irrigation import IrrigationSettings, evaluate_irrigation

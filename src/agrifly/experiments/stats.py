@@ -61,3 +61,22 @@ def describe(values) -> dict:
     v = np.asarray(values, dtype=float)
     return {"max": float(v.max()), "min": float(v.min()), "mean": float(v.mean()),
             "std": float(v.std(ddof=1)) if v.size > 1 else 0.0, "median": float(np.median(v))}
+
+
+def wilson(k: int, n: int, z: float = 1.959963984540054) -> tuple[float, float]:
+    """Wilson score interval of a proportion ``k / n`` (95% by default).
+
+    Wilson (1927), "Probable inference, the law of succession, and statistical
+    inference", JASA 22: ``(p + z^2/2n +- z sqrt(p(1-p)/n + z^2/4n^2)) / (1 + z^2/n)``.
+    Unlike the normal approximation it stays inside [0, 1] and is not empty at
+    ``k = 0`` or ``k = n``.
+    """
+    if n <= 0:
+        raise ValueError("a proportion needs n >= 1")
+    p = k / n
+    denom = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * np.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom
+    lo = 0.0 if k == 0 else max(0.0, centre - half)
+    hi = 1.0 if k == n else min(1.0, centre + half)
+    return float(lo), float(hi)

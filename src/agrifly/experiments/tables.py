@@ -13,12 +13,14 @@ from ..outputs import atomic_write_text
 from . import paper
 from .configs import RunConfig
 from .report import Section, fmt
-from .stats import describe, friedman_ranks, mark, verdict
+from .stats import describe, friedman_ranks, mark, verdict, wilson
 
 MAPS = ("map1", "map2", "map3")
 FUNCTIONS = tuple(f"F{i}" for i in range(1, 10))
 PEERS = ("pso", "coa", "ngo", "woa", "ssa", "dbo", "mdbo")
 ABLATIONS = ("dbo123", "dbo124", "dbo134", "dbo234", "mdbo")
+#: The paper's seven and the two reference optimisers of the library.
+ALL_ALGORITHMS = PEERS + ("cmaes", "de")
 WEIGHT_VALUES = tuple(round(0.1 * k, 1) for k in range(11))
 DEFAULT_WEIGHTS = (0.3, 0.3, 0.65, 1.0)
 
@@ -31,10 +33,12 @@ class Budget:
     bench_iters: int = 500
     plan_pop: int = 50
     plan_iters: int = 50
+    default_pop: int = 100  # agrifly plan's defaults (planner.DEFAULT_POP, DEFAULT_ITERS)
+    default_iters: int = 25
 
     @classmethod
     def quick(cls) -> "Budget":
-        return cls(bench_pop=10, bench_iters=30, plan_pop=10, plan_iters=8)
+        return cls(bench_pop=10, bench_iters=30, plan_pop=10, plan_iters=8, default_pop=10, default_iters=5)
 
 
 def plan_config(budget: Budget, algorithm: str, map_name: str, **kw) -> RunConfig:
@@ -281,3 +285,90 @@ def constraints_table(runs, seeds, budget, out, section) -> dict:
                     f"mean tightest turn {summary[False][0]:.1f} m without, {summary[True][0]:.1f} m with; "
                     f"mean steepest climb {summary[False][1]:.1f} deg without, {summary[True][1]:.1f} deg with")
     return {}
+
+
+# ----- the terrain-following formulation: flyable runs ----------------------------------
+def flyable_configs(budget: Budget) -> list[RunConfig]:
+    """Every algorithm as ``agrifly plan`` runs it (one attempt), and the default with its restarts."""
+    from ..planner import DEFAULT_ALGORITHM, DEFAULT_PATIENCE, DEFAULT_RESTARTS
+
+    tf = dict(formulation="terrain-following", patience=DEFAULT_PATIENCE)
+    configs = [RunConfig("plan", a, budget.default_pop, budget.default_iters, m, **tf)
+               for m in MAPS for a in ALL_ALGORITHMS]
+    configs += [RunConfig("plan", DEFAULT_ALGORITHM, budget.default_pop, budget.default_iters, m,
+                          restarts=DEFAULT_RESTARTS, **tf) for m in MAPS]
+    return configs
+
+
+def flyable_table(runs, seeds, budget, out, section) -> dict:
+    header = ["map", "algorithm", "restarts", "flyable", "Wilson 95% low", "Wilson 95% high",
+              "median objective (flyable)", "median evaluations", "max attempts"]
+    rows, share = [], {}
+    for cfg in flyable_configs(budget):
+        recs = runs[cfg]
+        ok = [s for s in seeds if recs[s]["feasible"]]
+        lo, hi = wilson(len(ok), len(seeds))
+        obj = float(np.median([recs[s]["objective"] for s in ok])) if ok else float("nan")
+        share[(cfg.problem, cfg.algorithm, cfg.restarts)] = len(ok)
+        rows.append([cfg.problem, cfg.algorithm.upper(), cfg.restarts, f"{len(ok)}/{len(seeds)}", lo, hi, obj,
+                     float(np.median([recs[s]["evaluations"] for s in seeds])),
+                     max(recs[s].get("attempts", 1) for s in seeds)])
+    write_csv(out, "flyable", header, rows)
+    section.text(f"The terrain-following formulation (agrifly plan's default): pop {budget.default_pop}, "
+                 f"{budget.default_iters} iterations, stopping once flyable and no longer improving for 10 "
+                 f"iterations; restarts 0 (one attempt per seed) for every algorithm, and the default algorithm "
+                 f"with the default 4 restarts. Start (0,0,10), end (200,200,30), {len(seeds)} seeds per cell. "
+                 "'flyable' counts the best paths that pass every check (clearance, ceiling, turn radius, climb, "
+                 "dive, inside the map); the objective is Eq. 6 of the flyable ones. Not an experiment of the paper.")
+    section.table(header, rows, "Flyable plans per algorithm and map (terrain-following formulation)")
+    return {"share": share}
+
+
+def evaluations_configs(budget: Budget) -> list[RunConfig]:
+    """The paper's formulation at equal iterations (Table 5's) and at equal evaluations."""
+    from ..optimizers import get_algorithm
+
+    target = budget.plan_pop * (budget.plan_iters + 1)
+    out = []
+    for m in MAPS:
+        for a in ALL_ALGORITHMS:
+            per = get_algorithm(a).evaluations_per_iteration(budget.plan_pop)
+            iters = max(1, round((target - budget.plan_pop) / per))
+            out.append(plan_config(budget, a, m))
+            out.append(RunConfig("plan", a, budget.plan_pop, iters, m))
+    return out
+
+
+def evaluations_table(runs, seeds, budget, out, section) -> dict:
+    from ..optimizers import get_algorithm
+
+    target = budget.plan_pop * (budget.plan_iters + 1)
+    header = ["map", "algorithm", "iters (equal iters)", "evaluations", "cost mean", "flyable", "median objective (flyable)",
+              "iters (equal evals)", "evaluations", "cost mean", "flyable", "median objective (flyable)"]
+    rows, means = [], {}
+    for m in MAPS:
+        means[m] = {}
+        for a in ALL_ALGORITHMS:
+            per = get_algorithm(a).evaluations_per_iteration(budget.plan_pop)
+            iters = max(1, round((target - budget.plan_pop) / per))
+            row = [m, a.upper()]
+            for cfg in (plan_config(budget, a, m), RunConfig("plan", a, budget.plan_pop, iters, m)):
+                recs = runs[cfg]
+                ok = [s for s in seeds if recs[s]["feasible"]]
+                cost = float(np.mean(_costs(recs, seeds)))
+                row += [cfg.iters, recs[seeds[0]]["evaluations"], cost, f"{len(ok)}/{len(seeds)}",
+                        float(np.median([recs[s]["objective"] for s in ok])) if ok else float("nan")]
+            means[m][a] = row[-3]
+            rows.append(row)
+    write_csv(out, "evaluations", header, rows)
+    ranks, fp = friedman_ranks(means)
+    section.text(f"The paper's formulation and protocol (pop {budget.plan_pop}, start (0,0,10), end (200,200,30), "
+                 f"{len(seeds)} runs per cell) at the paper's equal iterations ({budget.plan_iters}) and at equal "
+                 f"evaluations ({target} per run, the iterations set from each algorithm's evaluations per "
+                 "iteration: COA and NGO evaluate their population more than once per iteration). CMA-ES (cma) and "
+                 "differential evolution (SciPy) are the reference optimisers a researcher would pick instead.")
+    section.table(header, rows, "Equal iterations vs equal evaluations (paper formulation)")
+    section.table(["algorithm", "Friedman mean rank (mean cost over maps, equal evaluations)"],
+                  [[a.upper(), r] for a, r in sorted(ranks.items(), key=lambda kv: kv[1])],
+                  f"Friedman mean ranks at equal evaluations (p = {fmt(fp)})")
+    return {"means": means, "ranks": ranks}
