@@ -56,8 +56,9 @@ def test_waypoints_read_by_pymavlink(planned):
     assert (wps[0].x, wps[0].y, wps[0].z) == pytest.approx(tuple(table[0, 4:7]), abs=1e-6)
     assert (wps[-1].x, wps[-1].y, wps[-1].z) == pytest.approx(tuple(table[-1, 4:7]), abs=1e-6)
     # every waypoint is a sample of the path
-    samples = {(round(a, 6), round(b, 6)) for a, b in table[:, 4:6]}
-    assert all((round(w.x, 6), round(w.y, 6)) in samples for w in wps)
+    # (to the file's precision: a set of values rounded to 6 decimals would split at rounding boundaries)
+    for w in wps:
+        assert np.min(np.hypot(table[:, 4] - w.x, table[:, 5] - w.y)) <= 1e-6
 
 
 def test_qgc_plan_fields(planned):

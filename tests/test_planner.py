@@ -53,7 +53,7 @@ def test_polish_never_worsens_and_counts_its_evaluations():
     raw = plan("map1", polish_evaluations=0, **kw)
     polished = plan("map1", polish_evaluations=150, **kw)
     assert polished.result.cost <= raw.result.cost
-    assert raw.result.evaluations < polished.result.evaluations <= raw.result.evaluations + 152
+    assert raw.result.evaluations < polished.result.evaluations <= raw.result.evaluations + 150
     assert polished.feasibility.feasible or not raw.feasibility.feasible  # Deb's rules: never flyable -> not
 
 

@@ -115,8 +115,8 @@ def _algorithm_names():
 
 def build_parser() -> argparse.ArgumentParser:
     from .maps import preset_names
-    from .planner import (DEFAULT_ALGORITHM, DEFAULT_ITERS, DEFAULT_PATIENCE, DEFAULT_POP, DEFAULT_RESTARTS,
-                          FORMULATIONS)
+    from .planner import (DEFAULT_ALGORITHM, DEFAULT_ITERS, DEFAULT_PATIENCE, DEFAULT_POLISH, DEFAULT_POP,
+                          DEFAULT_RESTARTS, FORMULATIONS)
 
     parser = _Parser(prog="agrifly", description="3D flight planning for fixed-wing irrigation UAVs.")
     parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
@@ -147,6 +147,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"stop once flyable and not improving for this many iterations, 0 never (default {DEFAULT_PATIENCE})")
     p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
                    help="wall-clock limit on the search, restarts included (default none)")
+    p.add_argument("--polish", type=int, default=DEFAULT_POLISH, metavar="N",
+                   help=f"evaluations of a final compass-search polish of the best path, 0 none (default {DEFAULT_POLISH})")
     p.add_argument("--weights", default="0.3,0.3,0.65,1.0", metavar="W1,W2,W3,W4",
                    help="weights of F1..F4 (default 0.3,0.3,0.65,1.0)")
     p.add_argument("--airspeed", type=float, default=15.0, metavar="M/S", help="cruise airspeed (default 15 m/s)")
@@ -255,15 +257,15 @@ def _cmd_plan(args) -> int:
     aircraft = FixedWing(airspeed_mps=args.airspeed, max_bank_deg=args.max_bank, max_climb_deg=args.max_climb,
                          max_dive_deg=args.max_dive, min_clearance_m=args.min_clearance, spray_agl_min_m=band[0],
                          spray_agl_max_m=band[1], swath_m=args.swath, max_agl_m=args.max_agl)
-    if args.restarts < 0 or args.patience < 0:
-        raise AgriflyInputError("--restarts and --patience must be >= 0")
+    if args.restarts < 0 or args.patience < 0 or args.polish < 0:
+        raise AgriflyInputError("--restarts, --patience and --polish must be >= 0")
     if args.time_limit is not None and not args.time_limit > 0:
         raise AgriflyInputError(f"--time-limit must be > 0 seconds, got {args.time_limit:g}")
     result = plan(
         terrain, start, end, algorithm=args.algorithm, pop=args.pop, iters=args.iters,
         seed=args.seed, weights=args.weights, kinematic_penalty=not args.no_kinematic_penalty, geo=geo,
         aircraft=aircraft, formulation=args.formulation, restarts=args.restarts,
-        patience=args.patience or None, time_limit=args.time_limit,
+        patience=args.patience or None, time_limit=args.time_limit, polish_evaluations=args.polish,
     )
     written = write_plan_outputs(result, args.out, figure=not args.no_figure, exports=exports,
                                  waypoint_tolerance_m=args.waypoint_tolerance)

@@ -33,7 +33,7 @@ DEFAULT_POP = 100
 DEFAULT_ITERS = 25
 DEFAULT_RESTARTS = 4
 DEFAULT_PATIENCE = 10
-DEFAULT_POLISH = 400
+DEFAULT_POLISH = 600
 
 
 @dataclass(frozen=True)
@@ -329,37 +329,34 @@ def solve(problem: PathProblem, algorithm: Algorithm, pop: int, iters: int, seed
 
 
 def polish(problem: PathProblem, result: Result, evaluations: int, step: float = 0.05) -> Result:
-    """Refine a run's best vector by Nelder-Mead (SciPy), keeping it only if it is better.
+    """Refine a run's best vector by a batched compass search, keeping it only if better.
 
-    A local polish of the best path: the simplex starts at the best vector with edges of
-    ``step`` of each coordinate's range, within the bounds, for at most ``evaluations``
-    cost evaluations (counted in the result).  Deterministic.  Under Deb's rules a
-    flyable vector is never exchanged for an unflyable one (every flyable cost is below
-    every unflyable one).
+    Compass (coordinate pattern) search, Kolda, Lewis & Torczon (2003), "Optimization by
+    direct search", SIAM Review 45: from the best vector, evaluate the ``2 D`` points
+    ``x +- d (upper - lower) e_i`` as one batch; move to the best of them if it improves,
+    otherwise halve ``d`` (starting at ``step``), until ``evaluations`` are spent or
+    ``d < 1e-4``.  Every poll is one batched call of the objective, which is why this
+    hand-written loop is used rather than SciPy's Nelder-Mead (one point per call: the
+    same quality on the preset maps at about 8 times the time).  Deterministic; the
+    evaluations are counted in the result.  Under Deb's rules a flyable vector is never
+    exchanged for an unflyable one.
     """
-    from scipy.optimize import minimize as scipy_minimize
-
     if evaluations <= 0:
         return result
     lower, upper = problem.lower, problem.upper
-    x0 = np.asarray(result.x, dtype=float)
-    simplex = np.vstack([x0] + [x0 + np.eye(x0.size)[i] * step * (upper[i] - lower[i])
-                                * (1 if x0[i] + step * (upper[i] - lower[i]) <= upper[i] else -1)
-                                for i in range(x0.size)])
-    counted = [0]
-
-    def cost(x):
-        counted[0] += 1
-        return float(problem.evaluate(np.clip(x, lower, upper)[None])[0])
-
-    found = scipy_minimize(cost, x0, method="Nelder-Mead", bounds=list(zip(lower, upper)),
-                           options={"maxfev": int(evaluations), "initial_simplex": simplex,
-                                    "xatol": 1e-4, "fatol": 1e-6})
-    x = np.clip(found.x, lower, upper)
-    value = float(problem.evaluate(x[None])[0])
-    better = value < result.cost
-    return replace(result, x=x if better else result.x, cost=value if better else result.cost,
-                   evaluations=result.evaluations + counted[0] + 1)
+    span = upper - lower
+    directions = np.vstack([np.eye(lower.size), -np.eye(lower.size)])
+    x, cost, d, used = np.asarray(result.x, dtype=float), float(result.cost), float(step), 0
+    while used + len(directions) <= evaluations and d >= 1e-4:
+        candidates = np.clip(x + d * directions * span, lower, upper)
+        costs = problem.evaluate(candidates)
+        used += len(directions)
+        best = int(np.argmin(costs))
+        if costs[best] < cost:
+            x, cost = candidates[best], float(costs[best])
+        else:
+            d *= 0.5
+    return replace(result, x=x, cost=cost, evaluations=result.evaluations + used)
 
 
 def finish(problem: PathProblem, result: Result, pop: int, iters: int, map_name: str = "",
@@ -444,8 +441,8 @@ def plan(
         Wall-clock limit in seconds on the search (restarts included); results then
         depend on the machine only when the limit cuts a search.
     polish_evaluations : int
-        Evaluations of a final Nelder-Mead polish of the best path (:func:`polish`;
-        default 400, 0 for none).
+        Evaluations of a final compass-search polish of the best path (:func:`polish`;
+        default 600, 0 for none).
     weights : sequence of 4 floats or str, optional
         Eq. 6 weights w1..w4; default ``(0.3, 0.3, 0.65, 1.0)``.
     kinematic_penalty : bool

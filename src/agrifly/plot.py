@@ -48,8 +48,11 @@ def plan_figure(result):
     ax.contour(X, Y, Z, levels=18, colors="k", linewidths=0.3, alpha=0.5)
     fig.colorbar(cs, ax=ax, label="terrain height (m)")
     ax.plot(path[:, 0], path[:, 1], color="crimson", lw=2.2)
-    nodes = result.problem.encoding.nodes(result.result.x)
-    ax.plot(nodes[1:-1, 0], nodes[1:-1, 1], "o", ms=4, mfc="white", mec="crimson", label="control nodes")
+    enc = result.problem.encoding
+    nodes = enc.nodes(result.result.x)
+    derived = enc.formulation != "paper"  # the flown track is the nodes' spline smoothed
+    ax.plot(nodes[1:-1, 0], nodes[1:-1, 1], "o", ms=4, mfc="white", mec="crimson",
+            label="control nodes (before smoothing)" if derived else "control nodes")
     ax.plot(*path[0, :2], "o", color="green", ms=8, label="start")
     ax.plot(*path[-1, :2], "^", color="black", ms=8, label="end")
     ax.set_aspect("equal")
@@ -63,7 +66,8 @@ def plan_figure(result):
         f"min clearance {f.min_clearance_m:.1f} m - {status}",
         fontsize=10,
     )
-    fig.tight_layout()
+    # fixed margins: tight_layout would draw the 3D figure once more just to measure it
+    fig.subplots_adjust(left=0.03, right=0.97, bottom=0.08, top=0.9, wspace=0.12)
     return fig
 
 
@@ -98,7 +102,7 @@ def coverage_figure(terrain, path, counts, grid, report: dict, title: str = ""):
         f"(swath {report['swath_m']:g} m, cell {report['cell_m']:g} m, c_ideal {report['c_ideal']:g})",
         fontsize=9,
     )
-    fig.tight_layout()
+    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.08, top=0.9)
     return fig
 
 
