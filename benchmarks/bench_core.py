@@ -29,7 +29,7 @@ def best_of(fn, repeat=3):
 
 
 def main() -> None:
-    problem = make_problem("map3")
+    problem = make_problem("map3", formulation="paper")
     rng = np.random.default_rng(0)
     X = problem.lower + rng.random((2550, problem.dim)) * (problem.upper - problem.lower)
     batched = best_of(lambda: problem.evaluate(X))

@@ -8,8 +8,9 @@ Measures the targets of issue 11, each against what it is compared with in the s
    exit status, flyable or not, and the wall time of the whole command (a subprocess:
    start-up, planning, every output file and figure);
 2. quality: the median objective (Eq. 6) of those default plans against the median over
-   flyable runs of each registered optimiser under the paper's formulation at the same
-   number of evaluations (pop 50, 2,550 evaluations, 30 seeds), on each map where that
+   flyable runs of each registered optimiser under the paper's formulation (no polish,
+   no restart) at the same number of evaluations as the default plans spent (their
+   median: search, restarts and polish), pop 50, 30 seeds, on each map where that
    optimiser has at least 5 flyable runs;
 3. real terrain: the USGS 3-arc-second DEM of the Jacksboro fault, Tennessee (Cumberland
    Mountains; 236-1,076 m, cells 75 m x 92 m, slopes up to 36 degrees) that matplotlib
@@ -56,10 +57,10 @@ def default_plans(seeds: int) -> tuple[list[str], dict]:
     for m in MAPS:
         rows = [run_cli(["--map", m, "--seed", str(s)]) for s in range(seeds)]
         ok = [r for r in rows if r[2] and r[2]["feasibility"]["feasible"]]
-        objectives[m] = [r[2]["objective"] for r in rows]
+        objectives[m] = ([r[2]["objective"] for r in rows], int(np.median([r[2]["evaluations"] for r in rows])))
         walls = [r[1] for r in rows]
         lines.append(f"| {m} | {len(ok)}/{seeds} | {sum(r[0] == 0 for r in rows)}/{seeds} | "
-                     f"{np.median(objectives[m]):.1f} | {np.median(walls):.2f} | {max(walls):.2f} | "
+                     f"{np.median(objectives[m][0]):.1f} | {np.median(walls):.2f} | {max(walls):.2f} | "
                      f"{sum(r[2]['attempts'] > 1 for r in rows if r[2])} |")
         for r in rows:
             if r[0] != 0:
@@ -72,23 +73,25 @@ def quality(objectives: dict) -> list[str]:
     from agrifly.experiments.tables import ALL_ALGORITHMS
     from agrifly.optimizers import get_algorithm
 
-    lines = ["| map | default plans: median objective | best paper-formulation optimiser (>= 5 flyable of 30) | "
-             "its flyable | its median objective (flyable) | default no worse |", "|---|---|---|---|---|---|"]
+    lines = ["| map | default plans: median objective | their median evaluations | best paper-formulation "
+             "optimiser (>= 5 flyable of 30) at those evaluations | its flyable | its median objective (flyable) | "
+             "default no worse |", "|---|---|---|---|---|---|---|"]
     for m in MAPS:
         best = None
+        values, evaluations = objectives[m]
         for a in ALL_ALGORITHMS:
             per = get_algorithm(a).evaluations_per_iteration(50)
-            iters = max(1, round(2500 / per))
+            iters = max(1, round((evaluations - 50) / per))
             runs = plan_batch(m, seeds=range(30), algorithm=a, pop=50, iters=iters, formulation="paper",
-                              restarts=0, patience=None)
+                              restarts=0, patience=None, polish_evaluations=0)
             ok = [r.objective for r in runs if r.feasibility.feasible]
             if len(ok) >= 5 and (best is None or np.median(ok) < best[2]):
                 best = (a, len(ok), float(np.median(ok)))
-        ours = float(np.median(objectives[m]))
+        ours = float(np.median(values))
         if best is None:
-            lines.append(f"| {m} | {ours:.1f} | none has 5 flyable runs | | | (no comparison) |")
+            lines.append(f"| {m} | {ours:.1f} | {evaluations} | none has 5 flyable runs | | | (no comparison) |")
         else:
-            lines.append(f"| {m} | {ours:.1f} | {best[0]} | {best[1]}/30 | {best[2]:.1f} | "
+            lines.append(f"| {m} | {ours:.1f} | {evaluations} | {best[0]} | {best[1]}/30 | {best[2]:.1f} | "
                          f"{'yes' if ours <= best[2] else 'NO'} |")
     return lines
 

@@ -88,7 +88,7 @@ def main() -> None:
     rows = []
 
     # 1. batched path cost vs the plain one-path-at-a-time reference
-    problem = make_problem("map3")
+    problem = make_problem("map3", formulation="paper")  # the reference below is the paper's cost
     X = problem.lower + np.random.default_rng(0).random((2550, problem.dim)) * (problem.upper - problem.lower)
     ours = problem.evaluate(X)
     ref = np.array([reference_cost(problem, x) for x in X[:200]])
@@ -98,12 +98,21 @@ def main() -> None:
     rows.append(("path cost, 2550 paths x 100 samples, map3", f"{2550 / t_batch:,.0f} paths/s",
                  f"reference one at a time: {2550 / t_ref:,.0f} paths/s", f"{t_ref / t_batch:.1f}x", ">= 10x"))
 
-    # 2. one plan; 30 plans batched
-    t_one = timed(lambda: plan("map3"), repeat=3)
+    # 1b. the terrain-following formulation's cost against the paper's, same paths
+    derived = make_problem("map3")
+    t_derived = timed(lambda: derived.evaluate(X))
+    rows.append(("path cost, terrain-following formulation (derivation included)", f"{2550 / t_derived:,.0f} paths/s",
+                 f"paper formulation: {2550 / t_batch:,.0f} paths/s", f"{t_batch / t_derived:.2f}x", "-"))
+
+    # 2. one plan; 30 plans batched (the paper's formulation and budget)
+    t_one = timed(lambda: run_batch(get_algorithm("mdbo"), problem, 50, 50, [0]), repeat=3)
     t_30 = timed(lambda: run_batch(get_algorithm("mdbo"), problem, 50, 50, list(range(30))), repeat=1)
-    rows.append(("one plan, map3, pop 50, 50 iterations", f"{t_one:.3f} s", "-", "-", "< 3 s incl. start-up"))
+    t_default = timed(lambda: plan("map3"), repeat=3)
+    rows.append(("one plan, map3, paper formulation, MDBO pop 50, 50 iterations", f"{t_one:.3f} s", "-", "-", "-"))
     rows.append(("30 plans batched in one call", f"{t_30 / 30:.3f} s/run", f"single: {t_one:.3f} s/run",
                  f"{t_one / (t_30 / 30):.1f}x", "-"))
+    rows.append(("plan('map3') at agrifly plan's defaults (in process)", f"{t_default:.3f} s", "-", "-",
+                 "< 2 s incl. start-up and outputs: benchmarks/flyable.py"))
 
     # 4. optimiser overhead at pop 50: time outside the objective
     class Timed:

@@ -183,6 +183,22 @@ def test_dbo_family_solves_a_sphere():
         assert res.cost < 1e-3, name
 
 
+@pytest.mark.parametrize("name", ["cmaes", "de"])
+def test_reference_optimisers_solve_a_sphere_and_beat_random_search(name):
+    res = minimize(get_algorithm(name), Sphere(), pop=20, iters=150, seed=3)
+    rand = minimize(get_algorithm("random"), Sphere(), pop=20, iters=150, seed=3)
+    assert res.cost < 1e-4 < rand.cost
+    assert res.evaluations == rand.evaluations == 20 * 151  # pop per iteration, like the others
+
+
+def test_reference_optimisers_draw_only_from_their_runs_generators():
+    np.random.seed(0)
+    before = np.random.get_state()[1].copy()
+    minimize(get_algorithm("cmaes"), Sphere(), pop=8, iters=5, seed=1)
+    minimize(get_algorithm("de"), Sphere(), pop=8, iters=5, seed=1)
+    assert np.array_equal(np.random.get_state()[1], before)  # numpy's global state untouched
+
+
 def test_callback_stops_the_run():
     seen = []
 
