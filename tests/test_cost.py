@@ -131,3 +131,20 @@ def test_evaluate_batched_equals_single():
     for i in range(3):
         for j in range(4):
             assert batch[i, j] == prob.evaluate(X[i, j])
+
+
+def test_band_time_by_hand_and_its_weight():
+    from agrifly import Bounds, GaussianHills, make_problem
+    from agrifly.cost import band_time
+    from agrifly.geometry import Segments
+
+    flat = GaussianHills(np.zeros((0, 5)), Bounds(0, 200, 0, 200), name="flat")
+    path = np.array([[0.0, 0, 20], [50, 0, 20], [100, 0, 20], [150, 0, 40], [200, 0, 40]])
+    ac = FixedWing()  # band 8-30 m, 15 m/s
+    # segment mid-heights 20, 20, 30 (inside: the band is closed), 40 (outside, 50 m long)
+    assert band_time(path[:, 2], Segments.of(path), ac) == pytest.approx(50 / 15)
+    plain = make_problem(flat, (0, 0, 20), (200, 0, 40))
+    weighted = make_problem(flat, (0, 0, 20), (200, 0, 40), band_weight=3.0)
+    assert weighted.objective_of_paths(path) == pytest.approx(plain.objective_of_paths(path) + 3.0 * 50 / 15)
+    with pytest.raises(AgriflyInputError, match="band_weight must be >= 0"):
+        make_problem(flat, (0, 0, 20), (200, 0, 40), band_weight=-1)

@@ -133,3 +133,13 @@ def test_bad_plans_refused(kwargs, fragment):
     args = {"terrain": "map1", "pop": 5, "iters": 2} | kwargs
     with pytest.raises(AgriflyInputError, match=fragment):
         plan(**args)
+
+
+def test_band_weight_trades_objective_for_time_in_the_spraying_band():
+    seeds = range(4)
+    plain = plan_batch("map3", seeds=seeds)
+    weighted = plan_batch("map3", seeds=seeds, band_weight=10.0)
+    assert all(r.feasibility.feasible for r in plain + weighted)
+    out = lambda rs: sum(r.feasibility.time_outside_spray_band_s for r in rs)  # noqa: E731
+    assert out(weighted) < out(plain)
+    assert weighted[0].summary()["band_weight_per_s"] == 10.0

@@ -151,6 +151,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"evaluations of a final compass-search polish of the best path, 0 none (default {DEFAULT_POLISH})")
     p.add_argument("--weights", default="0.3,0.3,0.65,1.0", metavar="W1,W2,W3,W4",
                    help="weights of F1..F4 (default 0.3,0.3,0.65,1.0)")
+    p.add_argument("--band-weight", type=float, default=0.0, metavar="W",
+                   help="added cost per second flown outside the spraying band (default 0: Eq. 6 alone)")
     p.add_argument("--airspeed", type=float, default=15.0, metavar="M/S", help="cruise airspeed (default 15 m/s)")
     p.add_argument("--max-bank", type=float, default=35.0, metavar="DEG", help="largest bank angle (default 35 deg)")
     p.add_argument("--max-climb", type=float, default=15.0, metavar="DEG", help="largest climb angle (default 15 deg)")
@@ -266,6 +268,7 @@ def _cmd_plan(args) -> int:
         seed=args.seed, weights=args.weights, kinematic_penalty=not args.no_kinematic_penalty, geo=geo,
         aircraft=aircraft, formulation=args.formulation, restarts=args.restarts,
         patience=args.patience or None, time_limit=args.time_limit, polish_evaluations=args.polish,
+        band_weight=args.band_weight,
     )
     written = write_plan_outputs(result, args.out, figure=not args.no_figure, exports=exports,
                                  waypoint_tolerance_m=args.waypoint_tolerance)

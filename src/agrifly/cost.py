@@ -68,6 +68,25 @@ def _pitch(gamma: np.ndarray) -> np.ndarray:
     return np.sum(np.abs(gamma), axis=-1)
 
 
+def band_time(agl, seg: Segments, aircraft: FixedWing) -> np.ndarray:
+    """Seconds flown outside the spraying band: ``(...)``.
+
+    A segment is outside where the mean height above ground of its two samples is
+    below ``spray_agl_min_m`` or above ``spray_agl_max_m`` (as in the feasibility
+    report); its 3D length is flown at ``airspeed_mps``.
+
+    Parameters
+    ----------
+    agl : ndarray, shape (..., M)
+        Height above ground of the samples (m).
+    seg : Segments
+        The path's segments, ``(..., M-1)``.
+    """
+    mid = 0.5 * (agl[..., 1:] + agl[..., :-1])
+    outside = (mid < aircraft.spray_agl_min_m) | (mid > aircraft.spray_agl_max_m)
+    return np.sum(np.where(outside, seg.length, 0.0), axis=-1) / aircraft.airspeed_mps
+
+
 TERMS = {"F1": path_length, "F2": altitude_fluctuation, "F3": turning_cost, "F4": pitch_cost}
 
 
@@ -167,6 +186,9 @@ class PathProblem:
         True).  Terrain clearance is always penalised.
     penalty : Penalty
         Size of the penalties.
+    band_weight : float
+        Weight (per second) of the time flown outside the spraying band, added to
+        Eq. 6 when > 0 (:func:`band_time`); default 0, the paper's objective.
     """
 
     encoding: PathEncoding
@@ -174,6 +196,12 @@ class PathProblem:
     weights: Weights = field(default_factory=Weights)
     kinematic_penalty: bool = True
     penalty: Penalty = field(default_factory=Penalty)
+    band_weight: float = 0.0
+
+    def __post_init__(self):
+        w = float(require_finite("band_weight", self.band_weight))
+        if w < 0:
+            raise AgriflyInputError(f"band_weight must be >= 0, got {w:g}")
 
     @property
     def lower(self) -> np.ndarray:
@@ -221,13 +249,19 @@ class PathProblem:
         return total
 
     def objective_of_paths(self, paths) -> np.ndarray:
-        """Eq. 6, ``sum_i w_i F_i``, with no penalty: ``(...)``."""
+        """Eq. 6, ``sum_i w_i F_i`` (plus ``band_weight`` times the time outside the
+        spraying band when that weight is > 0), with no penalty: ``(...)``."""
         paths = np.asarray(paths, dtype=float)
-        return self._objective(self.terms_of_paths(paths), paths.shape[:-2])
+        f = self._objective(self.terms_of_paths(paths), paths.shape[:-2])
+        if self.band_weight > 0:
+            agl = paths[..., 2] - height_clamped(self.encoding.terrain, paths[..., 0], paths[..., 1])
+            f = f + self.band_weight * band_time(agl, Segments.of(paths), self.aircraft)
+        return f
 
-    def _violation(self, x, y, z, seg: Segments, gamma: np.ndarray, ground=None) -> np.ndarray:
+    def _violation(self, x, y, z, seg: Segments, gamma: np.ndarray, ground=None, agl=None) -> np.ndarray:
         terrain = self.encoding.terrain
-        agl = z - (height_clamped(terrain, x, y) if ground is None else ground)
+        if agl is None:
+            agl = z - (height_clamped(terrain, x, y) if ground is None else ground)
         v = np.sum(np.maximum(self.aircraft.min_clearance_m - agl, 0.0), axis=-1)
         v = v + np.sum(np.maximum(agl - self.aircraft.max_agl_m, 0.0), axis=-1)
         v = v + np.sum(terrain.bounds.distance_outside(x, y), axis=-1)
@@ -259,7 +293,10 @@ class PathProblem:
         seg = Segments.of_components(x, y, z)
         gamma = seg.climb_angles()
         f = self._objective(self._terms(z, seg, gamma), x.shape[:-1])
-        v = self._violation(x, y, z, seg, gamma, ground)
+        agl = z - (height_clamped(self.encoding.terrain, x, y) if ground is None else ground)
+        if self.band_weight > 0:
+            f = f + self.band_weight * band_time(agl, seg, self.aircraft)
+        v = self._violation(x, y, z, seg, gamma, agl=agl)
         if extra is not None:
             v = v + extra
         if self.penalty.feasibility_first:

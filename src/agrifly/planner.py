@@ -134,6 +134,7 @@ class PlanResult:
             "start": enc.start.tolist(),
             "end": enc.end.tolist(),
             "weights": list(self.problem.weights.as_tuple()),
+            "band_weight_per_s": self.problem.band_weight,
             "kinematic_penalty": self.problem.kinematic_penalty,
             "objective": self.objective,
             "cost": self.result.cost,
@@ -218,6 +219,7 @@ def make_problem(
     height_bounds: tuple[float, float] | None = None,
     penalty: Penalty | None = None,
     formulation: str = "terrain-following",
+    band_weight: float = 0.0,
 ) -> PathProblem:
     """Build the :class:`PathProblem` that :func:`plan` optimises (same parameters)."""
     terrain, _ = _resolve_terrain(terrain)
@@ -240,6 +242,7 @@ def make_problem(
         weights=Weights() if weights is None else Weights.parse(weights),
         kinematic_penalty=bool(kinematic_penalty),
         penalty=penalty or Penalty(feasibility_first=formulation != "paper"),
+        band_weight=float(band_weight),
     )
 
 
@@ -397,6 +400,7 @@ def plan(
     time_limit: float | None = None,
     polish_evaluations: int = DEFAULT_POLISH,
     weights=None,
+    band_weight: float = 0.0,
     kinematic_penalty: bool = True,
     aircraft: FixedWing | None = None,
     n_nodes: int = DEFAULT_NODES,
@@ -445,6 +449,9 @@ def plan(
         default 600, 0 for none).
     weights : sequence of 4 floats or str, optional
         Eq. 6 weights w1..w4; default ``(0.3, 0.3, 0.65, 1.0)``.
+    band_weight : float
+        Added cost per second flown outside the spraying band (default 0: Eq. 6 alone;
+        :func:`agrifly.cost.band_time`).
     kinematic_penalty : bool
         Penalise turns tighter than R_min and climbs/dives beyond the limits.
     aircraft : FixedWing, optional
@@ -476,7 +483,7 @@ def plan(
     return plan_batch(
         terrain, start, end, algorithm=algorithm, pop=pop, iters=iters, seeds=[seed],
         formulation=formulation, restarts=restarts, patience=patience, time_limit=time_limit,
-        polish_evaluations=polish_evaluations, weights=weights, kinematic_penalty=kinematic_penalty, aircraft=aircraft,
+        polish_evaluations=polish_evaluations, weights=weights, band_weight=band_weight, kinematic_penalty=kinematic_penalty, aircraft=aircraft,
         n_nodes=n_nodes, n_samples=n_samples, height_bounds=height_bounds,
         penalty=penalty, callback=callback, geo=geo,
     )[0]
