@@ -90,6 +90,20 @@ def test_no_flyable_path_is_explained_in_one_line(tmp_path, capsys):
     assert summary["attempts"] == 5  # the default 4 restarts were spent
 
 
+@pytest.mark.parametrize("args, fragment", [
+    (["--time-limit", "0"], "--time-limit must be > 0"),
+    (["--restarts", "-1"], "--restarts, --patience and --polish must be >= 0"),
+    (["--formulation", "spline"], "invalid choice: 'spline'"),
+    (["--band-weight", "-2"], "band_weight must be >= 0"),
+    (["--max-agl", "3"], "max_agl_m (3) must exceed min_clearance_m"),
+])
+def test_search_options_refused_clearly(args, fragment, tmp_path, capsys):
+    assert main(["plan", *args, "--out", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and fragment in err
+    assert not (tmp_path / "x").exists()
+
+
 @pytest.mark.parametrize("typo", ["--win", "--seed=1 --iter", "--no-fig", "--wind"])
 def test_abbreviated_or_unknown_options_are_refused(typo, capsys):
     code = main(["plan", *typo.split(), "3"])

@@ -143,3 +143,8 @@ def test_band_weight_trades_objective_for_time_in_the_spraying_band():
     out = lambda rs: sum(r.feasibility.time_outside_spray_band_s for r in rs)  # noqa: E731
     assert out(weighted) < out(plain)
     assert weighted[0].summary()["band_weight_per_s"] == 10.0
+
+
+def test_time_limit_stops_the_search_and_the_restarts():
+    r = plan("map3", pop=10, iters=30, time_limit=1e-9, restarts=3, polish_evaluations=0)
+    assert r.attempts == 1 and r.result.iterations == 1 and r.result.stopped_early
