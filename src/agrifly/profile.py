@@ -174,27 +174,52 @@ def _lower_envelope_py(p, g, alpha, q, out, v, zb):  # pragma: no cover - compil
         out[j] = g[v[k]] + alpha * d * d
 
 
-def _envelope_batch_py(ze, se, s, radius, out):  # pragma: no cover - compiled by numba
-    """Exact double envelope of each row of ``(B, N)`` arrays (``s`` rows of M queries)."""
-    n = ze.shape[1]
+def _envelope_rows_py(z, s, ext, odd, radius, out):  # pragma: no cover - compiled by numba
+    """Exact double envelope of each row of ``(B, M)`` arrays, the rows continued ``ext``
+    samples past both ends as :func:`_extended` does (the two fused, with no temporaries)."""
+    m = z.shape[1]
+    n = m + 2 * ext
+    ze = np.empty(n)
+    se = np.empty(n)
     v = np.empty(n, dtype=np.int64)
     zb = np.empty(n + 1)
-    neg = np.empty(n)
-    dil = np.empty(n)
-    for b in range(ze.shape[0]):
+    work = np.empty(n)
+    for b in range(z.shape[0]):
+        zr, sr = z[b], s[b]
+        for i in range(m):
+            ze[ext + i] = zr[i]
+            se[ext + i] = sr[i]
+        if odd:
+            for j in range(ext):  # point reflection through each end sample
+                se[ext - 1 - j] = 2.0 * sr[0] - sr[j + 1]
+                ze[ext - 1 - j] = 2.0 * zr[0] - zr[j + 1]
+                se[ext + m + j] = 2.0 * sr[m - 1] - sr[m - 2 - j]
+                ze[ext + m + j] = 2.0 * zr[m - 1] - zr[m - 2 - j]
+        else:  # straight on along the end gradients
+            ds0 = sr[1] - sr[0]
+            ds1 = sr[m - 1] - sr[m - 2]
+            g0 = (zr[1] - zr[0]) / (ds0 if ds0 > 0 else 1.0)
+            g1 = (zr[m - 1] - zr[m - 2]) / (ds1 if ds1 > 0 else 1.0)
+            st0 = max(ds0, 1e-9)
+            st1 = max(ds1, 1e-9)
+            for j in range(ext):
+                se[ext - 1 - j] = sr[0] - (j + 1) * st0
+                ze[ext - 1 - j] = zr[0] + g0 * (se[ext - 1 - j] - sr[0])
+                se[ext + m + j] = sr[m - 1] + (j + 1) * st1
+                ze[ext + m + j] = zr[m - 1] + g1 * (se[ext + m + j] - sr[m - 1])
         for i in range(n):
-            neg[i] = -ze[b, i]
-        _lower_envelope(se[b], neg, 0.25 / radius, se[b], dil, v, zb)
+            work[i] = -ze[i]
+        _lower_envelope(se, work, 0.25 / radius, se, ze, v, zb)  # ze now holds -dilation
         for i in range(n):
-            dil[i] = -dil[i]
-        _lower_envelope(se[b], dil, 0.5 / radius, s[b], out[b], v, zb)
+            work[i] = -ze[i]
+        _lower_envelope(se, work, 0.5 / radius, sr, out[b], v, zb)
 
 
 if numba is not None:
     _lower_envelope = numba.njit(cache=True, nogil=True)(_lower_envelope_py)
-    _envelope_batch = numba.njit(cache=True, nogil=True)(_envelope_batch_py)
+    _envelope_rows = numba.njit(cache=True, nogil=True)(_envelope_rows_py)
 else:  # pragma: no cover
-    _lower_envelope = _envelope_batch = None
+    _lower_envelope = _envelope_rows = None
 
 
 def upper_envelope(z, s, radius: float, window: int, exact: bool | None = None, odd: bool = False) -> np.ndarray:
@@ -227,21 +252,18 @@ def upper_envelope(z, s, radius: float, window: int, exact: bool | None = None, 
     z = np.asarray(z, dtype=float)
     s = np.broadcast_to(np.asarray(s, dtype=float), z.shape)
     k = max(1, int(window))
-    ze, se = _extended(z, s, 2 * k, odd)
-    if ze.shape[-1] < z.shape[-1] + 4 * k:  # a short path: reflection gives fewer samples
-        k = (ze.shape[-1] - z.shape[-1]) // 4
-        ze, se = _extended(z, s, 2 * k, odd)
+    if odd and 2 * k > z.shape[-1] - 1:  # a short path: reflection has fewer samples to give
+        k = (z.shape[-1] - 1) // 2
     if exact is None:
-        exact = _envelope_batch is not None
+        exact = _envelope_rows is not None
     if not exact:
+        ze, se = _extended(z, s, 2 * k, odd)
         return _envelope_numpy(ze, se, s, radius, k)
-    if _envelope_batch is None:  # pragma: no cover
+    if _envelope_rows is None:  # pragma: no cover
         raise RuntimeError("the exact envelope needs numba (pip install numba)")
-    lead = z.shape[:-1]
-    out = np.empty((int(np.prod(lead, dtype=int)), z.shape[-1]))
-    _envelope_batch(np.ascontiguousarray(ze.reshape(-1, ze.shape[-1])),
-                    np.ascontiguousarray(se.reshape(-1, se.shape[-1])),
-                    np.ascontiguousarray(s.reshape(-1, s.shape[-1])), float(radius), out)
+    out = np.empty((int(np.prod(z.shape[:-1], dtype=int)), z.shape[-1]))
+    _envelope_rows(np.ascontiguousarray(z.reshape(-1, z.shape[-1])), np.ascontiguousarray(s.reshape(-1, s.shape[-1])),
+                   2 * k, bool(odd), float(radius), out)
     return out.reshape(z.shape)
 
 
