@@ -293,16 +293,16 @@ class TerrainFollowingEncoding(PathEncoding):
     """The terrain-following formulation: the path is derived so that it can be flown.
 
     The decision vector is the paper's (cross-track offsets, then heights above
-    ground per node, ``D = 2 n_nodes``), and so are the bounds, but a node height is
-    the *wanted* height above ground: the path flies the lowest profile at or above
-    it that the aircraft can fly (:mod:`agrifly.profile`):
+    ground per node, ``D = 2 n_nodes``), and so are the bounds, but the paper's path
+    through the nodes is only the *wanted* one: the path flies the lowest profile at
+    or above it that the aircraft can fly (:mod:`agrifly.profile`):
 
     1. the offset spline is smoothed to curves of radius
        ``CURVE_RADIUS_FACTOR * R_min`` (:func:`~agrifly.profile.smooth_track`),
        and its end points kept on the mission's;
-    2. the floor is the ground plus ``max(h(s), min_clearance + CLEARANCE_MARGIN_M)``,
-       ``h(s)`` the spline of the node heights (ends: the start's and end's heights
-       above ground), pinned to the start and end altitudes;
+    2. the floor is ``max(z(s), ground + min_clearance + CLEARANCE_MARGIN_M)``,
+       ``z(s)`` the paper's altitude spline through the nodes (ground at a node plus
+       its height) and the end points, pinned to the start and end altitudes;
     3. the lowest profile over the floor within the climb and dive limits, less
        ``GRADIENT_MARGIN_DEG`` (:func:`~agrifly.profile.lowest_slope_profile`);
     4. pull-ups and push-overs rounded to the same radius
@@ -386,7 +386,7 @@ class TerrainFollowingEncoding(PathEncoding):
 
     def _derive_rows(self, X):
         """:meth:`_derive` of vectors ``(B, D)``; also returns the ground under the samples."""
-        offsets, heights = self._split(X)
+        offsets, _ = self._split(X)
         ac = self.aircraft
         radius = self.curve_radius_m
         delta = self.end[:2] - self.start[:2]
@@ -407,18 +407,17 @@ class TerrainFollowingEncoding(PathEncoding):
         # and the pinned ends add a little), that profile is derived again with the
         # margin widened by the excess (at most three times)
         climb_limit, dive_limit = math.tan(ac.max_climb_rad), math.tan(ac.max_dive_rad)
-        climb = math.tan(math.radians(ac.max_climb_deg - GRADIENT_MARGIN_DEG))
-        dive = math.tan(math.radians(ac.max_dive_deg - GRADIENT_MARGIN_DEG))
+        climb = np.full((len(X), 1), math.tan(math.radians(ac.max_climb_deg - GRADIENT_MARGIN_DEG)))
+        dive = np.full((len(X), 1), math.tan(math.radians(ac.max_dive_deg - GRADIENT_MARGIN_DEG)))
         window = self._window(max(climb_limit, dive_limit))
 
-        def derive(floor, s, climb, dive):
+        def derive(floor, s, climb, dive):  # rows of (B, M), gradient limits (B, 1)
             lowest = lowest_slope_profile(floor, s, climb, dive)
             smooth = smooth_profile(lowest, s, radius, window)
             # blend the ends' lift out over a distance whose added gradient, 1.5 lift / blend,
             # stays within the margin (and never over less than two radii)
             lift = np.maximum(np.abs(smooth[..., 0] - self.start[2]), np.abs(smooth[..., -1] - self.end[2]))
-            slack = np.minimum(climb_limit - np.asarray(climb), dive_limit - np.asarray(dive))
-            slack = np.broadcast_to(np.squeeze(slack, axis=-1) if np.ndim(slack) else slack, lift.shape)
+            slack = np.minimum(climb_limit - climb, dive_limit - dive)[:, 0]
             blend = np.maximum(2.0 * radius, 1.5 * lift / np.maximum(slack, 1e-6))
             z = pin_ends(smooth, s, self.start[2], self.end[2], blend)
             grad = np.diff(z, axis=-1) / np.maximum(np.diff(s, axis=-1), 1e-9)
@@ -427,13 +426,12 @@ class TerrainFollowingEncoding(PathEncoding):
 
         lowest, z, excess = derive(floor, s, climb, dive)
         up_start, up_end = lowest[..., 0] - self.start[2], lowest[..., -1] - self.end[2]
-        climb = np.full(excess.shape, climb)
-        dive = np.full(excess.shape, dive)
         for _ in range(3):  # only where a profile exists: elsewhere the raise is the verdict
             redo = (excess > 0) & (up_start <= 0) & (up_end <= 0)
             if not np.any(redo):
                 break
-            climb[redo] = np.maximum(climb[redo] - 1.5 * excess[redo], 0.5 * climb[redo])
-            dive[redo] = np.maximum(dive[redo] - 1.5 * excess[redo], 0.5 * dive[redo])
-            lowest[redo], z[redo], excess[redo] = derive(floor[redo], s[redo], climb[redo, None], dive[redo, None])
+            tighter = 1.5 * excess[redo, None]
+            climb[redo] = np.maximum(climb[redo] - tighter, 0.5 * climb[redo])
+            dive[redo] = np.maximum(dive[redo] - tighter, 0.5 * dive[redo])
+            lowest[redo], z[redo], excess[redo] = derive(floor[redo], s[redo], climb[redo], dive[redo])
         return x, y, z, np.maximum(up_start, 0.0), np.maximum(up_end, 0.0), ground

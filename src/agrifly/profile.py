@@ -7,9 +7,9 @@ control node, but does not fly the raw spline through them.  It derives:
 1. **The horizontal track.**  The offset spline ``c(a)`` (``a`` the along-track
    distance) is smoothed by :func:`smooth_track` so that ``|c''| <= 1/R``; the
    track's curvature ``c'' / (1 + c'^2)^(3/2)`` is then at most ``1/R`` too.
-2. **A floor.**  The ground under the track plus the larger of the minimum
-   clearance (with a margin) and the node heights' spline, pinned to the mission's
-   start and end altitudes at the two ends.
+2. **A floor.**  The higher of the paper's altitude spline through the nodes and
+   the ground under the track plus the minimum clearance (with a margin), pinned to
+   the mission's start and end altitudes at the two ends.
 3. **The lowest slope-limited profile** over that floor, :func:`lowest_slope_profile`:
    two raise-only passes (forward for the dive limit, backward for the climb
    limit), as QGroundControl's terrain adjustment of survey altitudes does.  Each
