@@ -151,7 +151,7 @@ BAD = [
     (["plan", "--export", "gpx"], "unknown export format 'gpx'"),
     (["plan", "--dem", "/no/such.tif", "--start", "0,0,1", "--end", "1,1,1"], "DEM file '/no/such.tif' does not exist"),
     (["plan", "--dem", "x.xyz", "--start", "0,0,1", "--end", "1,1,1"], "does not exist"),
-    (["plan", "--window", "0,0,10,10"], "--window, --dem-origin and --dem-cell apply to --dem only"),
+    (["plan", "--window", "0,0,10,10"], "--window, --window-geo, --margin, --dem-origin and --dem-cell apply to --dem only"),
     (["plan", "--origin", "0,200"], "origin longitude must lie in [-180, 180] degrees, got 200"),
     (["evaluate", "/no/path.csv"], "path file '/no/path.csv' does not exist"),
     (["export", "/no/path.csv"], "path file '/no/path.csv' does not exist"),

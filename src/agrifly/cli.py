@@ -18,6 +18,8 @@ from .errors import AgriflyInputError
 
 EXIT_USAGE = 2
 EXIT_INFEASIBLE = 3
+#: How far around the route (its end points, or the path's samples) a DEM is read (m).
+DEFAULT_MARGIN_M = 1000.0
 
 
 class _Parser(argparse.ArgumentParser):
@@ -50,7 +52,13 @@ def _terrain_arguments(p, presets) -> None:
                    help="cell size of a .npy/.npz DEM that does not say it")
     p.add_argument("--dem-origin", dest="grid_origin", default=None, metavar="X,Y",
                    help="x,y of the first node of a .npy/.npz DEM that does not say it")
-    p.add_argument("--window", default=None, metavar="XMIN,YMIN,XMAX,YMAX", help="plan inside this part of the DEM (m)")
+    p.add_argument("--window", default=None, metavar="XMIN,YMIN,XMAX,YMAX",
+                   help="read only this part of the DEM: metres east/north of a geographic DEM's centre, "
+                        "or the CRS's own coordinates of a projected one")
+    p.add_argument("--window-geo", dest="window_geo", default=None, metavar="LAT1,LON1,LAT2,LON2",
+                   help="read only this part of the DEM, two opposite corners in degrees")
+    p.add_argument("--margin", type=float, default=None, metavar="M",
+                   help=f"without a window, read the DEM this far around the route (default {DEFAULT_MARGIN_M:g} m)")
     p.add_argument("--origin", default=None, metavar="LAT,LON[,ALT]",
                    help="place a preset map on Earth: its (0,0) and datum altitude (default 25.0,102.7,1900)")
 
@@ -65,27 +73,76 @@ def _numbers(text: str, n: int, what: str) -> tuple[float, ...]:
     return values
 
 
-def _terrain(args):
-    """(terrain, geo, name) from --map/--dem/--window/--origin."""
+def _terrain(args, route=None):
+    """(terrain, geo, name) from --map/--dem/--window/--window-geo/--margin/--origin.
+
+    ``route(dem_file)`` gives the local ``(x, y)`` points the DEM must hold (end points,
+    or a path's samples); without a window only their neighbourhood is read.
+    """
     from .geo import DEFAULT_ORIGIN, GeoReference, parse_lat_lon
     from .maps import get_map
 
     if args.dem and args.map:
         raise AgriflyInputError("give --map or --dem, not both")
     if args.dem:
-        from .dem import load_dem
+        from .dem import open_dem
 
         if args.origin:
             raise AgriflyInputError("--origin places preset maps; a DEM carries its own georeference")
+        if args.window and args.window_geo:
+            raise AgriflyInputError("give --window or --window-geo, not both")
         origin = _numbers(args.grid_origin, 2, "--dem-origin") if args.grid_origin else None
-        window = _numbers(args.window, 4, "--window") if args.window else None
-        dem = load_dem(args.dem, cell=args.dem_cell, origin=origin, window=window)
+        dem_file = open_dem(args.dem, cell=args.dem_cell, origin=origin)
+        window = None
+        if args.window:
+            window = _numbers(args.window, 4, "--window")
+        elif args.window_geo:
+            lat1, lon1, lat2, lon2 = _numbers(args.window_geo, 4, "--window-geo")
+            if dem_file.geo is None:
+                raise AgriflyInputError("--window-geo needs a georeferenced DEM (this one has no CRS); use --window")
+            x1, y1 = dem_file.geo.from_geo(lat1, lon1)
+            x2, y2 = dem_file.geo.from_geo(lat2, lon2)
+            window = (min(float(x1), float(x2)), min(float(y1), float(y2)),
+                      max(float(x1), float(x2)), max(float(y1), float(y2)))
+        elif route is not None:
+            points = route(dem_file)
+            if points is not None:
+                window = dem_file.window_around(points, DEFAULT_MARGIN_M if args.margin is None else args.margin)
+        dem = dem_file.load(window)
         return dem.terrain, dem.geo, dem.terrain.name
-    if args.window or args.grid_origin or args.dem_cell is not None:
-        raise AgriflyInputError("--window, --dem-origin and --dem-cell apply to --dem only")
+    if args.window or args.window_geo or args.margin is not None or args.grid_origin or args.dem_cell is not None:
+        raise AgriflyInputError("--window, --window-geo, --margin, --dem-origin and --dem-cell apply to --dem only")
     name = args.map or "map1"
     origin = parse_lat_lon(args.origin, "--origin", with_height=False) if args.origin else DEFAULT_ORIGIN
     return get_map(name), GeoReference(*origin), name
+
+
+def _endpoints_xy(args):
+    """``route`` for :func:`_terrain`: the plan's end points in the DEM's local metres."""
+    from .geo import parse_lat_lon
+
+    def route(dem_file):
+        points = []
+        for label in ("start", "end"):
+            local, text = getattr(args, label), getattr(args, f"{label}_geo")
+            if local is not None and text is None:
+                points.append(local[:2])
+            elif text is not None and local is None:
+                if dem_file.geo is None:
+                    raise AgriflyInputError(f"--{label}-geo needs a georeferenced terrain (this DEM has no CRS)")
+                lat, lon, _ = parse_lat_lon(text, f"--{label}-geo", with_height=True)
+                x, y = dem_file.geo.from_geo(lat, lon)
+                points.append((float(x), float(y)))
+        if len(points) < 2:  # missing or doubled: the usual messages come after the load
+            return None
+        for p, label in zip(points, ("--start", "--end")):
+            b = dem_file.bounds
+            if not bool(b.contains(*p)):
+                raise AgriflyInputError(f"{label} lies outside the DEM (local x {p[0]:.1f}, y {p[1]:.1f} m; "
+                                        f"x in [{b.xmin:.1f}, {b.xmax:.1f}], y in [{b.ymin:.1f}, {b.ymax:.1f}])")
+        return points
+
+    return route
 
 
 def _endpoint(label, local, geo_text, terrain, geo, default):
@@ -105,6 +162,15 @@ def _endpoint(label, local, geo_text, terrain, geo, default):
     if default is None:
         raise AgriflyInputError(f"with --dem, give --{label} X,Y,Z or --{label}-geo LAT,LON,AGL")
     return default
+
+
+def _path_xy(path):
+    """``route`` for :func:`_terrain`: a path's samples inside the DEM (outside ones are refused later)."""
+    def route(dem_file):
+        inside = dem_file.bounds.contains(path[:, 0], path[:, 1])
+        return path[inside, :2] if inside.any() else None
+
+    return route
 
 
 def _algorithm_names():
@@ -246,7 +312,7 @@ def _cmd_plan(args) -> int:
     from .outputs import summary_json, write_plan_outputs
     from .planner import DEFAULT_END, DEFAULT_START, plan
 
-    terrain, geo, name = _terrain(args)
+    terrain, geo, name = _terrain(args, _endpoints_xy(args))
     preset = not args.dem
     start = _endpoint("start", args.start, args.start_geo, terrain, geo, DEFAULT_START if preset else None)
     end = _endpoint("end", args.end, args.end_geo, terrain, geo, DEFAULT_END if preset else None)
@@ -309,8 +375,8 @@ def _cmd_evaluate(args) -> int:
     from .outputs import summary_json
     from .pathfile import read_path_csv
 
-    terrain, _, name = _terrain(args)
     path = read_path_csv(args.path_csv)
+    terrain, _, name = _terrain(args, _path_xy(path))
     if not terrain.bounds.contains(path[:, 0], path[:, 1]).any():
         b = terrain.bounds
         raise AgriflyInputError(f"the path in {args.path_csv!r} lies entirely outside the map "
@@ -340,13 +406,13 @@ def _cmd_export(args) -> int:
     from .outputs import write_files
     from .pathfile import read_path_csv
 
-    terrain, geo, name = _terrain(args)
     formats = parse_formats(args.export)
     if not formats:
         raise AgriflyInputError("nothing to export: --export none")
+    path = read_path_csv(args.path_csv)
+    terrain, geo, name = _terrain(args, _path_xy(path))
     if geo is None:
         raise AgriflyInputError("exports need a georeferenced terrain; this DEM has no CRS")
-    path = read_path_csv(args.path_csv)
     agl = path_agl(path, terrain, repr(str(args.path_csv)))
     kept = thin(path, args.waypoint_tolerance)
     contents = export_files(path, agl, geo, formats, cruise_speed=FixedWing().airspeed_mps,

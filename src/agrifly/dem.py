@@ -31,7 +31,7 @@ import numpy as np
 
 from .errors import AgriflyInputError, require_finite, require_positive
 from .geo import GeoReference, ProjectedReference
-from .terrain import GridTerrain
+from .terrain import Bounds, GridTerrain
 
 MAX_DEM_CELLS = 25_000_000
 MAX_NODATA_SHARE = 0.01
@@ -94,28 +94,42 @@ def _check_size(name: str, ny: int, nx: int) -> None:
         raise AgriflyInputError(f"DEM {name!r} has {ny} x {nx} cells; the limit is {MAX_DEM_CELLS} (use a window or resample)")
 
 
-def _read_asc(name: str):
+class _Raster:
+    """What a DEM file says about itself before its heights are read.
+
+    ``ny, nx`` nodes, node ``(0, 0)`` (the south-west one) at ``(x0, y0)`` in the
+    file's units, spacing ``(cx, cy)``; ``read(j0, j1, i0, i1)`` returns the heights of
+    rows ``j0..j1`` and columns ``i0..i1`` (inclusive, row 0 the southern one) and the
+    nodata mask, reading no more of the file than the format allows.
+    """
+
+    def __init__(self, ny, nx, x0, y0, cx, cy, geographic, crs, read):
+        self.ny, self.nx, self.x0, self.y0, self.cx, self.cy = ny, nx, x0, y0, cx, cy
+        self.geographic, self.crs, self.read = geographic, crs, read
+
+
+def _open_asc(name: str) -> _Raster:
     header = {}
-    with open(name, "rb") as fh:
-        raw = fh.read()
-    if b"\x00" in raw[:4096]:
-        raise AgriflyInputError(f"{name!r} is binary, not an ESRI ASCII grid")
-    try:
-        text = raw.decode("ascii")
-    except UnicodeDecodeError:
-        raise AgriflyInputError(f"{name!r} is not an ESRI ASCII grid (non-ASCII bytes)") from None
-    lines = text.splitlines()
-    i = 0
     keys = {"ncols", "nrows", "xllcorner", "yllcorner", "xllcenter", "yllcenter", "cellsize", "nodata_value", "dx", "dy"}
-    while i < len(lines):
-        parts = lines[i].split()
-        if len(parts) == 2 and parts[0].lower() in keys:
-            header[parts[0].lower()] = parts[1]
-            i += 1
-        elif not parts:
-            i += 1
-        else:
-            break
+    with open(name, "rb") as fh:
+        head = fh.read(4096)
+        if b"\x00" in head:
+            raise AgriflyInputError(f"{name!r} is binary, not an ESRI ASCII grid")
+        fh.seek(0)
+        n_header = 0
+        while True:
+            line = fh.readline()
+            if not line:
+                break
+            try:
+                parts = line.decode("ascii").split()
+            except UnicodeDecodeError:
+                raise AgriflyInputError(f"{name!r} is not an ESRI ASCII grid (non-ASCII bytes)") from None
+            if len(parts) == 2 and parts[0].lower() in keys:
+                header[parts[0].lower()] = parts[1]
+                n_header += 1
+            elif parts or n_header:
+                break
     try:
         nx = int(header["ncols"])
         ny = int(header["nrows"])
@@ -123,80 +137,127 @@ def _read_asc(name: str):
             cx = cy = float(header["cellsize"])
         else:
             cx, cy = float(header["dx"]), float(header["dy"])
+        x0 = float(header["xllcenter"]) if "xllcenter" in header else float(header["xllcorner"]) + cx / 2
+        y0 = float(header["yllcenter"]) if "yllcenter" in header else float(header["yllcorner"]) + cy / 2
+        nodata = float(header["nodata_value"]) if "nodata_value" in header else None
     except KeyError as exc:
         raise AgriflyInputError(f"ESRI ASCII grid {name!r} lacks the header field {exc.args[0]}") from None
     except ValueError:
         raise AgriflyInputError(f"ESRI ASCII grid {name!r} has a malformed header") from None
-    _check_size(name, ny, nx)
+    if ny < 2 or nx < 2:
+        raise AgriflyInputError(f"DEM {name!r} must be at least 2 x 2 cells, got {ny} x {nx}")
     require_positive("cellsize", cx)
     require_positive("cellsize", cy)
-    try:
-        if "xllcenter" in header:
-            x0 = float(header["xllcenter"])
-        else:
-            x0 = float(header["xllcorner"]) + cx / 2
-        if "yllcenter" in header:
-            y0 = float(header["yllcenter"])
-        else:
-            y0 = float(header["yllcorner"]) + cy / 2
-        nodata = float(header["nodata_value"]) if "nodata_value" in header else None
-        values = np.array(" ".join(lines[i:]).split(), dtype=float)
-    except KeyError as exc:
-        raise AgriflyInputError(f"ESRI ASCII grid {name!r} lacks the header field {exc.args[0]}") from None
-    except ValueError:
-        raise AgriflyInputError(f"ESRI ASCII grid {name!r} holds a value that is not a number") from None
-    if values.size != nx * ny:
-        raise AgriflyInputError(f"ESRI ASCII grid {name!r} declares {ny} x {nx} = {nx * ny} values but holds {values.size}")
-    z = values.reshape(ny, nx)[::-1]  # the file lists the northern row first
-    bad = ~np.isfinite(z) if nodata is None else (~np.isfinite(z) | (z == nodata))
-    return z, bad, (x0, y0), (cx, cy), False
+
+    def read(j0, j1, i0, i1):
+        # the file lists the northern row first: file rows ny-1-j1 .. ny-1-j0.  With one
+        # row per line only those lines are parsed, and reading stops after the last.
+        first, last = ny - 1 - j1, ny - 1 - j0
+        rows = []
+        with open(name, "rb") as fh:
+            for _ in range(n_header):
+                fh.readline()
+            data_lines = 0
+            for line in fh:
+                if not line.strip():
+                    continue
+                if first <= data_lines <= last:
+                    rows.append(line)
+                data_lines += 1
+                if data_lines > last:
+                    break
+        try:
+            block = np.array(b" ".join(rows).split(), dtype=float)
+        except ValueError:
+            raise AgriflyInputError(f"ESRI ASCII grid {name!r} holds a value that is not a number") from None
+        if block.size != (last - first + 1) * nx:  # not one row per line: parse it all
+            with open(name, "rb") as fh:
+                for _ in range(n_header):
+                    fh.readline()
+                try:
+                    values = np.array(fh.read().split(), dtype=float)
+                except ValueError:
+                    raise AgriflyInputError(f"ESRI ASCII grid {name!r} holds a value that is not a number") from None
+            if values.size != nx * ny:
+                raise AgriflyInputError(f"ESRI ASCII grid {name!r} declares {ny} x {nx} = {nx * ny} values "
+                                        f"but holds {values.size}")
+            block = values.reshape(ny, nx)[first : last + 1]
+        z = block.reshape(-1, nx)[::-1, i0 : i1 + 1]
+        bad = ~np.isfinite(z) if nodata is None else (~np.isfinite(z) | (z == nodata))
+        return z, bad
+
+    return _Raster(ny, nx, x0, y0, cx, cy, False, "", read)
 
 
-def _safe_npy_header(fh, name: str) -> None:
-    """Refuse an .npy stream whose header declares a non-numeric or oversized array (before reading it)."""
+def _safe_npy_header(fh, name: str):
+    """Refuse an .npy stream whose header declares a non-numeric or oversized array (before
+    reading it); returns ``(shape, fortran_order, dtype)``."""
     version = np.lib.format.read_magic(fh)
     if version == (1, 0):
-        shape, _, dtype = np.lib.format.read_array_header_1_0(fh)
+        shape, fortran, dtype = np.lib.format.read_array_header_1_0(fh)
     else:
-        shape, _, dtype = np.lib.format.read_array_header_2_0(fh)
+        shape, fortran, dtype = np.lib.format.read_array_header_2_0(fh)
     if dtype.hasobject:
         raise AgriflyInputError(f"{name!r} holds Python objects, not numbers")
     if int(np.prod(shape, dtype=np.float64)) > 4 * MAX_DEM_CELLS:
         raise AgriflyInputError(f"{name!r} declares an array of shape {shape}; the limit is {MAX_DEM_CELLS} cells")
+    return shape, fortran, dtype
 
 
-def _read_npz(name: str, cell, origin, ext: str):
+def _stored_member(name: str, info):
+    """A memory map of an uncompressed .npz member's array (read lazily), or None."""
+    import zipfile
+
+    if info.compress_type != zipfile.ZIP_STORED:
+        return None
+    with open(name, "rb") as fh:
+        fh.seek(info.header_offset)
+        local = fh.read(30)
+        if local[:4] != b"PK\x03\x04":
+            return None
+        start = info.header_offset + 30 + int.from_bytes(local[26:28], "little") + int.from_bytes(local[28:30], "little")
+        fh.seek(start)
+        shape, fortran, dtype = _safe_npy_header(fh, name)
+        offset = fh.tell()
+    if len(shape) != 2:
+        return None
+    return np.memmap(name, dtype=dtype, mode="r", offset=offset, shape=tuple(shape), order="F" if fortran else "C")
+
+
+def _open_npz(name: str, cell, origin, ext: str) -> _Raster:
     import zipfile
 
     try:
         if ext == ".npy":
             with open(name, "rb") as fh:
                 _safe_npy_header(fh, name)
-            z = np.load(name, allow_pickle=False, mmap_mode="r")
+            z = np.load(name, allow_pickle=False, mmap_mode="r")  # read lazily
             data = {}
         else:
             with zipfile.ZipFile(name) as zf:  # check every member's declared size first (no zip bombs)
-                for info in zf.infolist():
+                infos = zf.infolist()
+                for info in infos:
                     if info.file_size > 8 * 4 * MAX_DEM_CELLS:
                         raise AgriflyInputError(f"{name!r} holds a member of {info.file_size} bytes; too large")
                     with zf.open(info) as fh:
                         _safe_npy_header(fh, name)
-            with np.load(name, allow_pickle=False) as f:
-                data = {k: f[k] for k in f.files}
-            key = next((k for k in ("heights", "z", "elevation", "dem") if k in data), None)
+            members = {i.filename[:-4] if i.filename.endswith(".npy") else i.filename: i for i in infos}
+            key = next((k for k in ("heights", "z", "elevation", "dem") if k in members), None)
             if key is None:
-                raise AgriflyInputError(f"{name!r} has no 'heights' array (keys: {', '.join(sorted(data)) or 'none'})")
-            z = data[key]
+                raise AgriflyInputError(f"{name!r} has no 'heights' array (keys: {', '.join(sorted(members)) or 'none'})")
+            with np.load(name, allow_pickle=False) as f:  # the small members; the heights lazily where stored
+                data = {k: f[k] for k in f.files if k != key}
+                z = _stored_member(name, members[key])
+                if z is None:  # a compressed member has to be inflated whole
+                    z = f[key]
     except AgriflyInputError:
         raise
     except Exception as exc:  # numpy and zipfile raise many types for corrupt files
         raise AgriflyInputError(f"{name!r} is not a readable NumPy file ({type(exc).__name__})") from None
     if z.ndim != 2:
         raise AgriflyInputError(f"the heights in {name!r} must be a 2-D array, got shape {z.shape}")
-    _check_size(name, *z.shape)
     if not np.issubdtype(z.dtype, np.number):
         raise AgriflyInputError(f"the heights in {name!r} are not numbers (dtype {z.dtype})")
-    z = np.asarray(z, dtype=float)
     if cell is None:
         cell = data.get("cell", data.get("cellsize"))
     if origin is None:
@@ -204,9 +265,7 @@ def _read_npz(name: str, cell, origin, ext: str):
     if cell is None or origin is None:
         raise AgriflyInputError(f"{name!r} does not say its cell size and origin; give them (--dem-cell, --dem-origin)")
     geographic = str(data.get("crs", "")).lower() in ("geographic", "epsg:4326", "wgs84")
-    bad = ~np.isfinite(z)
-    if "nodata" in data:
-        bad |= z == float(data["nodata"])
+    nodata = float(data["nodata"]) if "nodata" in data else None
     try:
         cells = np.atleast_1d(np.asarray(cell, dtype=float)).reshape(-1)
         org = np.asarray(origin, dtype=float).reshape(-1)
@@ -217,44 +276,61 @@ def _read_npz(name: str, cell, origin, ext: str):
     cx = require_positive("cell size", cells[0])
     cy = require_positive("cell size", cells[-1])
     ox, oy = (float(v) for v in require_finite("grid origin", org))
-    return z, bad, (ox, oy), (cx, cy), geographic
+
+    def read(j0, j1, i0, i1):
+        try:
+            block = np.asarray(z[j0 : j1 + 1, i0 : i1 + 1], dtype=float)
+        except Exception as exc:  # a truncated file shows only when its pages are read
+            raise AgriflyInputError(f"{name!r} is not a readable NumPy file ({type(exc).__name__})") from None
+        bad = ~np.isfinite(block)
+        if nodata is not None:
+            bad |= block == nodata
+        return block, bad
+
+    return _Raster(z.shape[0], z.shape[1], ox, oy, cx, cy, geographic, "", read)
 
 
-def _read_geotiff(name: str):
+def _open_geotiff(name: str) -> _Raster:
     try:
         import rasterio
+        from rasterio.windows import Window
     except ImportError:
         raise AgriflyInputError("reading GeoTIFF needs rasterio: pip install 'agrifly[geo]'") from None
     try:
         with rasterio.open(name) as src:
-            _check_size(name, src.height, src.width)
-            z = src.read(1, masked=False).astype(float)
-            nodata = src.nodata
-            t = src.transform
-            crs = src.crs
-    except AgriflyInputError:
-        raise
+            height, width, nodata, t, crs = src.height, src.width, src.nodata, src.transform, src.crs
     except Exception as exc:  # rasterio raises its own error types for corrupt files
         raise AgriflyInputError(f"{name!r} is not a readable GeoTIFF ({str(exc).splitlines()[0][:120]})") from None
     if abs(t.b) > 1e-12 or abs(t.d) > 1e-12:
         raise AgriflyInputError(f"GeoTIFF {name!r} is rotated; only north-up grids are supported")
+    if height < 2 or width < 2:
+        raise AgriflyInputError(f"DEM {name!r} must be at least 2 x 2 cells, got {height} x {width}")
     cx, cy = abs(t.a), abs(t.e)
-    # centre of the first stored pixel, then flip so that row 0 is the southern edge
-    x0 = t.c + t.a / 2
-    y_first = t.f + t.e / 2
-    if t.e < 0:
-        z = z[::-1]
-        y0 = y_first + t.e * (z.shape[0] - 1)
-    else:
-        y0 = y_first
-    if t.a < 0:
-        z = z[:, ::-1]
-        x0 = x0 + t.a * (z.shape[1] - 1)
-    bad = ~np.isfinite(z)
-    if nodata is not None and np.isfinite(nodata):
-        bad |= z == nodata
+    north_first, east_first = t.e < 0, t.a < 0
+    # the centre of the first stored pixel; node (0, 0) is the south-west one
+    x0 = t.c + t.a / 2 + (t.a * (width - 1) if east_first else 0.0)
+    y0 = t.f + t.e / 2 + (t.e * (height - 1) if north_first else 0.0)
+
+    def read(j0, j1, i0, i1):
+        rows = (height - 1 - j1, height - 1 - j0) if north_first else (j0, j1)
+        cols = (width - 1 - i1, width - 1 - i0) if east_first else (i0, i1)
+        try:
+            with rasterio.open(name) as src:  # a windowed read: only the blocks it touches
+                block = src.read(1, window=Window(cols[0], rows[0], cols[1] - cols[0] + 1, rows[1] - rows[0] + 1),
+                                 masked=False).astype(float)
+        except Exception as exc:
+            raise AgriflyInputError(f"{name!r} is not a readable GeoTIFF ({str(exc).splitlines()[0][:120]})") from None
+        if north_first:
+            block = block[::-1]
+        if east_first:
+            block = block[:, ::-1]
+        bad = ~np.isfinite(block)
+        if nodata is not None and np.isfinite(nodata):
+            bad |= block == nodata
+        return block, bad
+
     geographic = bool(crs is not None and crs.is_geographic)
-    return z, bad, (x0, y0), (cx, cy), geographic, (crs.to_string() if crs is not None else "")
+    return _Raster(height, width, x0, y0, cx, cy, geographic, crs.to_string() if crs is not None else "", read)
 
 
 def _projected_reference(crs: str):
@@ -263,6 +339,130 @@ def _projected_reference(crs: str):
         return ProjectedReference(crs)
     except AgriflyInputError:
         return None
+
+
+@dataclass(frozen=True)
+class DEMFile:
+    """An elevation model opened but not yet read: its extent and georeference.
+
+    The local frame is the file's whole grid: for geographic grids, metres on the
+    tangent plane at the centre of the *whole* grid; for projected grids, the file's
+    own metres.  A ``window`` given to :meth:`load` is in that frame, whichever part
+    of the file is read.
+
+    Attributes
+    ----------
+    bounds : Bounds
+        The grid's outermost nodes in local metres.
+    geo : GeoReference or ProjectedReference or None
+    shape : (ny, nx)
+    cells_m : (cx, cy)
+        Node spacing in local metres.
+    """
+
+    source: str
+    raster: object
+    bounds: Bounds
+    geo: object
+    crs: str
+    shape: tuple
+    origin_m: tuple
+    cells_m: tuple
+
+    def window_around(self, points, margin_m: float) -> tuple[float, float, float, float]:
+        """``(xmin, ymin, xmax, ymax)``: the points' bounding box grown by ``margin_m``, within the grid."""
+        pts = require_finite("points", points).reshape(-1, 2)
+        margin = float(require_finite("margin", margin_m))
+        if margin < 0:
+            raise AgriflyInputError(f"--margin must be >= 0 m, got {margin:g}")
+        b = self.bounds
+        lo, hi = pts.min(axis=0) - margin, pts.max(axis=0) + margin
+        w = (max(lo[0], b.xmin), max(lo[1], b.ymin), min(hi[0], b.xmax), min(hi[1], b.ymax))
+        if not (w[2] > w[0] and w[3] > w[1]):
+            raise AgriflyInputError("the points lie outside the DEM")
+        return w
+
+    def load(self, window=None, fill: bool = True) -> DEM:
+        """Read the heights inside ``window`` (local metres; default all) as a :class:`DEM`."""
+        r = self.raster
+        ny, nx = self.shape
+        j0, j1, i0, i1 = 0, ny - 1, 0, nx - 1
+        if window is not None:
+            j0, j1, i0, i1 = _window_nodes(self, window)
+        _check_size(self.source, j1 - j0 + 1, i1 - i0 + 1)
+        z, bad = r.read(j0, j1, i0, i1)
+        if fill:
+            z, filled = fill_nodata(z, bad, self.source)
+        else:
+            filled = 0
+        (x0, y0), (cx, cy) = self.origin_m, self.cells_m
+        terrain = GridTerrain(z, origin=(x0 + i0 * cx, y0 + j0 * cy), cell=(cx, cy), name=os.path.basename(self.source))
+        return DEM(terrain=terrain, geo=self.geo, source=self.source, filled_cells=filled, crs=self.crs)
+
+
+def _window_nodes(dem: "DEMFile", window) -> tuple[int, int, int, int]:
+    """Rows ``j0..j1`` and columns ``i0..i1`` of the nodes covering ``window`` (whole cells)."""
+    w = require_finite("window", window).reshape(-1)
+    if w.size != 4 or not (w[2] > w[0] and w[3] > w[1]):
+        raise AgriflyInputError(f"a window is XMIN,YMIN,XMAX,YMAX with XMAX > XMIN and YMAX > YMIN, got {list(window)}")
+    b = dem.bounds
+    if w[0] < b.xmin - 1e-6 or w[1] < b.ymin - 1e-6 or w[2] > b.xmax + 1e-6 or w[3] > b.ymax + 1e-6:
+        raise AgriflyInputError(
+            f"window ({w[0]:g}, {w[1]:g}, {w[2]:g}, {w[3]:g}) is not inside the DEM "
+            f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}] m from its "
+            + ("centre" if isinstance(dem.geo, GeoReference) else "CRS origin") + ")"
+        )
+    (x0, y0), (cx, cy) = dem.origin_m, dem.cells_m
+    ny, nx = dem.shape
+    i0 = max(0, int(math.floor((w[0] - x0) / cx + 1e-9)))
+    i1 = min(nx - 1, int(math.ceil((w[2] - x0) / cx - 1e-9)))
+    j0 = max(0, int(math.floor((w[1] - y0) / cy + 1e-9)))
+    j1 = min(ny - 1, int(math.ceil((w[3] - y0) / cy - 1e-9)))
+    if i1 - i0 < 1 or j1 - j0 < 1:
+        raise AgriflyInputError("the window is smaller than one DEM cell")
+    return j0, j1, i0, i1
+
+
+def open_dem(filename, *, cell=None, origin=None) -> DEMFile:
+    """Open an elevation model: its header and georeference, no heights yet.
+
+    Parameters as :func:`load_dem`.  ``DEMFile.load(window)`` then reads only the
+    window: GeoTIFF by a rasterio windowed read, ``.npy`` and uncompressed ``.npz``
+    through a memory map, ESRI ASCII parsing only the rows it needs (one row per line)
+    and stopping after them; a compressed ``.npz`` member is inflated whole.
+    """
+    name = os.fspath(filename)
+    if not os.path.exists(name):
+        raise AgriflyInputError(f"DEM file {name!r} does not exist")
+    if os.path.isdir(name):
+        raise AgriflyInputError(f"DEM file {name!r} is a directory")
+    if os.path.getsize(name) > MAX_DEM_FILE_BYTES:
+        raise AgriflyInputError(f"DEM file {name!r} is larger than 1 GiB")
+    ext = os.path.splitext(name)[1].lower()
+    if ext in (".tif", ".tiff"):
+        r = _open_geotiff(name)
+    elif ext == ".asc":
+        r = _open_asc(name)
+    elif ext in (".npy", ".npz"):
+        r = _open_npz(name, cell, origin, ext)
+    else:
+        raise AgriflyInputError(f"unknown DEM extension {ext or '(none)'!r} of {name!r}; use .tif, .asc, .npy or .npz")
+    if r.ny < 2 or r.nx < 2:
+        raise AgriflyInputError(f"DEM {name!r} must be at least 2 x 2 cells, got {r.ny} x {r.nx}")
+    x0, y0, cx, cy, crs, geo = r.x0, r.y0, r.cx, r.cy, r.crs, None
+    if r.geographic:
+        lat_c = y0 + cy * (r.ny - 1) / 2
+        lon_c = x0 + cx * (r.nx - 1) / 2
+        geo = GeoReference(lat_c, lon_c, 0.0)
+        ex, nyd = geo.metres_per_degree
+        x0, y0 = (x0 - lon_c) * ex, (y0 - lat_c) * nyd
+        cx, cy = cx * ex, cy * nyd
+        crs = crs or "geographic"
+    elif crs:
+        geo = _projected_reference(crs)
+    bounds = Bounds(x0, x0 + (r.nx - 1) * cx, y0, y0 + (r.ny - 1) * cy)
+    return DEMFile(source=name, raster=r, bounds=bounds, geo=geo, crs=crs, shape=(r.ny, r.nx),
+                   origin_m=(x0, y0), cells_m=(cx, cy))
 
 
 def load_dem(filename, *, cell=None, origin=None, window=None) -> DEM:
@@ -276,7 +476,9 @@ def load_dem(filename, *, cell=None, origin=None, window=None) -> DEM:
         Cell size (m, or degrees for a geographic ``.npz``) and the first node's
         ``(x, y)``, for ``.npy`` files (and ``.npz`` files that lack them).
     window : (xmin, ymin, xmax, ymax), optional
-        Keep only this part, in the local metres of the loaded grid.
+        Read only this part, in the local metres of the whole grid (see
+        :class:`DEMFile`): for a geographic grid, metres east and north of the
+        grid's centre; for a projected grid, the CRS's own coordinates.
 
     Returns
     -------
@@ -285,40 +487,7 @@ def load_dem(filename, *, cell=None, origin=None, window=None) -> DEM:
         reference (pyproj) is its origin.  For geographic grids the local frame has its
         origin at the grid's centre.
     """
-    name = os.fspath(filename)
-    if not os.path.exists(name):
-        raise AgriflyInputError(f"DEM file {name!r} does not exist")
-    if os.path.isdir(name):
-        raise AgriflyInputError(f"DEM file {name!r} is a directory")
-    if os.path.getsize(name) > MAX_DEM_FILE_BYTES:
-        raise AgriflyInputError(f"DEM file {name!r} is larger than 1 GiB")
-    ext = os.path.splitext(name)[1].lower()
-    crs = ""
-    if ext in (".tif", ".tiff"):
-        z, bad, (x0, y0), (cx, cy), geographic, crs = _read_geotiff(name)
-    elif ext == ".asc":
-        z, bad, (x0, y0), (cx, cy), geographic = _read_asc(name)
-    elif ext in (".npy", ".npz"):
-        z, bad, (x0, y0), (cx, cy), geographic = _read_npz(name, cell, origin, ext)
-    else:
-        raise AgriflyInputError(f"unknown DEM extension {ext or '(none)'!r} of {name!r}; use .tif, .asc, .npy or .npz")
-    z, filled = fill_nodata(z, bad, name)
-    geo = None
-    if geographic:
-        ny, nx = z.shape
-        lat_c = y0 + cy * (ny - 1) / 2
-        lon_c = x0 + cx * (nx - 1) / 2
-        geo = GeoReference(lat_c, lon_c, 0.0)
-        ex, nyd = geo.metres_per_degree
-        x0, y0 = (x0 - lon_c) * ex, (y0 - lat_c) * nyd
-        cx, cy = cx * ex, cy * nyd
-        crs = crs or "geographic"
-    terrain = GridTerrain(z, origin=(x0, y0), cell=(cx, cy), name=os.path.basename(name))
-    if window is not None:
-        terrain = crop(terrain, window)
-    if geo is None and crs and not geographic:
-        geo = _projected_reference(crs)
-    return DEM(terrain=terrain, geo=geo, source=name, filled_cells=filled, crs=crs)
+    return open_dem(filename, cell=cell, origin=origin).load(window)
 
 
 def crop(terrain: GridTerrain, window) -> GridTerrain:
