@@ -30,7 +30,7 @@ def write_tif(path, z=Z, crs="EPSG:32648", nodata=None):
     import rasterio
     from affine import Affine
 
-    transform = Affine(10, 0, 995, 0, -10, 2035)  # west edge 995, north edge 2035, 10 m pixels
+    transform = Affine(10, 0, 995, 0, -10, 1995 + 10 * z.shape[0])  # west edge 995, south edge 1995, 10 m pixels
     with rasterio.open(path, "w", driver="GTiff", height=z.shape[0], width=z.shape[1], count=1, dtype="float64",
                        crs=crs, transform=transform, nodata=nodata) as dst:
         dst.write(z[::-1], 1)
@@ -138,3 +138,135 @@ def test_missing_file_and_missing_cell(tmp_path):
     np.savez(tmp_path / "nokey.npz", other=Z)
     with pytest.raises(AgriflyInputError, match="has no 'heights' array"):
         load_dem(tmp_path / "nokey.npz")
+
+
+# ----- reading by window (issue 15) --------------------------------------------------------
+BIG = np.add.outer(np.arange(40) * 10.0, np.arange(50) * 1.0)  # 40 x 50 nodes, a plane
+
+
+def _write_all(tmp_path, z=BIG):
+    files = {"asc": write_asc(tmp_path / "w.asc", z), "tif": write_tif(tmp_path / "w.tif", z)}
+    np.savez(tmp_path / "stored.npz", heights=z, cell=10.0, origin=(1000.0, 2000.0))
+    np.savez_compressed(tmp_path / "packed.npz", heights=z, cell=10.0, origin=(1000.0, 2000.0))
+    np.save(tmp_path / "w.npy", z)
+    files.update(stored=tmp_path / "stored.npz", packed=tmp_path / "packed.npz", npy=tmp_path / "w.npy")
+    return files
+
+
+@pytest.mark.parametrize("kind", ["asc", "tif", "stored", "packed", "npy"])
+def test_a_window_read_equals_the_crop_of_the_whole(tmp_path, kind):
+    from agrifly.dem import open_dem
+
+    path = _write_all(tmp_path)[kind]
+    kw = dict(cell=10.0, origin=(1000.0, 2000.0)) if kind == "npy" else {}
+    window = (1072.0, 2131.0, 1333.0, 2248.0)
+    part = open_dem(path, **kw).load(window).terrain
+    whole = crop(load_dem(path, **kw).terrain, window)
+    assert np.array_equal(part.heights, whole.heights) and part.origin == whole.origin
+    assert part.heights.shape == (13, 28)  # the nodes of whole cells around the window: rows 13-25, columns 7-34
+    assert part.height(1200.0, 2200.0) == pytest.approx(20 * 10 + 20)
+
+
+def test_stored_npz_members_are_memory_mapped_compressed_ones_are_not(tmp_path):
+    import zipfile
+
+    from agrifly.dem import _stored_member
+
+    files = _write_all(tmp_path)
+    with zipfile.ZipFile(files["stored"]) as zf:
+        mm = _stored_member(str(files["stored"]), zf.getinfo("heights.npy"))
+    assert isinstance(mm, np.memmap) and np.array_equal(mm, BIG)
+    with zipfile.ZipFile(files["packed"]) as zf:
+        assert _stored_member(str(files["packed"]), zf.getinfo("heights.npy")) is None
+
+
+def test_ascii_window_parses_only_the_rows_it_needs(tmp_path):
+    from agrifly.dem import open_dem
+
+    path = write_asc(tmp_path / "w.asc", BIG)
+    lines = path.read_text().splitlines()
+    # spoil the northernmost data row (file row 0 = grid row 39) and the southernmost (grid row 0)
+    lines[5] = " ".join(["oops"] * 50)
+    lines[-1] = " ".join(["oops"] * 50)
+    path.write_text("\n".join(lines) + "\n")
+    part = open_dem(path).load((1000.0, 2100.0, 1100.0, 2200.0)).terrain  # rows 10-20 only
+    assert part.height(1050.0, 2150.0) == pytest.approx(15 * 10 + 5)
+    with pytest.raises(AgriflyInputError, match="not a number"):
+        load_dem(path)
+
+
+def test_window_around_points_and_its_margin(tmp_path):
+    from agrifly.dem import open_dem
+
+    f = open_dem(_write_all(tmp_path)["tif"])
+    assert f.window_around([(1100, 2100), (1200, 2150)], 50) == (1050, 2050, 1250, 2200)
+    assert f.window_around([(1100, 2100)], 10_000) == (1000, 2000, 1490, 2390)  # clipped to the grid
+    with pytest.raises(AgriflyInputError, match="--margin must be >= 0"):
+        f.window_around([(1100, 2100)], -1)
+
+
+def test_the_cell_limit_applies_to_what_is_read_not_to_the_file(tmp_path, monkeypatch):
+    import agrifly.dem as dem
+
+    path = _write_all(tmp_path)["tif"]
+    monkeypatch.setattr(dem, "MAX_DEM_CELLS", 500)
+    with pytest.raises(AgriflyInputError, match="the limit is 500"):
+        dem.load_dem(path)  # 2000 nodes
+    assert dem.load_dem(path, window=(1000, 2000, 1100, 2100)).terrain.heights.shape == (11, 11)
+
+
+def _geo_npz(tmp_path):
+    # 301 x 301 nodes at 1 arc-second (about 9 km x 7.5 km at 36 N), gentle hills
+    y, x = np.mgrid[0:301, 0:301]
+    z = 300 + 40 * np.sin(x / 23.0) * np.cos(y / 31.0)
+    path = tmp_path / "geo.npz"
+    np.savez(path, heights=z, cell=1 / 3600, origin=(-84.05, 36.45), crs="geographic")
+    return path
+
+
+def test_plan_on_a_dem_reads_only_the_routes_neighbourhood(tmp_path, monkeypatch):
+    import json
+
+    import agrifly.dem as dem
+    from agrifly.cli import main
+
+    path = _geo_npz(tmp_path)
+    monkeypatch.setattr(dem, "MAX_DEM_CELLS", 40_000)  # the whole grid (90,601 nodes) may not be read
+    common = ["plan", "--dem", str(path), "--start-geo", "36.48,-84.01,30", "--end-geo", "36.49,-84.00,30",
+              "--no-figure", "--export", "none", "--pop", "20", "--iters", "5", "--allow-infeasible"]
+    assert main(common + ["--out", str(tmp_path / "a")]) == 0
+    s = json.loads((tmp_path / "a" / "summary.json").read_text())
+    grid = s["irrigation"]["grid"]
+    assert grid["spans"] == "swath corridor"
+    xmin, ymin, xmax, ymax = s["terrain_bounds_m"]
+    assert 2000 < xmax - xmin < 3300 and 3000 < ymax - ymin < 3400  # the route's box plus 1 km each side
+    assert main(common + ["--margin", "200", "--out", str(tmp_path / "b")]) == 0
+    small = json.loads((tmp_path / "b" / "summary.json").read_text())["terrain_bounds_m"]
+    assert small[2] - small[0] < xmax - xmin - 1500
+    # --window-geo: the same part as --window with the converted corners
+    f = dem.open_dem(path)
+    x1, y1 = f.geo.from_geo(36.47, -84.02)
+    x2, y2 = f.geo.from_geo(36.50, -83.99)
+    assert main(common + ["--window-geo", "36.47,-84.02,36.50,-83.99", "--out", str(tmp_path / "c")]) == 0
+    assert main(common + ["--window", f"{float(x1)},{float(y1)},{float(x2)},{float(y2)}",
+                          "--out", str(tmp_path / "d")]) == 0
+    c = json.loads((tmp_path / "c" / "summary.json").read_text())
+    d = json.loads((tmp_path / "d" / "summary.json").read_text())
+    assert c["terrain_bounds_m"] == pytest.approx(d["terrain_bounds_m"]) and c["objective"] == pytest.approx(d["objective"])
+
+
+def test_preset_maps_keep_the_whole_map_grid_and_refusals_name_real_options(tmp_path, capsys):
+    import json
+
+    from agrifly.cli import main
+
+    assert main(["plan", "--map", "map1", "--pop", "10", "--iters", "3", "--no-figure", "--export", "none",
+                 "--allow-infeasible", "--out", str(tmp_path / "m")]) == 0
+    grid = json.loads((tmp_path / "m" / "summary.json").read_text())["irrigation"]["grid"]
+    assert grid == {"spans": "map", "bounds_m": [0.0, 0.0, 200.0, 200.0], "cells": [200, 200]}
+    assert main(["plan", "--map", "map1", "--cell", "0.01", "--pop", "10", "--iters", "3", "--no-figure",
+                 "--allow-infeasible", "--out", str(tmp_path / "n")]) == 2
+    assert "use a larger --cell" in capsys.readouterr().err
+    assert not (tmp_path / "n").exists()
+    assert main(["plan", "--map", "map1", "--margin", "100", "--out", str(tmp_path / "o")]) == 2
+    assert "apply to --dem only" in capsys.readouterr().err

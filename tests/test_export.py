@@ -186,7 +186,10 @@ def test_evaluate_and_export_on_a_dem(tmp_path, capsys):
     csv.write_text("x,y,z\n400050,5200200,720\n400150,5200200,720\n")  # 100 m at 20 m AGL
     assert main(["evaluate", str(csv), "--dem", str(tmp_path / "flat.tif"), "--json"]) == 0
     report = json.loads(capsys.readouterr().out)
-    assert report["covered_cells"] == 100 * 20 and report["target_cells"] == 400 * 400
+    # the grid spans the swath corridor: the path's box grown by half the swath and a cell (11 m)
+    assert report["grid"]["spans"] == "swath corridor"
+    assert report["grid"]["bounds_m"] == [400039.0, 5200189.0, 400161.0, 5200211.0]
+    assert report["covered_cells"] == 100 * 20 and report["target_cells"] == 122 * 22
     out = tmp_path / "x"
     assert main(["export", str(csv), "--dem", str(tmp_path / "flat.tif"), "--out", str(out)]) == 0
     plan_ = json.loads((out / "mission.plan").read_text())

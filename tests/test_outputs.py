@@ -62,3 +62,17 @@ def test_existing_directory_keeps_whole_files(tmp_path, monkeypatch, result):
     # path.csv is the complete new file, summary.json the complete old one: never a truncated file
     assert (out / "path.csv").read_text() == outputs.path_csv(other.path, other.agl, other.geo)
     assert (out / "summary.json").read_bytes() == before["summary.json"]
+
+
+def test_display_decimation_keeps_thin_features_and_is_exact_when_small():
+    import numpy as np
+
+    from agrifly.plot import decimate_max
+
+    a = np.zeros((1601, 10))
+    a[1600, 3] = 5.0  # one cell in the last, padded block
+    b, k = decimate_max(a)
+    assert k == 3 and b.shape == (534, 4) and b[-1, 1] == 5.0 and b.sum() == 5.0
+    small = np.arange(12.0).reshape(3, 4)
+    same, one = decimate_max(small)
+    assert one == 1 and same is small

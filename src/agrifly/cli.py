@@ -226,6 +226,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--min-clearance", type=float, default=5.0, metavar="M", help="safety height above ground (default 5 m)")
     p.add_argument("--spray-band", default="8,30", metavar="MIN,MAX", help="spraying height band above ground (default 8,30 m)")
     p.add_argument("--swath", type=float, default=20.0, metavar="M", help="spray swath width (default 20 m)")
+    p.add_argument("--cell", type=float, default=1.0, metavar="M",
+                   help="cell of the coverage and deposition grids of summary.json and coverage.png (default 1 m)")
     p.add_argument("--max-agl", type=float, default=120.0, metavar="M",
                    help="ceiling above ground the path may rise to where the terrain demands (default 120 m)")
     p.add_argument("--no-kinematic-penalty", action="store_true",
@@ -325,6 +327,11 @@ def _cmd_plan(args) -> int:
     aircraft = FixedWing(airspeed_mps=args.airspeed, max_bank_deg=args.max_bank, max_climb_deg=args.max_climb,
                          max_dive_deg=args.max_dive, min_clearance_m=args.min_clearance, spray_agl_min_m=band[0],
                          spray_agl_max_m=band[1], swath_m=args.swath, max_agl_m=args.max_agl)
+    from dataclasses import replace
+
+    from .irrigation import IrrigationSettings
+
+    irrigation = IrrigationSettings(cell_m=args.cell)
     if args.restarts < 0 or args.patience < 0 or args.polish < 0:
         raise AgriflyInputError("--restarts, --patience and --polish must be >= 0")
     if args.time_limit is not None and not args.time_limit > 0:
@@ -336,6 +343,7 @@ def _cmd_plan(args) -> int:
         patience=args.patience or None, time_limit=args.time_limit, polish_evaluations=args.polish,
         band_weight=args.band_weight,
     )
+    result = replace(result, irrigation_settings=irrigation)
     written = write_plan_outputs(result, args.out, figure=not args.no_figure, exports=exports,
                                  waypoint_tolerance_m=args.waypoint_tolerance)
     if args.json:

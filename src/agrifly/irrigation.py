@@ -14,7 +14,7 @@ from .aircraft import FixedWing
 from .errors import AgriflyInputError, require_finite, require_positive
 from .spray import (COUNTING_MODES, PROFILES, SWATH_MODELS, CoverageGrid, coverage_counts, deposition,
                     deposition_stats, indicators, polygon_mask)
-from .terrain import Terrain, height_clamped
+from .terrain import Bounds, GaussianHills, Terrain, height_clamped
 
 
 @dataclass(frozen=True)
@@ -100,9 +100,42 @@ def swath_along(path: np.ndarray, terrain: Terrain, settings: IrrigationSettings
     return width * np.maximum(agl, 0.0) / settings.reference_agl_m
 
 
+GRID_EXTENTS = ("auto", "map", "corridor")
+
+
+def grid_bounds(path: np.ndarray, terrain: Terrain, swath: np.ndarray, cell_m: float, polygon=None,
+                extent: str = "auto") -> tuple[Bounds, str]:
+    """The area the coverage and deposition grids span, and what it is.
+
+    * a target polygon: its bounding box (within the terrain) — ``"target polygon"``;
+    * ``extent="map"``, or ``"auto"`` on an analytic map (the preset Gaussian hills,
+      whose coverage rate the paper defines over the whole 200 m x 200 m map): the
+      terrain's bounds — ``"map"``;
+    * otherwise (``"corridor"``, or ``"auto"`` on a DEM): the path's bounding box grown
+      by half the widest swath and a cell — ``"swath corridor"``, so that the grid's
+      cost follows the route and not the elevation model.
+    """
+    b = terrain.bounds
+    if polygon is not None:
+        v = require_finite("polygon", polygon).reshape(-1, 2)
+        lo, hi, what = v.min(axis=0), v.max(axis=0), "target polygon"
+    elif extent == "map" or (extent == "auto" and isinstance(terrain, GaussianHills)):
+        return b, "map"
+    elif extent in ("auto", "corridor"):
+        grow = 0.5 * float(np.max(swath)) + cell_m
+        lo, hi, what = path[:, :2].min(axis=0) - grow, path[:, :2].max(axis=0) + grow, "swath corridor"
+    else:
+        raise AgriflyInputError(f"extent must be one of {', '.join(GRID_EXTENTS)}, got {extent!r}")
+    lo = np.maximum(lo, (b.xmin, b.ymin))
+    hi = np.minimum(hi, (b.xmax, b.ymax))
+    if not (hi[0] - lo[0] > 0 and hi[1] - lo[1] > 0):
+        raise AgriflyInputError(f"the {what} does not overlap the terrain")
+    return Bounds(float(lo[0]), float(hi[0]), float(lo[1]), float(hi[1])), what
+
+
 def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = None,
                         settings: IrrigationSettings | None = None, polygon=None, mask=None,
-                        return_grids: bool = False, with_deposition: bool = True):
+                        return_grids: bool = False, with_deposition: bool = True, extent: str = "auto"):
     """The ``irrigation`` report of one sampled path.
 
     Parameters
@@ -110,23 +143,27 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
     path : array_like, shape (M, 3)
         Samples ``x, y, z`` (m), z above the terrain datum.
     terrain : Terrain
-        Gives the grid's extent (its bounds) and the height above ground.
+        Gives the height above ground and bounds the grid (:func:`grid_bounds`).
     aircraft : FixedWing, optional
         Airspeed and default swath.
     settings : IrrigationSettings, optional
     polygon, mask : optional
-        Target crop area (see :func:`target_mask`); default the whole map.
+        Target crop area (see :func:`target_mask`); default every cell of the grid.
+        A mask must have the shape of the grid over the whole terrain.
     return_grids : bool
         Also return ``(grid, counts, dose, target)`` for plotting.
     with_deposition : bool
         Compute the deposition figures (the costlier part); without them the report
         has no ``deposition`` entry and ``dose`` is None.
+    extent : {"auto", "map", "corridor"}
+        What the grid spans without a polygon (:func:`grid_bounds`).
 
     Returns
     -------
     dict
         ``coverage_rate``, ``overlap_ratio``, ``uniformity``, ``counting``, ``swath_m``,
-        ``cell_m``, ``c_ideal``, ``swath_model``, ``target_cells``, ``covered_cells``
+        ``cell_m``, ``c_ideal``, ``swath_model``, ``target_cells``, ``covered_cells``,
+        ``grid`` {``spans``, ``bounds_m`` [xmin, ymin, xmax, ymax], ``cells`` [nx, ny]}
         and ``deposition`` {``profile``, ``flow_lpm``, ``nominal_lpha``, ``mean_lpha``,
         ``cv``, ``cu``, ``underdosed_share``, ``underdose_threshold_lpha``}.
     """
@@ -135,14 +172,20 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
     path = require_finite("path", path)
     if path.ndim != 2 or path.shape[1] != 3 or path.shape[0] < 2:
         raise AgriflyInputError(f"a path needs at least two x,y,z samples, got shape {path.shape}")
-    grid = CoverageGrid(terrain.bounds, settings.cell_m)
-    target = target_mask(grid, polygon, mask)
     swath = swath_along(path, terrain, settings, aircraft)
+    if mask is not None:
+        bounds, spans = terrain.bounds, "map"
+    else:
+        bounds, spans = grid_bounds(path, terrain, swath, settings.cell_m, polygon, extent)
+    grid = CoverageGrid(bounds, settings.cell_m)
+    target = target_mask(grid, polygon, mask)
     counts = coverage_counts(path, grid, swath, settings.counting)
     width = settings.swath_m if settings.swath_m is not None else aircraft.swath_m
     report = indicators(counts, target, settings.c_ideal)
     report.update(counting=settings.counting, swath_m=width, swath_model=settings.swath_model,
-                  cell_m=settings.cell_m, c_ideal=settings.c_ideal)
+                  cell_m=settings.cell_m, c_ideal=settings.c_ideal,
+                  grid={"spans": spans, "bounds_m": [bounds.xmin, bounds.ymin, bounds.xmax, bounds.ymax],
+                        "cells": [grid.nx, grid.ny]})
     dose = None
     if with_deposition:
         dose = deposition(path, grid, swath, settings.flow_lpm, aircraft.airspeed_mps, settings.profile)

@@ -70,6 +70,7 @@ class PlanResult:
     map_name: str = field(default="")
     geo: GeoReference | None = None
     attempts: int = 1
+    irrigation_settings: object = None  # IrrigationSettings for the report; None: the defaults
 
     @property
     def terrain(self) -> Terrain:
@@ -81,7 +82,8 @@ class PlanResult:
         :func:`agrifly.irrigation.evaluate_irrigation` with default settings, computed once."""
         from .irrigation import evaluate_irrigation
 
-        return evaluate_irrigation(self.path, self.terrain, self.problem.aircraft, return_grids=True)
+        return evaluate_irrigation(self.path, self.terrain, self.problem.aircraft, self.irrigation_settings,
+                                   return_grids=True)
 
     @property
     def irrigation(self) -> dict:
@@ -123,6 +125,8 @@ class PlanResult:
         ac = self.problem.aircraft
         return {
             "map": self.map_name or getattr(self.terrain, "name", ""),
+            "terrain_bounds_m": [self.terrain.bounds.xmin, self.terrain.bounds.ymin, self.terrain.bounds.xmax,
+                                 self.terrain.bounds.ymax],
             "algorithm": self.result.algorithm,
             "seed": self.result.seed,
             "pop": self.pop,

@@ -25,6 +25,14 @@ def terrain_grid(terrain, n: int = 121):
     return X, Y, terrain.height(X, Y)
 
 
+def terrain_grid_within(terrain, bounds, n: int = 121):
+    """Like :func:`terrain_grid` over ``bounds`` (a part of the terrain)."""
+    xs = np.linspace(bounds.xmin, bounds.xmax, n)
+    ys = np.linspace(bounds.ymin, bounds.ymax, n)
+    X, Y = np.meshgrid(xs, ys)
+    return X, Y, terrain.height(X, Y)
+
+
 def plan_figure(result):
     """Matplotlib figure of a :class:`~agrifly.planner.PlanResult`."""
     plt = _pyplot()
@@ -76,13 +84,32 @@ def plan_figure_png(result, dpi: int = 110) -> bytes:
     return figure_png(plan_figure(result), dpi)
 
 
+#: Largest raster side drawn (pixels of the data); larger rasters are decimated for display only.
+DISPLAY_CELLS = 800
+
+
+def decimate_max(a: np.ndarray, limit: int = DISPLAY_CELLS) -> tuple[np.ndarray, int]:
+    """``(b, k)``: ``a`` reduced for display by the maximum over ``k x k`` blocks, ``k`` the
+    smallest factor that brings both sides to at most ``limit`` (``k = 1``: ``a`` itself;
+    the last blocks are padded with zeros).  The maximum keeps a swath a few cells wide
+    visible; the data behind the figures is never changed."""
+    k = int(np.ceil(max(a.shape) / limit))
+    if k <= 1:
+        return a, 1
+    ny, nx = (-(-a.shape[0] // k)) * k, (-(-a.shape[1] // k)) * k
+    padded = np.zeros((ny, nx), dtype=a.dtype)
+    padded[: a.shape[0], : a.shape[1]] = a
+    return padded.reshape(ny // k, k, nx // k, k).max(axis=(1, 3)), k
+
+
 def coverage_figure(terrain, path, counts, grid, report: dict, title: str = ""):
     """Heat map of spray counts over the terrain contours, with the path."""
     plt = _pyplot()
-    X, Y, Z = terrain_grid(terrain)
     fig, ax = plt.subplots(figsize=(7.2, 6.2))
     b = grid.bounds
-    extent = (b.xmin, b.xmin + grid.nx * grid.cell_m, b.ymin, b.ymin + grid.ny * grid.cell_m)
+    X, Y, Z = terrain_grid_within(terrain, b)
+    counts, k = decimate_max(counts)
+    extent = (b.xmin, b.xmin + counts.shape[1] * k * grid.cell_m, b.ymin, b.ymin + counts.shape[0] * k * grid.cell_m)
     shown = np.ma.masked_equal(counts, 0)
     im = ax.imshow(shown, origin="lower", extent=extent, cmap="viridis", interpolation="nearest",
                    vmin=1, vmax=max(2, int(counts.max())))
