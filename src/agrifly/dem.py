@@ -91,7 +91,7 @@ def _check_size(name: str, ny: int, nx: int) -> None:
     if ny < 2 or nx < 2:
         raise AgriflyInputError(f"DEM {name!r} must be at least 2 x 2 cells, got {ny} x {nx}")
     if ny * nx > MAX_DEM_CELLS:
-        raise AgriflyInputError(f"DEM {name!r} has {ny} x {nx} cells; the limit is {MAX_DEM_CELLS} (use a window or resample)")
+        raise AgriflyInputError(f"DEM {name!r} has {ny} x {nx} cells; the limit is {MAX_DEM_CELLS} (read a part: --window, --window-geo or --margin)")
 
 
 class _Raster:
