@@ -24,8 +24,8 @@ def test_plan_writes_its_files(tmp_path):
                                    "--patience", "0", "--allow-infeasible")
     assert code == 0, stderr
     assert "objective F =" in stdout and "wrote" in stdout
-    assert sorted(p.name for p in out.iterdir()) == ["coverage.png", "mission.plan", "mission.waypoints", "path.csv",
-                                                     "path.geojson", "path.kml", "plan.png", "summary.json"]
+    assert sorted(p.name for p in out.iterdir()) == ["coverage.png", "mission.html", "mission.plan", "mission.waypoints",
+                                                     "path.csv", "path.geojson", "path.kml", "plan.png", "summary.json"]
     with open(out / "path.csv") as fh:
         rows = list(csv.reader(fh))
     assert rows[0] == ["x", "y", "z", "agl", "lat", "lon", "alt_amsl"]
@@ -49,7 +49,7 @@ def test_plan_json_output_matches_the_file(tmp_path):
     printed = json.loads(stdout)
     assert printed == json.loads((out / "summary.json").read_text())
     assert printed["seed"] == 5
-    assert not (out / "plan.png").exists()
+    assert not (out / "plan.png").exists() and not (out / "mission.html").exists()
 
 
 def test_same_seed_same_files(tmp_path):
@@ -194,3 +194,17 @@ def test_internal_errors_are_not_user_errors(monkeypatch, capsys):
     assert "internal error" in err and "Traceback" not in err
     assert main(["--debug", "plan"]) == 1
     assert "Traceback" in capsys.readouterr().err
+
+
+def test_view_regenerates_mission_html(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["plan", "--map", "map2", "--pop", "10", "--iters", "3", "--no-figure", "--export", "none",
+                 "--allow-infeasible", "--out", str(out)]) == 0
+    assert not (out / "mission.html").exists()
+    capsys.readouterr()
+    assert main(["view", str(out), "--no-open"]) == 0
+    assert capsys.readouterr().out.strip() == str(out / "mission.html")
+    text = (out / "mission.html").read_text()
+    assert "Plotly.newPlot" in text and '"name":"waypoints"' in text and "sprayer on" in text
+    assert main(["view", str(tmp_path / "nothing")]) == 2
+    assert "not a run directory" in capsys.readouterr().err

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import traceback
 import warnings
@@ -233,7 +234,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--no-kinematic-penalty", action="store_true",
                    help="do not penalise turn radius and climb/dive limits (Fig. 3 'without')")
     p.add_argument("--out", default="agrifly-out", metavar="DIR", help="output directory (default agrifly-out)")
-    p.add_argument("--no-figure", action="store_true", help="skip plan.png")
+    p.add_argument("--no-figure", action="store_true", help="skip plan.png, coverage.png and mission.html")
     p.add_argument("--allow-infeasible", action="store_true",
                    help="exit 0 even when the best path found is infeasible (default: exit 3)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON instead of text")
@@ -278,6 +279,10 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--executor", default="local", choices=["local", "dask"], help="local process pool or Dask")
     r.add_argument("--scheduler", default=None, metavar="ADDRESS", help="a running Dask scheduler (default: a local cluster)")
     r.add_argument("--quick", action="store_true", help="few runs and a small budget (for tests)")
+
+    v = sub.add_parser("view", help="regenerate a run's mission.html and open it in the browser")
+    v.add_argument("run_dir", metavar="RUN_DIR", help="an output directory of agrifly plan")
+    v.add_argument("--no-open", action="store_true", help="print the file's path instead of opening it")
 
     sub.add_parser("algorithms", help="list the registered optimisers")
     sub.add_parser("maps", help="list the preset maps")
@@ -343,7 +348,8 @@ def _cmd_plan(args) -> int:
         patience=args.patience or None, time_limit=args.time_limit, polish_evaluations=args.polish,
         band_weight=args.band_weight,
     )
-    result = replace(result, irrigation_settings=irrigation)
+    result = replace(result, irrigation_settings=irrigation,
+                     dem_file=os.path.abspath(args.dem) if args.dem else "")
     written = write_plan_outputs(result, args.out, figure=not args.no_figure, exports=exports,
                                  waypoint_tolerance_m=args.waypoint_tolerance)
     if args.json:
@@ -445,6 +451,22 @@ def _cmd_reproduce(args) -> int:
     return 0
 
 
+def _cmd_view(args) -> int:
+    from .viewer import view_run
+
+    written = view_run(args.run_dir)
+    if args.no_open:
+        print(written)
+        return 0
+    import webbrowser
+
+    if not webbrowser.open(written.resolve().as_uri()):
+        print(f"agrifly: no browser to open; the view is {written}", file=sys.stderr)
+    else:
+        print(f"opened {written}")
+    return 0
+
+
 def _cmd_algorithms(args) -> int:
     from .optimizers import get_algorithm
 
@@ -495,7 +517,7 @@ def main(argv=None) -> int:
         if args.command is None:
             parser.print_help()
             return EXIT_USAGE
-        handler = {"plan": _cmd_plan, "bench": _cmd_bench, "evaluate": _cmd_evaluate, "export": _cmd_export, "reproduce": _cmd_reproduce,
+        handler = {"plan": _cmd_plan, "bench": _cmd_bench, "evaluate": _cmd_evaluate, "export": _cmd_export, "reproduce": _cmd_reproduce, "view": _cmd_view,
                    "algorithms": _cmd_algorithms, "maps": _cmd_maps}[args.command]
         return handler(args)
     except AgriflyInputError as exc:

@@ -99,7 +99,8 @@ def write_files(out_dir: str | os.PathLike, contents: dict[str, bytes]) -> dict[
 
 def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = True, exports=(),
                        waypoint_tolerance_m: float = 1.0) -> dict[str, Path]:
-    """Write ``path.csv``, ``summary.json`` and (optionally) ``plan.png`` and ``coverage.png`` into ``out_dir``.
+    """Write ``path.csv``, ``summary.json`` and (optionally) ``plan.png``, ``coverage.png`` and
+    ``mission.html`` into ``out_dir``.
 
     All contents are produced before anything is written; ``out_dir`` is created only
     then.  Returns the written paths by name.
@@ -125,10 +126,13 @@ def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = Tru
                                      tolerance=waypoint_tolerance_m, properties=props,
                                      name=f"agrifly {summary['algorithm']} on {summary['map']}"))
     if figure:
+        from .export import thin
         from .plot import coverage_figure, figure_png, plan_figure_png  # matplotlib only when wanted
+        from .viewer import plan_mission_html
 
         contents["plan.png"] = plan_figure_png(result)
         report, (grid, counts, _, _) = result.irrigation_grids  # the counts behind summary.json
         title = f"{summary['map'] or 'terrain'} - {summary['algorithm']}, seed {summary['seed']}"
         contents["coverage.png"] = figure_png(coverage_figure(result.terrain, result.path, counts, grid, report, title))
+        contents["mission.html"] = plan_mission_html(result, thin(result.path, waypoint_tolerance_m)).encode()
     return write_files(out_dir, contents)

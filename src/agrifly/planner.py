@@ -71,6 +71,7 @@ class PlanResult:
     geo: GeoReference | None = None
     attempts: int = 1
     irrigation_settings: object = None  # IrrigationSettings for the report; None: the defaults
+    dem_file: str = ""  # the DEM file planned on, if any (so that agrifly view can redraw the run)
 
     @property
     def terrain(self) -> Terrain:
@@ -125,6 +126,7 @@ class PlanResult:
         ac = self.problem.aircraft
         return {
             "map": self.map_name or getattr(self.terrain, "name", ""),
+            "dem_file": self.dem_file,
             "terrain_bounds_m": [self.terrain.bounds.xmin, self.terrain.bounds.ymin, self.terrain.bounds.xmax,
                                  self.terrain.bounds.ymax],
             "algorithm": self.result.algorithm,

@@ -1,0 +1,206 @@
+"""``mission.html``: an interactive, offline view of a mission (plotly, its JavaScript inlined).
+
+One self-contained file that opens with no network: the terrain as a 3D surface
+(decimated for display: at most ``SURFACE_CELLS`` a side; never the data used for
+planning), the flight path coloured by height above ground, the sprayer on (inside the
+spraying band) and off, the waypoints with hover text (number, latitude/longitude
+where known, altitude above sea level and above ground, speed, sprayer state), and the
+coverage layer (spray counts draped over the terrain, shown or hidden by a button and
+by the legend).  Plotly draws the 3D scene with WebGL; nothing here is hand-written
+WebGL.
+
+Built from what a run wrote (``path.csv``, ``summary.json``) and the terrain, so that
+``agrifly view RUN_DIR`` can regenerate it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import AgriflyInputError
+
+#: Largest side of the terrain surface and of the coverage layer as displayed.
+SURFACE_CELLS = 150
+#: Terrain colours: low greens to brown to pale rock (no sea blue: these are fields).
+TERRAIN_COLOURS = [[0.0, "#4f7f3a"], [0.35, "#9bbf5a"], [0.65, "#b99a6b"], [0.85, "#8c6d4f"], [1.0, "#f2efe9"]]
+
+
+def _plotly():
+    try:
+        import plotly.io as pio
+    except ImportError:
+        raise AgriflyInputError("mission.html needs plotly, a dependency of agrifly: pip install plotly "
+                                "(or use --no-figure)") from None
+    return pio
+
+
+def _surface(terrain, bounds, n: int):
+    xs = np.linspace(bounds.xmin, bounds.xmax, n)
+    ys = np.linspace(bounds.ymin, bounds.ymax, n)
+    X, Y = np.meshgrid(xs, ys)
+    return xs, ys, terrain.height(X, Y)
+
+
+def mission_figure(path: np.ndarray, agl: np.ndarray, terrain, summary: dict, *, geo=None, waypoints=None,
+                   coverage=None):
+    """The plotly figure of a mission, as a ``{"data", "layout"}`` dict.
+
+    Parameters
+    ----------
+    path : ndarray, shape (M, 3)
+        Samples ``x, y, z`` (m, local frame, z above the terrain datum).
+    agl : ndarray, shape (M,)
+        Height above ground of the samples (m).
+    terrain : Terrain
+    summary : dict
+        The run's ``summary.json`` (aircraft, map, algorithm, feasibility, geo).
+    geo : GeoReference, optional
+        For latitudes, longitudes and altitudes above sea level in the hover text.
+    waypoints : ndarray of int, optional
+        Indices of the samples kept as mission waypoints (default: every 10th sample).
+    coverage : (CoverageGrid, counts), optional
+        The spray counts to drape over the terrain as a layer.
+    """
+    ac = summary.get("aircraft", {})
+    band = ac.get("spray_agl_band_m", [8.0, 30.0])
+    speed = float(ac.get("airspeed_mps", 15.0))
+    b = terrain.bounds
+    xs, ys, Z = _surface(terrain, b, SURFACE_CELLS)
+    datum = 0.0
+    if geo is not None and hasattr(geo, "alt0"):
+        datum = float(geo.alt0)
+    traces = [dict(type="surface", x=xs, y=ys, z=Z, colorscale=TERRAIN_COLOURS, showscale=False, opacity=0.9, name="terrain",
+                         hoverinfo="skip", showlegend=True)]
+    if coverage is not None:
+        grid, counts = coverage
+        from .plot import decimate_max
+
+        shown, k = decimate_max(np.asarray(counts, dtype=float), SURFACE_CELLS)
+        cx = grid.bounds.xmin + (np.arange(shown.shape[1]) + 0.5) * k * grid.cell_m
+        cy = grid.bounds.ymin + (np.arange(shown.shape[0]) + 0.5) * k * grid.cell_m
+        CX, CY = np.meshgrid(np.clip(cx, b.xmin, b.xmax), np.clip(cy, b.ymin, b.ymax))
+        lift = terrain.height(CX, CY) + 0.5
+        traces.append(dict(type="surface", x=cx, y=cy, z=np.where(shown > 0, lift, np.nan), surfacecolor=shown,
+                                 colorscale="Viridis", cmin=0, cmax=max(2.0, float(shown.max())),
+                                 colorbar=dict(title="spray count", x=1.02, len=0.5), name="coverage layer",
+                                 showlegend=True, visible=True, hovertemplate="count %{surfacecolor:.0f}<extra></extra>"))
+    spraying = (agl >= band[0]) & (agl <= band[1])
+    amsl = path[:, 2] + datum
+    lat = lon = None
+    if geo is not None:
+        lat, lon = (np.asarray(v, dtype=float) for v in geo.to_geo(path[:, 0], path[:, 1]))
+    text = []
+    for i in range(path.shape[0]):
+        where = f"lat {lat[i]:.6f}, lon {lon[i]:.6f}<br>" if lat is not None else ""
+        text.append(f"sample {i}<br>{where}altitude {amsl[i]:.1f} m AMSL, {agl[i]:.1f} m AGL<br>"
+                    f"speed {speed:g} m/s, sprayer {'on' if spraying[i] else 'off'}")
+    traces.append(dict(type="scatter3d", x=path[:, 0], y=path[:, 1], z=path[:, 2], mode="lines", name="path (colour: m AGL)",
+                               line=dict(width=7, color=agl, colorscale="Plasma", colorbar=dict(title="m AGL", x=1.12, len=0.5)),
+                               text=text, hovertemplate="%{text}<extra></extra>"))
+    on = np.where(spraying, path[:, 2], np.nan)
+    traces.append(dict(type="scatter3d", x=path[:, 0], y=path[:, 1], z=on, mode="lines", name="sprayer on (in the band)",
+                               line=dict(width=12, color="rgba(0,170,255,0.55)"), hoverinfo="skip"))
+    idx = np.arange(0, path.shape[0], 10) if waypoints is None else np.asarray(waypoints, dtype=int)
+    idx = np.unique(np.concatenate([idx, [0, path.shape[0] - 1]]))
+    wtext = [f"waypoint {n}<br>" + text[i] for n, i in enumerate(idx, start=1)]
+    traces.append(dict(type="scatter3d", x=path[idx, 0], y=path[idx, 1], z=path[idx, 2], mode="markers", name="waypoints",
+                               marker=dict(size=4, color="white", line=dict(color="black", width=1)),
+                               text=wtext, hovertemplate="%{text}<extra></extra>"))
+    f = summary.get("feasibility", {})
+    status = "flyable" if f.get("feasible") else "NOT flyable: " + str(f.get("why_not", ""))
+    title = (f"{summary.get('map', '')} - {summary.get('algorithm', '')}, seed {summary.get('seed', '')}: "
+             f"{summary.get('length_m', 0):.0f} m, objective {summary.get('objective', 0):.1f} - {status}")
+    layer = next((i for i, t in enumerate(traces) if t["name"] == "coverage layer"), None)
+    menus = []
+    if layer is not None:
+        menus.append(dict(type="buttons", direction="right", x=0.0, y=1.08, xanchor="left", showactive=True,
+                          buttons=[dict(label="coverage layer on", method="restyle", args=[{"visible": True}, [layer]]),
+                                   dict(label="off", method="restyle", args=[{"visible": False}, [layer]])]))
+    layout = dict(title=dict(text=title[:160], font=dict(size=13)), updatemenus=menus,
+                  scene=dict(xaxis=dict(title=dict(text="x east (m)")), yaxis=dict(title=dict(text="y north (m)")),
+                             zaxis=dict(title=dict(text="z (m)")), aspectmode="manual",
+                             aspectratio=_aspect(b, Z, path)),
+                  legend=dict(x=0.0, y=0.0), margin=dict(l=0, r=0, t=60, b=0), height=760)
+    return {"data": traces, "layout": layout}
+
+
+def _aspect(b, Z, path) -> dict:
+    width, depth = b.xmax - b.xmin, b.ymax - b.ymin
+    height = max(float(np.nanmax(path[:, 2])), float(np.max(Z))) - float(np.min(Z))
+    side = max(width, depth)
+    return dict(x=width / side, y=depth / side, z=max(0.15, min(1.0, 2.0 * height / side)))
+
+
+def mission_html(fig: dict) -> str:
+    """The figure as one self-contained HTML page (plotly's JavaScript inlined, no network).
+
+    The figure is a plain ``{"data", "layout"}`` dict written without plotly's
+    validators (which cost more than the rest of the page)."""
+    pio = _plotly()
+    html = pio.to_html(fig, include_plotlyjs=True, full_html=True, div_id="mission", validate=False,
+                       config={"displaylogo": False})
+    return html.replace("<head>", "<head><title>agrifly mission</title>", 1)
+
+
+def plan_mission_html(result, kept=None) -> str:
+    """``mission.html`` of a :class:`~agrifly.planner.PlanResult`."""
+    report, (grid, counts, _, _) = result.irrigation_grids
+    fig = mission_figure(result.path, result.agl, result.terrain, result.summary(), geo=result.geo,
+                         waypoints=kept, coverage=(grid, counts))
+    return mission_html(fig)
+
+
+def view_run(run_dir) -> "Path":
+    """Regenerate ``RUN_DIR/mission.html`` from the run's ``path.csv`` and ``summary.json``.
+
+    The terrain is the run's: the preset map it names, or the DEM file it was planned
+    on (``summary["dem_file"]``, read over the part the plan used).  Returns the path
+    of the written file.
+    """
+    import json
+    from pathlib import Path
+
+    from .export import thin
+    from .geo import GeoReference, ProjectedReference
+    from .irrigation import IrrigationSettings, evaluate_irrigation
+    from .outputs import write_files
+    from .pathfile import read_path_csv
+    from .terrain import height_clamped
+
+    run = Path(run_dir)
+    if not (run / "summary.json").is_file() or not (run / "path.csv").is_file():
+        raise AgriflyInputError(f"{str(run)!r} is not a run directory of agrifly plan (no summary.json and path.csv)")
+    try:
+        summary = json.loads((run / "summary.json").read_text())
+    except (OSError, ValueError) as exc:
+        raise AgriflyInputError(f"cannot read {str(run / 'summary.json')!r}: {exc}") from None
+    path = read_path_csv(run / "path.csv")
+    geo_d = summary.get("geo") or {}
+    geo = None
+    if "lat0" in geo_d:
+        geo = GeoReference(geo_d["lat0"], geo_d["lon0"], geo_d.get("alt0_m", 0.0))
+    elif geo_d.get("crs"):
+        geo = ProjectedReference(geo_d["crs"])
+    if summary.get("dem_file"):
+        from .dem import load_dem
+
+        if not Path(summary["dem_file"]).exists():
+            raise AgriflyInputError(f"the run's DEM {summary['dem_file']!r} is not there any more")
+        terrain = load_dem(summary["dem_file"], window=summary.get("terrain_bounds_m")).terrain
+    else:
+        from .maps import get_map
+
+        terrain = get_map(summary.get("map") or "map1")
+    ac = summary.get("aircraft", {})
+    from .aircraft import FixedWing
+
+    band = ac.get("spray_agl_band_m", [8.0, 30.0])
+    aircraft = FixedWing(airspeed_mps=ac.get("airspeed_mps", 15.0), spray_agl_min_m=band[0], spray_agl_max_m=band[1],
+                         swath_m=ac.get("swath_m", 20.0))
+    irr = summary.get("irrigation", {})
+    settings = IrrigationSettings(cell_m=irr.get("cell_m", 1.0), counting=irr.get("counting", "passes"))
+    _, (grid, counts, _, _) = evaluate_irrigation(path, terrain, aircraft, settings, return_grids=True,
+                                                  with_deposition=False)
+    agl = path[:, 2] - height_clamped(terrain, path[:, 0], path[:, 1])
+    fig = mission_figure(path, agl, terrain, summary, geo=geo, waypoints=thin(path, 1.0), coverage=(grid, counts))
+    return write_files(run, {"mission.html": mission_html(fig).encode()})["mission.html"]

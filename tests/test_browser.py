@@ -1,0 +1,117 @@
+"""mission.html and the reproduction's report.html in a real browser (headless Chromium).
+
+Each page is loaded from disk with no network.  A copy of it is instrumented with a
+script at the top of its <head> that records uncaught errors, rejected promises and
+``console.error`` calls, and after load writes them, the plotly traces of the page and
+whether its images decoded, into the DOM, which Chromium dumps.  A screenshot of the
+page itself (not instrumented) must not be blank.
+
+CI installs Debian's chromium (.ci/run); elsewhere these tests are skipped when no
+Chromium is installed, and fail in CI (``CI`` set) rather than skip.
+"""
+
+import html
+import json
+import os
+import re
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+
+CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser")
+pytestmark = pytest.mark.skipif(CHROMIUM is None and not os.environ.get("CI"),
+                                reason="no Chromium here (CI installs Debian's chromium)")
+
+FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--enable-unsafe-swiftshader", "--disable-quic",
+         "--no-first-run", "--disable-background-networking", "--disable-component-update", "--disable-sync",
+         "--virtual-time-budget=15000"]
+
+PROBE = """<script>
+window.__agriflyErrors = [];
+window.addEventListener('error', function (e) { window.__agriflyErrors.push('error: ' + e.message); });
+window.addEventListener('unhandledrejection', function (e) { window.__agriflyErrors.push('rejection: ' + e.reason); });
+(function () { var ce = console.error; console.error = function () {
+  window.__agriflyErrors.push('console.error: ' + Array.prototype.join.call(arguments, ' ')); ce.apply(console, arguments); }; })();
+window.addEventListener('load', function () { setTimeout(function () {
+  var plots = Array.prototype.map.call(document.querySelectorAll('.js-plotly-plot'), function (g) {
+    return (g.data || []).map(function (t) { return t.type + ':' + t.name; }); });
+  var images = Array.prototype.map.call(document.images, function (i) { return i.complete && i.naturalWidth > 0; });
+  var fetched = performance.getEntriesByType('resource').map(function (r) { return r.name; });
+  var pre = document.createElement('pre'); pre.id = 'agrifly-probe';
+  pre.textContent = JSON.stringify({errors: window.__agriflyErrors, plots: plots, images: images, fetched: fetched});
+  document.body.appendChild(pre); }, 2000); });
+</script>"""
+
+
+def _chromium(tmp_path, *args):
+    assert CHROMIUM is not None, "CI must install chromium (see .ci/run)"
+    profile = tmp_path / f"profile-{len(list(tmp_path.iterdir()))}"
+    return subprocess.run([CHROMIUM, *FLAGS, f"--user-data-dir={profile}", *args], capture_output=True, text=True,
+                          timeout=180)
+
+
+def probe(page, tmp_path) -> dict:
+    text = page.read_text()
+    instrumented = tmp_path / ("probe-" + page.name)
+    instrumented.write_text(text.replace("<head>", "<head>" + PROBE, 1))
+    proc = _chromium(tmp_path, "--dump-dom", instrumented.as_uri())
+    found = re.search(r'<pre id="agrifly-probe">(.*?)</pre>', proc.stdout, flags=re.S)
+    assert found, f"the page did not finish loading: {proc.stderr[-2000:]}"
+    return json.loads(html.unescape(found.group(1)))
+
+
+def screenshot_is_not_blank(page, tmp_path) -> None:
+    from matplotlib.image import imread
+
+    shot = tmp_path / (page.stem + ".png")
+    _chromium(tmp_path, "--window-size=1280,800", f"--screenshot={shot}", page.as_uri())
+    pixels = imread(shot)[..., :3]
+    assert pixels.std() > 0.05, "the screenshot is blank"
+    assert np.mean(pixels.min(axis=-1) < 0.9) > 0.05, "the screenshot is nearly all white"
+
+
+@pytest.fixture(scope="module")
+def mission_page(tmp_path_factory):
+    from agrifly.cli import main
+
+    out = tmp_path_factory.mktemp("mission") / "run"
+    assert main(["plan", "--map", "map3", "--pop", "30", "--iters", "8", "--out", str(out), "--allow-infeasible"]) == 0
+    return out / "mission.html"
+
+
+def test_mission_html_loads_with_every_layer_and_no_error(mission_page, tmp_path):
+    result = probe(mission_page, tmp_path)
+    assert result["errors"] == []
+    assert not [u for u in result["fetched"] if not u.startswith(("file:", "data:", "blob:"))]  # no network
+    (traces,) = result["plots"]
+    assert traces == ["surface:terrain", "surface:coverage layer", "scatter3d:path (colour: m AGL)",
+                      "scatter3d:sprayer on (in the band)", "scatter3d:waypoints"]
+    screenshot_is_not_blank(mission_page, tmp_path)
+
+
+def test_mission_html_is_self_contained(mission_page):
+    text = mission_page.read_text()
+    assert not re.search(r"<script[^>]*\ssrc=", text[:5000] + text[-20000:])  # plotly.js inlined, not linked
+    assert 3e6 < len(text.encode()) < 15e6  # the data decimated
+
+
+def test_report_html_loads_with_its_figures_and_no_error(tmp_path_factory, tmp_path):
+    from agrifly.experiments import reproduce
+
+    out = tmp_path_factory.mktemp("report")
+    reproduce(out, quick=True, only="terrain,constraints", jobs=1, progress=False)
+    page = out / "report.html"
+    result = probe(page, tmp_path)
+    assert result["errors"] == [] and not [u for u in result["fetched"] if u.startswith("http")]
+    assert len(result["images"]) >= 2 and all(result["images"])
+    screenshot_is_not_blank(page, tmp_path)
+
+
+def test_the_probe_sees_errors(tmp_path):
+    page = tmp_path / "broken.html"
+    page.write_text("<!doctype html><html><head></head><body><p>x</p>"
+                    "<script>console.error('bad thing'); undefinedFunction();</script></body></html>")
+    errors = probe(page, tmp_path)["errors"]
+    assert any("bad thing" in e for e in errors) and any("undefinedFunction" in e for e in errors)
