@@ -92,7 +92,7 @@ def test_no_flyable_path_is_explained_in_one_line(tmp_path, capsys):
 
 @pytest.mark.parametrize("args, fragment", [
     (["--time-limit", "0"], "--time-limit must be > 0"),
-    (["--restarts", "-1"], "--restarts, --patience and --polish must be >= 0"),
+    (["--restarts", "-1"], "--restarts, --patience, --give-up and --polish must be >= 0"),
     (["--formulation", "spline"], "invalid choice: 'spline'"),
     (["--band-weight", "-2"], "band_weight must be >= 0"),
     (["--max-agl", "3"], "max_agl_m (3) must exceed min_clearance_m"),

@@ -148,3 +148,12 @@ def test_band_weight_trades_objective_for_time_in_the_spraying_band():
 def test_time_limit_stops_the_search_and_the_restarts():
     r = plan("map3", pop=10, iters=30, time_limit=1e-9, restarts=3, polish_evaluations=0)
     assert r.attempts == 1 and r.result.iterations == 1 and r.result.stopped_early
+
+
+def test_give_up_restarts_a_hopeless_attempt_early():
+    kw = dict(pop=10, iters=30, seed=0, restarts=1, give_up=3, patience=None, polish_evaluations=0)
+    r = plan("map3", **kw)
+    # nothing flyable by iteration 3: the first attempt stopped there (10 + 3 x 10 evaluations),
+    # the second (the last) ran all 30 iterations and found a flyable path
+    assert r.attempts == 2 and r.result.evaluations == (10 + 3 * 10) + (10 + 30 * 10) and r.feasibility.feasible
+    assert plan_batch("map3", seeds=[5, 0], **{k: v for k, v in kw.items() if k != "seed"})[1].result.cost == r.result.cost

@@ -182,8 +182,8 @@ def _algorithm_names():
 
 def build_parser() -> argparse.ArgumentParser:
     from .maps import preset_names
-    from .planner import (DEFAULT_ALGORITHM, DEFAULT_ITERS, DEFAULT_PATIENCE, DEFAULT_POLISH, DEFAULT_POP,
-                          DEFAULT_RESTARTS, FORMULATIONS)
+    from .planner import (DEFAULT_ALGORITHM, DEFAULT_GIVE_UP, DEFAULT_ITERS, DEFAULT_PATIENCE, DEFAULT_POLISH,
+                          DEFAULT_POP, DEFAULT_RESTARTS, FORMULATIONS)
 
     parser = _Parser(prog="agrifly", description="3D flight planning for fixed-wing irrigation UAVs.")
     parser.add_argument("--debug", action="store_true", help="show tracebacks of internal errors")
@@ -212,6 +212,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"further attempts while no flyable path is found (default {DEFAULT_RESTARTS})")
     p.add_argument("--patience", type=int, default=DEFAULT_PATIENCE,
                    help=f"stop once flyable and not improving for this many iterations, 0 never (default {DEFAULT_PATIENCE})")
+    p.add_argument("--give-up", type=int, default=DEFAULT_GIVE_UP, metavar="N",
+                   help=f"restart an attempt that has found nothing flyable by iteration N, 0 never (default {DEFAULT_GIVE_UP})")
     p.add_argument("--time-limit", type=float, default=None, metavar="SECONDS",
                    help="wall-clock limit on the search, restarts included (default none)")
     p.add_argument("--polish", type=int, default=DEFAULT_POLISH, metavar="N",
@@ -337,8 +339,8 @@ def _cmd_plan(args) -> int:
     from .irrigation import IrrigationSettings
 
     irrigation = IrrigationSettings(cell_m=args.cell)
-    if args.restarts < 0 or args.patience < 0 or args.polish < 0:
-        raise AgriflyInputError("--restarts, --patience and --polish must be >= 0")
+    if args.restarts < 0 or args.patience < 0 or args.polish < 0 or args.give_up < 0:
+        raise AgriflyInputError("--restarts, --patience, --give-up and --polish must be >= 0")
     if args.time_limit is not None and not args.time_limit > 0:
         raise AgriflyInputError(f"--time-limit must be > 0 seconds, got {args.time_limit:g}")
     result = plan(
@@ -346,6 +348,7 @@ def _cmd_plan(args) -> int:
         seed=args.seed, weights=args.weights, kinematic_penalty=not args.no_kinematic_penalty, geo=geo,
         aircraft=aircraft, formulation=args.formulation, restarts=args.restarts,
         patience=args.patience or None, time_limit=args.time_limit, polish_evaluations=args.polish,
+        give_up=args.give_up or None,
         band_weight=args.band_weight,
     )
     result = replace(result, irrigation_settings=irrigation,

@@ -371,9 +371,11 @@ class TerrainFollowingEncoding(PathEncoding):
         return CURVE_RADIUS_FACTOR * self.aircraft.r_min_m
 
     def _window(self, gradient: float) -> int:
-        """Samples each side a point of the envelope can reach: ``4 R G / spacing``."""
+        """Samples each side one convolution of the envelope can reach on data of gradient
+        at most ``G``: the sup-convolution's maximiser lies ``2 R G`` away (the
+        inf-convolution's ``R G``), plus one sample."""
         spacing = float(np.hypot(*(self.end[:2] - self.start[:2]))) / (self.n_samples - 1)
-        return max(1, min(self.n_samples, math.ceil(4.0 * self.curve_radius_m * gradient / spacing)))
+        return max(1, min(self.n_samples, math.ceil(2.0 * self.curve_radius_m * gradient / spacing) + 1))
 
     def _derive(self, X):
         """``x, y, z`` (each ``(..., M)``) and the start's and end's raises ``(...)``."""

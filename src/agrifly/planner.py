@@ -34,6 +34,7 @@ DEFAULT_ITERS = 25
 DEFAULT_RESTARTS = 4
 DEFAULT_PATIENCE = 10
 DEFAULT_POLISH = 600
+DEFAULT_GIVE_UP = 16
 
 
 @dataclass(frozen=True)
@@ -254,13 +255,16 @@ def make_problem(
 
 class _Anytime:
     """Per-run early stop for a batch: a run is done once its best is flyable and has
-    not improved (relatively by more than ``1e-9``) for ``patience`` iterations; its
-    result is taken at that iteration, as if it had run alone.  All runs stop at the
-    deadline (``time.perf_counter()`` value) if one is given.
+    not improved (relatively by more than ``1e-9``) for ``patience`` iterations, or when
+    it has found nothing flyable by iteration ``give_up`` (so that it restarts sooner);
+    its result is taken at that iteration, as if it had run alone.  All runs stop at
+    the deadline (``time.perf_counter()`` value) if one is given.
     """
 
-    def __init__(self, problem, patience: int | None, deadline: float | None, callback: Callback | None):
+    def __init__(self, problem, patience: int | None, deadline: float | None, callback: Callback | None,
+                 give_up: int | None = None):
         self.problem, self.patience, self.deadline, self.callback = problem, patience, deadline, callback
+        self.give_up = give_up
         self.done: dict[int, Result] = {}
         self.last_best: np.ndarray | None = None
         self.since: np.ndarray | None = None
@@ -269,8 +273,16 @@ class _Anytime:
         stop = bool(self.callback(search)) if self.callback is not None else False
         if self.deadline is not None and time.perf_counter() > self.deadline:
             return True
+        if self.give_up is not None and search.t == self.give_up:
+            open_runs = [r for r in range(search.runs) if r not in self.done]
+            if open_runs:
+                hopeless = self.problem.violation(search.best_x[open_runs]) > 0
+                snapshot = search.results()
+                for r, bad in zip(open_runs, hopeless):
+                    if bad:
+                        self.done[r] = replace(snapshot[r], stopped_early=True)
         if self.patience is None:
-            return stop
+            return stop or len(self.done) == search.runs
         best = search.best_cost
         if self.last_best is None:
             self.last_best, self.since = best.copy(), np.zeros(search.runs, dtype=int)
@@ -289,7 +301,7 @@ class _Anytime:
 
 def solve(problem: PathProblem, algorithm: Algorithm, pop: int, iters: int, seeds: Sequence[int], *,
           restarts: int = 0, patience: int | None = None, time_limit: float | None = None,
-          callback: Callback | None = None) -> list[tuple[Result, int]]:
+          callback: Callback | None = None, give_up: int | None = None) -> list[tuple[Result, int]]:
     """Run ``algorithm`` on ``problem`` for each seed, restarting runs that end unflyable.
 
     Parameters
@@ -302,6 +314,9 @@ def solve(problem: PathProblem, algorithm: Algorithm, pop: int, iters: int, seed
     patience : int, optional
         Stop a run once its best is flyable and has not improved for this many
         iterations (the anytime budget).  None: always run ``iters`` iterations.
+    give_up : int, optional
+        While restarts remain, end an attempt that has found nothing flyable by this
+        iteration (and restart it); the last attempt always runs ``iters``.
     time_limit : float, optional
         Wall-clock seconds for the whole call: no restart starts after it, and a
         running search stops at it.  Only when this limit cuts a search does a
@@ -323,7 +338,7 @@ def solve(problem: PathProblem, algorithm: Algorithm, pop: int, iters: int, seed
     for k in range(int(restarts) + 1):
         if not todo or (k > 0 and deadline is not None and time.perf_counter() > deadline):
             break
-        watch = _Anytime(problem, patience, deadline, callback)
+        watch = _Anytime(problem, patience, deadline, callback, give_up if k < int(restarts) else None)
         search = Search(algorithm, problem, pop, iters, [seeds[i] for i in todo], watch, restart=k)
         results = search.run()
         results = [watch.done.get(r, res) for r, res in enumerate(results)]
@@ -405,6 +420,7 @@ def plan(
     patience: int | None = DEFAULT_PATIENCE,
     time_limit: float | None = None,
     polish_evaluations: int = DEFAULT_POLISH,
+    give_up: int | None = DEFAULT_GIVE_UP,
     weights=None,
     band_weight: float = 0.0,
     kinematic_penalty: bool = True,
@@ -453,6 +469,9 @@ def plan(
     polish_evaluations : int
         Evaluations of a final compass-search polish of the best path (:func:`polish`;
         default 600, 0 for none).
+    give_up : int or None
+        While restarts remain, restart an attempt that has found nothing flyable by
+        this iteration (default 16; None: every attempt runs ``iters``).
     weights : sequence of 4 floats or str, optional
         Eq. 6 weights w1..w4; default ``(0.3, 0.3, 0.65, 1.0)``.
     band_weight : float
@@ -489,7 +508,7 @@ def plan(
     return plan_batch(
         terrain, start, end, algorithm=algorithm, pop=pop, iters=iters, seeds=[seed],
         formulation=formulation, restarts=restarts, patience=patience, time_limit=time_limit,
-        polish_evaluations=polish_evaluations, weights=weights, band_weight=band_weight, kinematic_penalty=kinematic_penalty, aircraft=aircraft,
+        polish_evaluations=polish_evaluations, give_up=give_up, weights=weights, band_weight=band_weight, kinematic_penalty=kinematic_penalty, aircraft=aircraft,
         n_nodes=n_nodes, n_samples=n_samples, height_bounds=height_bounds,
         penalty=penalty, callback=callback, geo=geo,
     )[0]
@@ -508,6 +527,7 @@ def plan_batch(
     patience: int | None = DEFAULT_PATIENCE,
     time_limit: float | None = None,
     polish_evaluations: int = DEFAULT_POLISH,
+    give_up: int | None = DEFAULT_GIVE_UP,
     callback: Callback | None = None,
     geo: GeoReference | None = None,
     **problem_options,
@@ -525,6 +545,6 @@ def plan_batch(
     if geo is None and isinstance(terrain, str):
         geo = GeoReference(*DEFAULT_ORIGIN)
     solved = solve(problem, algo, pop, iters, list(seeds), restarts=restarts, patience=patience,
-                   time_limit=time_limit, callback=callback)
+                   time_limit=time_limit, callback=callback, give_up=give_up)
     return [finish(problem, polish(problem, r, polish_evaluations), pop, iters, map_name, geo, attempts)
             for r, attempts in solved]

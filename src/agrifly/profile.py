@@ -34,10 +34,10 @@ points by smoothing in frames tilted to the end gradients, and the symmetric
 :func:`smooth_track` (the mean of the upper and the lower envelope) leaves straight
 legs exactly where they are.
 
-A sample ``b`` can win the max or the min of the envelope at ``a`` only within a
-band ``|a - b| <= 4 R G`` (``G`` the largest gradient), so the convolutions are
-computed over a window of neighbouring samples; the window, not the path length,
-sets the cost.  The combination (3D turn of the path: horizontal and vertical
+On data whose gradient is at most ``G`` the sup-convolution's maximiser lies within
+``2 R G`` of the point and the inf-convolution's minimiser within ``R G``, so the
+profile is continued past its ends by two such windows, and the NumPy reference
+convolves over one window of neighbours each side.  The combination (3D turn of the path: horizontal and vertical
 curvature together) is judged by :func:`agrifly.feasibility.check_path` on the
 result, exactly as for any other path.
 

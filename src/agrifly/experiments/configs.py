@@ -55,6 +55,7 @@ class RunConfig:
     formulation: str = "paper"
     restarts: int = 0
     patience: int = 0  # 0: every iteration
+    give_up: int = 0  # 0: never restart before the last iteration
 
     def key(self, code: str) -> str:
         """Fingerprint of this configuration under code fingerprint ``code``."""
@@ -88,7 +89,7 @@ def execute(config: RunConfig, seeds: list[int]) -> list[dict]:
 
     problem = _problem(config)
     solved = solve(problem, algo, config.pop, config.iters, seeds, restarts=config.restarts,
-                   patience=config.patience or None)
+                   patience=config.patience or None, give_up=config.give_up or None)
     elapsed = time.perf_counter() - began
     records = []
     for r, attempts in solved:

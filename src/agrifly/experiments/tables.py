@@ -290,13 +290,13 @@ def constraints_table(runs, seeds, budget, out, section) -> dict:
 # ----- the terrain-following formulation: flyable runs ----------------------------------
 def flyable_configs(budget: Budget) -> list[RunConfig]:
     """Every algorithm as ``agrifly plan`` runs it (one attempt), and the default with its restarts."""
-    from ..planner import DEFAULT_ALGORITHM, DEFAULT_PATIENCE, DEFAULT_RESTARTS
+    from ..planner import DEFAULT_ALGORITHM, DEFAULT_GIVE_UP, DEFAULT_PATIENCE, DEFAULT_RESTARTS
 
     tf = dict(formulation="terrain-following", patience=DEFAULT_PATIENCE)
     configs = [RunConfig("plan", a, budget.default_pop, budget.default_iters, m, **tf)
                for m in MAPS for a in ALL_ALGORITHMS]
     configs += [RunConfig("plan", DEFAULT_ALGORITHM, budget.default_pop, budget.default_iters, m,
-                          restarts=DEFAULT_RESTARTS, **tf) for m in MAPS]
+                          restarts=DEFAULT_RESTARTS, give_up=DEFAULT_GIVE_UP, **tf) for m in MAPS]
     return configs
 
 
@@ -317,7 +317,7 @@ def flyable_table(runs, seeds, budget, out, section) -> dict:
     section.text(f"The terrain-following formulation (agrifly plan's default): pop {budget.default_pop}, "
                  f"{budget.default_iters} iterations, stopping once flyable and no longer improving for 10 "
                  f"iterations; restarts 0 (one attempt per seed) for every algorithm, and the default algorithm "
-                 f"with the default 4 restarts. Start (0,0,10), end (200,200,30), {len(seeds)} seeds per cell. "
+                 f"with the default 4 restarts (an attempt with nothing flyable by iteration 16 restarts). Start (0,0,10), end (200,200,30), {len(seeds)} seeds per cell. "
                  "'flyable' counts the best paths that pass every check (clearance, ceiling, turn radius, climb, "
                  "dive, inside the map); the objective is Eq. 6 of the flyable ones. Not an experiment of the paper.")
     section.table(header, rows, "Flyable plans per algorithm and map (terrain-following formulation)")
