@@ -1,4 +1,5 @@
-"""Figures of a plan: 3D terrain with the path beside a top view with contours."""
+"""Figures of a plan: the vertical profile along the path beside a top view with contours
+(the 3D view is ``mission.html``'s, :mod:`agrifly.viewer`), and the coverage map."""
 
 from __future__ import annotations
 
@@ -40,16 +41,23 @@ def plan_figure(result):
     path = result.path
     f = result.feasibility
     fig = plt.figure(figsize=(13, 5.6))
-    ax3 = fig.add_subplot(1, 2, 1, projection="3d")
-    ax3.plot_surface(X, Y, Z, cmap="terrain", linewidth=0, antialiased=True, alpha=0.75, rstride=2, cstride=2)
-    ax3.plot(path[:, 0], path[:, 1], path[:, 2], color="crimson", lw=2.2, label="planned path")
-    ax3.scatter(*path[0], color="green", s=40, label="start")
-    ax3.scatter(*path[-1], color="black", marker="^", s=40, label="end")
-    ax3.set_xlabel("x (m)")
-    ax3.set_ylabel("y (m)")
-    ax3.set_zlabel("z (m)")
-    ax3.view_init(elev=35, azim=-125)
-    ax3.legend(loc="upper left", fontsize=8)
+    # the vertical profile along the path (the 3D view is mission.html's)
+    axp = fig.add_subplot(1, 2, 1)
+    ac = result.problem.aircraft
+    along = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(path[:, 0]), np.diff(path[:, 1])))])
+    ground = path[:, 2] - result.agl
+    axp.fill_between(along, ground.min() - 5, ground, color="#b99a6b", alpha=0.8, label="ground under the path")
+    axp.fill_between(along, ground + ac.spray_agl_min_m, ground + ac.spray_agl_max_m, color="tab:blue", alpha=0.15,
+                     label=f"spraying band {ac.spray_agl_min_m:g}-{ac.spray_agl_max_m:g} m AGL")
+    axp.plot(along, ground + ac.min_clearance_m, color="k", lw=0.8, ls="--", label=f"clearance {ac.min_clearance_m:g} m")
+    axp.plot(along, path[:, 2], color="crimson", lw=2.2, label="planned path")
+    axp.plot(along[0], path[0, 2], "o", color="green", ms=8)
+    axp.plot(along[-1], path[-1, 2], "^", color="black", ms=8)
+    axp.set_xlim(0, along[-1])
+    axp.set_ylim(ground.min() - 5, max(path[:, 2].max(), (ground + ac.spray_agl_max_m).max()) + 10)
+    axp.set_xlabel("horizontal distance along the path (m)")
+    axp.set_ylabel("z (m)")
+    axp.legend(loc="upper left", fontsize=8)
 
     ax = fig.add_subplot(1, 2, 2)
     cs = ax.contourf(X, Y, Z, levels=18, cmap="terrain")
@@ -74,8 +82,8 @@ def plan_figure(result):
         f"min clearance {f.min_clearance_m:.1f} m - {status}",
         fontsize=10,
     )
-    # fixed margins: tight_layout would draw the 3D figure once more just to measure it
-    fig.subplots_adjust(left=0.03, right=0.97, bottom=0.08, top=0.9, wspace=0.12)
+    # fixed margins: tight_layout would draw the figure once more just to measure it
+    fig.subplots_adjust(left=0.06, right=0.97, bottom=0.1, top=0.9, wspace=0.15)
     return fig
 
 
