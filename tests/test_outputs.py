@@ -76,3 +76,26 @@ def test_display_decimation_keeps_thin_features_and_is_exact_when_small():
     small = np.arange(12.0).reshape(3, 4)
     same, one = decimate_max(small)
     assert one == 1 and same is small
+
+
+def test_mission_html_of_a_large_mission_stays_light(tmp_path):
+    import json
+    import re
+
+    import numpy as np
+
+    from agrifly import GridTerrain, plan
+    from agrifly.outputs import write_plan_outputs
+    from agrifly.viewer import SURFACE_CELLS
+
+    # 1.2 km x 1.2 km at 2 m cells (361,201 nodes): 144 ha, a field-sized DEM window
+    y, x = np.mgrid[0:601, 0:601] * 2.0
+    dem = GridTerrain(300 + 30 * np.sin(x / 150) * np.cos(y / 110), cell=2.0, name="big")
+    r = plan(dem, (50, 50, 340), (1150, 1150, 340), pop=12, iters=3, restarts=0, polish_evaluations=0)
+    write_plan_outputs(r, tmp_path / "run", exports=[])
+    text = (tmp_path / "run" / "mission.html").read_text()
+    assert len(text.encode()) < 15e6
+    data = json.loads(re.search(r'Plotly.newPlot\(\s*"mission",\s*(\[.*?\]),\s*\{"', text, flags=re.S).group(1))
+    z = next(t for t in data if t["name"] == "terrain")["z"]
+    shape = [int(v) for v in z["shape"].split(",")] if isinstance(z, dict) else [len(z), len(z[0])]
+    assert max(shape) <= SURFACE_CELLS
