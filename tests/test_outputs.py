@@ -99,3 +99,19 @@ def test_mission_html_of_a_large_mission_stays_light(tmp_path):
     z = next(t for t in data if t["name"] == "terrain")["z"]
     shape = [int(v) for v in z["shape"].split(",")] if isinstance(z, dict) else [len(z), len(z[0])]
     assert max(shape) <= SURFACE_CELLS
+
+
+def test_figures_drawn_by_the_worker_process_equal_those_drawn_here(tmp_path):
+    from agrifly import plan
+    from agrifly.outputs import FigureWorker, write_plan_outputs
+
+    r = plan("map2", pop=10, iters=3, restarts=0, polish_evaluations=0)
+    here = write_plan_outputs(r, tmp_path / "here", exports=[])
+    worker = FigureWorker()
+    there = write_plan_outputs(r, tmp_path / "there", exports=[], figure_worker=worker)
+    for name in ("plan.png", "coverage.png", "mission.html"):
+        assert here[name].read_bytes() == there[name].read_bytes(), name
+    broken = FigureWorker()
+    broken.close()  # a worker that is gone: the figures are drawn in this process
+    again = write_plan_outputs(r, tmp_path / "again", exports=[], figure_worker=broken)
+    assert again["plan.png"].read_bytes() == here["plan.png"].read_bytes()

@@ -317,6 +317,18 @@ def _human_summary(result, written) -> str:
 
 
 def _cmd_plan(args) -> int:
+    from .outputs import FigureWorker
+
+    # the figures' process imports matplotlib while this one plans (closed on any error)
+    worker = None if args.no_figure else FigureWorker()
+    try:
+        return _plan_with(args, worker)
+    finally:
+        if worker is not None:
+            worker.close()
+
+
+def _plan_with(args, worker) -> int:
     from .export import parse_formats
     from .outputs import summary_json, write_plan_outputs
     from .planner import DEFAULT_END, DEFAULT_START, plan
@@ -353,7 +365,7 @@ def _cmd_plan(args) -> int:
     )
     result = replace(result, irrigation_settings=irrigation,
                      dem_file=os.path.abspath(args.dem) if args.dem else "")
-    written = write_plan_outputs(result, args.out, figure=not args.no_figure, exports=exports,
+    written = write_plan_outputs(result, args.out, figure=not args.no_figure, exports=exports, figure_worker=worker,
                                  waypoint_tolerance_m=args.waypoint_tolerance)
     if args.json:
         sys.stdout.write(summary_json(result.summary()))

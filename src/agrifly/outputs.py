@@ -97,8 +97,92 @@ def write_files(out_dir: str | os.PathLike, contents: dict[str, bytes]) -> dict[
     return written
 
 
+def _render_pngs(result) -> dict[str, bytes]:
+    """``plan.png`` and ``coverage.png`` of a plan, as bytes."""
+    from .plot import coverage_figure, figure_png, plan_figure_png  # matplotlib only when wanted
+
+    report, (grid, counts, _, _) = result.irrigation_grids  # the counts behind summary.json
+    title = f"{result.map_name or getattr(result.terrain, 'name', '') or 'terrain'} - {result.result.algorithm}, " \
+            f"seed {result.result.seed}"
+    return {"plan.png": plan_figure_png(result),
+            "coverage.png": figure_png(coverage_figure(result.terrain, result.path, counts, grid, report, title))}
+
+
+def _figure_worker(conn) -> None:  # pragma: no cover - runs in the worker process
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot  # noqa: F401 - the import is what is worth doing early
+
+    from . import plot  # noqa: F401
+
+    try:
+        result = conn.recv()
+    except EOFError:
+        return
+    try:
+        conn.send(("ok", _render_pngs(result)))
+    except Exception as exc:  # reported to the parent, which then draws them itself
+        conn.send(("error", f"{type(exc).__name__}: {exc}"))
+
+
+class FigureWorker:
+    """Draws a plan's PNG figures in a second process, started before the search.
+
+    Importing matplotlib and drawing take about as long as planning itself; started
+    early (``spawn``: a fresh interpreter, nothing inherited), the worker imports
+    matplotlib while the search runs and draws while the parent writes the other
+    outputs, on the machine's second core.  If the worker cannot start or fails, the
+    figures are drawn in this process as before: the result is the same bytes.
+    """
+
+    def __init__(self):
+        import multiprocessing
+
+        try:
+            ctx = multiprocessing.get_context("spawn")
+            self._conn, child = ctx.Pipe()
+            self._proc = ctx.Process(target=_figure_worker, args=(child,), daemon=True)
+            self._proc.start()
+            child.close()
+        except Exception:  # no processes here (a sandbox, an odd platform): draw in-process
+            self._proc = None
+
+    def submit(self, result) -> None:
+        """Send ``result`` to the worker to draw (nothing happens if it is not running)."""
+        if self._proc is not None:
+            try:
+                self._conn.send(result)
+            except Exception:  # unpicklable or a broken pipe: draw in-process at collect
+                self.close()
+
+    def collect(self, result, timeout: float = 120.0) -> dict[str, bytes]:
+        """The PNGs of ``result``: the worker's when it drew them, else drawn here."""
+        try:
+            if self._proc is not None and self._conn.poll(timeout):
+                status, payload = self._conn.recv()
+                if status == "ok":
+                    return payload
+        except (OSError, EOFError):
+            pass
+        finally:
+            self.close()
+        return _render_pngs(result)
+
+    def close(self) -> None:
+        if self._proc is not None:
+            try:
+                self._conn.close()
+            except OSError:
+                pass
+            self._proc.join(timeout=1.0)
+            if self._proc.is_alive():
+                self._proc.terminate()
+            self._proc = None
+
+
 def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = True, exports=(),
-                       waypoint_tolerance_m: float = 1.0) -> dict[str, Path]:
+                       waypoint_tolerance_m: float = 1.0, figure_worker: FigureWorker | None = None) -> dict[str, Path]:
     """Write ``path.csv``, ``summary.json`` and (optionally) ``plan.png``, ``coverage.png`` and
     ``mission.html`` into ``out_dir``.
 
@@ -127,12 +211,10 @@ def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = Tru
                                      name=f"agrifly {summary['algorithm']} on {summary['map']}"))
     if figure:
         from .export import thin
-        from .plot import coverage_figure, figure_png, plan_figure_png  # matplotlib only when wanted
         from .viewer import plan_mission_html
 
-        contents["plan.png"] = plan_figure_png(result)
-        report, (grid, counts, _, _) = result.irrigation_grids  # the counts behind summary.json
-        title = f"{summary['map'] or 'terrain'} - {summary['algorithm']}, seed {summary['seed']}"
-        contents["coverage.png"] = figure_png(coverage_figure(result.terrain, result.path, counts, grid, report, title))
+        if figure_worker is not None:
+            figure_worker.submit(result)  # drawn there while mission.html is built here
         contents["mission.html"] = plan_mission_html(result, thin(result.path, waypoint_tolerance_m)).encode()
+        contents.update(figure_worker.collect(result) if figure_worker is not None else _render_pngs(result))
     return write_files(out_dir, contents)
