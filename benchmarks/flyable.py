@@ -6,7 +6,8 @@ Measures the targets of issue 11, each against what it is compared with in the s
 
 1. ``agrifly plan --map M --seed S`` with no other flag, M in map1..map3, S in 0..seeds-1:
    exit status, flyable or not, and the wall time of the whole command (a subprocess:
-   start-up, planning, every output file and figure);
+   start-up, planning, every output file and figure), after one unmeasured run (the
+   first run after an install or an edit compiles bytecode and the numba kernel);
 2. quality: the median objective (Eq. 6) of those default plans against the median over
    flyable runs of each registered optimiser under the paper's formulation (no polish,
    no restart) at the same number of evaluations as the default plans spent (their
@@ -54,6 +55,7 @@ def default_plans(seeds: int) -> tuple[list[str], dict]:
     lines = ["| map | flyable | exit 0 | median objective | wall median s | wall max s | attempts > 1 |",
              "|---|---|---|---|---|---|---|"]
     objectives = {}
+    run_cli(["--map", "map1", "--seed", "99"])  # warm-up, not measured: first-run bytecode and kernel caches
     for m in MAPS:
         rows = [run_cli(["--map", m, "--seed", str(s)]) for s in range(seeds)]
         ok = [r for r in rows if r[2] and r[2]["feasibility"]["feasible"]]
