@@ -38,7 +38,6 @@ def test_dbo_final_values_match_the_reference_code(name):
 
 def test_reference_transcription_converges_like_the_published_code():
     # the demo's own check: F1 of 30 dimensions far below 1e-50 after 500 iterations
-    f = get_function("F1")
     value, best, curve = dbo_reference(30, 500, -100.0, 100.0, 30, lambda x: float(np.sum(x * x)),
                                        np.random.default_rng(7))
     assert value < 1e-50 and np.all(np.diff(curve) <= 0) and best.shape == (30,)

@@ -400,20 +400,21 @@ class DEMFile:
         return DEM(terrain=terrain, geo=self.geo, source=self.source, filled_cells=filled, crs=self.crs)
 
 
-def _window_nodes(dem: "DEMFile", window) -> tuple[int, int, int, int]:
-    """Rows ``j0..j1`` and columns ``i0..i1`` of the nodes covering ``window`` (whole cells)."""
+def _node_range(window, bounds, origin, cells, shape, frame: str = "") -> tuple[int, int, int, int]:
+    """Rows ``j0..j1`` and columns ``i0..i1`` of the grid nodes covering ``window`` (whole cells).
+
+    ``window = (xmin, ymin, xmax, ymax)`` must lie inside ``bounds``; ``frame`` names the
+    coordinates' origin in the refusal."""
     w = require_finite("window", window).reshape(-1)
     if w.size != 4 or not (w[2] > w[0] and w[3] > w[1]):
         raise AgriflyInputError(f"a window is XMIN,YMIN,XMAX,YMAX with XMAX > XMIN and YMAX > YMIN, got {list(window)}")
-    b = dem.bounds
+    b = bounds
     if w[0] < b.xmin - 1e-6 or w[1] < b.ymin - 1e-6 or w[2] > b.xmax + 1e-6 or w[3] > b.ymax + 1e-6:
         raise AgriflyInputError(
             f"window ({w[0]:g}, {w[1]:g}, {w[2]:g}, {w[3]:g}) is not inside the DEM "
-            f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}] m from its "
-            + ("centre" if isinstance(dem.geo, GeoReference) else "CRS origin") + ")"
+            f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}]{frame})"
         )
-    (x0, y0), (cx, cy) = dem.origin_m, dem.cells_m
-    ny, nx = dem.shape
+    (x0, y0), (cx, cy), (ny, nx) = origin, cells, shape
     i0 = max(0, int(math.floor((w[0] - x0) / cx + 1e-9)))
     i1 = min(nx - 1, int(math.ceil((w[2] - x0) / cx - 1e-9)))
     j0 = max(0, int(math.floor((w[1] - y0) / cy + 1e-9)))
@@ -421,6 +422,12 @@ def _window_nodes(dem: "DEMFile", window) -> tuple[int, int, int, int]:
     if i1 - i0 < 1 or j1 - j0 < 1:
         raise AgriflyInputError("the window is smaller than one DEM cell")
     return j0, j1, i0, i1
+
+
+def _window_nodes(dem: "DEMFile", window) -> tuple[int, int, int, int]:
+    """:func:`_node_range` of a :class:`DEMFile`'s whole grid."""
+    frame = " m from its " + ("centre" if isinstance(dem.geo, GeoReference) else "CRS origin")
+    return _node_range(window, dem.bounds, dem.origin_m, dem.cells_m, dem.shape, frame)
 
 
 def open_dem(filename, *, cell=None, origin=None) -> DEMFile:
@@ -492,22 +499,7 @@ def load_dem(filename, *, cell=None, origin=None, window=None) -> DEM:
 
 def crop(terrain: GridTerrain, window) -> GridTerrain:
     """The part of a grid inside ``window = (xmin, ymin, xmax, ymax)`` (m), whole cells."""
-    w = require_finite("window", window).reshape(-1)
-    if w.size != 4 or not (w[2] > w[0] and w[3] > w[1]):
-        raise AgriflyInputError(f"a window is XMIN,YMIN,XMAX,YMAX with XMAX > XMIN and YMAX > YMIN, got {list(window)}")
-    b = terrain.bounds
-    if w[0] < b.xmin - 1e-9 or w[1] < b.ymin - 1e-9 or w[2] > b.xmax + 1e-9 or w[3] > b.ymax + 1e-9:
-        raise AgriflyInputError(
-            f"window ({w[0]:g}, {w[1]:g}, {w[2]:g}, {w[3]:g}) is not inside the DEM "
-            f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])"
-        )
-    cx, cy = terrain.cells
-    x0, y0 = terrain.origin
-    i0 = int(math.floor((w[0] - x0) / cx + 1e-9))
-    i1 = int(math.ceil((w[2] - x0) / cx - 1e-9))
-    j0 = int(math.floor((w[1] - y0) / cy + 1e-9))
-    j1 = int(math.ceil((w[3] - y0) / cy - 1e-9))
-    if i1 - i0 < 1 or j1 - j0 < 1:
-        raise AgriflyInputError("the window is smaller than one DEM cell")
+    j0, j1, i0, i1 = _node_range(window, terrain.bounds, terrain.origin, terrain.cells, terrain.heights.shape)
+    (x0, y0), (cx, cy) = terrain.origin, terrain.cells
     z = terrain.heights[j0 : j1 + 1, i0 : i1 + 1]
     return GridTerrain(z, origin=(x0 + i0 * cx, y0 + j0 * cy), cell=(cx, cy), name=terrain.name)

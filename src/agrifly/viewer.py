@@ -15,6 +15,8 @@ Built from what a run wrote (``path.csv``, ``summary.json``) and the terrain, so
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 
 from .errors import AgriflyInputError
@@ -150,7 +152,7 @@ def plan_mission_html(result, kept=None) -> str:
     return mission_html(fig)
 
 
-def view_run(run_dir) -> "Path":
+def view_run(run_dir) -> Path:
     """Regenerate ``RUN_DIR/mission.html`` from the run's ``path.csv`` and ``summary.json``.
 
     The terrain is the run's: the preset map it names, or the DEM file it was planned
@@ -158,7 +160,6 @@ def view_run(run_dir) -> "Path":
     of the written file.
     """
     import json
-    from pathlib import Path
 
     from .export import thin
     from .geo import GeoReference, ProjectedReference
