@@ -215,6 +215,6 @@ def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = Tru
 
         if figure_worker is not None:
             figure_worker.submit(result)  # drawn there while mission.html is built here
-        contents["mission.html"] = plan_mission_html(result, thin(result.path, waypoint_tolerance_m)).encode()
+        contents["mission.html"] = plan_mission_html(result, thin(result.path, waypoint_tolerance_m), summary).encode()
         contents.update(figure_worker.collect(result) if figure_worker is not None else _render_pngs(result))
     return write_files(out_dir, contents)

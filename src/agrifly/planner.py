@@ -274,13 +274,7 @@ class _Anytime:
         if self.deadline is not None and time.perf_counter() > self.deadline:
             return True
         if self.give_up is not None and search.t == self.give_up:
-            open_runs = [r for r in range(search.runs) if r not in self.done]
-            if open_runs:
-                hopeless = self.problem.violation(search.best_x[open_runs]) > 0
-                snapshot = search.results()
-                for r, bad in zip(open_runs, hopeless):
-                    if bad:
-                        self.done[r] = replace(snapshot[r], stopped_early=True)
+            self._end(search, [r for r in range(search.runs) if r not in self.done], flyable=False)
         if self.patience is None:
             return stop or len(self.done) == search.runs
         best = search.best_cost
@@ -289,14 +283,19 @@ class _Anytime:
         improved = best < self.last_best - 1e-9 * np.abs(self.last_best)
         self.since = np.where(improved, 0, self.since + 1)
         self.last_best = np.where(improved, best, self.last_best)
-        waiting = [r for r in range(search.runs) if r not in self.done and self.since[r] >= self.patience]
-        if waiting:
-            flyable = self.problem.violation(search.best_x[waiting]) <= 0
-            snapshot = search.results()
-            for r, ok in zip(waiting, flyable):
-                if ok:
-                    self.done[r] = replace(snapshot[r], stopped_early=True)
+        self._end(search, [r for r in range(search.runs) if r not in self.done and self.since[r] >= self.patience],
+                  flyable=True)
         return stop or len(self.done) == search.runs
+
+    def _end(self, search: Search, runs: list[int], flyable: bool) -> None:
+        """Take the results of those ``runs`` whose best is (``flyable``) or is not flyable now."""
+        if not runs:
+            return
+        ok = self.problem.violation(search.best_x[runs]) <= 0
+        snapshot = search.results()
+        for r, good in zip(runs, ok):
+            if bool(good) == flyable:
+                self.done[r] = replace(snapshot[r], stopped_early=True)
 
 
 def solve(problem: PathProblem, algorithm: Algorithm, pop: int, iters: int, seeds: Sequence[int], *,

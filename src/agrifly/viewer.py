@@ -144,10 +144,11 @@ def mission_html(fig: dict) -> str:
     return html.replace("<head>", "<head><title>agrifly mission</title>", 1)
 
 
-def plan_mission_html(result, kept=None) -> str:
-    """``mission.html`` of a :class:`~agrifly.planner.PlanResult`."""
+def plan_mission_html(result, kept=None, summary: dict | None = None) -> str:
+    """``mission.html`` of a :class:`~agrifly.planner.PlanResult` (``summary``: its
+    ``summary()`` if already built)."""
     report, (grid, counts, _, _) = result.irrigation_grids
-    fig = mission_figure(result.path, result.agl, result.terrain, result.summary(), geo=result.geo,
+    fig = mission_figure(result.path, result.agl, result.terrain, summary or result.summary(), geo=result.geo,
                          waypoints=kept, coverage=(grid, counts))
     return mission_html(fig)
 

@@ -324,24 +324,23 @@ def flyable_table(runs, seeds, budget, out, section) -> dict:
     return {"share": share}
 
 
-def evaluations_configs(budget: Budget) -> list[RunConfig]:
-    """The paper's formulation at equal iterations (Table 5's) and at equal evaluations."""
+def _equal_evaluations(budget: Budget, algorithm: str, map_name: str) -> tuple[RunConfig, RunConfig]:
+    """Table 5's configuration (equal iterations) and the one with the iterations that spend
+    its budget of evaluations, ``pop (iters + 1)``, at this algorithm's evaluations per iteration."""
     from ..optimizers import get_algorithm
 
     target = budget.plan_pop * (budget.plan_iters + 1)
-    out = []
-    for m in MAPS:
-        for a in ALL_ALGORITHMS:
-            per = get_algorithm(a).evaluations_per_iteration(budget.plan_pop)
-            iters = max(1, round((target - budget.plan_pop) / per))
-            out.append(plan_config(budget, a, m))
-            out.append(RunConfig("plan", a, budget.plan_pop, iters, m))
-    return out
+    per = get_algorithm(algorithm).evaluations_per_iteration(budget.plan_pop)
+    iters = max(1, round((target - budget.plan_pop) / per))
+    return plan_config(budget, algorithm, map_name), RunConfig("plan", algorithm, budget.plan_pop, iters, map_name)
+
+
+def evaluations_configs(budget: Budget) -> list[RunConfig]:
+    """The paper's formulation at equal iterations (Table 5's) and at equal evaluations."""
+    return [cfg for m in MAPS for a in ALL_ALGORITHMS for cfg in _equal_evaluations(budget, a, m)]
 
 
 def evaluations_table(runs, seeds, budget, out, section) -> dict:
-    from ..optimizers import get_algorithm
-
     target = budget.plan_pop * (budget.plan_iters + 1)
     header = ["map", "algorithm", "iters (equal iters)", "evaluations", "cost mean", "flyable", "median objective (flyable)",
               "iters (equal evals)", "evaluations", "cost mean", "flyable", "median objective (flyable)"]
@@ -349,10 +348,8 @@ def evaluations_table(runs, seeds, budget, out, section) -> dict:
     for m in MAPS:
         means[m] = {}
         for a in ALL_ALGORITHMS:
-            per = get_algorithm(a).evaluations_per_iteration(budget.plan_pop)
-            iters = max(1, round((target - budget.plan_pop) / per))
             row = [m, a.upper()]
-            for cfg in (plan_config(budget, a, m), RunConfig("plan", a, budget.plan_pop, iters, m)):
+            for cfg in _equal_evaluations(budget, a, m):
                 recs = runs[cfg]
                 ok = [s for s in seeds if recs[s]["feasible"]]
                 cost = float(np.mean(_costs(recs, seeds)))
