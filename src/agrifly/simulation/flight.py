@@ -1,0 +1,383 @@
+"""Fly a planned path in JSBSim with :mod:`agrifly.simulation.autopilot` and score it.
+
+The loop: JSBSim integrates the aircraft at ``dt`` (default 0.01 s); every ``control_every``
+steps (default 2: a 50 Hz autopilot, ArduPilot's navigation rate) the autopilot reads the
+state and sets aileron, elevator, rudder and throttle.  Positions go between agrifly's local
+metres and JSBSim's geodetic latitude/longitude through the local tangent plane of
+:class:`agrifly.geo.GeoReference` both ways.  The ground under the aircraft is given to JSBSim
+(``position/terrain-elevation-asl-ft``, 10 times a second) so that its height above ground,
+ground effect and contact are the planned terrain's.  Wind enters JSBSim's atmosphere as a
+steady north/east wind.
+
+The flight starts ``lead_in_s`` seconds (default 10) before the path's first sample, on the
+backward extension of its first tangent at the first sample's height, at the planned
+airspeed and heading: the autopilot settles the trim there (JSBSim's own trim does not
+converge with its brushless-motor model) and the aircraft crosses the first sample in steady
+flight.  Only what is flown from the first sample on is scored.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import AgriflyInputError, require_finite
+from .autopilot import Autopilot, Gains, State, Track
+from .presets import Preset, get_preset, models_root
+
+FT = 0.3048
+#: Default tolerances of the verdict: 95th-percentile cross-track error (m).
+DEFAULT_XTRACK_LIMIT_M = 10.0
+
+
+def _jsbsim():
+    try:
+        import jsbsim
+    except ImportError:  # pragma: no cover - depends on the environment
+        raise AgriflyInputError("flight simulation needs JSBSim: pip install 'agrifly[sim]'") from None
+    return jsbsim
+
+
+@dataclass
+class Simulation:
+    """A flown path: the time series and the figures the verdict rests on.
+
+    Attributes
+    ----------
+    preset : Preset
+    columns : dict of str -> ndarray, each shape (K,)
+        ``time_s, x, y, z, agl, airspeed_mps, groundspeed_mps, bank_deg, pitch_deg, throttle,
+        cross_track_m, height_error_m, along_m`` at the control rate, from the first sample
+        on (the lead-in is not kept); ``lat, lon`` when the terrain is georeferenced.
+    metrics : dict
+        What ``simulation.json`` holds.
+    flown_ok : bool
+    reason : str
+        Why not flown within tolerance ("" when it was).
+    """
+
+    preset: Preset
+    path: np.ndarray
+    columns: dict
+    metrics: dict
+    flown_ok: bool
+    reason: str
+    wall_time_s: float = 0.0
+    terrain_name: str = ""
+    settings: dict = field(default_factory=dict)
+
+    def summary(self) -> dict:
+        return {"aircraft": self.preset.name, "model": self.preset.model, "terrain": self.terrain_name,
+                "flown_ok": self.flown_ok, "reason": self.reason, **self.metrics,
+                "settings": self.settings, "wall_time_s": round(self.wall_time_s, 3)}
+
+
+def _heading_compass_deg(dx: float, dy: float) -> float:
+    return math.degrees(math.atan2(dx, dy)) % 360.0
+
+
+def _frame(geo):
+    """The tangent-plane reference JSBSim is placed on, and the datum altitude of z = 0."""
+    from ..geo import DEFAULT_ORIGIN, GeoReference
+
+    if isinstance(geo, GeoReference):
+        return geo
+    lat0 = getattr(geo, "lat0", None)
+    if lat0 is not None and getattr(geo, "lon0", None) is not None:
+        return GeoReference(float(lat0), float(geo.lon0), float(getattr(geo, "alt0", 0.0)))
+    if geo is not None:  # a projected DEM: heights are above sea level, placement is nominal
+        return GeoReference(DEFAULT_ORIGIN[0], DEFAULT_ORIGIN[1], 0.0)
+    return GeoReference(*DEFAULT_ORIGIN)
+
+
+def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, airspeed_mps: float | None = None,
+             gains: Gains | None = None, min_clearance_m: float | None = None,
+             xtrack_limit_m: float = DEFAULT_XTRACK_LIMIT_M, lead_in_s: float = 10.0, dt: float = 0.01,
+             control_every: int = 2, max_time_s: float | None = None, terrain_name: str = "") -> Simulation:
+    """Fly ``path`` in JSBSim with the autopilot and score the flight.
+
+    Parameters
+    ----------
+    path : array_like, shape (M, 3)
+        Planned samples ``x, y, z`` (m, local frame: x east, y north, z above the datum).
+    terrain : Terrain, optional
+        The ground the plan used; without it heights above ground are not scored.
+    aircraft : str or Preset
+        ``"aerosonde"`` (default) or ``"j3cub"``, or a :class:`Preset`.
+    wind : agrifly.drift.Wind, optional
+        Steady wind (speed, direction it blows from).
+    geo : GeoReference or ProjectedReference, optional
+        Where the local frame is on Earth (JSBSim's air density follows the altitude).
+    airspeed_mps : float, optional
+        Airspeed to hold (default: the preset's cruise).
+    gains : Gains, optional
+        Autopilot parameters (default: the preset's).
+    min_clearance_m : float, optional
+        Height above ground the flight must never go below (default: the preset's clearance).
+    xtrack_limit_m : float
+        Largest 95th-percentile cross-track error of a flight within tolerance (default 10 m).
+    lead_in_s : float
+        Seconds flown before the first sample to settle the trim (default 10; not scored).
+    dt : float
+        JSBSim time step (s, default 0.01).
+    control_every : int
+        JSBSim steps per autopilot step (default 2: 50 Hz).
+    max_time_s : float, optional
+        Give up after this much flight (default: twice the path's time at the airspeed + 60 s).
+
+    Returns
+    -------
+    Simulation
+    """
+    began = time.perf_counter()
+    jsbsim = _jsbsim()
+    preset = aircraft if isinstance(aircraft, Preset) else get_preset(aircraft)
+    path = require_finite("path", path)
+    if path.ndim != 2 or path.shape[1] != 3:
+        raise AgriflyInputError(f"the path must be an (M, 3) array of x, y, z, got shape {path.shape}")
+    gains = gains or preset.gains
+    v_air = float(airspeed_mps if airspeed_mps is not None else preset.aircraft.airspeed_mps)
+    if not v_air > preset.stall_mps:
+        raise AgriflyInputError(f"the airspeed {v_air:g} m/s is not above the {preset.name}'s stall speed "
+                                f"{preset.stall_mps:g} m/s")
+    clearance = preset.aircraft.min_clearance_m if min_clearance_m is None else float(min_clearance_m)
+    if not xtrack_limit_m > 0:
+        raise AgriflyInputError(f"the cross-track limit must be > 0 m, got {xtrack_limit_m:g}")
+    if control_every < 1 or not dt > 0 or lead_in_s < 0:
+        raise AgriflyInputError("dt must be > 0, control_every >= 1 and lead_in_s >= 0")
+    track = Track(path)
+    if terrain is not None:
+        inside = terrain.bounds.contains(track.path[:, 0], track.path[:, 1])
+        if not np.all(inside):
+            raise AgriflyInputError(f"{int((~inside).sum())} path samples lie outside the terrain")
+    frame = _frame(geo)
+    t_limit = max_time_s if max_time_s is not None else lead_in_s + 2.0 * track.length / v_air + 60.0
+
+    jsbsim.FGJSBBase().debug_lvl = 0  # no banner on stdout
+    fdm = jsbsim.FGFDMExec(models_root() if preset.own_model else None)
+    fdm.set_debug_level(0)
+    if not fdm.load_model(preset.model):  # pragma: no cover - shipped models load
+        raise RuntimeError(f"JSBSim could not load the model {preset.model!r}")
+    fdm.set_dt(dt)
+    p0, p1 = track.path[0], track.path[1]
+    ux, uy = (p1[0] - p0[0]), (p1[1] - p0[1])
+    norm = math.hypot(ux, uy)
+    ux, uy = ux / norm, uy / norm
+    back = v_air * lead_in_s
+    x0, y0, z0 = p0[0] - ux * back, p0[1] - uy * back, p0[2]
+    lat0, lon0 = frame.to_geo(x0, y0)
+    ground = _ground(terrain, frame)
+    fdm["ic/lat-geod-deg"] = float(lat0)
+    fdm["ic/long-gc-deg"] = float(lon0)
+    fdm["ic/h-sl-ft"] = float(frame.amsl(z0)) / FT
+    fdm["ic/terrain-elevation-ft"] = ground(x0, y0) / FT
+    fdm["ic/psi-true-deg"] = _heading_compass_deg(ux, uy)
+    fdm["ic/vt-fps"] = v_air / FT
+    fdm["ic/alpha-deg"] = gains.pitch_trim_deg
+    fdm["ic/gamma-deg"] = 0.0
+    if wind is not None:
+        we, wn = (float(v) for v in wind.velocity)
+        fdm["atmosphere/wind-north-fps"] = wn / FT
+        fdm["atmosphere/wind-east-fps"] = we / FT
+    fdm.run_ic()
+    fdm["propulsion/set-running"] = -1
+    fdm["fcs/mixture-cmd-norm"] = 1.0
+    fdm["fcs/pitch-trim-cmd-norm"] = gains.elevator_trim
+    fdm["fcs/throttle-cmd-norm"] = gains.throttle_trim
+
+    pilot = Autopilot(track, v_air, gains, dt * control_every)
+    pm = fdm.get_property_manager()
+    node = lambda name: pm.get_node(name, False)  # noqa: E731
+    n_lat, n_lon, n_h = node("position/lat-geod-deg"), node("position/long-gc-deg"), node("position/h-sl-ft")
+    n_vn, n_ve, n_vd = node("velocities/v-north-fps"), node("velocities/v-east-fps"), node("velocities/v-down-fps")
+    n_vt, n_phi, n_theta = node("velocities/vt-fps"), node("attitude/phi-rad"), node("attitude/theta-rad")
+    n_p, n_q, n_beta = node("velocities/p-rad_sec"), node("velocities/q-rad_sec"), node("aero/beta-rad")
+    n_ail, n_ele, n_rud = node("fcs/aileron-cmd-norm"), node("fcs/elevator-cmd-norm"), node("fcs/rudder-cmd-norm")
+    n_thr, n_terrain = node("fcs/throttle-cmd-norm"), node("position/terrain-elevation-asl-ft")
+    east_per_deg, north_per_deg = frame.metres_per_degree
+    la0, lo0, alt0 = frame.lat0, frame.lon0, frame.alt0
+    rows = []
+    t = 0.0
+    k = 0
+    control_dt = dt * control_every
+    reached = False
+    while t < t_limit:
+        x = (n_lon.get_double_value() - lo0) * east_per_deg
+        y = (n_lat.get_double_value() - la0) * north_per_deg
+        z = n_h.get_double_value() * FT - alt0
+        if k % 5 == 0 and ground is not None:
+            n_terrain.set_double_value(ground(x, y) / FT)
+        st = State(x, y, z, n_vn.get_double_value() * FT, n_ve.get_double_value() * FT,
+                   n_vd.get_double_value() * FT, n_vt.get_double_value() * FT, n_phi.get_double_value(),
+                   n_theta.get_double_value(), n_p.get_double_value(), n_q.get_double_value(),
+                   n_beta.get_double_value())
+        ail, ele, rud, thr = pilot.step(st)
+        if pilot.s >= 0.0:
+            rows.append((t, x, y, z, st.airspeed, math.hypot(st.vn, st.ve), st.phi, st.theta, thr,
+                         pilot.cross, z - pilot.z_dem, pilot.s))
+        if pilot.s >= track.length - 1e-6:
+            reached = True
+            break
+        n_ail.set_double_value(ail)
+        n_ele.set_double_value(ele)
+        n_rud.set_double_value(rud)
+        n_thr.set_double_value(thr)
+        for _ in range(control_every):
+            fdm.run()
+        t += control_dt
+        k += 1
+    data = np.array(rows, dtype=float).reshape(-1, 12)
+    names = ("time_s", "x", "y", "z", "airspeed_mps", "groundspeed_mps", "bank_rad", "pitch_rad", "throttle",
+             "cross_track_m", "height_error_m", "along_m")
+    cols = {n: data[:, i] for i, n in enumerate(names)}
+    if len(data):
+        cols["time_s"] = cols["time_s"] - cols["time_s"][0]
+    cols["bank_deg"] = np.degrees(cols.pop("bank_rad"))
+    cols["pitch_deg"] = np.degrees(cols.pop("pitch_rad"))
+    if terrain is not None and len(data):
+        from ..terrain import height_clamped
+
+        cols["agl"] = cols["z"] - height_clamped(terrain, cols["x"], cols["y"])
+        cols["outside"] = ~terrain.bounds.contains(cols["x"], cols["y"])
+    if geo is not None and len(data) and hasattr(geo, "to_geo"):
+        cols["lat"], cols["lon"] = (np.asarray(v, dtype=float) for v in geo.to_geo(cols["x"], cols["y"]))
+    metrics, ok, reason = _score(cols, track, preset, v_air, clearance, xtrack_limit_m, reached, t_limit)
+    settings = {"airspeed_mps": v_air, "l1_period_s": gains.l1_period_s, "l1_damping": gains.l1_damping,
+                "roll_limit_deg": gains.roll_limit_deg, "tecs_time_const_s": gains.tecs_time_const_s,
+                "dt_s": dt, "control_hz": round(1.0 / control_dt, 6), "lead_in_s": lead_in_s,
+                "wind": None if wind is None else wind.to_dict(), "min_clearance_m": clearance,
+                "xtrack_limit_m": xtrack_limit_m, "jsbsim_version": jsbsim.__version__}
+    return Simulation(preset, track.path, cols, metrics, ok, reason, time.perf_counter() - began,
+                      terrain_name or getattr(terrain, "name", ""), settings)
+
+
+def _ground(terrain, frame):
+    """``ground(x, y)`` -> terrain height above sea level (m), clamped to the map; None without terrain."""
+    if terrain is None:
+        return lambda x, y: frame.alt0 - 1000.0  # far below: no contact, no ground effect
+    from ..terrain import height_clamped
+
+    def ground(x, y):
+        return float(height_clamped(terrain, np.array([x]), np.array([y]))[0]) + frame.alt0
+
+    return ground
+
+
+def _percentile(values: np.ndarray, q: float) -> float:
+    return float(np.percentile(values, q)) if values.size else float("nan")
+
+
+def _score(cols, track, preset, v_air, clearance, xtrack_limit, reached, t_limit):
+    """(metrics, flown_ok, reason) of a flight."""
+    xt = np.abs(cols["cross_track_m"])
+    he = cols["height_error_m"]
+    reasons = []
+    m = {
+        "planned_length_m": round(track.length, 2),
+        "flight_time_s": round(float(cols["time_s"][-1]) if xt.size else 0.0, 2),
+        "reached_end": bool(reached),
+        "cross_track_m": {"mean": round(float(xt.mean()), 3) if xt.size else None,
+                          "p95": round(_percentile(xt, 95), 3) if xt.size else None,
+                          "max": round(float(xt.max()), 3) if xt.size else None},
+        "height_error_m": {"mean": round(float(he.mean()), 3) if he.size else None,
+                           "p95_abs": round(_percentile(np.abs(he), 95), 3) if he.size else None,
+                           "max_abs": round(float(np.abs(he).max()), 3) if he.size else None},
+        "max_bank_deg": round(float(np.abs(cols["bank_deg"]).max()), 2) if xt.size else None,
+        "max_pitch_deg": round(float(cols["pitch_deg"].max()), 2) if xt.size else None,
+        "min_pitch_deg": round(float(cols["pitch_deg"].min()), 2) if xt.size else None,
+        "airspeed_mps": {"min": round(float(cols["airspeed_mps"].min()), 2) if xt.size else None,
+                         "max": round(float(cols["airspeed_mps"].max()), 2) if xt.size else None},
+        "stall_mps": preset.stall_mps,
+        "min_agl_m": None,
+    }
+    if not xt.size:
+        return m, False, "the aircraft never reached the path's first sample"
+    if "agl" in cols:
+        agl = cols["agl"]
+        m["min_agl_m"] = round(float(agl.min()), 3)
+        if agl.min() < 0:
+            i = int(np.argmax(agl < 0))
+            reasons.append(f"flew into the ground {cols['along_m'][i]:.0f} m along the path "
+                           f"(t = {cols['time_s'][i]:.1f} s)")
+        elif agl.min() < clearance:
+            i = int(np.argmin(agl))
+            reasons.append(f"went down to {agl.min():.1f} m above ground (clearance {clearance:g} m) "
+                           f"{cols['along_m'][i]:.0f} m along the path")
+        if cols["outside"].any():
+            reasons.append("left the map")
+    p95 = m["cross_track_m"]["p95"]
+    if p95 > xtrack_limit:
+        reasons.append(f"95th-percentile cross-track error {p95:.1f} m exceeds {xtrack_limit:g} m "
+                       f"(max {m['cross_track_m']['max']:.1f} m)")
+    if cols["airspeed_mps"].min() < preset.stall_mps:
+        reasons.append(f"airspeed fell to {cols['airspeed_mps'].min():.1f} m/s, below the stall speed "
+                       f"{preset.stall_mps:g} m/s")
+    if not reached:
+        reasons.append(f"did not reach the end of the path within {t_limit:.0f} s")
+    return m, not reasons, "; ".join(reasons)
+
+
+def flown_csv(sim: Simulation) -> str:
+    """``flown.csv``: time, x, y, z, agl, airspeed, bank, pitch, throttle (+ lat, lon)."""
+    c = sim.columns
+    names = ["time_s", "x", "y", "z", "agl", "airspeed_mps", "groundspeed_mps", "bank_deg", "pitch_deg", "throttle",
+             "cross_track_m", "height_error_m", "along_m", "lat", "lon"]
+    names = [n for n in names if n in c]
+    fmt = {"lat": "%.8f", "lon": "%.8f", "throttle": "%.4f"}
+    arr = np.column_stack([c[n] for n in names]) if c["x"].size else np.empty((0, len(names)))
+    lines = [",".join(names)]
+    formats = [fmt.get(n, "%.3f") for n in names]
+    for row in arr:
+        lines.append(",".join(f % v for f, v in zip(formats, row)))
+    return "\n".join(lines) + "\n"
+
+
+def write_simulation_outputs(sim: Simulation, out_dir, *, figure: bool = True, terrain=None) -> dict:
+    """Write ``flown.csv``, ``simulation.json`` and (unless ``figure`` is False) ``flight.png``."""
+    from ..outputs import summary_json, write_files
+
+    contents = {"flown.csv": flown_csv(sim).encode(), "simulation.json": summary_json(sim.summary()).encode()}
+    if figure:
+        contents["flight.png"] = flight_png(sim, terrain)
+    return write_files(out_dir, contents)
+
+
+def flight_png(sim: Simulation, terrain=None) -> bytes:
+    """Planned vs flown track, in plan and in profile along the path."""
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    c = sim.columns
+    fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 5), gridspec_kw={"width_ratios": [1, 1.4]})
+    p = sim.path
+    ax1.plot(p[:, 0], p[:, 1], color="0.3", lw=1.5, label="planned")
+    ax1.plot(c["x"], c["y"], color="tab:red", lw=1.0, label="flown")
+    ax1.set_aspect("equal")
+    ax1.set_xlabel("x east (m)")
+    ax1.set_ylabel("y north (m)")
+    ax1.legend(loc="best")
+    ax1.set_title(f"{sim.preset.name}: plan view")
+    s_plan = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(p[:, 0]), np.diff(p[:, 1])))])
+    ax2.plot(s_plan, p[:, 2], color="0.3", lw=1.5, label="planned")
+    ax2.plot(c["along_m"], c["z"], color="tab:red", lw=1.0, label="flown")
+    if "agl" in c:
+        ax2.fill_between(c["along_m"], c["z"] - c["agl"], np.min(c["z"] - c["agl"]) - 5, color="tab:brown",
+                         alpha=0.35, label="ground under the aircraft")
+    ax2.set_xlabel("distance along the path (m)")
+    ax2.set_ylabel("height z (m)")
+    verdict = "flown within tolerance" if sim.flown_ok else "NOT within tolerance"
+    ax2.set_title(f"profile: {verdict}")
+    ax2.legend(loc="best")
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    return buf.getvalue()
+
