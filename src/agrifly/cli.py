@@ -177,15 +177,29 @@ def _path_xy(path):
 
 def _aircraft_arguments(p) -> None:
     """The aircraft's flags, shared by plan and cover."""
-    p.add_argument("--airspeed", type=float, default=15.0, metavar="M/S", help="cruise airspeed (default 15 m/s)")
-    p.add_argument("--max-bank", type=float, default=35.0, metavar="DEG", help="largest bank angle (default 35 deg)")
-    p.add_argument("--max-climb", type=float, default=15.0, metavar="DEG", help="largest climb angle (default 15 deg)")
-    p.add_argument("--max-dive", type=float, default=15.0, metavar="DEG", help="largest dive angle (default 15 deg)")
-    p.add_argument("--min-clearance", type=float, default=5.0, metavar="M", help="safety height above ground (default 5 m)")
-    p.add_argument("--spray-band", default="8,30", metavar="MIN,MAX", help="spraying height band above ground (default 8,30 m)")
-    p.add_argument("--swath", type=float, default=20.0, metavar="M", help="spray swath width (default 20 m)")
-    p.add_argument("--max-agl", type=float, default=120.0, metavar="M",
+    from .simulation.presets import preset_names
+
+    p.add_argument("--aircraft", default=None, metavar="NAME",
+                   help="a simulated aircraft whose limits to plan with (and --simulate flies): "
+                        + ", ".join(preset_names()) + "; the flags below override its values")
+    p.add_argument("--airspeed", type=float, default=None, metavar="M/S",
+                   help="cruise airspeed (default 15 m/s, or the --aircraft's)")
+    p.add_argument("--max-bank", type=float, default=None, metavar="DEG",
+                   help="largest bank angle (default 35 deg, or the --aircraft's)")
+    p.add_argument("--max-climb", type=float, default=None, metavar="DEG",
+                   help="largest climb angle (default 15 deg, or the --aircraft's)")
+    p.add_argument("--max-dive", type=float, default=None, metavar="DEG",
+                   help="largest dive angle (default 15 deg, or the --aircraft's)")
+    p.add_argument("--min-clearance", type=float, default=None, metavar="M",
+                   help="safety height above ground (default 5 m)")
+    p.add_argument("--spray-band", default=None, metavar="MIN,MAX", help="spraying height band above ground (default 8,30 m)")
+    p.add_argument("--swath", type=float, default=None, metavar="M",
+                   help="spray swath width (default 20 m, or the --aircraft's)")
+    p.add_argument("--max-agl", type=float, default=None, metavar="M",
                    help="ceiling above ground the path may rise to where the terrain demands (default 120 m)")
+    p.add_argument("--simulate", action="store_true",
+                   help="fly the result in JSBSim with --aircraft's model (extra sim): flown.csv, simulation.json, "
+                        "flight.png; exit 3 when not flown within tolerance")
 
 
 def _safety_arguments(p) -> None:
@@ -295,12 +309,27 @@ def _output_arguments(p, out: str, figures: str, unflyable: str) -> None:
 
 
 def _aircraft(args):
+    """The planning aircraft: --aircraft's limits (or agrifly's defaults), then any flag given."""
+    from dataclasses import replace
+
     from .aircraft import FixedWing
 
-    band = _numbers(args.spray_band, 2, "--spray-band")
-    return FixedWing(airspeed_mps=args.airspeed, max_bank_deg=args.max_bank, max_climb_deg=args.max_climb,
-                     max_dive_deg=args.max_dive, min_clearance_m=args.min_clearance, spray_agl_min_m=band[0],
-                     spray_agl_max_m=band[1], swath_m=args.swath, max_agl_m=args.max_agl)
+    base = _preset(args).aircraft if args.aircraft else FixedWing()
+    given = {"airspeed_mps": args.airspeed, "max_bank_deg": args.max_bank, "max_climb_deg": args.max_climb,
+             "max_dive_deg": args.max_dive, "min_clearance_m": args.min_clearance, "swath_m": args.swath,
+             "max_agl_m": args.max_agl}
+    if args.spray_band is not None:
+        given["spray_agl_min_m"], given["spray_agl_max_m"] = _numbers(args.spray_band, 2, "--spray-band")
+    aircraft = replace(base, **{k: v for k, v in given.items() if v is not None})
+    if args.simulate and not args.aircraft:
+        raise AgriflyInputError("--simulate needs --aircraft NAME, the model to fly")
+    return aircraft
+
+
+def _preset(args):
+    from .simulation.presets import get_preset
+
+    return get_preset(args.aircraft)
 
 
 def _algorithm_names():
@@ -432,6 +461,28 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--scheduler", default=None, metavar="ADDRESS", help="a running Dask scheduler (default: a local cluster)")
     r.add_argument("--quick", action="store_true", help="few runs and a small budget (for tests)")
 
+    m = sub.add_parser("simulate", help="fly a path CSV in JSBSim with an autopilot (L1, TECS) and judge the flight")
+    m.add_argument("path_csv", metavar="PATH_CSV", help="CSV file with a header naming x, y and z (m); a sortie column "
+                                                        "splits a tank mission into flights")
+    _terrain_arguments(m, preset_names())
+    from .simulation.presets import preset_names as aircraft_names
+
+    m.add_argument("--aircraft", default="aerosonde", metavar="NAME",
+                   help="the model to fly: " + ", ".join(aircraft_names()) + " (default aerosonde)")
+    m.add_argument("--airspeed", type=float, default=None, metavar="M/S", help="airspeed to hold (default the aircraft's)")
+    m.add_argument("--wind", default=None, metavar="SPEED,FROM_DEG",
+                   help="steady wind: speed (m/s) and the direction it blows from (degrees clockwise from north)")
+    m.add_argument("--min-clearance", type=float, default=None, metavar="M",
+                   help="height above ground never to go below (default the aircraft's, 5 m)")
+    m.add_argument("--xtrack-limit", type=float, default=10.0, metavar="M",
+                   help="largest 95th-percentile cross-track error within tolerance (default 10 m)")
+    m.add_argument("--l1-period", type=float, default=17.0, metavar="S", help="L1 guidance period (default 17 s, ArduPilot's)")
+    m.add_argument("--l1-damping", type=float, default=0.75, metavar="ZETA",
+                   help="L1 guidance damping (default 0.75, ArduPilot's)")
+    m.add_argument("--out", default="agrifly-sim", metavar="DIR", help="output directory (default agrifly-sim)")
+    m.add_argument("--no-figure", action="store_true", help="skip flight.png")
+    m.add_argument("--json", action="store_true", help="print simulation.json instead of text")
+
     v = sub.add_parser("view", help="regenerate a run's mission.html and open it in the browser")
     v.add_argument("run_dir", metavar="RUN_DIR", help="an output directory of agrifly plan")
     v.add_argument("--no-open", action="store_true", help="print the file's path instead of opening it")
@@ -532,22 +583,54 @@ def _plan_with(args, worker) -> int:
                      safety={"margin": margin.to_dict(), "obstacles": hazards.to_dict()})
     written = write_plan_outputs(result, args.out, figure=not args.no_figure, exports=exports, figure_worker=worker,
                                  waypoint_tolerance_m=args.waypoint_tolerance)
+    flight = _fly(args, result.path, None, terrain, geo, aircraft, wind, margin, name, written)
     return _report(args, result, _human_summary(result, written) if not args.json else "",
-                   "the best path found is not flyable")
+                   "the best path found is not flyable", flight)
 
 
-def _report(args, result, text: str, what: str) -> int:
-    """Print the summary (JSON with --json, else ``text``); exit 3 when not flyable unless allowed."""
+def _report(args, result, text: str, what: str, flight: dict | None = None) -> int:
+    """Print the summary (JSON with --json, else ``text``); exit 3 when not flyable unless allowed,
+    or when --simulate's flight was not within tolerance."""
     from .outputs import summary_json
 
     if args.json:
-        sys.stdout.write(summary_json(result.summary()))
+        summary = result.summary()
+        if flight is not None:
+            summary["simulation"] = flight
+        sys.stdout.write(summary_json(summary))
     else:
-        print(text)
+        print(text + ("\n" + _flight_line(flight) if flight is not None else ""))
     if not result.feasibility.feasible and not args.allow_infeasible:
         print(f"agrifly: {what}: " + result.why_not_flyable() + " (--allow-infeasible accepts it)", file=sys.stderr)
         return EXIT_INFEASIBLE
+    if flight is not None and not flight["flown_ok"]:
+        print(f"agrifly: not flown within tolerance in JSBSim: {flight['reason']}", file=sys.stderr)
+        return EXIT_INFEASIBLE
     return 0
+
+
+def _fly(args, path, sortie, terrain, geo, aircraft, wind, margin, name, written) -> dict | None:
+    """--simulate: fly the result with --aircraft's model; flown.csv, simulation.json, flight.png."""
+    if not args.simulate:
+        return None
+    from .simulation import mission_summary, simulate_sorties, write_mission_outputs
+
+    sims = simulate_sorties(path, sortie, terrain, aircraft=_preset(args), wind=wind, geo=geo,
+                            airspeed_mps=aircraft.airspeed_mps, min_clearance_m=margin.min_clearance_m,
+                            terrain_name=name)
+    written.update(write_mission_outputs(sims, args.out, figure=not args.no_figure))
+    return mission_summary(sims)
+
+
+def _flight_line(flight: dict) -> str:
+    xt = flight["cross_track_m"]
+    agl = "" if flight.get("min_agl_m") is None else f", lowest {flight['min_agl_m']:.1f} m above ground"
+    settings = flight["settings"]
+    verdict = "FLOWN WITHIN TOLERANCE" if flight["flown_ok"] else "NOT FLOWN WITHIN TOLERANCE: " + flight["reason"]
+    return (f"flown in JSBSim ({flight['aircraft']}, L1 period {settings['l1_period_s']:g} s, damping "
+            f"{settings['l1_damping']:g}): {flight['flight_time_s']:.0f} s, cross-track mean {xt['mean']:.1f} / "
+            f"95th percentile {xt['p95']:.1f} / max {xt['max']:.1f} m{agl}, bank up to {flight['max_bank_deg']:.0f} deg; "
+            + verdict)
 
 
 def _auto_or_number(text: str, what: str):
@@ -609,7 +692,9 @@ def _cmd_cover(args) -> int:
     result = cover(spec)
     written = write_cover_outputs(result, args.out, figure=not args.no_figure, exports=exports,
                                   waypoint_tolerance_m=args.waypoint_tolerance)
-    return _report(args, result, _cover_text(result, written) if not args.json else "", "the mission is not flyable")
+    flight = _fly(args, result.path, result.sortie, terrain, geo, aircraft, wind, margin, name, written)
+    return _report(args, result, _cover_text(result, written) if not args.json else "", "the mission is not flyable",
+                   flight)
 
 
 def _cover_text(result, written) -> str:
@@ -757,6 +842,37 @@ def _cmd_view(args) -> int:
     return 0
 
 
+def _cmd_simulate(args) -> int:
+    from dataclasses import replace
+
+    from .drift import parse_wind
+    from .outputs import summary_json
+    from .pathfile import read_path_csv, read_path_column
+    from .simulation import mission_summary, simulate_sorties, write_mission_outputs
+    from .simulation.presets import get_preset
+
+    preset = get_preset(args.aircraft)
+    wind = parse_wind(args.wind) if args.wind else None
+    path = read_path_csv(args.path_csv)
+    sortie = read_path_column(args.path_csv, "sortie")
+    terrain, geo, name = _terrain(args, _path_xy(path))
+    gains = replace(preset.gains, l1_period_s=args.l1_period, l1_damping=args.l1_damping)
+    sims = simulate_sorties(path, sortie, terrain, aircraft=preset, wind=wind, geo=geo, airspeed_mps=args.airspeed,
+                            gains=gains, min_clearance_m=args.min_clearance, xtrack_limit_m=args.xtrack_limit,
+                            terrain_name=name)
+    flight = mission_summary(sims)
+    written = write_mission_outputs(sims, args.out, figure=not args.no_figure)
+    if args.json:
+        sys.stdout.write(summary_json(flight))
+    else:
+        print(_flight_line(flight))
+        print("wrote " + ", ".join(str(p) for p in written.values()))
+    if not flight["flown_ok"]:
+        print(f"agrifly: not flown within tolerance: {flight['reason']}", file=sys.stderr)
+        return EXIT_INFEASIBLE
+    return 0
+
+
 def _cmd_algorithms(args) -> int:
     from .optimizers import get_algorithm
 
@@ -807,7 +923,7 @@ def main(argv=None) -> int:
         if args.command is None:
             parser.print_help()
             return EXIT_USAGE
-        handler = {"plan": _cmd_plan, "cover": _cmd_cover, "bench": _cmd_bench, "evaluate": _cmd_evaluate, "export": _cmd_export, "reproduce": _cmd_reproduce, "view": _cmd_view,
+        handler = {"plan": _cmd_plan, "cover": _cmd_cover, "bench": _cmd_bench, "evaluate": _cmd_evaluate, "export": _cmd_export, "reproduce": _cmd_reproduce, "view": _cmd_view, "simulate": _cmd_simulate,
                    "algorithms": _cmd_algorithms, "maps": _cmd_maps}[args.command]
         return handler(args)
     except AgriflyInputError as exc:

@@ -79,3 +79,27 @@ def read_path_csv(filename) -> np.ndarray:
     if len(rows) < 2:
         raise AgriflyInputError(f"path file {name!r} has {len(rows)} sample(s); a path needs at least 2")
     return np.array(rows, dtype=float)
+
+
+def read_path_column(filename, column: str) -> np.ndarray | None:
+    """An optional integer column (e.g. ``sortie``) of a path CSV that :func:`read_path_csv` accepted.
+
+    None when the header does not name it; one value per sample row otherwise.
+    """
+    name = os.fspath(filename)
+    with open(name, encoding="utf-8-sig", newline="") as fh:
+        reader = csv.reader(fh)
+        columns = [h.strip().lower() for h in next(reader)]
+        if column not in columns:
+            return None
+        i = columns.index(column)
+        values = []
+        for line_no, row in enumerate(reader, start=2):
+            if not row or all(not cell.strip() for cell in row):
+                continue
+            try:
+                values.append(int(float(row[i])))
+            except (ValueError, IndexError):
+                raise AgriflyInputError(f"path file {name!r}, line {line_no}: expected a number in column "
+                                        f"{column}, got {row[i] if i < len(row) else ''!r}") from None
+    return np.array(values, dtype=int)

@@ -178,11 +178,11 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
     fdm["ic/vt-fps"] = v_air / FT
     fdm["ic/alpha-deg"] = gains.pitch_trim_deg
     fdm["ic/gamma-deg"] = 0.0
-    if wind is not None:
+    fdm.run_ic()
+    if wind is not None:  # after run_ic, which resets the atmosphere; NED: the velocity of the air
         we, wn = (float(v) for v in wind.velocity)
         fdm["atmosphere/wind-north-fps"] = wn / FT
         fdm["atmosphere/wind-east-fps"] = we / FT
-    fdm.run_ic()
     fdm["propulsion/set-running"] = -1
     fdm["fcs/mixture-cmd-norm"] = 1.0
     fdm["fcs/pitch-trim-cmd-norm"] = gains.elevator_trim
@@ -208,8 +208,11 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
         x = (n_lon.get_double_value() - lo0) * east_per_deg
         y = (n_lat.get_double_value() - la0) * north_per_deg
         z = n_h.get_double_value() * FT - alt0
-        if k % 5 == 0 and ground is not None:
-            n_terrain.set_double_value(ground(x, y) / FT)
+        if k % 5 == 0:
+            h_ground = ground(x, y)
+            n_terrain.set_double_value(h_ground / FT)
+            if z + alt0 < h_ground and pilot.s >= 0.0:
+                break  # flew into the ground: nothing after it is flight
         st = State(x, y, z, n_vn.get_double_value() * FT, n_ve.get_double_value() * FT,
                    n_vd.get_double_value() * FT, n_vt.get_double_value() * FT, n_phi.get_double_value(),
                    n_theta.get_double_value(), n_p.get_double_value(), n_q.get_double_value(),
@@ -257,7 +260,7 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
 def _ground(terrain, frame):
     """``ground(x, y)`` -> terrain height above sea level (m), clamped to the map; None without terrain."""
     if terrain is None:
-        return lambda x, y: frame.alt0 - 1000.0  # far below: no contact, no ground effect
+        return lambda x, y: frame.alt0 - 10000.0  # far below: no contact, no ground effect
     from ..terrain import height_clamped
 
     def ground(x, y):
@@ -335,18 +338,8 @@ def flown_csv(sim: Simulation) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_simulation_outputs(sim: Simulation, out_dir, *, figure: bool = True, terrain=None) -> dict:
-    """Write ``flown.csv``, ``simulation.json`` and (unless ``figure`` is False) ``flight.png``."""
-    from ..outputs import summary_json, write_files
-
-    contents = {"flown.csv": flown_csv(sim).encode(), "simulation.json": summary_json(sim.summary()).encode()}
-    if figure:
-        contents["flight.png"] = flight_png(sim, terrain)
-    return write_files(out_dir, contents)
-
-
-def flight_png(sim: Simulation, terrain=None) -> bytes:
-    """Planned vs flown track, in plan and in profile along the path."""
+def flight_png(sims) -> bytes:
+    """Planned vs flown track, in plan and in profile along the path (one or several sorties)."""
     import io
 
     import matplotlib
@@ -354,25 +347,30 @@ def flight_png(sim: Simulation, terrain=None) -> bytes:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    c = sim.columns
+    sims = [sims] if isinstance(sims, Simulation) else list(sims)
     fig, (ax1, ax2) = plt.subplots(1, 2, figsize=(12, 5), gridspec_kw={"width_ratios": [1, 1.4]})
-    p = sim.path
-    ax1.plot(p[:, 0], p[:, 1], color="0.3", lw=1.5, label="planned")
-    ax1.plot(c["x"], c["y"], color="tab:red", lw=1.0, label="flown")
+    offset = 0.0
+    for k, sim in enumerate(sims):
+        c, p = sim.columns, sim.path
+        first = k == 0
+        ax1.plot(p[:, 0], p[:, 1], color="0.3", lw=1.5, label="planned" if first else None)
+        ax1.plot(c["x"], c["y"], color="tab:red", lw=1.0, label="flown" if first else None)
+        s_plan = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(p[:, 0]), np.diff(p[:, 1])))]) + offset
+        ax2.plot(s_plan, p[:, 2], color="0.3", lw=1.5, label="planned" if first else None)
+        ax2.plot(c["along_m"] + offset, c["z"], color="tab:red", lw=1.0, label="flown" if first else None)
+        if "agl" in c and c["x"].size:
+            ground = c["z"] - c["agl"]
+            ax2.fill_between(c["along_m"] + offset, ground, ground.min() - 5, color="tab:brown", alpha=0.35,
+                             label="ground under the aircraft" if first else None)
+        offset = s_plan[-1]
     ax1.set_aspect("equal")
     ax1.set_xlabel("x east (m)")
     ax1.set_ylabel("y north (m)")
     ax1.legend(loc="best")
-    ax1.set_title(f"{sim.preset.name}: plan view")
-    s_plan = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(p[:, 0]), np.diff(p[:, 1])))])
-    ax2.plot(s_plan, p[:, 2], color="0.3", lw=1.5, label="planned")
-    ax2.plot(c["along_m"], c["z"], color="tab:red", lw=1.0, label="flown")
-    if "agl" in c:
-        ax2.fill_between(c["along_m"], c["z"] - c["agl"], np.min(c["z"] - c["agl"]) - 5, color="tab:brown",
-                         alpha=0.35, label="ground under the aircraft")
+    ax1.set_title(f"{sims[0].preset.name}: plan view")
     ax2.set_xlabel("distance along the path (m)")
     ax2.set_ylabel("height z (m)")
-    verdict = "flown within tolerance" if sim.flown_ok else "NOT within tolerance"
+    verdict = "flown within tolerance" if all(s.flown_ok for s in sims) else "NOT within tolerance"
     ax2.set_title(f"profile: {verdict}")
     ax2.legend(loc="best")
     fig.tight_layout()
@@ -381,3 +379,52 @@ def flight_png(sim: Simulation, terrain=None) -> bytes:
     plt.close(fig)
     return buf.getvalue()
 
+
+
+def simulate_sorties(path, sortie, terrain=None, **kwargs) -> list[Simulation]:
+    """Fly each sortie of a mission (consecutive samples with the same ``sortie`` number) on its own.
+
+    A tank mission lands to refill between sorties; each is flown from its first sample.
+    Keyword arguments are those of :func:`simulate`.
+    """
+    path = np.asarray(path, dtype=float)
+    sortie = np.zeros(len(path), dtype=int) if sortie is None else np.asarray(sortie)
+    cuts = np.flatnonzero(np.diff(sortie)) + 1
+    return [simulate(part, terrain, **kwargs) for part in np.split(path, cuts) if len(part) >= 2]
+
+
+def mission_summary(sims: list[Simulation]) -> dict:
+    """One ``simulation.json`` for one or several sorties: the verdict of all, each sortie's figures."""
+    first = sims[0].summary()
+    if len(sims) == 1:
+        return first
+    reasons = [f"sortie {i + 1}: {s.reason}" for i, s in enumerate(sims) if not s.flown_ok]
+    xt = np.concatenate([np.abs(s.columns["cross_track_m"]) for s in sims])
+    agl = [s.metrics["min_agl_m"] for s in sims if s.metrics["min_agl_m"] is not None]
+    return {"aircraft": first["aircraft"], "model": first["model"], "terrain": first["terrain"],
+            "flown_ok": not reasons, "reason": "; ".join(reasons),
+            "flight_time_s": round(sum(s.metrics["flight_time_s"] for s in sims), 2),
+            "cross_track_m": {"mean": round(float(xt.mean()), 3), "p95": round(float(np.percentile(xt, 95)), 3),
+                              "max": round(float(xt.max()), 3)},
+            "min_agl_m": min(agl) if agl else None,
+            "max_bank_deg": max(s.metrics["max_bank_deg"] for s in sims),
+            "sorties": [s.summary() for s in sims], "settings": first["settings"],
+            "wall_time_s": round(sum(s.wall_time_s for s in sims), 3)}
+
+
+def write_mission_outputs(sims: list[Simulation], out_dir, *, figure: bool = True) -> dict:
+    """``flown.csv`` (with a ``sortie`` column when there are several), ``simulation.json``, ``flight.png``."""
+    from ..outputs import summary_json, write_files
+
+    if len(sims) == 1:
+        text = flown_csv(sims[0])
+    else:
+        parts = [flown_csv(s).splitlines() for s in sims]
+        lines = ["sortie," + parts[0][0]]
+        for i, p in enumerate(parts):
+            lines += [f"{i + 1},{row}" for row in p[1:]]
+        text = "\n".join(lines) + "\n"
+    contents = {"flown.csv": text.encode(), "simulation.json": summary_json(mission_summary(sims)).encode()}
+    if figure:
+        contents["flight.png"] = flight_png(sims)
+    return write_files(out_dir, contents)
