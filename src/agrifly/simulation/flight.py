@@ -11,7 +11,7 @@ steady north/east wind.
 
 The flight starts ``lead_in_s`` seconds (default 10) before the path's first sample, on the
 backward extension of its first tangent at the first sample's height, at the planned
-airspeed and heading: the autopilot settles the trim there (JSBSim's own trim does not
+airspeed and heading, in free air (no ground under the lead-in): the autopilot settles the trim there (JSBSim's own trim does not
 converge with its brushless-motor model) and the aircraft crosses the first sample in steady
 flight.  Only what is flown from the first sample on is scored.
 """
@@ -173,7 +173,7 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
     fdm["ic/lat-geod-deg"] = float(lat0)
     fdm["ic/long-gc-deg"] = float(lon0)
     fdm["ic/h-sl-ft"] = float(frame.amsl(z0)) / FT
-    fdm["ic/terrain-elevation-ft"] = ground(x0, y0) / FT
+    fdm["ic/terrain-elevation-ft"] = (frame.amsl(z0) - 1000.0) / FT
     fdm["ic/psi-true-deg"] = _heading_compass_deg(ux, uy)
     fdm["ic/vt-fps"] = v_air / FT
     fdm["ic/alpha-deg"] = gains.pitch_trim_deg
@@ -209,10 +209,13 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
         y = (n_lat.get_double_value() - la0) * north_per_deg
         z = n_h.get_double_value() * FT - alt0
         if k % 5 == 0:
-            h_ground = ground(x, y)
-            n_terrain.set_double_value(h_ground / FT)
-            if z + alt0 < h_ground and pilot.s >= 0.0:
-                break  # flew into the ground: nothing after it is flight
+            if pilot.s >= 0.0:
+                h_ground = ground(x, y)
+                n_terrain.set_double_value(h_ground / FT)
+                if z + alt0 < h_ground:
+                    break  # flew into the ground: nothing after it is flight
+            else:  # the lead-in is flown in free air: it may cross ground the plan never flies over
+                n_terrain.set_double_value((z + alt0 - 1000.0) / FT)
         st = State(x, y, z, n_vn.get_double_value() * FT, n_ve.get_double_value() * FT,
                    n_vd.get_double_value() * FT, n_vt.get_double_value() * FT, n_phi.get_double_value(),
                    n_theta.get_double_value(), n_p.get_double_value(), n_q.get_double_value(),

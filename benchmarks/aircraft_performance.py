@@ -1,0 +1,36 @@
+"""Measure the aircraft presets' performance in JSBSim and the planning limits it gives.
+
+    python benchmarks/aircraft_performance.py
+
+Prints, per preset, the figures of :func:`agrifly.simulation.performance.measure` (trim,
+full-throttle climb, idle sink, bank held, stall speed) beside those the preset stores, and
+the limits :func:`agrifly.simulation.presets.limits_from` derives.  When a model or JSBSim
+changes, copy the new figures into ``agrifly/simulation/presets.py``.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+
+from agrifly.simulation import get_preset, preset_names
+from agrifly.simulation.performance import measure
+from agrifly.simulation.presets import limits_from
+
+
+def main() -> int:
+    for name in preset_names():
+        p = get_preset(name)
+        began = time.perf_counter()
+        m = measure(p)
+        print(f"{name} ({p.model}), measured in {time.perf_counter() - began:.1f} s:")
+        print("  measured now:", json.dumps(m))
+        print("  stored      :", json.dumps(p.measured))
+        print("  limits      :", json.dumps(limits_from(m, p.gains.roll_limit_deg)),
+              f"(R_min {p.aircraft.r_min_m:.1f} m at the stored bank)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
