@@ -268,8 +268,7 @@ class Autopilot:
         self.ste_rate_min = -G * gains.sink_min_mps
         self.integ_thr = 0.0
         self.integ_seb = 0.0
-        self.integ_pitch = 0.0
-        self.integ_roll = 0.0
+        self.inner = InnerLoops(gains, dt)
         self.integ_xtrack = 0.0
         self.v_prev = None
         self.vdot = 0.0
@@ -344,16 +343,31 @@ class Autopilot:
         if self.pitch_lo < theta_dem_raw < self.pitch_hi:
             self.integ_seb += seb_err * g.tecs_integ * self.dt
         theta_dem = max(self.pitch_lo, min(self.pitch_hi, theta_dem_raw))
-        # --- inner loops ---
-        err_phi = phi_dem - st.phi
+        self.s, self.cross, self.z_dem, self.phi_dem, self.theta_dem = s, cross, z_dem, phi_dem, theta_dem
+        return (*self.inner.step(phi_dem, theta_dem, st.phi, st.theta, st.p, st.q, st.beta), throttle)
+
+
+class InnerLoops:
+    """Bank and pitch demand -> aileron, elevator, rudder (normalised, JSBSim's pilot signs).
+
+    PID on bank, PID on pitch with the ``1/cos(bank)`` lift compensation, sideslip to rudder;
+    the integrators are clamped (bank +/-0.5 rad s, pitch +/-1 rad s).
+    """
+
+    def __init__(self, gains: Gains, dt: float):
+        self.g, self.dt = gains, float(dt)
+        self.integ_roll = 0.0
+        self.integ_pitch = 0.0
+
+    def step(self, phi_dem, theta_dem, phi, theta, p, q, beta) -> tuple[float, float, float]:
+        g = self.g
+        err_phi = phi_dem - phi
         self.integ_roll = max(-0.5, min(0.5, self.integ_roll + err_phi * self.dt))
-        aileron = g.k_roll * err_phi - g.k_roll_rate * st.p + g.k_roll_int * self.integ_roll
-        err_theta = theta_dem - st.theta
+        aileron = g.k_roll * err_phi - g.k_roll_rate * p + g.k_roll_int * self.integ_roll
+        err_theta = theta_dem - theta
         self.integ_pitch = max(-1.0, min(1.0, self.integ_pitch + err_theta * self.dt))
         # a banked aircraft needs more lift for the same climb: 1/cos(phi) - 1 of extra pitch demand
-        turn = (1.0 / max(math.cos(st.phi), 0.3) - 1.0)
-        elevator = -(g.k_pitch * (err_theta + 0.5 * turn) - g.k_pitch_rate * st.q + g.k_pitch_int * self.integ_pitch)
-        rudder = g.k_beta * st.beta
-        self.s, self.cross, self.z_dem, self.phi_dem, self.theta_dem = s, cross, z_dem, phi_dem, theta_dem
-        clip = lambda u: max(-1.0, min(1.0, u))  # noqa: E731
-        return clip(aileron), clip(elevator), clip(rudder), throttle
+        turn = 1.0 / max(math.cos(phi), 0.3) - 1.0
+        elevator = -(g.k_pitch * (err_theta + 0.5 * turn) - g.k_pitch_rate * q + g.k_pitch_int * self.integ_pitch)
+        rudder = g.k_beta * beta
+        return max(-1.0, min(1.0, aileron)), max(-1.0, min(1.0, elevator)), max(-1.0, min(1.0, rudder))

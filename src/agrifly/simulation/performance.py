@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 
+from .autopilot import InnerLoops
 from .flight import FT, _jsbsim
 from .presets import Preset, models_root
 
@@ -56,7 +57,8 @@ def _fly(fdm, preset: Preset, seconds: float, *, throttle=None, v_hold=None, h_h
     g = preset.gains
     dt = 0.02
     steps = int(round(dt / fdm.get_delta_t()))
-    integ_v = integ_h = integ_theta = integ_phi = 0.0
+    integ_v = integ_h = 0.0
+    inner = InnerLoops(g, dt)
     history = []
     t = 0.0
     v_target = v_hold
@@ -82,16 +84,10 @@ def _fly(fdm, preset: Preset, seconds: float, *, throttle=None, v_hold=None, h_h
                 integ_h += (h_hold - h) * dt
                 theta_dem = math.radians(g.pitch_trim_deg) + 0.02 * (h_hold - h) - 0.05 * hdot + 0.002 * integ_h
         theta_dem = max(-0.5, min(0.5, theta_dem))
-        err = theta_dem - theta
-        integ_theta = max(-1.0, min(1.0, integ_theta + err * dt))
-        turn = 1.0 / max(math.cos(phi), 0.3) - 1.0
-        ele = -(g.k_pitch * (err + 0.5 * turn) - g.k_pitch_rate * q + g.k_pitch_int * integ_theta)
-        err_phi = math.radians(bank_deg) - phi
-        integ_phi = max(-0.5, min(0.5, integ_phi + err_phi * dt))
-        ail = g.k_roll * err_phi - g.k_roll_rate * p + g.k_roll_int * integ_phi
-        fdm["fcs/aileron-cmd-norm"] = max(-1.0, min(1.0, ail))
-        fdm["fcs/elevator-cmd-norm"] = max(-1.0, min(1.0, ele))
-        fdm["fcs/rudder-cmd-norm"] = max(-1.0, min(1.0, g.k_beta * fdm["aero/beta-rad"]))
+        ail, ele, rud = inner.step(math.radians(bank_deg), theta_dem, phi, theta, p, q, fdm["aero/beta-rad"])
+        fdm["fcs/aileron-cmd-norm"] = ail
+        fdm["fcs/elevator-cmd-norm"] = ele
+        fdm["fcs/rudder-cmd-norm"] = rud
         fdm["fcs/throttle-cmd-norm"] = thr
         for _ in range(steps):
             fdm.run()
@@ -148,15 +144,14 @@ def stall_speed(preset: Preset) -> float:
     steps = int(round(dt / fdm.get_delta_t()))
     fdm["fcs/throttle-cmd-norm"] = 0.0
     cl_max = 0.0
-    integ_phi = 0.0
+    inner = InnerLoops(g, dt)
     for k in range(int(40.0 / dt)):
         f = k * dt / 40.0
         fdm["fcs/elevator-cmd-norm"] = -f * (1.0 + g.elevator_trim)
-        err_phi = -fdm["attitude/phi-rad"]
-        integ_phi += err_phi * dt
-        fdm["fcs/aileron-cmd-norm"] = max(-1.0, min(1.0, g.k_roll * err_phi - g.k_roll_rate * fdm["velocities/p-rad_sec"]
-                                                  + g.k_roll_int * integ_phi))
-        fdm["fcs/rudder-cmd-norm"] = max(-1.0, min(1.0, g.k_beta * fdm["aero/beta-rad"]))
+        ail, _, rud = inner.step(0.0, 0.0, fdm["attitude/phi-rad"], 0.0, fdm["velocities/p-rad_sec"], 0.0,
+                                 fdm["aero/beta-rad"])  # wings level; the elevator is pulled by hand
+        fdm["fcs/aileron-cmd-norm"] = ail
+        fdm["fcs/rudder-cmd-norm"] = rud
         for _ in range(steps):
             fdm.run()
         if fdm["aero/alpha-rad"] > 0:  # JSBSim's C_L^2 (lift over qbar S, squared)
