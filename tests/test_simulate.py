@@ -183,3 +183,11 @@ def test_plan_with_a_preset_uses_its_limits_and_flies(tmp_path, capsys):
     a = get_preset("aerosonde").aircraft
     assert s["aircraft"]["airspeed_mps"] == a.airspeed_mps and s["aircraft"]["max_climb_deg"] == a.max_climb_deg
     assert code in (0, 3)
+
+
+def test_a_path_leaving_the_map_is_flown_and_reported():
+    from agrifly.maps import get_map
+
+    path = np.column_stack([np.linspace(100.0, 400.0, 61), np.full(61, 100.0), np.full(61, 150.0)])
+    sim = simulate(path, get_map("map1"), aircraft="aerosonde")
+    assert not sim.flown_ok and "left the map 100 m along the path" in sim.reason

@@ -149,10 +149,8 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
     if control_every < 1 or not dt > 0 or lead_in_s < 0:
         raise AgriflyInputError("dt must be > 0, control_every >= 1 and lead_in_s >= 0")
     track = Track(path)
-    if terrain is not None:
-        inside = terrain.bounds.contains(track.path[:, 0], track.path[:, 1])
-        if not np.all(inside):
-            raise AgriflyInputError(f"{int((~inside).sum())} path samples lie outside the terrain")
+    if terrain is not None and not terrain.bounds.contains(track.path[:, 0], track.path[:, 1]).any():
+        raise AgriflyInputError("the path lies entirely outside the terrain")
     frame = _frame(geo)
     t_limit = max_time_s if max_time_s is not None else lead_in_s + 2.0 * track.length / v_air + 60.0
 
@@ -313,7 +311,9 @@ def _score(cols, track, preset, v_air, clearance, xtrack_limit, reached, t_limit
             reasons.append(f"went down to {agl.min():.1f} m above ground (clearance {clearance:g} m) "
                            f"{cols['along_m'][i]:.0f} m along the path")
         if cols["outside"].any():
-            reasons.append("left the map")
+            i = int(np.argmax(cols["outside"]))
+            reasons.append(f"left the map {cols['along_m'][i]:.0f} m along the path (the ground beyond it is "
+                           "taken from the map's edge)")
     p95 = m["cross_track_m"]["p95"]
     if p95 > xtrack_limit:
         reasons.append(f"95th-percentile cross-track error {p95:.1f} m exceeds {xtrack_limit:g} m "
