@@ -259,7 +259,7 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
 
 
 def _ground(terrain, frame):
-    """``ground(x, y)`` -> terrain height above sea level (m), clamped to the map; None without terrain."""
+    """``ground(x, y)`` -> terrain height above sea level (m), clamped to the map; far below without terrain."""
     if terrain is None:
         return lambda x, y: frame.alt0 - 10000.0  # far below: no contact, no ground effect
     from ..terrain import height_clamped
@@ -326,19 +326,27 @@ def _score(cols, track, preset, v_air, clearance, xtrack_limit, reached, t_limit
     return m, not reasons, "; ".join(reasons)
 
 
-def flown_csv(sim: Simulation) -> str:
-    """``flown.csv``: time, x, y, z, agl, airspeed, bank, pitch, throttle (+ lat, lon)."""
-    c = sim.columns
-    names = ["time_s", "x", "y", "z", "agl", "airspeed_mps", "groundspeed_mps", "bank_deg", "pitch_deg", "throttle",
-             "cross_track_m", "height_error_m", "along_m", "lat", "lon"]
-    names = [n for n in names if n in c]
+def flown_csv(sims) -> str:
+    """``flown.csv`` of one flight or several sorties (then a leading ``sortie`` column, 1-based):
+    time, x, y, z, agl, airspeed, ground speed, bank, pitch, throttle, errors, along (+ lat, lon)."""
+    import io
+
+    sims = [sims] if isinstance(sims, Simulation) else list(sims)
+    names = [n for n in ("time_s", "x", "y", "z", "agl", "airspeed_mps", "groundspeed_mps", "bank_deg", "pitch_deg",
+                         "throttle", "cross_track_m", "height_error_m", "along_m", "lat", "lon")
+             if n in sims[0].columns]
     fmt = {"lat": "%.8f", "lon": "%.8f", "throttle": "%.4f"}
-    arr = np.column_stack([c[n] for n in names]) if c["x"].size else np.empty((0, len(names)))
-    lines = [",".join(names)]
-    formats = [fmt.get(n, "%.3f") for n in names]
-    for row in arr:
-        lines.append(",".join(f % v for f, v in zip(formats, row)))
-    return "\n".join(lines) + "\n"
+    cells = [np.char.mod(fmt.get(n, "%.3f"), np.concatenate([sim.columns[n] for sim in sims]))[:, None]
+             for n in names]
+    if len(sims) > 1:
+        names = ["sortie", *names]
+        cells.insert(0, np.concatenate([np.full(sim.columns["x"].size, i + 1) for i, sim in enumerate(sims)])
+                     .astype(str)[:, None])
+    buf = io.StringIO()
+    buf.write(",".join(names) + "\n")
+    for row in np.concatenate(cells, axis=1):
+        buf.write(",".join(row) + "\n")
+    return buf.getvalue()
 
 
 def flight_png(sims) -> bytes:
@@ -419,14 +427,7 @@ def write_mission_outputs(sims: list[Simulation], out_dir, *, figure: bool = Tru
     """``flown.csv`` (with a ``sortie`` column when there are several), ``simulation.json``, ``flight.png``."""
     from ..outputs import summary_json, write_files
 
-    if len(sims) == 1:
-        text = flown_csv(sims[0])
-    else:
-        parts = [flown_csv(s).splitlines() for s in sims]
-        lines = ["sortie," + parts[0][0]]
-        for i, p in enumerate(parts):
-            lines += [f"{i + 1},{row}" for row in p[1:]]
-        text = "\n".join(lines) + "\n"
+    text = flown_csv(sims)
     contents = {"flown.csv": text.encode(), "simulation.json": summary_json(mission_summary(sims)).encode()}
     if figure:
         contents["flight.png"] = flight_png(sims)
