@@ -59,6 +59,14 @@ def _why(summary, err) -> str:
     return (sim.get("reason") or "")[:160]
 
 
+def _cells(sim) -> tuple[str, str]:
+    """The table's cross-track (p95 / max) and lowest-height cells of a flight, "-" when there is none."""
+    xt = (f"{sim['cross_track_m']['p95']:.1f} / {sim['cross_track_m']['max']:.1f}"
+          if sim and sim["cross_track_m"]["p95"] is not None else "-")
+    agl = f"{sim['min_agl_m']:.1f}" if sim and sim.get("min_agl_m") is not None else "-"
+    return xt, agl
+
+
 def plan_missions(n: int) -> list[str]:
     from agrifly.dem import load_dem
     from agrifly.simulation import get_preset
@@ -97,9 +105,7 @@ def plan_missions(n: int) -> list[str]:
                 ok = bool(feasible and sim and sim["flown_ok"])
                 flyable += feasible
                 flown += ok
-                xt = (f"{sim['cross_track_m']['p95']:.1f} / {sim['cross_track_m']['max']:.1f}"
-                      if sim and sim["cross_track_m"]["p95"] is not None else "-")
-                agl = f"{sim['min_agl_m']:.1f}" if sim and sim.get("min_agl_m") is not None else "-"
+                xt, agl = _cells(sim)
                 bank = f"{sim['max_bank_deg']:.0f}" if sim and sim["max_bank_deg"] is not None else "-"
                 lines.append(f"| {name} | {k} | {length / 1000:.2f} | {'yes' if feasible else 'no'} | "
                              f"{'yes' if ok else 'no'} | {xt} | {agl} | {bank} | {wall:.1f} | "
@@ -133,9 +139,7 @@ def cover_missions() -> tuple[list[str], Path | None]:
             feasible = bool(s and s["feasibility"]["feasible"])
             sim = (s or {}).get("simulation")
             ok = bool(feasible and sim and sim["flown_ok"])
-            xt = (f"{sim['cross_track_m']['p95']:.1f} / {sim['cross_track_m']['max']:.1f}"
-                  if sim and sim["cross_track_m"]["p95"] is not None else "-")
-            agl = f"{sim['min_agl_m']:.1f}" if sim and sim.get("min_agl_m") is not None else "-"
+            xt, agl = _cells(sim)
             ft = f"{sim['flight_time_s']:.0f}" if sim else "-"
             lines.append(f"| {name} | {label} | {'yes' if feasible else 'no'} | {'yes' if ok else 'no'} | {ft} | {xt} | "
                          f"{agl} | {wall:.1f} | {'' if ok else _why(s, err)} |")
