@@ -264,26 +264,23 @@ class Autopilot:
         self.pitch_lo, self.pitch_hi = math.radians(gains.pitch_min_deg), math.radians(gains.pitch_max_deg)
         self.k_l1 = 4.0 * gains.l1_damping ** 2
         # energy-rate range of the throttle: full-throttle climb to idle sink (ArduPilot STEdot_max/min)
-        self.ste_rate_max = G * gains.climb_max_mps
-        self.ste_rate_min = -G * gains.sink_min_mps
+        self.ste_span = G * (gains.climb_max_mps + gains.sink_min_mps)
+        self.k_ste2thr = 1.0 / (gains.tecs_time_const_s * self.ste_span)
         self.integ_thr = 0.0
         self.integ_seb = 0.0
         self.inner = InnerLoops(gains, dt)
         self.integ_xtrack = 0.0
         self.v_prev = None
         self.vdot = 0.0
-        # what the last step saw, for the log
+        # where the last step found the aircraft, for the log
         self.s = 0.0
         self.cross = 0.0
         self.z_dem = 0.0
-        self.phi_dem = 0.0
-        self.theta_dem = 0.0
 
     def step(self, st: State) -> tuple[float, float, float, float]:
         """Commands ``(aileron, elevator, rudder, throttle)``: normalised, JSBSim's pilot signs."""
         g = self.g
-        vg = math.hypot(st.vn, st.ve)
-        vg_safe = max(vg, 1.0)
+        vg_safe = max(math.hypot(st.vn, st.ve), 1.0)
         # --- lateral: L1 ---
         l1 = g.l1_damping * g.l1_period_s * vg_safe / math.pi
         s, cross, px, py, heading = self.track.locate(st.x, st.y, reach=2.0 * l1 + 4.0 * vg_safe * self.dt + 5.0)
@@ -312,9 +309,8 @@ class Autopilot:
         self.vdot += a * ((v - self.v_prev) / self.dt - self.vdot)
         self.v_prev = v
         _, _, z_dem = self.track.point_at(s)
-        look = s + vg_safe * 1.0
-        _, _, z_ahead = self.track.point_at(look)
-        slope_rate = (z_ahead - z_dem) / 1.0 if look <= self.track.length else 0.0
+        look = s + vg_safe  # one second ahead: the path's climb rate as a feed-forward
+        slope_rate = self.track.point_at(look)[2] - z_dem if look <= self.track.length else 0.0
         T = g.tecs_time_const_s
         hdot = -st.vd
         hdot_dem = slope_rate + (z_dem - st.z) / T
@@ -327,9 +323,8 @@ class Autopilot:
         ste_err = spe_err + ske_err
         ste_rate_dem = G * hdot_dem + v * vdot_dem
         ste_rate = G * hdot + v * self.vdot
-        span = self.ste_rate_max - self.ste_rate_min
-        k_ste2thr = 1.0 / (T * span)
-        ff = g.throttle_trim + ste_rate_dem / span
+        k_ste2thr = self.k_ste2thr
+        ff = g.throttle_trim + ste_rate_dem / self.ste_span
         thr_unc = (ste_err + (ste_rate_dem - ste_rate) * g.tecs_thr_damp) * k_ste2thr + ff
         if 0.0 < thr_unc + self.integ_thr < 1.0:  # no wind-up against the stops
             self.integ_thr += ste_err * g.tecs_integ * self.dt * k_ste2thr
@@ -343,7 +338,7 @@ class Autopilot:
         if self.pitch_lo < theta_dem_raw < self.pitch_hi:
             self.integ_seb += seb_err * g.tecs_integ * self.dt
         theta_dem = max(self.pitch_lo, min(self.pitch_hi, theta_dem_raw))
-        self.s, self.cross, self.z_dem, self.phi_dem, self.theta_dem = s, cross, z_dem, phi_dem, theta_dem
+        self.s, self.cross, self.z_dem = s, cross, z_dem
         return (*self.inner.step(phi_dem, theta_dem, st.phi, st.theta, st.p, st.q, st.beta), throttle)
 
 

@@ -206,12 +206,12 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
         x = (n_lon.get_double_value() - lo0) * east_per_deg
         y = (n_lat.get_double_value() - la0) * north_per_deg
         z = n_h.get_double_value() * FT - alt0
+        crashed = False
         if k % 5 == 0:
             if pilot.s >= 0.0:
                 h_ground = ground(x, y)
                 n_terrain.set_double_value(h_ground / FT)
-                if z + alt0 < h_ground:
-                    break  # flew into the ground: nothing after it is flight
+                crashed = z + alt0 < h_ground  # the impact is logged, then the flight ends
             else:  # the lead-in is flown in free air: it may cross ground the plan never flies over
                 n_terrain.set_double_value((z + alt0 - 1000.0) / FT)
         st = State(x, y, z, n_vn.get_double_value() * FT, n_ve.get_double_value() * FT,
@@ -222,6 +222,8 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
         if pilot.s >= 0.0:
             rows.append((t, x, y, z, st.airspeed, math.hypot(st.vn, st.ve), st.phi, st.theta, thr,
                          pilot.cross, z - pilot.z_dem, pilot.s))
+        if crashed:
+            break
         if pilot.s >= track.length - 1e-6:
             reached = True
             break
