@@ -150,15 +150,14 @@ def cover_missions() -> tuple[list[str], Path | None]:
 
 def speed(big_run) -> list[str]:
     from agrifly.dem import load_dem
-    from agrifly.pathfile import read_path_csv, read_path_column
+    from agrifly.pathfile import read_path_csv
     from agrifly.simulation import simulate
 
     if big_run is None:
         return ["no 100 ha mission to time"]
     out, dem_path = big_run
     d = load_dem(dem_path)
-    path = read_path_csv(out / "path.csv")
-    sortie = read_path_column(out / "path.csv", "sortie")
+    path, sortie = read_path_csv(out / "path.csv", column="sortie")
     first = path if sortie is None else path[sortie == sortie[0]]
     simulate(first[:50], d.terrain, aircraft="aerosonde", geo=d.geo)  # warm-up: imports, model parsing
     began = time.perf_counter()

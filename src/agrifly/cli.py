@@ -847,14 +847,13 @@ def _cmd_simulate(args) -> int:
 
     from .drift import parse_wind
     from .outputs import summary_json
-    from .pathfile import read_path_csv, read_path_column
+    from .pathfile import read_path_csv
     from .simulation import mission_summary, simulate_sorties, write_mission_outputs
     from .simulation.presets import get_preset
 
     preset = get_preset(args.aircraft)
     wind = parse_wind(args.wind) if args.wind else None
-    path = read_path_csv(args.path_csv)
-    sortie = read_path_column(args.path_csv, "sortie")
+    path, sortie = read_path_csv(args.path_csv, column="sortie")
     terrain, geo, name = _terrain(args, _path_xy(path))
     gains = replace(preset.gains, l1_period_s=args.l1_period, l1_damping=args.l1_damping)
     sims = simulate_sorties(path, sortie, terrain, aircraft=preset, wind=wind, geo=geo, airspeed_mps=args.airspeed,

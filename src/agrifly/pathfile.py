@@ -15,12 +15,14 @@ MAX_PATH_FILE_BYTES = 64 * 1024 * 1024
 MAX_PATH_SAMPLES = 1_000_000
 
 
-def read_path_csv(filename) -> np.ndarray:
+def read_path_csv(filename, column: str | None = None):
     """The ``(M, 3)`` samples ``x, y, z`` (m) of a path CSV file.
 
     The header must name ``x``, ``y`` and ``z`` (any order, other columns ignored, e.g.
     ``agl``); every value must be a finite number; at least two samples.  Files over
-    64 MiB or a million rows are refused.
+    64 MiB or a million rows are refused.  With ``column`` (e.g. ``"sortie"``), returns
+    ``(samples, values)``: that optional integer column read in the same pass, ``None``
+    when the header does not name it.
     """
     name = os.fspath(filename)
     try:
@@ -58,7 +60,8 @@ def read_path_csv(filename) -> np.ndarray:
             f"(header: {','.join(header)[:80]!r})"
         )
     idx = [columns.index(c) for c in ("x", "y", "z")]
-    rows = []
+    extra = columns.index(column) if column is not None and column in columns else None
+    rows, extras = [], []
     try:
         for line_no, row in enumerate(reader, start=2):
             if not row or all(not cell.strip() for cell in row):
@@ -74,32 +77,18 @@ def read_path_csv(filename) -> np.ndarray:
             if not all(np.isfinite(values)):
                 raise AgriflyInputError(f"path file {name!r}, line {line_no}: NaN or infinite coordinate")
             rows.append(values)
+            if extra is not None:
+                try:
+                    extras.append(int(float(row[extra])))
+                except (ValueError, IndexError, OverflowError):
+                    raise AgriflyInputError(f"path file {name!r}, line {line_no}: expected a number in column "
+                                            f"{column}") from None
     except csv.Error as exc:
         raise AgriflyInputError(f"path file {name!r} is not valid CSV: {exc}") from None
     if len(rows) < 2:
         raise AgriflyInputError(f"path file {name!r} has {len(rows)} sample(s); a path needs at least 2")
-    return np.array(rows, dtype=float)
+    samples = np.array(rows, dtype=float)
+    if column is None:
+        return samples
+    return samples, (np.array(extras, dtype=int) if extra is not None else None)
 
-
-def read_path_column(filename, column: str) -> np.ndarray | None:
-    """An optional integer column (e.g. ``sortie``) of a path CSV that :func:`read_path_csv` accepted.
-
-    None when the header does not name it; one value per sample row otherwise.
-    """
-    name = os.fspath(filename)
-    with open(name, encoding="utf-8-sig", newline="") as fh:
-        reader = csv.reader(fh)
-        columns = [h.strip().lower() for h in next(reader)]
-        if column not in columns:
-            return None
-        i = columns.index(column)
-        values = []
-        for line_no, row in enumerate(reader, start=2):
-            if not row or all(not cell.strip() for cell in row):
-                continue
-            try:
-                values.append(int(float(row[i])))
-            except (ValueError, IndexError):
-                raise AgriflyInputError(f"path file {name!r}, line {line_no}: expected a number in column "
-                                        f"{column}, got {row[i] if i < len(row) else ''!r}") from None
-    return np.array(values, dtype=int)

@@ -47,9 +47,8 @@ def _start(preset: Preset, v: float, dt: float = 0.01):
     return fdm
 
 
-def _fly(fdm, preset: Preset, seconds: float, *, throttle=None, v_hold=None, h_hold=None, bank_deg=0.0,
-         v_ramp=0.0, stop=None):
-    """Fly with hold loops; return the averages of the last quarter and the whole history.
+def _fly(fdm, preset: Preset, seconds: float, *, throttle=None, v_hold=None, h_hold=None, bank_deg=0.0):
+    """Fly with hold loops; return the averages over the last quarter of the flight.
 
     ``throttle`` fixed (else a PI loop holds ``v_hold`` with the throttle and ``h_hold`` with
     the pitch); with a fixed throttle the pitch holds ``v_hold`` (when given) or ``h_hold``.
@@ -61,25 +60,22 @@ def _fly(fdm, preset: Preset, seconds: float, *, throttle=None, v_hold=None, h_h
     inner = InnerLoops(g, dt)
     history = []
     t = 0.0
-    v_target = v_hold
     while t < seconds:
         v = fdm["velocities/vt-fps"] * FT
         h = fdm["position/h-sl-ft"] * FT
         hdot = -fdm["velocities/v-down-fps"] * FT
         theta, q = fdm["attitude/theta-rad"], fdm["velocities/q-rad_sec"]
         phi, p = fdm["attitude/phi-rad"], fdm["velocities/p-rad_sec"]
-        if v_target is not None:
-            v_target += v_ramp * dt
         if throttle is None:
-            integ_v += (v_target - v) * dt
-            thr = min(1.0, max(0.0, g.throttle_trim + 0.1 * (v_target - v) + 0.02 * integ_v))
+            integ_v += (v_hold - v) * dt
+            thr = min(1.0, max(0.0, g.throttle_trim + 0.1 * (v_hold - v) + 0.02 * integ_v))
             integ_h += (h_hold - h) * dt
             theta_dem = math.radians(g.pitch_trim_deg) + 0.02 * (h_hold - h) - 0.05 * hdot + 0.002 * integ_h
         else:
             thr = throttle
             if v_hold is not None:
-                integ_v += (v_target - v) * dt
-                theta_dem = math.radians(g.pitch_trim_deg) - 0.03 * (v_target - v) - 0.01 * integ_v
+                integ_v += (v_hold - v) * dt
+                theta_dem = math.radians(g.pitch_trim_deg) - 0.03 * (v_hold - v) - 0.01 * integ_v
             else:
                 integ_h += (h_hold - h) * dt
                 theta_dem = math.radians(g.pitch_trim_deg) + 0.02 * (h_hold - h) - 0.05 * hdot + 0.002 * integ_h
@@ -95,19 +91,17 @@ def _fly(fdm, preset: Preset, seconds: float, *, throttle=None, v_hold=None, h_h
         row = (t, v, h, hdot, math.degrees(theta), thr, fdm["fcs/elevator-cmd-norm"] + fdm["fcs/pitch-trim-cmd-norm"],
                math.degrees(phi), fdm["aero/alpha-deg"])
         history.append(row)
-        if stop is not None and stop(row):
-            break
     tail = history[int(0.75 * len(history)):]
     avg = [sum(r[i] for r in tail) / len(tail) for i in range(len(tail[0]))]
     keys = ("t", "airspeed", "h", "hdot", "pitch_deg", "throttle", "elevator", "bank_deg", "alpha_deg")
-    return dict(zip(keys, avg)), history
+    return dict(zip(keys, avg))
 
 
 def trim(preset: Preset, v: float | None = None) -> dict:
     """Throttle, pitch (deg), alpha (deg) and elevator of level flight at ``v`` (default cruise)."""
     v = v or preset.aircraft.airspeed_mps
     fdm = _start(preset, v)
-    avg, _ = _fly(fdm, preset, 60.0, v_hold=v, h_hold=ALTITUDE_M)
+    avg = _fly(fdm, preset, 60.0, v_hold=v, h_hold=ALTITUDE_M)
     return {"airspeed_mps": round(avg["airspeed"], 2), "throttle": round(avg["throttle"], 3),
             "pitch_deg": round(avg["pitch_deg"], 2), "alpha_deg": round(avg["alpha_deg"], 2),
             "elevator": round(avg["elevator"], 3)}
@@ -117,7 +111,7 @@ def climb_rate(preset: Preset, throttle: float, v: float | None = None, bank_deg
     """Steady climb rate (m/s; negative: sink) at ``throttle`` holding airspeed ``v`` with the pitch."""
     v = v or preset.aircraft.airspeed_mps
     fdm = _start(preset, v)
-    avg, _ = _fly(fdm, preset, 40.0, throttle=throttle, v_hold=v, bank_deg=bank_deg)
+    avg = _fly(fdm, preset, 40.0, throttle=throttle, v_hold=v, bank_deg=bank_deg)
     return avg["hdot"]
 
 

@@ -19,7 +19,7 @@ them in :attr:`Preset.measured` and checked by the tests against a fresh measure
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from importlib import resources
 
 from ..aircraft import FixedWing
@@ -43,8 +43,6 @@ class Preset:
         Planning limits (airspeed, bank, climb, dive, clearance, spray band, swath).
     gains : Gains
         Autopilot parameters.
-    stall_mps : float
-        Level-flight stall speed measured in the model (m/s, true airspeed at 2,000 m).
     measured : dict
         The performance figures the limits rest on (see module docstring).
     """
@@ -55,8 +53,12 @@ class Preset:
     own_model: bool
     aircraft: FixedWing
     gains: Gains
-    stall_mps: float
-    measured: dict = field(default_factory=dict)
+    measured: dict
+
+    @property
+    def stall_mps(self) -> float:
+        """1-g stall speed measured in the model (m/s, true airspeed at 2,000 m)."""
+        return self.measured["stall_mps"]
 
 
 def models_root() -> str:
@@ -105,7 +107,7 @@ def _build(name: str, description: str, model: str, own_model: bool, measured: d
               climb_max_mps=measured["climb_full_throttle_mps"], sink_min_mps=measured["sink_idle_mps"],
               sink_max_mps=measured["airspeed_mps"] * math.sin(math.radians(limits["max_dive_deg"])) + 1.0,
               roll_limit_deg=roll_limit_deg, **gains)
-    return Preset(name, description, model, own_model, aircraft, g, measured["stall_mps"], measured)
+    return Preset(name, description, model, own_model, aircraft, g, measured)
 
 
 # measured by benchmarks/aircraft_performance.py (JSBSim 1.3.3, 2,000 m above sea level)
