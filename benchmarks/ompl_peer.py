@@ -244,7 +244,6 @@ def ompl_worker(job: dict) -> dict:
     from ompl import geometric as og
     from ompl import util as ou
 
-    from agrifly.cli.parse import join_signed_values
     from agrifly.cli.parser import build_parser
     from agrifly.cli.spec import plan_spec
     from agrifly.flight.feasibility import check_path
@@ -253,7 +252,7 @@ def ompl_worker(job: dict) -> dict:
 
     ou.setLogLevel(ou.LOG_ERROR)
     ou.RNG.setSeed(int(job["seed"]) + 1)  # OMPL takes 0 as "no seed given"
-    spec = plan_spec(build_parser().parse_args(join_signed_values(["plan", *job["argv"]])))
+    spec = plan_spec(build_parser().parse_args(["plan", *job["argv"]]))
     terrain, ac = spec.site.terrain, spec.flight_aircraft  # its clearance is the whole margin
     hazards = None if spec.safety.hazards.empty else spec.safety.hazards
     if hazards is not None and (hazards.zones or hazards.wires or hazards.masts):

@@ -3,7 +3,8 @@ import json
 
 import pytest
 
-from agrifly.cli import main
+from agrifly.cli import build_parser, main
+from agrifly.errors import AgriflyInputError
 from support import run_cli
 
 
@@ -114,6 +115,15 @@ def test_abbreviated_or_unknown_options_are_refused(typo, capsys):
     assert code == 2
     err = capsys.readouterr().err.strip()
     assert err.startswith(f"agrifly: error: unknown option {typo.split()[-1]}; did you mean --")  # the full ones
+
+
+def test_values_that_start_with_a_minus_are_values_of_every_option_that_takes_one():
+    args = build_parser().parse_args(["plan", "--start", "-5,0,10", "--end", "-.5,2,3", "--weights", "-1,1,1,1",
+                                      "--seed", "-3", "--wind", "-2,90", "--no-figure"])
+    assert (args.start, args.end, args.weights, args.seed, args.wind) == ((-5.0, 0.0, 10.0), (-0.5, 2.0, 3.0),
+                                                                          "-1,1,1,1", -3, "-2,90")
+    with pytest.raises(AgriflyInputError, match="unrecognized arguments: -5"):  # a flag takes no value
+        build_parser().parse_args(["plan", "--no-figure", "-5"])
 
 
 def test_listings():

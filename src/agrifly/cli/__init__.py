@@ -16,7 +16,6 @@ import warnings
 
 from ..errors import AgriflyInputError
 from .commands import COMMANDS, EXIT_INFEASIBLE
-from .parse import join_signed_values
 from .parser import build_parser
 
 EXIT_USAGE = 2
@@ -30,7 +29,7 @@ def _show_warning(message, category, filename, lineno, file=None, line=None):
 
 def main(argv=None) -> int:
     """Run one command; its exit status."""
-    argv = join_signed_values(list(sys.argv[1:] if argv is None else argv))
+    argv = list(sys.argv[1:] if argv is None else argv)
     debug = "--debug" in argv
     warnings.showwarning = _show_warning
     try:

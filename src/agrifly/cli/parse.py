@@ -8,11 +8,6 @@ import math
 from ..errors import AgriflyInputError
 from ..spray.drift import Wind
 
-#: options whose values may start with a minus sign (negative coordinates or weights)
-SIGNED_VALUE_OPTIONS = ("--start", "--end", "--weights", "--start-geo", "--end-geo", "--origin", "--window",
-                        "--dem-origin", "--polygon", "--home", "--home-geo", "--field", "--angle", "--wind")
-
-
 def _floats(text: str) -> tuple[float, ...]:
     """Comma-separated numbers, or ``()`` when any is not one."""
     try:
@@ -68,18 +63,3 @@ def wind(text: str | None) -> Wind | None:
     except ValueError:
         raise AgriflyInputError(f"--wind: expected SPEED,FROM_DEG (m/s, degrees from north), got {text!r}") from None
     return Wind(speed, direction % 360.0)
-
-
-def join_signed_values(argv: list[str]) -> list[str]:
-    """Turn ``--start -5,0,10`` into ``--start=-5,0,10`` so argparse takes it as a value."""
-    out, i = [], 0
-    while i < len(argv):
-        token = argv[i]
-        nxt = argv[i + 1] if i + 1 < len(argv) else ""
-        if token in SIGNED_VALUE_OPTIONS and len(nxt) > 1 and nxt[0] == "-" and (nxt[1].isdigit() or nxt[1] == "."):
-            out.append(f"{token}={nxt}")
-            i += 2
-        else:
-            out.append(token)
-            i += 1
-    return out

@@ -18,8 +18,8 @@ from .parse import triple
 
 
 class Parser(argparse.ArgumentParser):
-    """argparse that reports a usage mistake as one line and exit status 2, and takes
-    options only spelled out in full (no abbreviations: ``--win`` is not ``--window``)."""
+    """argparse that reports a usage mistake as one line and exit status 2, takes options only spelled
+    out in full (``--win`` is not ``--window``) and values that start with a minus (``--start -5,0,10``)."""
 
     def __init__(self, *args, **kwargs):
         kwargs.setdefault("allow_abbrev", False)
@@ -30,17 +30,23 @@ class Parser(argparse.ArgumentParser):
 
     def parse_args(self, args=None, namespace=None):
         """As argparse's, but an option the command lacks is refused first, by name, with the options it
-        abbreviates or the nearest one (argparse would report a required option missing instead)."""
-        args = list(args or [])
-        known = set(self._option_string_actions)
+        abbreviates or the nearest one (argparse would report a required option missing instead); and the
+        token after an option that takes a value is its value, even "-5,0,10" (argparse takes it for an option)."""
+        args, options = list(args or []), dict(self._option_string_actions)
         for sub in (a for a in self._actions if isinstance(a, argparse._SubParsersAction)):
             command = next((a for a in args if not a.startswith("-")), None)
-            known |= set(sub.choices[command]._option_string_actions) if command in sub.choices else set()
+            options.update(sub.choices[command]._option_string_actions if command in sub.choices else {})
         for flag in (t.split("=", 1)[0] for t in args if t.startswith("--") and len(t) > 2):
-            if flag not in known:
-                near = sorted(o for o in known if o.startswith(flag))[:4] or difflib.get_close_matches(flag, sorted(known), 1, 0.6)
+            if flag not in options:
+                near = sorted(o for o in options if o.startswith(flag))[:4] or difflib.get_close_matches(flag, sorted(options), 1, 0.6)
                 raise AgriflyInputError(f"unknown option {flag}" + (f"; did you mean {' or '.join(near)}?" if near else ""))
-        return super().parse_args(args, namespace)
+        joined = []
+        for token in args:
+            takes_value = joined and joined[-1] in options and options[joined[-1]].nargs is None
+            if takes_value and len(token) > 1 and token[0] == "-" and (token[1].isdigit() or token[1] == "."):
+                token = f"{joined.pop()}={token}"
+            joined.append(token)
+        return super().parse_args(joined, namespace)
 
 
 def _terrain(p) -> None:
@@ -231,8 +237,7 @@ def _simulate(sub) -> None:
                    help="the model to fly: " + ", ".join(aircraft_names()) + " (default aerosonde)")
     m.add_argument("--airspeed", type=float, default=None, metavar="M/S",
                    help="a path CSV's airspeed (default the aircraft's); a mission's is its own")
-    m.add_argument("--wind", default=None, metavar="SPEED,FROM_DEG",
-                   help="steady wind: speed (m/s) and the direction it blows from (degrees clockwise from north)")
+    _wind(m, limit=False)
     m.add_argument("--min-clearance", type=float, default=None, metavar="M",
                    help="the aircraft's clearance, the first part of the margin (default the aircraft's)")
     _safety(m)

@@ -83,13 +83,26 @@ def aircraft(args) -> FixedWing:
     return replace(base, **{k: v for k, v in given.items() if v is not None})
 
 
-def flight_plan(args) -> FlightPlanSettings:
-    """--autopilot, --launch, --finish, --altitude-frame, the pump's output and PWM, the waypoints."""
+def _pump(args) -> dict:
+    """The pump's output (--pump-servo, --pump-relay, --pump-actuator) and its PWM on and off."""
     on, off = parse.numbers(args.pump_pwm, 2, "--pump-pwm")
+    return {"pump_servo": args.pump_servo, "pump_relay": args.pump_relay,
+            "pump_actuator": getattr(args, "pump_actuator", None), "pump_pwm": (int(on), int(off))}
+
+
+def flight_plan(args) -> FlightPlanSettings:
+    """--autopilot, --launch, --finish, --altitude-frame, the pump, the waypoints."""
     return FlightPlanSettings(autopilot=args.autopilot, launch=args.launch, finish=args.finish,
                               altitude_frame=args.altitude_frame, waypoint_tolerance_m=args.waypoint_tolerance,
-                              acceptance_m=args.acceptance_radius, pump_servo=args.pump_servo,
-                              pump_relay=args.pump_relay, pump_actuator=args.pump_actuator, pump_pwm=(int(on), int(off)))
+                              acceptance_m=args.acceptance_radius, **_pump(args))
+
+
+def safety(args, site_, ac: FixedWing, band_warning: bool = True) -> Safety:
+    """The margin over the site: the aircraft's clearance, --dem-accuracy, --canopy, --obstacles."""
+    margin = ac.min_clearance_m if args.obstacle_margin is None else args.obstacle_margin
+    hazards = read_obstacles(args.obstacles, site_.geo, site_.terrain, margin, what="--obstacles") if args.obstacles else None
+    return Safety.for_site(site_.terrain, ac, site_.tags, dem_accuracy_m=args.dem_accuracy, canopy_m=args.canopy,
+                           hazards=hazards, obstacle_margin_m=args.obstacle_margin, band_warning=band_warning)
 
 
 def weather(args, limit: bool) -> Weather:
@@ -106,11 +119,7 @@ def _common(args, site_, ac: FixedWing, with_weather: bool = True) -> dict:
         raise AgriflyInputError("--simulate flies the mission files: include plan or waypoints in --export")
     if getattr(args, "simulate", False) and args.autopilot == "px4":
         raise AgriflyInputError("--simulate flies ArduPlane's mission logic; PX4 missions are not simulated")
-    margin = ac.min_clearance_m if args.obstacle_margin is None else args.obstacle_margin
-    hazards = read_obstacles(args.obstacles, site_.geo, site_.terrain, margin, what="--obstacles") if args.obstacles else None
-    safety = Safety.for_site(site_.terrain, ac, site_.tags, dem_accuracy_m=args.dem_accuracy, canopy_m=args.canopy,
-                             hazards=hazards, obstacle_margin_m=args.obstacle_margin)
-    return {"site": site_, "aircraft": ac, "safety": safety, "flight_plan": flight_plan(args),
+    return {"site": site_, "aircraft": ac, "safety": safety(args, site_, ac), "flight_plan": flight_plan(args),
             "weather": weather(args, limit=True) if with_weather else Weather()}
 
 
@@ -165,15 +174,10 @@ def flight_spec(args) -> FlightSpec:
     site_ = site(args, src, around)
     preset = get_aircraft(args.aircraft)
     ac = replace(preset.aircraft, **({"min_clearance_m": args.min_clearance} if args.min_clearance is not None else {}))
-    margin = ac.min_clearance_m if args.obstacle_margin is None else args.obstacle_margin
-    hazards = read_obstacles(args.obstacles, site_.geo, site_.terrain, margin, what="--obstacles") if args.obstacles else None
-    safety = Safety.for_site(site_.terrain, ac, site_.tags, dem_accuracy_m=args.dem_accuracy, canopy_m=args.canopy,
-                             hazards=hazards, obstacle_margin_m=args.obstacle_margin, band_warning=False)
-    on, off = parse.numbers(args.pump_pwm, 2, "--pump-pwm")
-    pump = FlightPlanSettings(pump_servo=args.pump_servo, pump_relay=args.pump_relay, pump_pwm=(int(on), int(off)))
     field = read_field(args.field, site_.geo, what="--field") if args.field else None
-    return FlightSpec(site_, preset, ac, safety, Weather(parse.wind(args.wind)), pump, IrrigationSettings(), field,
-                      args.params, args.airspeed, args.l1_period, args.l1_damping, args.xtrack_limit)
+    return FlightSpec(site_, preset, ac, safety(args, site_, ac, band_warning=False), weather(args, limit=False),
+                      FlightPlanSettings(**_pump(args)), IrrigationSettings(), field, args.params, args.airspeed,
+                      args.l1_period, args.l1_damping, args.xtrack_limit)
 
 
 def export_spec(args, path) -> MissionSpec:
