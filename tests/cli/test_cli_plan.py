@@ -126,6 +126,15 @@ def test_values_that_start_with_a_minus_are_values_of_every_option_that_takes_on
         build_parser().parse_args(["plan", "--no-figure", "-5"])
 
 
+@pytest.mark.parametrize("formats, files", [("geojson", {"path.geojson"}), ("kml,geojson", {"path.kml", "path.geojson"}),
+                                             ("waypoints", {"mission.waypoints", "mission.param"})])
+def test_each_export_format_alone_writes_just_its_files(tmp_path, formats, files):
+    out = tmp_path / "x"
+    assert main(["plan", "--pop", "6", "--iters", "2", "--no-figure", "--export", formats, "--out", str(out),
+                 "--allow-infeasible"]) == 0
+    assert {p.name for p in out.iterdir()} == {"path.csv", "summary.json"} | files
+
+
 def test_listings():
     code, out, _ = run_cli("algorithms")
     names = [line.split("\t")[0] for line in out.splitlines()]

@@ -30,6 +30,17 @@ def test_atomic_write_leaves_old_content_when_interrupted(tmp_path, monkeypatch)
     assert os.listdir(tmp_path) == ["f.txt"]  # no temporary file left
 
 
+@pytest.mark.parametrize("umask, mode", [(0o022, 0o644), (0o077, 0o600), (0o002, 0o664)])
+def test_outputs_get_the_mode_of_the_users_umask(tmp_path, umask, mode, result):
+    old = os.umask(umask)
+    try:
+        written = write_plan_outputs(result, tmp_path / "out", figure=False, exports=("geojson",))
+    finally:
+        os.umask(old)
+    assert written and {name: p.stat().st_mode & 0o777 for name, p in written.items()} == dict.fromkeys(written, mode)
+    assert os.umask(old) == old  # the umask itself is left as it was
+
+
 def fail_on_write(monkeypatch, n: int, error: OSError) -> None:
     """Make the n-th atomic write of a run's files fail with ``error``."""
     calls = []

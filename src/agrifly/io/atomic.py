@@ -15,11 +15,20 @@ from pathlib import Path
 from ..errors import AgriflyInputError
 
 
+def _umask() -> int:
+    """The process's umask (Python 3.11 has no ``os.getumask``: set and restore it)."""
+    mask = os.umask(0o022)
+    os.umask(mask)
+    return mask
+
+
 def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file and a rename."""
+    """Write ``data`` to ``path`` through a temporary file and a rename, with the mode a plain
+    ``open(path, "w")`` would give (0666 less the umask; :func:`tempfile.mkstemp` makes it 0600)."""
     path = Path(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
+        os.fchmod(fd, 0o666 & ~_umask())
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
             fh.flush()

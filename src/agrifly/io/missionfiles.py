@@ -145,13 +145,15 @@ def sortie_names(plan, ext: str) -> list[str]:
 
 def mission_files(plan, geo, terrain, formats) -> dict[str, bytes]:
     """The contents of the mission files asked for (``plan``, ``waypoints``), and ``mission.param``
-    for ArduPilot, by file name (nothing is written)."""
+    for ArduPilot, by file name (nothing is written); none when neither is asked for."""
     out = {}
+    if not {"plan", "waypoints"} & set(formats):
+        return out
     for fmt, ext, writer in (("plan", "plan", qgc_plan), ("waypoints", "waypoints", qgc_wpl)):
         if fmt in formats:
             for name, sortie in zip(sortie_names(plan, ext), plan.sorties):
                 out[name] = writer(sortie, plan, geo, terrain).encode()
-    if plan.params and ({"plan", "waypoints"} & set(formats)):
+    if plan.params:
         out["mission.param"] = param_file(plan).encode()
     return out
 
