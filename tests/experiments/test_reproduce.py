@@ -6,6 +6,7 @@ import pytest
 
 from agrifly.experiments import reproduce
 from agrifly.experiments.configs import RunConfig, code_fingerprint, execute
+from agrifly.experiments.report import Section
 from agrifly.experiments.stats import describe, friedman_ranks, mark, ranksum, verdict
 from agrifly.experiments.store import RunStore
 
@@ -30,6 +31,23 @@ def test_quick_end_to_end_writes_tables_figures_and_report(quick_dir):
     assert res["computed"] == 3 * (21 + 5 + 1)  # constraints shares its 'with' runs with table5's MDBO on map1
     header = (out / "table5.csv").read_text().splitlines()[0]
     assert header.startswith("map,algorithm,cost max,cost min,cost mean,cost std,feasible")
+
+
+def test_a_quick_reproduction_only_indicates_its_verdicts(quick_dir):
+    out, res = quick_dir
+    verdicts = [b for s in res["sections"] for b in s.blocks if b[0] == "verdict"]
+    assert verdicts and all(v[2].startswith("indicative (quick budget, 3 runs, not the paper's 30): ") for v in verdicts)
+    assert "REPRODUCED" not in (out / "report.md").read_text() and "REPRODUCED" not in (out / "report.html").read_text()
+
+
+def test_a_full_budget_verdict_decides():
+    full, small = Section("t", "T"), Section("t", "T", indicative="10 runs, not the paper's 30")
+    for s in (full, small):
+        s.verdict("a claim", "reproduced", "3 of 3")
+        s.verdict("another", "not reproduced", "0 of 3")
+    assert [b[2] for b in full.blocks] == ["reproduced", "not reproduced"]
+    assert [b[2] for b in small.blocks] == ["indicative (10 runs, not the paper's 30): holds",
+                                            "indicative (10 runs, not the paper's 30): does not hold"]
 
 
 def test_second_invocation_recomputes_nothing(quick_dir):

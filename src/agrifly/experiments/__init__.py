@@ -69,7 +69,8 @@ def reproduce(out="agrifly-reproduce", *, runs: int | None = None, only: str | N
     opts = dict(jobs=jobs, executor=executor, scheduler=scheduler, progress=progress)
     for name in names:
         t0 = time.perf_counter()
-        section = Section(name, TITLES[name])
+        section = Section(name, TITLES[name], indicative=", ".join(
+            (["quick budget"] if quick else []) + ([f"{runs} runs, not the paper's 30"] if runs < 30 else [])))
         n_done = 0
         if name == "terrain":
             section.figure(terrain_figure(out), "Fig. 1: map1, map2 and map3 (docs/maps.md lists every hill)")

@@ -18,6 +18,8 @@ class Section:
     seconds: float = 0.0
     runs_computed: int = 0
     runs_total: int = 0
+    #: why the verdicts only indicate (a quick budget, fewer runs than the paper's 30), or "" when they decide
+    indicative: str = ""
 
     def text(self, s: str) -> None:
         self.blocks.append(("p", s))
@@ -29,6 +31,11 @@ class Section:
         self.blocks.append(("img", filename, caption))
 
     def verdict(self, claim: str, outcome: str, numbers: str) -> None:
+        """A claim of the paper and whether it held (``reproduced``, ``not reproduced``, ``mixed``); under a
+        budget too small to decide, the outcome is only indicated and never reads "reproduced"."""
+        if self.indicative:
+            said = {"reproduced": "holds", "not reproduced": "does not hold"}.get(outcome, outcome)
+            outcome = f"indicative ({self.indicative}): {said}"
         self.blocks.append(("verdict", claim, outcome, numbers))
 
 
@@ -77,7 +84,7 @@ def to_html(sections: list[Section], title: str, intro: str, out_dir: Path) -> s
     css = ("body{font-family:sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;color:#222}"
            "table{border-collapse:collapse;margin:.6em 0;font-size:13px}td,th{border:1px solid #bbb;padding:3px 7px;"
            "text-align:right}th{background:#eee}td:first-child,th:first-child{text-align:left}"
-           "img{max-width:100%}.v{margin:.3em 0}.reproduced{color:#070}.not{color:#a00}.mixed{color:#a60}")
+           "img{max-width:100%}.v{margin:.3em 0}.reproduced{color:#070}.not{color:#a00}.mixed{color:#a60}.indicative{color:#555}")
     parts = [f"<!DOCTYPE html><html><head><meta charset='utf-8'><title>{html.escape(title)}</title>"
              f"<style>{css}</style></head><body><h1>{html.escape(title)}</h1><p>{html.escape(intro)}</p>"]
     for s in sections:
@@ -97,7 +104,7 @@ def to_html(sections: list[Section], title: str, intro: str, out_dir: Path) -> s
                 parts.append(f"<figure><img src='data:image/png;base64,{data}' alt='{html.escape(b[2])}'>"
                              f"<figcaption>{html.escape(b[2])}</figcaption></figure>")
             elif b[0] == "verdict":
-                cls = {"reproduced": "reproduced", "not reproduced": "not", "mixed": "mixed"}.get(b[2], "")
+                cls = {"reproduced": "reproduced", "not reproduced": "not", "mixed": "mixed"}.get(b[2], "indicative")
                 parts.append(f"<div class='v'><b class='{cls}'>{html.escape(b[2].upper())}</b> — "
                              f"{html.escape(b[1])}: {html.escape(b[3])}</div>")
     parts.append("</body></html>\n")
