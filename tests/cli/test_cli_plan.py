@@ -29,7 +29,9 @@ def test_plan_writes_its_files(tmp_path):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["algorithm"] == "dbo" and summary["seed"] == 0 and summary["pop"] == 20
     assert summary["formulation"] == "terrain-following" and summary["attempts"] >= 1
-    assert summary["iters"] == 10 and len(summary["convergence"]) == 10
+    assert summary["iters"] == 10 and summary["convergence_parts"]["iterations"] == 10
+    assert len(summary["convergence"]) == 10 + summary["convergence_parts"]["polish_polls"]
+    assert summary["convergence"][-1] == summary["cost"]
     assert set(summary["terms"]) == {"F1", "F2", "F3", "F4"}
     assert summary["length_m"] == pytest.approx(summary["terms"]["F1"])
     assert (out / "plan.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"

@@ -22,7 +22,16 @@ def test_plan_result_is_consistent():
         assert key in s
     for key in ("feasible", "min_clearance_m", "min_turn_radius_m", "r_min_m", "max_climb_deg", "max_dive_deg"):
         assert key in s["feasibility"]
-    assert len(s["convergence"]) == 10
+    assert len(s["convergence"]) == 10 and s["convergence_parts"] == {"iterations": 10, "polish_polls": 0}
+
+
+@pytest.mark.parametrize("terrain", ["map1", "map3"])
+def test_the_convergence_record_ends_at_the_reported_cost_polish_included(terrain):
+    s = plan(terrain, pop=20, iters=40, seed=1).summary()
+    parts, curve = s["convergence_parts"], s["convergence"]
+    assert parts["iterations"] == 40 and parts["polish_polls"] > 0 and len(curve) == 40 + parts["polish_polls"]
+    assert curve[-1] == s["cost"] and curve[39] > s["cost"]  # the polish improved on the last iteration's best
+    assert all(b <= a for a, b in zip(curve, curve[1:]))  # best so far: never rises
 
 
 @pytest.mark.parametrize("formulation", ["terrain-following", "paper"])

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Callable, Protocol, Sequence
 
 import numpy as np
@@ -65,6 +65,9 @@ class Result:
         How many runs were advanced together.
     stopped_early : bool
         True if a callback stopped the run before ``iters``.
+    polish_curve : ndarray, shape (polls,)
+        Best-so-far cost after each poll of a polish that followed the run (empty without one);
+        its last value, when there is one, is ``cost``.
     """
 
     algorithm: str
@@ -77,6 +80,7 @@ class Result:
     wall_time_s: float
     runs_in_batch: int = 1
     stopped_early: bool = False
+    polish_curve: np.ndarray = field(default_factory=lambda: np.empty(0))
 
 
 class Algorithm:

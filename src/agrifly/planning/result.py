@@ -138,7 +138,9 @@ class PlanResult:
             "length_m": self.length_m,
             "evaluations": self.result.evaluations,
             "wall_time_s": self.result.wall_time_s,
-            "convergence": [float(c) for c in self.result.curve],
+            # the optimiser's best-so-far cost per iteration, then the polish's per poll: ends at "cost"
+            "convergence": [float(c) for c in (*self.result.curve, *self.result.polish_curve)],
+            "convergence_parts": {"iterations": len(self.result.curve), "polish_polls": len(self.result.polish_curve)},
             "feasibility": {**self.feasibility.to_dict(), "why_not": self.why_not_flyable()},
             "aircraft": self.problem.aircraft.to_dict(),
             "encoding": {

@@ -123,7 +123,7 @@ def polish(problem: PathProblem, result: Result, evaluations: int, step: float =
     direct search", SIAM Review 45: from the best vector, evaluate the ``2 D`` points
     ``x +- d (upper - lower) e_i`` as one batch; move to the best of them if it improves,
     otherwise halve ``d`` (starting at ``step``), until ``evaluations`` are spent or
-    ``d < 1e-4``.  Every poll is one batched call of the objective, which is why this
+    ``d < 1e-4``.  The best-so-far cost after each poll is the result's ``polish_curve``.  Every poll is one batched call of the objective, which is why this
     hand-written loop is used rather than SciPy's Nelder-Mead (one point per call: the
     same quality on the preset maps at about 8 times the time).  Deterministic; the
     evaluations are counted in the result.  Under Deb's rules a flyable vector is never
@@ -134,7 +134,7 @@ def polish(problem: PathProblem, result: Result, evaluations: int, step: float =
     lower, upper = problem.lower, problem.upper
     span = upper - lower
     directions = np.vstack([np.eye(lower.size), -np.eye(lower.size)])
-    x, cost, d, used = np.asarray(result.x, dtype=float), float(result.cost), float(step), 0
+    x, cost, d, used, trail = np.asarray(result.x, dtype=float), float(result.cost), float(step), 0, []
     while used + len(directions) <= evaluations and d >= 1e-4:
         candidates = np.clip(x + d * directions * span, lower, upper)
         costs = problem.evaluate(candidates)
@@ -144,4 +144,5 @@ def polish(problem: PathProblem, result: Result, evaluations: int, step: float =
             x, cost = candidates[best], float(costs[best])
         else:
             d *= 0.5
-    return replace(result, x=x, cost=cost, evaluations=result.evaluations + used)
+        trail.append(cost)
+    return replace(result, x=x, cost=cost, evaluations=result.evaluations + used, polish_curve=np.array(trail))
