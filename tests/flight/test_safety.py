@@ -9,6 +9,7 @@ from agrifly import FixedWing, GridTerrain, check_path, plan
 from agrifly.errors import AgriflyInputError
 from agrifly.flight.hazards import Hazards, Mast, Wire, Zone
 from agrifly.flight.margin import CellMaxima, Margin, default_accuracy, is_coarse
+from agrifly.flight.safety import Safety
 from agrifly.io.geofiles import read_obstacles
 from agrifly.terrain.presets import get_map
 from support import blocked_map1_obstacles, obstacle_file
@@ -83,6 +84,26 @@ def test_coarse_cells_catch_a_ridge_the_bilinear_surface_cuts_off():
     assert not rep.feasible and not rep.hazards_ok
     assert any("coarse DEM cell" in p for p in rep.problems())
     assert check_path(_line((0, 150), (400, 150), 46.0), t, AC, hz).feasible
+
+
+def test_a_point_on_a_cell_edge_or_node_takes_the_highest_cell_it_touches():
+    z = np.zeros((5, 5))
+    z[1, 1] = 40.0  # the node at (100, 100): the highest of cell (1, 1) only, which has the node (200, 200) as a corner
+    t = GridTerrain(z, cell=100.0)
+    top = CellMaxima(t)
+    for d in (0.0, 1e-9, -1e-9, 1e-12 * 111e3):  # the node itself, and a rounding change either way
+        assert top.height(200.0 + d, 200.0 - d) == 40.0
+        assert top.height(200.0 + d, 150.0) == 40.0  # on the edge between cells (1, 1) and (2, 1)
+    assert top.height(200.01, 200.01) == 0.0 and top.height(250.0, 250.0) == 0.0 and top.height(150.0, 150.0) == 40.0
+    safety = Safety(hazards=Hazards(high_ground=top))
+    verdicts = []
+    for x in (200.0, 200.0 + 1e-9):  # 30 m above the ground, 10 m below the touching cell's 40 m node + 5 m
+        try:
+            safety.check_endpoint("end", (x, 200.0, 30.0), t, AC)
+            verdicts.append("accepted")
+        except AgriflyInputError as exc:
+            verdicts.append(str(exc))
+    assert verdicts[0] == verdicts[1] and "above the highest node of its DEM cell" in verdicts[0]
 
 
 def test_a_path_through_a_no_fly_zone_is_infeasible_and_around_it_feasible():

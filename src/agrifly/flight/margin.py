@@ -112,32 +112,45 @@ def default_accuracy(terrain, tags: dict | None = None) -> tuple[float, str]:
     raise AssertionError("unreachable")  # pragma: no cover
 
 
+#: How close to a DEM cell's edge (m) a point touches the cell beyond it (:class:`CellMaxima`): far above
+#: the rounding of coordinates (1e-12 degree is 1e-7 m), far below a cell.
+EDGE_REACH_M = 1e-3
+
+
 class CellMaxima:
-    """The highest node of the DEM cell holding each point: piecewise constant per cell.
+    """The highest node of the DEM cells each point touches: piecewise constant per cell.
 
     Parameters
     ----------
     terrain : GridTerrain
+    reach_m : float
+        A point this close to a cell edge (m) touches the cell beyond it too (default
+        :data:`EDGE_REACH_M`).
 
     Notes
     -----
-    ``height(x, y)`` is ``max`` of the four nodes of the cell that holds ``(x, y)``, so it
+    ``height(x, y)`` is the ``max`` of the four nodes of the cell that holds ``(x, y)``, so it
     is never below the bilinear surface there and catches a crest node the bilinear
-    surface cuts off between nodes.
+    surface cuts off between nodes.  A point on an edge or a node (within ``reach_m``) takes
+    the maximum over every cell it touches, so that a rounding change of its coordinates
+    (``36.635`` against ``36.635000000000005`` degrees) never flips a verdict.
     """
 
-    def __init__(self, terrain):
+    def __init__(self, terrain, reach_m: float | None = None):
         z = np.asarray(terrain.heights, dtype=float)
         self._z = np.maximum(np.maximum(z[:-1, :-1], z[:-1, 1:]), np.maximum(z[1:, :-1], z[1:, 1:]))
         self.origin, self.cells, self.bounds = terrain.origin, terrain.cells, terrain.bounds
+        self.reach_m = EDGE_REACH_M if reach_m is None else float(reach_m)
         self.name = f"{terrain.name} (cell maxima)"
 
     def height_unchecked(self, x, y) -> np.ndarray:
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         ny, nx = self._z.shape
-        i = np.clip(np.floor((x - self.origin[0]) / self.cells[0]).astype(np.intp), 0, nx - 1)
-        j = np.clip(np.floor((y - self.origin[1]) / self.cells[1]).astype(np.intp), 0, ny - 1)
-        return self._z[j, i]
+        r = self.reach_m
+        fx, fy = (x - self.origin[0]) / self.cells[0], (y - self.origin[1]) / self.cells[1]
+        i0, i1 = (np.clip(np.floor(fx + d / self.cells[0]).astype(np.intp), 0, nx - 1) for d in (-r, r))
+        j0, j1 = (np.clip(np.floor(fy + d / self.cells[1]).astype(np.intp), 0, ny - 1) for d in (-r, r))
+        return np.maximum(np.maximum(self._z[j0, i0], self._z[j0, i1]), np.maximum(self._z[j1, i0], self._z[j1, i1]))
 
     height = height_unchecked
 
