@@ -62,8 +62,8 @@ function agriflyNoWebgl() { gd.querySelectorAll('.no-webgl').forEach(function (d
   c.onclick = null; d.style.cursor = 'default'; d.style.fontSize = '16px';
   c.style.left = (s.l + x[0] * s.w) + 'px'; c.style.width = ((x[1] - x[0]) * s.w) + 'px';
   c.style.top = (s.t + (1 - y[1]) * s.h) + 'px'; c.style.height = ((y[1] - y[0]) * s.h) + 'px';
-  d.firstChild.textContent = %s; }); }
-agriflyNoWebgl(); gd.on('plotly_afterplot', agriflyNoWebgl);""" % json.dumps(NO_WEBGL_NOTE)
+  d.firstChild.textContent = __NOTE__; }); }
+agriflyNoWebgl(); gd.on('plotly_afterplot', agriflyNoWebgl);""".replace("__NOTE__", json.dumps(NO_WEBGL_NOTE))
 
 
 def _plotly():
@@ -127,6 +127,8 @@ class TopView:
             self.per_h, self.per_v = n * math.cos(math.radians(lat)) * math.pi / 180.0, m * math.pi / 180.0
         self.titles = (("longitude (deg)", "latitude (deg)") if geo is not None else
                        ("x east (m, local frame: no georeference)", "y north (m, local frame: no georeference)"))
+        self.hover = "lat %{y:.6f}, lon %{x:.6f}" if geo is not None else "x %{x:.1f} m, y %{y:.1f} m"
+        self.unit = "m AMSL" if geo is not None else "m"  # of elevations
 
     def __call__(self, x, y) -> tuple[np.ndarray, np.ndarray]:
         """Local metres -> the top view's (horizontal, vertical); NaN stays NaN (a break in a line)."""
@@ -263,9 +265,9 @@ def _top_ground(terrain, ground: Bounds, top: TopView, datum: float, coverage) -
     inside = b.contains(X, Y)
     Z = np.where(inside, terrain.height(np.clip(X, b.xmin, b.xmax), np.clip(Y, b.ymin, b.ymax)), np.nan)
     shade = hillshade(Z, (hs[1] - hs[0]) * top.per_h, (vs[1] - vs[0]) * top.per_v)
-    where = "%{x:.6f}, %{y:.6f}" if top.geo is not None else "x %{x:.0f} m, y %{y:.0f} m"
     out = [dict(type="heatmap", x=hs, y=vs, z=(Z + datum).round(1), coloraxis="coloraxis",
-                name="ground (top view)", hovertemplate=f"{where}<br>ground %{{z:.1f}} m<extra></extra>"),
+                name="ground (top view)",
+                hovertemplate=f"{top.hover}<br>ground %{{z:.1f}} {top.unit}<extra></extra>"),
            dict(type="heatmap", x=hs, y=vs, z=shade.round(2), showscale=False, opacity=0.45,
                 colorscale=[[0.0, "black"], [1.0, "white"]], zmin=0.0, zmax=1.0, name="hillshade",
                 hoverinfo="skip")]
@@ -290,9 +292,9 @@ def _flat(trace: dict, top: TopView, **style) -> dict:
     x[~np.isfinite(z)] = np.nan
     h, v = top(x, y)
     digits = 7 if top.geo is not None else 2  # about 1 cm
-    out = dict(type="scatter", x=h.round(digits), y=v.round(digits), mode=trace["mode"], name=trace["name"], legendgroup=trace["name"],
-               showlegend=False, visible=trace.get("visible", True), opacity=trace.get("opacity", 1.0),
-               hoverinfo="skip")
+    out = dict(type="scatter", x=h.round(digits), y=v.round(digits), mode=trace["mode"], name=trace["name"],
+               legendgroup=trace["name"], showlegend=False, visible=trace.get("visible", True),
+               opacity=trace.get("opacity", 1.0), hoverinfo="skip")
     if "line" in trace:
         out["line"] = {k: trace["line"][k] for k in ("color", "dash") if k in trace["line"]}
         out["line"]["width"] = max(1.5, 0.5 * trace["line"].get("width", 2))
@@ -318,10 +320,9 @@ def _top_traces(traces: list, top: TopView, path, amsl, agl) -> list:
             continue
         name = t["name"]
         if name == "path (colour: m AGL)":
-            where = "%{x:.6f}, %{y:.6f}" if top.geo is not None else "x %{x:.0f} m, y %{y:.0f} m"
             out.append(_flat(t, top, line=dict(width=1.5, color="#111111"), text=None,
                              customdata=np.column_stack([amsl, agl]).round(1),
-                             hovertemplate=f"{where}<br>%{{customdata[0]:.1f}} m AMSL, "
+                             hovertemplate=f"{top.hover}<br>%{{customdata[0]:.1f}} m AMSL, "
                                            f"%{{customdata[1]:.1f}} m AGL<extra></extra>"))
         elif name == "mast":
             out.append(_flat(t, top, mode="markers", marker=dict(symbol="x", size=10, color="#444444")))
@@ -376,8 +377,9 @@ def mission_figure(path: np.ndarray, agl: np.ndarray, terrain, summary: dict, *,
     view, ground = mission_frame(terrain, path, outlines)
     X, Y, Z = terrain_grid(terrain, SURFACE_CELLS, ground)
     datum = float(geo.alt0) if geo is not None and hasattr(geo, "alt0") else 0.0
-    traces = [dict(type="surface", x=X[0], y=Y[:, 0], z=Z, surfacecolor=Z + datum, coloraxis="coloraxis",
-                   opacity=0.9, name="terrain", hoverinfo="skip", showlegend=True)]
+    # coloured by elevation above sea level, on the top view's colour bar; rounded: display only, a lighter page
+    traces = [dict(type="surface", x=X[0], y=Y[:, 0], z=Z.round(2), surfacecolor=(Z + datum).round(1),
+                   coloraxis="coloraxis", opacity=0.9, name="terrain", hoverinfo="skip", showlegend=True)]
     if coverage is not None:
         grid, counts = coverage
         shown, k = decimate_max(np.asarray(counts, dtype=float), SURFACE_CELLS)
@@ -385,7 +387,7 @@ def mission_figure(path: np.ndarray, agl: np.ndarray, terrain, summary: dict, *,
         cy = grid.bounds.ymin + (np.arange(shown.shape[0]) + 0.5) * k * grid.cell_m
         b = terrain.bounds
         CX, CY = np.meshgrid(np.clip(cx, b.xmin, b.xmax), np.clip(cy, b.ymin, b.ymax))
-        lift = terrain.height(CX, CY) + 0.5
+        lift = (terrain.height(CX, CY) + 0.5).round(2)
         traces.append(dict(type="surface", x=cx, y=cy, z=np.where(shown > 0, lift, np.nan), surfacecolor=shown,
                            coloraxis="coloraxis3", name="coverage layer", legendgroup="coverage layer",
                            showlegend=True, visible=True, hovertemplate="count %{surfacecolor:.0f}<extra></extra>"))
@@ -434,27 +436,30 @@ def mission_figure(path: np.ndarray, agl: np.ndarray, terrain, summary: dict, *,
         t.setdefault("legendgroup", t["name"])
     top = TopView(geo, ((view.xmin + view.xmax) / 2, (view.ymin + view.ymax) / 2))
     traces += _top_ground(terrain, ground, top, datum, coverage) + _top_traces(traces, top, path, amsl, agl)
-    layout = _layout(_title(summary), traces, view, ground, top, datum, _aspect(ground, Z, path), geo is not None)
+    layout = _layout(_title(summary), traces, view, top, datum, _aspect(view, Z, path), geo is not None)
     return {"data": traces, "layout": layout}
 
 
 def _title(summary: dict) -> str:
+    """The page's title: what was flown, and on a second line whether it is flyable (and why not)."""
     f = summary.get("feasibility", {})
     status = "flyable" if f.get("feasible") else "NOT flyable: " + str(f.get("why_not", ""))
+    if len(status) > 170:
+        status = status[:169] + "\u2026"
     if summary.get("command") == "cover":
         ev = summary.get("evaluation", {})
         title = (f"cover on {summary.get('map', '')}: {summary.get('lanes', {}).get('count', 0)} lanes, "
                  f"coverage {ev.get('coverage_rate', 0):.3f}, CV {ev.get('deposition', {}).get('cv', 0):.2f}, "
-                 f"{ev.get('flight_time_s', 0):.0f} s - {status}")
+                 f"{ev.get('flight_time_s', 0):.0f} s")
     else:
         title = (f"{summary.get('map', '')} - {summary.get('algorithm', '')}, seed {summary.get('seed', '')}: "
-                 f"{summary.get('length_m', 0):.0f} m, objective {summary.get('objective', 0):.1f} - {status}")
-    return title[:160]
+                 f"{summary.get('length_m', 0):.0f} m, objective {summary.get('objective', 0):.1f}")
+    return f"{title[:160]}<br>{status}"
 
 
 def _toggle(label: str, indices: list, shown: bool, x: float) -> dict:
     """A pair of buttons that show (``visible`` true) or hide (legend entry kept) ``indices``."""
-    return dict(type="buttons", direction="right", x=x, y=1.085, xanchor="left", yanchor="bottom", showactive=True,
+    return dict(type="buttons", direction="right", x=x, y=1.045, xanchor="left", yanchor="bottom", showactive=True,
                 active=0 if shown else 1, pad=dict(r=2, t=0, b=0, l=0), font=dict(size=11),
                 buttons=[dict(label=f"{label} on", method="restyle", args=[{"visible": True}, indices]),
                          dict(label="off", method="restyle", args=[{"visible": "legendonly"}, indices])])
@@ -466,7 +471,7 @@ def _colour_axis(colorscale, title: str, y: float, **extra) -> dict:
                               len=0.3, thickness=14))
 
 
-def _layout(title, traces, view, ground, top, datum, aspect, georeferenced: bool) -> dict:
+def _layout(title, traces, view, top, datum, aspect, georeferenced: bool) -> dict:
     """The page's layout: the 3D scene and the top view side by side, both framed on ``view``."""
     named = [t["name"] for t in traces]
     menus = []
@@ -477,34 +482,37 @@ def _layout(title, traces, view, ground, top, datum, aspect, georeferenced: bool
     h0, h1, v0, v1 = top.box(view)
     cmax = max([2.0] + [float(np.nanmax(t["surfacecolor"])) for t in traces if t["name"] == "coverage layer"
                         and t["type"] == "surface"])
-    unit = "m AMSL" if georeferenced else "m"
-    zaxis = f"z (m above the datum, {datum:g} m AMSL)" if datum else "z (m)"
+    zaxis = f"z (m; 0 = {datum:g} m AMSL)" if datum else "z (m)"
     heading = dict(xref="paper", yref="paper", y=1.0, yanchor="bottom", showarrow=False, font=dict(size=12))
+    axis = dict(showgrid=False, zeroline=False, ticks="outside", constrain="domain",
+                **(dict(tickformat=".4f") if georeferenced else {}))
     return dict(
-        title=dict(text=title, font=dict(size=13), y=0.985), updatemenus=menus,
+        title=dict(text=title, font=dict(size=13), x=0.02, xanchor="left", y=0.975, yanchor="top"),
+        updatemenus=menus,
         annotations=[dict(heading, x=sum(SCENE_X) / 2, text="3D view (drag to turn, scroll to zoom)"),
                      dict(heading, x=sum(TOP_X) / 2, text="top view (hillshaded ground; drag to zoom)")],
         scene=dict(domain=dict(x=list(SCENE_X), y=[0.0, 1.0]), aspectmode="manual", aspectratio=aspect,
-                   xaxis=dict(title=dict(text="x east (m)"), range=[view.xmin, view.xmax]),
-                   yaxis=dict(title=dict(text="y north (m)"), range=[view.ymin, view.ymax]),
-                   zaxis=dict(title=dict(text=zaxis))),
-        xaxis=dict(domain=list(TOP_X), range=[h0, h1], title=dict(text=top.titles[0]), showgrid=False,
-                   zeroline=False, tickformat=".4f" if georeferenced else None, ticks="outside", constrain="domain"),
-        yaxis=dict(domain=[0.0, 1.0], range=[v0, v1], title=dict(text=top.titles[1]), showgrid=False,
-                   zeroline=False, tickformat=".4f" if georeferenced else None, ticks="outside",
-                   constrain="domain", scaleanchor="x", scaleratio=top.per_v / top.per_h),  # a metre as long north as east
-        coloraxis=_colour_axis(TERRAIN_COLOURS, f"ground elevation ({unit})", 0.83),
+                   # ".0f": a projected CRS's 2,760,750 m, not plotly's "2.76075M"
+                   xaxis=dict(title=dict(text="x east (m)"), range=[view.xmin, view.xmax], tickformat=".0f"),
+                   yaxis=dict(title=dict(text="y north (m)"), range=[view.ymin, view.ymax], tickformat=".0f"),
+                   zaxis=dict(title=dict(text=zaxis), nticks=5)),
+        xaxis=dict(axis, domain=list(TOP_X), range=[h0, h1], title=dict(text=top.titles[0])),
+        # a metre as long on the screen north as east
+        yaxis=dict(axis, domain=[0.0, 1.0], range=[v0, v1], title=dict(text=top.titles[1]), scaleanchor="x",
+                   scaleratio=top.per_v / top.per_h),
+        coloraxis=_colour_axis(TERRAIN_COLOURS, f"ground elevation ({top.unit})", 0.83),
         coloraxis2=_colour_axis("Plasma", "path height above ground (m)", 0.5),
         coloraxis3=_colour_axis("Viridis", "spray count (passes)", 0.17, cmin=0.0, cmax=cmax),
         legend=dict(orientation="h", x=0.0, y=-0.07, yanchor="top", font=dict(size=11)),
-        margin=dict(l=10, r=10, t=95, b=10), height=800, plot_bgcolor="white")
+        margin=dict(l=10, r=10, t=120, b=10), height=820, plot_bgcolor="white")
 
 
-def _aspect(b, Z, path) -> dict:
+def _aspect(b: Bounds, Z, path) -> dict:
+    """The 3D scene's proportions: ``b``'s, its height at least a quarter of its larger side."""
     width, depth = b.xmax - b.xmin, b.ymax - b.ymin
     height = max(float(np.nanmax(path[:, 2])), float(np.max(Z))) - float(np.min(Z))
     side = max(width, depth)
-    return dict(x=width / side, y=depth / side, z=max(0.15, min(1.0, 2.0 * height / side)))
+    return dict(x=width / side, y=depth / side, z=max(0.25, min(1.0, 2.0 * height / side)))
 
 
 def mission_html(fig: dict) -> str:
