@@ -54,6 +54,8 @@ DEFAULT_SAMPLES = 100
 DEFAULT_SPRAY_AGL_M = 15.0
 #: The CV of overlapped passes that defines the effective swath (the lane spacing).
 DEFAULT_CV_LIMIT = 0.25
+#: Share of a field the deposit must cover for a cover mission to be done (its coverage rate).
+DEFAULT_MIN_COVERAGE = 0.95
 
 
 @dataclass(frozen=True)
@@ -246,6 +248,10 @@ class CoverSettings:
         Tank volume (L): the mission is split into sorties; None: one sortie.
     cv_limit : float
         CV of overlapped passes that defines the effective swath, in (0, 1).
+    min_coverage : float
+        Share of the field the deposit must cover (the coverage rate, Eq. 7) for the job to be
+        done, in [0, 1] (default :data:`DEFAULT_MIN_COVERAGE`): a flyable mission that sprays
+        less is reported incomplete.
 
     The boom flow and the deposit profile are the evaluation's (:class:`IrrigationSettings`).
     """
@@ -256,6 +262,7 @@ class CoverSettings:
     angle_deg: float | None = None
     tank_l: float | None = None
     cv_limit: float = DEFAULT_CV_LIMIT
+    min_coverage: float = DEFAULT_MIN_COVERAGE
 
     def __post_init__(self):
         if not isinstance(self.field, Field):
@@ -269,6 +276,8 @@ class CoverSettings:
             raise AgriflyInputError("the lane angle must be a finite number of degrees or auto")
         if not 0 < float(require_finite("CV limit", self.cv_limit)) < 1:
             raise AgriflyInputError(f"the CV limit must lie in (0, 1), got {self.cv_limit:g}")
+        if not 0 <= float(require_finite("minimum coverage", self.min_coverage)) <= 1:
+            raise AgriflyInputError(f"the minimum coverage must lie in [0, 1], got {self.min_coverage:g}")
 
 
 AUTOPILOTS = ("ardupilot", "px4")

@@ -17,7 +17,9 @@ MAP_FIELD = "115,55;160,55;160,85;115,85"
 @pytest.fixture(scope="module")
 def map_run(tmp_path_factory):
     out = tmp_path_factory.mktemp("cover") / "run"
-    code, stdout, stderr = run_cli("cover", "--map", "map1", "--field", MAP_FIELD, *SMALL, "--out", str(out))
+    # a hill flank: the climb and dive limits keep part of it out of the band (incomplete, accepted here)
+    code, stdout, stderr = run_cli("cover", "--map", "map1", "--field", MAP_FIELD, *SMALL, "--out", str(out),
+                                   "--allow-incomplete")
     return code, stdout, stderr, out
 
 
@@ -100,6 +102,49 @@ def test_an_unflyable_mission_exits_3_and_says_why(tmp_path):
     assert "not flyable" in stderr and len(stderr.strip().splitlines()) == 1
 
 
+def _hills(x, y):
+    return 300 + 120 * np.sin(x / 700.0) * np.cos(y / 900.0) + 25 * np.sin(x / 160 + y / 210)
+
+
+def _dem(tmp_path, cell: float) -> list[str]:
+    """The same hills sampled every ``cell`` metres, from (920, 920) to (2300, 2300): the DEM flags."""
+    x = np.arange(920.0, 2300.0 + 1e-9, cell)
+    p = tmp_path / f"hills-{cell:g}.npy"
+    np.save(p, _hills(*np.meshgrid(x, x)).astype("float32"))
+    return ["--dem", str(p), "--dem-cell", f"{cell:g}", "--dem-origin", "920,920"]
+
+
+HILL_FIELD = ["--field", "1500,1500;1700,1500;1700,1700;1500,1700", "--home", "1480,1480,330", "--spray-agl", "25",
+              "--no-figure", "--export", "none"]
+
+
+def test_a_flyable_mission_that_sprays_little_of_its_field_is_incomplete_exit_3(tmp_path):
+    # 92 m cells: the margin is kept over each cell's highest node, which lifts the lanes above the band
+    dem, out = _dem(tmp_path, 92.0), tmp_path / "coarse"
+    code, stdout, stderr = run_cli("cover", *dem, *HILL_FIELD, "--out", str(out), timeout=300)
+    assert code == 3 and len([e for e in stderr.splitlines() if not e.startswith("agrifly: warning:")]) == 1
+    job = json.loads((out / "summary.json").read_text())["job"]
+    assert job["complete"] is False and job["coverage_rate"] < 0.5 and job["min_coverage"] == 0.95
+    assert f"covers {100 * job['coverage_rate']:.1f} % of the field, below the 95 % asked for" in stderr
+    for part in ("the DEM's 92 m cells", "21 m safety margin (5 m clearance + 16 m DEM accuracy", "a finer DEM",
+                 "above the 8-30 m band", "--allow-incomplete"):
+        assert part in stderr, part
+    assert "FEASIBLE; INCOMPLETE: " in stdout and "not sprayed: " in stdout
+    code, stdout, stderr = run_cli("cover", *dem, *HILL_FIELD, "--out", str(out), "--allow-incomplete", timeout=300)
+    assert code == 0 and "INCOMPLETE" in stdout and "the job is not done" not in stderr
+    code, stdout, stderr = run_cli("cover", *dem, *HILL_FIELD, "--out", str(out), "--min-coverage", "0.1", timeout=300)
+    assert code == 0 and "FEASIBLE; COMPLETE" in stdout and "the job is not done" not in stderr  # asked for less
+
+
+def test_the_same_field_on_a_10_m_dem_is_sprayed_whole(tmp_path):
+    out = tmp_path / "fine"
+    code, stdout, stderr = run_cli("cover", *_dem(tmp_path, 10.0), *HILL_FIELD, "--out", str(out), timeout=300)
+    assert code == 0, stderr
+    job = json.loads((out / "summary.json").read_text())["job"]
+    assert job["complete"] is True and job["coverage_rate"] >= 0.98 and job["why_not"] == ""
+    assert "FEASIBLE; COMPLETE: the deposit covers" in stdout
+
+
 def _geo_field(tmp_path, rings):
     from agrifly.terrain.geo import DEFAULT_ORIGIN, GeoReference
 
@@ -125,6 +170,7 @@ def _geo_field(tmp_path, rings):
     (MAP_FIELD, ["--lane-spacing", "-3"], "lane spacing must be"),
     (MAP_FIELD, ["--spray-agl", "40"], "outside the spraying band"),
     (MAP_FIELD, ["--lane", "20"], "unknown option --lane; did you mean --lane-spacing?"),
+    (MAP_FIELD, ["--min-coverage", "1.5"], "the minimum coverage must lie in [0, 1], got 1.5"),
 ])
 def test_bad_input_is_one_line_and_writes_nothing(tmp_path, field, extra, message):
     out = tmp_path / "never"
@@ -151,7 +197,7 @@ def test_geojson_field_with_a_hole(tmp_path):
                                   [(130, 65), (140, 65), (140, 75), (130, 75), (130, 65)]])
     out = tmp_path / "run"
     code, stdout, stderr = run_cli("cover", "--map", "map1", "--field", field, *SMALL, "--out", str(out),
-                                   "--no-figure", "--json", "--allow-infeasible")
+                                   "--no-figure", "--json", "--allow-infeasible", "--allow-incomplete")
     assert code == 0, stderr
     summary = json.loads(stdout)
     assert summary["field"]["holes"] == 1

@@ -53,7 +53,7 @@ def test_cover_takes_obstacles_from_the_command_line(tmp_path):
     code, stdout, stderr = run_cli("cover", "--map", "map1", "--field", "115,55;160,55;160,85;115,85", "--airspeed",
                                    "10", "--max-bank", "40", "--swath", "10", "--spray-band", "5,15", "--min-clearance",
                                    "3", "--spray-agl", "8", "--obstacles", str(p), "--out", str(out), "--no-figure",
-                                   "--export", "none", "--allow-infeasible")
+                                   "--export", "none", "--allow-infeasible", "--allow-incomplete")
     assert code == 0, stderr
     s = json.loads((out / "summary.json").read_text())
     tree = next(e for e in s["feasibility"]["hazards"] if e["name"] == "tree")

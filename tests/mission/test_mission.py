@@ -8,6 +8,7 @@ import pytest
 
 from agrifly import FixedWing
 from agrifly.errors import AgriflyInputError
+from agrifly.flight.hazards import Hazards, Wire
 from agrifly.io.geofiles import read_field
 from agrifly.mission import cover, cover_spec, dubins
 from agrifly.mission.lanes import Leg, effective_swath, lane_count, layout, order_lanes, overlapped_cv, racetrack
@@ -260,8 +261,26 @@ def test_steep_ground_is_reported_not_sprayed():
                       min_clearance_m=3.0)
     r = cover("map1", "70,15;130,15;130,45;70,45", aircraft=small, spray_agl_m=8.0)
     assert r.unsprayed and r.evaluation["unsprayed_lane_m"] > 0
-    assert all("limits" in u["why"] for u in r.unsprayed)
-    assert r.evaluation["coverage_rate"] < 0.99
+    for u in r.unsprayed:  # the profile held them, not the floor: no margin or obstacle is blamed
+        assert u["cause"] == "climb/dive limits" and u["floor_agl_m"] < small.spray_agl_max_m
+        assert u["why"].endswith("above the 5-15 m band") and "15 deg" in u["why"]
+    assert r.evaluation["coverage_rate"] < 0.99 and not r.complete
+    assert r.why_incomplete().startswith(f"the deposit covers {100 * r.evaluation['coverage_rate']:.1f} % of the field")
+
+
+def test_a_wire_over_the_field_is_named_as_what_holds_its_lanes_above_the_band():
+    ground = hillside()
+    z = lambda x, y: float(ground.height(x, y))  # noqa: E731
+    wire = Wire("power line", np.array([[300.0, 500.0], [700.0, 500.0]]), 28.0,  # across the north-south lanes
+                np.array([z(300, 500) + 28.0, z(700, 500) + 28.0]))
+    r = cover(ground, SQUARE, home=(100.0, 100.0, z(100, 100) + 10.0), hazards=Hazards(wires=(wire,), margin_m=5.0),
+              angle_deg=0.0)
+    assert r.feasibility.feasible, r.why_not_flyable()
+    held = [u for u in r.unsprayed if u["cause"] == "obstacles"]
+    # every lane is held up where it passes under the wire (and before it, by the climb and dive limits)
+    assert len(held) >= 10 and all(min(u["from_xy"][1], u["to_xy"][1]) < 495 < 505 < max(u["from_xy"][1], u["to_xy"][1])
+                                   for u in held)
+    assert all(u["floor_agl_m"] > 30.0 and "a wire or mast" in u["why"] for u in held)
 
 
 # --------------------------------------------------------------------------- fields and refusals

@@ -62,6 +62,10 @@ def _report(args, result, describe, what: str, flight: dict | None, plan=None) -
     if why and not args.allow_infeasible:
         print("agrifly: " + "; ".join(why) + " (--allow-infeasible accepts it)", file=sys.stderr)
         return EXIT_INFEASIBLE
+    incomplete = getattr(result, "why_incomplete", lambda: "")()
+    if incomplete and not args.allow_incomplete:
+        print(f"agrifly: the job is not done: {incomplete} (--allow-incomplete accepts it)", file=sys.stderr)
+        return EXIT_INFEASIBLE
     if flight is not None and not flight["flown_ok"]:
         print(f"agrifly: not flown within tolerance in JSBSim: {flight['reason']}", file=sys.stderr)
         return EXIT_INFEASIBLE

@@ -9,8 +9,8 @@ from ..errors import AgriflyInputError
 from ..flight.presets import aircraft_names
 from ..optimizers import algorithm_names
 from ..spec import (ALTITUDE_FRAMES, AUTOPILOTS, DEFAULT_ALGORITHM, DEFAULT_CV_LIMIT, DEFAULT_GIVE_UP, DEFAULT_ITERS,
-                    DEFAULT_PATIENCE, DEFAULT_POLISH, DEFAULT_POP, DEFAULT_RESTARTS, DEFAULT_SPRAY_AGL_M, DEFAULT_WEIGHTS,
-                    FINISHES, FORMULATIONS, HELICES, LAUNCHES)
+                    DEFAULT_MIN_COVERAGE, DEFAULT_PATIENCE, DEFAULT_POLISH, DEFAULT_POP, DEFAULT_RESTARTS,
+                    DEFAULT_SPRAY_AGL_M, DEFAULT_WEIGHTS, FINISHES, FORMULATIONS, HELICES, LAUNCHES)
 from ..spray.drift import DEFAULT_CLASS, DEFAULT_MAX_WIND, SPRAY_CLASSES
 from ..terrain.presets import map_names
 from ..terrain.site import DEFAULT_READ_MARGIN_M
@@ -224,6 +224,10 @@ def _cover(sub) -> None:
     _safety(c)
     _wind(c, limit=True)
     c.add_argument("--cell", type=float, default=1.0, metavar="M", help="cell of the evaluation grid (default 1 m)")
+    c.add_argument("--min-coverage", type=float, default=DEFAULT_MIN_COVERAGE, metavar="SHARE",
+                   help=f"share of the field the deposit must cover for the job to be done (default {DEFAULT_MIN_COVERAGE:g})")
+    c.add_argument("--allow-incomplete", action="store_true",
+                   help="exit 0 even when the deposit covers less than --min-coverage (default: exit 3)")
     _outputs(c, "agrifly-cover", "cover.png and mission.html", "the mission is not flyable")
 
 

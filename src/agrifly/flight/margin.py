@@ -146,11 +146,19 @@ class CellMaxima:
     def height_unchecked(self, x, y) -> np.ndarray:
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         ny, nx = self._z.shape
-        r = self.reach_m
         fx, fy = (x - self.origin[0]) / self.cells[0], (y - self.origin[1]) / self.cells[1]
-        i0, i1 = (np.clip(np.floor(fx + d / self.cells[0]).astype(np.intp), 0, nx - 1) for d in (-r, r))
-        j0, j1 = (np.clip(np.floor(fy + d / self.cells[1]).astype(np.intp), 0, ny - 1) for d in (-r, r))
-        return np.maximum(np.maximum(self._z[j0, i0], self._z[j0, i1]), np.maximum(self._z[j1, i0], self._z[j1, i1]))
+        i, j = np.floor(fx), np.floor(fy)
+        rx, ry = self.reach_m / self.cells[0], self.reach_m / self.cells[1]
+        ii, jj = np.clip(i.astype(np.intp), 0, nx - 1), np.clip(j.astype(np.intp), 0, ny - 1)
+        z = np.asarray(self._z[jj, ii])
+        near = (fx - i < rx) | (fx - i > 1.0 - rx) | (fy - j < ry) | (fy - j > 1.0 - ry)
+        if near.any():  # rare: only points on an edge or a node look at the cells beyond it
+            fx, fy = fx[near], fy[near]
+            i0, i1 = (np.clip(np.floor(fx + d).astype(np.intp), 0, nx - 1) for d in (-rx, rx))
+            j0, j1 = (np.clip(np.floor(fy + d).astype(np.intp), 0, ny - 1) for d in (-ry, ry))
+            z[near] = np.maximum(np.maximum(self._z[j0, i0], self._z[j0, i1]),
+                                 np.maximum(self._z[j1, i0], self._z[j1, i1]))
+        return z
 
     height = height_unchecked
 

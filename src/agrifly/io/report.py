@@ -145,7 +145,9 @@ def cover_text(result, written) -> str:
         f"min clearance {f.min_clearance_m:.1f} m (limit {f.min_clearance_limit_m:g}), tightest turn "
         f"{f.min_turn_radius_m or float('inf'):.1f} m (R_min {f.r_min_m:.1f}), max climb {f.max_climb_deg:.1f} / "
         f"dive {f.max_dive_deg:.1f} deg",
-        "FEASIBLE" if f.feasible else "INFEASIBLE: " + result.why_not_flyable(),
+        ("FEASIBLE" if f.feasible else "INFEASIBLE: " + result.why_not_flyable()) + "; "
+        + (f"COMPLETE: the deposit covers {100 * ev['coverage_rate']:.1f} % of the field (at least "
+           f"{100 * s['job']['min_coverage']:g} % asked for)" if result.complete else "INCOMPLETE: " + result.why_incomplete()),
     ]
     margin = margin_line(s.get("safety"))
     if margin:

@@ -146,7 +146,7 @@ def cover(spec, field=None, **options) -> CoverResult:
     ok = sprayable & in_band
     spray[:-1] = ok[:-1] & ok[1:] & (sortie[:-1] == sortie[1:])
     t_profile = time.perf_counter()
-    runs = unsprayed(path, agl, ground, sprayable, in_band, ac)
+    runs = unsprayed(spec, path, agl, ground, sprayable, in_band)
     evaluation, grids = evaluate_cover(spec, field_, path, spray, phase, wanted, sortie)
     evaluation["unsprayed_lane_m"] = float(sum(u["length_m"] for u in runs))
     evaluation["excluded_by_zones_m2"] = excluded
@@ -164,7 +164,7 @@ def cover(spec, field=None, **options) -> CoverResult:
 
 def cover_spec(terrain, field, *, home=None, end=None, aircraft: FixedWing | None = None, spray_agl_m=None,
                lane_spacing_m=None, angle_deg=None, tank_l=None, flow_lpm=18.0, profile="gaussian", cv_limit=None,
-               cell_m=1.0, algorithm="dbo", seed=0, geo=None, hazards=None, wind=None, spectrum=None,
+               min_coverage=None, cell_m=1.0, algorithm="dbo", seed=0, geo=None, hazards=None, wind=None, spectrum=None,
                max_wind_mps=6.0) -> MissionSpec:
     """The :class:`~agrifly.spec.MissionSpec` of the keyword form of :func:`cover`.
 
@@ -181,7 +181,8 @@ def cover_spec(terrain, field, *, home=None, end=None, aircraft: FixedWing | Non
         raise AgriflyInputError("cover needs a field")
     if not isinstance(field, Field):
         field = Field.from_vertices(field)
-    settings = {k: v for k, v in (("spray_agl_m", spray_agl_m), ("cv_limit", cv_limit)) if v is not None}
+    settings = {k: v for k, v in (("spray_agl_m", spray_agl_m), ("cv_limit", cv_limit), ("min_coverage", min_coverage))
+                if v is not None}
     return MissionSpec(
         site=site, aircraft=aircraft or FixedWing(), start=home, end=end,
         safety=Safety() if hazards is None else Safety(hazards=hazards),

@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..flight.vertical import CLEARANCE_MARGIN_M, GRADIENT_MARGIN_DEG, safe_floor
 from ..spray.deposit import CoverageGrid, deposition_stats, indicators, nominal_rate_lpha, straight_passes
 from ..spray.drift import drift_report, drifted_passes, mass_balance, release_heights
 from ..spray.target import Field
-from ..terrain.base import Bounds
+from ..terrain.base import Bounds, height_clamped
 
 
 def spray_runs(path, spray, phase, indices: bool = False):
@@ -37,9 +38,51 @@ def evaluation_grid(spec, field_: Field) -> CoverageGrid:
                                min(b.ymax, ymax + g)), spec.evaluation.cell_m)
 
 
-def unsprayed(path, agl, ground, sprayable, in_band, aircraft) -> list[dict]:
-    """Runs of lane that should spray but cannot: the height above ground leaves the band."""
-    ac = aircraft
+def _held_above(spec, x, y, ground, floor_agl) -> tuple[str, str]:
+    """Why a run of lane whose safe floor lies above the band is held there: the margin's parts,
+    a coarse DEM's cell maxima, or a wire or mast."""
+    ac, margin, hz = spec.aircraft, spec.margin, spec.safety.hazards
+    top, parts = ac.spray_agl_max_m, f"{margin.total_m:g} m safety margin ({margin.describe(source=False)})"
+    if margin.total_m + CLEARANCE_MARGIN_M > top:
+        return "margin", f"the {parts} is above the band's {top:g} m top"
+    if hz.high_ground is not None:
+        excess = float(np.max(height_clamped(hz.high_ground, x, y) - ground))
+        if margin.total_m + CLEARANCE_MARGIN_M + excess > top:
+            return "coarse cells", (f"the highest node of the DEM's {max(hz.high_ground.cells):.0f} m cells lies up to "
+                                    f"{excess:.0f} m above the ground interpolated here, and the {parts} is kept above "
+                                    f"it (the floor is {float(floor_agl.max()):.0f} m above ground)")
+    return "obstacles", f"a wire or mast (its top and the {hz.margin_m:g} m obstacle margin) holds the path above the band"
+
+
+def _held_by_profile(spec, seg, agl) -> tuple[str, str]:
+    """Why a run of lane above its safe floor leaves the band: the climb and dive limits (or the
+    rounding of pull-ups and push-overs), with the gradient the path flies there."""
+    ac = spec.aircraft
+    ds = np.maximum(np.hypot(*np.diff(seg[:, :2], axis=0).T), 1e-9)
+    grade = np.degrees(np.arctan(np.diff(seg[:, 2]) / ds))
+    high = float(agl.max()) > ac.spray_agl_max_m
+    near = GRADIENT_MARGIN_DEG + 0.25
+    if high and np.mean(grade <= -(ac.max_dive_deg - near)) > 0.5:
+        what = f"descending at the {ac.max_dive_deg:g} deg dive limit, the aircraft cannot follow the ground down"
+    elif np.mean(grade >= ac.max_climb_deg - near) > 0.5:
+        what = (f"climbing at the {ac.max_climb_deg:g} deg climb limit for the higher ground ahead" if high else
+                f"climbing at the {ac.max_climb_deg:g} deg climb limit, the aircraft cannot keep up with the ground")
+    else:
+        what = (f"the profile within the {ac.max_climb_deg:g}/{ac.max_dive_deg:g} deg climb/dive limits and its "
+                f"rounded pull-ups and push-overs (flying {grade.min():.1f} to {grade.max():.1f} deg here) cannot "
+                "follow the ground")
+    return "climb/dive limits", what
+
+
+def unsprayed(spec, path, agl, ground, sprayable, in_band) -> list[dict]:
+    """Runs of lane that should spray but cannot, each with the quantity that held it out of the band.
+
+    A run whose safe floor (:func:`~agrifly.flight.vertical.safe_floor`: the margin over the
+    ground, a coarse DEM's cell maxima, wires and masts) lies above the band's top is held by
+    that floor, and the reason names its part; otherwise the vertical profile's climb and dive
+    limits held it (the reason gives the gradient flown).
+    """
+    ac, hz = spec.aircraft, spec.safety.hazards
     bad = sprayable & ~in_band
     edges = np.diff(np.concatenate([[0], bad.astype(np.int8), [0]]))
     out = []
@@ -47,16 +90,21 @@ def unsprayed(path, agl, ground, sprayable, in_band, aircraft) -> list[dict]:
         seg = path[a:b]
         if len(seg) < 2:
             continue
-        length = float(np.hypot(*np.diff(seg[:, :2], axis=0).T).sum())
-        g = np.abs(np.diff(ground[a:b])) / np.maximum(np.hypot(*np.diff(seg[:, :2], axis=0).T), 1e-9)
+        ds = np.hypot(*np.diff(seg[:, :2], axis=0).T)
+        g = np.abs(np.diff(ground[a:b])) / np.maximum(ds, 1e-9)
+        floor_agl = safe_floor(seg[:, 0], seg[:, 1], ground[a:b], spec.clearance_m, hz) - ground[a:b]
         high = float(agl[a:b].max()) > ac.spray_agl_max_m
-        steepest = float(np.degrees(np.arctan(g.max()))) if g.size else 0.0
-        out.append({"from_xy": seg[0, :2].tolist(), "to_xy": seg[-1, :2].tolist(), "length_m": length,
+        if high and float(floor_agl.max()) > ac.spray_agl_max_m + 1e-6:
+            cause, why = _held_above(spec, seg[:, 0], seg[:, 1], ground[a:b], floor_agl)
+        else:
+            cause, why = _held_by_profile(spec, seg, agl[a:b])
+        band = f"{ac.spray_agl_min_m:g}-{ac.spray_agl_max_m:g} m band"
+        out.append({"from_xy": seg[0, :2].tolist(), "to_xy": seg[-1, :2].tolist(), "length_m": float(ds.sum()),
                     "agl_range_m": [float(agl[a:b].min()), float(agl[a:b].max())],
-                    "steepest_ground_deg": steepest,
-                    "why": (f"the ground changes by up to {steepest:.0f} deg, beyond the "
-                            f"{ac.max_climb_deg:g}/{ac.max_dive_deg:g} deg climb/dive limits: the aircraft is held "
-                            f"{'above' if high else 'below'} the {ac.spray_agl_min_m:g}-{ac.spray_agl_max_m:g} m band")})
+                    "steepest_ground_deg": float(np.degrees(np.arctan(g.max()))) if g.size else 0.0,
+                    "floor_agl_m": float(floor_agl.max()), "cause": cause,
+                    "why": f"{why}: the lane is flown {float(agl[a:b].min()):.0f}-{float(agl[a:b].max()):.0f} m above "
+                           f"ground, {'above' if high else 'below'} the {band}"})
     return out
 
 

@@ -95,6 +95,35 @@ class CoverResult:
                         f"this route: it would have to be {up_end:.1f} m higher ({text})")
         return text
 
+    @property
+    def complete(self) -> bool:
+        """The job is done: the deposit covers at least the spec's ``min_coverage`` of the field."""
+        return self.evaluation["coverage_rate"] >= self.spec.cover.min_coverage
+
+    def why_incomplete(self) -> str:
+        """One line saying how much of the field is sprayed and what held the rest ("" when complete)."""
+        if self.complete:
+            return ""
+        cr, need = self.evaluation["coverage_rate"], self.spec.cover.min_coverage
+        head = f"the deposit covers {100 * cr:.1f} % of the field, below the {100 * need:g} % asked for"
+        by_cause = {}
+        for u in self.unsprayed:
+            by_cause.setdefault(u["cause"], []).append(u)
+        if not by_cause:
+            drift = self.evaluation.get("drift")
+            carried = f"; the wind carries {100 * drift['carried_off_share']:.0f} % of the liquid off" if drift else ""
+            return f"{head}: every lane sprays along its length, but the passes do not reach the field's cells{carried}"
+        cause, runs = max(by_cause.items(), key=lambda kv: sum(u["length_m"] for u in kv[1]))
+        length = sum(u["length_m"] for u in runs)
+        help_ = {"margin": "a higher spraying band or a smaller margin (a stated DEM accuracy if it is better)",
+                 "coarse cells": "a finer DEM, a stated DEM accuracy if it is better, or a higher spraying band",
+                 "obstacles": "a lane direction or a field boundary that keeps the lanes off the wire or mast",
+                 "climb/dive limits": "lanes along the contours or an aircraft with steeper climb and dive limits"}
+        longest = max(runs, key=lambda u: u["length_m"])
+        return (f"{head}: {length:.0f} m of lane in {len(runs)} run(s) cannot spray (the longest, "
+                f"{longest['length_m']:.0f} m: {longest['why']}); "
+                f"would help: {help_[cause]}")
+
     def spray_pieces(self) -> tuple[np.ndarray, np.ndarray]:
         """Start and end points (K, 2) of each straight run with the sprayer open."""
         return spray_runs(self.path, self.spray, self.phase)
@@ -128,6 +157,8 @@ class CoverResult:
             "transit": self.transits,
             "evaluation": ev,
             "unsprayed": self.unsprayed,
+            "job": {"coverage_rate": self.evaluation["coverage_rate"], "min_coverage": spec.cover.min_coverage,
+                    "complete": self.complete, "why_not": self.why_incomplete()},
             "feasibility": {**self.feasibility.to_dict(), "why_not": self.why_not_flyable()},
             "sortie_feasibility": [r.feasible for r in self.sortie_reports],
             "aircraft": spec.flight_aircraft.to_dict(),
