@@ -96,6 +96,8 @@ class Hazards:
     high_ground : CellMaxima, optional
         The cell maximum surface of a coarse DEM; kept the whole safety margin below the path
         (the ``clearance_m`` each query is given).
+    ignored : tuple of str
+        Names of the features read that lie wholly outside the terrain (reported, not used).
     """
 
     zones: tuple = ()
@@ -103,6 +105,7 @@ class Hazards:
     masts: tuple = ()
     margin_m: float = 5.0
     high_ground: object = None
+    ignored: tuple = ()
     _edges: np.ndarray = field(init=False, repr=False, default=None)
     _zone_of_edge: np.ndarray = field(init=False, repr=False, default=None)
     _wire_segs: np.ndarray = field(init=False, repr=False, default=None)
@@ -266,7 +269,10 @@ class Hazards:
         return out
 
     def to_dict(self) -> dict:
-        return {"margin_m": self.margin_m, "zones": [z.name for z in self.zones], "wires": [w.name for w in self.wires],
+        used = len(self.zones) + len(self.wires) + len(self.masts)
+        return {"margin_m": self.margin_m, "features": {"read": used + len(self.ignored), "used": used,
+                                                        "ignored": list(self.ignored)},
+                "zones": [z.name for z in self.zones], "wires": [w.name for w in self.wires],
                 "masts": [m.name for m in self.masts], "cell_maxima": self.high_ground is not None,
                 "zone_rings_m": [[np.round(np.asarray(r), 3).tolist() for r in z.rings] for z in self.zones],
                 "wire_vertices_m": [np.round(np.asarray(w.vertices), 3).tolist() for w in self.wires],

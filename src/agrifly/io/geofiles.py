@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import math
 import os
+import warnings
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from xml.sax.saxutils import escape
@@ -25,7 +26,7 @@ import numpy as np
 from ..errors import AgriflyInputError
 from ..flight.hazards import Hazards, Mast, Wire, Zone
 from ..spray.target import Field
-from ..terrain.base import height_clamped
+from ..terrain.base import height_beyond, height_clamped
 
 #: GeoJSON ``crs`` names that mean longitude/latitude on WGS84 (the pre-RFC 7946 member).
 WGS84_NAMES = {"urn:ogc:def:crs:OGC:1.3:CRS84", "urn:ogc:def:crs:OGC::CRS84", "EPSG:4326",
@@ -216,8 +217,42 @@ def _number(props: dict, key: str, what: str) -> float:
     return v
 
 
+def _highest_ground(terrain, geometry) -> float:
+    """The highest ground (m) under a geometry's part on the terrain, sampled at about a cell (or
+    1 m) apart: what an obstacle standing off the terrain is taken to stand on."""
+    from shapely.geometry import MultiPoint  # lazy: shapely
+
+    step = max(1.0, min(getattr(terrain, "cells", (1.0, 1.0))))
+    if geometry.geom_type in ("Polygon", "MultiPolygon"):
+        x0, y0, x1, y1 = geometry.bounds
+        gx, gy = np.meshgrid(np.arange(x0, x1 + step, step), np.arange(y0, y1 + step, step))
+        inside = [p for p in MultiPoint(np.column_stack([gx.ravel(), gy.ravel()])).geoms if geometry.covers(p)]
+        geometry = geometry.boundary.union(MultiPoint(inside)) if inside else geometry.boundary
+    pts = []
+    for g in getattr(geometry, "geoms", [geometry]):
+        if g.geom_type == "Point" or g.length == 0:
+            pts.extend(np.asarray(g.coords, float)[:, :2])
+        else:
+            pts.extend(np.asarray(g.interpolate(d).coords[0][:2]) for d in np.linspace(0.0, g.length, int(g.length / step) + 2))
+    xy = np.array(pts, float).reshape(-1, 2)
+    return float(np.max(height_clamped(terrain, xy[:, 0], xy[:, 1])))
+
+
+def _ground_under(terrain, xy: np.ndarray, on_terrain) -> np.ndarray:
+    """Ground (m) under points: the terrain's where it is known, else the highest ground of the
+    obstacle's part on the terrain (``on_terrain``, a shapely geometry), so that its top is never
+    taken lower than it can be."""
+    z, known = height_beyond(terrain, xy[:, 0], xy[:, 1])
+    return np.where(known, z, _highest_ground(terrain, on_terrain) if not known.all() else 0.0)
+
+
 def read_obstacles(filename, geo, terrain, margin_m: float, *, what: str = "the obstacles") -> Hazards:
     """No-fly zones, wires and masts from a GeoJSON or KML file in longitude/latitude.
+
+    Every feature is used or reported: one that reaches the terrain read (a zone or a wire that
+    crosses it whatever its vertices, a mast whose radius and margin reach it) is used; one
+    wholly outside is ignored with a warning and listed in ``Hazards.ignored``.  A pole or mast
+    standing off the terrain is taken to stand on the highest ground of its part on it.
 
     Parameters
     ----------
@@ -229,7 +264,7 @@ def read_obstacles(filename, geo, terrain, margin_m: float, *, what: str = "the 
     margin_m : float
         The obstacle margin.
     """
-    from shapely.geometry import Polygon  # lazy: shapely
+    from shapely.geometry import LineString, Point, Polygon, box  # lazy: shapely
 
     name = os.fspath(filename)
     what = f"{what} {name!r}"
@@ -240,8 +275,9 @@ def read_obstacles(filename, geo, terrain, margin_m: float, *, what: str = "the 
     features = read_features(name, what)
     if not features:
         raise AgriflyInputError(f"{what} holds no obstacle")
-    zones, wires, masts = [], [], []
+    zones, wires, masts, ignored = [], [], [], []
     b = terrain.bounds
+    area = box(b.xmin, b.ymin, b.xmax, b.ymax)
     for k, (kind, label, coords, props) in enumerate(features):
         label = str(label) if label else f"{kind.lower()} {k + 1}"
         item = f"{what}, {label!r}"
@@ -253,24 +289,35 @@ def read_obstacles(filename, geo, terrain, margin_m: float, *, what: str = "the 
             poly = Polygon(rings[0], rings[1:])
             if not poly.is_valid or poly.area <= 0:
                 raise AgriflyInputError(f"{item}: the no-fly zone is not a simple polygon with an area")
+            if not poly.intersects(area):
+                ignored.append(label)
+                continue
             zones.append(Zone(label, tuple(rings), poly))
         elif kind == "LineString":
             v = _local(_lonlat(coords or [], item), geo)
             if len(v) < 2:
                 raise AgriflyInputError(f"{item}: a wire needs at least two points")
             h = _number(props, "height_m", item)
-            inside = b.contains(v[:, 0], v[:, 1])
-            tops = height_clamped(terrain, v[:, 0], v[:, 1]) + h
-            if not inside.any():
-                continue  # off this terrain: nothing to fly over
-            wires.append(Wire(label, v, h, tops))
+            line = LineString(v)
+            if not line.intersects(area):
+                ignored.append(label)
+                continue
+            wires.append(Wire(label, v, h, _ground_under(terrain, v, line.intersection(area)) + h))
         elif kind == "Point":
             v = _local(_lonlat([coords], item), geo)
             h = _number(props, "height_m", item)
             r = _number(props, "radius_m", item)
-            top = float(height_clamped(terrain, v[:, 0], v[:, 1])[0]) + h
+            reach = Point(v[0]).buffer(r + margin_m)
+            if not reach.intersects(area):
+                ignored.append(label)
+                continue
+            top = float(_ground_under(terrain, v, reach.intersection(area))[0]) + h
             masts.append(Mast(label, v[0], h, r, top))
-    return Hazards(zones=tuple(zones), wires=tuple(wires), masts=tuple(masts), margin_m=margin_m)
+    if ignored:
+        warnings.warn(f"{what}: {len(ignored)} of {len(features)} features lie wholly outside the terrain read "
+                      f"and are ignored: " + ", ".join(repr(n) for n in ignored), stacklevel=2)
+    return Hazards(zones=tuple(zones), wires=tuple(wires), masts=tuple(masts), margin_m=margin_m,
+                   ignored=tuple(ignored))
 
 
 # --------------------------------------------------------------------------- writing
