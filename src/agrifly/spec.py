@@ -431,7 +431,7 @@ class MissionSpec:
             self.safety.check_endpoint(label, p, terrain, self.aircraft)
         if self.cover is not None:
             c, ac = self.cover, self.aircraft
-            c.field.check_on(terrain, ac.swath_m)
+            c.field.check_on(terrain, ac.swath_m, self.site.geo)
             if not ac.spray_agl_min_m <= c.spray_agl_m <= ac.spray_agl_max_m:
                 raise AgriflyInputError(f"the spray height {c.spray_agl_m:g} m lies outside the spraying band "
                                         f"{ac.spray_agl_min_m:g}-{ac.spray_agl_max_m:g} m")

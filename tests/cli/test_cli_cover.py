@@ -180,6 +180,32 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, field, extra, messag
     assert not out.exists()
 
 
+def test_a_field_file_with_latitude_first_is_called_swapped_and_placed_in_degrees(tmp_path):
+    from agrifly.terrain.geo import DEFAULT_ORIGIN, GeoReference
+
+    lat, lon = GeoReference(*DEFAULT_ORIGIN).to_geo(np.array([60.0, 120, 120, 60]), np.array([60.0, 60, 120, 120]))
+    swapped = tmp_path / "swapped.geojson"  # [lat, lon]: GeoJSON wants [lon, lat]
+    swapped.write_text(json.dumps({"type": "Polygon", "coordinates": [[[float(a), float(o)] for a, o in zip(lat, lon)]]}))
+    code, _, stderr = run_cli("cover", "--map", "map1", "--field", str(swapped), "--out", str(tmp_path / "x"))
+    assert code == 2 and stderr.strip().endswith("latitude and longitude swapped? GeoJSON and KML give longitude first")
+    far = tmp_path / "far.geojson"  # right order, 1 km north: told where it is and where the terrain is
+    far.write_text(json.dumps({"type": "Polygon", "coordinates": [[[float(o), float(a) + 0.01] for a, o in zip(lat, lon)]]}))
+    code, _, stderr = run_cli("cover", "--map", "map1", "--field", str(far), "--out", str(tmp_path / "x"))
+    assert code == 2 and "is not inside the terrain" in stderr and "; the field lies at lat 25.01081, lon 102.70089" \
+        in stderr and "; the terrain covers lat 25.00000..25.00181, lon 102.70000..102.70198" in stderr
+    assert not (tmp_path / "x").exists()
+
+
+def test_unsprayed_runs_are_placed_in_degrees_too(map_run):
+    s = json.loads((map_run[3] / "summary.json").read_text())
+    u = s["unsprayed"][0]
+    from agrifly.terrain.geo import DEFAULT_ORIGIN, GeoReference
+
+    lat, lon = GeoReference(*DEFAULT_ORIGIN).to_geo(*u["from_xy"])
+    assert u["from_latlon"] == [float(lat), float(lon)]
+    assert f"; lat {float(lat):.5f}, lon {float(lon):.5f})" in map_run[1]
+
+
 def test_field_files_in_an_unknown_crs_or_empty_are_refused(tmp_path):
     p = tmp_path / "utm.geojson"
     p.write_text(json.dumps({"type": "Polygon", "coordinates": [[[500000, 2700000], [500100, 2700000],

@@ -153,7 +153,7 @@ def test_plan_on_a_dem_with_geographic_endpoints(tmp_path, capsys):
         (["--dem", "__ASC__"], "give --start"),
         (["--dem", "__ASC__", "--window", "0,0,10,10", "--start", "0,0,1", "--end", "5,5,1"], "not inside the DEM"),
         (["--dem", "__ASC__", "--map", "map1"], "not both"),
-        (["--origin", "95,7"], "latitude must lie in"),
+        (["--origin", "95,7"], "--origin: latitude 95 is outside [-90, 90] degrees"),
         (["--start-geo", "1,2"], "expected LAT,LON,AGL"),
     ],
 )

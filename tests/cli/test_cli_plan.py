@@ -188,6 +188,12 @@ BAD = [
     (["plan", "--pops", "3"], "unknown option --pops; did you mean --pop?"),
     (["plan", "--win=0,0,1,1"], "unknown option --win; did you mean --wind or --window or --window-geo?"),
     (["simulate", "x.waypoints", "--xyzzy"], "unknown option --xyzzy"),
+    # geographic input: degrees in the message, and the hint when latitude and longitude look swapped
+    (["plan", "--start-geo", "102.7,25.0,20", "--end-geo", "25.001,102.701,30"],
+     "--start-geo: latitude 102.7 is outside [-90, 90] degrees; latitude and longitude swapped?"),
+    (["plan", "--start-geo", "25.0003,102.7005,20", "--end-geo", "25.021,102.701,30"],
+     "--end-geo 25.021,102.701 is outside the terrain (local x 101.0, y 2326.2 m); the terrain covers "
+     "lat 25.00000..25.00181, lon 102.70000..102.70198"),
 ]
 
 

@@ -57,3 +57,25 @@ def test_a_paths_read_window_holds_its_samples_on_the_dem(tmp_path):
     corners = samples_inside(src, path, "p.csv")
     assert corners == [("p.csv", (100.0, 100.0)), ("p.csv", (400.0, 150.0))]
     assert samples_inside(src, path[2:], "p.csv") is None
+
+
+def test_a_point_in_degrees_off_the_terrain_is_told_in_degrees_with_the_swap_hint():
+    site = open_source("map1", origin=(30.0, 30.0)).load()  # map1's 200 m square: lat 30..30.0018, lon 30..30.0021
+    with pytest.raises(AgriflyInputError) as e:
+        site.point(30.0019, 30.001, 20.0, "--end-geo")
+    msg = str(e.value)
+    assert msg.startswith("--end-geo 30.0019,30.001 is outside the terrain (local x ")
+    assert "; the terrain covers lat 30.00000..30.00180, lon 30.00000..30.00207" in msg  # 200 m of each
+    assert msg.endswith("; latitude and longitude swapped? (30.001,30.0019 lies on it)")
+    with pytest.raises(AgriflyInputError) as e:  # nowhere near, even swapped: no hint
+        site.point(30.01, 30.02, 20.0, "--end-geo")
+    assert "the terrain covers lat" in str(e.value) and "swapped" not in str(e.value)
+
+
+def test_a_latitude_out_of_range_that_fits_as_a_longitude_is_called_swapped():
+    geo = GeoReference(*DEFAULT_ORIGIN)
+    with pytest.raises(AgriflyInputError, match=r"got 102.7,25; latitude and longitude swapped\? \(25,102.7\)"):
+        geo.from_geo(102.7, 25.0)
+    with pytest.raises(AgriflyInputError) as e:
+        geo.from_geo(100.0, 200.0)
+    assert "swapped" not in str(e.value)

@@ -6,7 +6,6 @@ import json
 import sys
 import webbrowser
 
-from ..errors import AgriflyInputError
 from ..experiments import reproduce
 from ..flight.presets import get_aircraft
 from ..flightplan import flight_plan_of, planned_spray
@@ -101,10 +100,6 @@ def cmd_cover(args) -> int:
 def cmd_evaluate(args) -> int:
     path = read_path_csv(args.path_csv)
     site = build.path_site(args, path)
-    if not site.bounds.contains(path[:, 0], path[:, 1]).any():
-        b = site.bounds
-        raise AgriflyInputError(f"the path in {args.path_csv!r} lies entirely outside the map "
-                                f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])")
     settings = IrrigationSettings(swath_m=args.swath, cell_m=args.cell, counting=args.counting,
                                   c_ideal=args.c_ideal, swath_model=args.swath_model, profile=args.profile)
     weather = build.weather(args, limit=False)

@@ -36,6 +36,9 @@ def lat_lon(text: str, flag: str, with_height: bool) -> tuple[float, ...]:
     """``LAT,LON`` (optionally ``,ALT``) or ``LAT,LON,AGL``, degrees and metres."""
     values = _floats(text)
     if len(values) == 3 or (len(values) == 2 and not with_height):
+        if abs(values[0]) > 90:
+            swapped = "; latitude and longitude swapped?" if abs(values[1]) <= 90 and abs(values[0]) <= 180 else ""
+            raise AgriflyInputError(f"{flag}: latitude {values[0]:g} is outside [-90, 90] degrees{swapped}")
         return values
     form = "LAT,LON,AGL" if with_height else "LAT,LON[,ALT]"
     raise AgriflyInputError(f"{flag}: expected {form} in degrees (and metres), got {text!r}")

@@ -159,7 +159,12 @@ def cover_spec(args) -> MissionSpec:
 def path_site(args, path):
     """The site of a path file's commands (evaluate, export): the terrain around its samples."""
     src = source(args)
-    return site(args, src, samples_inside(src, path, os.fspath(args.path_csv)))
+    around = samples_inside(src, path, os.fspath(args.path_csv))
+    if around is None:
+        b = src.bounds
+        raise AgriflyInputError(f"the path in {args.path_csv!r} lies entirely outside the map "
+                                f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])")
+    return site(args, src, around)
 
 
 def flight_spec(args) -> FlightSpec:

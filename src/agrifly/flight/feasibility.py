@@ -10,7 +10,7 @@ import numpy as np
 from ..terrain.base import Terrain, height_clamped
 from .aircraft import FixedWing
 from .geometry import Segments
-from .hazards import problems
+from .hazards import problems, where_text
 
 _TOL = 1e-9
 
@@ -68,30 +68,32 @@ class FeasibilityReport:
         d["spray_band_m"] = list(self.spray_band_m)
         return d
 
-    def _at(self, check: str) -> str:
+    def _at(self, check: str, geo=None) -> str:
         w = self.where.get(check)
         if not w:
             return ""
-        return f" at {w['along_m']:.0f} m along the path (x {w['x']:.1f}, y {w['y']:.1f})"
+        return f" at {w['along_m']:.0f} m along the path {where_text(w['x'], w['y'], geo)}"
 
-    def problems(self) -> list[str]:
-        """Human-readable reasons the path is infeasible (empty when feasible)."""
+    def problems(self, geo=None) -> list[str]:
+        """Human-readable reasons the path is infeasible (empty when feasible); with the terrain's
+        georeference ``geo`` each place is given in latitude and longitude too."""
         out = []
         if not self.inside_map:
-            out.append("leaves the map" + self._at("inside_map"))
+            out.append("leaves the map" + self._at("inside_map", geo))
         if not self.clearance_ok:
-            out.append(f"clearance {self.min_clearance_m:.1f} m < {self.min_clearance_limit_m:g} m" + self._at("clearance"))
+            out.append(f"clearance {self.min_clearance_m:.1f} m < {self.min_clearance_limit_m:g} m"
+                       + self._at("clearance", geo))
         if not self.ceiling_ok:
             out.append(f"height above ground {self.max_agl_m:.1f} m > ceiling {self.max_agl_limit_m:g} m"
-                       + self._at("ceiling"))
+                       + self._at("ceiling", geo))
         if not self.turn_ok:
-            out.append(f"turn radius {self.min_turn_radius_m:.1f} m < R_min {self.r_min_m:.1f} m" + self._at("turn"))
+            out.append(f"turn radius {self.min_turn_radius_m:.1f} m < R_min {self.r_min_m:.1f} m" + self._at("turn", geo))
         if not self.climb_ok:
-            out.append(f"climb {self.max_climb_deg:.1f} deg > {self.max_climb_limit_deg:g} deg" + self._at("climb"))
+            out.append(f"climb {self.max_climb_deg:.1f} deg > {self.max_climb_limit_deg:g} deg" + self._at("climb", geo))
         if not self.dive_ok:
-            out.append(f"dive {self.max_dive_deg:.1f} deg > {self.max_dive_limit_deg:g} deg" + self._at("dive"))
+            out.append(f"dive {self.max_dive_deg:.1f} deg > {self.max_dive_limit_deg:g} deg" + self._at("dive", geo))
         if not self.hazards_ok:
-            out.extend(problems(self.hazards))
+            out.extend(problems(self.hazards, geo))
         return out
 
 

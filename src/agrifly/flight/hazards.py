@@ -22,6 +22,7 @@ import numpy as np
 
 from ..errors import AgriflyInputError, require_finite
 from ..terrain.base import height_clamped
+from ..terrain.geo import latlon_text
 from .geometry import densify_linear
 
 #: Points probed along each path segment for the coarse cells it crosses (ends included).
@@ -280,13 +281,18 @@ class Hazards:
                 "masts_m": [[float(m.xy[0]), float(m.xy[1]), m.height_m, m.radius_m, m.top] for m in self.masts]}
 
 
-def problems(report: list[dict]) -> list[str]:
-    """Reasons, one per failing entry of :meth:`Hazards.report`."""
+def where_text(x: float, y: float, geo=None) -> str:
+    """``(x 12.0, y 34.0)``, with latitude and longitude when the terrain has a georeference."""
+    return f"(x {x:.1f}, y {y:.1f}" + (f"; {latlon_text(geo, x, y)})" if geo is not None else ")")
+
+
+def problems(report: list[dict], geo=None) -> list[str]:
+    """Reasons, one per failing entry of :meth:`Hazards.report` (places also in degrees with ``geo``)."""
     out = []
     for e in report:
         if e["ok"]:
             continue
-        at = f" at (x {e['at'][0]:.1f}, y {e['at'][1]:.1f})" if e.get("at") else ""
+        at = f" at {where_text(*e['at'], geo)}" if e.get("at") else ""
         if e["kind"] == "no-fly zone":
             where = "enters" if e["closest_m"] < 0 else "passes"
             out.append(f"{where} no-fly zone {e['name']!r}: {e['closest_m']:.1f} m from its edge, "

@@ -27,6 +27,7 @@ from ..errors import AgriflyInputError
 from ..flight.hazards import Hazards, Mast, Wire, Zone
 from ..spray.target import Field
 from ..terrain.base import height_beyond, height_clamped
+from ..terrain.geo import swap_fits
 
 #: GeoJSON ``crs`` names that mean longitude/latitude on WGS84 (the pre-RFC 7946 member).
 WGS84_NAMES = {"urn:ogc:def:crs:OGC:1.3:CRS84", "urn:ogc:def:crs:OGC::CRS84", "EPSG:4326",
@@ -160,6 +161,9 @@ def _lonlat(items, what: str, at_least: int = 0) -> np.ndarray:
     if len(a) < at_least:
         raise AgriflyInputError(f"{what}: a ring needs at least three vertices, got {len(a)}")
     if not (np.all(np.abs(a[:, 0]) <= 180) and np.all(np.abs(a[:, 1]) <= 90)):
+        if swap_fits(a[:, 1], a[:, 0]):
+            raise AgriflyInputError(f"{what}: latitudes outside [-90, 90] (first point {a[0, 0]:g},{a[0, 1]:g}); "
+                                    "latitude and longitude swapped? GeoJSON and KML give longitude first")
         raise AgriflyInputError(f"{what}: coordinates outside longitude/latitude range; the file is in an unknown "
                                 "CRS (convert it to EPSG:4326)")
     return a

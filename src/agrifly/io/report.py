@@ -160,8 +160,9 @@ def cover_text(result, written) -> str:
                      f"{comp.get('bearing_deg', 0):.0f} deg; the still-air plan in this wind: coverage "
                      f"{still.get('coverage_rate', 0):.3f}, CV {still.get('cv', 0):.3f}")
     for u in s["unsprayed"][:5]:
-        lines.append(f"not sprayed: {u['length_m']:.0f} m of lane from ({u['from_xy'][0]:.0f}, {u['from_xy'][1]:.0f}) "
-                     f"to ({u['to_xy'][0]:.0f}, {u['to_xy'][1]:.0f}): {u['why']}")
+        ends = [f"({xy[0]:.0f}, {xy[1]:.0f}" + (f"; lat {ll[0]:.5f}, lon {ll[1]:.5f})" if ll else ")")
+                for xy, ll in ((u["from_xy"], u.get("from_latlon")), (u["to_xy"], u.get("to_latlon")))]
+        lines.append(f"not sprayed: {u['length_m']:.0f} m of lane from {ends[0]} to {ends[1]}: {u['why']}")
     if len(s["unsprayed"]) > 5:
         lines.append(f"... and {len(s['unsprayed']) - 5} more unsprayed runs (summary.json)")
     lines.append(f"done in {s['timings_s']['total']:.2f} s; wrote " + ", ".join(str(p) for p in written.values()))

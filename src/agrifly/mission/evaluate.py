@@ -82,7 +82,7 @@ def unsprayed(spec, path, agl, ground, sprayable, in_band) -> list[dict]:
     that floor, and the reason names its part; otherwise the vertical profile's climb and dive
     limits held it (the reason gives the gradient flown).
     """
-    ac, hz = spec.aircraft, spec.safety.hazards
+    ac, hz, geo = spec.aircraft, spec.safety.hazards, spec.site.geo
     bad = sprayable & ~in_band
     edges = np.diff(np.concatenate([[0], bad.astype(np.int8), [0]]))
     out = []
@@ -102,6 +102,8 @@ def unsprayed(spec, path, agl, ground, sprayable, in_band) -> list[dict]:
         out.append({"from_xy": seg[0, :2].tolist(), "to_xy": seg[-1, :2].tolist(), "length_m": float(ds.sum()),
                     "agl_range_m": [float(agl[a:b].min()), float(agl[a:b].max())],
                     "steepest_ground_deg": float(np.degrees(np.arctan(g.max()))) if g.size else 0.0,
+                    **({"from_latlon": [float(v) for v in geo.to_geo(*seg[0, :2])],
+                        "to_latlon": [float(v) for v in geo.to_geo(*seg[-1, :2])]} if geo is not None else {}),
                     "floor_agl_m": float(floor_agl.max()), "cause": cause,
                     "why": f"{why}: the lane is flown {float(agl[a:b].min()):.0f}-{float(agl[a:b].max()):.0f} m above "
                            f"ground, {'above' if high else 'below'} the {band}"})

@@ -83,7 +83,7 @@ class CoverResult:
         """One line saying which constraint fails and where ("" when the mission is flyable)."""
         if self.feasibility.feasible:
             return ""
-        text = "; ".join(self.feasibility.problems())
+        text = "; ".join(self.feasibility.problems(self.geo))
         ac = self.spec.aircraft
         for k, (up_start, up_end) in enumerate(self.end_raises or []):
             which = f"sortie {k + 1}: " if len(self.end_raises) > 1 else ""

@@ -92,7 +92,7 @@ class PlanResult:
         if self.feasibility.feasible:
             return ""
         enc = self.problem.encoding
-        text = "; ".join(self.feasibility.problems())
+        text = "; ".join(self.feasibility.problems(self.geo))
         if isinstance(enc, TerrainFollowingEncoding):
             up_start, up_end = (float(v) for v in enc.end_raises(self.result.x))
             ac = self.problem.aircraft

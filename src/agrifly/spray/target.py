@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import AgriflyInputError
+from ..terrain.geo import latlon_text, outside_hint
 
 
 @dataclass(frozen=True)
@@ -50,14 +51,22 @@ class Field:
 
         return shapely.intersects_xy(self.geometry, np.asarray(x, float), np.asarray(y, float))
 
-    def check_on(self, terrain, swath_m: float) -> None:
-        """Refuse a field off the terrain or smaller than one swath (one line each)."""
+    def check_on(self, terrain, swath_m: float, geo=None) -> None:
+        """Refuse a field off the terrain or smaller than one swath (one line each); with the
+        terrain's georeference ``geo``, the message gives the field and the terrain in degrees too
+        and says when swapping latitude and longitude would put the field on the terrain."""
         b = terrain.bounds
         xmin, ymin, xmax, ymax = self.geometry.bounds
         if not (xmin >= b.xmin and xmax <= b.xmax and ymin >= b.ymin and ymax <= b.ymax):
+            hint = ""
+            if geo is not None:
+                xy = np.concatenate(self.rings())
+                lat, lon = geo.to_geo(xy[:, 0], xy[:, 1])
+                hint = f"; the field lies at {latlon_text(geo, *self.geometry.centroid.coords[0])}" + \
+                    outside_hint(geo, b, lat, lon)
             raise AgriflyInputError(
                 f"the field (x {xmin:.1f}..{xmax:.1f}, y {ymin:.1f}..{ymax:.1f} m) is not inside the terrain "
-                f"(x {b.xmin:.1f}..{b.xmax:.1f}, y {b.ymin:.1f}..{b.ymax:.1f} m)")
+                f"(x {b.xmin:.1f}..{b.xmax:.1f}, y {b.ymin:.1f}..{b.ymax:.1f} m){hint}")
         rect = np.asarray(self.geometry.minimum_rotated_rectangle.exterior.coords)
         sides = np.hypot(*np.diff(rect[:3], axis=0).T)
         if sides.max() < swath_m:

@@ -30,8 +30,17 @@ def _checked_lat_lon(lat, lon) -> tuple[np.ndarray, np.ndarray]:
     lat = require_finite("latitude", lat)
     lon = require_finite("longitude", lon)
     if np.any(np.abs(lat) > 90) or np.any(np.abs(lon) > 180):
-        raise AgriflyInputError("latitude must lie in [-90, 90] and longitude in [-180, 180] degrees")
+        k = int(np.argmax((np.abs(np.ravel(lat)) > 90) | (np.abs(np.ravel(lon)) > 180)))
+        a, o = float(np.ravel(lat)[k]), float(np.ravel(lon)[k])
+        raise AgriflyInputError(f"latitude must lie in [-90, 90] and longitude in [-180, 180] degrees, got {a:g},{o:g}"
+                                + (f"; latitude and longitude swapped? ({o:g},{a:g})" if swap_fits(a, o) else ""))
     return lat, lon
+
+
+def swap_fits(lat, lon) -> bool:
+    """Whether latitudes out of range would be in range with longitude: the two read swapped."""
+    lat, lon = np.asarray(lat, float), np.asarray(lon, float)
+    return bool(np.any(np.abs(lat) > 90) and np.all(np.abs(lon) <= 90) and np.all(np.abs(lat) <= 180))
 
 
 def radii_of_curvature(lat_deg: float) -> tuple[float, float]:
@@ -138,3 +147,46 @@ def geo_from_summary(d: dict | None):
     if d.get("crs"):
         return ProjectedReference(d["crs"])
     return None
+
+
+# --------------------------------------------------------------------------- messages in degrees
+
+
+def latlon_text(geo, x, y) -> str:
+    """``"lat 36.63500, lon -98.20000"`` of a local point, or ``""`` without a georeference."""
+    if geo is None:
+        return ""
+    lat, lon = geo.to_geo(np.asarray(x, float), np.asarray(y, float))
+    return f"lat {float(np.ravel(lat)[0]):.5f}, lon {float(np.ravel(lon)[0]):.5f}"
+
+
+def extent_text(geo, bounds) -> str:
+    """``"lat 36.60000..36.70000, lon -98.25000..-98.15000"``: a terrain's extent in degrees (its
+    edges sampled, so that a projected CRS's curved meridians are covered), or ``""`` without one."""
+    if geo is None:
+        return ""
+    t = np.linspace(0.0, 1.0, 9)
+    x = np.concatenate([bounds.xmin + t * (bounds.xmax - bounds.xmin), np.full(9, bounds.xmax),
+                        bounds.xmin + t * (bounds.xmax - bounds.xmin), np.full(9, bounds.xmin)])
+    y = np.concatenate([np.full(9, bounds.ymin), bounds.ymin + t * (bounds.ymax - bounds.ymin),
+                        np.full(9, bounds.ymax), bounds.ymin + t * (bounds.ymax - bounds.ymin)])
+    lat, lon = geo.to_geo(x, y)
+    return f"lat {np.min(lat):.5f}..{np.max(lat):.5f}, lon {np.min(lon):.5f}..{np.max(lon):.5f}"
+
+
+def outside_hint(geo, bounds, lat, lon) -> str:
+    """What to say after "... is outside the terrain" for points given in degrees (arrays of the
+    same shape): the terrain's extent in degrees and, when swapping every point's latitude and
+    longitude would put them all on it, that hint.  ``""`` without a georeference."""
+    if geo is None:
+        return ""
+    text = f"; the terrain covers {extent_text(geo, bounds)}"
+    lat, lon = np.atleast_1d(np.asarray(lat, float)), np.atleast_1d(np.asarray(lon, float))
+    if np.all(np.abs(lon) <= 90.0):
+        try:
+            x, y = geo.from_geo(lon, lat)
+        except AgriflyInputError:
+            return text
+        if np.all(bounds.contains(x, y)):
+            text += f"; latitude and longitude swapped? ({float(lon[0]):g},{float(lat[0]):g} lies on it)"
+    return text

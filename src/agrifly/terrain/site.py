@@ -17,7 +17,7 @@ import numpy as np
 from ..errors import AgriflyInputError
 from .base import Terrain
 from .dem import open_dem
-from .geo import DEFAULT_ORIGIN, GeoReference
+from .geo import DEFAULT_ORIGIN, GeoReference, latlon_text, outside_hint
 from .presets import MAP_BOUNDS, get_map
 
 #: How far around a mission's points (end points, a field, a path's samples) a DEM is read (m).
@@ -73,8 +73,8 @@ class Site:
             raise AgriflyInputError(f"{label} needs a georeferenced terrain (this one has no geographic reference)")
         x, y = self.geo.from_geo(lat, lon)
         if not bool(self.terrain.bounds.contains(x, y)):
-            raise AgriflyInputError(f"{label} {lat:g},{lon:g} is outside the terrain "
-                                    f"(local x {float(x):.1f}, y {float(y):.1f} m)")
+            raise AgriflyInputError(f"{label} {lat:g},{lon:g} is outside the terrain (local x {float(x):.1f}, "
+                                    f"y {float(y):.1f} m){outside_hint(self.geo, self.terrain.bounds, lat, lon)}")
         return float(x), float(y), float(self.terrain.height(x, y)) + float(agl)
 
 
@@ -141,8 +141,11 @@ class SiteSource:
             b = dem.bounds
             for label, p in around:
                 if not bool(b.contains(*p)):
-                    raise AgriflyInputError(f"{label} lies outside the DEM (local x {p[0]:.1f}, y {p[1]:.1f} m; "
-                                            f"x in [{b.xmin:.1f}, {b.xmax:.1f}], y in [{b.ymin:.1f}, {b.ymax:.1f}])")
+                    at = f", {latlon_text(dem.geo, *p)}" if dem.geo is not None else ""
+                    lat, lon = dem.geo.to_geo(*p) if dem.geo is not None else (0.0, 0.0)
+                    raise AgriflyInputError(f"{label} lies outside the DEM (local x {p[0]:.1f}, y {p[1]:.1f} m{at}; "
+                                            f"x in [{b.xmin:.1f}, {b.xmax:.1f}], y in [{b.ymin:.1f}, {b.ymax:.1f}]"
+                                            f"{outside_hint(dem.geo, b, lat, lon)})")
             window = dem.window_around([p for _, p in around],
                                        DEFAULT_READ_MARGIN_M if margin_m is None else margin_m)
         loaded = dem.load(window)
