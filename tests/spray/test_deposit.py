@@ -161,3 +161,24 @@ def test_irrigation_report_and_cone_swath():
         IrrigationSettings(c_ideal=-1)
     with pytest.raises(AgriflyInputError, match="swath must be > 0"):
         IrrigationSettings(swath_m=0)
+
+
+def test_on_a_dem_cr_and_or_are_shares_of_the_terrain_not_of_the_swath_corridor():
+    from agrifly import GridTerrain
+    from agrifly.terrain.presets import get_map
+
+    flat = GridTerrain(np.zeros((21, 21)), cell=10.0)  # a flat 200 m square
+    one = np.column_stack([np.linspace(0, 200, 101), np.full(101, 100.0), np.full(101, 15.0)])
+    r = evaluate_irrigation(one, flat)
+    # a 20 m swath over 200 m: 4,000 of the square's 40,000 m^2 (it reported 0.909, the corridor's share)
+    assert r["coverage_rate"] == 0.1 and r["overlap_ratio"] == 0.0 and r["uniformity"] == 1.0
+    assert r["grid"]["spans"] == "swath corridor" and r["grid"]["cells"] == [200, 22]  # the grid stays sparse
+    assert r["target"]["cells"] == 40_000 and r["target"]["area_m2"] == 40_000.0
+    assert r["target"]["area"].startswith("the terrain read")
+    back = np.vstack([one, one[::-1]])  # there and back: every sprayed cell twice
+    r2 = evaluate_irrigation(back, flat)
+    assert r2["coverage_rate"] == 0.1 and r2["overlap_ratio"] == 0.1
+    # a polygon target keeps its own area; the preset maps their whole map (Table 8 unchanged)
+    poly = evaluate_irrigation(one, flat, polygon=[(0, 80), (200, 80), (200, 120), (0, 120)])
+    assert poly["target"]["area"] == "the target polygon" and poly["coverage_rate"] == 0.5
+    assert evaluate_irrigation(one, get_map("map1"))["target"]["area"] == "the map"

@@ -174,7 +174,7 @@ def evaluate_text(name, samples: int, terrain_name: str, report: dict) -> str:
     dep = report["deposition"]
     lines = [f"{name}: {samples} samples on {terrain_name}; counting {report['counting']}, "
              f"swath {report['swath_m']:g} m ({report['swath_model']}), cell {report['cell_m']:g} m, "
-             f"c_ideal {report['c_ideal']:g}, {report['target_cells']} target cells",
+             f"c_ideal {report['c_ideal']:g}, {report['target_cells']} target cells ({report['target']['area']})",
              f"coverage rate {report['coverage_rate']:.4f}  overlap ratio {report['overlap_ratio']:.4f}  "
              f"uniformity {report['uniformity']:.4f}",
              f"deposition ({dep['profile']}, {dep['flow_lpm']:g} L/min, nominal {dep['nominal_lpha']:.2f} L/ha): "

@@ -428,7 +428,7 @@ def nominal_rate_lpha(flow_lpm: float, airspeed_mps: float, width_m: float) -> f
     return flow_lpm / 60.0 / airspeed_mps / width_m * 1e4
 
 
-def indicators(counts, target=None, c_ideal: float = 1.0) -> dict:
+def indicators(counts, target=None, c_ideal: float = 1.0, unsprayed_cells: int = 0) -> dict:
     """CR, OR and U (Eq. 7-9) of one count grid over the target cells.
 
     Parameters
@@ -438,10 +438,13 @@ def indicators(counts, target=None, c_ideal: float = 1.0) -> dict:
         Cells that count (default: all).
     c_ideal : float
         The ideal count of Eq. 8 (default 1: any repeat is overlap).
+    unsprayed_cells : int
+        Target cells beyond the grid, which no pass reaches (count 0): a sparse grid over the
+        swath corridor of a path keeps the denominators of CR and OR the whole target area's.
     """
     counts = np.asarray(counts)
     mask = np.ones(counts.shape, dtype=bool) if target is None else np.asarray(target, dtype=bool)
-    n = int(mask.sum())
+    n = int(mask.sum()) + int(unsprayed_cells)
     if n == 0:
         raise AgriflyInputError("the target area holds no grid cell")
     c = counts[mask]

@@ -6,6 +6,8 @@
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -227,9 +229,20 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
     target = target_mask(grid, polygon, mask)
     counts = coverage_counts(path, grid, swath, settings.counting)
     width = settings.swath_m if settings.swath_m is not None else aircraft.swath_m
-    report = indicators(counts, target, settings.c_ideal)
+    # the paper's CR and OR are shares of the target area: on a corridor grid, the terrain's
+    # cells beyond it are target cells no pass reaches
+    b = terrain.bounds  # cells counted as CoverageGrid does, never allocated
+    beyond = (math.ceil((b.xmax - b.xmin) / grid.cell_m - 1e-9) * math.ceil((b.ymax - b.ymin) / grid.cell_m - 1e-9)
+              - grid.nx * grid.ny) if spans == "swath corridor" else 0
+    report = indicators(counts, target, settings.c_ideal, unsprayed_cells=beyond)
+    what = {"target polygon": "the target polygon", "map": "the map", "given grid": "the given grid",
+            "swath corridor": "the terrain read (gridded only along the path's swath corridor)"}[spans]
     report.update(counting=settings.counting, swath_m=width, swath_model=settings.swath_model,
                   cell_m=settings.cell_m, c_ideal=settings.c_ideal,
+                  target={"area": what, "cells": report["target_cells"],
+                          "area_m2": report["target_cells"] * settings.cell_m ** 2,
+                          "counting": "CR, OR: shares of these cells; U over the cells sprayed at least once; "
+                                      "deposit statistics over the gridded cells"},
                   grid={"spans": spans, "bounds_m": [bounds.xmin, bounds.ymin, bounds.xmax, bounds.ymax],
                         "cells": [grid.nx, grid.ny]})
     dose = None
