@@ -84,6 +84,25 @@ def test_geojson_and_kml_hold_field_lanes_and_path(map_run):
     assert "<Polygon>" in kml and "<name>lanes</name>" in kml and "absolute" in kml
 
 
+def test_kml_carries_the_sprayed_runs_of_the_geojson_at_their_flown_altitudes(map_run):
+    import xml.etree.ElementTree as ET
+
+    *_, out = map_run
+    runs = next(f for f in json.loads((out / "path.geojson").read_text())["features"]
+                if f["properties"]["kind"] == "sprayer on")["geometry"]["coordinates"]
+    ns = {"k": "http://www.opengis.net/kml/2.2"}
+    mark = next(p for p in ET.parse(out / "path.kml").getroot().iterfind(".//k:Placemark", ns)
+                if p.find("k:name", ns).text == "sprayer on")
+    lines = [[tuple(map(float, c.split(","))) for c in ls.find("k:coordinates", ns).text.split()]
+             for ls in mark.iterfind(".//k:LineString", ns)]
+    assert runs and len(lines) == len(runs)
+    with open(out / "path.csv") as fh:
+        alts = {(round(float(r["lon"]), 6), round(float(r["lat"]), 6)): float(r["alt_amsl"]) for r in csv.DictReader(fh)}
+    for line, (a, b) in zip(lines, runs):  # the same ends as the GeoJSON's runs, altitudes from path.csv
+        assert line[0][:2] == pytest.approx(tuple(a), abs=1e-7) and line[-1][:2] == pytest.approx(tuple(b), abs=1e-7)
+        assert all(alt == pytest.approx(alts[(round(lo, 6), round(la, 6))], abs=1e-3) for lo, la, alt in line)
+
+
 def test_view_regenerates_a_cover_mission(map_run):
     *_, out = map_run
     before = (out / "mission.html").stat().st_size

@@ -25,6 +25,7 @@ import numpy as np
 
 from ..errors import AgriflyInputError
 from ..flight.hazards import Hazards, Mast, Wire, Zone
+from ..mission.evaluate import spray_runs
 from ..spray.target import Field
 from ..terrain.base import height_beyond, height_clamped
 from ..terrain.geo import swap_fits
@@ -416,7 +417,7 @@ def cover_geojson(result, geo, gp: GeoPath, properties: dict) -> str:
 
 
 def cover_kml(result, geo, gp: GeoPath, name: str) -> str:
-    """KML: the field (clamped to the ground), the lanes, and the path at absolute altitude."""
+    """KML: the field (clamped to the ground), the lanes, the sprayed runs and the path at absolute altitude."""
     def ring(xy):
         return " ".join(f"{lo:.8f},{la:.8f}" for lo, la in _lonlat_of(geo, xy))
 
@@ -428,12 +429,20 @@ def cover_kml(result, geo, gp: GeoPath, name: str) -> str:
                      f"</coordinates></LinearRing></outerBoundaryIs>{inner}</Polygon>")
     lanes = "".join(f"<LineString><coordinates>{ring(np.array([lane.a, lane.b]))}</coordinates></LineString>"
                     for lane in result.lanes)
+    first, last = spray_runs(result.path, result.spray, result.phase, indices=True)
+    runs = "".join("<LineString><altitudeMode>absolute</altitudeMode><coordinates>"
+                   + " ".join(f"{gp.lon[k]:.8f},{gp.lat[k]:.8f},{gp.alt_amsl[k]:.3f}" for k in range(i, j + 1))
+                   + "</coordinates></LineString>" for i, j in zip(first, last))
     styles = ('<Style id="field"><LineStyle><color>ff0000ff</color><width>2</width></LineStyle>'
               "<PolyStyle><color>4000ff00</color></PolyStyle></Style>\n"
+              '<Style id="spray"><LineStyle><color>ff00ff00</color><width>5</width></LineStyle></Style>\n'
               '<Style id="path"><LineStyle><color>ffff0000</color><width>2</width></LineStyle></Style>\n')
     return kml_document(name, styles,
                         f"<Placemark><name>field</name><styleUrl>#field</styleUrl><MultiGeometry>{''.join(polys)}"
                         "</MultiGeometry></Placemark>\n"
                         f"<Placemark><name>lanes</name><MultiGeometry>{lanes}</MultiGeometry></Placemark>\n"
+                        f"<Placemark><name>sprayer on</name><description>{len(first)} sprayed runs at their flown "
+                        f"altitudes</description><styleUrl>#spray</styleUrl><MultiGeometry>{runs}</MultiGeometry>"
+                        "</Placemark>\n"
                         "<Placemark><name>path</name><styleUrl>#path</styleUrl><LineString><altitudeMode>absolute"
                         f"</altitudeMode><coordinates>{kml_coordinates(gp)}</coordinates></LineString></Placemark>\n")
