@@ -65,3 +65,26 @@ def test_plan_with_a_preset_uses_its_limits_and_flies(tmp_path, capsys):
     margin = s["safety"]["margin"]
     assert margin["tracking_m"] == a.tracking_m == 5.5 and margin["floor_m"] == 5.0
     assert code in (0, 3)
+
+
+STEEP = ["plan", "--aircraft", "aerosonde", "--map", "map3", "--start", "0,0,15", "--end", "200,200,120", "--iters", "3",
+         "--pop", "6", "--restarts", "0", "--helices", "never", "--polish", "0", "--simulate", "--no-figure"]
+
+
+@pytest.mark.parametrize("extra", [[], ["--json"], ["--launch", "air", "--finish", "rtl"], ["--allow-infeasible"]])
+def test_simulate_an_unflyable_plan_that_crashes_reports_it_and_exits_3(tmp_path, capsys, extra):
+    # the aerosonde climbs 6 deg: a 105 m rise over 280 m cannot be flown, and JSBSim flies it into the hill
+    out = tmp_path / "s"
+    code = main([*STEEP, "--out", str(out), *extra])
+    cap = capsys.readouterr()
+    assert code == 3, cap.err
+    errors = [e for e in cap.err.splitlines() if e.startswith("agrifly:") and "warning" not in e]
+    assert len(errors) == 1 and "internal error" not in cap.err
+    sim = json.loads((out / "simulation.json").read_text())
+    assert sim["flown_ok"] is False and "flew into the ground" in sim["reason"]
+    if "--json" in extra:
+        assert json.loads(cap.out)["simulation"]["flown_ok"] is False
+    else:
+        assert "NOT FLOWN WITHIN TOLERANCE: flew into the ground" in cap.out
+    # unflyable and not flown: the plan's verdict speaks first; with --allow-infeasible the flight's
+    assert ("not flown within tolerance in JSBSim" in errors[0]) == ("--allow-infeasible" in extra)
