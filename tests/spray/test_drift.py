@@ -121,3 +121,26 @@ def test_cover_compensates_a_wind_along_its_lanes():
     still = w["still_air_plan_in_this_wind"]
     assert still["coverage_rate"] < 0.97 or still["cv"] > 0.25  # the still-air plan fails in this wind
     assert w["shift_m"] > 0 and w["shift_vector_m"][0] > 0  # moved upwind: east, where an east wind comes from
+
+
+@pytest.mark.parametrize("wind", [Wind(5.0, 45.0), Wind(5.0, 200.0)])
+def test_wind_compensation_is_never_worse_than_none_and_keeps_every_lane_on_the_field(wind):
+    from shapely.geometry import LineString
+
+    from agrifly.mission import cover
+    from agrifly.terrain.presets import hillside
+
+    ground = hillside()
+    home = (100.0, 100.0, float(ground.height(100, 100)) + 10.0)
+    r = cover(ground, "350,350;666,350;666,666;350,666", home=home, wind=wind)
+    w = r.direction["wind"]
+
+    def score(fig):  # the choice's key: the coverage shortfall below 0.97, then the CV
+        return (max(0.97 - fig["coverage_rate"], 0.0), fig["cv"])
+
+    chosen = (max(0.97 - w["coverage_rate"], 0.0), w["cv"])
+    assert all(chosen <= score(c) for c in w["compared"])
+    assert chosen <= score(w["still_air_plan_in_this_wind"])  # never worse than not compensating
+    assert {c["compensation"] for c in w["compared"]} >= {0.0}  # the uncompensated lanes were scored too
+    assert all(r.field.geometry.intersects(LineString([ln.a, ln.b])) for ln in r.lanes)
+    assert w["shift_m"] == pytest.approx(w["compensation"] * w["drift_m"])

@@ -156,9 +156,12 @@ def cover_text(result, written) -> str:
         lines.append(drift_line(ev["drift"]))
         comp = d.get("wind", {})
         still = comp.get("still_air_plan_in_this_wind", {})
-        lines.append(f"wind compensation: lanes moved {comp.get('shift_m', 0):.1f} m upwind, bearing "
-                     f"{comp.get('bearing_deg', 0):.0f} deg; the still-air plan in this wind: coverage "
-                     f"{still.get('coverage_rate', 0):.3f}, CV {still.get('cv', 0):.3f}")
+        moved = (f"lanes moved {comp['shift_m']:.1f} m upwind ({100 * comp['compensation']:g} % of the "
+                 f"{comp['drift_m']:.1f} m drift)" if comp.get("compensation") else
+                 f"lanes not moved (moving them for the {comp.get('drift_m', 0):.1f} m drift scores worse)")
+        lines.append(f"wind compensation: {moved}, bearing {comp.get('bearing_deg', 0):.0f} deg: lanes' deposit coverage "
+                     f"{comp.get('coverage_rate', 0):.3f}, CV {comp.get('cv', 0):.3f}; the still-air plan in this "
+                     f"wind: coverage {still.get('coverage_rate', 0):.3f}, CV {still.get('cv', 0):.3f}")
     for u in s["unsprayed"][:5]:
         ends = [f"({xy[0]:.0f}, {xy[1]:.0f}" + (f"; lat {ll[0]:.5f}, lon {ll[1]:.5f})" if ll else ")")
                 for xy, ll in ((u["from_xy"], u.get("from_latlon")), (u["to_xy"], u.get("to_latlon")))]

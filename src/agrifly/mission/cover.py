@@ -48,7 +48,7 @@ from .result import CoverResult
 from .sorties import sortie_profile, split_for_tank, tank_capacity_m
 from .track import PHASES, Track, add_legs, resampled
 from .transit import best_transit, transit_summary, zone_links
-from .wind import mean_drift, per_lane_shift, wind_direction
+from .wind import mean_drift, wind_direction, wind_lanes
 from .zones import cut_at_zones
 
 
@@ -85,22 +85,18 @@ def cover(spec, field=None, **options) -> CoverResult:
     wanted = c.lane_spacing_m if c.lane_spacing_m is not None else eff
     radius = TURN_RADIUS_FACTOR * ac.r_min_m
     edge = 0.5 * ac.swath_m
-    lanes_field = field_
-    if spec.weather.windy:  # lanes laid over the field moved upwind by the mean drift (agrifly.mission.wind)
-        shift = mean_drift(spec, field_)
-        lanes_field = field_.moved(-shift)
-    angle, direction = choose_direction(spec, lanes_field, wanted, radius, lead)
-    if spec.weather.windy:
-        still_angle = angle
-        angle, direction["wind"] = wind_direction(spec, field_, lanes_field, angle, wanted, shift)
+    lanes_field, factor = field_, 0.0
+    angle, direction = choose_direction(spec, field_, wanted, radius, lead)
+    if spec.weather.windy:  # lanes along the wind and moved upwind, each only where the deposit says so
+        still_angle, shift = angle, mean_drift(spec, field_)
+        angle, factor, direction["wind"] = wind_direction(spec, field_, angle, wanted, shift)
+        lanes_field = field_.moved(-factor * shift)
         if angle != still_angle:
             direction.update(chosen_by="wind", bearing_deg=math_to_bearing(angle),
                              why=f"under the wind the drift model scores lanes along the wind better than the "
                                  f"still-air choice ({math_to_bearing(still_angle):.0f} deg): " + direction["why"])
     spacing = fitted_spacing(lanes_field, angle, wanted, edge)
-    lanes = layout(lanes_field, angle, wanted, edge)
-    if spec.weather.windy:  # each lane moved by its own mean drift (the ground under it sets it), not the field's
-        lanes = per_lane_shift(spec, lanes, shift)
+    lanes = wind_lanes(spec, field_, angle, wanted, shift, factor) if factor else layout(field_, angle, wanted, edge)
     legs, order_info = order_lanes(lanes, spacing, radius, lead, start_xy=home[:2],
                                    turn_penalty=zone_penalty(spec, radius))
     direction["skip"] = order_info["skip"]
