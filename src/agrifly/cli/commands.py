@@ -14,6 +14,7 @@ from ..io.figures import FigureWorker
 from ..io.jsonio import summary_json
 from ..io.missionfiles import parse_formats
 from ..io.pathcsv import read_path_csv
+from ..io.progress import SearchProgress, progress_wanted
 from ..io.rundir import view_run, write_cover_outputs, write_export, write_plan_outputs, write_simulation_outputs
 from ..mission import cover
 from ..optimizers import algorithm_names, get_algorithm
@@ -75,7 +76,8 @@ def cmd_plan(args) -> int:
     worker = None if args.no_figure else FigureWorker()  # imports matplotlib while this process plans
     try:
         spec = build.plan_spec(args)
-        result = plan(spec)
+        with SearchProgress("planning", progress_wanted(args.json)) as progress:
+            result = plan(spec, callback=progress)
         fp = _flight_plan(args, result)
         written = write_plan_outputs(result, args.out, figure=not args.no_figure, exports=parse_formats(args.export),
                                      flight_plan=fp, figure_worker=worker)
@@ -89,7 +91,8 @@ def cmd_plan(args) -> int:
 
 def cmd_cover(args) -> int:
     spec = build.cover_spec(args)
-    result = cover(spec)
+    with SearchProgress("transits", progress_wanted(args.json)) as progress:
+        result = cover(spec, callback=progress)
     fp = _flight_plan(args, result)
     written = write_cover_outputs(result, args.out, figure=not args.no_figure, exports=parse_formats(args.export),
                                   flight_plan=fp)

@@ -52,7 +52,7 @@ from .wind import mean_drift, wind_direction, wind_lanes
 from .zones import cut_at_zones
 
 
-def cover(spec, field=None, **options) -> CoverResult:
+def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     """Plan and evaluate a whole-field spray mission (module docstring).
 
     Parameters
@@ -60,6 +60,9 @@ def cover(spec, field=None, **options) -> CoverResult:
     spec : MissionSpec, or a Terrain or preset map name
         A ready :class:`~agrifly.spec.MissionSpec` with cover settings; or the terrain, with
         ``field`` and the keywords of :func:`cover_spec` (the keyword form).
+    callback : callable, optional
+        ``callback(search)`` after every iteration of each transit's search (as
+        :func:`agrifly.plan`'s): a progress display.
 
     Examples
     --------
@@ -106,13 +109,15 @@ def cover(spec, field=None, **options) -> CoverResult:
     transits, pieces = [], []
     for k, group in enumerate(groups):
         stop = end if k == len(groups) - 1 else home
-        p_in, join_in, r_in = best_transit(spec, group[0], home, radius, seed + 2 * k, arrive=True)
-        p_out, join_out, r_out = best_transit(spec, group[-1], stop, radius, seed + 2 * k + 1, arrive=False)
+        p_in, join_in, r_in = best_transit(spec, group[0], home, radius, seed + 2 * k, arrive=True,
+                                              callback=callback)
+        p_out, join_out, r_out = best_transit(spec, group[-1], stop, radius, seed + 2 * k + 1, arrive=False,
+                                                 callback=callback)
         links = []
         track = Track()
         track.add(p_in[:, :2], "transit", z=p_in[:, 2])
         track.add(join_in, "turn")
-        add_legs(track, group, radius, zone_links(spec, lanes, radius, seed + 1000 * (k + 1), links))
+        add_legs(track, group, radius, zone_links(spec, lanes, radius, seed + 1000 * (k + 1), links, callback))
         track.add(join_out, "turn")
         track.add(p_out[:, :2], "transit", z=p_out[:, 2])
         transits.append({"sortie": k, "to_field": transit_summary(r_in), "from_field": transit_summary(r_out),

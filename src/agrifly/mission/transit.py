@@ -49,14 +49,14 @@ def densify(path: np.ndarray, step: float) -> np.ndarray:
     return CubicSpline(s, path, axis=0, bc_type="natural")(t)
 
 
-def planned(spec, start, end, seed: int, reverse: bool):
+def planned(spec, start, end, seed: int, reverse: bool, callback=None):
     """A planned transit path ``start -> end`` (or planned ``end -> start`` with the climb and dive
     limits swapped, and reversed: the climb out of a valley planned as a descent into it)."""
     aircraft = spec.aircraft
     if reverse:
         aircraft = replace(aircraft, max_climb_deg=aircraft.max_dive_deg, max_dive_deg=aircraft.max_climb_deg)
         start, end = end, start
-    res = plan(spec.with_route(start, end, seed=seed, aircraft=aircraft))
+    res = plan(spec.with_route(start, end, seed=seed, aircraft=aircraft), callback=callback)
     path = densify(res.path[::-1] if reverse else res.path, 0.5)
     return path, res
 
@@ -122,7 +122,7 @@ def home_raise(spec, transit: np.ndarray, join: np.ndarray, arrive: bool) -> flo
     return up_start if arrive else up_end
 
 
-def best_transit(spec, leg: Leg, other, radius: float, seed: int, arrive: bool):
+def best_transit(spec, leg: Leg, other, radius: float, seed: int, arrive: bool, callback=None):
     """The planned transit and Dubins join between ``other`` and a lane end that are shortest
     and flyable, over the candidates of :func:`junctions`.
 
@@ -136,9 +136,9 @@ def best_transit(spec, leg: Leg, other, radius: float, seed: int, arrive: bool):
     for q in junctions(spec, point, leg.heading, other, radius, arrive):
         z = meeting_altitude(spec, q)
         if arrive:
-            path, res = planned(spec, other, (q[0], q[1], z), seed, reverse=False)
+            path, res = planned(spec, other, (q[0], q[1], z), seed, reverse=False, callback=callback)
         else:
-            path, res = planned(spec, (q[0], q[1], z), other, seed, reverse=True)
+            path, res = planned(spec, (q[0], q[1], z), other, seed, reverse=True, callback=callback)
         # the join may also leave the transit up to 3 turn radii before its end (after its start)
         along = along_track(path[:, :2])
         for cut in (0.0, radius, 2.0 * radius, 3.0 * radius):
@@ -175,7 +175,7 @@ def _approach_point(spec, point, pose_heading: float, distance: float) -> np.nda
     return np.asarray(point, float)
 
 
-def zone_links(spec, lanes: list, radius: float, seed: int, links: list):
+def zone_links(spec, lanes: list, radius: float, seed: int, links: list, callback=None):
     """``link`` for :func:`agrifly.mission.track.add_legs`: a turn between two cells that would
     cross a no-fly zone becomes a link planned around it (Dubins out of the lane, a path
     planned by :func:`agrifly.plan` with the hazards, Dubins into the next lane); each planned
@@ -190,7 +190,7 @@ def zone_links(spec, lanes: list, radius: float, seed: int, links: list):
         a = _approach_point(spec, leg.exit, leg.heading, 2.0 * radius)
         b = _approach_point(spec, nxt.entry, nxt.heading + math.pi, 2.0 * radius)
         za, zb = meeting_altitude(spec, a), meeting_altitude(spec, b)
-        res = plan(spec.with_route((a[0], a[1], za), (b[0], b[1], zb), seed=seed + j))
+        res = plan(spec.with_route((a[0], a[1], za), (b[0], b[1], zb), seed=seed + j), callback=callback)
         path = densify(res.path, 0.5)
         links.append({"from_lane": leg.lane, "to_lane": nxt.lane, **transit_summary(res)})
         out = dubins_samples(leg.exit, leg.heading, path[0, :2], heading(path[0, :2], path[1, :2]), radius,
