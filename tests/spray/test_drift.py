@@ -124,10 +124,11 @@ def test_cover_compensates_a_wind_along_its_lanes():
 
 
 @pytest.mark.parametrize("wind", [Wind(5.0, 45.0), Wind(5.0, 200.0)])
-def test_wind_compensation_is_never_worse_than_none_and_keeps_every_lane_on_the_field(wind):
+def test_wind_compensation_is_never_worse_than_none_and_no_lane_sprays_wholly_off_the_field(wind):
     from shapely.geometry import LineString
 
     from agrifly.mission import cover
+    from agrifly.mission.wind import lane_drifts
     from agrifly.terrain.presets import hillside
 
     ground = hillside()
@@ -142,5 +143,9 @@ def test_wind_compensation_is_never_worse_than_none_and_keeps_every_lane_on_the_
     assert all(chosen <= score(c) for c in w["compared"])
     assert chosen <= score(w["still_air_plan_in_this_wind"])  # never worse than not compensating
     assert {c["compensation"] for c in w["compared"]} >= {0.0}  # the uncompensated lanes were scored too
-    assert all(r.field.geometry.intersects(LineString([ln.a, ln.b])) for ln in r.lanes)
+    # every lane flies over the field, or flies off it upwind and its spray, carried by its own drift, lands on it
+    drift, toward = lane_drifts(r.spec, r.lanes, w["drift_m"]), wind.toward
+    assert all(r.field.geometry.intersects(LineString([ln.a, ln.b]))
+               or r.field.geometry.intersects(LineString([ln.a + m * toward, ln.b + m * toward]))
+               for ln, m in zip(r.lanes, drift))
     assert w["shift_m"] == pytest.approx(w["compensation"] * w["drift_m"])

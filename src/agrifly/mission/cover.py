@@ -48,7 +48,7 @@ from .result import CoverResult
 from .sorties import sortie_profile, split_for_tank, tank_capacity_m
 from .track import PHASES, Track, add_legs, resampled
 from .transit import best_transit, transit_summary, zone_links
-from .wind import mean_drift, wind_direction, wind_lanes
+from .wind import mean_drift, wind_direction
 from .zones import cut_at_zones
 
 
@@ -92,14 +92,15 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     angle, direction = choose_direction(spec, field_, wanted, radius, lead)
     if spec.weather.windy:  # lanes along the wind and moved upwind, each only where the deposit says so
         still_angle, shift = angle, mean_drift(spec, field_)
-        angle, factor, direction["wind"] = wind_direction(spec, field_, angle, wanted, shift)
+        angle, factor, lanes, direction["wind"] = wind_direction(spec, field_, angle, wanted, shift)
         lanes_field = field_.moved(-factor * shift)
         if angle != still_angle:
             direction.update(chosen_by="wind", bearing_deg=math_to_bearing(angle),
                              why=f"under the wind the drift model scores lanes along the wind better than the "
                                  f"still-air choice ({math_to_bearing(still_angle):.0f} deg): " + direction["why"])
     spacing = fitted_spacing(lanes_field, angle, wanted, edge)
-    lanes = wind_lanes(spec, field_, angle, wanted, shift, factor) if factor else layout(field_, angle, wanted, edge)
+    if not spec.weather.windy:
+        lanes = layout(field_, angle, wanted, edge)
     legs, order_info = order_lanes(lanes, spacing, radius, lead, start_xy=home[:2],
                                    turn_penalty=zone_penalty(spec, radius))
     direction["skip"] = order_info["skip"]

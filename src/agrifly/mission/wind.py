@@ -9,9 +9,9 @@ shifted upwind by its own drift, and the downwind edge lane moves in from the do
 The sprayer opens where the moved lanes cross the moved field.
 
 Compensation is a choice, never imposed (:func:`wind_direction`): for the still-air lane
-direction and the one along the wind, the uncompensated lanes and the compensated ones
-(with the shift halved, down to 1/16, until no lane lies wholly off the field) are
-each scored by the drift model over the field, exactly as they would be flown on the lanes,
+direction and those along and across the wind, the uncompensated lanes and the compensated ones
+(with the shift halved, down to 1/16, until every lane lies on the field or, flown off it, has
+its spray land on it: :func:`lands_on_field`) are each scored by the drift model over the field, exactly as they would be flown on the lanes,
 and the best kept: the smallest shortfall of coverage below 0.97, then the lower CV.  So a
 compensated mission is never worse, by that score, than not compensating in the same wind.
 """
@@ -39,22 +39,26 @@ def mean_drift(spec, field_: Field) -> np.ndarray:
     return (float(finite.mean()) if finite.size else 0.0) * w.wind.toward
 
 
-def per_lane_shift(spec, lanes: list[Lane], field_shift, factor: float = 1.0) -> list[Lane]:
-    """Lanes laid over the field moved upwind by ``factor * field_shift`` (``field_shift`` the mean
-    drift at the field's centroid), each moved again so that it lies ``factor`` times its own
-    mean drift upwind of where it would lie without compensation; its drift computed at its own
-    midpoint over the ground the drift crosses."""
-    if not lanes:
-        return lanes
+def lane_drifts(spec, lanes: list[Lane], default_m: float) -> np.ndarray:
+    """``(N,)`` mean drift (m, downwind) of each lane's spray, computed at its own midpoint over
+    the ground its drift crosses (``default_m`` where none lands)."""
     w = spec.weather
     mids = np.array([0.5 * (ln.a + ln.b) for ln in lanes])
     d = drift_distances(mids, np.full(len(lanes), spec.cover.spray_agl_m), spec.site.terrain, w.wind, w.spectrum)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        mean = np.nan_to_num(np.nanmean(np.where(np.isfinite(d), d, np.nan), axis=0),
-                             nan=float(np.hypot(*field_shift)))
+        return np.nan_to_num(np.nanmean(np.where(np.isfinite(d), d, np.nan), axis=0), nan=default_m)
+
+
+def per_lane_shift(spec, lanes: list[Lane], field_shift, factor: float = 1.0) -> list[Lane]:
+    """Lanes laid over the field moved upwind by ``factor * field_shift`` (``field_shift`` the mean
+    drift at the field's centroid), each moved again so that it lies ``factor`` times its own
+    mean drift (:func:`lane_drifts`) upwind of where it would lie without compensation."""
+    if not lanes:
+        return lanes
+    mean = lane_drifts(spec, lanes, float(np.hypot(*field_shift)))
     # the deposit of lane i lands mean_i w away: lay it at (its spot on the moved field) + f (field_shift - mean_i w)
-    delta = factor * (np.asarray(field_shift, float)[None, :] - mean[:, None] * w.wind.toward[None, :])
+    delta = factor * (np.asarray(field_shift, float)[None, :] - mean[:, None] * spec.weather.wind.toward[None, :])
     return [Lane(ln.a + dv, ln.b + dv, ln.row, ln.cell) for ln, dv in zip(lanes, delta)]
 
 
@@ -63,6 +67,21 @@ def wind_lanes(spec, field_: Field, angle: float, spacing: float, shift, factor:
     edge = 0.5 * spec.aircraft.swath_m
     lanes = layout(field_.moved(-factor * np.asarray(shift, float)) if factor else field_, angle, spacing, edge)
     return per_lane_shift(spec, lanes, shift, factor) if factor else lanes
+
+
+def lands_on_field(spec, lanes: list[Lane], field_: Field, shift) -> bool:
+    """Whether every lane lies on the field or, flown off it, has its spray land on it: the lane
+    moved downwind by its own mean drift crosses the field.  A lane whose spray misses the field
+    is never flown."""
+    from shapely.geometry import LineString  # lazy: shapely
+
+    if not lanes:
+        return True
+    toward = spec.weather.wind.toward
+    drift = lane_drifts(spec, lanes, float(np.hypot(*shift)))
+    return all(field_.geometry.intersects(LineString([ln.a, ln.b]))
+               or field_.geometry.intersects(LineString([ln.a + m * toward, ln.b + m * toward]))
+               for ln, m in zip(lanes, drift))
 
 
 def lanes_under_wind(spec, field_: Field, lanes: list[Lane], spacing: float) -> dict:
@@ -88,23 +107,18 @@ def wind_bearing_for_lanes(wind) -> float:
     return wind.from_deg % 180.0
 
 
-#: Shares of the compensating shift tried, largest first, until no lane lies wholly off the field.
+#: Shares of the compensating shift tried, largest first, until every lane's spray lands on the field.
 COMPENSATION_FACTORS = (1.0, 0.5, 0.25, 0.125, 0.0625)
 
 
-def _all_on_field(lanes: list[Lane], field_: Field) -> bool:
-    from shapely.geometry import LineString  # lazy: shapely
-
-    return all(field_.geometry.intersects(LineString([ln.a, ln.b])) for ln in lanes)
-
-
-def wind_direction(spec, field_: Field, angle: float, spacing: float, shift) -> tuple[float, float, dict]:
+def wind_direction(spec, field_: Field, angle: float, spacing: float, shift) -> tuple[float, float, list, dict]:
     """The lane direction and compensation under wind, chosen by the evaluated deposit.
 
-    Candidates: the still-air direction ``angle`` and lanes along the wind, each without
-    compensation and with the largest of :data:`COMPENSATION_FACTORS` of the shift that keeps
-    every lane on the field.  Each is scored by :func:`lanes_under_wind` over ``field_`` with
-    the lanes as flown; the best is the smallest coverage shortfall below 0.97, then the lower CV.
+    Candidates: the still-air direction ``angle``, lanes along the wind and across it, each
+    without compensation and with the largest of :data:`COMPENSATION_FACTORS` of the shift under
+    which every lane's spray lands on the field (:func:`lands_on_field`).  Each is scored by :func:`lanes_under_wind` over
+    ``field_`` with the lanes as flown; the best is the smallest coverage shortfall below 0.97,
+    then the lower CV.
 
     Returns
     -------
@@ -112,25 +126,30 @@ def wind_direction(spec, field_: Field, angle: float, spacing: float, shift) -> 
         Lane direction (radians, the layout's convention).
     factor : float
         Share of the compensating shift applied (0: none).
+    lanes : list of Lane
+        The lanes to fly.
     info : dict
         ``summary.json``'s ``lanes.direction.wind``: every candidate's figures, the chosen one's,
         and the still-air plan's in this wind.
     """
     along = bearing_to_math(wind_bearing_for_lanes(spec.weather.wind))
     tried = []
-    for a in dict.fromkeys([angle, along]):
-        for f in (0.0, next((f for f in COMPENSATION_FACTORS
-                             if _all_on_field(wind_lanes(spec, field_, a, spacing, shift, f), field_)), None)):
+    directions = {round(math_to_bearing(a), 6): a for a in (along + 0.5 * np.pi, along, angle)}  # one per bearing
+    for a in directions.values():
+        kept = next((f for f in COMPENSATION_FACTORS
+                     if lands_on_field(spec, wind_lanes(spec, field_, a, spacing, shift, f), field_, shift)), None)
+        for f in dict.fromkeys((0.0, kept)):
             if f is None:
                 continue
-            fig = lanes_under_wind(spec, field_, wind_lanes(spec, field_, a, spacing, shift, f), spacing)
-            tried.append((max(0.97 - fig["coverage_rate"], 0.0), fig["cv"], a, f, fig))
+            lanes = wind_lanes(spec, field_, a, spacing, shift, f)
+            fig = lanes_under_wind(spec, field_, lanes, spacing)
+            tried.append((max(0.97 - fig["coverage_rate"], 0.0), fig["cv"], a, f, lanes, fig))
     best = min(tried, key=lambda t: t[:2])
     still = next(t for t in tried if t[2] == angle and t[3] == 0.0)
-    return best[2], best[3], {
+    return best[2], best[3], best[4], {
         "shift_m": best[3] * float(np.hypot(*shift)), "drift_m": float(np.hypot(*shift)),
         "shift_vector_m": [float(v) for v in -best[3] * np.asarray(shift, float)],
-        "compensation": best[3], "bearing_deg": math_to_bearing(best[2]), "coverage_rate": best[4]["coverage_rate"],
-        "cv": best[4]["cv"],
-        "compared": [{"bearing_deg": math_to_bearing(t[2]), "compensation": t[3], **t[4]} for t in tried],
-        "still_air_plan_in_this_wind": {"bearing_deg": math_to_bearing(angle), **still[4]}}
+        "compensation": best[3], "bearing_deg": math_to_bearing(best[2]),
+        "coverage_rate": best[5]["coverage_rate"], "cv": best[5]["cv"],
+        "compared": [{"bearing_deg": math_to_bearing(t[2]), "compensation": t[3], **t[5]} for t in tried],
+        "still_air_plan_in_this_wind": {"bearing_deg": math_to_bearing(angle), **still[5]}}
