@@ -190,7 +190,9 @@ def test_evaluate_and_export_on_a_dem(tmp_path, capsys):
     # the grid spans the swath corridor: the path's box grown by half the swath and a cell (11 m)
     assert report["grid"]["spans"] == "swath corridor"
     assert report["grid"]["bounds_m"] == [400289.0, 5200189.0, 400411.0, 5200211.0]
-    assert report["covered_cells"] == 100 * 20 and report["target_cells"] == 122 * 22
+    # CR over the terrain read (the whole 800 m x 400 m DEM, within the 1000 m read margin), not the corridor
+    assert report["covered_cells"] == 100 * 20 and report["target_cells"] == 800 * 400
+    assert report["coverage_rate"] == 2000 / 320000 and report["target"]["area_m2"] == 320000.0
     out = tmp_path / "x"
     assert main(["export", str(csv), "--dem", str(tmp_path / "flat.tif"), "--out", str(out)]) == 0
     plan_ = json.loads((out / "mission.plan").read_text())

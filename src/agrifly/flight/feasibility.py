@@ -97,6 +97,23 @@ class FeasibilityReport:
         return out
 
 
+def why_not(report: "FeasibilityReport", aircraft: FixedWing, up_start: float, up_end: float, *, start: str,
+            end: str, route: str, geo=None) -> str:
+    """One line saying why a path is not flyable: its failing checks, led by the end point the
+    climb or dive limit cannot leave or reach when that is what fails (``up_start``/``up_end``:
+    how much higher it would have to be, m).  When the path also breaks the ceiling, the ceiling
+    leads: raising an end point would not help it.  ``start``/``end`` name the end points
+    ("the start", "home"), ``route`` the route ("the best route found")."""
+    text = "; ".join(report.problems(geo))
+    for up, limit, deg, point, verb in ((up_start, "climb", aircraft.max_climb_deg, start, "leaves"),
+                                        (up_end, "dive", aircraft.max_dive_deg, end, "reaches")):
+        if up > 0.01:
+            why = (f"no profile within the {deg:g} deg {limit} limit {verb} {point} over {route}: {point} would have "
+                   f"to be {up:.1f} m higher")
+            return f"{text}; and {why}" if not report.ceiling_ok else f"{why} ({text})"
+    return text
+
+
 def check_path(path, terrain: Terrain, aircraft: FixedWing, hazards=None) -> FeasibilityReport:
     """Feasibility report of one sampled path.
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..flight.feasibility import FeasibilityReport
+from ..flight.feasibility import FeasibilityReport, why_not
 from ..spec import MissionSpec
 from ..spray.target import Field
 from ..terrain.geo import geo_summary
@@ -83,17 +83,12 @@ class CoverResult:
         """One line saying which constraint fails and where ("" when the mission is flyable)."""
         if self.feasibility.feasible:
             return ""
-        text = "; ".join(self.feasibility.problems(self.geo))
-        ac = self.spec.aircraft
         for k, (up_start, up_end) in enumerate(self.end_raises or []):
-            which = f"sortie {k + 1}: " if len(self.end_raises) > 1 else ""
-            if up_start > 0.01:
-                return (f"{which}no profile within the {ac.max_climb_deg:g} deg climb limit leaves home over this "
-                        f"route: home would have to be {up_start:.1f} m higher ({text})")
-            if up_end > 0.01:
-                return (f"{which}no profile within the {ac.max_dive_deg:g} deg dive limit reaches the end point over "
-                        f"this route: it would have to be {up_end:.1f} m higher ({text})")
-        return text
+            if max(up_start, up_end) > 0.01:
+                which = f"sortie {k + 1}: " if len(self.end_raises) > 1 else ""
+                return which + why_not(self.feasibility, self.spec.aircraft, up_start, up_end, start="home",
+                                       end="the end point", route="this route", geo=self.geo)
+        return "; ".join(self.feasibility.problems(self.geo))
 
     @property
     def complete(self) -> bool:

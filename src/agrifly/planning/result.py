@@ -7,7 +7,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..flight.feasibility import FeasibilityReport
+from ..flight.feasibility import FeasibilityReport, why_not
 from ..optimizers import Result
 from ..spec import MissionSpec
 from ..spray.evaluate import evaluate_irrigation
@@ -92,17 +92,10 @@ class PlanResult:
         if self.feasibility.feasible:
             return ""
         enc = self.problem.encoding
-        text = "; ".join(self.feasibility.problems(self.geo))
-        if isinstance(enc, TerrainFollowingEncoding):
-            up_start, up_end = (float(v) for v in enc.end_raises(self.result.x))
-            ac = self.problem.aircraft
-            if up_start > 0:
-                text = (f"no profile within the {ac.max_climb_deg:g} deg climb limit leaves the start over the best "
-                        f"route found: the start would have to be {up_start:.1f} m higher ({text})")
-            elif up_end > 0:
-                text = (f"no profile within the {ac.max_dive_deg:g} deg dive limit reaches the end over the best "
-                        f"route found: the end would have to be {up_end:.1f} m higher ({text})")
-        return text
+        up_start, up_end = (float(v) for v in enc.end_raises(self.result.x)) \
+            if isinstance(enc, TerrainFollowingEncoding) else (0.0, 0.0)
+        return why_not(self.feasibility, self.problem.aircraft, up_start, up_end, start="the start", end="the end",
+                       route="the best route found", geo=self.geo)
 
     @property
     def length_m(self) -> float:
