@@ -359,3 +359,16 @@ def test_home_inside_a_hill_is_refused():
 def test_spray_height_outside_the_band_is_refused():
     with pytest.raises(AgriflyInputError, match="outside the spraying band"):
         cover_spec(hillside(), SQUARE, home=(100, 100, 11), spray_agl_m=40.0)
+
+
+def test_each_sortie_reports_its_time_liquid_and_area_and_the_mission_its_work_rate():
+    ground = hillside()
+    r = cover(ground, SQUARE, home=(100.0, 100.0, float(ground.height(100, 100)) + 10.0), tank_l=40.0)
+    ev, rows = r.evaluation, r.evaluation["sorties"]
+    assert len(rows) == int(r.sortie.max()) + 1 >= 2 and [x["sortie"] for x in rows] == list(range(1, len(rows) + 1))
+    for key in ("flight_time_s", "spray_time_s", "liquid_l"):  # the sorties add up to the mission
+        assert sum(x[key] for x in rows) == pytest.approx(ev[key], rel=1e-12)
+    assert all(x["liquid_l"] <= 40.0 + 1e-9 for x in rows)  # no sortie sprays more than the tank holds
+    # the treated area: sprayed length x spacing, about the field's area for a field sprayed whole
+    assert sum(x["treated_ha"] for x in rows) == pytest.approx(r.field.area_m2 / 1e4, rel=0.1)
+    assert ev["work_rate_ha_per_h"] == pytest.approx(r.field.area_m2 / 1e4 / (ev["flight_time_s"] / 3600.0))

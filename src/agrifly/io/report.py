@@ -141,7 +141,10 @@ def cover_text(result, written) -> str:
         f"sprayed outside the field {ev['sprayed_outside_m2']:.0f} m^2 ({100 * ev['mass_outside_share']:.1f}% of the "
         f"liquid); unsprayable lane {ev['unsprayed_lane_m']:.0f} m",
         f"flight {ev['flight_length_m']:.0f} m, {ev['flight_time_s']:.0f} s ({sorties['count']} sortie(s), ferrying "
-        f"{sorties['ferry_time_s']:.0f} s); spraying {ev['spray_time_s']:.0f} s, {ev['liquid_l']:.1f} L",
+        f"{sorties['ferry_time_s']:.0f} s); spraying {ev['spray_time_s']:.0f} s, {ev['liquid_l']:.1f} L; "
+        f"{ev['work_rate_ha_per_h']:.1f} ha/h"
+        + ("; " + ", ".join(f"sortie {x['sortie']}: {x['flight_time_s']:.0f} s, {x['liquid_l']:.1f} L, "
+                            f"{x['treated_ha']:.2f} ha" for x in ev["sorties"]) if len(ev["sorties"]) > 1 else ""),
         f"min clearance {f.min_clearance_m:.1f} m (limit {f.min_clearance_limit_m:g}), tightest turn "
         f"{f.min_turn_radius_m or float('inf'):.1f} m (R_min {f.r_min_m:.1f}), max climb {f.max_climb_deg:.1f} / "
         f"dive {f.max_dive_deg:.1f} deg",

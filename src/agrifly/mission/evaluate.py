@@ -166,7 +166,27 @@ def evaluate_cover(spec, field_: Field, path, spray, phase, spacing: float, sort
         "grid": {"bounds_m": [grid.bounds.xmin, grid.bounds.ymin, grid.bounds.xmax, grid.bounds.ymax],
                  "cells": [grid.nx, grid.ny]},
     }
+    ev["sorties"] = sortie_figures(path, spray, sortie, flow, ac.airspeed_mps, spacing)
+    hours = ev["flight_time_s"] / 3600.0
+    ev["work_rate_ha_per_h"] = field_.area_m2 / 1e4 / hours if hours > 0 else 0.0
     if drift is not None:
         drift.update(mass_balance(dose, grid, inside, ev["liquid_l"], drift["carried_off_share"], 0.5 * nominal))
         ev["drift"] = drift
     return ev, (grid, counts, dose, inside)
+
+
+def sortie_figures(path, spray, sortie, flow_lpm: float, airspeed_mps: float, spacing_m: float) -> list[dict]:
+    """Per sortie (home to home): flight time (s), spraying time (s), liquid (L, flow x spraying
+    time) and the area its sprayed runs treat (ha: their horizontal length x the lane spacing)."""
+    sortie = np.zeros(len(path), dtype=int) if sortie is None else np.asarray(sortie)
+    same = sortie[:-1] == sortie[1:]  # no flight between one sortie's end and the next one's start
+    seg3 = np.linalg.norm(np.diff(path, axis=0), axis=1) * same
+    seg2 = np.hypot(*np.diff(path[:, :2], axis=0).T) * same
+    on = np.asarray(spray, bool)[:-1]
+    out = []
+    for k in range(int(sortie.max()) + 1):
+        mine = sortie[:-1] == k
+        spray_s = float(seg3[mine & on].sum()) / airspeed_mps
+        out.append({"sortie": k + 1, "flight_time_s": float(seg3[mine].sum()) / airspeed_mps, "spray_time_s": spray_s,
+                    "liquid_l": flow_lpm / 60.0 * spray_s, "treated_ha": float(seg2[mine & on].sum()) * spacing_m / 1e4})
+    return out
