@@ -452,8 +452,9 @@ class MissionSpec:
 
     @property
     def flight_aircraft(self) -> FixedWing:
-        """The aircraft the paths are built and checked for: its clearance the whole margin."""
-        return replace(self.aircraft, min_clearance_m=self.clearance_m)
+        """The aircraft the paths are built and checked for: its clearance the whole margin (the
+        tracking allowance is in it, so it is not kept beside it a second time)."""
+        return replace(self.aircraft, min_clearance_m=self.clearance_m, tracking_m=0.0)
 
     @property
     def home(self) -> np.ndarray:

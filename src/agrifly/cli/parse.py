@@ -7,6 +7,7 @@ import math
 
 from ..errors import AgriflyInputError
 from ..spray.drift import Wind
+from ..terrain.geo import swap_fits
 
 def _floats(text: str) -> tuple[float, ...]:
     """Comma-separated numbers, or ``()`` when any is not one."""
@@ -37,8 +38,8 @@ def lat_lon(text: str, flag: str, with_height: bool) -> tuple[float, ...]:
     values = _floats(text)
     if len(values) == 3 or (len(values) == 2 and not with_height):
         if abs(values[0]) > 90:
-            swapped = "; latitude and longitude swapped?" if abs(values[1]) <= 90 and abs(values[0]) <= 180 else ""
-            raise AgriflyInputError(f"{flag}: latitude {values[0]:g} is outside [-90, 90] degrees{swapped}")
+            raise AgriflyInputError(f"{flag}: latitude {values[0]:g} is outside [-90, 90] degrees"
+                                    + "; latitude and longitude swapped?" * swap_fits(values[0], values[1]))
         return values
     form = "LAT,LON,AGL" if with_height else "LAT,LON[,ALT]"
     raise AgriflyInputError(f"{flag}: expected {form} in degrees (and metres), got {text!r}")

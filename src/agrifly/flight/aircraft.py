@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..errors import AgriflyInputError, require_finite, require_positive
 
 #: Standard gravity (m/s^2).
@@ -81,6 +83,12 @@ class FixedWing:
                 f"spray_agl_max_m ({self.spray_agl_max_m:g}) must exceed "
                 f"spray_agl_min_m ({self.spray_agl_min_m:g})"
             )
+
+    def in_spray_band(self, agl) -> np.ndarray:
+        """Which heights above ground (m) lie in the spraying band (its edges included, to 1e-9 m):
+        the one rule for where the sprayer may be open."""
+        agl = np.asarray(agl, dtype=float)
+        return (agl >= self.spray_agl_min_m - 1e-9) & (agl <= self.spray_agl_max_m + 1e-9)
 
     @property
     def r_min_m(self) -> float:

@@ -112,6 +112,15 @@ def default_accuracy(terrain, tags: dict | None = None) -> tuple[float, str]:
     raise AssertionError("unreachable")  # pragma: no cover
 
 
+def first_clear(clearance, margin_m: float) -> int | None:
+    """Index of the first sample at least ``margin_m`` (less 1e-9 m) clear, or None: where the
+    margin starts to apply to a take-off climbing out (and, on a landing read backwards from
+    touchdown, where it stops applying) -- the one rule the plan's take-off and landing checks
+    and the simulated flight's verdict share."""
+    reached = np.flatnonzero(np.asarray(clearance, float) >= margin_m - 1e-9)
+    return int(reached[0]) if reached.size else None
+
+
 #: How close to a DEM cell's edge (m) a point touches the cell beyond it (:class:`CellMaxima`): far above
 #: the rounding of coordinates (1e-12 degree is 1e-7 m), far below a cell.
 EDGE_REACH_M = 1e-3

@@ -106,7 +106,7 @@ class Safety:
             raise AgriflyInputError(f"the {label} ({p[0]:g}, {p[1]:g}, {p[2]:g}) is under the terrain "
                                     f"(ground at {ground:.2f} m there)")
         if agl < margin.total_m:
-            if self.dem_accuracy_m > 0 or self.canopy_m > 0 or margin.tracking_m > 0:
+            if margin.total_m > margin.min_clearance_m:  # more than the aircraft's own clearance
                 raise AgriflyInputError(
                     f"the {label} is {agl:.1f} m above the ground, below the safety margin {margin.total_m:g} m "
                     f"({margin.describe()}); raise it" + (", or state the DEM's accuracy if it is better"

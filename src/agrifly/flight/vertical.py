@@ -359,14 +359,21 @@ def pin_ends(z, s, z_start, z_end, blend_m: float) -> np.ndarray:
     return out
 
 
-def safe_floor(x, y, ground, clearance_m: float, hazards=None) -> np.ndarray:
-    """The lowest safe altitude over sampled tracks ``(..., M)``: ``CLEARANCE_MARGIN_M`` above
-    the ground's margin (``ground + clearance_m``) and above what the hazards require (wires,
-    masts, a coarse DEM's cell maxima, :meth:`agrifly.flight.hazards.Hazards.required`)."""
-    floor = ground + clearance_m + CLEARANCE_MARGIN_M
+def margin_floor(x, y, ground, clearance_m: float, hazards=None) -> np.ndarray:
+    """The lowest altitude that keeps the margin over sampled tracks ``(..., M)``: the ground's
+    margin (``ground + clearance_m``) or what the hazards require (wires, masts, a coarse DEM's
+    cell maxima, :meth:`agrifly.flight.hazards.Hazards.required`), whichever is higher.  What
+    every check measures a path, a take-off, a landing or a way home against."""
+    floor = ground + clearance_m
     if hazards is not None and not hazards.empty:
-        floor = np.maximum(floor, hazards.required(x, y, clearance_m) + CLEARANCE_MARGIN_M)
+        floor = np.maximum(floor, hazards.required(x, y, clearance_m))
     return floor
+
+
+def safe_floor(x, y, ground, clearance_m: float, hazards=None) -> np.ndarray:
+    """The lowest altitude the derived profile flies at: :data:`CLEARANCE_MARGIN_M` above
+    :func:`margin_floor`."""
+    return margin_floor(x, y, ground, clearance_m, hazards) + CLEARANCE_MARGIN_M
 
 
 def _gradient_limits(aircraft, rows: int) -> tuple[np.ndarray, np.ndarray]:

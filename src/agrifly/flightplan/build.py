@@ -42,6 +42,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
+from ..flight.margin import first_clear
+from ..flight.vertical import margin_floor
 from ..terrain.base import height_beyond, height_clamped
 from . import items as it
 from .items import NAN, Item
@@ -62,6 +64,14 @@ SLOPE_MARGIN_DEG = 0.5
 #: float 4-8 s).
 FLARE_HEIGHT_M = 3.0
 FLOAT_S = 8.0
+
+
+def float_strip_m(cruise_mps: float) -> float:
+    """The strip (m) beyond the land point a landing may touch down in: :data:`FLOAT_S` at the
+    approach airspeed, 0.9 of the cruise ``cruise_mps``.  The plan checks it and the simulated
+    flight is judged by it."""
+    return FLOAT_S * 0.9 * cruise_mps
+
 #: PX4's default landing slope limit (FW_LND_ANG, deg): its FeasibilityChecker refuses a landing
 #: approach steeper than this plus 0.1 deg.
 PX4_LAND_ANGLE_DEG = 5.0
@@ -162,8 +172,8 @@ def _least_clearance_once_clear(clearance: np.ndarray, margin_m: float) -> float
     """The least of ``clearance`` (from the ground end of a take-off or landing line) once it has
     first reached the margin: a climb may not come back within the margin after leaving it, a
     glide may not dip into it before its final descent (``inf`` when it never reaches the margin)."""
-    reached = np.nonzero(clearance >= margin_m - 1e-9)[0]
-    return float(np.min(clearance[reached[0]:])) if reached.size else math.inf
+    k = first_clear(clearance, margin_m)
+    return math.inf if k is None else float(np.min(clearance[k:]))
 
 
 def _to_ground(spec, p, u, gamma: float, what: str):
@@ -197,8 +207,8 @@ def _to_ground(spec, p, u, gamma: float, what: str):
     end = (float(end_xy[0]), float(end_xy[1]), float(height_beyond(terrain, *end_xy)[0]))
     on = s[:k + 1] <= run
     xs, ys = xy[:k + 1][on, 0], xy[:k + 1][on, 1]
-    high = np.maximum(ground[:k + 1][on], hz.required(xs, ys, margin) - margin)
-    least = _least_clearance_once_clear((z[:k + 1][on] - high)[::-1], margin)
+    floor = margin_floor(xs, ys, ground[:k + 1][on], margin, hz)
+    least = _least_clearance_once_clear((z[:k + 1][on] - floor + margin)[::-1], margin)
     figures.update(run_m=run, ground=end, least_clearance_m=least, height_m=float(p[2]) - end[2])
     problems = []
     if least < margin - 1e-6:
@@ -250,7 +260,7 @@ def _landing(spec, path) -> tuple[list, Check, dict]:
         return [], Check("landing", False, "landing: " + "; ".join(problems),
                          {"slope_deg": figures["slope_deg"]}), figures
     touch = figures["ground"]
-    strip = FLOAT_S * 0.9 * ac.airspeed_mps
+    strip = float_strip_m(ac.airspeed_mps)
     s = np.arange(0.0, strip + CHECK_STEP_M, CHECK_STEP_M)
     xy = np.asarray(touch[:2])[None, :] + s[:, None] * u[None, :]
     ground, known = height_beyond(spec.site.terrain, xy[:, 0], xy[:, 1])
@@ -347,8 +357,9 @@ def _rtl(spec, path, home) -> tuple[list, Check, float]:
     ground_way, known_way = height_beyond(terrain, way[:, 0], way[:, 1])
     ground_c, known_c = height_beyond(terrain, circle[:, 0], circle[:, 1])
     # each way on its own: the hazards are required along a polyline, and the ways are separate ones
-    need_way = np.maximum(ground_way + margin, np.concatenate([hz.required(w[:, 0], w[:, 1], margin) for w, _ in ways]))
-    need_c = np.maximum(ground_c + margin, hz.required(circle[:, 0], circle[:, 1], margin))
+    grounds = np.split(ground_way, np.cumsum([len(w) for w, _ in ways])[:-1])
+    need_way = np.concatenate([margin_floor(w[:, 0], w[:, 1], g, margin, hz) for (w, _), g in zip(ways, grounds)])
+    need_c = margin_floor(circle[:, 0], circle[:, 1], ground_c, margin, hz)
     climb = math.tan(math.radians(max(ac.max_climb_deg - SLOPE_MARGIN_DEG, 0.5)))
     top = home[2] + ac.max_agl_m
     alt = max(5.0 * math.ceil((float(need_c.max()) - home[2]) / 5.0), 5.0)
@@ -450,7 +461,7 @@ def band_spray(spec, path: np.ndarray) -> np.ndarray:
     lie in the aircraft's spraying band, as ``mission.html`` shows it; shape (M,)."""
     ac = spec.aircraft
     agl = path[:, 2] - height_clamped(spec.site.terrain, path[:, 0], path[:, 1])
-    spray = (agl >= ac.spray_agl_min_m) & (agl <= ac.spray_agl_max_m)
+    spray = ac.in_spray_band(agl)
     return spray & np.concatenate([spray[1:], [False]])
 
 

@@ -132,7 +132,7 @@ def judge(spec, path, spray, phase, counted_width_m: float) -> dict:
     part = slice(int(work[0]), int(work[-1]) + 1)
     path, spray, phase = np.asarray(path)[part], np.asarray(spray)[part], phase[part]
     agl = path[:, 2] - height_clamped(spec.site.terrain, path[:, 0], path[:, 1])
-    in_band = (agl >= ac.spray_agl_min_m - 1e-9) & (agl <= ac.spray_agl_max_m + 1e-9)
+    in_band = ac.in_spray_band(agl)
     effective = np.asarray(spray, bool).copy()
     effective[:-1] &= in_band[:-1] & in_band[1:]
     ev, _ = evaluate_cover(spec, spec.cover.field, path, effective, phase, counted_width_m)

@@ -88,19 +88,19 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     wanted = c.lane_spacing_m if c.lane_spacing_m is not None else eff
     radius = TURN_RADIUS_FACTOR * ac.r_min_m
     edge = 0.5 * ac.swath_m
-    lanes_field, factor = field_, 0.0
     angle, direction = choose_direction(spec, field_, wanted, radius, lead)
-    if spec.weather.windy:  # lanes along the wind and moved upwind, each only where the deposit says so
+    if spec.weather.windy:  # lanes turned and moved upwind only where the drifted deposit says so
         still_angle, shift = angle, mean_drift(spec, field_)
         angle, factor, lanes, direction["wind"] = wind_direction(spec, field_, angle, wanted, shift)
         lanes_field = field_.moved(-factor * shift)
         if angle != still_angle:
             direction.update(chosen_by="wind", bearing_deg=math_to_bearing(angle),
-                             why=f"under the wind the drift model scores lanes along the wind better than the "
-                                 f"still-air choice ({math_to_bearing(still_angle):.0f} deg): " + direction["why"])
+                             why=f"under the wind the drift model scores lanes at {math_to_bearing(angle):.0f} deg "
+                                 f"better than the still-air choice ({math_to_bearing(still_angle):.0f} deg): "
+                                 + direction["why"])
+    else:
+        lanes_field, lanes = field_, layout(field_, angle, wanted, edge)
     spacing = fitted_spacing(lanes_field, angle, wanted, edge)
-    if not spec.weather.windy:
-        lanes = layout(field_, angle, wanted, edge)
     legs, order_info = order_lanes(lanes, spacing, radius, lead, start_xy=home[:2],
                                    turn_penalty=zone_penalty(spec, radius))
     direction["skip"] = order_info["skip"]
@@ -142,7 +142,7 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     sortie = np.concatenate([p[4] for p in parts])
     agl = path[:, 2] - ground
     phase = np.array(PHASES)[phase_i]
-    in_band = (agl >= ac.spray_agl_min_m - 1e-9) & (agl <= ac.spray_agl_max_m + 1e-9)
+    in_band = ac.in_spray_band(agl)
     # the sprayer state of a segment is that of its first sample; a segment sprays when both ends may
     spray = np.zeros(len(path), bool)
     ok = sprayable & in_band

@@ -9,11 +9,12 @@ shifted upwind by its own drift, and the downwind edge lane moves in from the do
 The sprayer opens where the moved lanes cross the moved field.
 
 Compensation is a choice, never imposed (:func:`wind_direction`): for the still-air lane
-direction and those along and across the wind, the uncompensated lanes and the compensated ones
-(with the shift halved, down to 1/16, until every lane lies on the field or, flown off it, has
-its spray land on it: :func:`lands_on_field`) are each scored by the drift model over the field, exactly as they would be flown on the lanes,
-and the best kept: the smallest shortfall of coverage below 0.97, then the lower CV.  So a
-compensated mission is never worse, by that score, than not compensating in the same wind.
+direction and those along and across the wind, the uncompensated lanes and the compensated
+ones (with the shift halved, down to 1/16, until every lane lies on the field or, flown off
+it, has its spray land on it: :func:`lands_on_field`) are each scored by the drift model over
+the field, exactly as they would be flown, and the best kept: the smallest shortfall of
+coverage below 0.97, then the lower CV.  So a compensated mission is never worse, by that
+score, than not compensating in the same wind.
 """
 
 from __future__ import annotations
@@ -116,9 +117,9 @@ def wind_direction(spec, field_: Field, angle: float, spacing: float, shift) -> 
 
     Candidates: the still-air direction ``angle``, lanes along the wind and across it, each
     without compensation and with the largest of :data:`COMPENSATION_FACTORS` of the shift under
-    which every lane's spray lands on the field (:func:`lands_on_field`).  Each is scored by :func:`lanes_under_wind` over
-    ``field_`` with the lanes as flown; the best is the smallest coverage shortfall below 0.97,
-    then the lower CV.
+    which every lane's spray lands on the field (:func:`lands_on_field`).  Each is scored by
+    :func:`lanes_under_wind` over ``field_`` with the lanes as flown; the best is the smallest
+    coverage shortfall below 0.97, then the lower CV.
 
     Returns
     -------
@@ -136,12 +137,9 @@ def wind_direction(spec, field_: Field, angle: float, spacing: float, shift) -> 
     tried = []
     directions = {round(math_to_bearing(a), 6): a for a in (along + 0.5 * np.pi, along, angle)}  # one per bearing
     for a in directions.values():
-        kept = next((f for f in COMPENSATION_FACTORS
-                     if lands_on_field(spec, wind_lanes(spec, field_, a, spacing, shift, f), field_, shift)), None)
-        for f in dict.fromkeys((0.0, kept)):
-            if f is None:
-                continue
-            lanes = wind_lanes(spec, field_, a, spacing, shift, f)
+        compensated = ((f, wind_lanes(spec, field_, a, spacing, shift, f)) for f in COMPENSATION_FACTORS)
+        kept = next(((f, lanes) for f, lanes in compensated if lands_on_field(spec, lanes, field_, shift)), None)
+        for f, lanes in [(0.0, wind_lanes(spec, field_, a, spacing, shift, 0.0))] + ([kept] if kept else []):
             fig = lanes_under_wind(spec, field_, lanes, spacing)
             tried.append((max(0.97 - fig["coverage_rate"], 0.0), fig["cv"], a, f, lanes, fig))
     best = min(tried, key=lambda t: t[:2])

@@ -28,6 +28,7 @@ import numpy as np
 
 from ..errors import AgriflyInputError, require_finite, require_int_at_least
 from ..flight.aircraft import FixedWing
+from ..flight.geometry import along_track
 from ..flight.vertical import flyable_profile, pin_ends, safe_floor, smooth_track
 from ..terrain.base import Terrain, height_clamped
 
@@ -197,7 +198,7 @@ class PathEncoding:
         X = np.asarray(X, dtype=float)
         if X.shape[-1:] != (self.dim,):
             raise AgriflyInputError(f"decision vectors must end in dimension {self.dim}, got shape {X.shape}")
-        return X[..., : self.n_nodes], X[..., self.n_nodes :]
+        return X[..., : self.n_nodes], X[..., self.n_nodes : 2 * self.n_nodes]  # then any subclass's own genes
 
     def nodes(self, X) -> np.ndarray:
         """Control nodes including start and end.
@@ -368,12 +369,16 @@ class TerrainFollowingEncoding(PathEncoding):
     def curve_radius_m(self) -> float:
         return CURVE_RADIUS_FACTOR * self.aircraft.r_min_m
 
+    @property
+    def sample_spacing_m(self) -> float:
+        """Horizontal spacing (m) of the samples of the straight start-end line."""
+        return float(np.hypot(*(self.end[:2] - self.start[:2]))) / (self.n_samples - 1)
+
     def _window(self, gradient: float) -> int:
         """Samples each side one convolution of the envelope can reach on data of gradient
         at most ``G``: the sup-convolution's maximiser lies ``2 R G`` away (the
         inf-convolution's ``R G``), plus one sample."""
-        spacing = float(np.hypot(*(self.end[:2] - self.start[:2]))) / (self.n_samples - 1)
-        return max(1, min(self.n_samples, math.ceil(2.0 * self.curve_radius_m * gradient / spacing) + 1))
+        return max(1, min(self.n_samples, math.ceil(2.0 * self.curve_radius_m * gradient / self.sample_spacing_m) + 1))
 
     def _derive(self, X):
         """``x, y, z`` (each ``(..., M)``) and the start's and end's raises ``(...)``."""
@@ -395,17 +400,17 @@ class TerrainFollowingEncoding(PathEncoding):
     def _derive_rows(self, X):
         """:meth:`_derive` of vectors ``(B, D)``; also returns the ground under the samples."""
         offsets, _ = self._split(X)
-        ac = self.aircraft
-        radius = self.curve_radius_m
-        delta = self.end[:2] - self.start[:2]
         x, y = self._smoothed_track(offsets)
-        ground = height_clamped(self.terrain, x, y)
-        zeros = np.zeros(x.shape[:-1] + (1,))
-        s = np.concatenate([zeros, np.cumsum(np.hypot(np.diff(x, axis=-1), np.diff(y, axis=-1)), axis=-1)], axis=-1)
         # the paper's altitude spline through the nodes (ground at the node + its height)
-        wanted = apply_basis(self.basis, self.nodes(X)[..., 2])
-        floor = np.maximum(wanted, safe_floor(x, y, ground, ac.min_clearance_m, self.hazards))
-        spacing = float(np.hypot(*delta)) / (self.n_samples - 1)
-        z, up_start, up_end = flyable_profile(floor, s, ac, radius, z_start=self.start[2], z_end=self.end[2],
-                                              spacing_m=spacing)
-        return x, y, z, up_start, up_end, ground
+        return (x, y, *self._profile(x, y, apply_basis(self.basis, self.nodes(X)[..., 2])))
+
+    def _profile(self, x, y, wanted):
+        """``z, raise_start, raise_end, ground`` over tracks ``x, y`` ``(B, M)``: the flyable profile
+        (:func:`~agrifly.flight.vertical.flyable_profile`) over the higher of ``wanted`` and the safe
+        floor, its ends pinned to the mission's."""
+        ground = height_clamped(self.terrain, x, y)
+        floor = np.maximum(wanted, safe_floor(x, y, ground, self.aircraft.min_clearance_m, self.hazards))
+        z, up_start, up_end = flyable_profile(floor, along_track(np.stack([x, y], axis=-1)), self.aircraft,
+                                              self.curve_radius_m, z_start=self.start[2], z_end=self.end[2],
+                                              spacing_m=self.sample_spacing_m)
+        return z, up_start, up_end, ground

@@ -39,8 +39,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import AgriflyInputError, require_int_at_least
-from ..flight.vertical import flyable_profile, safe_floor
-from ..terrain.base import height_clamped
 from .encoding import TerrainFollowingEncoding, apply_basis
 
 #: Default largest number of full turns at one node.
@@ -87,8 +85,8 @@ class HelicalEncoding(TerrainFollowingEncoding):
         set_("upper", np.concatenate([self.upper, np.full(n + 2, reach)]))
         # the step at which the entry kink (half a step) keeps the fillet radius above R_min on a
         # track segment of the mission's sample spacing d: d >= 2 R_min tan(step / 4), with 20 % to spare
-        spacing = float(np.hypot(*(self.end[:2] - self.start[:2]))) / (self.n_samples - 1)
-        step = min(math.radians(MAX_STEP_DEG), 0.8 * 4.0 * math.atan(spacing / (2.0 * self.aircraft.r_min_m)))
+        kink = 0.8 * 4.0 * math.atan(self.sample_spacing_m / (2.0 * self.aircraft.r_min_m))
+        step = min(math.radians(MAX_STEP_DEG), kink)
         set_("slot_samples", int(math.ceil(turns * 2.0 * math.pi / step)))
         m, s = self.n_samples, self.slot_samples
         at = np.concatenate([[1], np.rint(self.stations * (m - 1)).astype(int), [m - 2]])
@@ -115,13 +113,6 @@ class HelicalEncoding(TerrainFollowingEncoding):
     @property
     def samples_per_path(self) -> int:
         return self.n_samples + (self.n_nodes + 2) * self.slot_samples
-
-    def _split(self, X) -> tuple[np.ndarray, np.ndarray]:
-        X = np.asarray(X, dtype=float)
-        if X.shape[-1:] != (self.dim,):
-            raise AgriflyInputError(f"decision vectors must end in dimension {self.dim}, got shape {X.shape}")
-        n = self.n_nodes
-        return X[..., :n], X[..., n:2 * n]
 
     def turns(self, X) -> np.ndarray:
         """Signed full turns at each station, ``(..., n_nodes + 2)`` integers (> 0 left, < 0 right)."""
@@ -161,7 +152,6 @@ class HelicalEncoding(TerrainFollowingEncoding):
     def _derive_rows(self, X):
         """``x, y, z, raise_start, raise_end, ground`` of vectors ``(B, D)``, each path ``samples_per_path`` long."""
         X = np.asarray(X, dtype=float)
-        ac = self.aircraft
         x, y = self._smoothed_track(self._split(X)[0])
         at, track_pos, slot_pos = self._layout
         rows, m = x.shape
@@ -186,19 +176,12 @@ class HelicalEncoding(TerrainFollowingEncoding):
             if np.any(done):
                 xf[np.ix_(done, slot_pos[k])] = x[done, i][:, None]
                 yf[np.ix_(done, slot_pos[k])] = y[done, i][:, None]
-        ground = height_clamped(self.terrain, xf, yf)
-        step = np.hypot(np.diff(xf, axis=-1), np.diff(yf, axis=-1))
-        s_along = np.concatenate([np.zeros((rows, 1)), np.cumsum(step, axis=-1)], axis=-1)
         wanted_track = apply_basis(self.basis, self.nodes(X)[..., 2])
         wanted = np.empty((rows, total))
         wanted[:, track_pos] = wanted_track
         for k, i in enumerate(at):
             wanted[:, slot_pos[k]] = wanted_track[:, i, None]
-        floor = np.maximum(wanted, safe_floor(xf, yf, ground, ac.min_clearance_m, self.hazards))
-        spacing = float(np.hypot(*(self.end[:2] - self.start[:2]))) / (self.n_samples - 1)
-        z, up_start, up_end = flyable_profile(floor, s_along, ac, self.curve_radius_m, z_start=self.start[2],
-                                              z_end=self.end[2], spacing_m=spacing)
-        return xf, yf, z, up_start, up_end, ground
+        return (xf, yf, *self._profile(xf, yf, wanted))
 
     def helices(self, X, path=None) -> list[dict]:
         """The helices of one decision vector ``(D,)``: station (``start``, ``node k``, ``end``), turns,

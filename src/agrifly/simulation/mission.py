@@ -24,9 +24,11 @@ import time
 import numpy as np
 
 from ..errors import AgriflyInputError
+from ..flight.margin import first_clear
 from ..flight.presets import Preset, get_aircraft
+from ..flight.vertical import margin_floor
 from ..flightplan import items as it
-from ..flightplan.build import FLOAT_S
+from ..flightplan.build import float_strip_m
 from ..terrain.base import height_beyond
 from .ardupilot import NAV, PlaneParameters
 from .autopilot import Autopilot
@@ -162,8 +164,7 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
         ground, known = height_beyond(terrain, cols["x"], cols["y"])
         cols["agl"] = cols["z"] - ground
         cols["outside"] = ~known
-        tops = _obstacle_tops(hazards, cols["x"], cols["y"], margin_m)
-        cols["clearance_m"] = cols["z"] - np.maximum(ground, tops)
+        cols["clearance_m"] = cols["z"] - margin_floor(cols["x"], cols["y"], ground, margin_m, hazards) + margin_m
         cols["in_zone"] = (hazards.zone_depth(cols["x"], cols["y"]) > 0) if hazards is not None and hazards.zones \
             else np.zeros(cols["x"].shape, bool)
     if site.geo is not None and len(data) and hasattr(site.geo, "to_geo"):
@@ -182,26 +183,19 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
     return Simulation(preset, plan_xyz, cols, metrics, ok, reason, time.perf_counter() - began, site.name, settings)
 
 
-def _obstacle_tops(hazards, x, y, margin_m: float) -> np.ndarray:
-    """The top of the obstacles under each point (m; -inf where none): what the hazards require less the margin."""
-    if hazards is None or hazards.empty:
-        return np.full(np.shape(x), -np.inf)
-    return hazards.required(x, y, margin_m) - margin_m
-
-
 def _exempt(cols, margin_m: float) -> np.ndarray:
     """Samples the margin does not apply to, the plan's rule for its take-off and landing lines:
     from a take-off until the flight first clears the margin, and on a landing after it last
     had the margin."""
-    phase, clear = cols["phase"], cols["clearance_m"] >= margin_m - 1e-9
+    phase, clearance = cols["phase"], cols["clearance_m"]
     exempt = np.zeros(phase.shape, bool)
     if phase.size and phase[0] == "takeoff":
-        ok = np.flatnonzero(clear)
-        exempt[: ok[0] if ok.size else phase.size] = True
+        k = first_clear(clearance, margin_m)
+        exempt[: phase.size if k is None else k] = True
     land = np.flatnonzero((phase == "land") | (phase == "flare"))
     if land.size:
-        ok = np.flatnonzero(clear[land])
-        exempt[land[ok[-1] + 1:] if ok.size else land] = True
+        k = first_clear(clearance[land][::-1], margin_m)  # read back from touchdown
+        exempt[land if k is None else land[land.size - k:]] = True
     return exempt
 
 
@@ -293,7 +287,7 @@ def score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit, swat
                        f"{preset.stall_mps:g} m/s")
     td = guide.touchdown
     if td is not None:
-        strip = FLOAT_S * guide.v_dem
+        strip = float_strip_m(guide.cruise)  # the plan's strip, at the mission's cruise
         if td["beyond_land_point_m"] > strip:
             reasons.append(f"floated {td['beyond_land_point_m']:.0f} m past the land point, beyond the {strip:.0f} m "
                            "strip the plan checked")

@@ -68,10 +68,15 @@ class CoverageGrid:
     nx: int = field(init=False)
     ny: int = field(init=False)
 
+    @staticmethod
+    def shape_over(bounds: Bounds, cell_m: float) -> tuple[int, int]:
+        """``(ny, nx)`` of a grid of ``cell_m`` cells over ``bounds``, without making it."""
+        return (int(math.ceil((bounds.ymax - bounds.ymin) / cell_m - 1e-9)),
+                int(math.ceil((bounds.xmax - bounds.xmin) / cell_m - 1e-9)))
+
     def __post_init__(self):
         cell = require_positive("cell size", self.cell_m)
-        nx = int(math.ceil((self.bounds.xmax - self.bounds.xmin) / cell - 1e-9))
-        ny = int(math.ceil((self.bounds.ymax - self.bounds.ymin) / cell - 1e-9))
+        ny, nx = self.shape_over(self.bounds, cell)
         if nx * ny > 25_000_000:
             raise AgriflyInputError(f"a coverage grid of {nx} x {ny} cells is too large (limit 25 million); "
                                     "use a larger grid cell")

@@ -231,9 +231,8 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
     width = settings.swath_m if settings.swath_m is not None else aircraft.swath_m
     # the paper's CR and OR are shares of the target area: on a corridor grid, the terrain's
     # cells beyond it are target cells no pass reaches
-    b = terrain.bounds  # cells counted as CoverageGrid does, never allocated
-    beyond = (math.ceil((b.xmax - b.xmin) / grid.cell_m - 1e-9) * math.ceil((b.ymax - b.ymin) / grid.cell_m - 1e-9)
-              - grid.nx * grid.ny) if spans == "swath corridor" else 0
+    beyond = math.prod(CoverageGrid.shape_over(terrain.bounds, grid.cell_m)) - grid.nx * grid.ny \
+        if spans == "swath corridor" else 0
     report = indicators(counts, target, settings.c_ideal, unsprayed_cells=beyond)
     what = {"target polygon": "the target polygon", "map": "the map", "given grid": "the given grid",
             "swath corridor": "the terrain read (gridded only along the path's swath corridor)"}[spans]
