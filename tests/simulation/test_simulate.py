@@ -136,3 +136,23 @@ def test_a_path_leaving_the_map_is_flown_and_reported():
     path = np.column_stack([np.linspace(100.0, 400.0, 61), np.full(61, 100.0), np.full(61, 150.0)])
     sim = simulate(path, get_map("map1"), aircraft="aerosonde")
     assert not sim.flown_ok and "left the map 100 m along the path" in sim.reason
+
+
+def test_a_path_flight_is_judged_against_obstacles_and_no_fly_zones_too():
+    from shapely.geometry import Polygon
+
+    from agrifly.flight.hazards import Hazards, Wire, Zone
+
+    flat = GridTerrain(np.zeros((31, 31)), cell=100.0, origin=(-500.0, -500.0))
+    path = line()  # 2 km at 100 m, bearing 37 deg, from (0, 0)
+    u = np.array([np.sin(np.radians(37.0)), np.cos(np.radians(37.0))])
+    mid, across = 1000.0 * u, np.array([u[1], -u[0]])
+    wire = Wire("line", np.array([mid - 200 * across, mid + 200 * across]), 105.0, np.array([105.0, 105.0]))
+    box = [tuple(1600.0 * u + a * across + b * u) for a, b in ((-50, -20), (50, -20), (50, 20), (-50, 20))]
+    zone = Zone("school", (np.array(box + box[:1]),), Polygon(box))
+    clear = simulate(path, flat, aircraft="aerosonde")
+    assert clear.flown_ok, clear.reason
+    sim = simulate(path, flat, aircraft="aerosonde", hazards=Hazards(wires=(wire,), zones=(zone,), margin_m=5.0))
+    assert not sim.flown_ok
+    assert "above the ground or an obstacle" in sim.reason and "entered a no-fly zone" in sim.reason
+    assert sim.columns["clearance_m"].min() < 0 < sim.columns["agl"].min()  # under the wire, high above the ground

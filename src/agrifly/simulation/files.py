@@ -125,10 +125,11 @@ class FlightSpec:
 
 def fly_path_file(spec: FlightSpec, path, sortie=None) -> list:
     """A planned path flown sortie by sortie (:func:`~agrifly.simulation.flight.simulate_sorties`),
-    judged against the spec's margin."""
+    judged against the spec's margin over the ground and its hazards (obstacles, coarse cells)."""
     site = spec.site
     return simulate_sorties(path, sortie, site.terrain, aircraft=spec.preset, wind=spec.weather.wind, geo=site.geo,
-                            airspeed_mps=spec.airspeed_mps, min_clearance_m=spec.margin.floor_m, gains=spec.gains(),
+                            airspeed_mps=spec.airspeed_mps, min_clearance_m=spec.margin.floor_m,
+                            hazards=spec.safety.hazards, gains=spec.gains(),
                             xtrack_limit_m=spec.xtrack_limit_m, terrain_name=site.name)
 
 

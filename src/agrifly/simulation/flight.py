@@ -26,6 +26,7 @@ import numpy as np
 
 from ..errors import AgriflyInputError, require_finite
 from ..flight.presets import Preset, get_aircraft
+from ..flight.vertical import margin_floor
 from ..terrain.base import height_clamped
 from ..terrain.geo import DEFAULT_ORIGIN, GeoReference
 from .autopilot import Autopilot, Gains, State, Track
@@ -96,7 +97,7 @@ def _frame(geo):
 
 
 def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, airspeed_mps: float | None = None,
-             gains: Gains | None = None, min_clearance_m: float | None = None,
+             gains: Gains | None = None, min_clearance_m: float | None = None, hazards=None,
              xtrack_limit_m: float = DEFAULT_XTRACK_LIMIT_M, lead_in_s: float = 10.0, dt: float = 0.01,
              control_every: int = 2, max_time_s: float | None = None, terrain_name: str = "") -> Simulation:
     """Fly ``path`` in JSBSim with the autopilot and score the flight.
@@ -119,6 +120,9 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
         Autopilot parameters (default: the preset's).
     min_clearance_m : float, optional
         Height above ground the flight must never go below (default: the preset's clearance).
+    hazards : Hazards, optional
+        Wires, masts, no-fly zones and a coarse DEM's cell maxima: the clearance is kept above
+        them too (:func:`~agrifly.flight.vertical.margin_floor`), and a zone may not be entered.
     xtrack_limit_m : float
         Largest 95th-percentile cross-track error of a flight within tolerance (default 10 m).
     lead_in_s : float
@@ -175,7 +179,11 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
     cols["bank_deg"] = np.degrees(cols.pop("bank_rad"))
     cols["pitch_deg"] = np.degrees(cols.pop("pitch_rad"))
     if terrain is not None and len(data):
-        cols["agl"] = cols["z"] - height_clamped(terrain, cols["x"], cols["y"])
+        ground = height_clamped(terrain, cols["x"], cols["y"])
+        cols["agl"] = cols["z"] - ground
+        cols["clearance_m"] = cols["z"] - margin_floor(cols["x"], cols["y"], ground, clearance, hazards) + clearance
+        cols["in_zone"] = (hazards.zone_depth(cols["x"], cols["y"]) > 0) if hazards is not None and hazards.zones \
+            else np.zeros(cols["x"].shape, bool)
         cols["outside"] = ~terrain.bounds.contains(cols["x"], cols["y"])
     if geo is not None and len(data) and hasattr(geo, "to_geo"):
         cols["lat"], cols["lon"] = (np.asarray(v, dtype=float) for v in geo.to_geo(cols["x"], cols["y"]))
@@ -334,10 +342,13 @@ def _score(cols, track, preset, v_air, clearance, xtrack_limit, reached, t_limit
             i = int(np.argmax(agl < 0))
             reasons.append(f"flew into the ground {cols['along_m'][i]:.0f} m along the path "
                            f"(t = {cols['time_s'][i]:.1f} s)")
-        elif agl.min() < clearance:
-            i = int(np.argmin(agl))
-            reasons.append(f"went down to {agl.min():.1f} m above ground (clearance {clearance:g} m) "
-                           f"{cols['along_m'][i]:.0f} m along the path")
+        elif cols["clearance_m"].min() < clearance - 1e-6:
+            i = int(np.argmin(cols["clearance_m"]))
+            reasons.append(f"went down to {cols['clearance_m'][i]:.1f} m above the ground or an obstacle (clearance "
+                           f"{clearance:g} m) {cols['along_m'][i]:.0f} m along the path")
+        if cols["in_zone"].any():
+            i = int(np.argmax(cols["in_zone"]))
+            reasons.append(f"entered a no-fly zone {cols['along_m'][i]:.0f} m along the path")
         if cols["outside"].any():
             i = int(np.argmax(cols["outside"]))
             reasons.append(f"left the map {cols['along_m'][i]:.0f} m along the path (the ground beyond it is "
