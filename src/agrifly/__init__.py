@@ -16,24 +16,68 @@ The package is arranged by stage (``docs/architecture.md``): :mod:`.terrain`,
 :mod:`.mission`, :mod:`.io`, :mod:`.simulation`, :mod:`.experiments`, :mod:`.cli`.
 """
 
-from .errors import AgriflyInputError, OutsideTerrainError
-from .flight.aircraft import FixedWing
-from .flight.feasibility import FeasibilityReport, check_path
-from .flight.safety import Safety
-from .io.geofiles import read_field, read_obstacles
-from .mission import CoverResult, cover
-from .optimizers import Result, Search, algorithm_names, get_algorithm, minimize, run_batch
-from .planning.encoding import PathEncoding
-from .planning.plan import make_problem, plan, plan_batch
-from .planning.problem import PathProblem
-from .planning.result import PlanResult
-from .spec import DEFAULT_WEIGHTS, CoverSettings, MissionSpec, Penalty, SearchSettings, Weights
-from .spray.drift import Spectrum, Weather, Wind
-from .spray.evaluate import IrrigationSettings
-from .spray.target import Field
-from .terrain.base import Bounds, GaussianHills, GridTerrain, Terrain
-from .terrain.presets import get_map, map_names
-from .terrain.site import Site
+import importlib
+
+_EXPORTS = {  # name -> the module that defines it, imported on first use (PEP 562)
+    "AgriflyInputError": ".errors",
+    "OutsideTerrainError": ".errors",
+    "FixedWing": ".flight.aircraft",
+    "FeasibilityReport": ".flight.feasibility",
+    "check_path": ".flight.feasibility",
+    "Safety": ".flight.safety",
+    "read_field": ".io.geofiles",
+    "read_obstacles": ".io.geofiles",
+    "CoverResult": ".mission",
+    "cover": ".mission",
+    "Result": ".optimizers",
+    "Search": ".optimizers",
+    "algorithm_names": ".optimizers",
+    "get_algorithm": ".optimizers",
+    "minimize": ".optimizers",
+    "run_batch": ".optimizers",
+    "PathEncoding": ".planning.encoding",
+    "make_problem": ".planning.plan",
+    "plan": ".planning.plan",
+    "plan_batch": ".planning.plan",
+    "PathProblem": ".planning.problem",
+    "PlanResult": ".planning.result",
+    "DEFAULT_WEIGHTS": ".spec",
+    "CoverSettings": ".spec",
+    "MissionSpec": ".spec",
+    "Penalty": ".spec",
+    "SearchSettings": ".spec",
+    "Weights": ".spec",
+    "Spectrum": ".spray.drift",
+    "Weather": ".spray.drift",
+    "Wind": ".spray.drift",
+    "IrrigationSettings": ".spray.evaluate",
+    "Field": ".spray.target",
+    "Bounds": ".terrain.base",
+    "GaussianHills": ".terrain.base",
+    "GridTerrain": ".terrain.base",
+    "Terrain": ".terrain.base",
+    "get_map": ".terrain.presets",
+    "map_names": ".terrain.presets",
+    "Site": ".terrain.site",
+}
+
+
+
+def __getattr__(name):
+    """The public names, each imported from its stage when first used: ``import agrifly`` then costs
+    no numpy, numba or scipy until something is used (a command's start-up, issue 26)."""
+    try:
+        module = _EXPORTS[name]
+    except KeyError:
+        raise AttributeError(f"module 'agrifly' has no attribute {name!r}") from None
+    value = getattr(importlib.import_module(module, __name__), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__():
+    return sorted(list(globals()) + list(_EXPORTS))
+
 
 __version__ = "0.1.0"
 

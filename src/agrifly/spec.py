@@ -56,6 +56,9 @@ DEFAULT_SPRAY_AGL_M = 15.0
 DEFAULT_CV_LIMIT = 0.25
 #: Share of a field the deposit must cover for a cover mission to be done (its coverage rate).
 DEFAULT_MIN_COVERAGE = 0.95
+#: Headland turns are flown on circles of this many R_min: a margin for the vertical curvature
+#: the terrain adds in a turn (with a vertical radius of 2 R_min the 3D radius stays >= 1.03 R_min).
+DEFAULT_TURN_RADIUS_FACTOR = 1.2
 
 
 @dataclass(frozen=True)
@@ -252,6 +255,9 @@ class CoverSettings:
         Share of the field the deposit must cover (the coverage rate, Eq. 7) for the job to be
         done, in [0, 1] (default :data:`DEFAULT_MIN_COVERAGE`): a flyable mission that sprays
         less is reported incomplete.
+    turn_radius_factor : float
+        Headland turns are flown on circles of this many R_min, >= 1 (default
+        :data:`DEFAULT_TURN_RADIUS_FACTOR`; ``docs/cover.md`` says why).
 
     The boom flow and the deposit profile are the evaluation's (:class:`IrrigationSettings`).
     """
@@ -263,6 +269,7 @@ class CoverSettings:
     tank_l: float | None = None
     cv_limit: float = DEFAULT_CV_LIMIT
     min_coverage: float = DEFAULT_MIN_COVERAGE
+    turn_radius_factor: float = DEFAULT_TURN_RADIUS_FACTOR
 
     def __post_init__(self):
         if not isinstance(self.field, Field):
@@ -278,6 +285,9 @@ class CoverSettings:
             raise AgriflyInputError(f"the CV limit must lie in (0, 1), got {self.cv_limit:g}")
         if not 0 <= float(require_finite("minimum coverage", self.min_coverage)) <= 1:
             raise AgriflyInputError(f"the minimum coverage must lie in [0, 1], got {self.min_coverage:g}")
+        if not float(require_finite("turn radius factor", self.turn_radius_factor)) >= 1:
+            raise AgriflyInputError(f"the turn radius factor must be at least 1 (turns no tighter than R_min), "
+                                    f"got {self.turn_radius_factor:g}")
 
 
 AUTOPILOTS = ("ardupilot", "px4")

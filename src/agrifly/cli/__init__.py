@@ -15,10 +15,7 @@ import traceback
 import warnings
 
 from ..errors import AgriflyInputError
-from .commands import COMMANDS, EXIT_INFEASIBLE
-from .parser import build_parser
-
-EXIT_USAGE = 2
+from .parser import EXIT_INFEASIBLE, EXIT_USAGE, build_parser
 
 __all__ = ["EXIT_INFEASIBLE", "EXIT_USAGE", "build_parser", "main"]
 
@@ -38,6 +35,7 @@ def main(argv=None) -> int:
         if args.command is None:
             parser.print_help()
             return EXIT_USAGE
+        from .commands import COMMANDS  # lazy: the domain modules load after the arguments parse
         return COMMANDS[args.command](args)
     except AgriflyInputError as exc:
         print(f"agrifly: error: {exc}", file=sys.stderr)

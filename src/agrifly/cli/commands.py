@@ -25,8 +25,7 @@ from ..spray.evaluate import IrrigationSettings, evaluate_irrigation
 from ..spray.target import parse_vertices
 from ..terrain.presets import MAP_BOUNDS, PRESETS
 from . import spec as build
-
-EXIT_INFEASIBLE = 3
+from .parser import EXIT_INFEASIBLE
 
 
 def _fly(args, spec, result, written: dict) -> dict | None:
@@ -34,9 +33,8 @@ def _fly(args, spec, result, written: dict) -> dict | None:
     plan's; flown.csv, simulation.json, flight.png."""
     if not args.simulate:
         return None
-    files = mission_files_written(written)
     counted = (getattr(result, "evaluation", None) or {}).get("counted_width_m")  # a cover mission's lane spacing
-    sims, flight = simulate_files(flight_spec_of(spec, get_aircraft(args.aircraft), counted), files,
+    sims, flight = simulate_files(flight_spec_of(spec, get_aircraft(args.aircraft), counted), mission_files_written(written),
                                   planned=(result.path, planned_spray(result)))
     written.update(write_simulation_outputs(sims, flight, args.out, figure=not args.no_figure))
     return flight

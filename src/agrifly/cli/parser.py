@@ -10,11 +10,13 @@ from ..flight.presets import aircraft_names
 from ..optimizers import algorithm_names
 from ..spec import (ALTITUDE_FRAMES, AUTOPILOTS, DEFAULT_ALGORITHM, DEFAULT_CV_LIMIT, DEFAULT_GIVE_UP, DEFAULT_ITERS,
                     DEFAULT_MIN_COVERAGE, DEFAULT_PATIENCE, DEFAULT_POLISH, DEFAULT_POP, DEFAULT_RESTARTS,
-                    DEFAULT_SPRAY_AGL_M, DEFAULT_WEIGHTS, FINISHES, FORMULATIONS, HELICES, LAUNCHES)
+                    DEFAULT_SPRAY_AGL_M, DEFAULT_TURN_RADIUS_FACTOR, DEFAULT_WEIGHTS, FINISHES, FORMULATIONS, HELICES, LAUNCHES)
 from ..spray.drift import DEFAULT_CLASS, DEFAULT_MAX_WIND, SPRAY_CLASSES
 from ..terrain.presets import map_names
 from ..terrain.site import DEFAULT_READ_MARGIN_M
 from .parse import triple
+
+EXIT_USAGE, EXIT_INFEASIBLE = 2, 3  # a user mistake (one line on stderr); an infeasible plan or incomplete job
 
 
 class Parser(argparse.ArgumentParser):
@@ -214,6 +216,8 @@ def _cover(sub) -> None:
                    help=f"CV of overlapped passes that defines the effective swath (default {DEFAULT_CV_LIMIT:g})")
     c.add_argument("--angle", default="auto", metavar="auto|DEG",
                    help="lane direction: auto (chosen for the terrain, default) or degrees clockwise from north")
+    c.add_argument("--turn-radius-factor", type=float, default=DEFAULT_TURN_RADIUS_FACTOR, metavar="F",
+                   help=f"headland turns on circles of F x R_min, F >= 1 (default {DEFAULT_TURN_RADIUS_FACTOR:g})")
     c.add_argument("--tank", type=float, default=None, metavar="LITRES",
                    help="tank volume: split the mission into sorties that return home to refill (default: one sortie)")
     c.add_argument("--flow", type=float, default=18.0, metavar="L/MIN", help="boom flow (default 18 L/min)")

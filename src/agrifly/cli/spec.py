@@ -149,7 +149,7 @@ def cover_spec(args) -> MissionSpec:
     cover = CoverSettings(field=field, spray_agl_m=args.spray_agl,
                           lane_spacing_m=parse.auto_or_number(args.lane_spacing, "--lane-spacing"),
                           angle_deg=parse.auto_or_number(args.angle, "--angle"), tank_l=args.tank,
-                          cv_limit=args.cv_limit, min_coverage=args.min_coverage)
+                          cv_limit=args.cv_limit, min_coverage=args.min_coverage, turn_radius_factor=args.turn_radius_factor)
     return MissionSpec(start=home, end=_endpoint(args, site_, "end", home),
                        search=SearchSettings(algorithm=args.algorithm, seed=args.seed),
                        evaluation=IrrigationSettings(cell_m=args.cell, flow_lpm=args.flow, profile=args.profile),

@@ -56,10 +56,6 @@ GRADIENT_MARGIN_DEG = 0.5
 #: Height (m) kept above the minimum clearance by the derived profile.
 CLEARANCE_MARGIN_M = 1.0
 
-try:  # the compiled kernel (numba, a dependency); NumPy is the reference and the fallback
-    import numba
-except ImportError:  # pragma: no cover - numba has wheels wherever agrifly is tested
-    numba = None
 
 
 def lowest_slope_profile(floor, s, climb_tan: float, dive_tan: float) -> np.ndarray:
@@ -222,11 +218,24 @@ def _envelope_rows_py(z, s, ext, odd, radius, out):  # pragma: no cover - compil
         _lower_envelope(se, work, 0.5 / radius, sr, out[b], v, zb)
 
 
-if numba is not None:
-    _lower_envelope = numba.njit(cache=True, nogil=True)(_lower_envelope_py)
-    _envelope_rows = numba.njit(cache=True, nogil=True)(_envelope_rows_py)
-else:  # pragma: no cover
-    _lower_envelope = _envelope_rows = None
+_lower_envelope = _lower_envelope_py  # the compiled kernel replaces it (numba resolves globals when compiling)
+_envelope_rows = None  # compiled on first use: importing numba costs a command ~0.3 s, loading its cache ~0.5 s
+
+
+def _compiled_rows():
+    """The compiled envelope kernel (numba, a dependency), or None without numba; NumPy is the
+    reference and the fallback.  Compiled (or loaded from numba's cache) on the first call only,
+    so that commands that derive no profile do not pay for numba."""
+    global _envelope_rows, _lower_envelope
+    if _envelope_rows is None:
+        try:
+            import numba  # lazy: ~0.8 s with its cache, only where a profile is derived
+        except ImportError:  # pragma: no cover - numba has wheels wherever agrifly is tested
+            _envelope_rows = False
+            return None
+        _lower_envelope = numba.njit(cache=True, nogil=True)(_lower_envelope_py)
+        _envelope_rows = numba.njit(cache=True, nogil=True)(_envelope_rows_py)
+    return _envelope_rows or None
 
 
 def upper_envelope(z, s, radius: float, window: int, exact: bool | None = None, odd: bool = False) -> np.ndarray:
@@ -261,15 +270,16 @@ def upper_envelope(z, s, radius: float, window: int, exact: bool | None = None, 
     k = max(1, int(window))
     if odd and 2 * k > z.shape[-1] - 1:  # a short path: reflection has fewer samples to give
         k = (z.shape[-1] - 1) // 2
+    kernel = _compiled_rows() if exact is None or exact else None
     if exact is None:
-        exact = _envelope_rows is not None
+        exact = kernel is not None
     if not exact:
         ze, se = _extended(z, s, 2 * k, odd)
         return _envelope_numpy(ze, se, s, radius, k)
-    if _envelope_rows is None:  # pragma: no cover
+    if kernel is None:  # pragma: no cover
         raise RuntimeError("the exact envelope needs numba (pip install numba)")
     out = np.empty((int(np.prod(z.shape[:-1], dtype=int)), z.shape[-1]))
-    _envelope_rows(np.ascontiguousarray(z.reshape(-1, z.shape[-1])), np.ascontiguousarray(s.reshape(-1, s.shape[-1])),
+    kernel(np.ascontiguousarray(z.reshape(-1, z.shape[-1])), np.ascontiguousarray(s.reshape(-1, s.shape[-1])),
                    2 * k, bool(odd), float(radius), out)
     return out.reshape(z.shape)
 

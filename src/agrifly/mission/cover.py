@@ -43,7 +43,7 @@ from ..spray.target import Field
 from ..terrain.site import Site
 from .direction import choose_direction, fitted_spacing, math_to_bearing, zone_penalty
 from .evaluate import evaluate_cover, unsprayed
-from .lanes import TURN_RADIUS_FACTOR, effective_swath, layout, order_lanes
+from .lanes import effective_swath, layout, order_lanes
 from .result import CoverResult
 from .sorties import sortie_profile, split_for_tank, tank_capacity_m
 from .track import PHASES, Track, add_legs, resampled
@@ -83,10 +83,10 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     c, ac, terrain = spec.cover, spec.flight_aircraft, spec.site.terrain
     home, end = np.asarray(spec.start, float), np.asarray(spec.end, float)
     lead = max(0.5 * ac.swath_m, 5.0)
-    field_, excluded = cut_at_zones(c.field, spec.safety.hazards, ac.r_min_m, lead)
+    radius = c.turn_radius_factor * ac.r_min_m
+    field_, excluded = cut_at_zones(c.field, spec.safety.hazards, radius, lead)
     eff = effective_swath(ac.swath_m, spec.evaluation.profile, c.cv_limit)
     wanted = c.lane_spacing_m if c.lane_spacing_m is not None else eff
-    radius = TURN_RADIUS_FACTOR * ac.r_min_m
     edge = 0.5 * ac.swath_m
     angle, direction = choose_direction(spec, field_, wanted, radius, lead)
     if spec.weather.windy:  # lanes turned and moved upwind only where the drifted deposit says so
@@ -166,7 +166,7 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
 
 def cover_spec(terrain, field, *, home=None, end=None, aircraft: FixedWing | None = None, spray_agl_m=None,
                lane_spacing_m=None, angle_deg=None, tank_l=None, flow_lpm=18.0, profile="gaussian", cv_limit=None,
-               min_coverage=None, cell_m=1.0, algorithm="dbo", seed=0, geo=None, hazards=None, wind=None, spectrum=None,
+               min_coverage=None, turn_radius_factor=None, cell_m=1.0, algorithm="dbo", seed=0, geo=None, hazards=None, wind=None, spectrum=None,
                max_wind_mps=6.0) -> MissionSpec:
     """The :class:`~agrifly.spec.MissionSpec` of the keyword form of :func:`cover`.
 
@@ -183,8 +183,8 @@ def cover_spec(terrain, field, *, home=None, end=None, aircraft: FixedWing | Non
         raise AgriflyInputError("cover needs a field")
     if not isinstance(field, Field):
         field = Field.from_vertices(field)
-    settings = {k: v for k, v in (("spray_agl_m", spray_agl_m), ("cv_limit", cv_limit), ("min_coverage", min_coverage))
-                if v is not None}
+    settings = {k: v for k, v in (("spray_agl_m", spray_agl_m), ("cv_limit", cv_limit), ("min_coverage", min_coverage),
+                                  ("turn_radius_factor", turn_radius_factor)) if v is not None}
     return MissionSpec(
         site=site, aircraft=aircraft or FixedWing(), start=home, end=end,
         safety=Safety() if hazards is None else Safety(hazards=hazards),

@@ -38,10 +38,6 @@ from ..spray.deposit import profile_density
 from ..spray.target import Field
 from . import dubins
 
-#: Headland turns are flown on circles of this many R_min: a margin for the vertical
-#: curvature the terrain adds in a turn.
-TURN_RADIUS_FACTOR = 1.2
-
 
 def overlapped_cv(spacing_m: float, swath_m: float, profile: str = "gaussian") -> float:
     """CV of the deposit of infinitely many parallel passes ``spacing_m`` apart."""

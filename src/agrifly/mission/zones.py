@@ -4,13 +4,12 @@ from __future__ import annotations
 
 from ..errors import AgriflyInputError
 from ..spray.target import Field
-from .lanes import TURN_RADIUS_FACTOR
 
 
-def cut_at_zones(field_: Field, hazards, r_min_m: float, lead_m: float) -> tuple[Field, float]:
+def cut_at_zones(field_: Field, hazards, radius_m: float, lead_m: float) -> tuple[Field, float]:
     """The field cut at the no-fly zones, and the area cut away (m^2).
 
-    Zones are grown by the obstacle margin, the lanes' lead and two turn radii: a lane
+    Zones are grown by the obstacle margin, the lanes' lead and two turn radii (``radius_m``): a lane
     ending at the cut then has room for its lead and a turn outside the margin (a U-turn
     reaches one radius past the lane's end, a bulb turn between lanes closer than two radii
     nearly two).  The band cut away next to a zone is not sprayed (``excluded_by_zones_m2``).
@@ -20,7 +19,7 @@ def cut_at_zones(field_: Field, hazards, r_min_m: float, lead_m: float) -> tuple
 
     if not hazards.zones:
         return field_, 0.0
-    grow = hazards.margin_m + lead_m + 2.0 * TURN_RADIUS_FACTOR * r_min_m
+    grow = hazards.margin_m + lead_m + 2.0 * radius_m
     keep_out = shapely.union_all([z.geometry.buffer(grow) for z in hazards.zones])
     left = field_.geometry.difference(keep_out)
     if isinstance(left, Polygon):
