@@ -60,6 +60,7 @@ import numpy as np
 HERE = Path(__file__).resolve().parent
 ROOT = HERE.parent
 sys.path.insert(0, str(HERE))
+from _common import write_page  # noqa: E402
 from flyable import jacksboro_npz  # noqa: E402
 
 PRESETS = ("aerosonde", "j3cub")
@@ -789,10 +790,7 @@ def main() -> int:
     text = render(record)
     print(text)
     if args.write:
-        f = Path(args.write)
-        old = f.read_text() if f.exists() else ""
-        head = old[:old.index(MARKER)] if MARKER in old else METHOD
-        f.write_text(head + MARKER + "\n\n## Results\n\n" + text)
+        write_page(args.write, METHOD, MARKER, text)
     return 0
 
 

@@ -39,6 +39,10 @@ def test_cover_writes_its_files(map_run):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["command"] == "cover" and summary["feasibility"]["feasible"]
     assert summary["lanes"]["direction"]["why"]
+    assert summary["lanes"]["direction"]["order"]["order"] == "exact (Held-Karp)"
+    assert summary["lanes"]["turn_radius_m"] == pytest.approx(1.2 * summary["aircraft"]["r_min_m"])
+    assert all("lane(s) across" in why for why in summary["lanes"]["direction"]["lane_count"])
+    assert "order: exact (Held-Karp)" in stdout and "lanes: " in stdout
     assert 0 < summary["evaluation"]["coverage_rate"] <= 1
     assert summary["field"]["area_ha"] == pytest.approx(45 * 30 / 1e4)
 
@@ -190,6 +194,7 @@ def _geo_field(tmp_path, rings):
     (MAP_FIELD, ["--spray-agl", "40"], "outside the spraying band"),
     (MAP_FIELD, ["--lane", "20"], "unknown option --lane; did you mean --lane-spacing?"),
     (MAP_FIELD, ["--min-coverage", "1.5"], "the minimum coverage must lie in [0, 1], got 1.5"),
+    (MAP_FIELD, ["--turn-radius-factor", "0.9"], "the turn radius factor must be at least 1"),
 ])
 def test_bad_input_is_one_line_and_writes_nothing(tmp_path, field, extra, message):
     out = tmp_path / "never"

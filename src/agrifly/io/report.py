@@ -133,8 +133,10 @@ def cover_text(result, written) -> str:
     lines = [
         f"field {s['field']['area_ha']:.2f} ha on {s['map']}: {lanes['count']} lanes {lanes['spacing_m']:.1f} m apart "
         f"(effective swath {lanes['effective_swath_m']:.1f} m), bearing {d['bearing_deg']:.0f} deg ({d['chosen_by']}), "
-        f"turns of {lanes['turn_radius_m']:.1f} m radius, skip {','.join(str(k) for k in d['skip'])}",
+        f"turns of {lanes['turn_radius_m']:.1f} m radius; order: {d['order']['order']}, "
+        f"{d['order']['turn_length_m']:.0f} m of turns (best racetrack {d['order']['racetrack_turn_length_m']:.0f} m)",
         f"direction: {d['why']}",
+        *(f"lanes: {why}" for why in d["lane_count"]),
         f"coverage {ev['coverage_rate']:.4f}, overlap {ev['overlap_ratio']:.4f}, uniformity {ev['uniformity']:.3f}; "
         f"deposit mean {dep['mean_lpha']:.2f} L/ha (nominal {dep['nominal_lpha']:.2f}), CV {dep['cv']:.3f}, "
         f"CU {dep['cu']:.3f}",

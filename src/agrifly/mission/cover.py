@@ -41,9 +41,9 @@ from ..spray.drift import Spectrum, Weather
 from ..spray.evaluate import IrrigationSettings
 from ..spray.target import Field
 from ..terrain.site import Site
-from .direction import choose_direction, fitted_spacing, math_to_bearing, zone_penalty
+from .direction import choose_direction, field_widths, fitted_spacing, math_to_bearing, zone_penalty
 from .evaluate import evaluate_cover, unsprayed
-from .lanes import effective_swath, layout, order_lanes
+from .lanes import DepositEdge, count_reason, effective_swath, layout, order_lanes
 from .result import CoverResult
 from .sorties import sortie_profile, split_for_tank, tank_capacity_m
 from .track import PHASES, Track, add_legs, resampled
@@ -87,7 +87,7 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     field_, excluded = cut_at_zones(c.field, spec.safety.hazards, radius, lead)
     eff = effective_swath(ac.swath_m, spec.evaluation.profile, c.cv_limit)
     wanted = c.lane_spacing_m if c.lane_spacing_m is not None else eff
-    edge = 0.5 * ac.swath_m
+    edge = DepositEdge.of(spec)
     angle, direction = choose_direction(spec, field_, wanted, radius, lead)
     if spec.weather.windy:  # lanes turned and moved upwind only where the drifted deposit says so
         still_angle, shift = angle, mean_drift(spec, field_)
@@ -101,9 +101,11 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     else:
         lanes_field, lanes = field_, layout(field_, angle, wanted, edge)
     spacing = fitted_spacing(lanes_field, angle, wanted, edge)
-    legs, order_info = order_lanes(lanes, spacing, radius, lead, start_xy=home[:2],
-                                   turn_penalty=zone_penalty(spec, radius))
+    legs, order_info = order_lanes(lanes, spacing, radius, lead, start_xy=home[:2], end_xy=end[:2],
+                                   turn_penalty=zone_penalty(spec, radius), optimise=True)
     direction["skip"] = order_info["skip"]
+    direction["order"] = {k: order_info[k] for k in ("order", "turn_length_m", "racetrack_turn_length_m")}
+    direction["lane_count"] = [count_reason(w, wanted, edge) for w in field_widths(lanes_field, angle)]
     t_lanes = time.perf_counter()
     groups = split_for_tank(legs, tank_capacity_m(c.tank_l, spec.evaluation.flow_lpm, ac))
     seed = spec.search.seed

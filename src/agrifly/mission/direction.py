@@ -19,7 +19,7 @@ from ..flight.geometry import along_track, densify_linear
 from ..flight.vertical import flyable_profile, safe_floor
 from ..spray.target import Field
 from ..terrain.base import height_clamped
-from .lanes import Lane, lane_count, layout, order_lanes
+from .lanes import DepositEdge, Lane, lane_count, layout, order_lanes
 from .sorties import VERTICAL_RADIUS_FACTORS
 from .track import PHASES, SAMPLE_STEP_M, Track, add_legs, dubins_samples, resampled
 
@@ -70,20 +70,25 @@ def _footprint_errors(field_: Field, lanes: list[Lane], spacing: float) -> tuple
     rects = [LineString([ln.a, ln.b]).buffer(0.5 * spacing, cap_style="flat") for ln in lanes if ln.length > 0]
     if not rects:
         return 0.0, field_.area_m2
-    union = shapely.union_all(rects)
-    return float(union.difference(field_.geometry).area), float(field_.geometry.difference(union).area)
+    # on a millimetre grid: strips that abut exactly (lanes one strip apart) otherwise make GEOS drop
+    # whole strips from the union (a 200 x 600 m field, 8 lanes: half of it "missed")
+    union = shapely.union_all(rects, grid_size=1e-3)
+    return (float(union.difference(field_.geometry, grid_size=1e-3).area),
+            float(field_.geometry.difference(union, grid_size=1e-3).area))
 
 
-def fitted_spacing(field_: Field, angle_rad: float, spacing: float, edge_m: float) -> float:
-    """The widest lane spacing actually flown at a direction, over the field's polygons
-    (:func:`~agrifly.mission.lanes.lane_count`)."""
+def field_widths(field_: Field, angle_rad: float) -> list[float]:
+    """Width (m) across lanes at a direction of each of the field's polygons."""
     from shapely import affinity  # lazy: shapely
 
-    widths = []
-    for poly in field_.polygons:
-        rot = affinity.rotate(poly, -angle_rad, origin=(0.0, 0.0), use_radians=True)
-        widths.append(lane_count(rot.bounds[3] - rot.bounds[1], spacing, edge_m)[2])
-    return max(widths)
+    rotated = [affinity.rotate(poly, -angle_rad, origin=(0.0, 0.0), use_radians=True) for poly in field_.polygons]
+    return [r.bounds[3] - r.bounds[1] for r in rotated]
+
+
+def fitted_spacing(field_: Field, angle_rad: float, spacing: float, edge) -> float:
+    """The widest lane spacing actually flown at a direction, over the field's polygons
+    (:func:`~agrifly.mission.lanes.lane_count`)."""
+    return max(lane_count(w, spacing, edge)[2] for w in field_widths(field_, angle_rad))
 
 
 def zone_penalty(spec, radius: float):
@@ -108,7 +113,7 @@ def score_direction(spec, field_: Field, angle_rad: float, spacing: float, radiu
     """Flight time, lane that cannot be sprayed in the band, and misplaced spray at one direction
     (module docstring) of the lanes laid over ``field_``."""
     ac, terrain, c = spec.flight_aircraft, spec.site.terrain, spec.cover
-    edge = 0.5 * ac.swath_m
+    edge = DepositEdge.of(spec)
     s = fitted_spacing(field_, angle_rad, spacing, edge)
     lanes = layout(field_, angle_rad, spacing, edge)
     if not lanes:

@@ -71,6 +71,13 @@ def effective_swath(swath_m: float, profile: str = "gaussian", cv_limit: float =
     return float(lo)
 
 
+#: Weight of the approach legs (home to the first lane, the last lane to the end) beside the turns
+#: in the lane order: a tie-break.  Their straight-line-and-turn estimate misjudges the transits
+#: planned afterwards (on a 300 x 200 m field 60 m from home, weight 1 chose an order whose flight
+#: was 70 m longer than the racetrack order's), while the turns are flown as estimated.
+APPROACH_WEIGHT = 0.01
+
+
 @dataclass(frozen=True)
 class Lane:
     """One sprayed piece of a sweep line.
@@ -95,14 +102,67 @@ class Lane:
         return float(np.hypot(*(self.b - self.a)))
 
 
-def lane_count(width_m: float, spacing_m: float, edge_m: float) -> tuple[int, float, float]:
+#: Share of the width across the lanes that their counted strips must cover, whatever the
+#: mission's --min-coverage below it: the layout aims at a whole field.
+LAYOUT_COVERAGE = 0.99
+
+
+@dataclass(frozen=True)
+class DepositEdge:
+    """Outer lanes placed by the deposit (:func:`lane_count`): the fewest lanes, at most the
+    spacing apart, whose counted strips cover ``coverage`` of the width and whose cross-track
+    deposit over the width has a CV of at most ``cv_limit``.
+
+    Parameters
+    ----------
+    swath_m : float
+        FWHM of the deposit profile (m).
+    profile : str
+        ``gaussian`` or ``trapezoid`` (:func:`~agrifly.spray.deposit.profile_density`).
+    cv_limit, coverage : float
+        The targets, in (0, 1].
+    """
+
+    swath_m: float
+    profile: str = "gaussian"
+    cv_limit: float = CV_LIMIT
+    coverage: float = LAYOUT_COVERAGE
+
+    @classmethod
+    def of(cls, spec) -> DepositEdge:
+        """The placement of a cover mission: its aircraft's swath, its evaluation's profile, its CV
+        limit, and the larger of :data:`LAYOUT_COVERAGE` and its minimum coverage."""
+        c = spec.cover
+        return cls(spec.aircraft.swath_m, spec.evaluation.profile, c.cv_limit, max(LAYOUT_COVERAGE, c.min_coverage))
+
+    def cv(self, width_m: float, n: int, inset_m: float, step_m: float) -> float:
+        """CV of the deposit of ``n`` lanes ``step_m`` apart, the first ``inset_m`` in, over ``[0, width_m]``."""
+        y = (np.arange(400) + 0.5) / 400 * width_m
+        d = profile_density(y[:, None] - (inset_m + step_m * np.arange(n))[None, :], self.swath_m, self.profile)
+        d = d.sum(axis=1)
+        return float(d.std() / d.mean()) if d.mean() > 0 else math.inf
+
+
+def lane_count(width_m: float, spacing_m: float, edge) -> tuple[int, float, float]:
     """Lanes across a width: their number, the first lane's inset and their spacing.
 
-    The outer lanes lie ``min(edge_m, spacing_m / 2)`` inside the two edges (half a swath in,
-    so the deposit's half maximum reaches the edge); the others share the rest evenly,
-    at most ``spacing_m`` apart.  A width below twice the inset gets one central lane.
+    ``edge`` a :class:`DepositEdge`: from the fewest lanes whose strips (each ``min(spacing, width / n)``
+    wide, centred on its lane) can cover the share of the width asked for, one more lane at a
+    time until the deposit's CV across the width is within its limit; the lanes are centred in
+    the width, so the outer ones lie half a strip or more inside its edges.  ``edge`` a number
+    (m): the rule of a survey planner, the outer lanes ``min(edge, spacing / 2)`` inside the edges
+    and the others evenly between, at most ``spacing`` apart.  A width below twice the inset
+    gets one central lane.
     """
-    inset = min(edge_m, 0.5 * spacing_m)
+    if isinstance(edge, DepositEdge):
+        n = max(1, int(math.ceil(edge.coverage * width_m / spacing_m - 1e-9)))
+        while True:
+            step = min(spacing_m, width_m / n)
+            inset = 0.5 * (width_m - (n - 1) * step)
+            if step <= 0.2 * spacing_m or edge.cv(width_m, n, inset, step) <= edge.cv_limit:
+                return n, inset, step
+            n += 1
+    inset = min(edge, 0.5 * spacing_m)
     inner = width_m - 2.0 * inset
     if inner <= 0:
         return 1, 0.5 * width_m, spacing_m
@@ -110,8 +170,24 @@ def lane_count(width_m: float, spacing_m: float, edge_m: float) -> tuple[int, fl
     return gaps + 1, inset, inner / gaps
 
 
-def layout(field: Field, angle_rad: float, spacing_m: float, edge_m: float, min_length_m: float = 1.0) -> list[Lane]:
-    """The lanes of a field at one direction (see the module docstring); ``edge_m``: see :func:`lane_count`.
+def count_reason(width_m: float, spacing_m: float, edge: DepositEdge) -> str:
+    """Why :func:`lane_count` lays its number of lanes across ``width_m`` (one sentence)."""
+    n, inset, step = lane_count(width_m, spacing_m, edge)
+    cv = edge.cv(width_m, n, inset, step)
+    head = (f"{n} lane(s) across {width_m:.0f} m, {step:.1f} m apart (at most {spacing_m:.1f} m), the outer ones "
+            f"{inset:.1f} m inside the edges: ")
+    if n == max(1, int(math.ceil(edge.coverage * width_m / spacing_m - 1e-9))):
+        return head + (f"the fewest whose strips cover {edge.coverage:.0%} of the width; deposit CV {cv:.3f} "
+                       f"<= {edge.cv_limit:g}")
+    m = n - 1
+    step_m = min(spacing_m, width_m / m)
+    cv_m = edge.cv(width_m, m, 0.5 * (width_m - (m - 1) * step_m), step_m)
+    return head + (f"{m} would cover the width, but their deposit's CV would be {cv_m:.3f} > {edge.cv_limit:g} "
+                   f"(the edges' fall-off); with {n} it is {cv:.3f}")
+
+
+def layout(field: Field, angle_rad: float, spacing_m: float, edge, min_length_m: float = 1.0) -> list[Lane]:
+    """The lanes of a field at one direction (see the module docstring); ``edge``: see :func:`lane_count`.
 
     Each polygon of the field (a field cut in two by a no-fly zone is two) gets its own
     sweep, with its outer lanes half a swath inside its own extent.
@@ -120,11 +196,11 @@ def layout(field: Field, angle_rad: float, spacing_m: float, edge_m: float, min_
     for poly in field.polygons:
         cells = 1 + max((lane.cell for lane in lanes), default=-1)
         rows = 1 + max((lane.row for lane in lanes), default=-1)
-        lanes.extend(_sweep(poly, angle_rad, spacing_m, edge_m, min_length_m, cells, rows))
+        lanes.extend(_sweep(poly, angle_rad, spacing_m, edge, min_length_m, cells, rows))
     return lanes
 
 
-def _sweep(geometry, angle_rad: float, spacing_m: float, edge_m: float, min_length_m: float, first_cell: int,
+def _sweep(geometry, angle_rad: float, spacing_m: float, edge, min_length_m: float, first_cell: int,
            first_row: int) -> list[Lane]:
     """The lanes of one polygon (cells and rows numbered from ``first_cell``, ``first_row``)."""
     import shapely  # lazy: shapely, loaded by the field and zone geometry only
@@ -134,7 +210,7 @@ def _sweep(geometry, angle_rad: float, spacing_m: float, edge_m: float, min_leng
     c, s = math.cos(angle_rad), math.sin(angle_rad)
     rot = affinity.rotate(geometry, -angle_rad, origin=(0.0, 0.0), use_radians=True)
     xmin, ymin, xmax, ymax = rot.bounds
-    n, inset, step = lane_count(ymax - ymin, spacing_m, edge_m)
+    n, inset, step = lane_count(ymax - ymin, spacing_m, edge)
     offsets = ymin + inset + step * np.arange(n)
     lines = [LineString([(xmin - 1.0, y), (xmax + 1.0, y)]) for y in offsets]
     cuts = shapely.intersection(lines, rot)
@@ -229,17 +305,20 @@ def joins(legs: list[Leg], radius: float) -> np.ndarray:
 
 
 def order_lanes(lanes: list[Lane], spacing_m: float, radius: float, lead_m: float,
-                start_xy=None, turn_penalty=None) -> tuple[list[Leg], dict]:
+                start_xy=None, turn_penalty=None, end_xy=None, optimise: bool = False) -> tuple[list[Leg], dict]:
     """The legs of every lane in flying order, and how the order was chosen.
 
     Cells are visited greedily, nearest entry first from ``start_xy`` (default the first
-    lane); within a cell the shortest racetrack order (module docstring).
+    lane); within a cell the shortest racetrack order (module docstring).  With ``optimise``,
+    that order is the start of the shortest-tour search of :mod:`agrifly.mission.order` over
+    every lane's order and direction, from ``start_xy`` to ``end_xy`` (default ``start_xy``).
 
     Returns
     -------
     legs : list of Leg
     info : dict
-        ``skip`` (the ``k`` of each cell), ``turn_length_m`` (sum of the joins).
+        ``skip`` (the ``k`` of each cell of the racetrack order), ``turn_length_m`` (sum of the
+        joins), ``order`` (how the order was found), ``racetrack_turn_length_m``.
     """
     if not lanes:
         raise AgriflyInputError("no lane fits in the field")
@@ -281,4 +360,39 @@ def order_lanes(lanes: list[Lane], spacing_m: float, radius: float, lead_m: floa
         order.extend(legs)
         skips.append(k)
         remaining.discard(cid)
-    return order, {"cells": len(cells), "skip": skips, "turn_length_m": float(joins(order, radius).sum())}
+    info = {"cells": len(cells), "skip": skips, "order": "best racetrack order, cells nearest first",
+            "racetrack_turn_length_m": float(joins(order, radius).sum())}
+    if optimise:
+        from .order import join_costs, shortest_tour
+
+        fwd = [flown(lanes, i, True, lead_m) for i in range(len(lanes))]
+        bwd = [flown(lanes, i, False, lead_m) for i in range(len(lanes))]
+        costs = join_costs(fwd, bwd, radius, turn_penalty)
+        nodes = [leg for pair in zip(fwd, bwd) for leg in pair]
+        there = here if end_xy is None else np.asarray(end_xy, float)
+        start, end = (APPROACH_WEIGHT * a for a in _approach(nodes, here, there, radius))
+        initial = [2 * g.lane + (0 if np.allclose(g.entry, fwd[g.lane].entry) else 1) for g in order]
+        tour, info["order"] = shortest_tour(costs, start, end, initial)
+        order = [nodes[v] for v in tour]
+    info["turn_length_m"] = float(joins(order, radius).sum())
+    return order, info
+
+
+def _approach(legs: list[Leg], start_xy, end_xy, radius: float) -> tuple[np.ndarray, np.ndarray]:
+    """Length (m) from ``start_xy`` onto each leg and from each leg to ``end_xy``: a straight line
+    towards the lane, then the Dubins turn onto its heading (as a transit arrives), and back
+    (zeros without the point)."""
+    entry = np.array([g.entry for g in legs])
+    exit_ = np.array([g.exit for g in legs])
+    h = np.array([g.heading for g in legs])
+    out = []
+    for point, ends, arriving in ((start_xy, entry, True), (end_xy, exit_, False)):
+        if point is None:
+            out.append(np.zeros(len(legs)))
+            continue
+        p = np.broadcast_to(np.asarray(point, float), ends.shape)
+        d = ends - p
+        towards = np.arctan2(d[:, 1], d[:, 0])
+        out.append(dubins.shortest(p, towards, ends, h, radius)[0] if arriving
+                   else dubins.shortest(ends, h, p, towards, radius)[0])
+    return out[0], out[1]

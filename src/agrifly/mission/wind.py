@@ -28,7 +28,7 @@ from ..spray.drift import drift_distances, drifted_passes
 from ..spray.target import Field
 from .direction import bearing_to_math, math_to_bearing
 from .evaluate import evaluation_grid
-from .lanes import Lane, layout
+from .lanes import DepositEdge, Lane, layout
 
 
 def mean_drift(spec, field_: Field) -> np.ndarray:
@@ -65,7 +65,7 @@ def per_lane_shift(spec, lanes: list[Lane], field_shift, factor: float = 1.0) ->
 
 def wind_lanes(spec, field_: Field, angle: float, spacing: float, shift, factor: float) -> list[Lane]:
     """The lanes flown in direction ``angle`` with ``factor`` of the compensation (0: none)."""
-    edge = 0.5 * spec.aircraft.swath_m
+    edge = DepositEdge.of(spec)
     lanes = layout(field_.moved(-factor * np.asarray(shift, float)) if factor else field_, angle, spacing, edge)
     return per_lane_shift(spec, lanes, shift, factor) if factor else lanes
 
