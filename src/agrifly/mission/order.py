@@ -32,7 +32,7 @@ from . import dubins
 #: Largest number of lanes ordered exactly (Held-Karp: 2^14 subsets x 28 nodes).
 EXACT_LANES = 14
 #: Wall-clock limit (s) of OR-tools' search above :data:`EXACT_LANES` lanes.
-ROUTING_TIME_S = 2.0
+ROUTING_TIME_S = 0.5
 
 
 def join_costs(legs_fwd, legs_bwd, radius: float, pair_penalty=None) -> np.ndarray:
