@@ -62,7 +62,6 @@ _EXPORTS = {  # name -> the module that defines it, imported on first use (PEP 5
 }
 
 
-
 def __getattr__(name):
     """The public names, each imported from its stage when first used: ``import agrifly`` then costs
     no numpy, numba or scipy until something is used (a command's start-up, issue 26)."""

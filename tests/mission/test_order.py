@@ -61,6 +61,9 @@ def test_above_the_exact_limit_or_tools_returns_a_whole_tour_no_longer_than_the_
     assert sorted(g.lane for g in legs) == list(range(n))
     assert info["order"].startswith(("OR-tools", "best racetrack"))
     assert info["turn_length_m"] <= info["racetrack_turn_length_m"] + 1e-6
+    # a count of solutions, not a time, bounds the search: the same order again
+    again, _ = order_lanes(lanes, 20.0, 30.0, 10.0, start_xy=(-50.0, -50.0), optimise=True)
+    assert [g.node for g in again] == [g.node for g in legs]
 
 
 def test_the_optimised_order_joins_lanes_no_longer_than_the_racetrack_order_on_a_small_field():
@@ -70,9 +73,9 @@ def test_the_optimised_order_joins_lanes_no_longer_than_the_racetrack_order_on_a
     assert info["order"] == "exact (Held-Karp)"
     assert info["turn_length_m"] <= base["turn_length_m"] + 1e-9
     assert {g.lane for g in legs} == set(range(len(lanes)))
-    # every leg is one of its lane's two flown directions
+    # every leg is its lane flown in the direction it says
     for g in legs:
-        assert any(np.allclose(g.entry, flown(lanes, g.lane, fwd, 10.0).entry) for fwd in (True, False))
+        assert np.allclose(g.entry, flown(lanes, g.lane, g.forward, 10.0).entry)
 
 
 def test_lanes_are_the_fewest_whose_strips_cover_the_width_at_the_spacing():

@@ -57,7 +57,6 @@ GRADIENT_MARGIN_DEG = 0.5
 CLEARANCE_MARGIN_M = 1.0
 
 
-
 def lowest_slope_profile(floor, s, climb_tan: float, dive_tan: float) -> np.ndarray:
     """The lowest altitudes ``z >= floor`` with ``-dive_tan <= dz/ds <= climb_tan``.
 

@@ -225,14 +225,16 @@ def _number(props: dict, key: str, what: str) -> float:
 def _highest_ground(terrain, geometry) -> float:
     """The highest ground (m) under a geometry's part on the terrain, sampled at about a cell (or
     1 m) apart: what an obstacle standing off the terrain is taken to stand on."""
+    import shapely  # lazy: shapely
     from shapely.geometry import MultiPoint  # lazy: shapely
 
     step = max(1.0, min(getattr(terrain, "cells", (1.0, 1.0))))
     if geometry.geom_type in ("Polygon", "MultiPolygon"):
         x0, y0, x1, y1 = geometry.bounds
         gx, gy = np.meshgrid(np.arange(x0, x1 + step, step), np.arange(y0, y1 + step, step))
-        inside = [p for p in MultiPoint(np.column_stack([gx.ravel(), gy.ravel()])).geoms if geometry.covers(p)]
-        geometry = geometry.boundary.union(MultiPoint(inside)) if inside else geometry.boundary
+        grid = np.column_stack([gx.ravel(), gy.ravel()])
+        inside = grid[shapely.covers(geometry, shapely.points(grid))]
+        geometry = geometry.boundary.union(MultiPoint(inside)) if len(inside) else geometry.boundary
     pts = []
     for g in getattr(geometry, "geoms", [geometry]):
         if g.geom_type == "Point" or g.length == 0:

@@ -7,9 +7,10 @@ Spacing.  Passes ``s`` apart lay the profile ``p(y)`` down periodically; the sum
 Gaussian profile of FWHM ``w`` it is about ``1.43 w``; for the trapezoid, whose ramps
 add up flat at ``s = w``, somewhat more than ``w``.
 
-Layout.  For a lane direction ``theta`` the field is swept by lines across it, the outer
-ones half a swath inside the field's extent and the others evenly between, at most ``s``
-apart (:func:`lane_count`); each line is cut by the field (holes included)
+Layout.  For a lane direction ``theta`` the field is swept by lines across it: the fewest,
+at most ``s`` apart and centred in the field's extent, whose strips cover it and whose
+deposit keeps the CV limit across it, edges included (:func:`lane_count` with a
+:class:`DepositEdge`); each line is cut by the field (holes included)
 into *pieces*: the sprayed lanes.  Pieces of consecutive lines whose extents overlap one
 to one form a *cell* (a boustrophedon decomposition, H. Choset, "Coverage of known
 spaces: the boustrophedon cellular decomposition", Autonomous Robots 9, 2000); a
@@ -22,7 +23,8 @@ spacing the adjacent lane cannot be reached by a plain U-turn: either a Dubins
 "bulb" (a CCC word) joins them, or lanes are flown out of order, ``k`` apart, in
 racetrack blocks of ``2k`` lanes (QGroundControl's "alternate transects"): the
 order of each cell is the shortest of every ``k`` from 1 to ``ceil(2R/s) + 1``, from
-either side and in either direction.
+either side and in either direction.  A cover mission then searches the shortest tour over
+every lane's order and direction from that start (:mod:`agrifly.mission.order`).
 """
 
 from __future__ import annotations
@@ -135,6 +137,10 @@ class DepositEdge:
         c = spec.cover
         return cls(spec.aircraft.swath_m, spec.evaluation.profile, c.cv_limit, max(LAYOUT_COVERAGE, c.min_coverage))
 
+    def fewest(self, width_m: float, spacing_m: float) -> int:
+        """The fewest lanes whose strips, at most ``spacing_m`` wide, can cover the share asked for."""
+        return max(1, int(math.ceil(self.coverage * width_m / spacing_m - 1e-9)))
+
     def cv(self, width_m: float, n: int, inset_m: float, step_m: float) -> float:
         """CV of the deposit of ``n`` lanes ``step_m`` apart, the first ``inset_m`` in, over ``[0, width_m]``."""
         y = (np.arange(400) + 0.5) / 400 * width_m
@@ -155,10 +161,9 @@ def lane_count(width_m: float, spacing_m: float, edge) -> tuple[int, float, floa
     gets one central lane.
     """
     if isinstance(edge, DepositEdge):
-        n = max(1, int(math.ceil(edge.coverage * width_m / spacing_m - 1e-9)))
+        n = edge.fewest(width_m, spacing_m)
         while True:
-            step = min(spacing_m, width_m / n)
-            inset = 0.5 * (width_m - (n - 1) * step)
+            inset, step = _centred(width_m, spacing_m, n)
             if step <= 0.2 * spacing_m or edge.cv(width_m, n, inset, step) <= edge.cv_limit:
                 return n, inset, step
             n += 1
@@ -170,18 +175,23 @@ def lane_count(width_m: float, spacing_m: float, edge) -> tuple[int, float, floa
     return gaps + 1, inset, inner / gaps
 
 
+def _centred(width_m: float, spacing_m: float, n: int) -> tuple[float, float]:
+    """Inset of the first of ``n`` lanes centred across a width, and their spacing ``min(spacing, width / n)``."""
+    step = min(spacing_m, width_m / n)
+    return 0.5 * (width_m - (n - 1) * step), step
+
+
 def count_reason(width_m: float, spacing_m: float, edge: DepositEdge) -> str:
     """Why :func:`lane_count` lays its number of lanes across ``width_m`` (one sentence)."""
     n, inset, step = lane_count(width_m, spacing_m, edge)
     cv = edge.cv(width_m, n, inset, step)
     head = (f"{n} lane(s) across {width_m:.0f} m, {step:.1f} m apart (at most {spacing_m:.1f} m), the outer ones "
             f"{inset:.1f} m inside the edges: ")
-    if n == max(1, int(math.ceil(edge.coverage * width_m / spacing_m - 1e-9))):
+    if n == edge.fewest(width_m, spacing_m):
         return head + (f"the fewest whose strips cover {edge.coverage:.0%} of the width; deposit CV {cv:.3f} "
                        f"<= {edge.cv_limit:g}")
     m = n - 1
-    step_m = min(spacing_m, width_m / m)
-    cv_m = edge.cv(width_m, m, 0.5 * (width_m - (m - 1) * step_m), step_m)
+    cv_m = edge.cv(width_m, m, *_centred(width_m, spacing_m, m))
     return head + (f"{m} would cover the width, but their deposit's CV would be {cv_m:.3f} > {edge.cv_limit:g} "
                    f"(the edges' fall-off); with {n} it is {cv:.3f}")
 
@@ -190,7 +200,7 @@ def layout(field: Field, angle_rad: float, spacing_m: float, edge, min_length_m:
     """The lanes of a field at one direction (see the module docstring); ``edge``: see :func:`lane_count`.
 
     Each polygon of the field (a field cut in two by a no-fly zone is two) gets its own
-    sweep, with its outer lanes half a swath inside its own extent.
+    sweep, its lanes placed across its own extent.
     """
     lanes: list[Lane] = []
     for poly in field.polygons:
@@ -284,13 +294,19 @@ class Leg:
     heading: float
     spray_from: np.ndarray  # where the sprayer opens
     spray_to: np.ndarray  # and closes
+    forward: bool = True  # flown from the lane's ``a`` to its ``b``
+
+    @property
+    def node(self) -> int:
+        """Its directed node in :mod:`agrifly.mission.order`: ``2 lane + (0 forward, 1 backward)``."""
+        return 2 * self.lane + (0 if self.forward else 1)
 
 
 def flown(lanes: list[Lane], index: int, forward: bool, lead_m: float) -> Leg:
     lane = lanes[index]
     a, b = (lane.a, lane.b) if forward else (lane.b, lane.a)
     u = (b - a) / max(lane.length, 1e-12)
-    return Leg(index, a - lead_m * u, b + lead_m * u, math.atan2(u[1], u[0]), a, b)
+    return Leg(index, a - lead_m * u, b + lead_m * u, math.atan2(u[1], u[0]), a, b, forward)
 
 
 def joins(legs: list[Leg], radius: float) -> np.ndarray:
@@ -365,14 +381,11 @@ def order_lanes(lanes: list[Lane], spacing_m: float, radius: float, lead_m: floa
     if optimise:
         from .order import join_costs, shortest_tour
 
-        fwd = [flown(lanes, i, True, lead_m) for i in range(len(lanes))]
-        bwd = [flown(lanes, i, False, lead_m) for i in range(len(lanes))]
-        costs = join_costs(fwd, bwd, radius, turn_penalty)
-        nodes = [leg for pair in zip(fwd, bwd) for leg in pair]
+        nodes = [flown(lanes, i, forward, lead_m) for i in range(len(lanes)) for forward in (True, False)]
+        costs = join_costs(nodes, radius, turn_penalty)
         there = here if end_xy is None else np.asarray(end_xy, float)
         start, end = (APPROACH_WEIGHT * a for a in _approach(nodes, here, there, radius))
-        initial = [2 * g.lane + (0 if np.allclose(g.entry, fwd[g.lane].entry) else 1) for g in order]
-        tour, info["order"] = shortest_tour(costs, start, end, initial)
+        tour, info["order"] = shortest_tour(costs, start, end, [g.node for g in order])
         order = [nodes[v] for v in tour]
     info["turn_length_m"] = float(joins(order, radius).sum())
     return order, info

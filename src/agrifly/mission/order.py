@@ -15,8 +15,8 @@ one of them visited.  It is solved
   J. SIAM 10, 1962): ``O(2^n n^2)`` time, vectorised over each layer of subsets of one size;
 * above that, by OR-tools' routing solver (``pip install 'agrifly[routing]'``) with one
   disjunction per lane (visit exactly one of its two directions), guided local search from
-  the best racetrack order, for a bounded time; without OR-tools, by the racetrack orders
-  alone.
+  the best racetrack order for a bounded number of solutions (so the same order on every
+  machine); without OR-tools, by the racetrack orders alone.
 
 Whatever solves it, the result is never longer than the best racetrack order (the skip
 patterns of :func:`~agrifly.mission.lanes.racetrack`, compared by the same cost), so the
@@ -31,17 +31,21 @@ from . import dubins
 
 #: Largest number of lanes ordered exactly (Held-Karp: 2^14 subsets x 28 nodes).
 EXACT_LANES = 14
-#: Wall-clock limit (s) of OR-tools' search above :data:`EXACT_LANES` lanes.
-ROUTING_TIME_S = 0.5
+#: Solutions OR-tools' search may visit above :data:`EXACT_LANES` lanes: a count, not a time,
+#: so that the order is the same on every machine.
+ROUTING_SOLUTIONS = 100
+#: Wall-clock cap (s) of that search, a safety net only (reached on a slow machine, the order
+#: would depend on its speed).
+ROUTING_TIME_CAP_S = 10.0
 
 
-def join_costs(legs_fwd, legs_bwd, radius: float, pair_penalty=None) -> np.ndarray:
+def join_costs(nodes, radius: float, pair_penalty=None) -> np.ndarray:
     """Dubins length (m) from each directed lane's exit to each other's entry.
 
     Parameters
     ----------
-    legs_fwd, legs_bwd : list of Leg, length n
-        Every lane flown forward and backward.
+    nodes : list of Leg, length 2n
+        Every lane flown forward and backward, ``nodes[2 i + d]`` (``d`` 0 forward: :attr:`Leg.node`).
     radius : float
         Turn radius (m).
     pair_penalty : callable, optional
@@ -54,7 +58,6 @@ def join_costs(legs_fwd, legs_bwd, radius: float, pair_penalty=None) -> np.ndarr
         ``C[2i + d, 2j + e]``: from lane ``i`` flown in direction ``d`` (0 forward) to lane ``j``
         in direction ``e``; infinite from a lane to itself.
     """
-    nodes = [leg for pair in zip(legs_fwd, legs_bwd) for leg in pair]
     ex = np.array([g.exit for g in nodes])
     en = np.array([g.entry for g in nodes])
     hx = np.array([g.heading for g in nodes])
@@ -126,7 +129,7 @@ def held_karp(costs, start, end) -> list[int]:
     return tour[::-1]
 
 
-def routed(costs, start, end, initial, time_s: float = ROUTING_TIME_S) -> list[int] | None:
+def routed(costs, start, end, initial, solutions: int = ROUTING_SOLUTIONS) -> list[int] | None:
     """A tour by OR-tools' routing solver from ``initial``; None without OR-tools or a solution."""
     try:
         from ortools.constraint_solver import pywrapcp, routing_enums_pb2  # lazy: optional extra "routing"
@@ -143,18 +146,18 @@ def routed(costs, start, end, initial, time_s: float = ROUTING_TIME_S) -> list[i
     arc[:m, depot] = np.rint(np.asarray(end) * scale).astype(np.int64)
     manager = pywrapcp.RoutingIndexManager(m + 1, 1, depot)
     routing = pywrapcp.RoutingModel(manager)
-    table = arc.tolist()
-    callback = routing.RegisterTransitCallback(
-        lambda a, b: table[manager.IndexToNode(a)][manager.IndexToNode(b)])
-    routing.SetArcCostEvaluatorOfAllVehicles(callback)
+    # a matrix, not a Python callback: the search asks for arc costs millions of times
+    routing.SetArcCostEvaluatorOfAllVehicles(routing.RegisterTransitMatrix(arc.tolist()))
     for lane in range(m // 2):  # one direction of each lane; dropping both would cost more than any tour
         routing.AddDisjunction([manager.NodeToIndex(2 * lane), manager.NodeToIndex(2 * lane + 1)], big, 1)
     params = pywrapcp.DefaultRoutingSearchParameters()
     params.local_search_metaheuristic = routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH
-    params.time_limit.FromMilliseconds(int(1000 * time_s))
+    params.solution_limit = int(solutions)
+    params.time_limit.FromMilliseconds(int(1000 * ROUTING_TIME_CAP_S))
     routing.CloseModel()
     first = routing.ReadAssignmentFromRoutes([[manager.NodeToIndex(v) for v in initial]], True)
-    solution = routing.SolveFromAssignmentWithParameters(first, params) if first else routing.SolveWithParameters(params)
+    solution = (routing.SolveFromAssignmentWithParameters(first, params) if first
+                else routing.SolveWithParameters(params))
     if solution is None:
         return None
     tour, index = [], routing.Start(0)

@@ -12,6 +12,7 @@ whose sortie passes the feasibility check (:func:`sortie_profile`).
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 
@@ -54,10 +55,10 @@ def split_for_tank(legs: list[Leg], capacity_m: float) -> list[list[Leg]]:
             lead = float(np.hypot(*(leg.spray_from - leg.entry)))
             d = u / length
             if left > 1e-6:
-                current.append(Leg(leg.lane, leg.entry, cut + lead * d, leg.heading, leg.spray_from, cut))
+                current.append(replace(leg, exit=cut + lead * d, spray_to=cut))
             sorties.append(current)
             current, left = [], capacity_m
-            leg = Leg(leg.lane, cut - lead * d, leg.exit, leg.heading, cut, leg.spray_to)
+            leg = replace(leg, entry=cut - lead * d, spray_from=cut)
     if current:
         sorties.append(current)
     return sorties

@@ -123,9 +123,10 @@ def polish(problem: PathProblem, result: Result, evaluations: int, step: float =
     direct search", SIAM Review 45: from the best vector, evaluate the ``2 D`` points
     ``x +- d (upper - lower) e_i`` as one batch; move to the best of them if it improves,
     otherwise halve ``d`` (starting at ``step``), until ``evaluations`` are spent or
-    ``d < 1e-4``.  The best-so-far cost after each poll is the result's ``polish_curve``.  Every poll is one batched call of the objective, which is why this
-    hand-written loop is used rather than SciPy's Nelder-Mead (one point per call: the
-    same quality on the preset maps at about 8 times the time).  Deterministic; the
+    ``d < 1e-4``.  The best-so-far cost after each poll is the result's ``polish_curve``.
+    Every poll is one batched call of the objective, which is why this hand-written loop is
+    used rather than SciPy's Nelder-Mead (one point per call: the same quality on the preset
+    maps at about 8 times the time).  Deterministic; the
     evaluations are counted in the result.  Under Deb's rules a flyable vector is never
     exchanged for an unflyable one.
     """

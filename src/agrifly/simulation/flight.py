@@ -179,11 +179,7 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
     cols["bank_deg"] = np.degrees(cols.pop("bank_rad"))
     cols["pitch_deg"] = np.degrees(cols.pop("pitch_rad"))
     if terrain is not None and len(data):
-        ground = height_clamped(terrain, cols["x"], cols["y"])
-        cols["agl"] = cols["z"] - ground
-        cols["clearance_m"] = cols["z"] - margin_floor(cols["x"], cols["y"], ground, clearance, hazards) + clearance
-        cols["in_zone"] = (hazards.zone_depth(cols["x"], cols["y"]) > 0) if hazards is not None and hazards.zones \
-            else np.zeros(cols["x"].shape, bool)
+        _judged_columns(cols, height_clamped(terrain, cols["x"], cols["y"]), clearance, hazards)
         cols["outside"] = ~terrain.bounds.contains(cols["x"], cols["y"])
     if geo is not None and len(data) and hasattr(geo, "to_geo"):
         cols["lat"], cols["lon"] = (np.asarray(v, dtype=float) for v in geo.to_geo(cols["x"], cols["y"]))
@@ -304,6 +300,17 @@ def _ground(terrain, frame):
         return float(height_clamped(terrain, np.array([x]), np.array([y]))[0]) + frame.alt0
 
     return ground
+
+
+def _judged_columns(cols: dict, ground, margin_m: float, hazards) -> None:
+    """A flight's ``agl``, ``clearance_m`` (above the ground or what the hazards require, whichever
+    is higher: what the margin is compared with, :func:`~agrifly.flight.vertical.margin_floor`) and
+    ``in_zone`` columns, added to ``cols``."""
+    x, y, z = cols["x"], cols["y"], cols["z"]
+    cols["agl"] = z - ground
+    cols["clearance_m"] = z - margin_floor(x, y, ground, margin_m, hazards) + margin_m
+    cols["in_zone"] = ((hazards.zone_depth(x, y) > 0) if hazards is not None and hazards.zones
+                       else np.zeros(x.shape, bool))
 
 
 def _percentile(values: np.ndarray, q: float) -> float:

@@ -26,7 +26,6 @@ import numpy as np
 from ..errors import AgriflyInputError
 from ..flight.margin import first_clear
 from ..flight.presets import Preset, get_aircraft
-from ..flight.vertical import margin_floor
 from ..flightplan import items as it
 from ..flightplan.build import float_strip_m
 from ..terrain.base import height_beyond
@@ -40,6 +39,7 @@ from .flight import (
     _frame,
     _heading_compass_deg,
     _jsbsim,
+    _judged_columns,
     _percentile,
 )
 from .navigator import LAUNCH_HEIGHT_M, MissionGuide
@@ -162,11 +162,8 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
         t0 = cols["time_s"][0]
         cols["time_s"] = cols["time_s"] - t0
         ground, known = height_beyond(terrain, cols["x"], cols["y"])
-        cols["agl"] = cols["z"] - ground
+        _judged_columns(cols, ground, margin_m, hazards)
         cols["outside"] = ~known
-        cols["clearance_m"] = cols["z"] - margin_floor(cols["x"], cols["y"], ground, margin_m, hazards) + margin_m
-        cols["in_zone"] = (hazards.zone_depth(cols["x"], cols["y"]) > 0) if hazards is not None and hazards.zones \
-            else np.zeros(cols["x"].shape, bool)
     if site.geo is not None and len(data) and hasattr(site.geo, "to_geo"):
         cols["lat"], cols["lon"] = (np.asarray(v, dtype=float) for v in site.geo.to_geo(cols["x"], cols["y"]))
     metrics, ok, reason = score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit_m, swath_m,
