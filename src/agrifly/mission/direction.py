@@ -21,7 +21,7 @@ from ..spray.target import Field
 from ..terrain.base import height_clamped
 from .lanes import DepositEdge, Lane, lane_count, layout, order_lanes
 from .sorties import VERTICAL_RADIUS_FACTORS
-from .track import PHASES, SAMPLE_STEP_M, Track, add_legs, dubins_samples, resampled
+from .track import PHASES, SAMPLE_STEP_M, Track, add_legs, dubins_samples, resampled, turn_samples
 
 #: Candidate lane directions for ``angle="auto"`` (degrees, every 5).
 AUTO_STEP_DEG = 5.0
@@ -126,12 +126,11 @@ def score_direction(spec, field_: Field, angle_rad: float, spacing: float, radiu
     xy, phase, sprayable, target, ground = resampled(track, terrain, c.spray_agl_m)
     # a turn between cells through a no-fly zone will be planned around it: not counted here
     local = Track()
+    turns = turn_samples(legs, radius, 2 * SAMPLE_STEP_M)
     for j, leg in enumerate(legs):
         local.add(np.array([leg.entry, leg.exit]), "lane")
         if j + 1 < len(legs) and lanes[leg.lane].cell == lanes[legs[j + 1].lane].cell:
-            nxt = legs[j + 1]
-            local.add(dubins_samples(leg.exit, leg.heading, nxt.entry, nxt.heading, radius, 2 * SAMPLE_STEP_M),
-                      "turn")
+            local.add(turns[j], "turn")
     lxy = np.concatenate(local.xy)
     sd = along_track(xy)
     floor = np.maximum(target, safe_floor(xy[:, 0], xy[:, 1], ground, ac.min_clearance_m, spec.safety.hazards))

@@ -341,6 +341,10 @@ def order_lanes(lanes: list[Lane], spacing_m: float, radius: float, lead_m: floa
     cells: dict[int, list[int]] = {}
     for i, lane in enumerate(lanes):
         cells.setdefault(lane.cell, []).append(i)
+    from .order import join_costs, shortest_tour  # the joins of every directed pair, computed once
+
+    nodes = [flown(lanes, i, forward, lead_m) for i in range(len(lanes)) for forward in (True, False)]
+    costs = join_costs(nodes, radius)
     kmax = int(math.ceil(2 * radius / spacing_m)) + 1
     variants_of = {}
     for cid, members in cells.items():
@@ -350,9 +354,10 @@ def order_lanes(lanes: list[Lane], spacing_m: float, radius: float, lead_m: floa
             base = [members[j] for j in racetrack(len(members), k)]
             for seq in (base, base[::-1]):
                 for first in (True, False):
-                    legs = [flown(lanes, i, first if n % 2 == 0 else not first, lead_m) for n, i in enumerate(seq)]
+                    tour = [2 * i + (0 if (first if n % 2 == 0 else not first) else 1) for n, i in enumerate(seq)]
+                    legs = [nodes[v] for v in tour]
                     extra = 0.0 if turn_penalty is None else float(turn_penalty(legs))
-                    best.append((float(joins(legs, radius).sum()) + extra, k, legs))
+                    best.append((float(costs[tour[:-1], tour[1:]].sum()) + extra, k, legs))
         variants_of[cid] = best
     here = np.asarray(start_xy, float) if start_xy is not None else None
     order: list[Leg] = []
@@ -363,8 +368,7 @@ def order_lanes(lanes: list[Lane], spacing_m: float, radius: float, lead_m: floa
         for cid in remaining:
             for inner, k, legs in variants_of[cid]:
                 if order:
-                    enter = float(dubins.shortest(order[-1].exit, order[-1].heading, legs[0].entry,
-                                                  legs[0].heading, radius)[0])
+                    enter = float(costs[order[-1].node, legs[0].node])
                 elif here is not None:
                     enter = float(np.hypot(*(legs[0].entry - here)))
                 else:
@@ -379,10 +383,8 @@ def order_lanes(lanes: list[Lane], spacing_m: float, radius: float, lead_m: floa
     info = {"cells": len(cells), "skip": skips, "order": "best racetrack order, cells nearest first",
             "racetrack_turn_length_m": float(joins(order, radius).sum())}
     if optimise:
-        from .order import join_costs, shortest_tour
-
-        nodes = [flown(lanes, i, forward, lead_m) for i in range(len(lanes)) for forward in (True, False)]
-        costs = join_costs(nodes, radius, turn_penalty)
+        if turn_penalty is not None:
+            costs = join_costs(nodes, radius, turn_penalty)
         there = here if end_xy is None else np.asarray(end_xy, float)
         start, end = (APPROACH_WEIGHT * a for a in _approach(nodes, here, there, radius))
         tour, info["order"] = shortest_tour(costs, start, end, [g.node for g in order])

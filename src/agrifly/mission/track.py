@@ -124,6 +124,18 @@ def dubins_samples(p0, h0, p1, h1, radius: float, step: float) -> np.ndarray:
     return dubins.sample(p0, h0, int(word), pieces, radius, step)[:, :2]
 
 
+def turn_samples(legs: list[Leg], radius: float, step: float) -> list[np.ndarray]:
+    """``(K, 2)`` samples of the Dubins turn from each leg's exit to the next leg's entry (the
+    shortest paths found in one vectorised call), ``len(legs) - 1`` of them."""
+    if len(legs) < 2:
+        return []
+    p0 = np.array([g.exit for g in legs[:-1]])
+    h0 = np.array([g.heading for g in legs[:-1]])
+    _, word, pieces = dubins.shortest(p0, h0, np.array([g.entry for g in legs[1:]]),
+                                      np.array([g.heading for g in legs[1:]]), radius)
+    return [dubins.sample(p0[j], h0[j], int(word[j]), pieces[j], radius, step)[:, :2] for j in range(len(legs) - 1)]
+
+
 def heading(a, b) -> float:
     """Direction (rad from east) from ``a`` to ``b``."""
     d = np.asarray(b, float) - np.asarray(a, float)
@@ -137,12 +149,12 @@ def add_legs(track: Track, legs: list[Leg], radius: float, link=None) -> None:
     other pieces: a list of ``(xy, phase, z)`` (a link planned around a no-fly zone), or None
     to keep the turn.
     """
+    turns = turn_samples(legs, radius, SAMPLE_STEP_M)
     for j, leg in enumerate(legs):
         xy, sprayable = leg_samples(leg, SAMPLE_STEP_M)
         track.add(xy, "lane", sprayable=sprayable)
         if j + 1 < len(legs):
-            nxt = legs[j + 1]
-            turn = dubins_samples(leg.exit, leg.heading, nxt.entry, nxt.heading, radius, SAMPLE_STEP_M)
+            nxt, turn = legs[j + 1], turns[j]
             pieces = None if link is None else link(j, leg, nxt, turn)
             if pieces is None:
                 track.add(turn, "turn")
