@@ -50,6 +50,9 @@ from cover import field_geojson, hillside_npz, rect  # noqa: E402
 from flyable import endpoint_agl, jacksboro_npz  # noqa: E402
 
 PRESETS = ("aerosonde", "j3cub")
+#: Each mission flown as one flight: what is measured is how the autopilot flies the file, and the
+#: aerosonde's own 2.5 L tank (its default) would split a 100 ha field into some 300 sorties.
+ONE_SORTIE = ["--tank", "none"]
 
 
 def run(command: str, args: list[str]) -> tuple[int, float, dict | None, str]:
@@ -178,7 +181,7 @@ def cover_missions() -> tuple[list[str], Path | None]:
             code, wall, s, err = run("cover", ["--aircraft", name, "--dem", str(dem_path), "--field", str(f),
                                                "--spray-agl", f"{max(15.0, math.ceil(margin + 2.0)):g}",
                                                "--home-geo", f"{float(lat):.7f},{float(lon):.7f},{margin + 2.0:g}",
-                                               "--simulate", "--no-figure", "--out", str(out)])
+                                               *ONE_SORTIE, "--simulate", "--no-figure", "--out", str(out)])
             text, *flags = row(name, label, s, wall, err)
             lines.append(text)
             counts.append((name, tuple(flags)))
@@ -231,7 +234,8 @@ def cover_py_fields() -> list[str]:
             lat, lon, agl = args[k + 1].split(",")  # cover.py's home keeps its margin; add the tracking allowance
             args[k + 1] = f"{lat},{lon},{float(agl) + a.tracking_m + 2.0:.1f}"
             spray = max(15.0, math.ceil(5.0 + 3.0 + a.tracking_m + 2.0))
-            code, wall, s, err = run("cover", [*args, "--aircraft", preset, "--spray-agl", f"{spray:g}", "--simulate",
+            code, wall, s, err = run("cover", [*args, "--aircraft", preset, "--spray-agl", f"{spray:g}", *ONE_SORTIE,
+                                               "--simulate",
                                                "--no-figure", "--out", str(tmp / f"{preset}-{len(lines)}")])
             text, *flags = row(preset, name, s, wall, err)
             lines.append(text)

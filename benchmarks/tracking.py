@@ -148,7 +148,7 @@ def cover_runs(tmp: Path):
             out = tmp / f"cover-{name}-{label.split()[0]}"
             code, s, err = _run("cover", ["--aircraft", name, "--dem", str(dem_path), "--field", str(f),
                                           "--home-geo", f"{float(lat):.7f},{float(lon):.7f},25",
-                                          "--simulate", "--out", str(out)])
+                                          "--tank", "none", "--simulate", "--out", str(out)])  # one flight
             yield name, f"cover {label}", out, s, err
 
 

@@ -59,6 +59,9 @@ DEFAULT_MIN_COVERAGE = 0.95
 #: Headland turns are flown on circles of this many R_min: a margin for the vertical curvature
 #: the terrain adds in a turn (with a vertical radius of 2 R_min the 3D radius stays >= 1.03 R_min).
 DEFAULT_TURN_RADIUS_FACTOR = 1.2
+#: Share of the endurance kept in reserve: no sortie is planned to fly longer than the rest.  20 %
+#: is a common operator's rule for small UAVs (a fifth of the battery or fuel left on landing).
+DEFAULT_RESERVE = 0.2
 
 
 @dataclass(frozen=True)
@@ -258,6 +261,18 @@ class CoverSettings:
     turn_radius_factor : float
         Headland turns are flown on circles of this many R_min, >= 1 (default
         :data:`DEFAULT_TURN_RADIUS_FACTOR`; ``docs/cover.md`` says why).
+    endurance_s : float or None
+        Flight time at cruise on a full battery or tank of fuel (s); None: not checked.
+    reserve : float
+        Share of ``endurance_s`` kept in reserve, in [0, 1) (default :data:`DEFAULT_RESERVE`): each
+        sortie, home to home, flies at most ``(1 - reserve) endurance_s``; a field no sortie can
+        reach and return from is refused.
+    rate_lpha : float or None
+        Application rate (L/ha): sets the boom flow ``Q = rate x spacing x V x 60 / 10^4``
+        (L/min) over the lane spacing (given, else the effective swath) at the airspeed V,
+        in place of the evaluation's ``flow_lpm``.
+    max_flow_lpm : float or None
+        The pump's largest flow (L/min): a rate or flow beyond it is refused; None: not checked.
 
     The boom flow and the deposit profile are the evaluation's (:class:`IrrigationSettings`).
     """
@@ -270,8 +285,18 @@ class CoverSettings:
     cv_limit: float = DEFAULT_CV_LIMIT
     min_coverage: float = DEFAULT_MIN_COVERAGE
     turn_radius_factor: float = DEFAULT_TURN_RADIUS_FACTOR
+    endurance_s: float | None = None
+    reserve: float = DEFAULT_RESERVE
+    rate_lpha: float | None = None
+    max_flow_lpm: float | None = None
 
     def __post_init__(self):
+        for name, what in (("endurance_s", "endurance"), ("rate_lpha", "application rate"),
+                           ("max_flow_lpm", "largest pump flow")):
+            if getattr(self, name) is not None:
+                require_positive(what, getattr(self, name))
+        if not 0 <= float(require_finite("reserve", self.reserve)) < 1:
+            raise AgriflyInputError(f"the reserve is a share of the endurance in [0, 1), got {self.reserve:g}")
         if not isinstance(self.field, Field):
             raise AgriflyInputError("a cover mission needs a Field (agrifly.io.geofiles.read_field reads one)")
         require_finite("spray height", self.spray_agl_m)
@@ -288,6 +313,11 @@ class CoverSettings:
         if not float(require_finite("turn radius factor", self.turn_radius_factor)) >= 1:
             raise AgriflyInputError(f"the turn radius factor must be at least 1 (turns no tighter than R_min), "
                                     f"got {self.turn_radius_factor:g}")
+
+    @property
+    def usable_s(self) -> float:
+        """The longest a sortie may fly (s): the endurance less the reserve (infinite without one)."""
+        return math.inf if self.endurance_s is None else (1.0 - self.reserve) * self.endurance_s
 
 
 AUTOPILOTS = ("ardupilot", "px4")

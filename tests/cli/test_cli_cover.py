@@ -195,6 +195,13 @@ def _geo_field(tmp_path, rings):
     (MAP_FIELD, ["--lane", "20"], "unknown option --lane; did you mean --lane-spacing?"),
     (MAP_FIELD, ["--min-coverage", "1.5"], "the minimum coverage must lie in [0, 1], got 1.5"),
     (MAP_FIELD, ["--turn-radius-factor", "0.9"], "the turn radius factor must be at least 1"),
+    (MAP_FIELD, ["--endurance", "0.3"], "the field is out of the aircraft's reach: a sortie that sprays the lane at"),
+    (MAP_FIELD, ["--tank", "lots"], "--tank: expected none or a number, got 'lots'"),
+    (MAP_FIELD, ["--reserve", "1"], "the reserve is a share of the endurance in [0, 1), got 1"),
+    (MAP_FIELD, ["--endurance", "0"], "endurance must be"),
+    (MAP_FIELD, ["--flow", "5", "--rate", "10"], "give --flow or --rate, not both"),
+    (MAP_FIELD, ["--rate", "100", "--max-flow", "20"], "L/min, more than the pump's 20 L/min"),
+    (MAP_FIELD, ["--flow", "30", "--max-flow", "20"], "the flow asked for is 30.0 L/min, more than the pump's 20"),
 ])
 def test_bad_input_is_one_line_and_writes_nothing(tmp_path, field, extra, message):
     out = tmp_path / "never"
@@ -252,3 +259,42 @@ def test_geojson_field_with_a_hole(tmp_path):
     summary = json.loads(stdout)
     assert summary["field"]["holes"] == 1
     assert summary["field"]["area_ha"] == pytest.approx((55 * 40 - 100) / 1e4, rel=1e-3)
+
+
+def test_sorties_split_where_the_endurance_less_its_reserve_would_run_out(tmp_path):
+    out = tmp_path / "short"
+    code, stdout, stderr = run_cli("cover", "--map", "map1", "--field", MAP_FIELD, *SMALL, "--endurance", "1.2",
+                                   "--out", str(out), "--no-figure", "--export", "none", "--allow-incomplete")
+    assert code == 0, stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert s["sorties"]["endurance_s"] == 72.0 and s["sorties"]["reserve"] == 0.2
+    assert s["sorties"]["usable_s"] == pytest.approx(57.6) and s["sorties"]["count"] >= 2
+    assert all(x["flight_time_s"] <= 57.6 for x in s["evaluation"]["sorties"])  # home to home, as planned
+    assert "endurance 1.2 min less 20 % reserve: 1.0 min a sortie" in stdout
+
+
+def test_a_rate_sets_the_flow_over_the_lane_spacing_and_airspeed(tmp_path):
+    out = tmp_path / "rate"
+    code, stdout, stderr = run_cli("cover", "--map", "map1", "--field", MAP_FIELD, *SMALL, "--rate", "10",
+                                   "--lane-spacing", "8", "--out", str(out), "--no-figure", "--export", "none",
+                                   "--allow-incomplete")
+    assert code == 0, stderr
+    s = json.loads((out / "summary.json").read_text())
+    assert s["sprayer"]["flow_lpm"] == pytest.approx(10 * 8 * 10 * 60 / 1e4)  # L/ha x m x m/s -> L/min: 4.8
+    assert s["sorties"]["rate_lpha"] == 10 and "sorties: 10 L/ha asked: flow 4.80 L/min" in stdout
+    assert s["evaluation"]["deposition"]["nominal_lpha"] == pytest.approx(10.0, rel=0.05)
+
+
+@pytest.mark.filterwarnings("ignore:the spraying band")
+@pytest.mark.parametrize("aircraft, tank, endurance", [("aerosonde", 2.5, None), ("j3cub", None, 16160.0),
+                                                       (None, None, None)])
+def test_the_tank_and_endurance_default_to_the_aircraft_s(aircraft, tank, endurance):
+    from agrifly.cli.parser import build_parser
+    from agrifly.cli.spec import cover_spec
+
+    argv = ["cover", "--map", "map1", "--field", MAP_FIELD, "--home", "0,0,40"] + (["--aircraft", aircraft] * bool(aircraft))
+    c = cover_spec(build_parser().parse_args(argv)).cover
+    assert (c.tank_l, c.endurance_s, c.reserve) == (tank, endurance, 0.2)
+    c = cover_spec(build_parser().parse_args(argv + ["--tank", "7", "--endurance", "30", "--reserve", "0.3"])).cover
+    assert (c.tank_l, c.endurance_s, c.reserve) == (7.0, 1800.0, 0.3)  # the flags given win
+    assert cover_spec(build_parser().parse_args(argv + ["--tank", "none"])).cover.tank_l is None  # one sortie

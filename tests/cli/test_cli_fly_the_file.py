@@ -97,6 +97,7 @@ def test_a_cover_missions_flown_spray_is_scored_as_its_plan_is(flat, tmp_path, c
     hl, ho = d.geo.to_geo(cx - 400, cy - 300)
     code = main(["cover", "--aircraft", "aerosonde", "--dem", str(dem), *ACCURACY, "--field", str(field),
                  "--home-geo", f"{float(hl)},{float(ho)},20", "--spray-agl", "15", "--simulate", "--json",
+                 "--tank", "none",  # one flight: the aerosonde's 2.5 L would make some 18 sorties of this 6 ha
                  "--no-figure", "--out", str(tmp_path / "c")])
     s = json.loads(capsys.readouterr().out)
     sim, ev = s["simulation"], s["evaluation"]

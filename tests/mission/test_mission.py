@@ -12,7 +12,7 @@ from agrifly.flight.hazards import Hazards, Wire
 from agrifly.io.geofiles import read_field
 from agrifly.mission import cover, cover_spec, dubins
 from agrifly.mission.lanes import Leg, effective_swath, lane_count, layout, order_lanes, overlapped_cv, racetrack
-from agrifly.mission.sorties import split_for_tank
+from agrifly.mission.sorties import Unreachable, split_for_sorties
 from agrifly.mission.track import resample_track
 from agrifly.spray.deposit import CoverageGrid, coverage_counts, deposition, straight_passes
 from agrifly.spray.target import Field
@@ -171,12 +171,42 @@ def test_resampling_keeps_marked_vertices_and_has_no_slivers():
 def test_tank_splits_lanes_where_the_liquid_runs_out_and_resumes_there():
     legs = [Leg(i, np.array([-5.0, 10 * i]), np.array([105.0, 10 * i]), 0.0, np.array([0.0, 10 * i]),
                 np.array([100.0, 10 * i])) for i in range(5)]
-    sorties = split_for_tank(legs, 230.0)
+    sorties, _ = split_for_sorties(legs, 230.0)
     sprayed = [sum(float(np.hypot(*(g.spray_to - g.spray_from))) for g in s) for s in sorties]
     assert sprayed == pytest.approx([230.0, 230.0, 40.0])
     flat = [g for s in sorties for g in s]
     assert sum(float(np.hypot(*(g.spray_to - g.spray_from))) for g in flat) == pytest.approx(500.0)
     assert np.allclose(sorties[0][-1].spray_to, sorties[1][0].spray_from)  # resumes where it stopped
+
+
+def _eastward_legs(n: int) -> list[Leg]:
+    """Lanes sprayed from x = 0 to 100 at y = 0, 10, ..., flown east with 5 m lead-ins."""
+    return [Leg(i, np.array([-5.0, 10 * i]), np.array([105.0, 10 * i]), 0.0, np.array([0.0, 10 * i]),
+                np.array([100.0, 10 * i])) for i in range(n)]
+
+
+def test_endurance_cuts_a_lane_where_the_rest_of_the_flight_would_not_bring_the_aircraft_home():
+    # home at the first entry (-5, 0), joins of 50 m, 400 m of flight a sortie: lanes 0 and 1 fly 110 + 50 + 110 m
+    # and 110.45 m home (380.45 m); lane 2 adds 50 + 5 + s + 5 and sqrt((s + 10)^2 + 20^2) home, which reaches
+    # 400 m at s + sqrt((s + 10)^2 + 400) = 70, s = 27.5 m
+    groups, estimates = split_for_sorties(_eastward_legs(3), math.inf, 400.0, (-5.0, 0.0), [50.0, 50.0])
+    assert [len(g) for g in groups] == [3, 1]
+    assert groups[0][-1].spray_to == pytest.approx([27.5, 20.0], abs=1e-9)
+    assert groups[1][0].spray_from == pytest.approx([27.5, 20.0], abs=1e-9)  # resumed where it stopped
+    assert estimates[0] == pytest.approx(400.0, abs=1e-6)
+    assert estimates[1] == pytest.approx(math.hypot(27.5, 20.0) + 82.5 + math.hypot(110.0, 20.0))
+
+
+def test_a_lane_no_sortie_can_reach_and_return_from_is_unreachable():
+    with pytest.raises(Unreachable) as far:
+        split_for_sorties(_eastward_legs(2), math.inf, 1000.0, (-600.0, 0.0), [50.0])
+    assert far.value.needed_m == pytest.approx(595.0 + 10.0 + 605.0)  # there, both lead-ins, back
+    assert far.value.lane_xy == pytest.approx([0.0, 0.0])
+
+
+def test_the_tank_and_the_endurance_cut_where_the_first_runs_out():
+    groups, _ = split_for_sorties(_eastward_legs(2), 60.0, 10_000.0, (-5.0, 0.0), [50.0])  # the tank first
+    assert [float(g[-1].spray_to[0]) for g in groups] == pytest.approx([60.0, 20.0, 80.0, 100.0])
 
 
 # --------------------------------------------------------------------------- the mission
@@ -236,6 +266,17 @@ def test_a_tank_splits_the_mission_into_flyable_sorties(ten_hectares):
     assert max(per) <= 0.6 * full + 1e-6
     assert r.evaluation["coverage_rate"] >= 0.99
     assert r.evaluation["ferry_time_s"] > ten_hectares.evaluation["ferry_time_s"]
+
+
+def test_the_tank_is_spent_on_what_the_profile_sprays_not_on_lanes_held_out_of_the_band():
+    # 3 deg climb and dive limits keep about two thirds of the lanes out of the band; spending the tank
+    # on every sprayable metre sent 11 sorties of 1.6-5.7 L for a 7.4 L tank (before), the sprayed length 5
+    ground, ac = hillside(), FixedWing(max_climb_deg=3.0, max_dive_deg=3.0)
+    home = (100.0, 100.0, float(ground.height(100, 100)) + 10.0)
+    r = cover(ground, SQUARE, home=home, aircraft=ac, tank_l=7.4, angle_deg=0.0)
+    litres = [x["liquid_l"] for x in r.evaluation["sorties"]]
+    assert all(0.5 < v <= 7.4 + 1e-9 for v in litres), litres
+    assert len(litres) <= math.ceil(sum(litres) / 7.4) + 1
 
 
 def test_a_field_narrower_than_two_turn_radii_is_covered():

@@ -115,6 +115,20 @@ def test_presets_limits_follow_the_models_measured_performance():
         assert p.aircraft.airspeed_mps > 1.2 * p.stall_mps
 
 
+def test_the_presets_endurance_and_cruise_power_are_the_models_measured_draw():
+    from agrifly.simulation.performance import cruise_draw
+
+    cub, aerosonde = get_aircraft("j3cub"), get_aircraft("aerosonde")
+    draw = cruise_draw(cub)
+    assert draw["power_w"] is None and cub.endurance_s == cub.measured["fuel_endurance_s"]
+    assert draw["fuel_endurance_s"] == pytest.approx(cub.endurance_s, rel=0.03)
+    assert draw["fuel_kg_per_s"] == pytest.approx(cub.measured["fuel_kg_per_s"], rel=0.03)
+    draw = cruise_draw(aerosonde, supply_v=44.4)  # the motor file's battery: 12 cells, 44.4 V
+    assert draw["fuel_endurance_s"] is None and aerosonde.endurance_s is None  # no capacity in its source
+    assert draw["power_w"] == pytest.approx(aerosonde.measured["cruise_power_w"], rel=0.03)
+    assert aerosonde.tank_l == 2.5 and cub.tank_l is None  # the model's 2.5 kg of liquid; the Cub carries none
+
+
 def test_unknown_aircraft_and_slow_airspeed_are_refused():
     from agrifly.errors import AgriflyInputError
 

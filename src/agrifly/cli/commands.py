@@ -28,13 +28,14 @@ from . import spec as build
 from .parser import EXIT_INFEASIBLE
 
 
-def _fly(args, spec, result, written: dict) -> dict | None:
+def _fly(args, result, written: dict) -> dict | None:
     """--simulate: fly the mission files just written with --aircraft's model, their spray beside the
     plan's; flown.csv, simulation.json, flight.png."""
     if not args.simulate:
         return None
     counted = (getattr(result, "evaluation", None) or {}).get("counted_width_m")  # a cover mission's lane spacing
-    sims, flight = simulate_files(flight_spec_of(spec, get_aircraft(args.aircraft), counted), mission_files_written(written),
+    flown = flight_spec_of(result.spec, get_aircraft(args.aircraft), counted)  # the result's: a --rate's flow
+    sims, flight = simulate_files(flown, mission_files_written(written),
                                   planned=(result.path, planned_spray(result)))
     written.update(write_simulation_outputs(sims, flight, args.out, figure=not args.no_figure))
     return flight
@@ -82,7 +83,7 @@ def cmd_plan(args) -> int:
     finally:
         if worker is not None:
             worker.close()
-    flight = _fly(args, spec, result, written)
+    flight = _fly(args, result, written)
     return _report(args, result, lambda: text.plan_text(result, written), "the best path found is not flyable", flight,
                    fp)
 
@@ -94,7 +95,7 @@ def cmd_cover(args) -> int:
     fp = _flight_plan(args, result)
     written = write_cover_outputs(result, args.out, figure=not args.no_figure, exports=parse_formats(args.export),
                                   flight_plan=fp)
-    flight = _fly(args, spec, result, written)
+    flight = _fly(args, result, written)
     return _report(args, result, lambda: text.cover_text(result, written), "the mission is not flyable", flight, fp)
 
 

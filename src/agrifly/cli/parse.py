@@ -45,16 +45,16 @@ def lat_lon(text: str, flag: str, with_height: bool) -> tuple[float, ...]:
     raise AgriflyInputError(f"{flag}: expected {form} in degrees (and metres), got {text!r}")
 
 
-def auto_or_number(text: str, flag: str) -> float | None:
-    """``auto`` -> None, else a finite number."""
-    if text == "auto":
+def auto_or_number(text: str, flag: str, word: str = "auto") -> float | None:
+    """``word`` (``auto``) -> None, else a finite number."""
+    if text == word:
         return None
     try:
         value = float(text)
     except ValueError:
-        raise AgriflyInputError(f"{flag}: expected auto or a number, got {text!r}") from None
+        raise AgriflyInputError(f"{flag}: expected {word} or a number, got {text!r}") from None
     if not math.isfinite(value):
-        raise AgriflyInputError(f"{flag}: expected auto or a finite number, got {text!r}")
+        raise AgriflyInputError(f"{flag}: expected {word} or a finite number, got {text!r}")
     return value
 
 

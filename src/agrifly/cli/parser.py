@@ -9,7 +9,7 @@ from ..errors import AgriflyInputError
 from ..flight.presets import aircraft_names
 from ..optimizers import algorithm_names
 from ..spec import (ALTITUDE_FRAMES, AUTOPILOTS, DEFAULT_ALGORITHM, DEFAULT_CV_LIMIT, DEFAULT_GIVE_UP, DEFAULT_ITERS,
-                    DEFAULT_MIN_COVERAGE, DEFAULT_PATIENCE, DEFAULT_POLISH, DEFAULT_POP, DEFAULT_RESTARTS,
+                    DEFAULT_MIN_COVERAGE, DEFAULT_PATIENCE, DEFAULT_POLISH, DEFAULT_POP, DEFAULT_RESERVE, DEFAULT_RESTARTS,
                     DEFAULT_SPRAY_AGL_M, DEFAULT_TURN_RADIUS_FACTOR, DEFAULT_WEIGHTS, FINISHES, FORMULATIONS, HELICES, LAUNCHES)
 from ..spray.drift import DEFAULT_CLASS, DEFAULT_MAX_WIND, SPRAY_CLASSES
 from ..terrain.presets import map_names
@@ -218,9 +218,15 @@ def _cover(sub) -> None:
                    help="lane direction: auto (chosen for the terrain, default) or degrees clockwise from north")
     c.add_argument("--turn-radius-factor", type=float, default=DEFAULT_TURN_RADIUS_FACTOR, metavar="F",
                    help=f"headland turns on circles of F x R_min, F >= 1 (default {DEFAULT_TURN_RADIUS_FACTOR:g})")
-    c.add_argument("--tank", type=float, default=None, metavar="LITRES",
-                   help="tank volume: split the mission into sorties that return home to refill (default: one sortie)")
-    c.add_argument("--flow", type=float, default=18.0, metavar="L/MIN", help="boom flow (default 18 L/min)")
+    c.add_argument("--tank", default=None, metavar="LITRES|none",
+                   help="tank volume: sorties return home to refill; none: one sortie (default the --aircraft's, else none)")
+    c.add_argument("--endurance", type=float, default=None, metavar="MINUTES",
+                   help="flight time on a full battery or tank of fuel (default the --aircraft's, else not checked)")
+    c.add_argument("--reserve", type=float, default=DEFAULT_RESERVE, metavar="SHARE",
+                   help=f"share of the endurance no sortie may use (default {DEFAULT_RESERVE:g})")
+    c.add_argument("--flow", type=float, default=None, metavar="L/MIN", help="boom flow (default 18 L/min)")
+    c.add_argument("--rate", type=float, default=None, metavar="L/HA", help="application rate: sets the flow instead")
+    c.add_argument("--max-flow", type=float, default=None, metavar="L/MIN", help="the pump's largest flow (default: not checked)")
     c.add_argument("--profile", default="gaussian", choices=["gaussian", "trapezoid"],
                    help="cross-track deposit profile, FWHM = --swath (default gaussian)")
     _search(c, transits=True)

@@ -146,13 +146,22 @@ def cover_spec(args) -> MissionSpec:
     around = [("--field", tuple(xy)) for ring in field.rings() for xy in ring] + (points or [])
     site_ = site(args, src, around)
     home = _endpoint(args, site_, "home", None)
+    if args.flow is not None and args.rate is not None:
+        raise AgriflyInputError("give --flow or --rate, not both")
+    preset = get_aircraft(args.aircraft) if args.aircraft else None
     cover = CoverSettings(field=field, spray_agl_m=args.spray_agl,
                           lane_spacing_m=parse.auto_or_number(args.lane_spacing, "--lane-spacing"),
-                          angle_deg=parse.auto_or_number(args.angle, "--angle"), tank_l=args.tank,
-                          cv_limit=args.cv_limit, min_coverage=args.min_coverage, turn_radius_factor=args.turn_radius_factor)
+                          angle_deg=parse.auto_or_number(args.angle, "--angle"), cv_limit=args.cv_limit,
+                          min_coverage=args.min_coverage, turn_radius_factor=args.turn_radius_factor,
+                          tank_l=preset.tank_l if args.tank is None and preset else
+                          parse.auto_or_number(args.tank or "none", "--tank", "none"),
+                          endurance_s=60.0 * args.endurance if args.endurance is not None else
+                          preset and preset.endurance_s, reserve=args.reserve, rate_lpha=args.rate,
+                          max_flow_lpm=args.max_flow)
+    flow = {} if args.flow is None else {"flow_lpm": args.flow}
     return MissionSpec(start=home, end=_endpoint(args, site_, "end", home),
                        search=SearchSettings(algorithm=args.algorithm, seed=args.seed),
-                       evaluation=IrrigationSettings(cell_m=args.cell, flow_lpm=args.flow, profile=args.profile),
+                       evaluation=IrrigationSettings(cell_m=args.cell, profile=args.profile, **flow),
                        cover=cover, **_common(args, site_, aircraft(args)))
 
 

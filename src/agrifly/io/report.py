@@ -124,6 +124,20 @@ def flight_line(flight: dict) -> str:
 
 
 
+def sortie_limits_line(sprayer: dict, sorties: dict, flown: list) -> str:
+    """What bounds each sortie: the tank and the endurance, each stated or "not checked"."""
+    rate = f"{sorties['rate_lpha']:g} L/ha asked: " if sorties.get("rate_lpha") is not None else ""
+    tank = (f"tank {sorties['tank_l']:g} L (fullest sortie {max(x['liquid_l'] for x in flown):.2f} L)"
+            if sorties["tank_l"] is not None else "tank not checked (no --tank; the aircraft states none)")
+    if sorties["endurance_s"] is None:
+        endurance = "endurance not checked (no --endurance; the aircraft states none)"
+    else:
+        endurance = (f"endurance {sorties['endurance_s'] / 60:.1f} min less {100 * sorties['reserve']:g} % reserve: "
+                     f"{sorties['usable_s'] / 60:.1f} min a sortie (longest {max(x['flight_time_s'] for x in flown) / 60:.1f} "
+                     "min; take-off and landing not counted)")
+    return f"sorties: {rate}flow {sprayer['flow_lpm']:.2f} L/min; {tank}; {endurance}"
+
+
 def cover_text(result, written) -> str:
     s = result.summary()
     ev, lanes, f = s["evaluation"], s["lanes"], result.feasibility
@@ -147,6 +161,7 @@ def cover_text(result, written) -> str:
         f"{ev['work_rate_ha_per_h']:.1f} ha/h"
         + ("; " + ", ".join(f"sortie {x['sortie']}: {x['flight_time_s']:.0f} s, {x['liquid_l']:.1f} L, "
                             f"{x['treated_ha']:.2f} ha" for x in ev["sorties"]) if len(ev["sorties"]) > 1 else ""),
+        sortie_limits_line(s["sprayer"], sorties, ev["sorties"]),
         f"min clearance {f.min_clearance_m:.1f} m (limit {f.min_clearance_limit_m:g}), tightest turn "
         f"{f.min_turn_radius_m or float('inf'):.1f} m (R_min {f.r_min_m:.1f}), max climb {f.max_climb_deg:.1f} / "
         f"dive {f.max_dive_deg:.1f} deg",

@@ -29,6 +29,7 @@ evaluation over the field.  The stages, one module each:
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -38,14 +39,15 @@ from ..flight.feasibility import combine_reports
 from ..flight.safety import Safety
 from ..spec import CoverSettings, MissionSpec, SearchSettings
 from ..spray.drift import Spectrum, Weather
+from ..spray.deposit import flow_for_rate
 from ..spray.evaluate import IrrigationSettings
 from ..spray.target import Field
 from ..terrain.site import Site
 from .direction import choose_direction, field_widths, fitted_spacing, math_to_bearing, zone_penalty
 from .evaluate import evaluate_cover, unsprayed
-from .lanes import DepositEdge, count_reason, effective_swath, layout, order_lanes
+from .lanes import DepositEdge, count_reason, effective_swath, joins, layout, order_lanes
 from .result import CoverResult
-from .sorties import sortie_profile, split_for_tank, tank_capacity_m
+from .sorties import Unreachable, sortie_profile, split_for_sorties, sprayed_along, tank_capacity_m
 from .track import PHASES, Track, add_legs, resampled
 from .transit import best_transit, transit_summary, zone_links
 from .wind import mean_drift, wind_direction
@@ -80,13 +82,21 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     if spec.cover is None:
         raise AgriflyInputError("cover needs a field: the spec has no cover settings")
     t0 = time.perf_counter()
-    c, ac, terrain = spec.cover, spec.flight_aircraft, spec.site.terrain
+    c, ac = spec.cover, spec.flight_aircraft
     home, end = np.asarray(spec.start, float), np.asarray(spec.end, float)
     lead = max(0.5 * ac.swath_m, 5.0)
     radius = c.turn_radius_factor * ac.r_min_m
     field_, excluded = cut_at_zones(c.field, spec.safety.hazards, radius, lead)
     eff = effective_swath(ac.swath_m, spec.evaluation.profile, c.cv_limit)
     wanted = c.lane_spacing_m if c.lane_spacing_m is not None else eff
+    if c.rate_lpha is not None:  # the flow that gives the rate over the nominal spacing
+        spec = replace(spec, evaluation=replace(spec.evaluation, flow_lpm=flow_for_rate(c.rate_lpha, ac.airspeed_mps,
+                                                                                         wanted)))
+    if c.max_flow_lpm is not None and spec.evaluation.flow_lpm > c.max_flow_lpm:
+        asked = (f"{c.rate_lpha:g} L/ha over {wanted:.1f} m lanes at {ac.airspeed_mps:g} m/s needs"
+                 if c.rate_lpha is not None else "the flow asked for is")
+        raise AgriflyInputError(f"{asked} {spec.evaluation.flow_lpm:.1f} L/min, more than the pump's "
+                                f"{c.max_flow_lpm:g} L/min; a lower rate, narrower lanes or a slower aircraft would help")
     edge = DepositEdge.of(spec)
     angle, direction = choose_direction(spec, field_, wanted, radius, lead)
     if spec.weather.windy:  # lanes turned and moved upwind only where the drifted deposit says so
@@ -107,36 +117,34 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     direction["order"] = {k: order_info[k] for k in ("order", "turn_length_m", "racetrack_turn_length_m")}
     direction["lane_count"] = [count_reason(w, wanted, edge) for w in field_widths(lanes_field, angle)]
     t_lanes = time.perf_counter()
-    groups = split_for_tank(legs, tank_capacity_m(c.tank_l, spec.evaluation.flow_lpm, ac))
-    seed = spec.search.seed
-    transits, pieces = [], []
-    for k, group in enumerate(groups):
-        stop = end if k == len(groups) - 1 else home
-        p_in, join_in, r_in = best_transit(spec, group[0], home, radius, seed + 2 * k, arrive=True,
-                                              callback=callback)
-        p_out, join_out, r_out = best_transit(spec, group[-1], stop, radius, seed + 2 * k + 1, arrive=False,
-                                                 callback=callback)
-        links = []
-        track = Track()
-        track.add(p_in[:, :2], "transit", z=p_in[:, 2])
-        track.add(join_in, "turn")
-        add_legs(track, group, radius, zone_links(spec, lanes, radius, seed + 1000 * (k + 1), links, callback))
-        track.add(join_out, "turn")
-        track.add(p_out[:, :2], "transit", z=p_out[:, 2])
-        transits.append({"sortie": k, "to_field": transit_summary(r_in), "from_field": transit_summary(r_out),
-                         "around_zones": links})
-        pieces.append(resampled(track, terrain, c.spray_agl_m))
-    t_transit = time.perf_counter()
-    reports, offsets, along = [], [], 0.0
-    parts, raises, vertical_factors = [], [], []
-    for k, (xy, phase_i, sprayable, target, ground) in enumerate(pieces):
-        piece, up, rep, factor = sortie_profile(spec, xy, ground, target)
-        raises.append(up)
-        reports.append(rep)
-        vertical_factors.append(factor)
-        offsets.append(along)
-        along += float(np.hypot(*np.diff(xy, axis=0).T).sum())
-        parts.append((piece, phase_i, sprayable, ground, np.full(len(xy), k, dtype=np.int32)))
+    budget, capacity = c.usable_s * ac.airspeed_mps, tank_capacity_m(c.tank_l, spec.evaluation.flow_lpm, ac)
+    sprayed = sprayed_along(spec, legs, radius) if np.isfinite(capacity) else None
+    split = lambda b, f: split_for_sorties(legs, f * capacity, b * budget, home[:2], joins(legs, radius),  # noqa: E731
+                                           sprayed)
+    try:
+        b_shrink = c_shrink = 1.0  # the estimates (straight transits, the lanes' own profile) against the plan
+        for attempt in range(SORTIE_ATTEMPTS):
+            try:
+                groups, estimates = split(b_shrink, c_shrink)
+            except Unreachable as far:  # in the planned transits' terms
+                raise Unreachable(far.needed_m / b_shrink, far.lane_xy) from None
+            transits, parts, raises, reports, offsets, vertical_factors, t_profile_s = _sorties(spec, groups, lanes, radius,
+                                                                                              callback)
+            flown = [float(np.linalg.norm(np.diff(p[0], axis=0), axis=1).sum()) for p in parts]
+            liquid = max(_liquid(parts, ac, spec.evaluation.flow_lpm))
+            over, spilt = max(flown) > budget + 1e-6, c.tank_l is not None and liquid > c.tank_l + 1e-9
+            if not (over or spilt):
+                break
+            b_shrink *= min([e / f for e, f in zip(estimates, flown) if f > budget] or [1.0])
+            if spilt:
+                c_shrink *= c.tank_l / liquid
+                if attempt >= SORTIE_ATTEMPTS - 2:  # the last try spends the tank on every sprayable metre: never spills
+                    sprayed, c_shrink = None, 1.0
+        else:
+            raise Unreachable(max(flown), None)
+    except Unreachable as far:
+        raise AgriflyInputError(_unreachable(c, ac, far)) from None
+    t_sorties = time.perf_counter()
     path = np.concatenate([p[0] for p in parts])
     phase_i = np.concatenate([p[1] for p in parts])
     sprayable = np.concatenate([p[2] for p in parts])
@@ -160,15 +168,82 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
                        feasibility=combine_reports(reports, offsets), sortie_reports=reports, evaluation=evaluation,
                        direction=direction, transits=transits, unsprayed=runs, end_raises=raises,
                        vertical_radius_m=[f * ac.r_min_m for f in vertical_factors],
-                       timings_s={"lanes": t_lanes - t0, "transit": t_transit - t_lanes,
-                                  "profile": t_profile - t_transit, "evaluation": t_eval - t_profile,
+                       timings_s={"lanes": t_lanes - t0, "transit": t_sorties - t_lanes - t_profile_s,
+                                  "profile": t_profile_s + t_profile - t_sorties, "evaluation": t_eval - t_profile,
                                   "total": t_eval - t0},
                        grids=grids)
 
 
+#: Splits tried before a mission whose planned transits keep a sortie over its usable endurance is refused.
+SORTIE_ATTEMPTS = 3
+
+
+def _sorties(spec, groups, lanes, radius: float, callback):
+    """Stages 4-5 for the sorties ``groups``: each one's transits, track and vertical profile.
+
+    Returns the transit records, per sortie ``(path (M, 3), phase index, sprayable, ground, sortie
+    index)``, the end raises, feasibility reports, along-track offsets, vertical rounding factors and
+    the seconds spent deriving profiles.
+    """
+    c, terrain, seed = spec.cover, spec.site.terrain, spec.search.seed
+    home, end = np.asarray(spec.start, float), np.asarray(spec.end, float)
+    transits, pieces = [], []
+    for k, group in enumerate(groups):
+        stop = end if k == len(groups) - 1 else home
+        p_in, join_in, r_in = best_transit(spec, group[0], home, radius, seed + 2 * k, arrive=True, callback=callback)
+        p_out, join_out, r_out = best_transit(spec, group[-1], stop, radius, seed + 2 * k + 1, arrive=False,
+                                              callback=callback)
+        links = []
+        track = Track()
+        track.add(p_in[:, :2], "transit", z=p_in[:, 2])
+        track.add(join_in, "turn")
+        add_legs(track, group, radius, zone_links(spec, lanes, radius, seed + 1000 * (k + 1), links, callback))
+        track.add(join_out, "turn")
+        track.add(p_out[:, :2], "transit", z=p_out[:, 2])
+        transits.append({"sortie": k, "to_field": transit_summary(r_in), "from_field": transit_summary(r_out),
+                         "around_zones": links})
+        pieces.append(resampled(track, terrain, c.spray_agl_m))
+    t0 = time.perf_counter()
+    reports, offsets, along, parts, raises, factors = [], [], 0.0, [], [], []
+    for k, (xy, phase_i, sprayable, target, ground) in enumerate(pieces):
+        piece, up, rep, factor = sortie_profile(spec, xy, ground, target)
+        raises.append(up)
+        reports.append(rep)
+        factors.append(factor)
+        offsets.append(along)
+        along += float(np.hypot(*np.diff(xy, axis=0).T).sum())
+        parts.append((piece, phase_i, sprayable, ground, np.full(len(xy), k, dtype=np.int32)))
+    return transits, parts, raises, reports, offsets, factors, time.perf_counter() - t0
+
+
+def _liquid(parts, ac: FixedWing, flow_lpm: float) -> list[float]:
+    """Litres each sortie of :func:`_sorties` sprays: a segment sprays when both its ends are sprayable
+    and in the band."""
+    out = []
+    for path, _, sprayable, ground, _ in parts:
+        ok = sprayable & ac.in_spray_band(path[:, 2] - ground)
+        seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
+        out.append(flow_lpm / 60.0 * float(seg[ok[:-1] & ok[1:]].sum()) / ac.airspeed_mps)
+    return out
+
+
+def _unreachable(c: CoverSettings, ac: FixedWing, far: Unreachable) -> str:
+    """The one line refusing a field no sortie can reach and return from."""
+    def span(seconds: float) -> str:
+        return f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.1f} min"
+
+    what = (f"a sortie that sprays the lane at ({far.lane_xy[0]:.0f}, {far.lane_xy[1]:.0f}) m needs at least"
+            if far.lane_xy is not None else "a planned sortie flies")
+    return (f"the field is out of the aircraft's reach: {what} {far.needed_m:.0f} m of flight "
+            f"({span(far.needed_m / ac.airspeed_mps)} at {ac.airspeed_mps:g} m/s), more than the "
+            f"{span(c.usable_s)} a sortie may fly ({span(c.endurance_s)} endurance less the {100 * c.reserve:g} % "
+            "reserve); a home nearer the field, a longer endurance or a smaller reserve would help")
+
+
 def cover_spec(terrain, field, *, home=None, end=None, aircraft: FixedWing | None = None, spray_agl_m=None,
                lane_spacing_m=None, angle_deg=None, tank_l=None, flow_lpm=18.0, profile="gaussian", cv_limit=None,
-               min_coverage=None, turn_radius_factor=None, cell_m=1.0, algorithm="dbo", seed=0, geo=None, hazards=None, wind=None, spectrum=None,
+               min_coverage=None, turn_radius_factor=None, endurance_s=None, reserve=None, rate_lpha=None,
+               max_flow_lpm=None, cell_m=1.0, algorithm="dbo", seed=0, geo=None, hazards=None, wind=None, spectrum=None,
                max_wind_mps=6.0) -> MissionSpec:
     """The :class:`~agrifly.spec.MissionSpec` of the keyword form of :func:`cover`.
 
@@ -186,7 +261,9 @@ def cover_spec(terrain, field, *, home=None, end=None, aircraft: FixedWing | Non
     if not isinstance(field, Field):
         field = Field.from_vertices(field)
     settings = {k: v for k, v in (("spray_agl_m", spray_agl_m), ("cv_limit", cv_limit), ("min_coverage", min_coverage),
-                                  ("turn_radius_factor", turn_radius_factor)) if v is not None}
+                                  ("turn_radius_factor", turn_radius_factor), ("endurance_s", endurance_s),
+                                  ("reserve", reserve), ("rate_lpha", rate_lpha), ("max_flow_lpm", max_flow_lpm))
+                if v is not None}
     return MissionSpec(
         site=site, aircraft=aircraft or FixedWing(), start=home, end=end,
         safety=Safety() if hazards is None else Safety(hazards=hazards),

@@ -1,9 +1,10 @@
-"""Sorties of a cover mission: the legs split where the tank runs dry, and each sortie's vertical profile.
+"""Sorties of a cover mission: the legs split where the tank runs dry or the endurance would not
+bring the aircraft home, and each sortie's vertical profile.
 
 A tank lasts ``tank / flow`` of spraying; :func:`tank_capacity_m` is the horizontal lane
 length that takes even if every sprayed metre climbed or dived at the limit, and
-:func:`split_for_tank` cuts the ordered legs into sorties of at most that much spraying,
-a leg that empties the tank resumed exactly there by the next sortie.  Each sortie's
+:func:`split_for_sorties` cuts the ordered legs into sorties of at most that much spraying and
+at most the usable endurance's flight, a leg cut there resumed exactly there by the next sortie.  Each sortie's
 altitudes are the flyable profile (:func:`agrifly.flight.vertical.flyable_profile`) over
 its track, pull-ups and push-overs rounded to the first of :data:`VERTICAL_RADIUS_FACTORS`
 whose sortie passes the feasibility check (:func:`sortie_profile`).
@@ -20,6 +21,7 @@ from ..flight.feasibility import check_path
 from ..flight.geometry import along_track
 from ..flight.vertical import flyable_profile, safe_floor
 from .lanes import Leg
+from .track import Track, add_legs, resampled
 
 #: Vertical rounding radii tried, in R_min, first to last: the first whose sortie passes the
 #: feasibility check is kept.  With turns of 1.2 R_min a vertical radius of 2 R_min keeps the
@@ -37,31 +39,146 @@ def tank_capacity_m(tank_l: float | None, flow_lpm: float, aircraft) -> float:
     return tank_l / (flow_lpm / 60.0) * aircraft.airspeed_mps * math.cos(steepest)
 
 
-def split_for_tank(legs: list[Leg], capacity_m: float) -> list[list[Leg]]:
-    """Legs grouped into sorties of at most ``capacity_m`` of sprayed length each; a leg
-    that empties the tank is cut there and resumed by the next sortie."""
-    if math.isinf(capacity_m):
-        return [legs]
-    sorties, current, left = [], [], capacity_m
-    for leg in legs:
+class Unreachable(Exception):
+    """No sortie can spray a metre of the next lane and return: its round trip is ``needed_m`` of
+    flight (the straight estimate of :func:`split_for_sorties`)."""
+
+    def __init__(self, needed_m: float, lane_xy):
+        super().__init__(needed_m)
+        self.needed_m, self.lane_xy = needed_m, lane_xy
+
+
+def _length(a, b) -> float:
+    return float(np.hypot(*(np.asarray(b, float) - np.asarray(a, float))))
+
+
+def split_for_sorties(legs: list[Leg], capacity_m: float, budget_m: float = math.inf, home_xy=None,
+                      join_m=None, sprayed=None) -> tuple[list[list[Leg]], list[float]]:
+    """Legs grouped into sorties that each spray at most ``capacity_m`` and fly at most ``budget_m``.
+
+    Parameters
+    ----------
+    legs : list of Leg
+        In flying order.
+    capacity_m : float
+        Sprayed horizontal length a tank lasts (:func:`tank_capacity_m`; inf: no tank).
+    budget_m : float
+        Flight length a sortie may fly, home to home (the usable endurance times the airspeed;
+        inf: no limit).  A sortie's length is estimated as the straight line from home to its
+        first entry, its legs (lead-ins included), the Dubins joins between them (``join_m[i]``
+        from leg ``i`` to ``i + 1``, :func:`agrifly.mission.lanes.joins`) and the straight line home.
+    home_xy : (2,) array, required with a finite budget
+    sprayed : list of (ndarray, ndarray), optional
+        Per leg, distances ``t`` (m, from its ``spray_from``) and the length sprayed up to each
+        (:func:`sprayed_along`): the tank is then spent on what the profile sprays, not on the
+        whole sprayable length (the climb and dive limits keep part of a lane out of the band).
+
+    Returns
+    -------
+    groups : list of list of Leg
+        A leg that empties the tank, or would leave too little flight to return, is cut there
+        and resumed exactly there by the next sortie.
+    estimates : list of float
+        Each sortie's estimated flight length (m).
+
+    Raises
+    ------
+    Unreachable
+        When a sortie from home cannot spray any of the next lane and return within the budget.
+    """
+    if math.isinf(capacity_m) and math.isinf(budget_m):
+        return [legs], [math.nan]
+    home = np.zeros(2) if home_xy is None else np.asarray(home_xy, float)[:2]
+    join_m = np.zeros(max(len(legs) - 1, 0)) if join_m is None else np.asarray(join_m, float)
+    groups, estimates, current, flown, left = [], [], [], 0.0, capacity_m
+    for i, leg in enumerate(legs):
+        start = leg.spray_from
+        if sprayed is None:  # the tank spent on every sprayable metre
+            spent = lambda a, b: b - a  # noqa: E731
+            reach = lambda a, amount: a + amount  # noqa: E731
+        else:
+            t, cum = sprayed[i]
+            spent = lambda a, b, t=t, cum=cum: float(np.interp(b, t, cum) - np.interp(a, t, cum))  # noqa: E731
+            reach = lambda a, amount, t=t, cum=cum: _first_reaching(t, cum, float(np.interp(a, t, cum)) + amount)  # noqa: E731
         while True:
+            approach = float(join_m[i - 1]) if current else _length(home, leg.entry)
             u = leg.spray_to - leg.spray_from
             length = float(np.hypot(*u))
-            if length <= left + 1e-9:
+            lead = _length(leg.entry, leg.spray_from)
+            o = _length(start, leg.spray_from)  # how far along the whole leg this piece begins
+            whole = flown + approach + length + 2.0 * lead
+            if spent(o, o + length) <= left + 1e-9 and whole + _length(leg.exit, home) <= budget_m + 1e-9:
                 current.append(leg)
-                left -= length
+                flown, left = whole, left - spent(o, o + length)
                 break
-            cut = leg.spray_from + (left / length) * u
-            lead = float(np.hypot(*(leg.spray_from - leg.entry)))
-            d = u / length
-            if left > 1e-6:
-                current.append(replace(leg, exit=cut + lead * d, spray_to=cut))
-            sorties.append(current)
-            current, left = [], capacity_m
-            leg = replace(leg, entry=cut - lead * d, spray_from=cut)
+            d = u / max(length, 1e-12)
+            trip = lambda s: flown + approach + s + 2.0 * lead + _length(leg.spray_from + (s + lead) * d, home)  # noqa: E731
+            cut = min(reach(o, left) - o, length)
+            if trip(cut) > budget_m:  # the most of this leg that still leaves the way home (trip grows with s)
+                lo, hi = 0.0, cut
+                for _ in range(60):
+                    mid = 0.5 * (lo + hi)
+                    lo, hi = (mid, hi) if trip(mid) <= budget_m else (lo, mid)
+                cut = lo if trip(lo) <= budget_m else -1.0
+            if cut <= 1e-6 and not current:
+                raise Unreachable(trip(0.0), leg.spray_from)
+            if cut > 1e-6:
+                point = leg.spray_from + cut * d
+                current.append(replace(leg, exit=point + lead * d, spray_to=point))
+                flown = trip(cut) - _length(point + lead * d, home)
+            groups.append(current)
+            estimates.append(flown + _length(current[-1].exit, home))
+            current, flown, left = [], 0.0, capacity_m
+            if cut > 1e-6:
+                leg = replace(leg, entry=point - lead * d, spray_from=point)
     if current:
-        sorties.append(current)
-    return sorties
+        groups.append(current)
+        estimates.append(flown + _length(current[-1].exit, home))
+    return groups, estimates
+
+
+def _first_reaching(t: np.ndarray, cum: np.ndarray, amount: float) -> float:
+    """The first distance at which the sprayed length ``cum`` (non-decreasing over ``t``) reaches ``amount``
+    (beyond the last sample when it never does)."""
+    k = int(np.searchsorted(cum, amount - 1e-9, side="left"))
+    if k >= len(t):
+        return math.inf
+    if k == 0:
+        return float(t[0])
+    a, b = cum[k - 1], cum[k]
+    return float(t[k - 1] + (t[k] - t[k - 1]) * (amount - a) / (b - a)) if b > a else float(t[k])
+
+
+def sprayed_along(spec, legs: list[Leg], radius: float) -> list[tuple[np.ndarray, np.ndarray]]:
+    """What the flyable profile of the legs flown as one sortie (no transits) sprays along each leg.
+
+    Returns per leg the distances ``t`` (m from its ``spray_from``) of its samples and the length
+    sprayed up to each: a segment sprays when both its ends are sprayable and in the band, the
+    rule of :func:`agrifly.mission.cover`.  An estimate for :func:`split_for_sorties`: a sortie's
+    ends (its transits) may change the profile near them, which the caller checks afterwards.
+    """
+    ac, terrain = spec.flight_aircraft, spec.site.terrain
+    track = Track()
+    add_legs(track, legs, radius)
+    xy, _, sprayable, target, ground = resampled(track, terrain, spec.cover.spray_agl_m)
+    target[[0, -1]] = ground[[0, -1]] + spec.cover.spray_agl_m  # lane ends stand in for the transits' altitudes
+    path, *_ = sortie_profile(spec, xy, ground, target)
+    ok = sprayable & ac.in_spray_band(path[:, 2] - ground)
+    out = []
+    for leg in legs:
+        u = leg.spray_to - leg.spray_from
+        length = float(np.hypot(*u))
+        d = u / max(length, 1e-12)
+        rel = xy - leg.spray_from
+        t = rel @ d
+        mine = (np.abs(rel[:, 0] * d[1] - rel[:, 1] * d[0]) < 1e-3) & (t >= -1e-6) & (t <= length + 1e-6)
+        idx = np.flatnonzero(mine)
+        idx = idx[np.argsort(t[idx], kind="stable")]
+        ts, on = t[idx], ok[idx]
+        seg = np.diff(ts) * (on[:-1] & on[1:])
+        out.append((np.concatenate([[0.0], ts, [length]]) if len(ts) else np.array([0.0, length]),
+                    np.concatenate([[0.0, 0.0], np.cumsum(seg), [seg.sum()]]) if len(ts) else np.zeros(2)))
+    return out
 
 
 def sortie_profile(spec, xy: np.ndarray, ground: np.ndarray, target: np.ndarray):

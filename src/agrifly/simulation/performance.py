@@ -9,7 +9,11 @@ Each measurement flies the model with simple hold loops (the preset's inner-loop
 * **bank held**: the largest bank (in 5 degree steps) at which the aircraft, at full
   throttle and cruise airspeed, still does not lose height;
 * **stall**: the 1-g stall speed from the largest lift coefficient met while the elevator
-  is pulled slowly to its stop at idle.
+  is pulled slowly to its stop at idle;
+* **cruise draw** in trimmed flight: a piston engine's fuel flow (kg/s), an electric motor's
+  power from the battery (W: the PWM controller's output ``throttle x V_max`` times the
+  motor current, controller losses not counted), and the endurance the fuel the model carries
+  gives at that flow.
 
 Rerun with ``python benchmarks/aircraft_performance.py``.
 """
@@ -24,6 +28,7 @@ from .flight import FT, _jsbsim
 from .presets import gains, models_root
 
 ALTITUDE_M = 2000.0
+LB = 0.45359237  # kg per pound
 
 
 def _start(preset: Preset, v: float, dt: float = 0.01):
@@ -91,12 +96,39 @@ def _fly(fdm, preset: Preset, seconds: float, *, throttle=None, v_hold=None, h_h
             fdm.run()
         t += dt
         row = (t, v, h, hdot, math.degrees(theta), thr, fdm["fcs/elevator-cmd-norm"] + fdm["fcs/pitch-trim-cmd-norm"],
-               math.degrees(phi), fdm["aero/alpha-deg"])
+               math.degrees(phi), fdm["aero/alpha-deg"], fdm["propulsion/engine/fuel-flow-rate-pps"],
+               _current(fdm))
         history.append(row)
     tail = history[int(0.75 * len(history)):]
     avg = [sum(r[i] for r in tail) / len(tail) for i in range(len(tail[0]))]
-    keys = ("t", "airspeed", "h", "hdot", "pitch_deg", "throttle", "elevator", "bank_deg", "alpha_deg")
+    keys = ("t", "airspeed", "h", "hdot", "pitch_deg", "throttle", "elevator", "bank_deg", "alpha_deg", "fuel_pps",
+            "current_a")
     return dict(zip(keys, avg))
+
+
+def _current(fdm) -> float:
+    """An electric motor's current (A); 0 for a piston engine, which has none."""
+    try:
+        return fdm["propulsion/engine/current-amperes"]
+    except KeyError:
+        return 0.0
+
+
+def cruise_draw(preset: Preset, v: float | None = None, supply_v: float | None = None) -> dict:
+    """What level flight at ``v`` (default cruise) draws, from a 60 s trimmed flight.
+
+    Returns ``fuel_kg_per_s`` and ``fuel_endurance_s`` (the fuel the model starts with over that
+    flow; None for an electric model) and ``power_w`` (``throttle x supply_v x current``, the
+    battery's output into an ideal PWM controller; None without ``supply_v`` or a motor current).
+    """
+    v = v or preset.aircraft.airspeed_mps
+    fdm = _start(preset, v)
+    fuel_lb = fdm["propulsion/total-fuel-lbs"]
+    avg = _fly(fdm, preset, 60.0, v_hold=v, h_hold=ALTITUDE_M)
+    flow = avg["fuel_pps"] * LB
+    return {"fuel_kg_per_s": round(flow, 7),
+            "fuel_endurance_s": round(fuel_lb * LB / flow, -1) if flow > 0 else None,
+            "power_w": round(avg["throttle"] * supply_v * avg["current_a"], 1) if supply_v and avg["current_a"] else None}
 
 
 def trim(preset: Preset, v: float | None = None) -> dict:

@@ -433,6 +433,12 @@ def nominal_rate_lpha(flow_lpm: float, airspeed_mps: float, width_m: float) -> f
     return flow_lpm / 60.0 / airspeed_mps / width_m * 1e4
 
 
+def flow_for_rate(rate_lpha: float, airspeed_mps: float, width_m: float) -> float:
+    """The boom flow ``Q = rate w V 60 / 10^4`` (L/min) that applies ``rate_lpha`` (L/ha) over lanes ``w``
+    apart at airspeed ``V``: the inverse of :func:`nominal_rate_lpha`."""
+    return rate_lpha * width_m * airspeed_mps * 60.0 / 1e4
+
+
 def indicators(counts, target=None, c_ideal: float = 1.0, unsprayed_cells: int = 0) -> dict:
     """CR, OR and U (Eq. 7-9) of one count grid over the target cells.
 
