@@ -33,8 +33,9 @@ paths keep it on top of the safety margin.
   439 kg (967 lb: 765 lb empty, a 137 lb pilot, 65 lb of fuel); an earlier docstring said
   553 kg, which is not the model's weight.  Endurance 4 h 29 min (65 lb of fuel at the model's
   cruise flow, 6.6 kg/h; not checked against the real aircraft).  No tank: the model carries no
-  hopper, and its limits were measured without one (a hopper filled towards the type's gross
-  weight would lower the climb); give ``--tank`` and check the climb.
+  hopper, and its limits were measured without one (filled to the J-3's 1,220 lb gross weight,
+  115 kg more, its full-throttle climb falls from 3.5 to 2.0 deg, ``docs/cover.md``); give
+  ``--tank`` and a ``--max-climb`` for the load.
 """
 
 from __future__ import annotations
