@@ -113,6 +113,30 @@ def test_a_hole_cuts_lanes_into_cells():
     assert total == pytest.approx(300 * len({l.row for l in lanes}) - 100 * len({l.row for l in crossing}))
 
 
+def test_an_inner_corner_cuts_the_field_into_slabs_each_laid_by_its_own_edges():
+    from shapely.geometry import Polygon
+
+    from agrifly.mission.lanes import slabs
+
+    ell = Polygon([(0, 0), (300, 0), (300, 120), (120, 120), (120, 300), (0, 300)])
+    parts = slabs(ell, 0.0, 28.7)  # lanes east-west: the cut y = 120 through the inner corner (120, 120)
+    assert sorted(p.bounds for p in parts) == [(0.0, 0.0, 300.0, 120.0), (0.0, 120.0, 120.0, 300.0)]
+    assert slabs(Polygon([(0, 0), (300, 0), (300, 200), (0, 200)]), 0.0, 28.7)[0].equals(
+        Polygon([(0, 0), (300, 0), (300, 200), (0, 200)]))  # a convex field is one part
+    wiggly = Polygon([(0, 0), (300, 0), (300, 200), (150, 203), (0, 200)])  # reflex, but no edge along the lanes
+    assert len(slabs(wiggly, 0.0, 28.7)) == 1
+
+
+def test_an_l_shaped_field_is_covered_to_its_inner_corner():
+    # one lane grid over the whole L left 3.1 % of it, by the inner corner, to the deposit's tail
+    # (coverage 0.969, CV 0.285 before the slabs)
+    from agrifly.terrain.base import GridTerrain
+
+    flat = GridTerrain(np.zeros((151, 151)), origin=(-750.0, -750.0), cell=10.0, name="flat")
+    r = cover(flat, "0,0;300,0;300,120;120,120;120,300;0,300", home=(-200.0, -200.0, 15.0), lane_spacing_m=28.7)
+    assert r.evaluation["coverage_rate"] >= 0.99 and r.evaluation["deposition"]["cv"] <= 0.25
+
+
 @pytest.mark.parametrize("n,k", [(1, 1), (5, 1), (8, 2), (9, 3), (13, 4), (4, 3)])
 def test_racetrack_visits_every_lane_once(n, k):
     order = racetrack(n, k)

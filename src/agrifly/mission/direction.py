@@ -19,7 +19,7 @@ from ..flight.geometry import along_track, densify_linear
 from ..flight.vertical import flyable_profile, safe_floor
 from ..spray.target import Field
 from ..terrain.base import height_clamped
-from .lanes import DepositEdge, Lane, lane_count, layout, order_lanes
+from .lanes import DepositEdge, Lane, lane_count, layout, order_lanes, slabs
 from .sorties import VERTICAL_RADIUS_FACTORS
 from .track import PHASES, SAMPLE_STEP_M, Track, add_legs, dubins_samples, resampled, turn_samples
 
@@ -77,18 +77,20 @@ def _footprint_errors(field_: Field, lanes: list[Lane], spacing: float) -> tuple
             float(field_.geometry.difference(union, grid_size=1e-3).area))
 
 
-def field_widths(field_: Field, angle_rad: float) -> list[float]:
-    """Width (m) across lanes at a direction of each of the field's polygons."""
+def field_widths(field_: Field, angle_rad: float, spacing: float) -> list[float]:
+    """Width (m) across lanes at a direction of each part the lanes are laid over: the field's
+    polygons, cut into slabs at their inner corners (:func:`~agrifly.mission.lanes.slabs`)."""
     from shapely import affinity  # lazy: shapely
 
-    rotated = [affinity.rotate(poly, -angle_rad, origin=(0.0, 0.0), use_radians=True) for poly in field_.polygons]
+    parts = [part for poly in field_.polygons for part in slabs(poly, angle_rad, spacing)]
+    rotated = [affinity.rotate(part, -angle_rad, origin=(0.0, 0.0), use_radians=True) for part in parts]
     return [r.bounds[3] - r.bounds[1] for r in rotated]
 
 
 def fitted_spacing(field_: Field, angle_rad: float, spacing: float, edge) -> float:
-    """The widest lane spacing actually flown at a direction, over the field's polygons
+    """The widest lane spacing actually flown at a direction, over the parts of :func:`field_widths`
     (:func:`~agrifly.mission.lanes.lane_count`)."""
-    return max(lane_count(w, spacing, edge)[2] for w in field_widths(field_, angle_rad))
+    return max(lane_count(w, spacing, edge)[2] for w in field_widths(field_, angle_rad, spacing))
 
 
 def zone_penalty(spec, radius: float):

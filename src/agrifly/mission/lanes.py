@@ -199,15 +199,66 @@ def count_reason(width_m: float, spacing_m: float, edge: DepositEdge) -> str:
 def layout(field: Field, angle_rad: float, spacing_m: float, edge, min_length_m: float = 1.0) -> list[Lane]:
     """The lanes of a field at one direction (see the module docstring); ``edge``: see :func:`lane_count`.
 
-    Each polygon of the field (a field cut in two by a no-fly zone is two) gets its own
-    sweep, its lanes placed across its own extent.
+    Each polygon of the field (a field cut in two by a no-fly zone is two) is cut into slabs at its
+    inner corners (:func:`slabs`), and each slab gets its own sweep, its lanes placed across its own
+    extent.
     """
     lanes: list[Lane] = []
     for poly in field.polygons:
-        cells = 1 + max((lane.cell for lane in lanes), default=-1)
-        rows = 1 + max((lane.row for lane in lanes), default=-1)
-        lanes.extend(_sweep(poly, angle_rad, spacing_m, edge, min_length_m, cells, rows))
+        rows, slab = 0, None
+        for k, part in slabs(poly, angle_rad, spacing_m, numbered=True):
+            cells = 1 + max((lane.cell for lane in lanes), default=-1)
+            if k != slab:  # the parts of one slab share its sweep lines
+                rows, slab = 1 + max((lane.row for lane in lanes), default=-1), k
+            lanes.extend(_sweep(part, angle_rad, spacing_m, edge, min_length_m, cells, rows))
     return lanes
+
+
+#: An inner corner cuts the field into slabs when one of its edges runs within this angle (deg) of
+#: the lanes and is at least half a spacing long: there the field's extent across the lanes changes
+#: abruptly, and lanes laid over the whole extent would leave a strip along that edge to the
+#: deposit's tail.
+SLAB_EDGE_DEG = 10.0
+
+
+def slabs(polygon, angle_rad: float, spacing_m: float, numbered: bool = False) -> list:
+    """The polygon cut into slabs along the lanes at its inner corners (:data:`SLAB_EDGE_DEG`), each
+    slab's connected parts as polygons in the field's frame; ``[polygon]`` when no corner cuts it.
+    With ``numbered``, ``(slab index, part)`` pairs.
+
+    An L with lanes along one arm: the cut through its inner corner, along the lanes, parts the arm
+    from the rest, so that each part's outer lanes lie by its own edges (:func:`lane_count`).  A
+    hole's sides along the lanes cut likewise (the band beside the hole becomes two parts).
+    """
+    import shapely  # lazy: shapely, loaded by the field and zone geometry only
+    from shapely import affinity  # lazy: shapely
+    from shapely.geometry import box
+    from shapely.geometry.polygon import orient
+
+    rot = orient(affinity.rotate(polygon, -angle_rad, origin=(0.0, 0.0), use_radians=True), 1.0)
+    xmin, ymin, xmax, ymax = rot.bounds
+    flat = math.tan(math.radians(SLAB_EDGE_DEG))
+    cuts = []
+    for ring in [rot.exterior, *rot.interiors]:  # the field lies left of every edge (orient)
+        v = np.asarray(ring.coords)[:-1]
+        p, q = np.roll(v, 1, axis=0), np.roll(v, -1, axis=0)
+        a, b = v - p, q - v
+        reflex = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0] < -1e-9
+        along = lambda e: (np.abs(e[:, 1]) <= flat * np.abs(e[:, 0])) & (np.abs(e[:, 0]) >= 0.5 * spacing_m)  # noqa: E731
+        cuts.extend(v[reflex & (along(a) | along(b)), 1])
+    ys: list[float] = []
+    for y in sorted(cuts):
+        if ymin + 0.5 * spacing_m < y < ymax - 0.5 * spacing_m and (not ys or y - ys[-1] > 0.25 * spacing_m):
+            ys.append(float(y))
+    if not ys:
+        return [(0, polygon)] if numbered else [polygon]
+    bands = [box(xmin - 1.0, lo, xmax + 1.0, hi) for lo, hi in zip([ymin, *ys], [*ys, ymax])]
+    parts = []
+    for k, piece in enumerate(shapely.intersection(bands, rot)):
+        for g in getattr(piece, "geoms", [piece]):
+            if g.geom_type == "Polygon" and g.area > 1e-6:
+                parts.append((k, affinity.rotate(g, angle_rad, origin=(0.0, 0.0), use_radians=True)))
+    return parts if numbered else [g for _, g in parts]
 
 
 def _sweep(geometry, angle_rad: float, spacing_m: float, edge, min_length_m: float, first_cell: int,
