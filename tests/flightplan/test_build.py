@@ -184,7 +184,7 @@ def test_waypoints_stay_within_the_tolerance_and_keep_the_switching_samples():
     rng = np.random.default_rng(3)
     path = np.cumsum(rng.normal(0, 1, (400, 3)), axis=0)
     spray = rng.random(400) < 0.5
-    kept, cmd = sprayer_waypoints(path, spray, np.zeros(400, int), 0.5)
+    kept, cmd = sprayer_waypoints(path, spray, 0.5)
     changes = np.nonzero(np.diff(spray[:-1].astype(int)))[0] + 1
     assert set(changes) <= set(kept.tolist())
     assert all(bool(spray[i]) == bool(c) for i, c in zip(kept, cmd) if c >= 0)

@@ -127,6 +127,7 @@ def _item(command, frame=0, params=(0, 0, 0, 0, 46.5001, 7.5001, 620)):
 
 @pytest.mark.parametrize("content, fragment", [
     (_plan_doc([_item(16), _item(999, 2)]), "item 2: command 999 is not one agrifly flies"),
+    (_plan_doc([_item(16), _item(187, 2)]), "item 2 (DO_SET_ACTUATOR): ArduPlane does not execute it on a fixed wing"),
     (_plan_doc([_item(16, frame=4)]), "frame 4 is not one agrifly can fly"),
     (_plan_doc([]), "the mission is empty"),
     (_plan_doc([_item(16)], vehicle=2), "vehicle type 2, not a fixed wing"),

@@ -412,7 +412,7 @@ def pump_item(settings, on: bool) -> Item:
 
 def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
     settings, ac = spec.flight_plan, spec.flight_aircraft
-    kept, cmd = sprayer_waypoints(path, spray, np.zeros(len(path), int), tol)
+    kept, cmd = sprayer_waypoints(path, spray, tol)
     checks, out, take_off, landing, rtl_alt = [], [], None, None, None
     terrain = spec.site.terrain
     home = (float(path[0, 0]), float(path[0, 1]), float(height_beyond(terrain, path[0, 0], path[0, 1])[0]))

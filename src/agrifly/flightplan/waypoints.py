@@ -65,16 +65,15 @@ def thin_between(path: np.ndarray, breaks, tolerance: float) -> np.ndarray:
     return np.unique(np.concatenate([a + thin(path[a:c + 1], tolerance) for a, c in zip(b[:-1], b[1:])]))
 
 
-def sprayer_waypoints(path: np.ndarray, spray: np.ndarray, sortie: np.ndarray, tolerance: float):
-    """Waypoint indices and the sprayer command after each (1 open, 0 close, -1 none).
+def sprayer_waypoints(path: np.ndarray, spray: np.ndarray, tolerance: float):
+    """Waypoint indices of one sortie's path and the sprayer command after each (1 open, 0 close, -1 none).
 
     ``spray[i]`` is the sprayer's state on the segment from sample ``i``; the samples where it
-    changes, and where a sortie ends or starts, are waypoints.
+    changes are waypoints.
     """
     spray = np.asarray(spray, bool)
     change = np.nonzero(np.diff(spray[:-1].astype(np.int8)) != 0)[0] + 1
-    ends = np.nonzero(np.diff(np.asarray(sortie)) != 0)[0]
-    idx = thin_between(path, np.concatenate([change, ends, ends + 1]), tolerance)
+    idx = thin_between(path, change, tolerance)
     cmd = np.full(len(idx), -1, dtype=int)
     for n, i in enumerate(idx):
         if i == len(spray) - 1:

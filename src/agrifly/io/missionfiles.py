@@ -249,9 +249,13 @@ def read_mission(filename, site) -> tuple[str, tuple, list]:
     hx, hy = (float(v) for v in site.geo.from_geo(home[0], home[1]))
     home_z = float(home[2]) - datum
     items = []
+    executed = it.EXECUTED.get(firmware, set(it.NAMES))
     for k, (command, frame, p) in enumerate(rows):
         if command not in it.NAMES:
             _refuse(name, f"item {k + 1}: command {command} is not one agrifly flies")
+        if command not in executed:
+            _refuse(name, f"item {k + 1} ({it.NAMES[command]}): {'ArduPlane' if firmware == 'ardupilot' else 'PX4'} "
+                          "does not execute it on a fixed wing")
         bad = [j + 1 for j in range(3) if not math.isfinite(p[j])]
         if bad and firmware != "px4":  # PX4's DO_SET_ACTUATOR leaves its other outputs alone with NaN
             _refuse(name, f"item {k + 1} ({it.NAMES[command]}): param{bad[0]} is not a number (ArduPilot refuses NaN "

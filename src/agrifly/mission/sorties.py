@@ -113,7 +113,7 @@ def split_for_sorties(legs: list[Leg], capacity_m: float, budget_m: float = math
                 break
             d = u / max(length, 1e-12)
             trip = lambda s: flown + approach + s + 2.0 * lead + _length(leg.spray_from + (s + lead) * d, home)  # noqa: E731
-            cut = min(reach(o, left) - o, length)
+            cut = min(reach(o, left) - o, length) if left > 1e-9 else 0.0  # an empty tank flies no further
             if trip(cut) > budget_m:  # the most of this leg that still leaves the way home (trip grows with s)
                 lo, hi = 0.0, cut
                 for _ in range(60):
