@@ -47,7 +47,7 @@ from ..flight.vertical import margin_floor
 from ..terrain.base import height_beyond, height_clamped
 from . import items as it
 from .items import NAN, Item
-from .params import ardupilot_params, roll_limit_deg
+from .params import ARDUPLANE, ardupilot_params, roll_limit_deg
 from .waypoints import max_deviation, sprayer_waypoints
 
 #: Sample step (m) of the take-off and landing lines checked against the terrain.
@@ -55,14 +55,14 @@ CHECK_STEP_M = 2.0
 #: Farthest a landing may touch down beyond the last waypoint (m).
 MAX_LANDING_RUN_M = 5000.0
 #: ArduPlane's default loiter radius (WP_LOITER_RAD), the circle an RTL ends on (m).
-RTL_LOITER_RADIUS_M = 60.0
+RTL_LOITER_RADIUS_M = ARDUPLANE["WP_LOITER_RAD"][0]
 #: Degrees kept below the climb and dive limits by the take-off and the landing glide.
 SLOPE_MARGIN_DEG = 0.5
 #: ArduPlane's flare height (LAND_FLARE_ALT, m) and the float after it (s at the approach
 #: airspeed, ``0.9`` of the cruise: halfway from AIRSPEED_MIN, 0.8 of it, as TECS_LAND_ARSPD -1):
 #: the aircraft touches down up to that far beyond the land point (agrifly's JSBSim flights
 #: float 4-8 s).
-FLARE_HEIGHT_M = 3.0
+FLARE_HEIGHT_M = ARDUPLANE["LAND_FLARE_ALT"][0]
 FLOAT_S = 8.0
 
 

@@ -13,9 +13,35 @@ import math
 
 from . import items as it
 
+#: ArduPlane's parameters agrifly writes or its simulation reads: name -> (the firmware's default, the old
+#: name, the old name's scale); from ArduPlane 4.5's ``Parameters.cpp``, ``AP_L1_Control.cpp``,
+#: ``AP_Landing.cpp`` and ``AP_TECS.cpp`` (docs/autopilots.md).  The one place these defaults stand.
+ARDUPLANE = {
+    "WP_RADIUS": (90.0, None, 1.0),
+    "WP_LOITER_RAD": (60.0, None, 1.0),
+    "RTL_RADIUS": (0.0, None, 1.0),
+    "RTL_ALTITUDE": (100.0, "ALT_HOLD_RTL", 0.01),
+    "RTL_AUTOLAND": (0.0, None, 1.0),
+    "ALT_SLOPE_MIN": (15.0, "GLIDE_SLOPE_MIN", 1.0),
+    "ALT_SLOPE_MAXHGT": (5.0, "GLIDE_SLOPE_THR", 1.0),
+    "AIRSPEED_CRUISE": (None, "TRIM_ARSPD_CM", 0.01),
+    "AIRSPEED_MIN": (None, "ARSPD_FBW_MIN", 1.0),
+    "AIRSPEED_MAX": (None, "ARSPD_FBW_MAX", 1.0),
+    "NAVL1_PERIOD": (17.0, None, 1.0),
+    "NAVL1_DAMPING": (0.75, None, 1.0),
+    "ROLL_LIMIT_DEG": (None, "LIM_ROLL_CD", 0.01),
+    "LAND_FLARE_ALT": (3.0, None, 1.0),
+    "TECS_LAND_SINK": (0.25, None, 1.0),
+    "TECS_LAND_ARSPD": (-1.0, None, 1.0),
+    "LEVEL_ROLL_LIMIT": (5.0, None, 1.0),
+    "TKOFF_LVL_ALT": (10.0, None, 1.0),
+}
+
 #: ArduPlane's L1 navigation defaults (NAVL1_PERIOD, NAVL1_DAMPING).
-L1_PERIOD_S = 17.0
-L1_DAMPING = 0.75
+L1_PERIOD_S = ARDUPLANE["NAVL1_PERIOD"][0]
+L1_DAMPING = ARDUPLANE["NAVL1_DAMPING"][0]
+
+
 def _up(v: float, step: float = 0.1) -> float:
     return round(math.ceil(v / step - 1e-9) * step, 3)
 
@@ -85,7 +111,7 @@ def ardupilot_params(spec, plan, rtl_altitude_m: float | None, rtl_radius_m: flo
     if it.DO_LAND_START in commands:
         out += [("RTL_AUTOLAND", 2.0, "the mission has DO_LAND_START: ArduPlane refuses to arm with 0; 2 lands at "
                                       "once from an RTL"),
-                ("LAND_FLARE_ALT", 3.0, "ArduPlane's default flare height (m)")]
+                ("LAND_FLARE_ALT", ARDUPLANE["LAND_FLARE_ALT"][0], "ArduPlane's default flare height (m)")]
     if rtl_altitude_m is not None:
         why = ("" if fp.finish == "rtl" else "; for a failsafe RTL: checked from the path's end only, not from "
                "anywhere along it")

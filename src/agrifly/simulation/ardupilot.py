@@ -18,6 +18,7 @@ import numpy as np
 
 from ..errors import AgriflyInputError
 from ..flightplan import items as it
+from ..flightplan.params import ARDUPLANE
 
 #: The navigation commands (the others are DO items, run between them).
 NAV = {it.NAV_WAYPOINT, it.NAV_TAKEOFF, it.NAV_LAND, it.NAV_RETURN_TO_LAUNCH, it.NAV_LOITER_TURNS,
@@ -26,27 +27,8 @@ NAV = {it.NAV_WAYPOINT, it.NAV_TAKEOFF, it.NAV_LAND, it.NAV_RETURN_TO_LAUNCH, it
 FLOWN = NAV | {it.DO_CHANGE_SPEED, it.DO_SET_SERVO, it.DO_SET_RELAY, it.DO_LAND_START}
 
 
-#: ArduPlane's parameters the guide reads: name -> (default, old name, the old name's scale).
-PARAMETERS = {
-    "WP_RADIUS": (90.0, None, 1.0),
-    "WP_LOITER_RAD": (60.0, None, 1.0),
-    "RTL_RADIUS": (0.0, None, 1.0),
-    "RTL_ALTITUDE": (100.0, "ALT_HOLD_RTL", 0.01),
-    "RTL_AUTOLAND": (0.0, None, 1.0),
-    "ALT_SLOPE_MIN": (15.0, "GLIDE_SLOPE_MIN", 1.0),
-    "ALT_SLOPE_MAXHGT": (5.0, "GLIDE_SLOPE_THR", 1.0),
-    "AIRSPEED_CRUISE": (None, "TRIM_ARSPD_CM", 0.01),
-    "AIRSPEED_MIN": (None, "ARSPD_FBW_MIN", 1.0),
-    "AIRSPEED_MAX": (None, "ARSPD_FBW_MAX", 1.0),
-    "NAVL1_PERIOD": (17.0, None, 1.0),
-    "NAVL1_DAMPING": (0.75, None, 1.0),
-    "ROLL_LIMIT_DEG": (None, "LIM_ROLL_CD", 0.01),
-    "LAND_FLARE_ALT": (3.0, None, 1.0),
-    "TECS_LAND_SINK": (0.25, None, 1.0),
-    "TECS_LAND_ARSPD": (-1.0, None, 1.0),
-    "LEVEL_ROLL_LIMIT": (5.0, None, 1.0),
-    "TKOFF_LVL_ALT": (10.0, None, 1.0),
-}
+#: ArduPlane's parameters the guide reads (:data:`agrifly.flightplan.params.ARDUPLANE`, the one table).
+PARAMETERS = ARDUPLANE
 
 
 @dataclass(frozen=True)

@@ -37,6 +37,8 @@ import numpy as np
 from ..errors import AgriflyInputError
 from ..flight.aircraft import G
 from ..flight.geometry import along_track
+from ..flightplan.params import L1_DAMPING, L1_PERIOD_S
+from .l1 import INTERCEPT_CAP, XTRACK_I
 
 
 @dataclass
@@ -94,8 +96,8 @@ class Gains:
         aircraft is back above its height demand or this airspeed; 0 turns it off.
     """
 
-    l1_period_s: float = 17.0
-    l1_damping: float = 0.75
+    l1_period_s: float = L1_PERIOD_S
+    l1_damping: float = L1_DAMPING
     roll_limit_deg: float = 45.0
     pitch_min_deg: float = -20.0
     pitch_max_deg: float = 20.0
@@ -116,7 +118,7 @@ class Gains:
     k_pitch_int: float = 0.3
     k_beta: float = 1.0
     k_roll_int: float = 0.2
-    xtrack_i: float = 0.02
+    xtrack_i: float = XTRACK_I
     underspeed_mps: float = 0.0
 
     def __post_init__(self):
@@ -293,15 +295,15 @@ class PathGuide:
         l1 = g.l1_damping * g.l1_period_s * vg_safe / math.pi
         s, cross, px, py, heading = self.track.locate(st.x, st.y, reach=2.0 * l1 + 4.0 * vg_safe * dt + 5.0)
         # ArduPilot caps the intercept: the aim point is never further off the line than 45 deg
-        if abs(cross) > 0.7071 * l1:
-            back = 0.7071 * l1
+        if abs(cross) > INTERCEPT_CAP * l1:
+            back = INTERCEPT_CAP * l1
             ax = px + back * math.cos(heading)
             ay = py + back * math.sin(heading)
         else:
             ax, ay = self.track.aim_point(st.x, st.y, s, l1)
         bearing = math.atan2(ay - st.y, ax - st.x)
         course = math.atan2(st.vn, st.ve)
-        nu1 = math.asin(max(-0.7071, min(0.7071, cross / l1)))  # the intercept part of eta
+        nu1 = math.asin(max(-INTERCEPT_CAP, min(INTERCEPT_CAP, cross / l1)))  # the intercept part of eta
         if abs(nu1) < math.radians(5.0):
             self.integ_xtrack = max(-0.1, min(0.1, self.integ_xtrack + nu1 * g.xtrack_i * dt))
         eta = (bearing - course - self.integ_xtrack + math.pi) % (2.0 * math.pi) - math.pi
