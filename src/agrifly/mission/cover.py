@@ -123,13 +123,14 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
                                            sprayed)
     try:
         b_shrink = c_shrink = 1.0  # the estimates (straight transits, the lanes' own profile) against the plan
+        planned = {}
         for attempt in range(SORTIE_ATTEMPTS):
             try:
                 groups, estimates = split(b_shrink, c_shrink)
             except Unreachable as far:  # in the planned transits' terms
                 raise Unreachable(far.needed_m / b_shrink, far.lane_xy) from None
             transits, parts, raises, reports, offsets, vertical_factors, t_profile_s = _sorties(spec, groups, lanes, radius,
-                                                                                              callback)
+                                                                                              callback, planned)
             flown = [float(np.linalg.norm(np.diff(p[0], axis=0), axis=1).sum()) for p in parts]
             liquid = max(_liquid(parts, ac, spec.evaluation.flow_lpm))
             over, spilt = max(flown) > budget + 1e-6, c.tank_l is not None and liquid > c.tank_l + 1e-9
@@ -178,21 +179,30 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
 SORTIE_ATTEMPTS = 3
 
 
-def _sorties(spec, groups, lanes, radius: float, callback):
+def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
     """Stages 4-5 for the sorties ``groups``: each one's transits, track and vertical profile.
 
-    Returns the transit records, per sortie ``(path (M, 3), phase index, sprayable, ground, sortie
-    index)``, the end raises, feasibility reports, along-track offsets, vertical rounding factors and
-    the seconds spent deriving profiles.
+    ``planned`` keeps the transits planned by earlier splits of the same mission (a transit is
+    a function of its lane end, its other end and its seed), so that a re-split plans only the
+    transits that changed.  Returns the transit records, per sortie ``(path (M, 3), phase index,
+    sprayable, ground, sortie index)``, the end raises, feasibility reports, along-track offsets,
+    vertical rounding factors and the seconds spent deriving profiles.
     """
     c, terrain, seed = spec.cover, spec.site.terrain, spec.search.seed
     home, end = np.asarray(spec.start, float), np.asarray(spec.end, float)
+
+    def transit(leg, other, k: int, arrive: bool):
+        point = leg.entry if arrive else leg.exit
+        key = (arrive, *np.round(point, 9), round(leg.heading, 12), *np.round(other, 9), k)
+        if key not in planned:
+            planned[key] = best_transit(spec, leg, other, radius, k, arrive=arrive, callback=callback)
+        return planned[key]
+
     transits, pieces = [], []
     for k, group in enumerate(groups):
         stop = end if k == len(groups) - 1 else home
-        p_in, join_in, r_in = best_transit(spec, group[0], home, radius, seed + 2 * k, arrive=True, callback=callback)
-        p_out, join_out, r_out = best_transit(spec, group[-1], stop, radius, seed + 2 * k + 1, arrive=False,
-                                              callback=callback)
+        p_in, join_in, r_in = transit(group[0], home, seed + 2 * k, True)
+        p_out, join_out, r_out = transit(group[-1], stop, seed + 2 * k + 1, False)
         links = []
         track = Track()
         track.add(p_in[:, :2], "transit", z=p_in[:, 2])
