@@ -119,32 +119,39 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     t_lanes = time.perf_counter()
     budget, capacity = c.usable_s * ac.airspeed_mps, tank_capacity_m(c.tank_l, spec.evaluation.flow_lpm, ac)
     sprayed = sprayed_along(spec, legs, radius) if np.isfinite(capacity) else None
-    split = lambda b, f: split_for_sorties(legs, f * capacity, b * budget, home[:2], joins(legs, radius),  # noqa: E731
-                                           sprayed)
-    try:
-        b_shrink = c_shrink = 1.0  # the estimates (straight transits, the lanes' own profile) against the plan
-        planned = {}
+    planned = {}
+
+    def fly(b_shrink: float, c_shrink: float, sprayed):
+        """One split and its planned sorties; whether a sortie flies over the budget, or sprays over the tank."""
+        try:
+            groups, estimates = split_for_sorties(legs, c_shrink * capacity, b_shrink * budget, home[:2],
+                                                  joins(legs, radius), sprayed)
+        except Unreachable as far:  # in the planned transits' terms
+            raise Unreachable(far.needed_m / b_shrink, far.lane_xy) from None
+        done = _sorties(spec, groups, lanes, radius, callback, planned)
+        flown = [float(np.linalg.norm(np.diff(p[0], axis=0), axis=1).sum()) for p in done[1]]
+        liquid = max(_liquid(done[1], ac, spec.evaluation.flow_lpm))
+        return done, estimates, flown, max(flown) > budget + 1e-6, c.tank_l is not None and liquid > c.tank_l + 1e-9, liquid
+
+    try:  # the estimates (straight transits, the lanes' own profile) checked against the planned sorties
+        b_shrink = c_shrink = 1.0
         for attempt in range(SORTIE_ATTEMPTS):
-            try:
-                groups, estimates = split(b_shrink, c_shrink)
-            except Unreachable as far:  # in the planned transits' terms
-                raise Unreachable(far.needed_m / b_shrink, far.lane_xy) from None
-            transits, parts, raises, reports, offsets, vertical_factors, t_profile_s = _sorties(spec, groups, lanes, radius,
-                                                                                              callback, planned)
-            flown = [float(np.linalg.norm(np.diff(p[0], axis=0), axis=1).sum()) for p in parts]
-            liquid = max(_liquid(parts, ac, spec.evaluation.flow_lpm))
-            over, spilt = max(flown) > budget + 1e-6, c.tank_l is not None and liquid > c.tank_l + 1e-9
+            done, estimates, flown, over, spilt, liquid = fly(b_shrink, c_shrink, sprayed)
             if not (over or spilt):
                 break
             b_shrink *= min([e / f for e, f in zip(estimates, flown) if f > budget] or [1.0])
             if spilt:
                 c_shrink *= c.tank_l / liquid
-                if attempt >= SORTIE_ATTEMPTS - 2:  # the last try spends the tank on every sprayable metre: never spills
+                if attempt >= SORTIE_ATTEMPTS - 2:  # the last try spends the tank on every sprayable metre
                     sprayed, c_shrink = None, 1.0
         else:
-            raise Unreachable(max(flown), None)
+            if not over:  # a spill on the last try: every sprayable metre then, which never spills
+                done, estimates, flown, over, spilt, liquid = fly(b_shrink, 1.0, None)
+            if over:
+                raise Unreachable(max(flown), None)
     except Unreachable as far:
         raise AgriflyInputError(_unreachable(c, ac, far)) from None
+    transits, parts, raises, reports, offsets, vertical_factors, t_profile_s = done
     t_sorties = time.perf_counter()
     path = np.concatenate([p[0] for p in parts])
     phase_i = np.concatenate([p[1] for p in parts])
