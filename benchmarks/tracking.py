@@ -26,7 +26,6 @@ Nothing here is a test: the allowance is a measurement of the shipped models and
 from __future__ import annotations
 
 import argparse
-import csv
 import json
 import math
 import subprocess
@@ -41,6 +40,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 from cover import field_geojson, hillside_npz, rect  # noqa: E402
 from flyable import endpoint_agl, jacksboro_npz  # noqa: E402
+from _common import read_columns  # noqa: E402
 
 PRESETS = ("aerosonde", "j3cub")
 
@@ -53,18 +53,6 @@ def _run(command: str, args: list[str]) -> tuple[int, dict | None, str]:
     except json.JSONDecodeError:
         summary = None
     return proc.returncode, summary, (proc.stderr.strip().splitlines() or [""])[-1]
-
-
-def _table(path: Path) -> dict[str, np.ndarray]:
-    with path.open() as fh:
-        rows = list(csv.DictReader(fh))
-    out = {}
-    for key in rows[0]:
-        try:
-            out[key] = np.array([float(r[key]) for r in rows])
-        except ValueError:
-            out[key] = np.array([r[key] for r in rows])
-    return out
 
 
 def _item_samples(run: Path, plan: dict) -> dict[int, int]:
@@ -82,7 +70,7 @@ def _item_samples(run: Path, plan: dict) -> dict[int, int]:
 def losses(run: Path) -> np.ndarray:
     """Height lost (m) at each flown sample on the waypoint legs against the nearest planned sample
     of the leg being flown (between the waypoint before it and the one it flies to)."""
-    plan, flown = _table(run / "path.csv"), _table(run / "flown.csv")
+    plan, flown = read_columns(run / "path.csv"), read_columns(run / "flown.csv")
     at = _item_samples(run, plan)
     items = sorted(at)
     out = []

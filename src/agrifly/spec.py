@@ -57,7 +57,9 @@ DEFAULT_CV_LIMIT = 0.25
 #: Share of a field the deposit must cover for a cover mission to be done (its coverage rate).
 DEFAULT_MIN_COVERAGE = 0.95
 #: Headland turns are flown on circles of this many R_min: a margin for the vertical curvature
-#: the terrain adds in a turn (with a vertical radius of 2 R_min the 3D radius stays >= 1.03 R_min).
+#: the terrain adds in a turn (with a vertical radius of 2 R_min the 3D radius stays >= 1.03 R_min),
+#: and the smallest at which both presets' lanes are flown within 3-6 m after the turns in JSBSim
+#: (``benchmarks/turn_margin.py``, ``docs/turn-margin.md``).
 DEFAULT_TURN_RADIUS_FACTOR = 1.2
 #: Share of the endurance kept in reserve: no sortie is planned to fly longer than the rest.  20 %
 #: is a common operator's rule for small UAVs (a fifth of the battery or fuel left on landing).
