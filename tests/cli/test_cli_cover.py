@@ -298,3 +298,21 @@ def test_the_tank_and_endurance_default_to_the_aircraft_s(aircraft, tank, endura
     c = cover_spec(build_parser().parse_args(argv + ["--tank", "7", "--endurance", "30", "--reserve", "0.3"])).cover
     assert (c.tank_l, c.endurance_s, c.reserve) == (7.0, 1800.0, 0.3)  # the flags given win
     assert cover_spec(build_parser().parse_args(argv + ["--tank", "none"])).cover.tank_l is None  # one sortie
+
+
+@pytest.mark.parametrize("extra, reach", [([], 1.5 * 40 / np.tan(np.radians(2.0))),  # the Cub's 2 deg take-off
+                                          (["--launch", "air", "--finish", "none"], 1000.0),  # no line: 1 km
+                                          (["--margin", "600"], 600.0)])  # a margin given is the user's
+def test_the_dem_is_read_far_enough_for_the_take_off_and_landing_lines(tmp_path, extra, reach):
+    # the Cub climbs out at 2 deg: from 40 m above flat ground its take-off line runs 1,145 m from home; the
+    # default 1 km read around the field and home left it off the terrain read (the files then failed)
+    from agrifly.cli.parser import build_parser
+    from agrifly.cli.spec import cover_spec
+
+    dem = tmp_path / "flat.npy"
+    np.save(dem, np.zeros((601, 601)))
+    argv = ["cover", "--dem", str(dem), "--dem-cell", "10", "--dem-origin", "0,0", "--aircraft", "j3cub",
+            "--field", "2800,2800;3200,2800;3200,3100;2800,3100", "--home", "3000,2500,40", "--spray-agl", "20",
+            "--export", "none", *extra]
+    b = cover_spec(build_parser().parse_args(argv)).site.terrain.bounds
+    assert b.ymin == pytest.approx(2500.0 - reach, abs=10.0) and b.ymax == pytest.approx(3100.0 + reach, abs=10.0)

@@ -11,6 +11,7 @@ from ..errors import AgriflyInputError
 from ..flight.aircraft import FixedWing
 from ..flight.presets import get_aircraft
 from ..flight.safety import Safety
+from ..flightplan.build import ground_reach_m
 from ..io.geofiles import read_field, read_obstacles
 from ..io.missionfiles import mission_points, parse_formats
 from ..io.pathcsv import read_path_csv
@@ -19,7 +20,7 @@ from ..simulation.files import FlightSpec
 from ..spec import CoverSettings, FlightPlanSettings, MissionSpec, SearchSettings
 from ..spray.drift import Spectrum, Weather, droplet_vmd
 from ..spray.evaluate import IrrigationSettings
-from ..terrain.site import SiteSource, open_source, samples_inside
+from ..terrain.site import DEFAULT_READ_MARGIN_M, SiteSource, open_source, samples_inside
 from . import parse
 
 
@@ -40,6 +41,16 @@ def site(args, src: SiteSource, around):
     return src.load(window=parse.numbers(args.window, 4, "--window") if args.window else None,
                     window_geo=parse.numbers(args.window_geo, 4, "--window-geo") if args.window_geo else None,
                     around=around, margin_m=args.margin)
+
+
+def _with_room(args, src: SiteSource, site_, around, ac: FixedWing, start, end):
+    """The site read again, farther, when the default margin around the ends would not hold the
+    mission's take-off or landing line (:func:`~agrifly.flightplan.build.ground_reach_m`)."""
+    if not args.dem or args.window or args.window_geo or args.margin is not None or not around or start is None:
+        return site_
+    agl = [float(p[2]) - float(site_.terrain.height(p[0], p[1])) for p in (start, end)]
+    need = ground_reach_m(ac, flight_plan(args), *agl)
+    return site_ if need <= DEFAULT_READ_MARGIN_M else src.load(around=around, margin_m=need)
 
 
 def _given(args, label: str):
@@ -132,8 +143,10 @@ def plan_spec(args) -> MissionSpec:
                             give_up=args.give_up or None, time_limit_s=args.time_limit, polish=args.polish,
                             weights=args.weights, band_weight=args.band_weight,
                             kinematic_penalty=not args.no_kinematic_penalty, helices=args.helices)
-    return MissionSpec(start=_endpoint(args, site_, "start", None), end=_endpoint(args, site_, "end", None),
-                       search=search, evaluation=IrrigationSettings(cell_m=args.cell), **_common(args, site_, aircraft(args)))
+    start, end, ac = _endpoint(args, site_, "start", None), _endpoint(args, site_, "end", None), aircraft(args)
+    site_ = _with_room(args, src, site_, _points(args, src, ("start", "end")), ac, start, end)
+    return MissionSpec(start=start, end=end, search=search, evaluation=IrrigationSettings(cell_m=args.cell),
+                       **_common(args, site_, ac))
 
 
 def cover_spec(args) -> MissionSpec:
@@ -145,7 +158,9 @@ def cover_spec(args) -> MissionSpec:
         points += _points(args, src, ("end",)) or []
     around = [("--field", tuple(xy)) for ring in field.rings() for xy in ring] + (points or [])
     site_ = site(args, src, around)
-    home = _endpoint(args, site_, "home", None)
+    home, ac = _endpoint(args, site_, "home", None), aircraft(args)
+    end = _endpoint(args, site_, "end", home)
+    site_ = _with_room(args, src, site_, around, ac, home, end)
     if args.flow is not None and args.rate is not None:
         raise AgriflyInputError("give --flow or --rate, not both")
     preset = get_aircraft(args.aircraft) if args.aircraft else None
@@ -159,10 +174,9 @@ def cover_spec(args) -> MissionSpec:
                           preset and preset.endurance_s, reserve=args.reserve, rate_lpha=args.rate,
                           max_flow_lpm=args.max_flow)
     flow = {} if args.flow is None else {"flow_lpm": args.flow}
-    return MissionSpec(start=home, end=_endpoint(args, site_, "end", home),
-                       search=SearchSettings(algorithm=args.algorithm, seed=args.seed),
+    return MissionSpec(start=home, end=end, search=SearchSettings(algorithm=args.algorithm, seed=args.seed),
                        evaluation=IrrigationSettings(cell_m=args.cell, profile=args.profile, **flow),
-                       cover=cover, **_common(args, site_, aircraft(args)))
+                       cover=cover, **_common(args, site_, ac))
 
 
 def path_site(args, path):

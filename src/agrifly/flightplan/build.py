@@ -75,6 +75,37 @@ def float_strip_m(cruise_mps: float) -> float:
 #: PX4's default landing slope limit (FW_LND_ANG, deg): its FeasibilityChecker refuses a landing
 #: approach steeper than this plus 0.1 deg.
 PX4_LAND_ANGLE_DEG = 5.0
+#: How much farther than over flat ground a take-off or landing line may reach before it meets the
+#: ground, for the terrain read around the path's ends (:func:`ground_reach_m`): ground falling away
+#: behind the start or ahead of the end lengthens the line.
+REACH_FACTOR = 1.5
+
+
+def take_off_slope_rad(aircraft) -> float:
+    """The take-off climb: the climb limit less :data:`SLOPE_MARGIN_DEG` (at least 0.5 deg)."""
+    return math.radians(max(aircraft.max_climb_deg - SLOPE_MARGIN_DEG, 0.5))
+
+
+def landing_slope_rad(aircraft, autopilot: str) -> float:
+    """The landing glide: the dive limit less :data:`SLOPE_MARGIN_DEG`, on PX4 at most its ``FW_LND_ANG``."""
+    deg = aircraft.max_dive_deg - SLOPE_MARGIN_DEG
+    if autopilot == "px4":
+        deg = min(deg, PX4_LAND_ANGLE_DEG)
+    return math.radians(max(deg, 0.5))
+
+
+def ground_reach_m(aircraft, settings, start_agl_m: float, end_agl_m: float) -> float:
+    """How far (m) from the path's ends the mission's take-off and landing may reach: over flat
+    ground, the start's height above it over the take-off slope and the end's over the landing
+    glide plus the float strip, times :data:`REACH_FACTOR` (0 for an airborne start and no landing).
+    The terrain read must hold that much around the ends for the files' checks to see the ground."""
+    runs = [0.0]
+    if settings.launch == "ground":
+        runs.append(max(start_agl_m, 0.0) / math.tan(take_off_slope_rad(aircraft)))
+    if settings.finish == "land":
+        runs.append(max(end_agl_m, 0.0) / math.tan(landing_slope_rad(aircraft, settings.autopilot))
+                    + float_strip_m(aircraft.airspeed_mps))
+    return REACH_FACTOR * max(runs)
 
 
 @dataclass(frozen=True)
@@ -224,7 +255,7 @@ def _take_off(spec, path) -> tuple[list, Check, dict]:
     path's first heading at the climb limit less :data:`SLOPE_MARGIN_DEG` that ends at the
     path's first sample, so that the whole path is flown as planned."""
     ac = spec.flight_aircraft
-    gamma = math.radians(max(ac.max_climb_deg - SLOPE_MARGIN_DEG, 0.5))
+    gamma = take_off_slope_rad(ac)
     u = _heading(path, first=True)
     figures, problems = _to_ground(spec, path[0], -u, gamma, "take-off")
     figures["heading_deg"] = bearing_deg(u)
@@ -249,10 +280,7 @@ def _landing(spec, path) -> tuple[list, Check, dict]:
     the dive limit less :data:`SLOPE_MARGIN_DEG` (on PX4 at most its ``FW_LND_ANG``, whose
     feasibility check refuses a steeper approach)."""
     ac = spec.flight_aircraft
-    deg = ac.max_dive_deg - SLOPE_MARGIN_DEG
-    if spec.flight_plan.autopilot == "px4":
-        deg = min(deg, PX4_LAND_ANGLE_DEG)
-    gamma = math.radians(max(deg, 0.5))
+    gamma = landing_slope_rad(ac, spec.flight_plan.autopilot)
     u = _heading(path, first=False)
     figures, problems = _to_ground(spec, path[-1], u, gamma, "landing")
     figures["heading_deg"] = bearing_deg(u)
@@ -360,7 +388,7 @@ def _rtl(spec, path, home) -> tuple[list, Check, float]:
     grounds = np.split(ground_way, np.cumsum([len(w) for w, _ in ways])[:-1])
     need_way = np.concatenate([margin_floor(w[:, 0], w[:, 1], g, margin, hz) for (w, _), g in zip(ways, grounds)])
     need_c = margin_floor(circle[:, 0], circle[:, 1], ground_c, margin, hz)
-    climb = math.tan(math.radians(max(ac.max_climb_deg - SLOPE_MARGIN_DEG, 0.5)))
+    climb = math.tan(take_off_slope_rad(ac))
     top = home[2] + ac.max_agl_m
     alt = max(5.0 * math.ceil((float(need_c.max()) - home[2]) / 5.0), 5.0)
     figures = {"rtl_radius_m": radius, "distance_m": d, "turn_radii_m": [tight, ac.r_min_m]}
