@@ -10,7 +10,7 @@ from ..experiments import reproduce
 from ..flight.presets import get_aircraft
 from ..flightplan import flight_plan_of, planned_spray
 from ..io import report as text
-from ..io.figures import FigureWorker
+from ..io.figures import FigureWorker, render_cover_pngs
 from ..io.jsonio import summary_json
 from ..io.missionfiles import parse_formats
 from ..io.pathcsv import read_path_csv
@@ -72,29 +72,26 @@ def _report(args, result, describe, what: str, flight: dict | None, plan=None) -
 
 
 def cmd_plan(args) -> int:
-    worker = None if args.no_figure else FigureWorker()  # imports matplotlib while this process plans
-    try:
+    with FigureWorker.unless(args.no_figure) as worker:  # imports matplotlib while this process plans
         spec = build.plan_spec(args)
         with SearchProgress("planning", progress_wanted(args.json)) as progress:
             result = plan(spec, callback=progress)
         fp = _flight_plan(args, result)
         written = write_plan_outputs(result, args.out, figure=not args.no_figure, exports=parse_formats(args.export),
                                      flight_plan=fp, figure_worker=worker)
-    finally:
-        if worker is not None:
-            worker.close()
     flight = _fly(args, result, written)
     return _report(args, result, lambda: text.plan_text(result, written), "the best path found is not flyable", flight,
                    fp)
 
 
 def cmd_cover(args) -> int:
-    spec = build.cover_spec(args)
-    with SearchProgress("transits", progress_wanted(args.json)) as progress:
-        result = cover(spec, callback=progress)
-    fp = _flight_plan(args, result)
-    written = write_cover_outputs(result, args.out, figure=not args.no_figure, exports=parse_formats(args.export),
-                                  flight_plan=fp)
+    with FigureWorker.unless(args.no_figure, render_cover_pngs) as worker:  # matplotlib loads while this plans
+        spec = build.cover_spec(args)
+        with SearchProgress("transits", progress_wanted(args.json)) as progress:
+            result = cover(spec, callback=progress)
+        fp = _flight_plan(args, result)
+        written = write_cover_outputs(result, args.out, figure=not args.no_figure, exports=parse_formats(args.export),
+                                      flight_plan=fp, figure_worker=worker)
     flight = _fly(args, result, written)
     return _report(args, result, lambda: text.cover_text(result, written), "the mission is not flyable", flight, fp)
 

@@ -6,6 +6,7 @@ drawn."""
 
 from __future__ import annotations
 
+import contextlib
 import io
 
 import numpy as np
@@ -281,7 +282,12 @@ def render_plan_pngs(result) -> dict[str, bytes]:
                                                        result.spec.safety.hazards.to_dict()))}
 
 
-def _figure_worker(conn) -> None:  # pragma: no cover - runs in the worker process
+def render_cover_pngs(result) -> dict[str, bytes]:
+    """``cover.png`` of a cover mission, as bytes."""
+    return {"cover.png": figure_png(cover_figure(result))}
+
+
+def _figure_worker(conn, render) -> None:  # pragma: no cover - runs in the worker process
     import matplotlib  # lazy: matplotlib, loaded when a figure is drawn
 
     matplotlib.use("Agg")
@@ -292,13 +298,14 @@ def _figure_worker(conn) -> None:  # pragma: no cover - runs in the worker proce
     except EOFError:
         return
     try:
-        conn.send(("ok", render_plan_pngs(result)))
+        conn.send(("ok", render(result)))
     except Exception as exc:  # reported to the parent, which then draws them itself
         conn.send(("error", f"{type(exc).__name__}: {exc}"))
 
 
 class FigureWorker:
-    """Draws a plan's PNG figures in a second process, started before the search.
+    """Draws a plan's (or, with ``render=render_cover_pngs``, a cover mission's) PNG figures in a
+    second process, started before the search.
 
     Importing matplotlib and drawing take about as long as planning itself; started
     early (``spawn``: a fresh interpreter, nothing inherited), the worker imports
@@ -307,17 +314,29 @@ class FigureWorker:
     figures are drawn in this process as before: the result is the same bytes.
     """
 
-    def __init__(self):
+    def __init__(self, render=render_plan_pngs):
         import multiprocessing  # lazy: only when a figure worker is started
 
+        self._render = render
         try:
             ctx = multiprocessing.get_context("spawn")
             self._conn, child = ctx.Pipe()
-            self._proc = ctx.Process(target=_figure_worker, args=(child,), daemon=True)
+            self._proc = ctx.Process(target=_figure_worker, args=(child, render), daemon=True)
             self._proc.start()
             child.close()
         except Exception:  # no processes here (a sandbox, an odd platform): draw in-process
             self._proc = None
+
+    @classmethod
+    def unless(cls, skip: bool, render=render_plan_pngs):
+        """A worker as a context manager that closes it, or (``skip``: no figures) one that yields None."""
+        return contextlib.nullcontext() if skip else cls(render)
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
 
     def submit(self, result) -> None:
         """Send ``result`` to the worker to draw (nothing happens if it is not running)."""
@@ -338,7 +357,7 @@ class FigureWorker:
             pass
         finally:
             self.close()
-        return render_plan_pngs(result)
+        return self._render(result)
 
     def close(self) -> None:
         if self._proc is not None:

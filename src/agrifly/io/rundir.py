@@ -23,7 +23,7 @@ from ..terrain.dem import load_dem
 from ..terrain.geo import geo_from_summary
 from ..terrain.presets import get_map
 from .atomic import write_files
-from .figures import cover_figure, figure_png, flight_png, render_plan_pngs
+from .figures import flight_png, render_cover_pngs, render_plan_pngs
 from .geofiles import GeoPath, cover_geojson, cover_kml, geojson, kml
 from .jsonio import summary_json
 from .missionfiles import FILE_NAMES, mission_files
@@ -98,8 +98,10 @@ def _waypoints_shown(flight_plan, path) -> np.ndarray:
     return np.concatenate(out) if out else thin(path, 1.0)
 
 
-def cover_files(result, *, figure: bool = True, exports=(), flight_plan=None) -> dict[str, bytes]:
-    """The contents of every output file of a cover mission, by file name."""
+def cover_files(result, *, figure: bool = True, exports=(), flight_plan=None, figure_worker=None) -> dict[str, bytes]:
+    """The contents of every output file of a cover mission, by file name; ``figure_worker``
+    (:class:`~agrifly.io.figures.FigureWorker` of :func:`~agrifly.io.figures.render_cover_pngs`)
+    draws ``cover.png`` in its own process."""
     geo = result.geo
     exports = list(exports)
     require_georeference(geo, exports)
@@ -117,9 +119,11 @@ def cover_files(result, *, figure: bool = True, exports=(), flight_plan=None) ->
         if "kml" in exports:
             contents[FILE_NAMES["kml"]] = cover_kml(result, geo, gp, f"agrifly cover on {summary['map']}").encode()
     if figure:
-        contents["cover.png"] = figure_png(cover_figure(result))
+        if figure_worker is not None:
+            figure_worker.submit(result)  # drawn there while mission.html is built here
         contents["mission.html"] = cover_mission_html(result, _waypoints_shown(flight_plan, result.path),
                                                       summary).encode()
+        contents.update(figure_worker.collect(result) if figure_worker is not None else render_cover_pngs(result))
     return contents
 
 
