@@ -10,7 +10,7 @@ from ..experiments import reproduce
 from ..flight.presets import get_aircraft
 from ..flightplan import flight_plan_of, planned_spray
 from ..io import report as text
-from ..io.figures import FigureWorker, render_cover_pngs
+from ..io.figures import FigureWorker, render_cover_pngs, render_plan_pngs
 from ..io.jsonio import summary_json
 from ..io.missionfiles import parse_formats
 from ..io.pathcsv import read_path_csv
@@ -71,29 +71,28 @@ def _report(args, result, describe, what: str, flight: dict | None, plan=None) -
     return 0
 
 
-def cmd_plan(args) -> int:
-    with FigureWorker.unless(args.no_figure) as worker:  # imports matplotlib while this process plans
-        spec = build.plan_spec(args)
-        with SearchProgress("planning", progress_wanted(args.json)) as progress:
-            result = plan(spec, callback=progress)
+def _mission(args, build_spec, search, label: str, write, render, describe, what: str) -> int:
+    """``plan`` and ``cover`` alike: the spec, the search with its progress, the files (the PNGs drawn by a
+    worker started first, which imports matplotlib while this process searches), --simulate, the report."""
+    with FigureWorker.unless(args.no_figure, render) as worker:
+        spec = build_spec(args)
+        with SearchProgress(label, progress_wanted(args.json)) as progress:
+            result = search(spec, callback=progress)
         fp = _flight_plan(args, result)
-        written = write_plan_outputs(result, args.out, figure=not args.no_figure, exports=parse_formats(args.export),
-                                     flight_plan=fp, figure_worker=worker)
+        written = write(result, args.out, figure=not args.no_figure, exports=parse_formats(args.export),
+                        flight_plan=fp, figure_worker=worker)
     flight = _fly(args, result, written)
-    return _report(args, result, lambda: text.plan_text(result, written), "the best path found is not flyable", flight,
-                   fp)
+    return _report(args, result, lambda: describe(result, written), what, flight, fp)
+
+
+def cmd_plan(args) -> int:
+    return _mission(args, build.plan_spec, plan, "planning", write_plan_outputs, render_plan_pngs, text.plan_text,
+                    "the best path found is not flyable")
 
 
 def cmd_cover(args) -> int:
-    with FigureWorker.unless(args.no_figure, render_cover_pngs) as worker:  # matplotlib loads while this plans
-        spec = build.cover_spec(args)
-        with SearchProgress("transits", progress_wanted(args.json)) as progress:
-            result = cover(spec, callback=progress)
-        fp = _flight_plan(args, result)
-        written = write_cover_outputs(result, args.out, figure=not args.no_figure, exports=parse_formats(args.export),
-                                      flight_plan=fp, figure_worker=worker)
-    flight = _fly(args, result, written)
-    return _report(args, result, lambda: text.cover_text(result, written), "the mission is not flyable", flight, fp)
+    return _mission(args, build.cover_spec, cover, "transits", write_cover_outputs, render_cover_pngs, text.cover_text,
+                    "the mission is not flyable")
 
 
 def cmd_evaluate(args) -> int:

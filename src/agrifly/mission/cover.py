@@ -48,7 +48,7 @@ from .evaluate import evaluate_cover, unsprayed
 from .lanes import DepositEdge, count_reason, effective_swath, joins, layout, order_lanes
 from .result import CoverResult
 from .sorties import Unreachable, sortie_profile, split_for_sorties, sprayed_along, tank_capacity_m
-from .track import PHASES, Track, add_legs, resampled
+from .track import PHASES, Track, add_legs, resampled, spraying_segments
 from .transit import best_transit, transit_summary, zone_links
 from .wind import mean_drift, wind_direction
 from .zones import cut_at_zones
@@ -161,10 +161,9 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     agl = path[:, 2] - ground
     phase = np.array(PHASES)[phase_i]
     in_band = ac.in_spray_band(agl)
-    # the sprayer state of a segment is that of its first sample; a segment sprays when both ends may
+    # the sprayer state of a segment is that of its first sample; no segment joins two sorties
     spray = np.zeros(len(path), bool)
-    ok = sprayable & in_band
-    spray[:-1] = ok[:-1] & ok[1:] & (sortie[:-1] == sortie[1:])
+    spray[:-1] = spraying_segments(sprayable, agl, ac) & (sortie[:-1] == sortie[1:])
     t_profile = time.perf_counter()
     runs = unsprayed(spec, path, agl, ground, sprayable, in_band)
     evaluation, grids = evaluate_cover(spec, field_, path, spray, phase, wanted, sortie)
@@ -238,9 +237,9 @@ def _liquid(parts, ac: FixedWing, flow_lpm: float) -> list[float]:
     and in the band."""
     out = []
     for path, _, sprayable, ground, _ in parts:
-        ok = sprayable & ac.in_spray_band(path[:, 2] - ground)
         seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
-        out.append(flow_lpm / 60.0 * float(seg[ok[:-1] & ok[1:]].sum()) / ac.airspeed_mps)
+        out.append(flow_lpm / 60.0 * float(seg[spraying_segments(sprayable, path[:, 2] - ground, ac)].sum())
+                   / ac.airspeed_mps)
     return out
 
 

@@ -161,3 +161,10 @@ def add_legs(track: Track, legs: list[Leg], radius: float, link=None) -> None:
             else:
                 for piece, phase, z in pieces:
                     track.add(piece, phase, z=z)
+
+
+def spraying_segments(sprayable, agl, aircraft) -> np.ndarray:
+    """Which segments of a sampled track spray, shape (M - 1,): both ends sprayable and in the
+    spraying band (``FixedWing.in_spray_band``) -- the sprayer rule of a cover mission."""
+    ok = np.asarray(sprayable, bool) & aircraft.in_spray_band(agl)
+    return ok[:-1] & ok[1:]
