@@ -298,6 +298,9 @@ def test_the_tank_and_endurance_default_to_the_aircraft_s(aircraft, tank, endura
     c = cover_spec(build_parser().parse_args(argv + ["--tank", "7", "--endurance", "30", "--reserve", "0.3"])).cover
     assert (c.tank_l, c.endurance_s, c.reserve) == (7.0, 1800.0, 0.3)  # the flags given win
     assert cover_spec(build_parser().parse_args(argv + ["--tank", "none"])).cover.tank_l is None  # one sortie
+    if endurance is None:  # a reserve given with no endurance to apply to is said, not dropped silently
+        with pytest.warns(UserWarning, match="--reserve has no endurance to apply to"):
+            cover_spec(build_parser().parse_args(argv + ["--reserve", "0.3"]))
 
 
 @pytest.mark.parametrize("extra, reach", [([], 1.5 * 40 / np.tan(np.radians(2.0))),  # the Cub's 2 deg take-off

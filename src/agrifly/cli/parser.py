@@ -229,7 +229,7 @@ def _cover(sub) -> None:
                                        "--aircraft's, else none)"),
         ("--endurance", float, "MINUTES", "flight time on a full battery or tank of fuel (default the --aircraft's, "
                                           "else not checked)"),
-        ("--reserve", DEFAULT_RESERVE, "SHARE", "share of the endurance no sortie may use"),
+        ("--reserve", float, "SHARE", f"share of the endurance no sortie may use (default {DEFAULT_RESERVE:g})"),
         ("--flow", float, "L/MIN", "boom flow (default 18 L/min)"),
         ("--rate", float, "L/HA", "application rate: sets the flow instead"),
         ("--max-flow", float, "L/MIN", "the pump's largest flow (default: not checked)"),

@@ -5,6 +5,7 @@ and, for ``cover``, the field."""
 from __future__ import annotations
 
 import os
+import warnings
 from dataclasses import replace
 
 from ..errors import AgriflyInputError
@@ -17,7 +18,7 @@ from ..io.missionfiles import mission_points, parse_formats
 from ..io.pathcsv import read_path_csv
 from ..io.rundir import require_georeference
 from ..simulation.files import FlightSpec
-from ..spec import CoverSettings, FlightPlanSettings, MissionSpec, SearchSettings
+from ..spec import DEFAULT_RESERVE, CoverSettings, FlightPlanSettings, MissionSpec, SearchSettings
 from ..spray.drift import Spectrum, Weather, droplet_vmd
 from ..spray.evaluate import IrrigationSettings
 from ..terrain.site import DEFAULT_READ_MARGIN_M, SiteSource, open_source, samples_inside
@@ -164,15 +165,17 @@ def cover_spec(args) -> MissionSpec:
     if args.flow is not None and args.rate is not None:
         raise AgriflyInputError("give --flow or --rate, not both")
     preset = get_aircraft(args.aircraft) if args.aircraft else None
+    endurance = 60.0 * args.endurance if args.endurance is not None else preset and preset.endurance_s
     cover = CoverSettings(field=field, spray_agl_m=args.spray_agl,
                           lane_spacing_m=parse.auto_or_number(args.lane_spacing, "--lane-spacing"),
                           angle_deg=parse.auto_or_number(args.angle, "--angle"), cv_limit=args.cv_limit,
                           min_coverage=args.min_coverage, turn_radius_factor=args.turn_radius_factor,
                           tank_l=preset.tank_l if args.tank is None and preset else
                           parse.auto_or_number(args.tank or "none", "--tank", "none"),
-                          endurance_s=60.0 * args.endurance if args.endurance is not None else
-                          preset and preset.endurance_s, reserve=args.reserve, rate_lpha=args.rate,
-                          max_flow_lpm=args.max_flow)
+                          endurance_s=endurance, reserve=DEFAULT_RESERVE if args.reserve is None else args.reserve,
+                          rate_lpha=args.rate, max_flow_lpm=args.max_flow)
+    if args.reserve is not None and endurance is None:  # after the settings refused a wrong value
+        warnings.warn("--reserve has no endurance to apply to (give --endurance): sorties are not checked for time")
     flow = {} if args.flow is None else {"flow_lpm": args.flow}
     return MissionSpec(start=home, end=end, search=SearchSettings(algorithm=args.algorithm, seed=args.seed),
                        evaluation=IrrigationSettings(cell_m=args.cell, profile=args.profile, **flow),
