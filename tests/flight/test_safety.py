@@ -213,3 +213,19 @@ def test_the_safety_of_a_site_takes_the_files_accuracy_and_clears_coarse_cells()
         Safety.for_site(coarse, AC, dem_accuracy_m=200.0)
     with pytest.warns(UserWarning, match="nothing can be sprayed inside it"):
         Safety.for_site(coarse, AC, dem_accuracy_m=30.0)
+
+
+def test_a_segment_clipping_a_cells_corner_keeps_the_margin_over_that_cell():
+    # 3 x 3 cells of 100 m, the north-east one 50 m high, the rest flat at 0
+    z = np.zeros((4, 4))
+    z[3, 3] = 50.0
+    cells = CellMaxima(GridTerrain(z, cell=100.0))
+    # a 20 m segment passing 0.5 m inside the corner (200, 200) of the high cell: 6 probes miss it
+    x = np.array([190.0, 210.0])
+    y = np.array([210.5, 190.5])
+    assert float(cells.over_segments(x, y)[0]) == 50.0
+    # along a row: exactly the cells it crosses
+    assert float(cells.over_segments(np.array([10.0, 290.0]), np.array([50.0, 50.0]))[0]) == 0.0
+    assert float(cells.over_segments(np.array([10.0, 290.0]), np.array([250.0, 250.0]))[0]) == 50.0
+    # a long diagonal is cut into pieces no longer than a cell: only the cells near its line count
+    assert float(cells.over_segments(np.array([10.0, 290.0]), np.array([10.0, 150.0]))[0]) == 0.0

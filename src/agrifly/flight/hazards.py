@@ -25,10 +25,6 @@ from ..terrain.base import height_clamped
 from ..terrain.geo import latlon_text
 from .geometry import densify_linear
 
-#: Points probed along each path segment for the coarse cells it crosses (ends included).
-CELL_PROBES = 6
-
-
 def _point_segment_distance(px, py, ax, ay, bx, by):
     """Distance of points ``(N,)`` to segments ``(S,)``: ``(N, S)``."""
     dx, dy = bx - ax, by - ay
@@ -176,10 +172,7 @@ class Hazards:
         if self.high_ground is not None:
             req = np.maximum(req, height_clamped(self.high_ground, x, y) + clearance_m)
             if x.shape[-1] >= 2:  # the cells a segment crosses between its samples: on both its samples
-                t = np.linspace(0.0, 1.0, CELL_PROBES)[:, None]
-                xs = x[..., None, :-1] + t * (x[..., None, 1:] - x[..., None, :-1])
-                ys = y[..., None, :-1] + t * (y[..., None, 1:] - y[..., None, :-1])
-                seg = np.max(height_clamped(self.high_ground, xs, ys), axis=-2) + clearance_m
+                seg = self.high_ground.over_segments(x, y) + clearance_m
                 req[..., :-1] = np.maximum(req[..., :-1], seg)
                 req[..., 1:] = np.maximum(req[..., 1:], seg)
         if not (self.wires or self.masts) or x.shape[-1] < 2:

@@ -171,6 +171,44 @@ class CellMaxima:
 
     height = height_unchecked
 
+    def over_segments(self, x, y) -> np.ndarray:
+        """The highest node of every cell each segment between consecutive samples may cross.
+
+        Parameters
+        ----------
+        x, y : ndarray, shape (..., M)
+            Samples of tracks (m), ``M >= 2``.
+
+        Returns
+        -------
+        ndarray, shape (..., M - 1)
+
+        Notes
+        -----
+        Each segment is cut into pieces no longer than a cell along either axis, so that a
+        piece's bounding box spans at most two cells each way and the four cells at its corners
+        are every cell it can touch.  The result is the maximum over those: never below the
+        cells the segment crosses (the probes of the check, 1 m apart, see a subset of them),
+        above them only where a piece passes near a cell corner it does not cross.
+        """
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        dx, dy = np.diff(x, axis=-1), np.diff(y, axis=-1)
+        if dx.size == 0:
+            return np.empty(dx.shape)
+        pieces = max(1, int(np.ceil(max(np.max(np.abs(dx)) / self.cells[0], np.max(np.abs(dy)) / self.cells[1]))))
+        t = np.linspace(0.0, 1.0, pieces + 1)[:, None]
+        px = x[..., None, :-1] + t * dx[..., None, :]  # (..., pieces + 1, M - 1)
+        py = y[..., None, :-1] + t * dy[..., None, :]
+        x0, x1 = np.minimum(px[..., :-1, :], px[..., 1:, :]), np.maximum(px[..., :-1, :], px[..., 1:, :])
+        y0, y1 = np.minimum(py[..., :-1, :], py[..., 1:, :]), np.maximum(py[..., :-1, :], py[..., 1:, :])
+        z = np.maximum(np.maximum(self._clamped(x0, y0), self._clamped(x0, y1)),
+                       np.maximum(self._clamped(x1, y0), self._clamped(x1, y1)))
+        return np.max(z, axis=-2)
+
+    def _clamped(self, x, y) -> np.ndarray:
+        b = self.bounds
+        return self.height_unchecked(np.clip(x, b.xmin, b.xmax), np.clip(y, b.ymin, b.ymax))
+
 
 def cell_maximum_surface(terrain) -> CellMaxima:
     """The cell-maximum surface of a grid terrain (module docstring)."""
