@@ -1,0 +1,670 @@
+"""Route search: a track that may wind and circle where the height demands it (hybrid A*).
+
+The encodings of :mod:`.encoding` and :mod:`.helix` place a path by offsets across the
+start-end line, so their tracks cannot double back: a route up a slope steeper than the
+aircraft climbs, or down into a valley deeper than it can dive into over the distance, has no
+answer there unless a circle at one of the helix stations fits.  This module searches tracks
+directly over position, heading and altitude with **hybrid A*** (Dolgov, Thrun, Montemerlo &
+Diebel, "Path planning for autonomous vehicles in unknown semi-structured environments",
+IJRR 29(5), 2010): states are continuous, and a grid of bins keeps one state per bin.
+
+* **Motion primitives** are those of the Dubins airplane (Owen, Beard & McLain, "Implementing
+  Dubins airplane paths on fixed-wing UAVs", Handbook of UAVs, 2015): an arc of the curve radius
+  ``R = 1.5 R_min`` (:data:`~agrifly.planning.encoding.CURVE_RADIUS_FACTOR`, the radius every
+  derived track turns on) to the left or right through ``2 pi / HEADINGS``, or a straight piece of
+  the same length ``l = 2 pi R / HEADINGS``; each at the climb limit, level or at the dive limit
+  (both less the derivation's :data:`~agrifly.flight.vertical.GRADIENT_MARGIN_DEG` and
+  :data:`ROUTE_GRADIENT_MARGIN_DEG` more, so that the profile derived afterwards has room).
+  A sequence of arcs is a circle, a sequence of climbing arcs a helix: the search circles or winds
+  wherever the terrain lets it.
+* **Bins**: ``l / 2`` in x and y, one per heading, and :func:`_bin_height` in height above the
+  floor.  A state is dropped when its bin holds one reached by a shorter track.
+* **Corridor** (:class:`Corridor`): the floor (the margin over the ground and the hazards,
+  :func:`~agrifly.flight.vertical.margin_floor`) and the ceiling (``max_agl_m`` over the ground)
+  on a raster, widened to the worst value within one raster step (so that a state checked at a
+  raster node holds between nodes); no-fly zones and their margin, and the edge of the terrain
+  read, are walls.  Every sample of a primitive (spaced one raster step) lies between them.
+* **The ends** (:func:`_end_masks`): a mission's end point may lie only just above its margin,
+  where the corridor's widening closes; the first primitive out of the start and the last
+  primitive's length into the end are therefore checked exactly instead (samples 1 m apart
+  against the checks' own margin), once per heading before the search.
+* **Goal**: from each state expanded within :data:`GOAL_REACH_FACTOR` ``x R`` of the end, the
+  Dubins connection with a free final heading (an arc, then a straight line of at least one
+  primitive to the end point, either way round) is tried, its altitudes propagated as the
+  interval every profile within the limits can reach (:func:`_tail`); the first that reaches the
+  end's altitude ends the search.
+* **Cost** is horizontal length, turns weighted by ``1 + TURN_COST`` so that among equal lengths
+  the straighter track wins; the heuristic is the larger of the distance to the end and the
+  horizontal distance the height difference needs at the limit, weighted by :data:`WEIGHT`.
+
+The state space is widest where nothing bounds the height: in open sky (a ceiling far above
+the ground) every depth of a climb is a new altitude bin, and a climb of hundreds of metres over
+a short distance can exhaust :data:`MAX_EXPANSIONS`; the helical encoding (:mod:`.helix`), tried
+first, answers that case.  Under the 120 m ceilings of spraying missions the band is narrow and a
+search expands 10^2-10^6 states (0.1-3 s on the Jacksboro missions of ``benchmarks/ompl_peer.py``).
+
+The search returns a track only (:class:`Route`): its altitudes are derived by the one flyable
+profile (:func:`~agrifly.flight.vertical.flyable_profile`) and checked by every check, as any
+other path's, by :class:`RouteEncoding`, whose decision vector is the wanted heights above ground
+at ``n_nodes`` stations along the route.  The kernel is compiled by numba (a dependency; loaded
+on first use), with the same code run by Python when numba is missing.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import AgriflyInputError
+from ..flight.aircraft import FixedWing
+from ..flight.vertical import margin_floor
+from ..terrain.base import Terrain, height_clamped
+from .encoding import CURVE_RADIUS_FACTOR, TerrainFollowingEncoding, apply_basis
+
+METHOD = "hybrid A* over position, heading and altitude (agrifly.planning.route)"
+#: Headings of the lattice: each arc primitive turns through ``2 pi / HEADINGS``.
+HEADINGS = 16
+#: The climb and dive limits the search flies, below the aircraft's by this much more than the
+#: derivation's own margin, so that the profile derived over the track finds room (deg).
+ROUTE_GRADIENT_MARGIN_DEG = 0.25
+#: Metres kept above the floor and below the ceiling by every checked state, besides the raster's widening.
+ROUTE_SLACK_M = 2.0
+#: Weight of the heuristic (> 1 trades optimality, at most that factor, for fewer expansions).
+WEIGHT = 1.5
+#: Added cost of a turning primitive, as a share of its length.
+TURN_COST = 0.05
+#: The goal connection is tried from states within this many curve radii of the end (or 1.5 km).
+GOAL_REACH_FACTOR = 8.0
+#: States expanded before the search gives up (a search of the default missions expands 10^3-10^5).
+MAX_EXPANSIONS = 1_500_000
+#: States a plan's first route search expands at most (about a second), before it tries helices at
+#: stations, which answer in open sky, where this search's state space is widest (module docstring).
+FIRST_EXPANSIONS = 300_000
+#: States a search expands per second, at the least (0.3-0.7 million measured on the Jacksboro
+#: missions, 2-core x86_64): a plan's time limit caps the expansions at this rate.
+EXPANSIONS_PER_SECOND = 300_000
+#: Raster nodes of the corridor at most (the raster step grows on large windows).
+MAX_RASTER_NODES = 400_000
+#: Bins at most (their x-y size grows on large windows).
+MAX_BINS = 60_000_000
+
+
+@dataclass(frozen=True)
+class Corridor:
+    """The floor and ceiling a track's states must lie between, on a raster.
+
+    Attributes
+    ----------
+    x0, y0 : float
+        Position of raster node ``[0, 0]`` (m).
+    step : float
+        Raster step (m).
+    floor, ceiling : ndarray, shape (ny, nx)
+        Lowest and highest altitude (m) at each node, each the worst within one step of it;
+        ``+inf`` / ``-inf`` at walls (no-fly zones, the edge of the terrain read).
+    """
+
+    x0: float
+    y0: float
+    step: float
+    floor: np.ndarray
+    ceiling: np.ndarray
+
+    @classmethod
+    def of(cls, terrain: Terrain, aircraft: FixedWing, hazards=None, step: float = 15.0) -> "Corridor":
+        """The corridor over ``terrain`` for ``aircraft`` (its ``min_clearance_m`` the whole margin)."""
+        from scipy.ndimage import maximum_filter, minimum_filter  # lazy: only a route search needs it
+
+        b = terrain.bounds
+        area = (b.xmax - b.xmin) * (b.ymax - b.ymin)
+        step = max(float(step), math.sqrt(area / MAX_RASTER_NODES))
+        xs = np.arange(b.xmin, b.xmax + 1e-9, step)
+        ys = np.arange(b.ymin, b.ymax + 1e-9, step)
+        gx, gy = np.meshgrid(xs, ys)
+        ground = height_clamped(terrain, gx, gy)
+        floor = margin_floor(gx, gy, ground, aircraft.min_clearance_m, hazards)
+        ceiling = ground + aircraft.max_agl_m
+        # each node's value the worst within one step: a state checked at its nearest node holds
+        # wherever it lies in that node's cell (the ground is bilinear between far coarser DEM nodes)
+        floor = maximum_filter(floor, size=3, mode="nearest") + ROUTE_SLACK_M
+        ceiling = minimum_filter(ceiling, size=3, mode="nearest") - ROUTE_SLACK_M
+        wall = np.zeros(floor.shape, dtype=bool)
+        wall[[0, -1], :] = True
+        wall[:, [0, -1]] = True
+        if hazards is not None and getattr(hazards, "zones", ()):
+            wall |= hazards.zone_signed_distance(gx, gy) < hazards.margin_m + step
+        floor[wall], ceiling[wall] = np.inf, -np.inf
+        return cls(float(xs[0]), float(ys[0]), step, floor, ceiling)
+
+
+@dataclass(frozen=True)
+class Route:
+    """A track found by :func:`find_route`: arcs and straights of equal length, then a Dubins tail.
+
+    Attributes
+    ----------
+    start : ndarray, shape (2,)
+        Horizontal start (m).
+    heading0 : float
+        Heading at the start (rad, counter-clockwise from +x).
+    radius_m, piece_m : float
+        Curve radius of the arcs and length of every primitive (m).
+    turns : ndarray of int, shape (K,)
+        Each primitive's turn: +1 left, -1 right, 0 straight.
+    tail_turn : int
+        Direction of the tail's arc (+1 left, -1 right).
+    tail_arc_rad, tail_straight_m : float
+        Angle of the tail's arc and length of its straight (m), which ends at the end point.
+    expansions : int
+        States the search expanded.
+    seconds : float
+        Wall time of the search (s), the corridor included.
+    """
+
+    start: np.ndarray
+    heading0: float
+    radius_m: float
+    piece_m: float
+    turns: np.ndarray
+    tail_turn: int
+    tail_arc_rad: float
+    tail_straight_m: float
+    expansions: int
+    seconds: float
+
+    @property
+    def length_m(self) -> float:
+        """Horizontal length of the track (m)."""
+        return self.piece_m * len(self.turns) + self.radius_m * self.tail_arc_rad + self.tail_straight_m
+
+    @property
+    def turning_deg(self) -> float:
+        """Turning of every arc, left and right alike (deg)."""
+        per = 360.0 / HEADINGS
+        return float(per * np.count_nonzero(self.turns) + math.degrees(self.tail_arc_rad))
+
+    @property
+    def net_turns(self) -> float:
+        """Left turning less right turning, in full turns (a circle to climb counts one)."""
+        per = 1.0 / HEADINGS
+        return float(per * np.sum(self.turns) + self.tail_turn * self.tail_arc_rad / (2.0 * math.pi))
+
+    def _pieces(self):
+        """``(x, y, heading, turn, length)`` of each piece in order: primitives, the tail's arc, its straight."""
+        x, y, phi = float(self.start[0]), float(self.start[1]), float(self.heading0)
+        out = []
+        for t in self.turns:
+            out.append((x, y, phi, int(t), self.piece_m))
+            x, y, phi = _advance(x, y, phi, int(t), self.piece_m, self.radius_m)
+        out.append((x, y, phi, self.tail_turn, self.radius_m * self.tail_arc_rad))
+        x, y, phi = _advance(x, y, phi, self.tail_turn, self.radius_m * self.tail_arc_rad, self.radius_m)
+        out.append((x, y, phi, 0, self.tail_straight_m))
+        return out
+
+    def sample(self, n: int) -> tuple[np.ndarray, np.ndarray]:
+        """``x, y`` (each ``(n,)``) at ``n`` equal steps of horizontal length along the track, the
+        first at the start and the last at the tail's end (the end point)."""
+        pieces = self._pieces()
+        lengths = np.array([p[4] for p in pieces])
+        ends = np.cumsum(lengths)
+        s = np.linspace(0.0, float(ends[-1]), int(n))
+        which = np.minimum(np.searchsorted(ends, s, side="right"), len(pieces) - 1)
+        x, y = np.empty(s.size), np.empty(s.size)
+        for k, (px, py, phi, t, _) in enumerate(pieces):
+            sel = which == k
+            if np.any(sel):
+                x[sel], y[sel], _h = _advance(px, py, phi, t, s[sel] - (ends[k] - lengths[k]), self.radius_m)
+        return x, y
+
+    def to_dict(self) -> dict:
+        return {"method": METHOD,
+                "length_m": self.length_m, "turning_deg": self.turning_deg, "net_turns": self.net_turns,
+                "curve_radius_m": self.radius_m, "expansions": self.expansions, "seconds": self.seconds}
+
+
+def _advance(x, y, phi, t: int, s, radius: float):
+    """Position and heading after ``s`` metres (float or array) from ``(x, y, phi)`` on an arc of
+    ``radius`` turning ``t`` (+1 left, -1 right) or straight (``t = 0``)."""
+    if t == 0:
+        return x + s * np.cos(phi), y + s * np.sin(phi), phi + 0.0 * s
+    cx, cy = x - t * radius * math.sin(phi), y + t * radius * math.cos(phi)
+    psi = phi + t * np.asarray(s) / radius
+    return cx + t * radius * np.sin(psi), cy - t * radius * np.cos(psi), psi
+
+
+# ------------------------------------------------------------------------------------------- the kernel
+# Written for numba's nopython mode (:func:`_compiled`); Python runs the same code without it.
+
+def _band_py(floor, ceiling, x0, y0, step, x, y):  # pragma: no cover - compiled by numba
+    """Floor and ceiling at the raster node nearest ``(x, y)``; a wall outside the raster."""
+    j = int(math.floor((x - x0) / step + 0.5))
+    i = int(math.floor((y - y0) / step + 0.5))
+    if i < 0 or j < 0 or i >= floor.shape[0] or j >= floor.shape[1]:
+        return math.inf, -math.inf
+    return floor[i, j], ceiling[i, j]
+
+
+def _tail_py(floor, ceiling, x0, y0, step, x, y, phi, z, xe, ye, ze, radius, tan_c, tan_d, near_m, t, end_ok):
+    """The Dubins tail from ``(x, y, phi)`` at altitude ``z`` to the end: an arc turning ``t`` until
+    the heading points at the end, then straight.  Returns ``(arc angle, straight length)``, or
+    ``(-1, -1)`` when the end lies inside the circle, the straight is shorter than ``near_m`` or
+    arrives on a heading ``end_ok`` (one per degree) refuses, or no profile within the limits keeps
+    every sample between floor and ceiling and reaches ``ze`` (the interval of reachable altitudes,
+    ``[lo - tan_d ds, hi + tan_c ds]`` cut to the band at each sample, is exact; the last ``near_m``,
+    which the corridor's widening would close around the end, are those ``end_ok`` checked)."""
+    cx, cy = x - t * radius * math.sin(phi), y + t * radius * math.cos(phi)
+    vx, vy = xe - cx, ye - cy
+    d = math.hypot(vx, vy)
+    if d <= radius * 1.0001:
+        return -1.0, -1.0
+    straight = math.sqrt(d * d - radius * radius)
+    if straight < near_m:
+        return -1.0, -1.0
+    psi = math.atan2(vy, vx) + t * math.atan2(radius, straight)
+    if not end_ok[int(math.floor(math.degrees(psi) % 360.0 + 0.5)) % end_ok.size]:
+        return -1.0, -1.0  # the last near_m into the end breaks the margin or the ceiling (find_route's masks)
+    arc = (t * (psi - phi)) % (2.0 * math.pi)
+    total = radius * arc + straight
+    n = max(1, int(math.ceil(total / step)))
+    ds = total / n
+    lo, hi = z, z
+    for k in range(1, n + 1):
+        s = k * ds
+        if s <= radius * arc:
+            a = phi + t * s / radius
+            px, py = cx + t * radius * math.sin(a), cy - t * radius * math.cos(a)
+        else:
+            a = phi + t * arc
+            px = cx + t * radius * math.sin(a) + (s - radius * arc) * math.cos(a)
+            py = cy - t * radius * math.cos(a) + (s - radius * arc) * math.sin(a)
+        fl, ce = _band(floor, ceiling, x0, y0, step, px, py)
+        if math.hypot(px - xe, py - ye) < near_m and ce > -math.inf:
+            fl = -math.inf  # the end's own neighbourhood: the derivation pins the end there
+        lo = max(lo - tan_d * ds, fl)
+        hi = min(hi + tan_c * ds, ce)
+        if lo > hi:
+            return -1.0, -1.0
+    if ze < lo or ze > hi:
+        return -1.0, -1.0
+    return arc, straight
+
+
+def _push_py(hf, hi, size, f, i):
+    """Push ``(f, i)`` onto the binary heap held in ``hf, hi[:size]``; returns the new size."""
+    k = size
+    hf[k], hi[k] = f, i
+    while k > 0:
+        p = (k - 1) // 2
+        if hf[p] <= hf[k]:
+            break
+        hf[p], hf[k] = hf[k], hf[p]
+        hi[p], hi[k] = hi[k], hi[p]
+        k = p
+    return size + 1
+
+
+def _pop_py(hf, hi, size):
+    """Pop the smallest ``f`` of the heap; returns ``(state index, new size)``."""
+    top = hi[0]
+    size -= 1
+    hf[0], hi[0] = hf[size], hi[size]
+    k = 0
+    while True:
+        a, b, m = 2 * k + 1, 2 * k + 2, k
+        if a < size and hf[a] < hf[m]:
+            m = a
+        if b < size and hf[b] < hf[m]:
+            m = b
+        if m == k:
+            break
+        hf[m], hf[k] = hf[k], hf[m]
+        hi[m], hi[k] = hi[k], hi[m]
+        k = m
+    return top, size
+
+
+def _search_py(floor, ceiling, x0, y0, step, bx0, by0, bxy, nbx, nby, bz, nbz,
+               xs, ys, zs, xe, ye, ze, radius, tan_c, tan_d, near_m, reach_m, weight, turn_cost,
+               max_expansions, capacity, start_ok, end_ok):
+    """Hybrid A* (module docstring).  Returns ``(goal state, tail turn, tail arc, tail straight,
+    expansions, parent, turn, heading)``; goal -1 when no track was found."""
+    nth = 16
+    dphi = 2.0 * math.pi / nth
+    piece = radius * dphi
+    nsub = max(1, int(math.ceil(piece / step)))
+    ds = piece / nsub
+    sx, sy, sz, sg = np.empty(capacity), np.empty(capacity), np.empty(capacity), np.empty(capacity)
+    parent = np.empty(capacity, np.int32)
+    turn = np.empty(capacity, np.int8)
+    head = np.empty(capacity, np.int8)
+    key = np.empty(capacity, np.int64)
+    hf, hi = np.empty(capacity), np.empty(capacity, np.int64)
+    best = np.full(nbx * nby * nth * nbz, -1, np.int32)
+    size, n, expansions = 0, 0, 0
+    for k in range(nth):
+        sx[n], sy[n], sz[n], sg[n], parent[n], turn[n], head[n], key[n] = xs, ys, zs, 0.0, -1, 0, k, -1
+        size = _push(hf, hi, size, 0.0, n)
+        n += 1
+    while size > 0 and expansions < max_expansions:
+        i, size = _pop(hf, hi, size)
+        if key[i] >= 0 and best[key[i]] != i:
+            continue  # a shorter track reached its bin since it was pushed
+        expansions += 1
+        x, y, z, phi = sx[i], sy[i], sz[i], head[i] * dphi
+        to_end = math.hypot(x - xe, y - ye)
+        longest = to_end + radius * (2.0 * math.pi + 1.0)  # no tail is longer: a full circle, then the rest
+        if to_end <= reach_m and z - tan_d * longest <= ze <= z + tan_c * longest:
+            found, tarc, tlen = 0, -1.0, -1.0
+            for t in (1, -1):
+                arc, straight = _tail(floor, ceiling, x0, y0, step, x, y, phi, z, xe, ye, ze, radius, tan_c, tan_d,
+                                      near_m, t, end_ok)
+                if arc >= 0.0 and (found == 0 or radius * arc + straight < radius * tarc + tlen):
+                    found, tarc, tlen = t, arc, straight
+            if found != 0:
+                return i, found, tarc, tlen, expansions, parent[:n], turn[:n], head[:n]
+        first = parent[i] < 0
+        for t in (-1, 0, 1):
+            cx, cy = x - t * radius * math.sin(phi), y + t * radius * math.cos(phi)
+            for v in (-1, 0, 1):
+                if first and not start_ok[head[i], t + 1, v + 1]:
+                    continue
+                grade = tan_c if v > 0 else (-tan_d if v < 0 else 0.0)
+                ok = True
+                px, py, pz = x, y, z
+                for k in range(1, nsub + 1):
+                    s = k * ds
+                    if t == 0:
+                        px, py = x + s * math.cos(phi), y + s * math.sin(phi)
+                    else:
+                        a = phi + t * s / radius
+                        px, py = cx + t * radius * math.sin(a), cy - t * radius * math.cos(a)
+                    pz = z + grade * s
+                    fl, ce = _band(floor, ceiling, x0, y0, step, px, py)
+                    if ce == -math.inf or pz > ce:
+                        ok = False
+                        break
+                    if pz < fl and not first:  # the first primitives were checked exactly (start_ok)
+                        ok = False
+                        break
+                if not ok:
+                    continue
+                hk = (head[i] + t) % nth
+                fl, ce = _band(floor, ceiling, x0, y0, step, px, py)
+                bxi, byi = int((px - bx0) / bxy), int((py - by0) / bxy)
+                bzi = min(max(int((pz - fl) / bz), 0), nbz - 1)
+                if bxi < 0 or byi < 0 or bxi >= nbx or byi >= nby:
+                    continue
+                kk = ((byi * nbx + bxi) * nth + hk) * nbz + bzi
+                g = sg[i] + piece * (1.0 + turn_cost * abs(t))
+                j = best[kk]
+                if j >= 0 and sg[j] <= g:
+                    continue
+                if n >= capacity:
+                    return -1, 0, 0.0, 0.0, -expansions, parent[:n], turn[:n], head[:n]
+                sx[n], sy[n], sz[n], sg[n], parent[n], turn[n], head[n], key[n] = px, py, pz, g, i, t, hk, kk
+                best[kk] = n
+                dz = ze - pz
+                need = dz / tan_c if dz > 0 else -dz / tan_d
+                h = max(math.hypot(xe - px, ye - py), need)
+                size = _push(hf, hi, size, g + weight * h, n)
+                n += 1
+    return -1, 0, 0.0, 0.0, expansions, parent[:n], turn[:n], head[:n]
+
+
+_band, _tail, _push, _pop, _search = _band_py, _tail_py, _push_py, _pop_py, _search_py
+_compiled_search = None
+
+
+def _kernel():
+    """The compiled search (numba; its cache kept), or the Python one without numba."""
+    global _band, _tail, _push, _pop, _search, _compiled_search
+    if _compiled_search is None:
+        try:
+            import numba  # lazy: loaded only when a route is searched
+        except ImportError:  # pragma: no cover - numba has wheels wherever agrifly is tested
+            _compiled_search = _search_py
+            return _compiled_search
+        jit = numba.njit(cache=True, nogil=True)
+        # the helpers first: numba resolves the globals the search calls when it compiles it
+        _band, _tail, _push, _pop = jit(_band_py), jit(_tail_py), jit(_push_py), jit(_pop_py)
+        _compiled_search = _search = jit(_search_py)
+    return _compiled_search
+
+
+def _bin_height(piece_m: float, tan_c: float, tan_d: float) -> float:
+    """Height bin (m): two thirds of the least height one primitive changes, at least 2 m."""
+    return max(2.0, piece_m * min(tan_c, tan_d) / 1.5)
+
+
+def _clear(terrain: Terrain, aircraft: FixedWing, hazards, x, y, z) -> np.ndarray:
+    """Whether each track of samples ``(..., M)`` (1 m apart) at altitudes ``z`` keeps the margin
+    the checks measure (:func:`~agrifly.flight.vertical.margin_floor`) and the ceiling, inside the
+    terrain and out of every no-fly zone's margin: ``(...)`` bool."""
+    b = terrain.bounds
+    ground = height_clamped(terrain, x, y)
+    tol = 1e-6  # an end point may lie exactly on the margin: the mission's own validation allows it
+    ok = (z >= margin_floor(x, y, ground, aircraft.min_clearance_m, hazards) - tol) & (z <= ground + aircraft.max_agl_m + tol)
+    ok &= (x >= b.xmin) & (x <= b.xmax) & (y >= b.ymin) & (y <= b.ymax)
+    if hazards is not None and hazards.zones:
+        ok &= hazards.zone_signed_distance(x, y) >= hazards.margin_m
+    return np.all(ok, axis=-1)
+
+
+def _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan_d):
+    """The ways out of the start and into the end that keep the margin, checked on samples 1 m apart.
+
+    The corridor's widening (a raster step each way, over coarse cells' maxima) closes around
+    an end point that lies, as a mission's may, only just above its margin; near the ends the
+    search therefore asks these exact masks instead.
+
+    Returns
+    -------
+    start_ok : ndarray of bool, shape (HEADINGS, 3, 3)
+        Whether the first primitive on each heading, turning right, straight or left, diving,
+        level or climbing (indices ``turn + 1``, ``grade + 1``) keeps the margin from the start.
+    end_ok : ndarray of bool, shape (360,)
+        Whether a straight of one primitive's length arriving on each whole degree of heading
+        admits a profile within the limits into the end: ``end + s tan_d`` (descending into it)
+        above the floor and ``end - s tan_c`` (climbing into it) below the ceiling, ``s`` metres
+        back.  Both neighbouring degrees must pass as well, for the headings in between.
+    """
+    s = np.linspace(0.0, piece, int(math.ceil(piece)) + 1)
+    start_ok = np.zeros((HEADINGS, 3, 3), dtype=bool)
+    for h in range(HEADINGS):
+        for t in (-1, 0, 1):
+            x, y, _ = _advance(float(start[0]), float(start[1]), 2.0 * math.pi * h / HEADINGS, t, s, radius)
+            for v, grade in ((-1, -tan_d), (0, 0.0), (1, tan_c)):
+                start_ok[h, t + 1, v + 1] = _clear(terrain, aircraft, hazards, x, y, start[2] + grade * s)
+    a = np.radians(np.arange(360.0))[:, None]
+    x, y = end[0] - s * np.cos(a), end[1] - s * np.sin(a)  # (360, samples): the arrival line, end first
+    high = _clear(terrain, aircraft, hazards, x, y, end[2] + tan_d * s)
+    ground = height_clamped(terrain, x, y)
+    low = np.all(end[2] - tan_c * s <= ground + aircraft.max_agl_m, axis=-1)
+    raw = high & low
+    return start_ok, raw & np.roll(raw, 1) & np.roll(raw, -1)
+
+
+@dataclass(frozen=True)
+class RouteSearch:
+    """What one :func:`search_route` did.
+
+    Attributes
+    ----------
+    route : Route or None
+        The track found, or None.
+    expansions : int
+        States expanded.
+    exhausted : bool
+        No route found and no state left to expand: every track of the lattice (its primitives,
+        bins and corridor) was tried.  False when the search stopped at ``max_expansions``.
+    seconds : float
+        Wall time (s).
+    why : str
+        Why none was found ("" when one was).
+    """
+
+    route: Route | None
+    expansions: int
+    exhausted: bool
+    seconds: float
+    why: str = ""
+
+    def to_dict(self) -> dict:
+        if self.route is not None:
+            return {"found": True, **self.route.to_dict()}
+        return {"found": False, "method": METHOD, "expansions": self.expansions, "exhausted": self.exhausted,
+                "seconds": self.seconds, "why": self.why}
+
+
+def find_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None, **options) -> Route | None:
+    """The route of :func:`search_route`, or None."""
+    return search_route(terrain, start, end, aircraft, hazards, **options).route
+
+
+def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None, *,
+                 weight: float = WEIGHT, max_expansions: int = MAX_EXPANSIONS) -> RouteSearch:
+    """Search a track from ``start`` to ``end`` over which a profile within the aircraft's limits
+    keeps the margin and the ceiling (module docstring).
+
+    Parameters
+    ----------
+    terrain : Terrain
+    start, end : array_like, shape (3,)
+        ``(x, y, z)`` (m), z above the terrain datum.
+    aircraft : FixedWing
+        Its ``min_clearance_m`` is the whole margin (as :attr:`MissionSpec.flight_aircraft`'s),
+        ``max_agl_m`` the ceiling, ``r_min_m`` and the climb and dive limits the motion's.
+    hazards : agrifly.flight.hazards.Hazards, optional
+        No-fly zones (walls), wires, masts and coarse cells' maxima (in the floor).
+
+    Returns
+    -------
+    RouteSearch
+    """
+    began = time.perf_counter()
+    start, end = np.asarray(start, dtype=float).reshape(3), np.asarray(end, dtype=float).reshape(3)
+    radius = CURVE_RADIUS_FACTOR * aircraft.r_min_m
+    piece = 2.0 * math.pi * radius / HEADINGS
+    hazards = None if hazards is None or hazards.empty else hazards
+    corridor = Corridor.of(terrain, aircraft, hazards,
+                           step=min(15.0, piece / 3.0))
+    margin = math.radians(ROUTE_GRADIENT_MARGIN_DEG + 0.5)
+    tan_c = math.tan(max(aircraft.max_climb_rad - margin, 0.5 * aircraft.max_climb_rad))
+    tan_d = math.tan(max(aircraft.max_dive_rad - margin, 0.5 * aircraft.max_dive_rad))
+    b = terrain.bounds
+    bxy = 0.5 * piece
+    bz = _bin_height(piece, tan_c, tan_d)
+    nbz = max(1, int(math.ceil((aircraft.max_agl_m - aircraft.min_clearance_m) / bz)) + 2)
+    per_xy = HEADINGS * nbz
+    bxy = max(bxy, math.sqrt((b.xmax - b.xmin) * (b.ymax - b.ymin) * per_xy / MAX_BINS))
+    nbx, nby = int((b.xmax - b.xmin) / bxy) + 1, int((b.ymax - b.ymin) / bxy) + 1
+    reach = max(GOAL_REACH_FACTOR * radius, 1500.0)
+    start_ok, end_ok = _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan_d)
+    if not start_ok.any():
+        return RouteSearch(None, 0, True, time.perf_counter() - began,
+                           "every way out of the start breaks the margin or the ceiling within one primitive")
+    if not end_ok.any():
+        return RouteSearch(None, 0, True, time.perf_counter() - began,
+                           "every straight way into the end breaks the margin or the ceiling")
+    search = _kernel()
+    capacity = min(9 * max_expansions + HEADINGS, 40_000_000)
+    goal, tail_turn, tail_arc, tail_len, expansions, parent, turn, head = search(
+        corridor.floor, corridor.ceiling, corridor.x0, corridor.y0, corridor.step, b.xmin, b.ymin, bxy, nbx, nby,
+        bz, nbz, start[0], start[1], start[2], end[0], end[1], end[2], radius, tan_c, tan_d, piece, reach,
+        float(weight), TURN_COST, int(max_expansions), int(capacity), start_ok, end_ok)
+    if goal < 0:
+        exhausted = expansions < max_expansions and expansions >= 0
+        why = (f"no track of the search's lattice reaches the end ({abs(expansions):,} states expanded, none left)"
+               if exhausted else f"the search gave up after {abs(expansions):,} states")
+        return RouteSearch(None, int(abs(expansions)), exhausted, time.perf_counter() - began, why)
+    turns = []
+    i = int(goal)
+    while parent[i] >= 0:
+        turns.append(int(turn[i]))
+        i = int(parent[i])
+    seconds = time.perf_counter() - began
+    route = Route(start=start[:2].copy(), heading0=float(head[i]) * 2.0 * math.pi / HEADINGS, radius_m=radius,
+                  piece_m=piece, turns=np.array(turns[::-1], dtype=int), tail_turn=int(tail_turn),
+                  tail_arc_rad=float(tail_arc), tail_straight_m=float(tail_len), expansions=int(expansions),
+                  seconds=seconds)
+    return RouteSearch(route, int(expansions), False, seconds)
+
+
+@dataclass(frozen=True)
+class RouteEncoding(TerrainFollowingEncoding):
+    """Terrain-following paths along a fixed track found by :func:`find_route`.
+
+    The track is the route's, sampled at ``n_samples`` equal steps; the decision vector is the
+    wanted heights above ground ``[h_1 .. h_n]`` (``D = n_nodes``) at even stations along it, and
+    the path's altitudes are derived from them as in :class:`TerrainFollowingEncoding` (steps 2-4:
+    the floor, the one flyable profile, the ends pinned).
+
+    Parameters
+    ----------
+    route : Route
+    Other parameters as :class:`TerrainFollowingEncoding`; ``n_samples`` is the route's sample count.
+    """
+
+    route: Route | None = None
+    track_xy: np.ndarray = field(init=False, repr=False, default=None)
+
+    def __post_init__(self):
+        if self.route is None:
+            raise AgriflyInputError("a RouteEncoding needs the route found by find_route")
+        super().__post_init__()
+        set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 (frozen dataclass)
+        x, y = self.route.sample(self.n_samples)
+        x[0], y[0], x[-1], y[-1] = self.start[0], self.start[1], self.end[0], self.end[1]
+        set_("track_xy", np.stack([x, y]))
+        n = self.n_nodes
+        set_("lower", np.full(n, self.height_bounds[0]))
+        set_("upper", np.full(n, self.height_bounds[1]))
+
+    @staticmethod
+    def samples_for(route: Route, direct_spacing_m: float, least: int) -> int:
+        """Samples of a route at the spacing of the direct line's (at least ``least``, at most 4,000)."""
+        return int(min(4000, max(least, math.ceil(route.length_m / max(direct_spacing_m, 1e-6)) + 1)))
+
+    @property
+    def dim(self) -> int:
+        """Decision dimension ``D = n_nodes``."""
+        return self.n_nodes
+
+    @property
+    def layout(self) -> str:
+        return "heights above ground h_1..h_n (m) at even stations along the searched route"
+
+    @property
+    def sample_spacing_m(self) -> float:
+        return self.route.length_m / (self.n_samples - 1)
+
+    def _split(self, X):
+        X = np.asarray(X, dtype=float)
+        if X.shape[-1:] != (self.dim,):
+            raise AgriflyInputError(f"decision vectors must end in dimension {self.dim}, got shape {X.shape}")
+        return np.zeros(X.shape[:-1] + (self.n_nodes,)), X
+
+    def nodes(self, X) -> np.ndarray:
+        """Control nodes ``(..., n_nodes + 2, 3)``: the start, the route at the stations (ground + height), the end."""
+        _, heights = self._split(X)
+        m = self.n_samples
+        xy = self.track_xy[:, np.rint(self.stations * (m - 1)).astype(int)].T  # (n, 2)
+        z = height_clamped(self.terrain, xy[:, 0], xy[:, 1]) + heights
+        inner = np.concatenate([np.broadcast_to(xy, heights.shape + (2,)), z[..., None]], axis=-1)
+        lead = inner.shape[:-2]
+        return np.concatenate([np.broadcast_to(self.start, lead + (1, 3)), inner,
+                               np.broadcast_to(self.end, lead + (1, 3))], axis=-2)
+
+    def seed_routes(self) -> np.ndarray:
+        """The lowest wanted profile (the derivation's lowest flyable one), the band's middle and top."""
+        lo, hi = self.height_bounds
+        return np.array([np.full(self.n_nodes, h) for h in (lo, 0.5 * (lo + hi), hi)])
+
+    def _derive_rows(self, X):
+        rows = np.asarray(X).shape[0]
+        x = np.broadcast_to(self.track_xy[0], (rows, self.n_samples)).copy()
+        y = np.broadcast_to(self.track_xy[1], (rows, self.n_samples)).copy()
+        return (x, y, *self._profile(x, y, apply_basis(self.basis, self.nodes(X)[..., 2])))

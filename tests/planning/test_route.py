@@ -1,0 +1,135 @@
+"""The route search (agrifly.planning.route): the track's geometry in closed form, the search on
+flat ground and over a height no straight track can make, refusals with their reason, the
+encoding along a route, and plans that need one."""
+
+import math
+
+import numpy as np
+import pytest
+
+from agrifly import AgriflyInputError, Bounds, GaussianHills, plan
+from agrifly.flight.aircraft import FixedWing
+from agrifly.flight.feasibility import check_path
+from agrifly.flight.geometry import without_repeats
+from agrifly.planning.encoding import CURVE_RADIUS_FACTOR
+from agrifly.planning.route import (HEADINGS, ROUTE_GRADIENT_MARGIN_DEG, Route, RouteEncoding, find_route,
+                                    search_route)
+from agrifly.terrain.base import GridTerrain
+
+FLAT = GaussianHills(np.zeros((0, 5)), Bounds(-600, 1600, -1100, 1100), name="flat")
+#: the paper's aircraft with a 6 deg climb and a ceiling high enough to circle under
+AIRCRAFT = FixedWing(max_climb_deg=6.0, max_agl_m=200.0)
+START = (0.0, 0.0, 30.0)
+
+
+def circle(radius=50.0, turns=1):
+    piece = 2.0 * math.pi * radius / HEADINGS
+    return Route(start=np.zeros(2), heading0=0.0, radius_m=radius, piece_m=piece,
+                 turns=np.ones(HEADINGS * turns, dtype=int), tail_turn=1, tail_arc_rad=0.0, tail_straight_m=0.0,
+                 expansions=0, seconds=0.0)
+
+
+def encoding(route, terrain=FLAT, start=START, end=None, aircraft=AIRCRAFT):
+    end = end if end is not None else (1000.0, 0.0, 330.0)
+    return RouteEncoding(terrain, start, end, aircraft=aircraft, n_nodes=6,
+                         n_samples=RouteEncoding.samples_for(route, 10.0, 100),
+                         height_bounds=(aircraft.spray_agl_min_m, aircraft.spray_agl_max_m), route=route)
+
+
+def test_sixteen_left_arcs_are_one_circle_back_to_the_start():
+    r = circle(radius=50.0)
+    x, y = r.sample(161)
+    assert r.length_m == pytest.approx(2 * math.pi * 50.0)
+    assert r.turning_deg == pytest.approx(360.0) and r.net_turns == pytest.approx(1.0)
+    # every sample on the circle about (0, R) (a left turn from heading +x), the last back at the start
+    np.testing.assert_allclose(np.hypot(x, y - 50.0), 50.0, atol=1e-9)
+    np.testing.assert_allclose([x[-1], y[-1]], [0.0, 0.0], atol=1e-9)
+    np.testing.assert_allclose([x[40], y[40]], [50.0, 50.0], atol=1e-9)  # a quarter of the way: a quarter turn
+
+
+def test_right_turns_count_against_left_ones():
+    r = Route(start=np.zeros(2), heading0=0.0, radius_m=50.0, piece_m=2 * math.pi * 50.0 / HEADINGS,
+              turns=np.array([1, 1, -1, -1, -1, -1, 0]), tail_turn=-1, tail_arc_rad=math.pi / 2, tail_straight_m=10.0,
+              expansions=0, seconds=0.0)
+    assert r.net_turns == pytest.approx((2 - 4) / HEADINGS - 0.25)
+    assert r.turning_deg == pytest.approx(6 * 22.5 + 90.0)
+    assert r.length_m == pytest.approx(7 * r.piece_m + 50.0 * math.pi / 2 + 10.0)
+
+
+def test_on_flat_ground_the_route_is_the_straight_line():
+    route = find_route(FLAT, (0.0, 0.0, 60.0), (1000.0, 0.0, 60.0), AIRCRAFT)
+    assert route is not None
+    assert route.length_m == pytest.approx(1000.0, abs=1e-6)
+    assert len(route.turns) == 0 and route.tail_arc_rad == pytest.approx(0.0, abs=1e-9)
+
+
+def test_a_slope_steeper_than_the_climb_is_climbed_on_a_longer_route_that_passes_every_check():
+    # the ground rises 25 % to the east and the ceiling is 120 m above it: straight up the slope the
+    # aircraft (6 deg) falls under the margin, so the route must wind across it
+    aircraft = FixedWing(max_climb_deg=6.0)
+    y, x = np.mgrid[-1100:1101:20.0, -600:1601:20.0]
+    ramp = GridTerrain(0.25 * x, origin=(-600.0, -1100.0), cell=20.0, name="ramp")
+    start, end = (0.0, 0.0, 60.0), (1000.0, 0.0, 310.0)
+    found = search_route(ramp, start, end, aircraft)
+    assert found.route is not None and found.why == ""
+    least = 250.0 / math.tan(math.radians(aircraft.max_climb_deg - ROUTE_GRADIENT_MARGIN_DEG - 0.5))
+    assert found.route.length_m >= least
+    assert found.route.radius_m == pytest.approx(CURVE_RADIUS_FACTOR * aircraft.r_min_m)
+    enc = encoding(found.route, terrain=ramp, start=start, end=end, aircraft=aircraft)
+    path = without_repeats(enc.decode(enc.seed_routes()[0]))
+    np.testing.assert_allclose(path[0], start)
+    np.testing.assert_allclose(path[-1], end)
+    report = check_path(path, ramp, aircraft)
+    assert report.feasible, report.problems()
+
+
+def test_an_end_at_the_bottom_of_a_pit_is_refused_with_its_reason():
+    # the ground rises 150 m within 40 m of the end in every direction: no way in keeps the margin
+    y, x = np.mgrid[0:81, 0:81] * 20.0
+    ground = np.minimum(150.0, 3.75 * np.hypot(x - 1200.0, y - 800.0))
+    terrain = GridTerrain(ground, cell=20.0, name="pit")
+    found = search_route(terrain, (200.0, 800.0, 220.0), (1200.0, 800.0, 60.0), AIRCRAFT)
+    assert found.route is None and found.exhausted
+    assert found.why == "every straight way into the end breaks the margin or the ceiling"
+    assert found.to_dict()["found"] is False
+
+
+def test_a_plan_that_finds_no_route_says_so():
+    y, x = np.mgrid[0:81, 0:81] * 20.0
+    terrain = GridTerrain(np.minimum(150.0, 3.75 * np.hypot(x - 1200.0, y - 800.0)), cell=20.0, name="pit")
+    result = plan(terrain, (200.0, 800.0, 220.0), (1200.0, 800.0, 60.0), aircraft=AIRCRAFT, pop=10, iters=2,
+                  restarts=0, polish_evaluations=0)
+    assert not result.feasibility.feasible
+    assert result.summary()["route"]["found"] is False
+    assert result.why_not_flyable().endswith("no winding or circling track was found either: "
+                                             "every straight way into the end breaks the margin or the ceiling")
+
+
+def test_a_plan_without_circles_searches_no_route():
+    y, x = np.mgrid[0:81, 0:81] * 20.0
+    terrain = GridTerrain(np.minimum(150.0, 3.75 * np.hypot(x - 1200.0, y - 800.0)), cell=20.0, name="pit")
+    result = plan(terrain, (200.0, 800.0, 220.0), (1200.0, 800.0, 60.0), aircraft=AIRCRAFT, pop=10, iters=2,
+                  restarts=0, polish_evaluations=0, helices="never")
+    assert result.route_search is None and "route" not in result.summary()
+
+
+def test_the_route_encoding_places_heights_along_the_track():
+    route = circle(radius=50.0)
+    enc = encoding(route, end=(1.0, 0.0, 60.0))
+    assert enc.dim == enc.n_nodes == 6
+    np.testing.assert_array_equal(enc.lower, np.full(6, AIRCRAFT.spray_agl_min_m))
+    nodes = enc.nodes(np.full(6, 20.0))
+    assert nodes.shape == (8, 3)
+    np.testing.assert_allclose(np.hypot(nodes[1:-1, 0], nodes[1:-1, 1] - 50.0), 50.0, atol=1e-9)  # on the circle
+    np.testing.assert_allclose(nodes[1:-1, 2], 20.0)  # flat ground at 0 m: the heights themselves
+    assert "along the searched route" in enc.layout
+    with pytest.raises(AgriflyInputError, match="dimension 6"):
+        enc.decode(np.zeros(5))
+    with pytest.raises(AgriflyInputError, match="needs the route"):
+        RouteEncoding(FLAT, START, (1000.0, 0.0, 60.0), aircraft=AIRCRAFT)
+
+
+def test_the_route_samples_match_the_direct_lines_spacing():
+    assert RouteEncoding.samples_for(circle(radius=50.0), 10.0, 100) == 100  # 314 m at 10 m: 33, at least 100
+    assert RouteEncoding.samples_for(circle(radius=500.0), 10.0, 100) == math.ceil(2 * math.pi * 500 / 10) + 1
+    assert RouteEncoding.samples_for(circle(radius=5000.0), 1.0, 100) == 4000
