@@ -191,8 +191,8 @@ def _plan(sub) -> None:
         ("--iters", DEFAULT_ITERS, None, "iterations per attempt"),
         ("--formulation", "terrain-following", None, "terrain-following: a path derived to be flyable; paper: the "
                                                      "paper's spline", {"choices": FORMULATIONS}),
-        ("--helices", "auto", None, "circle to climb or descend: only when no flyable path without circles is found "
-                                    "(auto), never, or always", {"choices": HELICES}),
+        ("--helices", "auto", None, "circle, then wind, to climb or descend: only when no flyable path is found "
+                                    "without (auto), never, or always", {"choices": HELICES}),
         ("--restarts", DEFAULT_RESTARTS, None, "further attempts while no flyable path is found"),
         ("--patience", DEFAULT_PATIENCE, None, "stop once flyable and not improving for this many iterations, 0 never"),
         ("--give-up", DEFAULT_GIVE_UP, "N", "restart an attempt that has found nothing flyable by iteration N, 0 never"),

@@ -57,10 +57,24 @@ def plan_text(result, written) -> str:
     helices = helix_line(s.get("helices"))
     if helices:
         lines.insert(-2, helices)
+    route = route_line(s.get("route"))
+    if route:
+        lines.insert(-2, route)
     margin = margin_line(s.get("safety"))
     if margin:
         lines.insert(-2, margin)
     return "\n".join(lines)
+
+
+def route_line(route: dict | None) -> str:
+    """``route searched (no flyable path along the offset routes): 7.8 km, 1.9 turns net, ...`` ("" unsearched)."""
+    if route is None:
+        return ""
+    if not route["found"]:
+        return f"route searched (no flyable path along the offset routes), none found: {route['why']}"
+    return (f"route searched (no flyable path along the offset routes): {route['length_m'] / 1000:.2f} km, "
+            f"{route['turning_deg']:.0f} deg of turns ({route['net_turns']:+.2f} turns net) on a "
+            f"{route['curve_radius_m']:.0f} m radius, found in {route['seconds']:.2f} s")
 
 
 def helix_line(helices: list | None) -> str:

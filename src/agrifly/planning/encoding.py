@@ -190,6 +190,11 @@ class PathEncoding:
         set_("basis", natural_spline_basis(knots, samples))
 
     @property
+    def layout(self) -> str:
+        """What the decision vector holds, in order (``summary.json``'s ``encoding.layout``)."""
+        return "cross-track offsets c_1..c_n (m, left of start->end), then heights above ground h_1..h_n (m)"
+
+    @property
     def dim(self) -> int:
         """Decision dimension ``D = 2 * n_nodes``."""
         return 2 * self.n_nodes

@@ -107,6 +107,11 @@ class HelicalEncoding(TerrainFollowingEncoding):
         return "terrain-following"
 
     @property
+    def layout(self) -> str:
+        return ("cross-track offsets c_1..c_n (m, left of start->end), heights above ground h_1..h_n (m), then signed "
+                "loop counts l_0..l_{n+1} (turns, + left) after the start, at each node and before the end")
+
+    @property
     def helix_radius_m(self) -> float:
         return self.curve_radius_m
 

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import time
 from dataclasses import replace
+
+import numpy as np
 from typing import Sequence
 
 from ..flight.aircraft import FixedWing
@@ -28,17 +30,20 @@ from .encoding import PathEncoding, TerrainFollowingEncoding
 from .helix import HelicalEncoding
 from .problem import PathProblem
 from .result import PlanResult
+from .route import EXPANSIONS_PER_SECOND, FIRST_EXPANSIONS, MAX_EXPANSIONS, Route, RouteEncoding, RouteSearch, search_route
 from .solve import polish, solve
 
 #: The paper's mission on the preset maps (the keyword API's defaults).
 DEFAULT_START, DEFAULT_END = PRESET_START, PRESET_END
 
 
-def make_problem(spec, start=DEFAULT_START, end=DEFAULT_END, **keywords) -> PathProblem:
+def make_problem(spec, start=DEFAULT_START, end=DEFAULT_END, *, route: Route | None = None, **keywords) -> PathProblem:
     """The :class:`PathProblem` that :func:`plan` optimises for ``spec``.
 
     ``spec`` may also be a terrain (a preset name or a Terrain) with the end points and
-    :func:`plan_spec`'s keywords.
+    :func:`plan_spec`'s keywords.  With ``route`` (found by
+    :func:`~agrifly.planning.route.search_route`) the path follows that track
+    (:class:`~agrifly.planning.route.RouteEncoding`), sampled as finely as the direct line.
     """
     spec = _as_spec(spec, start, end, keywords, "make_problem")
     s, aircraft = spec.search, spec.flight_aircraft
@@ -47,7 +52,11 @@ def make_problem(spec, start=DEFAULT_START, end=DEFAULT_END, **keywords) -> Path
                    height_bounds=s.height_bounds or (aircraft.spray_agl_min_m, aircraft.spray_agl_max_m),
                    hazards=None if hazards.empty else hazards)
     terrain = spec.site.terrain
-    if s.formulation == "paper":
+    if route is not None:
+        direct = float(np.hypot(*(np.subtract(spec.end[:2], spec.start[:2])))) / (s.n_samples - 1)
+        options["n_samples"] = RouteEncoding.samples_for(route, direct, s.n_samples)
+        encoding = RouteEncoding(terrain, spec.start, spec.end, aircraft=aircraft, route=route, **options)
+    elif s.formulation == "paper":
         encoding = PathEncoding(terrain, spec.start, spec.end, **options)
     else:
         kind = HelicalEncoding if s.helices == "always" else TerrainFollowingEncoding
@@ -57,7 +66,8 @@ def make_problem(spec, start=DEFAULT_START, end=DEFAULT_END, **keywords) -> Path
                        band_weight=float(s.band_weight))
 
 
-def finish(spec: MissionSpec, problem: PathProblem, result: Result, attempts: int = 1) -> PlanResult:
+def finish(spec: MissionSpec, problem: PathProblem, result: Result, attempts: int = 1,
+           route_search: RouteSearch | None = None) -> PlanResult:
     """Turn an optimiser :class:`Result` into a :class:`PlanResult`.
 
     The objective and its terms are those the search scored, over the encoding's samples; the
@@ -72,7 +82,7 @@ def finish(spec: MissionSpec, problem: PathProblem, result: Result, attempts: in
     return PlanResult(spec=spec, problem=problem, result=result, path=path, agl=agl, terms=terms,
                       objective=float(problem.objective_of_paths(samples)),
                       feasibility=check_path(path, terrain, problem.aircraft, getattr(problem.encoding, "hazards", None)),
-                      attempts=attempts)
+                      attempts=attempts, route_search=route_search)
 
 
 def _as_spec(spec, start, end, keywords: dict, name: str) -> MissionSpec:
@@ -97,10 +107,16 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
     Each seed's plan is identical to ``plan(spec with that seed)`` (unless the time limit
     cuts a search).  ``spec`` may be a terrain with :func:`plan_spec`'s keywords.
 
-    With ``helices="auto"`` (the default) a seed whose path is not flyable is planned again
-    with the helical encoding (:mod:`~agrifly.planning.helix`), from the same seed: circles
-    only where no path without them was found; its result counts both searches' evaluations,
-    time and attempts.
+    A seed whose path is not flyable is planned again along a track found by the route search
+    (:mod:`~agrifly.planning.route`), which may wind and circle anywhere, first with at most
+    :data:`~agrifly.planning.route.FIRST_EXPANSIONS`; with ``helices="auto"`` (the default) a
+    seed still not flyable then is planned with the helical encoding
+    (:mod:`~agrifly.planning.helix`), from the same seed; and when the first route search
+    stopped at its cap, the route is searched once more with up to
+    :data:`~agrifly.planning.route.MAX_EXPANSIONS`.  A search does not depend on the seed: it
+    runs once for all seeds that need it, its time shared among them.  ``helices="never"``
+    (and the paper's formulation) does none of this.  Each result counts every stage's
+    evaluations, time and attempts.
     """
     spec = _as_spec(spec, start, end, keywords, "plan_batch")
     s = spec.search
@@ -108,30 +124,80 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
 
     began = time.perf_counter()
 
-    def run(search: SearchSettings, seeds_: list[int], time_limit, earlier=None) -> list[PlanResult]:
-        problem = make_problem(replace(spec, search=search))
+    def run(search: SearchSettings, seeds_: list[int], time_limit, earlier=None, found: RouteSearch | None = None,
+            ) -> list[PlanResult]:
+        problem = make_problem(replace(spec, search=search), route=found and found.route)
         solved = solve(problem, _algorithm(s.algorithm), s.pop, s.iters, seeds_, restarts=s.restarts,
                        patience=s.patience, time_limit=time_limit, callback=callback, give_up=s.give_up)
         out = []
         for k, (r, attempts) in enumerate(solved):
             r = polish(problem, r, s.polish)
-            if earlier:  # the search without circles counts too
+            if earlier:  # the earlier stages count too
                 e = earlier[k]
                 r = replace(r, evaluations=r.evaluations + e.result.evaluations,
-                            wall_time_s=r.wall_time_s + e.result.wall_time_s)
+                            wall_time_s=r.wall_time_s + e.result.wall_time_s + (found.seconds / len(seeds_) if found else 0.0))
                 attempts += e.attempts
             out.append(finish(spec if r.seed == s.seed else replace(spec, search=replace(s, seed=int(r.seed))),
-                              problem, r, attempts))
+                              problem, r, attempts, found))
         return out
 
+    def left():
+        return None if s.time_limit_s is None else s.time_limit_s - (time.perf_counter() - began)
+
+    def flyable():
+        return all(r.feasibility.feasible for r in results)
+
+    def more():
+        return left() is None or left() > 0
+
+    def routed(most: int) -> RouteSearch | None:
+        """Search a route and plan the seeds not yet flyable along it; None when none needed one."""
+        if flyable() or not more():
+            return None
+        cap = most if left() is None else max(1, min(most, int(left() * EXPANSIONS_PER_SECOND)))
+        found = search_route(spec.site.terrain, spec.start, spec.end, spec.flight_aircraft, spec.safety.hazards,
+                             max_expansions=cap)
+        if found.route is not None:
+            again(lambda todo, earlier: run(s, todo, left(), earlier, found))
+        else:  # its time counts, and the results say why
+            todo = [k for k, r in enumerate(results) if not r.feasibility.feasible]
+            for k in todo:
+                r = results[k]
+                results[k] = replace(r, route_search=found, result=replace(
+                    r.result, wall_time_s=r.result.wall_time_s + found.seconds / len(todo)))
+        return found
+
+    def again(stage, **options):
+        """Plan the seeds whose path is not yet flyable again in ``stage``."""
+        todo = [k for k, r in enumerate(results) if not r.feasibility.feasible]
+        if todo:
+            for k, r in zip(todo, stage([seeds[k] for k in todo], [results[k] for k in todo], **options)):
+                results[k] = r
+
     results = run(s, seeds, s.time_limit_s)
-    again = [k for k, r in enumerate(results) if not r.feasibility.feasible]
-    left = None if s.time_limit_s is None else s.time_limit_s - (time.perf_counter() - began)
-    if s.helices == "auto" and s.formulation != "paper" and again and (left is None or left > 0):
+    if s.formulation == "paper" or s.helices == "never":
+        return results
+    first = routed(FIRST_EXPANSIONS)  # quick: under the ceilings of spraying missions a route is found in 10^2-10^6
+    if s.helices == "auto" and not flyable() and more():
+        # no circles at stations unless needed: the seeds still not flyable are planned again with them
+        again(lambda todo, earlier: run(replace(s, helices="always"), todo, left(), earlier))
+    last = routed(MAX_EXPANSIONS) if first is not None and first.route is None and not first.exhausted else first
+    if last is not None and last.route is None:  # the helical stage's results too say why no route was found
+        results = [r if r.feasibility.feasible or r.route_search is not None else replace(r, route_search=last)
+                   for r in results]
+    return results
+    if s.helices == "auto" and (left() is None or left() > 0):
         # no circles unless needed: the seeds whose path without them is not flyable are planned again with them
-        circling = run(replace(s, helices="always"), [seeds[k] for k in again], left, [results[k] for k in again])
-        for k, r in zip(again, circling):
-            results[k] = r
+        again(lambda todo, earlier: run(replace(s, helices="always"), todo, left(), earlier))
+    if not all(r.feasibility.feasible for r in results) and (left() is None or left() > 0):
+        terrain = spec.site.terrain
+        cap = MAX_EXPANSIONS if left() is None else max(1, min(MAX_EXPANSIONS, int(left() * EXPANSIONS_PER_SECOND)))
+        found = search_route(terrain, spec.start, spec.end, spec.flight_aircraft, spec.safety.hazards,
+                             max_expansions=cap)
+        if found.route is None:
+            results = [r if r.feasibility.feasible else replace(r, route_search=found) for r in results]
+        else:
+            again(lambda todo, earlier: run(s, todo, left(), earlier, found))
     return results
 
 
@@ -236,7 +302,9 @@ def plan_spec(terrain="map1", start=DEFAULT_START, end=DEFAULT_END, *, algorithm
         The start and end may not lie inside a zone.
     helices : {"auto", "never", "always"}
         Whether the path may circle to climb or descend (:mod:`agrifly.planning.helix`; default
-        only when no flyable path without circles is found).
+        only when no flyable path without circles is found) and, when that finds none either,
+        follow a searched route that winds and circles anywhere (:mod:`agrifly.planning.route`);
+        ``"never"`` does neither.
     """
     search = SearchSettings(algorithm=algorithm, pop=pop, iters=iters, seed=seed, formulation=formulation,
                             restarts=restarts, patience=patience, give_up=give_up, time_limit_s=time_limit,

@@ -16,6 +16,7 @@ from ..terrain.geo import geo_summary
 from .encoding import TerrainFollowingEncoding
 from .helix import HelicalEncoding
 from .problem import PathProblem
+from .route import RouteSearch
 
 
 @dataclass(frozen=True)
@@ -41,6 +42,9 @@ class PlanResult:
     feasibility : FeasibilityReport
     attempts : int
         Searches run for this seed (restarts included).
+    route_search : RouteSearch, optional
+        The route search (:mod:`~agrifly.planning.route`) when the plan needed one: the track
+        the path follows, or why none was found.
     """
 
     spec: MissionSpec
@@ -52,6 +56,7 @@ class PlanResult:
     objective: float
     feasibility: FeasibilityReport
     attempts: int = 1
+    route_search: RouteSearch | None = None
 
     @property
     def terrain(self) -> Terrain:
@@ -94,8 +99,12 @@ class PlanResult:
         enc = self.problem.encoding
         up_start, up_end = (float(v) for v in enc.end_raises(self.result.x)) \
             if isinstance(enc, TerrainFollowingEncoding) else (0.0, 0.0)
-        return why_not(self.feasibility, self.problem.aircraft, up_start, up_end, start="the start", end="the end",
+        line = why_not(self.feasibility, self.problem.aircraft, up_start, up_end, start="the start", end="the end",
                        route="the best route found", geo=self.geo)
+        found = self.route_search
+        if found is not None and found.route is None:
+            line += f"; no winding or circling track was found either: {found.why}"
+        return line
 
     @property
     def length_m(self) -> float:
@@ -139,13 +148,14 @@ class PlanResult:
             "encoding": {
                 "n_nodes": enc.n_nodes,
                 "n_samples": enc.n_samples,
-                "layout": "cross-track offsets c_1..c_n (m, left of start->end), then heights above ground h_1..h_n (m)",
+                "layout": enc.layout,
             },
             "best_vector": self.result.x.tolist(),
             "irrigation": self.irrigation,
             "safety": self.spec.safety.to_dict(self.spec.aircraft),
             "geo": geo_summary(site.geo),
             **({"helices": self.helices} if self.helices is not None else {}),
+            **({"route": self.route_search.to_dict()} if self.route_search is not None else {}),
         }
 
     @cached_property

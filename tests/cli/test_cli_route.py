@@ -1,0 +1,43 @@
+"""A mission only the route search solves, as a user runs it: the aerosonde down 377 m of the
+Jacksboro fault DEM over 2.1 km (dive 4.5 deg: 4.8 km at least, under a 120 m ceiling)."""
+
+import json
+
+import numpy as np
+import pytest
+
+
+@pytest.fixture(scope="module")
+def jacksboro(tmp_path_factory):
+    """The USGS 3-arc-second Jacksboro fault DEM that matplotlib ships, as agrifly reads it (row 0 south)."""
+    import matplotlib.cbook as cbook
+
+    d = cbook.get_sample_data("jacksboro_fault_dem.npz")
+    path = tmp_path_factory.mktemp("dem") / "jacksboro.npz"
+    np.savez(path, heights=np.asarray(d["elevation"], dtype=float)[::-1], cell=np.array([float(d["dx"]), float(d["dy"])]),
+             origin=np.array([float(d["xmin"]), float(d["ymax"])]), crs="geographic")
+    return path
+
+
+def test_a_descent_no_offset_route_makes_is_flown_along_a_searched_route(jacksboro, tmp_path, capsys):
+    from agrifly.cli import main
+    from agrifly.cli.parser import build_parser
+    from agrifly.cli.spec import plan_spec
+    from agrifly.flight.feasibility import check_path
+    from agrifly.io.pathcsv import read_path_csv
+
+    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.479477,-84.267243,60",
+            "--end-geo", "36.472080,-84.289399,60", "--aircraft", "aerosonde", "--export", "none", "--no-figure"]
+    assert main([*argv, "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "route searched (no flyable path along the offset routes):" in out and "FEASIBLE" in out
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["route"]["found"] and s["feasibility"]["feasible"]
+    assert "along the searched route" in s["encoding"]["layout"]
+    least = 377.0 / np.tan(np.radians(4.5))  # the height difference at the dive limit
+    assert s["route"]["length_m"] > least and s["feasibility"]["length_m"] > least
+    # the path as written, read back and checked against the mission's own margin and hazards
+    spec = plan_spec(build_parser().parse_args(argv))
+    report = check_path(read_path_csv(tmp_path / "path.csv"), spec.site.terrain, spec.flight_aircraft,
+                        spec.safety.hazards)
+    assert report.feasible, report.problems()
