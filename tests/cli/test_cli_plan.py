@@ -1,5 +1,6 @@
 import csv
 import json
+import math
 
 import pytest
 
@@ -87,14 +88,15 @@ def test_no_flyable_path_is_explained_in_one_line(tmp_path, capsys):
 
 
 def test_a_descent_too_steep_for_any_route_is_flown_in_circles(tmp_path, capsys):
-    # the same mission with circles allowed (the default): it descends on a helix before the end
+    # the same mission with circles allowed (the default): 53 m down over 40 m, it circles on a searched route
     code = main(["plan", "--map", "map1", "--start", "100,20,80", "--end", "100,60,27", "--no-figure",
                  "--export", "none", "--out", str(tmp_path / "x")])
     out = capsys.readouterr().out
     summary = json.loads((tmp_path / "x" / "summary.json").read_text())
     assert code == 0 and summary["feasibility"]["feasible"]
-    assert summary["helices"] and sum(h["climb_m"] for h in summary["helices"]) < -20.0
-    assert "circles to climb or descend:" in out and summary["attempts"] > 5  # the search without circles counts
+    route = summary["route"]
+    assert route["found"] and route["turning_deg"] >= 270.0 and route["length_m"] >= 53.0 / math.tan(math.radians(15))
+    assert "flown along a searched route: " in out and summary["attempts"] > 5  # the search without circles counts
 
 
 @pytest.mark.parametrize("args, fragment", [

@@ -30,7 +30,7 @@ def test_a_descent_no_offset_route_makes_is_flown_along_a_searched_route(jacksbo
             "--end-geo", "36.472080,-84.289399,60", "--aircraft", "aerosonde", "--export", "none", "--no-figure"]
     assert main([*argv, "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
-    assert "route searched (no flyable path along the offset routes):" in out and "FEASIBLE" in out
+    assert "flown along a searched route: " in out and "FEASIBLE" in out
     s = json.loads((tmp_path / "summary.json").read_text())
     assert s["route"]["found"] and s["feasibility"]["feasible"]
     assert "along the searched route" in s["encoding"]["layout"]

@@ -67,12 +67,12 @@ def plan_text(result, written) -> str:
 
 
 def route_line(route: dict | None) -> str:
-    """``route searched (no flyable path along the offset routes): 7.8 km, 1.9 turns net, ...`` ("" unsearched)."""
+    """``flown along a searched route: 7.02 km, 1314 deg of turns (+0.15 turns net) ...`` ("" without one)."""
     if route is None:
         return ""
     if not route["found"]:
-        return f"route searched (no flyable path along the offset routes), none found: {route['why']}"
-    return (f"route searched (no flyable path along the offset routes): {route['length_m'] / 1000:.2f} km, "
+        return f"a route was searched, none found: {route['why']}"
+    return (f"flown along a searched route: {route['length_m'] / 1000:.2f} km, "
             f"{route['turning_deg']:.0f} deg of turns ({route['net_turns']:+.2f} turns net) on a "
             f"{route['curve_radius_m']:.0f} m radius, found in {route['seconds']:.2f} s")
 

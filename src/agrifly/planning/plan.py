@@ -9,6 +9,7 @@ for several seeds at once (:mod:`agrifly.planning.solve`), polishes each best ve
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import replace
 
@@ -26,11 +27,12 @@ from ..spec import (DEFAULT_ALGORITHM, DEFAULT_GIVE_UP, DEFAULT_ITERS, DEFAULT_N
 from ..terrain.base import height_clamped
 from ..terrain.presets import PRESET_END, PRESET_START
 from ..terrain.site import Site
-from .encoding import PathEncoding, TerrainFollowingEncoding
+from .encoding import CURVE_RADIUS_FACTOR, PathEncoding, TerrainFollowingEncoding
 from .helix import HelicalEncoding
 from .problem import PathProblem
 from .result import PlanResult
-from .route import EXPANSIONS_PER_SECOND, FIRST_EXPANSIONS, MAX_EXPANSIONS, Route, RouteEncoding, RouteSearch, search_route
+from .route import (DETOUR_FACTOR, EXPANSIONS_PER_SECOND, FIRST_EXPANSIONS, MAX_EXPANSIONS, Route, RouteEncoding,
+                    RouteSearch, least_length_m, search_route)
 from .solve import polish, solve
 
 #: The paper's mission on the preset maps (the keyword API's defaults).
@@ -109,8 +111,11 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
 
     A seed whose path is not flyable is planned again along a track found by the route search
     (:mod:`~agrifly.planning.route`), which may wind and circle anywhere, first with at most
-    :data:`~agrifly.planning.route.FIRST_EXPANSIONS`; with ``helices="auto"`` (the default) a
-    seed still not flyable then is planned with the helical encoding
+    :data:`~agrifly.planning.route.FIRST_EXPANSIONS`; so is a flyable one that flies more than
+    :data:`~agrifly.planning.route.DETOUR_FACTOR` times the least length any path needs
+    (:func:`~agrifly.planning.route.least_length_m`) and by more than a circle of the curve
+    radius, the shorter flyable path kept; with
+    ``helices="auto"`` (the default) a seed still not flyable then is planned with the helical encoding
     (:mod:`~agrifly.planning.helix`), from the same seed; and when the first route search
     stopped at its cap, the route is searched once more with up to
     :data:`~agrifly.planning.route.MAX_EXPANSIONS`.  A search does not depend on the seed: it
@@ -144,60 +149,64 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
     def left():
         return None if s.time_limit_s is None else s.time_limit_s - (time.perf_counter() - began)
 
-    def flyable():
-        return all(r.feasibility.feasible for r in results)
-
     def more():
         return left() is None or left() > 0
 
-    def routed(most: int) -> RouteSearch | None:
-        """Search a route and plan the seeds not yet flyable along it; None when none needed one."""
-        if flyable() or not more():
+    def todo(which) -> list[int]:
+        return [k for k, r in enumerate(results) if which(r)]
+
+    def routed(most: int, which) -> RouteSearch | None:
+        """Search a route and plan along it the seeds ``which`` picks; None when it picks none."""
+        ks = todo(which)
+        if not ks or not more():
             return None
         cap = most if left() is None else max(1, min(most, int(left() * EXPANSIONS_PER_SECOND)))
         found = search_route(spec.site.terrain, spec.start, spec.end, spec.flight_aircraft, spec.safety.hazards,
                              max_expansions=cap)
-        if found.route is not None:
-            again(lambda todo, earlier: run(s, todo, left(), earlier, found))
-        else:  # its time counts, and the results say why
-            todo = [k for k, r in enumerate(results) if not r.feasibility.feasible]
-            for k in todo:
+        if found.route is None:  # its time counts, and the results not flyable say why
+            for k in ks:
                 r = results[k]
-                results[k] = replace(r, route_search=found, result=replace(
-                    r.result, wall_time_s=r.result.wall_time_s + found.seconds / len(todo)))
+                results[k] = replace(r, route_search=None if r.feasibility.feasible else found, result=replace(
+                    r.result, wall_time_s=r.result.wall_time_s + found.seconds / len(ks)))
+            return found
+        for k, r in zip(ks, run(s, [seeds[k] for k in ks], left(), [results[k] for k in ks], found)):
+            old = results[k]
+            shorter = r.feasibility.feasible and r.feasibility.length_m < old.feasibility.length_m
+            if old.feasibility.feasible and not shorter:
+                # the detoured plan stays, shorter than the route's: the route's search counts
+                r = replace(old, attempts=r.attempts, result=replace(old.result, evaluations=r.result.evaluations,
+                                                                     wall_time_s=r.result.wall_time_s))
+            results[k] = r
         return found
 
-    def again(stage, **options):
+    def again(stage):
         """Plan the seeds whose path is not yet flyable again in ``stage``."""
-        todo = [k for k, r in enumerate(results) if not r.feasibility.feasible]
-        if todo:
-            for k, r in zip(todo, stage([seeds[k] for k in todo], [results[k] for k in todo], **options)):
+        ks = todo(lambda r: not r.feasibility.feasible)
+        if ks and more():
+            for k, r in zip(ks, stage([seeds[k] for k in ks], [results[k] for k in ks])):
                 results[k] = r
 
     results = run(s, seeds, s.time_limit_s)
     if s.formulation == "paper" or s.helices == "never":
         return results
-    first = routed(FIRST_EXPANSIONS)  # quick: under the ceilings of spraying missions a route is found in 10^2-10^6
-    if s.helices == "auto" and not flyable() and more():
-        # no circles at stations unless needed: the seeds still not flyable are planned again with them
-        again(lambda todo, earlier: run(replace(s, helices="always"), todo, left(), earlier))
-    last = routed(MAX_EXPANSIONS) if first is not None and first.route is None and not first.exhausted else first
+    least = least_length_m(spec.start, spec.end, spec.flight_aircraft)
+    circle = 2.0 * math.pi * CURVE_RADIUS_FACTOR * spec.flight_aircraft.r_min_m
+
+    def detoured(r) -> bool:
+        length = r.feasibility.length_m
+        return length > DETOUR_FACTOR * least and length - least > circle
+
+    # quick: under the ceilings of spraying missions a route is found in 10^2-10^6 expansions; and a flyable
+    # plan that flies far more than any path must is planned along a route too, the shorter kept
+    first = routed(FIRST_EXPANSIONS, lambda r: not r.feasibility.feasible or detoured(r))
+    if s.helices == "auto":  # no circles at stations unless needed: the seeds still not flyable
+        again(lambda ks, earlier: run(replace(s, helices="always"), ks, left(), earlier))
+    last = first
+    if first is not None and first.route is None and not first.exhausted:  # the cap stopped it: in full
+        last = routed(MAX_EXPANSIONS, lambda r: not r.feasibility.feasible) or first
     if last is not None and last.route is None:  # the helical stage's results too say why no route was found
         results = [r if r.feasibility.feasible or r.route_search is not None else replace(r, route_search=last)
                    for r in results]
-    return results
-    if s.helices == "auto" and (left() is None or left() > 0):
-        # no circles unless needed: the seeds whose path without them is not flyable are planned again with them
-        again(lambda todo, earlier: run(replace(s, helices="always"), todo, left(), earlier))
-    if not all(r.feasibility.feasible for r in results) and (left() is None or left() > 0):
-        terrain = spec.site.terrain
-        cap = MAX_EXPANSIONS if left() is None else max(1, min(MAX_EXPANSIONS, int(left() * EXPANSIONS_PER_SECOND)))
-        found = search_route(terrain, spec.start, spec.end, spec.flight_aircraft, spec.safety.hazards,
-                             max_expansions=cap)
-        if found.route is None:
-            results = [r if r.feasibility.feasible else replace(r, route_search=found) for r in results]
-        else:
-            again(lambda todo, earlier: run(s, todo, left(), earlier, found))
     return results
 
 

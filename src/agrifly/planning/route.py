@@ -83,6 +83,12 @@ MAX_EXPANSIONS = 1_500_000
 #: States a plan's first route search expands at most (about a second), before it tries helices at
 #: stations, which answer in open sky, where this search's state space is widest (module docstring).
 FIRST_EXPANSIONS = 300_000
+#: A flyable plan longer than this many times :func:`least_length_m`, and by more than a full circle
+#: of the curve radius, is planned along a searched route too, and the shorter kept: a detour that
+#: long is the offset encodings' (whose tracks cannot double back), not the terrain's.  The default
+#: plans of map1-map3 fly 1.12-1.27 times it (30 seeds measured), and short missions (a cover's
+#: transits) fly less than a circle more: neither is searched again.
+DETOUR_FACTOR = 1.4
 #: States a search expands per second, at the least (0.3-0.7 million measured on the Jacksboro
 #: missions, 2-core x86_64): a plan's time limit caps the expansions at this rate.
 EXPANSIONS_PER_SECOND = 300_000
@@ -485,6 +491,17 @@ def _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan
     low = np.all(end[2] - tan_c * s <= ground + aircraft.max_agl_m, axis=-1)
     raw = high & low
     return start_ok, raw & np.roll(raw, 1) & np.roll(raw, -1)
+
+
+def least_length_m(start, end, aircraft: FixedWing) -> float:
+    """The least 3D length (m) of any path from ``start`` to ``end`` within the climb and dive limits:
+    the horizontal distance, or the distance the height difference needs at the limit if longer,
+    combined with the height difference."""
+    start, end = np.asarray(start, dtype=float), np.asarray(end, dtype=float)
+    dz = float(end[2] - start[2])
+    flat = float(np.hypot(*(end[:2] - start[:2])))
+    need = dz / math.tan(aircraft.max_climb_rad) if dz > 0 else -dz / math.tan(aircraft.max_dive_rad)
+    return math.hypot(max(flat, need), dz)
 
 
 @dataclass(frozen=True)
