@@ -1,11 +1,37 @@
-"""What several benchmarks share: writing their docs page, reading agrifly's CSV outputs."""
+"""What several benchmarks share: running agrifly as a user does, writing their output and docs
+page, reading agrifly's CSV outputs."""
 
 from __future__ import annotations
 
 import csv
+import json
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import numpy as np
+
+
+def run_agrifly(command: str, args: list[str]) -> tuple[int, float, dict | None, list[str]]:
+    """``python -m agrifly COMMAND ARGS --json`` in a subprocess: exit status, wall time (s), the JSON
+    summary it printed (None when it printed none) and its stderr lines."""
+    began = time.perf_counter()
+    proc = subprocess.run([sys.executable, "-m", "agrifly", command, *args, "--json"], capture_output=True, text=True)
+    wall = time.perf_counter() - began
+    try:
+        summary = json.loads(proc.stdout)
+    except json.JSONDecodeError:
+        summary = None
+    return proc.returncode, wall, summary, proc.stderr.strip().splitlines()
+
+
+def emit(lines: list[str], write: str | None) -> None:
+    """Print a benchmark's report and, with ``--write FILE``, write it there too."""
+    text = "\n".join(lines) + "\n"
+    print(text)
+    if write:
+        Path(write).write_text(text)
 
 
 def write_page(path, method: str, marker: str, results: str) -> None:

@@ -7,13 +7,13 @@ Needs OMPL's Python bindings (``pip install 'agrifly[bench]'``, the ``ompl`` whe
 them it prints one line and exits 2.  OMPL is a benchmark peer only: agrifly never needs it.
 docs/ompl-peer.md explains the method at length; in short, for each mission and aircraft:
 
-1. agrifly as a user runs it: ``python -m agrifly plan --dem FILE --window ... --start-geo
+1. agrifly as a user runs it: ``python -m agrifly plan --dem FILE --start-geo
    LAT,LON,60 --end-geo LAT,LON,60 --aircraft P --json --out DIR`` (default settings otherwise,
    seed 0), one process per plan: exit status, whether the summary says flyable, the path's 3D
    length, the wall time of the whole command and the search time the summary states;
 2. OMPL on the very same problem: the agrifly argument list is parsed by agrifly's own parser
    and turned into the mission by agrifly's own :func:`agrifly.cli.spec.plan_spec` (the same DEM
-   window read the same way, the same margin, coarse-cell maxima, ceiling and aircraft), solved
+   read the same way, the same margin, coarse-cell maxima, ceiling and aircraft), solved
    by ``ompl.base.OwenStateSpace`` (turning radius R_min + 0.1 %, pitch the smaller of the climb
    and dive limits minus 0.5 deg) with ``ompl.geometric.RRT`` (range 120 m, start and goal each at
    8 headings), states valid inside the terrain read between the margin floor (over the bilinear
@@ -33,7 +33,8 @@ docs/ompl-peer.md explains the method at length; in short, for each mission and 
 
 Missions: the USGS 3-arc-second Jacksboro fault DEM that matplotlib ships (``benchmarks/flyable.py``),
 ``--missions`` seeded missions of 1-3 km between points at 60 m above ground, the height difference
-between the end altitudes drawn stratified over 0-500 m, each on a window 1 km around its ends;
+between the end altitudes drawn stratified over 0-500 m, each read with the CLI's default margin
+around its ends (1 km, more where the take-off or landing needs the room);
 flown with ``--aircraft aerosonde`` and ``--aircraft j3cub``; and ``agrifly plan --map M`` (M in
 map1..map3, the default mission, the generic aircraft).
 
@@ -89,7 +90,7 @@ NEEDS = "ompl_peer: needs OMPL: pip install 'agrifly[bench]'"
 def draw_missions(dem_path: Path, n: int, seed: int = MISSION_SEED) -> list[dict]:
     """``n`` missions on the DEM: lengths uniform in 1-3 km, the k-th with a height difference
     between its ends in ``[k, k + 1) * 500 / n`` m, both ends 60 m above ground and valid for
-    both presets (above the margin over their coarse cells); windows 1 km around the ends."""
+    both presets (above the margin over their coarse cells), 1 km from the DEM's edges."""
     import warnings
 
     from agrifly.errors import AgriflyInputError
@@ -145,10 +146,8 @@ def draw_missions(dem_path: Path, n: int, seed: int = MISSION_SEED) -> list[dict
         if found is None:
             raise RuntimeError(f"no mission with a height difference of {lo_dh:.0f}-{hi_dh:.0f} m found")
         p0, p1, length, dh = found
-        lo, hi = np.minimum(p0, p1) - WINDOW_MARGIN_M, np.maximum(p0, p1) + WINDOW_MARGIN_M
         (la0, lo0), (la1, lo1) = geo.to_geo(*p0), geo.to_geo(*p1)
-        argv = ["--dem", str(dem_path), f"--window={lo[0]:.1f},{lo[1]:.1f},{hi[0]:.1f},{hi[1]:.1f}",
-                "--start-geo", f"{float(la0):.6f},{float(lo0):.6f},{END_AGL_M:g}",
+        argv = ["--dem", str(dem_path), "--start-geo", f"{float(la0):.6f},{float(lo0):.6f},{END_AGL_M:g}",
                 "--end-geo", f"{float(la1):.6f},{float(lo1):.6f},{END_AGL_M:g}"]
         out.append({"label": str(k), "argv": argv, "length_m": length, "dh_m": dh})
     return out
@@ -173,7 +172,8 @@ def run_agrifly(argv: list[str], out: Path) -> dict:
             "search_s": (s or {}).get("wall_time_s"), "margin_m": ((s or {}).get("safety") or {}).get("margin", {}).get("total_m"),
             "bounds": (s or {}).get("terrain_bounds_m"), "why": f.get("why_not") or "",
             "err": next((e for e in reversed(err) if "warning" not in e), "") if proc.returncode else "",
-            "path_csv": str(out / "path.csv") if (out / "path.csv").exists() else None}
+            "path_csv": str(out / "path.csv") if (out / "path.csv").exists() else None,
+            "route": bool(((s or {}).get("route") or {}).get("found"))}
 
 
 # ---------------------------------------------------------------------------------------------------- OMPL worker
@@ -500,8 +500,9 @@ def summary(name: str, cases: list[dict], budget: float) -> list[str]:
     nearly = [r for r in runs if _nearly(r)]
     within = sum(1 for c in cases for r in c["ompl"] if _passes(r) and _ompl_time(r) <= c["agrifly"]["wall_s"])
     pct = lambda k, m: f"{k}/{m} ({100.0 * k / m:.0f} %)" if m else "0/0"  # noqa: E731
-    out = [f"* **{name}**: agrifly flyable on {pct(len(a_ok), n)} missions (exit 0 on "
-           f"{sum(c['agrifly']['exit'] == 0 for c in cases)}). OMPL: {len(solved)} of {len(runs)} runs solved within "
+    routed = sum(1 for c in a_ok if c["agrifly"].get("route"))
+    out = [f"* **{name}**: agrifly flyable on {pct(len(a_ok), n)} missions ({routed} of them along a track of its "
+           f"route search; exit 0 on {sum(c['agrifly']['exit'] == 0 for c in cases)}). OMPL: {len(solved)} of {len(runs)} runs solved within "
            f"{budget:g} s, {len(passing)} of them with a path that passes agrifly's checks ({within} of those within "
            f"agrifly's wall time on the mission), {len(nearly)} that pass or fail only the turn radius where the "
            f"flight-path angle changes; missions with a passing OMPL path {pct(len(o_ok), n)}, with one that "
@@ -562,8 +563,9 @@ JSON, `--load FILE` renders them again.)
 Seeded missions of 1-3 km between two points 60 m above the ground; the k-th of N has a height
 difference between its end altitudes in [k, k+1) x 500/N m, so the set runs from level to
 500 m. Each end is one agrifly accepts for both presets (at least the margin above the highest
-node of its coarse cell) and one OMPL's checker accepts (below). Each mission is planned on a
-window 1 km around its ends, with `--aircraft aerosonde` and with `--aircraft j3cub`; their
+node of its coarse cell) and one OMPL's checker accepts (below). Each mission is planned on the
+DEM read with the CLI's default margin around its ends (1 km; more where the take-off or landing
+line needs it), with `--aircraft aerosonde` and with `--aircraft j3cub`; their
 limits (`src/agrifly/flight/presets.py`): aerosonde 25 m/s, bank 30 deg, R_min 110 m, climb
 6 deg, dive 4.5 deg, margin 26.5 m (5 m clearance + 16 m DEM accuracy + 5.5 m tracking); J-3
 Cub 30 m/s, bank 25 deg, R_min 197 m, climb 2.5 deg, dive 4.5 deg, margin 29 m. Also the three
@@ -571,7 +573,7 @@ preset maps (`agrifly plan --map M`: 200 m x 200 m of hills, the default mission
 (0, 0, 10) to (200, 200, 30), the generic aircraft: 15 m/s, R_min 33 m, climb and dive 15 deg,
 margin 5 m).
 
-**agrifly** runs as a user runs it: `python -m agrifly plan --dem FILE --window ...
+**agrifly** runs as a user runs it: `python -m agrifly plan --dem FILE
 --start-geo LAT,LON,60 --end-geo LAT,LON,60 --aircraft P --json --out DIR`, every other setting
 at its default (seed 0), one process per plan. Its time is the wall time of that whole command
 (start-up, DEM read, search, every output file and figure); the search time its summary states
@@ -579,7 +581,7 @@ at its default (seed 0), one process per plan. Its time is the wall time of that
 
 **OMPL gets the same problem by construction.** The same argument list is parsed by agrifly's
 own parser and turned into the mission by agrifly's own `agrifly.cli.spec.plan_spec`, so the DEM
-window is read the same way and the margin, the coarse-cell maxima, the ceiling and the aircraft
+is read the same way and the margin, the coarse-cell maxima, the ceiling and the aircraft
 are the plan's own (`MissionSpec.flight_aircraft`, `MissionSpec.safety.hazards`). Classes used:
 
 * `ompl.base.OwenStateSpace(R, pitch)`, bounds the terrain read in x and y and the lowest floor
@@ -644,12 +646,12 @@ coarsely would hide the steps from the fillet test (agrifly's own paths are judg
 **Lengths** are 3D: `check_path`'s `length_m` of the path as sampled (agrifly: its 100 samples;
 OMPL: 1 m samples). *Flyable* means `check_path` says feasible (for agrifly, its summary's
 `feasibility.feasible`; the exit status can still be 3 when only the mission files fail their own
-checks, e.g. no room to land inside the window). *A flyable path exists* is "yes" when either
+checks, e.g. no room to land on a mountainside). *A flyable path exists* is "yes" when either
 planner found one that passes, "but for OMPL's pitch changes" when OMPL's path passes but for
 those, and "unknown" otherwise. *Least horizontal / direct* is the horizontal distance the height
 difference needs at the climb limit (end higher) or the dive limit, over the direct distance:
-above 1, a path must wander or circle to gain or lose the height inside the 120 m ceiling, which
-agrifly's planner, with no loops, cannot do today.
+above 1, a path must wander or circle to gain or lose the height inside the 120 m ceiling (agrifly's
+route search, `agrifly.planning.route`, does; its summary's `route` block says when a plan used it).
 
 **Caveats.** Timings are wall-clock on a 2-core machine whose other core was busy with other
 work; the same OMPL run (the identical search: the same number of state checks) took 3.9 s once

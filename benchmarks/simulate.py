@@ -1,6 +1,6 @@
 """Are agrifly's mission files flown within tolerance by a flight dynamics model, and how fast?
 
-    python benchmarks/simulate.py [--missions 10] [--write docs/simulate-results.md]
+    python benchmarks/simulate.py [--missions 10] [--steep 15] [--only-steep] [--write docs/simulate-results.md]
 
 Measures the targets of issues 16 and 23, each run as a user would (``agrifly ... --simulate
 --json``: the mission files written, read back and flown by ArduPlane's navigator in JSBSim,
@@ -26,7 +26,10 @@ margin without it:
    for these aircraft's take-off and landing): verdict,
    the pump switches' largest distance from their waypoints, flown over planned coverage;
 4. speed: the 100 ha aerosonde mission's first 10 simulated minutes flown by
-   :func:`agrifly.simulation.simulate`, wall time against the simulated time.
+   :func:`agrifly.simulation.simulate`, wall time against the simulated time;
+5. the steep missions of ``benchmarks/ompl_peer.py`` (issue 25: 1-3 km, ends 60 m above ground,
+   height differences to 500 m) planned with each preset and flown as in 1 (``--only-steep``
+   runs this section alone).
 
 Nothing here is a test: tests never assert timings.
 """
@@ -34,9 +37,7 @@ Nothing here is a test: tests never assert timings.
 from __future__ import annotations
 
 import argparse
-import json
 import math
-import subprocess
 import sys
 import tempfile
 import time
@@ -46,6 +47,7 @@ import numpy as np
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
+from _common import emit, run_agrifly  # noqa: E402
 from cover import field_geojson, hillside_npz, rect  # noqa: E402
 from flyable import endpoint_agl, jacksboro_npz  # noqa: E402
 
@@ -56,14 +58,8 @@ ONE_SORTIE = ["--tank", "none"]
 
 
 def run(command: str, args: list[str]) -> tuple[int, float, dict | None, str]:
-    began = time.perf_counter()
-    proc = subprocess.run([sys.executable, "-m", "agrifly", command, *args, "--json"], capture_output=True, text=True)
-    wall = time.perf_counter() - began
-    try:
-        summary = json.loads(proc.stdout)
-    except json.JSONDecodeError:
-        summary = None
-    return proc.returncode, wall, summary, proc.stderr.strip().splitlines()[-1] if proc.stderr.strip() else ""
+    code, wall, summary, err = run_agrifly(command, args)
+    return code, wall, summary, err[-1] if err else ""
 
 
 HEADER = ("| aircraft | mission | plan flyable | files pass their checks | flown ok | cross-track p95 / max m | "
@@ -98,6 +94,23 @@ def row(name: str, label: str, s: dict | None, wall: float, err: str, note: str 
     yes = lambda v: "yes" if v else "no"  # noqa: E731
     return (f"| {name} | {label} | {yes(feasible)} | {yes(files)} | {yes(ok)} | {xt} | {low} | {sw} | {ratio} | "
             f"{wall:.1f} | {why} |"), feasible, files, ok
+
+
+def plan_and_fly(name: str, label: str, args: list[str]) -> tuple[str, tuple[bool, bool, bool]]:
+    """``agrifly plan ARGS`` (with ``--simulate``) and its row; where the plan is flyable but its take-off
+    or landing at the end points fails on these slopes, planned again starting airborne and returning
+    to launch (``--launch air --finish rtl``), the first files' problems kept in the row."""
+    code, wall, s, err = run("plan", args)
+    ground = ""
+    if s and s["feasibility"]["feasible"] and not (s.get("flight_plan") or {}).get("ok"):
+        ground = "ground/land files: " + "; ".join(s["flight_plan"]["problems"])[:100] + "; "
+        code, wall2, s, err = run("plan", [*args, "--launch", "air", "--finish", "rtl"])
+        wall += wall2
+        label += " air/rtl"
+    if s and (s.get("route") or {}).get("found"):
+        label += " route"
+    text, *flags = row(name, label, s, wall, err, note=ground)
+    return text, tuple(flags)
 
 
 def totals_line(name: str, counts: list[tuple[bool, bool, bool]]) -> str:
@@ -141,18 +154,36 @@ def plan_missions(n: int) -> list[str]:
                         "--start-geo", f"{float(la0):.6f},{float(lo0):.6f},{h0:.1f}",
                         "--end-geo", f"{float(la1):.6f},{float(lo1):.6f},{h1:.1f}",
                         "--simulate", "--no-figure", "--out", str(Path(tmp) / f"{name}-{k}")]
-                code, wall, s, err = run("plan", args)
-                label = f"{k} ({length / 1000:.2f} km)"
-                ground = ""
-                if s and s["feasibility"]["feasible"] and not (s.get("flight_plan") or {}).get("ok"):
-                    # no strip at the end points on these slopes: start airborne and return to launch instead
-                    ground = "ground/land files: " + "; ".join(s["flight_plan"]["problems"])[:100] + "; "
-                    code, wall2, s, err = run("plan", [*args, "--launch", "air", "--finish", "rtl"])
-                    wall += wall2
-                    label += " air/rtl"
-                text, *flags = row(name, label, s, wall, err, note=ground)
+                text, flags = plan_and_fly(name, f"{k} ({length / 1000:.2f} km)", args)
                 lines.append(text)
-                counts.append(tuple(flags))
+                counts.append(flags)
+            totals[name] = counts
+    return lines + [""] + [totals_line(name, c) for name, c in totals.items()]
+
+
+def steep_missions(n: int) -> list[str]:
+    """The missions of ``benchmarks/ompl_peer.py`` (1-3 km, ends 60 m above ground, height differences
+    of 0-500 m), planned with each preset as a user would and flown from their files; where the files
+    of a flyable plan fail their take-off or landing checks on these slopes, planned again with
+    ``--launch air --finish rtl`` as in section 1."""
+    from ompl_peer import draw_missions
+
+    lines = [HEADER, "|---|---|---|---|---|---|---|---|---|---|---|"]
+    totals = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "jacksboro.npz"
+        jacksboro_npz(path)
+        missions = draw_missions(path, n)
+        for name in PRESETS:
+            counts = []
+            for m in missions:
+                args = [*m["argv"], "--aircraft", name, "--simulate", "--no-figure",
+                        "--out", str(Path(tmp) / f"steep-{name}-{m['label']}")]
+                text, flags = plan_and_fly(name, f"{m['label']} ({m['length_m'] / 1000:.2f} km, {m['dh_m']:.0f} m)",
+                                           args)
+                lines.append(text)
+                counts.append(flags)
+                print(text, flush=True)
             totals[name] = counts
     return lines + [""] + [totals_line(name, c) for name, c in totals.items()]
 
@@ -268,8 +299,17 @@ def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--missions", type=int, default=10)
     ap.add_argument("--write", default=None)
+    ap.add_argument("--steep", type=int, default=15, metavar="N",
+                    help="missions of benchmarks/ompl_peer.py flown in section 5 (default 15, 0 none)")
+    ap.add_argument("--only-steep", action="store_true", help="section 5 alone")
     a = ap.parse_args()
     began = time.perf_counter()
+    if a.only_steep:
+        out = ["# Simulated flights of the steep missions (issue 25)", "",
+               f"Measured by `python benchmarks/simulate.py --only-steep --steep {a.steep}` on "
+               f"{time.strftime('%Y-%m-%d')}; JSBSim {__import__('jsbsim').__version__}.", ""]
+        emit(out + steep_missions(a.steep) + ["", f"(benchmark total {time.perf_counter() - began:.0f} s)"], a.write)
+        return 0
     out = ["# Simulated flights of the mission files (issues 16 and 23)", "",
            f"Measured by `python benchmarks/simulate.py --missions {a.missions}` on "
            f"{time.strftime('%Y-%m-%d')}; JSBSim {__import__('jsbsim').__version__}.", "",
@@ -280,11 +320,9 @@ def main() -> int:
     out += lines
     out += ["", "## 3. The fields of benchmarks/cover.py, flown from their files", ""] + cover_py_fields()
     out += ["", "## 4. Speed", ""] + speed(big)
-    out += ["", f"(benchmark total {time.perf_counter() - began:.0f} s)"]
-    text = "\n".join(out) + "\n"
-    print(text)
-    if a.write:
-        Path(a.write).write_text(text)
+    if a.steep:
+        out += ["", "## 5. The steep missions of benchmarks/ompl_peer.py, flown", ""] + steep_missions(a.steep)
+    emit(out + ["", f"(benchmark total {time.perf_counter() - began:.0f} s)"], a.write)
     return 0
 
 
