@@ -41,3 +41,18 @@ def test_a_descent_no_offset_route_makes_is_flown_along_a_searched_route(jacksbo
     report = check_path(read_path_csv(tmp_path / "path.csv"), spec.site.terrain, spec.flight_aircraft,
                         spec.safety.hazards)
     assert report.feasible, report.problems()
+
+
+def test_a_long_detour_is_planned_along_a_route_too_and_the_shorter_path_kept(jacksboro, tmp_path):
+    from agrifly.cli import main
+
+    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.583744,-84.341914,60",
+            "--end-geo", "36.606572,-84.339096,60", "--aircraft", "aerosonde", "--export", "none", "--no-figure"]
+    # without routes or circles the offset search flies far around the ridge between the ends
+    assert main([*argv, "--helices", "never", "--out", str(tmp_path / "never")]) == 0
+    offsets = json.loads((tmp_path / "never" / "summary.json").read_text())
+    assert main([*argv, "--out", str(tmp_path / "auto")]) == 0
+    auto = json.loads((tmp_path / "auto" / "summary.json").read_text())
+    assert offsets["feasibility"]["feasible"] and auto["feasibility"]["feasible"] and auto["route"]["found"]
+    assert auto["feasibility"]["length_m"] < offsets["feasibility"]["length_m"] - 1000.0
+    assert "route" not in offsets and auto["evaluations"] > offsets["evaluations"]  # both searches count
