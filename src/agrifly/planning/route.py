@@ -287,8 +287,8 @@ def _tail_py(floor, ceiling, x0, y0, step, x, y, phi, z, xe, ye, ze, radius, tan
             px = cx + t * radius * math.sin(a) + (s - radius * arc) * math.cos(a)
             py = cy - t * radius * math.cos(a) + (s - radius * arc) * math.sin(a)
         fl, ce = _band(floor, ceiling, x0, y0, step, px, py)
-        if math.hypot(px - xe, py - ye) < near_m and ce > -math.inf:
-            fl = -math.inf  # the end's own neighbourhood: the derivation pins the end there
+        if s > total - near_m and ce > -math.inf:
+            fl = -math.inf  # the last near_m, on the straight: end_ok checked it exactly
         lo = max(lo - tan_d * ds, fl)
         hi = min(hi + tan_c * ds, ce)
         if lo > hi:
