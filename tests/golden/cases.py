@@ -135,7 +135,7 @@ def normalised(name: str, data: bytes, runs: Path, inputs_dir: Path) -> bytes:
         data = (json.dumps(_strip(doc, (str(inputs_dir),)), indent=1, sort_keys=True) + "\n").encode()
     text = data.decode().replace(str(runs), "<runs>").replace(str(inputs_dir), "<inputs>")
     if name == "stdout":
-        text = re.sub(r"\b\d+(\.\d+)? s\b", "<t> s", text)  # wall-clock times
+        text = re.sub(r" *\b\d+(\.\d+)? s\b", " <t> s", text)  # wall-clock times, and the padding of their width
         text = re.sub(r"\d+ runs? computed|\(\d+ computed\)", "<n> computed", text)
     return text.encode()
 

@@ -118,7 +118,7 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
     ``helices="auto"`` (the default) a seed still not flyable then is planned with the helical encoding
     (:mod:`~agrifly.planning.helix`), from the same seed; and when the first route search
     stopped at its cap, the route is searched once more with up to
-    :data:`~agrifly.planning.route.MAX_EXPANSIONS`.  A search does not depend on the seed: it
+    :data:`~agrifly.planning.route.MAX_EXPANSIONS` for the seeds still not flyable or detoured.  A search does not depend on the seed: it
     runs once for all seeds that need it, its time shared among them.  ``helices="never"``
     (and the paper's formulation) does none of this.  Each result counts every stage's
     evaluations, time and attempts.
@@ -203,7 +203,7 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
         again(lambda ks, earlier: run(replace(s, helices="always"), ks, left(), earlier))
     last = first
     if first is not None and first.route is None and not first.exhausted:  # the cap stopped it: in full
-        last = routed(MAX_EXPANSIONS, lambda r: not r.feasibility.feasible) or first
+        last = routed(MAX_EXPANSIONS, lambda r: not r.feasibility.feasible or detoured(r)) or first
     if last is not None and last.route is None:  # the helical stage's results too say why no route was found
         results = [r if r.feasibility.feasible or r.route_search is not None else replace(r, route_search=last)
                    for r in results]

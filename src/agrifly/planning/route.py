@@ -25,14 +25,15 @@ IJRR 29(5), 2010): states are continuous, and a grid of bins keeps one state per
   raster node holds between nodes); no-fly zones and their margin, and the edge of the terrain
   read, are walls.  Every sample of a primitive (spaced one raster step) lies between them.
 * **The ends** (:func:`_end_masks`): a mission's end point may lie only just above its margin,
-  where the corridor's widening closes; the first primitive out of the start and the last
-  primitive's length into the end are therefore checked exactly instead (samples 1 m apart
-  against the checks' own margin), once per heading before the search.
+  where the corridor's widening closes, or on the terrain's edge; the first primitive out of the
+  start and the last primitive's length into the end (a line at the dive or the climb limit) are
+  therefore checked exactly instead (samples 1 m apart against the checks' own margin), once per
+  heading before the search.
 * **Goal**: from each state expanded within :data:`GOAL_REACH_FACTOR` ``x R`` of the end, the
   Dubins connection with a free final heading (an arc, then a straight line of at least one
   primitive to the end point, either way round) is tried, its altitudes propagated as the
-  interval every profile within the limits can reach (:func:`_tail`); the first that reaches the
-  end's altitude ends the search.
+  interval every profile within the limits can reach (:func:`_tail`); the first whose interval
+  holds the start of a certified line into the end ends the search.
 * **Cost** is horizontal length, turns weighted by ``1 + TURN_COST`` so that among equal lengths
   the straighter track wins; the heuristic is the larger of the distance to the end and the
   horizontal distance the height difference needs at the limit, weighted by :data:`WEIGHT`.
@@ -80,9 +81,10 @@ TURN_COST = 0.05
 GOAL_REACH_FACTOR = 8.0
 #: States expanded before the search gives up (a search of the default missions expands 10^3-10^5).
 MAX_EXPANSIONS = 1_500_000
-#: States a plan's first route search expands at most (about a second), before it tries helices at
-#: stations, which answer in open sky, where this search's state space is widest (module docstring).
-FIRST_EXPANSIONS = 300_000
+#: States a plan's first route search expands at most (about two seconds; the Jacksboro missions of
+#: ``benchmarks/ompl_peer.py`` need up to 0.7 million), before it tries helices at stations, which
+#: answer in open sky, where this search's state space is widest (module docstring).
+FIRST_EXPANSIONS = 750_000
 #: A flyable plan longer than this many times :func:`least_length_m`, and by more than a full circle
 #: of the curve radius, is planned along a searched route too, and the shorter kept: a detour that
 #: long is the offset encodings' (whose tracks cannot double back), not the terrain's.  The default
@@ -110,7 +112,8 @@ class Corridor:
         Raster step (m).
     floor, ceiling : ndarray, shape (ny, nx)
         Lowest and highest altitude (m) at each node, each the worst within one step of it;
-        ``+inf`` / ``-inf`` at walls (no-fly zones, the edge of the terrain read).
+        ``+inf`` / ``-inf`` at walls (no-fly zones with their margin and a step).  Beyond the
+        outermost nodes (the terrain read, less what a last step does not reach) is a wall too.
     """
 
     x0: float
@@ -137,12 +140,9 @@ class Corridor:
         # wherever it lies in that node's cell (the ground is bilinear between far coarser DEM nodes)
         floor = maximum_filter(floor, size=3, mode="nearest") + ROUTE_SLACK_M
         ceiling = minimum_filter(ceiling, size=3, mode="nearest") - ROUTE_SLACK_M
-        wall = np.zeros(floor.shape, dtype=bool)
-        wall[[0, -1], :] = True
-        wall[:, [0, -1]] = True
         if hazards is not None and getattr(hazards, "zones", ()):
-            wall |= hazards.zone_signed_distance(gx, gy) < hazards.margin_m + step
-        floor[wall], ceiling[wall] = np.inf, -np.inf
+            wall = hazards.zone_signed_distance(gx, gy) < hazards.margin_m + step
+            floor[wall], ceiling[wall] = np.inf, -np.inf
         return cls(float(xs[0]), float(ys[0]), step, floor, ceiling)
 
 
@@ -245,22 +245,26 @@ def _advance(x, y, phi, t: int, s, radius: float):
 # Written for numba's nopython mode (:func:`_compiled`); Python runs the same code without it.
 
 def _band_py(floor, ceiling, x0, y0, step, x, y):  # pragma: no cover - compiled by numba
-    """Floor and ceiling at the raster node nearest ``(x, y)``; a wall outside the raster."""
-    j = int(math.floor((x - x0) / step + 0.5))
-    i = int(math.floor((y - y0) / step + 0.5))
-    if i < 0 or j < 0 or i >= floor.shape[0] or j >= floor.shape[1]:
+    """Floor and ceiling at the raster node nearest ``(x, y)``; a wall outside the raster's nodes."""
+    fx, fy = (x - x0) / step, (y - y0) / step
+    if fx < 0.0 or fy < 0.0 or fx > floor.shape[1] - 1 or fy > floor.shape[0] - 1:
         return math.inf, -math.inf
+    j, i = int(math.floor(fx + 0.5)), int(math.floor(fy + 0.5))
     return floor[i, j], ceiling[i, j]
 
 
 def _tail_py(floor, ceiling, x0, y0, step, x, y, phi, z, xe, ye, ze, radius, tan_c, tan_d, near_m, t, end_ok):
     """The Dubins tail from ``(x, y, phi)`` at altitude ``z`` to the end: an arc turning ``t`` until
     the heading points at the end, then straight.  Returns ``(arc angle, straight length)``, or
-    ``(-1, -1)`` when the end lies inside the circle, the straight is shorter than ``near_m`` or
-    arrives on a heading ``end_ok`` (one per degree) refuses, or no profile within the limits keeps
-    every sample between floor and ceiling and reaches ``ze`` (the interval of reachable altitudes,
-    ``[lo - tan_d ds, hi + tan_c ds]`` cut to the band at each sample, is exact; the last ``near_m``,
-    which the corridor's widening would close around the end, are those ``end_ok`` checked)."""
+    ``(-1, -1)`` when there is none that keeps the corridor and reaches ``ze``.
+
+    The straight must be at least ``near_m`` long: its last ``near_m`` are flown on a line into
+    the end that ``end_ok`` (``(2, 360)``, per degree of heading) certified exactly, descending at
+    the dive limit (row 0) or climbing at the climb limit (row 1).  Up to where that line begins,
+    the altitudes every profile within the limits can reach are propagated as an interval,
+    ``[lo - tan_d ds, hi + tan_c ds]`` cut to the corridor at each sample (exact for the
+    corridor), and the line's first altitude must lie in it; where both lines are certified, so
+    is every line between them, and the interval need only meet that range."""
     cx, cy = x - t * radius * math.sin(phi), y + t * radius * math.cos(phi)
     vx, vy = xe - cx, ye - cy
     d = math.hypot(vx, vy)
@@ -270,12 +274,13 @@ def _tail_py(floor, ceiling, x0, y0, step, x, y, phi, z, xe, ye, ze, radius, tan
     if straight < near_m:
         return -1.0, -1.0
     psi = math.atan2(vy, vx) + t * math.atan2(radius, straight)
-    if not end_ok[int(math.floor(math.degrees(psi) % 360.0 + 0.5)) % end_ok.size]:
-        return -1.0, -1.0  # the last near_m into the end breaks the margin or the ceiling (find_route's masks)
+    deg = int(math.floor(math.degrees(psi) % 360.0 + 0.5)) % end_ok.shape[1]
+    if not (end_ok[0, deg] or end_ok[1, deg]):
+        return -1.0, -1.0
     arc = (t * (psi - phi)) % (2.0 * math.pi)
-    total = radius * arc + straight
-    n = max(1, int(math.ceil(total / step)))
-    ds = total / n
+    until = radius * arc + straight - near_m  # where the certified line into the end begins
+    n = int(math.ceil(until / step))
+    ds = until / n if n > 0 else 0.0
     lo, hi = z, z
     for k in range(1, n + 1):
         s = k * ds
@@ -286,16 +291,20 @@ def _tail_py(floor, ceiling, x0, y0, step, x, y, phi, z, xe, ye, ze, radius, tan
             a = phi + t * arc
             px = cx + t * radius * math.sin(a) + (s - radius * arc) * math.cos(a)
             py = cy - t * radius * math.cos(a) + (s - radius * arc) * math.sin(a)
+        lo, hi = lo - tan_d * ds, hi + tan_c * ds
+        if k == n:
+            break  # the line's first point: end_ok certified it
         fl, ce = _band(floor, ceiling, x0, y0, step, px, py)
-        if s > total - near_m and ce > -math.inf:
-            fl = -math.inf  # the last near_m, on the straight: end_ok checked it exactly
-        lo = max(lo - tan_d * ds, fl)
-        hi = min(hi + tan_c * ds, ce)
+        lo, hi = max(lo, fl), min(hi, ce)
         if lo > hi:
             return -1.0, -1.0
-    if ze < lo or ze > hi:
-        return -1.0, -1.0
-    return arc, straight
+    high, low = ze + tan_d * near_m, ze - tan_c * near_m
+    if end_ok[0, deg] and end_ok[1, deg]:
+        # both lines certified: so is every line into the end between them (it lies between them)
+        ok = lo <= high and hi >= low
+    else:
+        ok = (end_ok[0, deg] and lo <= high <= hi) or (end_ok[1, deg] and lo <= low <= hi)
+    return (arc, straight) if ok else (-1.0, -1.0)
 
 
 def _push_py(hf, hi, size, f, i):
@@ -471,11 +480,11 @@ def _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan
     start_ok : ndarray of bool, shape (HEADINGS, 3, 3)
         Whether the first primitive on each heading, turning right, straight or left, diving,
         level or climbing (indices ``turn + 1``, ``grade + 1``) keeps the margin from the start.
-    end_ok : ndarray of bool, shape (360,)
+    end_ok : ndarray of bool, shape (2, 360)
         Whether a straight of one primitive's length arriving on each whole degree of heading
-        admits a profile within the limits into the end: ``end + s tan_d`` (descending into it)
-        above the floor and ``end - s tan_c`` (climbing into it) below the ceiling, ``s`` metres
-        back.  Both neighbouring degrees must pass as well, for the headings in between.
+        keeps the margin and the ceiling descending into the end at the dive limit (row 0:
+        ``end + s tan_d``, ``s`` metres back) or climbing into it at the climb limit (row 1:
+        ``end - s tan_c``).  Both neighbouring degrees must pass as well, for the headings in between.
     """
     s = np.linspace(0.0, piece, int(math.ceil(piece)) + 1)
     start_ok = np.zeros((HEADINGS, 3, 3), dtype=bool)
@@ -486,11 +495,9 @@ def _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan
                 start_ok[h, t + 1, v + 1] = _clear(terrain, aircraft, hazards, x, y, start[2] + grade * s)
     a = np.radians(np.arange(360.0))[:, None]
     x, y = end[0] - s * np.cos(a), end[1] - s * np.sin(a)  # (360, samples): the arrival line, end first
-    high = _clear(terrain, aircraft, hazards, x, y, end[2] + tan_d * s)
-    ground = height_clamped(terrain, x, y)
-    low = np.all(end[2] - tan_c * s <= ground + aircraft.max_agl_m, axis=-1)
-    raw = high & low
-    return start_ok, raw & np.roll(raw, 1) & np.roll(raw, -1)
+    raw = np.stack([_clear(terrain, aircraft, hazards, x, y, end[2] + tan_d * s),
+                    _clear(terrain, aircraft, hazards, x, y, end[2] - tan_c * s)])
+    return start_ok, raw & np.roll(raw, 1, axis=1) & np.roll(raw, -1, axis=1)
 
 
 def least_length_m(start, end, aircraft: FixedWing) -> float:
