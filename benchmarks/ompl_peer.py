@@ -182,7 +182,8 @@ def _surfaces(terrain, high_ground, reach_m: float):
     """Pure-Python ``ground(x, y)`` (agrifly's surface: bilinear grid or Gaussian hills), ``top(x, y)``
     (the highest node of the coarse cell holding the point, or None) and ``top_near(x, y)`` (the highest
     over the cells within ``reach_m`` of it): one state is checked per call, where numpy's per-call cost
-    would dominate.  The first two are compared with agrifly's own in :func:`ompl_worker`."""
+    would dominate.  ``ground`` and ``top_near`` at agrifly's own edge reach are compared with agrifly's
+    surfaces in :func:`ompl_worker`."""
     from agrifly.terrain.base import GaussianHills, GridTerrain
 
     if isinstance(terrain, GridTerrain):
@@ -211,8 +212,8 @@ def _surfaces(terrain, high_ground, reach_m: float):
             return float(terrain.height_unchecked(np.array([x]), np.array([y]))[0])
     if high_ground is None:
         return ground, None, None
-    z = np.asarray(terrain.heights, float)
-    m = np.maximum(np.maximum(z[:-1, :-1], z[:-1, 1:]), np.maximum(z[1:, :-1], z[1:, 1:]))
+    # the cell maxima of the grid agrifly took them from (the DEM's own, where a large read is thinned)
+    m = np.asarray(high_ground._z, float)
     mrows = m.tolist()
     my, mx = m.shape
     hx, hy = high_ground.cells
@@ -264,8 +265,9 @@ def ompl_worker(job: dict) -> dict:
     rng = np.random.default_rng(0)
     qx, qy = rng.uniform(b.xmin, b.xmax, 5000), rng.uniform(b.ymin, b.ymax, 5000)
     err = max(abs(ground(x, y) - g) for x, y, g in zip(qx, qy, height_clamped(terrain, qx, qy)))
-    if high is not None:
-        err = max(err, max(abs(top(x, y) - g) for x, y, g in zip(qx, qy, height_clamped(high, qx, qy))))
+    if high is not None:  # agrifly's cell maxima take a point within high.reach_m (1 mm) of an edge as on it
+        edge = _surfaces(terrain, high, high.reach_m)[2]
+        err = max(err, max(abs(edge(x, y) - g) for x, y, g in zip(qx, qy, height_clamped(high, qx, qy))))
     if err > 1e-6:
         raise AssertionError(f"the OMPL checker's surfaces differ from agrifly's by {err:g} m")
     margin, ceiling = ac.min_clearance_m, ac.max_agl_m
