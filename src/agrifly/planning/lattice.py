@@ -57,6 +57,9 @@ def _tail_py(floor, ceiling, x0, y0, step, x, y, phi, z, xe, ye, ze, radius, tan
     ds = until / n if n > 0 else 0.0
     lo, hi = z, z
     for k in range(1, n + 1):
+        lo, hi = lo - tan_d * ds, hi + tan_c * ds
+        if k == n:
+            break  # the line's first point: end_ok certified it
         s = k * ds
         if s <= radius * arc:
             a = phi + t * s / radius
@@ -65,9 +68,6 @@ def _tail_py(floor, ceiling, x0, y0, step, x, y, phi, z, xe, ye, ze, radius, tan
             a = phi + t * arc
             px = cx + t * radius * math.sin(a) + (s - radius * arc) * math.cos(a)
             py = cy - t * radius * math.cos(a) + (s - radius * arc) * math.sin(a)
-        lo, hi = lo - tan_d * ds, hi + tan_c * ds
-        if k == n:
-            break  # the line's first point: end_ok certified it
         fl, ce = _band(floor, ceiling, x0, y0, step, px, py)
         lo, hi = max(lo, fl), min(hi, ce)
         if lo > hi:

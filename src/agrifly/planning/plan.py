@@ -12,9 +12,9 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import replace
+from typing import Sequence
 
 import numpy as np
-from typing import Sequence
 
 from ..flight.aircraft import FixedWing
 from ..flight.feasibility import check_path
@@ -114,12 +114,12 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
     :data:`~agrifly.planning.route.FIRST_EXPANSIONS`; so is a flyable one that flies more than
     :data:`~agrifly.planning.route.DETOUR_FACTOR` times the least length any path needs
     (:func:`~agrifly.planning.route.least_length_m`) and by more than a circle of the curve
-    radius, the shorter flyable path kept; with
-    ``helices="auto"`` (the default) a seed still not flyable then is planned with the helical encoding
-    (:mod:`~agrifly.planning.helix`), from the same seed; and when the first route search
-    stopped at its cap, the route is searched once more with up to
-    :data:`~agrifly.planning.route.MAX_EXPANSIONS` for the seeds still not flyable or detoured.  A search does not depend on the seed: it
-    runs once for all seeds that need it, its time shared among them.  ``helices="never"``
+    radius, the shorter flyable path kept; with ``helices="auto"`` (the default) a seed still
+    not flyable then is planned with the helical encoding (:mod:`~agrifly.planning.helix`),
+    from the same seed; and when the first route search stopped at its cap, the route is
+    searched once more with up to :data:`~agrifly.planning.route.MAX_EXPANSIONS` for the seeds
+    still not flyable or detoured.  A search does not depend on the seed: it runs once for all
+    seeds that need it, its time shared among them.  ``helices="never"``
     (and the paper's formulation) does none of this.  Each result counts every stage's
     evaluations, time and attempts.
     """
@@ -310,10 +310,10 @@ def plan_spec(terrain="map1", start=DEFAULT_START, end=DEFAULT_END, *, algorithm
         No-fly zones to route around, wires and masts to clear, coarse cells' maxima.
         The start and end may not lie inside a zone.
     helices : {"auto", "never", "always"}
-        Whether the path may circle to climb or descend (:mod:`agrifly.planning.helix`; default
-        only when no flyable path without circles is found) and, when that finds none either,
-        follow a searched route that winds and circles anywhere (:mod:`agrifly.planning.route`);
-        ``"never"`` does neither.
+        Whether a path not flyable along the offset routes may follow a searched route that
+        winds and circles anywhere (:mod:`agrifly.planning.route`) and circle at stations
+        (:mod:`agrifly.planning.helix`), as :func:`plan_batch` says (default ``"auto"``);
+        ``"never"`` does neither, ``"always"`` offers circles from the first search.
     """
     search = SearchSettings(algorithm=algorithm, pop=pop, iters=iters, seed=seed, formulation=formulation,
                             restarts=restarts, patience=patience, give_up=give_up, time_limit_s=time_limit,

@@ -249,11 +249,10 @@ def _clear(terrain: Terrain, aircraft: FixedWing, hazards, x, y, z) -> np.ndarra
     """Whether each track of samples ``(..., M)`` (1 m apart) at altitudes ``z`` keeps the margin
     the checks measure (:func:`~agrifly.flight.vertical.margin_floor`) and the ceiling, inside the
     terrain and out of every no-fly zone's margin: ``(...)`` bool."""
-    b = terrain.bounds
     ground = height_clamped(terrain, x, y)
     tol = 1e-6  # an end point may lie exactly on the margin: the mission's own validation allows it
     ok = (z >= margin_floor(x, y, ground, aircraft.min_clearance_m, hazards) - tol) & (z <= ground + aircraft.max_agl_m + tol)
-    ok &= (x >= b.xmin) & (x <= b.xmax) & (y >= b.ymin) & (y <= b.ymax)
+    ok &= terrain.bounds.contains(x, y, tol=0.0)
     if hazards is not None and hazards.zones:
         ok &= hazards.zone_signed_distance(x, y) >= hazards.margin_m
     return np.all(ok, axis=-1)
@@ -278,12 +277,11 @@ def _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan
         ``end - s tan_c``).  Both neighbouring degrees must pass as well, for the headings in between.
     """
     s = np.linspace(0.0, piece, int(math.ceil(piece)) + 1)
-    start_ok = np.zeros((HEADINGS, 3, 3), dtype=bool)
-    for h in range(HEADINGS):
-        for t in (-1, 0, 1):
-            x, y, _ = _advance(float(start[0]), float(start[1]), 2.0 * math.pi * h / HEADINGS, t, s, radius)
-            for v, grade in ((-1, -tan_d), (0, 0.0), (1, tan_c)):
-                start_ok[h, t + 1, v + 1] = _clear(terrain, aircraft, hazards, x, y, start[2] + grade * s)
+    tracks = np.array([[_advance(float(start[0]), float(start[1]), 2.0 * math.pi * h / HEADINGS, t, s, radius)[:2]
+                        for t in (-1, 0, 1)] for h in range(HEADINGS)])  # (HEADINGS, 3 turns, 2, samples)
+    x, y = (np.broadcast_to(tracks[:, :, None, k], (HEADINGS, 3, 3, s.size)) for k in (0, 1))
+    z = start[2] + np.array([-tan_d, 0.0, tan_c])[:, None] * s  # (3 grades, samples)
+    start_ok = _clear(terrain, aircraft, hazards, x, y, np.broadcast_to(z, x.shape))  # one pass over all 144
     a = np.radians(np.arange(360.0))[:, None]
     x, y = end[0] - s * np.cos(a), end[1] - s * np.sin(a)  # (360, samples): the arrival line, end first
     raw = np.stack([_clear(terrain, aircraft, hazards, x, y, end[2] + tan_d * s),
