@@ -7,8 +7,9 @@ import pytest
 
 from agrifly.errors import AgriflyInputError
 from agrifly.flight.aircraft import FixedWing
-from agrifly.flightplan import build_flight_plan, items as it
-from agrifly.flightplan.build import FLOAT_S, rtl_radius
+from agrifly.flightplan import build_flight_plan
+from agrifly.flightplan import items as it
+from agrifly.flightplan.ends import FLOAT_S, rtl_radius
 from agrifly.flightplan.params import l1_period
 from agrifly.flightplan.waypoints import sprayer_waypoints
 from agrifly.spec import FlightPlanSettings, MissionSpec
@@ -200,8 +201,9 @@ def test_the_l1_period_keeps_a_tight_turn_flown_as_legs_7_m_wide_of_the_plan():
 
 
 def test_altitude_frames_write_what_the_autopilot_reads():
-    from agrifly.io.missionfiles import qgc_plan
     import json
+
+    from agrifly.io.missionfiles import qgc_plan
 
     site, path = flat_site(), straight(z=20.0)
     for frame, mode, mav in (("amsl", 2, 0), ("relative", 1, 3), ("terrain", 4, 10)):

@@ -12,7 +12,7 @@ from ..errors import AgriflyInputError
 from ..flight.aircraft import FixedWing
 from ..flight.presets import get_aircraft
 from ..flight.safety import Safety
-from ..flightplan.build import ground_reach_m
+from ..flightplan.ends import ground_reach_m
 from ..io.geofiles import read_field, read_obstacles
 from ..io.missionfiles import mission_points, parse_formats
 from ..io.pathcsv import read_path_csv
@@ -46,7 +46,7 @@ def site(args, src: SiteSource, around):
 
 def _with_room(args, src: SiteSource, site_, around, ac: FixedWing, start, end):
     """The site read again, farther, when the default margin around the ends would not hold the
-    mission's take-off or landing line (:func:`~agrifly.flightplan.build.ground_reach_m`)."""
+    mission's take-off or landing line (:func:`~agrifly.flightplan.ends.ground_reach_m`)."""
     if not args.dem or args.window or args.window_geo or args.margin is not None or not around or start is None:
         return site_
     agl = [float(p[2]) - float(site_.terrain.height(p[0], p[1])) for p in (start, end)]

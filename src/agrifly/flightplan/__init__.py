@@ -2,6 +2,7 @@
 
 :mod:`.items` (MAVLink commands and frames, what ArduPlane and PX4 execute),
 :mod:`.waypoints` (waypoints thinned from the path, the sprayer's switching points kept),
+:mod:`.ends` (the take-off, the landing and the way home, each checked against the terrain),
 :mod:`.build` (take-off, speed, waypoints, pump, landing or return to launch, one mission per
 sortie, checked against the climb and dive limits and the margin), :mod:`.params`
 (``mission.param``).  The files are written and read by :mod:`agrifly.io.missionfiles`.
@@ -9,7 +10,8 @@ sortie, checked against the climb and dive limits and the margin), :mod:`.params
 May import: errors, terrain, flight, spray, optimizers, spec, planning, mission.
 """
 
-from .build import Check, FlightPlan, Sortie, band_spray, build_flight_plan, pump_item
+from .build import FlightPlan, Sortie, band_spray, build_flight_plan, pump_item
+from .items import Check
 
 
 def planned_spray(result):

@@ -18,7 +18,7 @@ cites the files):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 NAV_WAYPOINT = 16
 NAV_LOITER_TURNS = 18
@@ -91,3 +91,19 @@ class Item:
     @property
     def name(self) -> str:
         return NAMES.get(self.command, str(self.command))
+
+
+@dataclass(frozen=True)
+class Check:
+    """One check of a mission: its name, whether it passed, one line for people, its figures."""
+
+    name: str
+    ok: bool
+    line: str
+    figures: dict = field(default_factory=dict)
+
+
+def yaw_param(settings) -> float:
+    """Param 4 (yaw) of located items: a fixed wing ignores it; PX4's "unchanged" is NaN, and
+    ArduPilot's ground stations write 0, which every reader of a ``.waypoints`` line accepts."""
+    return NAN if settings.autopilot == "px4" else 0.0

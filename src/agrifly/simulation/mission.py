@@ -27,7 +27,7 @@ from ..errors import AgriflyInputError
 from ..flight.margin import first_clear
 from ..flight.presets import Preset, get_aircraft
 from ..flightplan import items as it
-from ..flightplan.build import float_strip_m
+from ..flightplan.ends import float_strip_m
 from ..terrain.base import height_beyond
 from .ardupilot import NAV, PlaneParameters
 from .autopilot import Autopilot
