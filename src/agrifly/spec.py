@@ -341,8 +341,9 @@ class FlightPlanSettings:
         at the path's first sample.
     finish : {"land", "rtl", "none"}
         ``land`` (default): a landing sequence straight ahead of the path's last sample;
-        ``rtl``: return to launch at an altitude that keeps the margin on the way home (over
-        hills often none does: the check then fails); ``none``: the mission ends at its last
+        ``rtl``: return to launch at an altitude that keeps the margin on the way home, after a
+        climb on a circle beside the end where the way home cannot climb on its own (over
+        mountains often neither does: the check then fails); ``none``: the mission ends at its last
         waypoint.
     altitude_frame : {"amsl", "relative", "terrain"}
         The altitudes written: above sea level (the ones agrifly checked), above home, or above

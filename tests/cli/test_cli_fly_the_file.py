@@ -156,3 +156,36 @@ def test_a_mission_that_sprays_nothing_is_flown_and_says_so(flat, tmp_path, caps
                  str(tmp_path / "s"), "--no-figure"]) == 0
     out = capsys.readouterr().out
     assert "FLOWN WITHIN TOLERANCE" in out and "the mission plans no spray" in out
+
+
+def test_an_end_behind_a_ridge_climbs_on_a_circle_before_it_returns_and_is_flown_so(tmp_path, capsys):
+    """A 100 m ridge between the end and home, open only where the path came through: ArduPlane's return
+    cannot climb over it on its way, so the file climbs on a circle beside the end first
+    (NAV_LOITER_TO_ALT), flies over home at that altitude and returns; JSBSim flies it over the ridge."""
+    step, lat0 = 4.0, 36.7
+    x = (np.arange(1001) - 500) * step
+    y = (np.arange(401) - 200) * step
+    xx, yy = np.meshgrid(x, y)
+    heights = 300.0 + np.where((xx >= 300) & (xx <= 340) & (np.abs(yy) >= 40), 100.0, 0.0)
+    dem = tmp_path / "ridge.npz"
+    np.savez(dem, heights=heights, cell=np.array([step / (111_320.0 * np.cos(np.radians(lat0))), step / 110_574.0]),
+             origin=np.array([-84.3, lat0]), crs="geographic")
+    csv = tmp_path / "path.csv"
+    csv.write_text("x,y,z\n" + "\n".join(f"{v:g},0,340" for v in np.arange(-700.0, 501.0, 10.0)) + "\n")
+    files, sim = tmp_path / "files", tmp_path / "sim"
+    common = ["--dem", str(dem), "--dem-accuracy", "3", "--aircraft", "aerosonde"]
+    assert main(["export", str(csv), *common, "--launch", "air", "--finish", "rtl", "--out", str(files)]) == 0
+    out = capsys.readouterr().out
+    # margin 13.5 m (5 + 3 + the aerosonde's 5.5 m tracking allowance): 113.5 m over home's 300 m, rounded to 115
+    assert "after a climb on a 140 m circle to the left of the end, 75 m up to 115 m above home" in out
+    from pymavlink import mavwp
+    loader = mavwp.MAVWPLoader()
+    loader.load(str(files / "mission.waypoints"))
+    cmds = [loader.wp(k).command for k in range(loader.count())]
+    assert cmds[-3:] == [31, 16, 20]  # NAV_LOITER_TO_ALT, NAV_WAYPOINT over home, NAV_RETURN_TO_LAUNCH
+    climb = loader.wp(loader.count() - 3)
+    assert (climb.param1, climb.param2, climb.z) == (1.0, -140.0, pytest.approx(415.0))
+    assert main(["simulate", str(files / "mission.plan"), *common, "--no-figure", "--json", "--out", str(sim)]) == 0
+    flight = json.loads(capsys.readouterr().out)
+    assert flight["flown_ok"], flight["reason"]
+    assert "returned home and circled it once at 115 m above home" in flight["outcome"]

@@ -151,6 +151,54 @@ def test_rtl_checks_the_turn_round_from_the_paths_end():
     hill[120:146, 925:941] = 30.0
     fp = build_flight_plan(spec_of(flat_site(hill), path, finish="rtl"), path, np.zeros(len(path), bool))
     assert not fp.ok and "the turn and climb towards home" in fp.problems()[0]
+    # nor can a circle beside the end be flown first: a 60 m circle to either side leaves the 200 m wide terrain
+    assert "nor after a climb on a circle: the left circle leaves the terrain read; the right circle" in fp.problems()[0]
+
+
+def wide_site(heights):
+    """``heights`` (401, 2001) on 1 m cells, x 0-2000 m, y -200-200 m."""
+    return Site(GridTerrain(heights, origin=(0.0, -200.0), cell=1.0, name="wide"), GeoReference(46.5, 7.5, 600.0), "wide")
+
+
+def test_where_the_return_cannot_turn_home_it_circles_beside_the_end_first():
+    # the 30 m hill of the last test, on a terrain wide enough for a circle: ArduPlane's own return turns over
+    # it, a 60 m loiter circle to the left (centre (900, 60)) passes outside it at the end's 20 m
+    path, hill = straight(), np.zeros((401, 2001))
+    hill[220:246, 925:941] = 30.0
+    fp = build_flight_plan(spec_of(wide_site(hill), path, finish="rtl"), path, np.zeros(len(path), bool))
+    (s,) = fp.sorties
+    assert fp.ok, fp.problems()
+    assert commands(s)[-3:] == [it.NAV_LOITER_TO_ALT, it.NAV_WAYPOINT, it.NAV_RETURN_TO_LAUNCH]
+    loiter, over_home, _ = s.items[-3:]
+    assert loiter.params[:2] == (1.0, -60.0)  # heading required; negative radius: counter-clockwise, to the left
+    assert loiter.xyz == pytest.approx((900.0, 60.0, 20.0))
+    assert over_home.xyz == pytest.approx((*s.home[:2], 20.0))  # straight over home at the circle's altitude
+    assert dict((n, v) for n, v, _ in fp.params)["RTL_ALTITUDE"] == 20.0
+    (back,) = [c for c in s.checks if c.name == "return"]
+    assert back.figures["climb_circle"]["climb_m"] == 0.0
+
+
+def test_an_end_below_a_ridge_climbs_on_the_circle_to_the_height_the_way_home_needs():
+    # a 100 m ridge across the way home (x 780-820), open only where the path came through at 20 m (|y| < 10):
+    # ArduPlane's return, turning round and climbing at 14.5 deg, cannot clear it; on the circle the aircraft
+    # climbs the 85 m to 105 m (the ridge and the 5 m margin) in 85 / tan(14.5 deg) = 329 m, 0.87 of a lap
+    path, ridge = straight(), np.zeros((401, 2001))
+    ridge[:, 780:821] = 100.0
+    ridge[190:211, 780:821] = 0.0
+    fp = build_flight_plan(spec_of(wide_site(ridge), path, launch="air", finish="rtl"), path, np.zeros(len(path), bool))
+    (s,) = fp.sorties
+    assert fp.ok, fp.problems()
+    loiter = s.items[-3]
+    assert loiter.command == it.NAV_LOITER_TO_ALT and loiter.xyz == pytest.approx((900.0, 60.0, 105.0))
+    assert dict((n, v) for n, v, _ in fp.params)["RTL_ALTITUDE"] == 105.0
+    (back,) = [c for c in s.checks if c.name == "return"]
+    assert back.figures["climb_circle"]["laps"] == pytest.approx(85.0 / TAN / (2 * math.pi * 60.0), abs=0.01)
+    assert "85 m up to 105 m above home" in back.line
+    # 30 m higher, the way home needs 135 m above home: over the 120 m ceiling, refused with both reasons
+    ridge[ridge > 0] = 130.0
+    fp = build_flight_plan(spec_of(wide_site(ridge), path, launch="air", finish="rtl"), path, np.zeros(len(path), bool))
+    assert not fp.ok
+    assert "the left circle and the way home from it need more than the ceiling, 120 m above home" in fp.problems()[0]
 
 
 def test_finish_none_ends_at_the_last_waypoint_and_checks_ardupilots_own_return():

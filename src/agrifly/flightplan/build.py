@@ -24,6 +24,9 @@ per sortie (:class:`Sortie`), each a list of :class:`~agrifly.flightplan.items.I
    ``rtl``: ``NAV_RETURN_TO_LAUNCH``, with ``RTL_ALTITUDE`` (above home) the least that keeps
    the margin on the way home (the turn from the path's end towards home, then the straight
    line; climbing at the climb limit, or descending on a slope) and on the loiter circle there.
+   Where none does (an end the return cannot climb away from), ``NAV_LOITER_TO_ALT`` on a circle
+   beside the end first climbs to the altitude the way home needs, and a ``NAV_WAYPOINT`` over
+   home at it precedes the return (:func:`~agrifly.flightplan.ends.build_climb_return`).
    ``none``: the mission ends at its last waypoint; ArduPlane then returns to launch, checked
    as ``rtl``.  Every mission's ``mission.param`` carries the checked ``RTL_ALTITUDE``: a
    failsafe return flies home at it (checked from the path's end, not from everywhere).
@@ -43,7 +46,7 @@ import numpy as np
 
 from ..terrain.base import height_beyond, height_clamped
 from . import items as it
-from .ends import build_landing, build_return, build_take_off, rtl_radius
+from .ends import build_climb_return, build_landing, build_return, build_take_off, rtl_radius
 from .items import NAN, Check, Item, yaw_param
 from .params import ardupilot_params
 from .waypoints import max_deviation, sprayer_waypoints
@@ -157,6 +160,13 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
         out += items
         checks.append(check)
     elif settings.finish == "rtl":
+        if not rtl_check.ok:  # an end the return cannot climb away from: climb on a circle first, where one fits
+            circled, circle_check, circle_alt = build_climb_return(spec, path, home)
+            if circle_check.ok:
+                rtl_items, rtl_check, rtl_alt = circled, circle_check, circle_alt
+            else:
+                rtl_check = replace(rtl_check, line=f"{rtl_check.line}; nor after a climb on a circle: "
+                                    + circle_check.line.removeprefix("return to launch: "))
         out += rtl_items
         checks.append(rtl_check)
     else:  # ArduPlane switches to RTL when the mission ends: the same return, without the item

@@ -218,34 +218,31 @@ def turn_home(end, heading, home, radius: float, side: float) -> tuple[np.ndarra
     """The way home from ``end`` flying ``heading``: a turn of ``radius`` to ``side`` (1 left, -1
     right) until the aircraft points at ``home``, then straight to it.
 
-    Returns the horizontal samples ``(K, 2)``, :data:`CHECK_STEP_M` apart, and their distance
-    flown from ``end`` ``(K,)``.  When home lies inside the turning circle the turn goes on until
-    it points home from the circle's far side (a full circle at most).
+    Returns the horizontal samples ``(K, 2)``, at most :data:`CHECK_STEP_M` apart, and their distance
+    flown from ``end`` ``(K,)``.  The turn ends at the tangent point from home to the circle on the
+    side the aircraft flies (exact, not a step's approximation); when home lies inside the turning
+    circle, where no course points at it, the turn is a full circle and the line runs from the end.
     """
     end, home = np.asarray(end, float)[:2], np.asarray(home, float)[:2]
     u = np.asarray(heading, float)[:2] / max(float(np.hypot(*heading[:2])), 1e-12)
-    n = side * np.array([-u[1], u[0]])  # towards the turn's centre
-    centre = end + radius * n
+    centre = end + side * radius * np.array([-u[1], u[0]])
     a0 = math.atan2(end[1] - centre[1], end[0] - centre[0])
-    step = CHECK_STEP_M / radius
-    turned = 0.0
-    pts = [end]
-    while turned < 2 * math.pi:
-        p = pts[-1]
-        tangent = side * np.array([-(p[1] - centre[1]), p[0] - centre[0]]) / radius  # direction of flight
-        to_home = home - p
-        if float(np.hypot(*to_home)) > 1e-9 and float(tangent @ to_home) >= 0 and \
-                abs(float(tangent[0] * to_home[1] - tangent[1] * to_home[0])) <= radius * step * 1.01 + 1e-9:
-            break  # pointing at home (within one step)
-        turned += step
-        a = a0 + side * turned
-        pts.append(centre + radius * np.array([math.cos(a), math.sin(a)]))
-    p = pts[-1]
+    dist = float(np.hypot(*(home - centre)))
+    if dist > radius:
+        # of the two tangent points, the one where the course (side-wise along the circle) points at home
+        beta = math.acos(radius / dist)
+        a_home = math.atan2(home[1] - centre[1], home[0] - centre[0])
+        turned = (side * (a_home - side * beta - a0)) % (2 * math.pi)
+    else:
+        turned = 2 * math.pi
+    n = max(int(math.ceil(turned * radius / CHECK_STEP_M)), 1)
+    a = a0 + side * np.linspace(0.0, turned, n + 1)
+    arc = centre + radius * np.column_stack([np.cos(a), np.sin(a)])
+    p = arc[-1]
     d = float(np.hypot(*(home - p)))
     s_line = np.linspace(0.0, d, max(2, int(math.ceil(d / CHECK_STEP_M)) + 1))[1:]
     line = p[None, :] + (s_line / max(d, 1e-9))[:, None] * (home - p)[None, :]
-    arc = np.array(pts)
-    s_arc = np.arange(len(arc)) * radius * step
+    s_arc = np.linspace(0.0, turned * radius, n + 1)
     return np.vstack([arc, line]), np.concatenate([s_arc, s_arc[-1] + s_line])
 
 
@@ -316,3 +313,126 @@ def build_return(spec, path, home) -> tuple[list, Check, float]:
         Check("return", ok, line, figures), alt
 
 
+
+
+#: ArduPlane leaves a loiter for the next waypoint once its course is within this of the bearing to
+#: it (``ModeLoiter::isHeadingLinedUp``), and at once when that waypoint lies within
+#: :data:`LINED_UP_RADII` loiter radii of the centre (it can never line up from the circle).
+LINED_UP_DEG = 10.0
+LINED_UP_RADII = 1.05
+
+
+def climb_lap(end, heading, radius: float, side: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One lap of the circle of ``radius`` tangent to the path's end on ``side`` (1 left, -1 right),
+    flown from the end in the direction of flight.
+
+    Returns the samples ``(K, 2)`` (the first at the end, :data:`CHECK_STEP_M` of arc apart),
+    their unit directions of flight ``(K, 2)`` and the centre ``(2,)``.
+    """
+    end = np.asarray(end, float)[:2]
+    u = np.asarray(heading, float)[:2] / max(float(np.hypot(*heading[:2])), 1e-12)
+    centre = end + side * radius * np.array([-u[1], u[0]])
+    k = max(int(math.ceil(2 * math.pi * radius / CHECK_STEP_M)), 16)
+    a = math.atan2(end[1] - centre[1], end[0] - centre[0]) + side * np.arange(k) * (2 * math.pi / k)
+    radial = np.column_stack([np.cos(a), np.sin(a)])
+    return centre + radius * radial, side * np.column_stack([-radial[:, 1], radial[:, 0]]), centre
+
+
+def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
+    """A climb on a circle beside the path's end before the return, for an end from which
+    ArduPlane's return cannot climb on its way (an end deep in a valley).
+
+    ``NAV_LOITER_TO_ALT`` on the circle of :func:`rtl_radius` tangent to the end (:func:`climb_lap`)
+    climbs at the climb limit less :data:`SLOPE_MARGIN_DEG` to an altitude ``A``; ArduPlane then
+    circles on until its course points at the next waypoint, within :data:`LINED_UP_DEG`; a
+    ``NAV_WAYPOINT`` over home at ``A`` takes it straight there, and ``NAV_RETURN_TO_LAUNCH`` circles
+    home at ``RTL_ALTITUDE = A`` above home.  Checked, for each side: the helix and one more lap at
+    ``A`` keep the margin, the ceiling above the ground and stay out of no-fly zones; so does the
+    line to home at ``A`` from every point of the lap where the aircraft may leave it (every point
+    when home lies within :data:`LINED_UP_RADII` radii of the centre) and the RTL circle at home.
+    ``A`` is the least multiple of 5 m above home that passes, up to the ceiling above home; the
+    side with the lower ``A`` is flown.
+
+    Returns ``(items, check, rtl_altitude_m)``, the check failed (and no items) when no side passes.
+    """
+    terrain, hz, margin, ac = spec.site.terrain, spec.safety.hazards, spec.clearance_m, spec.flight_aircraft
+    home, last = np.asarray(home, float), np.asarray(path[-1], float)
+    heading = path_heading(path, first=False)
+    radius, climb, top = rtl_radius(ac), math.tan(take_off_slope_rad(ac)), home[2] + ac.max_agl_m
+    a = np.linspace(0.0, 2 * math.pi, 181)
+    circle = home[None, :2] + radius * np.column_stack([np.cos(a), np.sin(a)])
+    ground_c, known_c = height_beyond(terrain, circle[:, 0], circle[:, 1])
+    need_home = float(margin_floor(circle[:, 0], circle[:, 1], ground_c, margin, hz).max())
+    if not known_c.all():
+        return [], Check("return", False, "return to launch: the loiter circle at home leaves the terrain read",
+                         {"rtl_radius_m": radius}), None
+    best, why = None, []
+    for side in (1.0, -1.0):
+        name = "left" if side > 0 else "right"
+        lap, tangent, centre = climb_lap(last, heading, radius, side)
+        closed = np.vstack([lap, lap[:1]])
+        ground, known = height_beyond(terrain, closed[:, 0], closed[:, 1])
+        floor = margin_floor(closed[:, 0], closed[:, 1], ground, margin, hz)[:-1]
+        ground = ground[:-1]
+        if not known.all():
+            why.append(f"the {name} circle leaves the terrain read")
+            continue
+        if hz.zones and float(np.max(hz.zone_depth(lap[:, 0], lap[:, 1]))) > 0:
+            why.append(f"the {name} circle reaches a no-fly zone's margin")
+            continue
+        to_home = home[None, :2] - lap
+        if float(np.hypot(*(home[:2] - centre))) < LINED_UP_RADII * radius:
+            exits = np.arange(len(lap))
+        else:
+            err = np.arctan2(tangent[:, 0] * to_home[:, 1] - tangent[:, 1] * to_home[:, 0],
+                             np.sum(tangent * to_home, axis=1))
+            exits = np.flatnonzero(np.abs(err) <= math.radians(LINED_UP_DEG))
+        lines = [lap[j] + np.linspace(0.0, 1.0, max(2, int(math.ceil(np.hypot(*to_home[j]) / CHECK_STEP_M)) + 1)
+                 )[:, None] * to_home[j] for j in exits]
+        need_lines = max((float(margin_floor(w[:, 0], w[:, 1], height_beyond(terrain, w[:, 0], w[:, 1])[0],
+                                             margin, hz).max()) for w in lines), default=-math.inf)
+        if not all(height_beyond(terrain, w[:, 0], w[:, 1])[1].all() for w in lines):
+            why.append(f"the way home from the {name} circle leaves the terrain read")
+            continue
+        if hz.zones and any(float(np.max(hz.zone_depth(w[:, 0], w[:, 1]))) > 0 for w in lines):
+            why.append(f"the way home from the {name} circle crosses a no-fly zone's margin")
+            continue
+        alt = max(5.0 * math.ceil((max(need_home, need_lines, float(floor.max()), float(last[2])) - home[2]) / 5.0), 5.0)
+        if home[2] + alt > top + 1e-9:
+            why.append(f"the {name} circle and the way home from it need more than the ceiling, "
+                       f"{ac.max_agl_m:g} m above home")
+            continue
+        if home[2] + alt - float(ground.min()) > ac.max_agl_m + 1e-9:
+            why.append(f"at {alt:g} m above home the {name} circle rises more than {ac.max_agl_m:g} m above the ground")
+            continue
+        # the climb, lap after lap until A, against the floor under it
+        s = np.arange(int(math.ceil((home[2] + alt - last[2]) / (climb * CHECK_STEP_M))) + 1) * CHECK_STEP_M
+        j = np.arange(len(s)) % len(lap)
+        short = floor[j] - np.minimum(last[2] + s * climb, home[2] + alt)
+        if float(short.max()) > 1e-6:
+            k = int(np.argmax(short))
+            why.append(f"the climb on the {name} circle comes within the margin {s[k]:.0f} m from the path's end "
+                       f"(at {lap[j[k], 0]:.0f}, {lap[j[k], 1]:.0f})")
+            continue
+        if best is None or alt < best[0]:
+            best = (alt, side, centre, float(s[-1]))
+    if best is None:
+        return [], Check("return", False, "return to launch: " + "; ".join(why), {"rtl_radius_m": radius}), None
+    alt, side, centre, climbed = best
+    z = float(home[2] + alt)
+    figures = {"rtl_radius_m": radius, "rtl_altitude_m": alt, "climb_circle": {
+        "side": "left" if side > 0 else "right", "centre": [float(centre[0]), float(centre[1])], "radius_m": radius,
+        "climb_m": z - float(last[2]), "laps": climbed / (2 * math.pi * radius)}}
+    how = (f"a climb on a {radius:g} m circle to the {figures['climb_circle']['side']} of the end, "
+           f"{z - float(last[2]):.0f} m up to {alt:g} m above home ({figures['climb_circle']['laps']:.1f} laps)"
+           if z - float(last[2]) >= 0.5 else
+           f"a {radius:g} m circle to the {figures['climb_circle']['side']} of the end at {alt:g} m above home")
+    line = (f"return to launch after {how}, keeping the margin on the circle, on the way home and on the loiter "
+            f"circle there")
+    # ArduPlane: a negative loiter radius circles counter-clockwise (to the left)
+    items = [Item(it.NAV_LOITER_TO_ALT, (1.0, -radius if side > 0 else radius, 0.0, 0.0), (float(centre[0]),
+                  float(centre[1]), z), "climb on a circle"),
+             Item(it.NAV_WAYPOINT, (0.0, float(spec.flight_plan.acceptance_m), 0.0, yaw_param(spec.flight_plan)),
+                  (float(home[0]), float(home[1]), z), "over home"),
+             Item(it.NAV_RETURN_TO_LAUNCH, (0.0, 0.0, 0.0, 0.0), None, "return to launch")]
+    return items, Check("return", True, line, figures), alt

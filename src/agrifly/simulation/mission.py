@@ -141,6 +141,9 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
     length = float(np.hypot(*np.diff(plan_xyz[:, :2], axis=0).T).sum())
     loiter = 2.0 * math.pi * max(params["RTL_RADIUS"] or params["WP_LOITER_RAD"], params["WP_LOITER_RAD"])
     loiter *= 1 + sum(max(item.params[0], 1.0) for item in items if item.command == it.NAV_LOITER_TURNS)
+    # a climb on a circle: its height at a shallow 1.5 deg, and one lap more to line up with what follows
+    loiter += sum(abs(b.xyz[2] - a.xyz[2]) / math.tan(math.radians(1.5)) + 2.0 * math.pi * abs(b.params[1] or 60.0)
+                  for a, b in zip(located, located[1:]) if b.command == it.NAV_LOITER_TO_ALT)
     t_limit = max_time_s if max_time_s is not None else (lead_in_s + 2.0 * (2 * length + loiter) / v_air + 120.0)
     fdm = _aircraft_at(jsbsim, preset, frame, gains, wind, dt, start, _heading_compass_deg(ux, uy), v_air)
     pilot = Autopilot(guide, v_air, gains, dt * control_every)
