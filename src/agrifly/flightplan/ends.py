@@ -246,6 +246,16 @@ def turn_home(end, heading, home, radius: float, side: float) -> tuple[np.ndarra
     return np.vstack([arc, line]), np.concatenate([s_arc, s_arc[-1] + s_line])
 
 
+def _home_circle(spec, home, radius: float) -> tuple[float, bool]:
+    """The lowest altitude (m) that keeps the margin on the RTL's loiter circle of ``radius`` around
+    ``home``, and whether the circle lies on the terrain read."""
+    a = np.linspace(0.0, 2 * math.pi, 181)
+    circle = np.asarray(home, float)[None, :2] + radius * np.column_stack([np.cos(a), np.sin(a)])
+    ground, known = height_beyond(spec.site.terrain, circle[:, 0], circle[:, 1])
+    need = margin_floor(circle[:, 0], circle[:, 1], ground, spec.clearance_m, spec.safety.hazards)
+    return float(need.max()), bool(known.all())
+
+
 def build_return(spec, path, home) -> tuple[list, Check, float]:
     """The return to launch, and the RTL altitude (m above home, a multiple of 5 m) that keeps the margin.
 
@@ -270,18 +280,15 @@ def build_return(spec, path, home) -> tuple[list, Check, float]:
     way = np.vstack([w for w, _ in ways])
     s = np.concatenate([d for _, d in ways])
     d = float(np.hypot(*(home[:2] - last[:2])))
-    a = np.linspace(0.0, 2 * math.pi, 181)
     radius = rtl_radius(ac)
-    circle = home[None, :2] + radius * np.column_stack([np.cos(a), np.sin(a)])
+    need_c, known_c = _home_circle(spec, home, radius)
     ground_way, known_way = height_beyond(terrain, way[:, 0], way[:, 1])
-    ground_c, known_c = height_beyond(terrain, circle[:, 0], circle[:, 1])
     # each way on its own: the hazards are required along a polyline, and the ways are separate ones
     grounds = np.split(ground_way, np.cumsum([len(w) for w, _ in ways])[:-1])
     need_way = np.concatenate([margin_floor(w[:, 0], w[:, 1], g, margin, hz) for (w, _), g in zip(ways, grounds)])
-    need_c = margin_floor(circle[:, 0], circle[:, 1], ground_c, margin, hz)
     climb = math.tan(take_off_slope_rad(ac))
     top = home[2] + ac.max_agl_m
-    alt = max(5.0 * math.ceil((float(need_c.max()) - home[2]) / 5.0), 5.0)
+    alt = max(5.0 * math.ceil((need_c - home[2]) / 5.0), 5.0)
     figures = {"rtl_radius_m": radius, "distance_m": d, "turn_radii_m": [tight, ac.r_min_m]}
     # a descent follows the slope of the straight leg from where the RTL began (ArduPlane's proportion)
     proportion = np.clip(((way - last[:2]) @ (home[:2] - last[:2])) / max(d * d, 1e-9), 0.0, 1.0)
@@ -299,7 +306,7 @@ def build_return(spec, path, home) -> tuple[list, Check, float]:
             break
         alt += 5.0
     figures["rtl_altitude_m"] = alt
-    if not (known_way.all() and known_c.all()):
+    if not (known_way.all() and known_c):
         line, ok = "return to launch: the way home or the loiter circle leaves the terrain read", False
     elif ok:
         line = (f"return to launch at {alt:g} m above home, keeping the margin on the way ({d:.0f} m) and on the "
@@ -359,11 +366,8 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
     home, last = np.asarray(home, float), np.asarray(path[-1], float)
     heading = path_heading(path, first=False)
     radius, climb, top = rtl_radius(ac), math.tan(take_off_slope_rad(ac)), home[2] + ac.max_agl_m
-    a = np.linspace(0.0, 2 * math.pi, 181)
-    circle = home[None, :2] + radius * np.column_stack([np.cos(a), np.sin(a)])
-    ground_c, known_c = height_beyond(terrain, circle[:, 0], circle[:, 1])
-    need_home = float(margin_floor(circle[:, 0], circle[:, 1], ground_c, margin, hz).max())
-    if not known_c.all():
+    need_home, known_c = _home_circle(spec, home, radius)
+    if not known_c:
         return [], Check("return", False, "return to launch: the loiter circle at home leaves the terrain read",
                          {"rtl_radius_m": radius}), None
     best, why = None, []
@@ -389,9 +393,10 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
             exits = np.flatnonzero(np.abs(err) <= math.radians(LINED_UP_DEG))
         lines = [lap[j] + np.linspace(0.0, 1.0, max(2, int(math.ceil(np.hypot(*to_home[j]) / CHECK_STEP_M)) + 1)
                  )[:, None] * to_home[j] for j in exits]
-        need_lines = max((float(margin_floor(w[:, 0], w[:, 1], height_beyond(terrain, w[:, 0], w[:, 1])[0],
-                                             margin, hz).max()) for w in lines), default=-math.inf)
-        if not all(height_beyond(terrain, w[:, 0], w[:, 1])[1].all() for w in lines):
+        grounds = [height_beyond(terrain, w[:, 0], w[:, 1]) for w in lines]  # each line's ground read once
+        need_lines = max((float(margin_floor(w[:, 0], w[:, 1], g, margin, hz).max()) for w, (g, _) in zip(lines, grounds)),
+                         default=-math.inf)
+        if not all(known_w.all() for _, known_w in grounds):
             why.append(f"the way home from the {name} circle leaves the terrain read")
             continue
         if hz.zones and any(float(np.max(hz.zone_depth(w[:, 0], w[:, 1]))) > 0 for w in lines):
