@@ -189,3 +189,33 @@ def test_an_end_behind_a_ridge_climbs_on_a_circle_before_it_returns_and_is_flown
     flight = json.loads(capsys.readouterr().out)
     assert flight["flown_ok"], flight["reason"]
     assert "returned home and circled it once at 115 m above home" in flight["outcome"]
+
+
+def test_an_end_behind_a_hill_over_the_ceiling_flies_the_path_back_and_is_flown_so(tmp_path, capsys):
+    """A 300 m hill between the end and home (the 120 m ceiling forbids crossing it), the path round it on a
+    semicircle: the file flies the path back (a turn round, then waypoints down to the margin's height over the
+    plain) and returns; JSBSim flies it round the hill."""
+    step, lat0 = 4.0, 36.7
+    x = (np.arange(501) - 250) * step
+    y = (np.arange(351) - 175) * step
+    xx, yy = np.meshgrid(x, y)  # the local frame of a geographic DEM: metres from its centre
+    heights = 300.0 + np.where(np.hypot(xx, yy) < 200.0, 300.0, 0.0)
+    dem = tmp_path / "hill.npz"
+    np.savez(dem, heights=heights, cell=np.array([step / (111_320.0 * np.cos(np.radians(lat0))), step / 110_574.0]),
+             origin=np.array([-84.3, lat0]), crs="geographic")
+    t = np.linspace(0.0, np.pi, 189)
+    csv = tmp_path / "path.csv"
+    csv.write_text("x,y,z\n" + "\n".join(f"{-600 * np.cos(a):.3f},{600 * np.sin(a):.3f},340" for a in t) + "\n")
+    files, sim = tmp_path / "files", tmp_path / "sim"
+    common = ["--dem", str(dem), "--dem-accuracy", "3", "--aircraft", "aerosonde"]
+    assert main(["export", str(csv), *common, "--launch", "air", "--finish", "rtl", "--out", str(files)]) == 0
+    out = capsys.readouterr().out
+    assert "return to launch along the path flown back: a turn round (" in out, out
+    from pymavlink import mavwp
+    loader = mavwp.MAVWPLoader()
+    loader.load(str(files / "mission.waypoints"))
+    cmds = [loader.wp(k).command for k in range(loader.count())]
+    assert cmds[-1] == 20 and cmds.count(16) > 20  # the way back's waypoints, then NAV_RETURN_TO_LAUNCH
+    assert main(["simulate", str(files / "mission.plan"), *common, "--no-figure", "--json", "--out", str(sim)]) == 0
+    flight = json.loads(capsys.readouterr().out)
+    assert flight["flown_ok"], flight["reason"]

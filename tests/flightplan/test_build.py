@@ -147,12 +147,19 @@ def test_rtl_checks_the_turn_round_from_the_paths_end():
     tight = 15.0 ** 2 / (9.80665 * math.tan(math.radians(50.0)))  # at ROLL_LIMIT_DEG, 35 + 15 deg
     (back,) = [c for c in s.checks if c.name == "return"]
     assert back.figures["turn_radii_m"] == pytest.approx([tight, ac.r_min_m])
-    # a 30 m hill there cannot be cleared by a climb of 14.5 deg begun at the end: refused, with where
+    # a 30 m hill there cannot be cleared by a climb of 14.5 deg begun at the end, nor can a 60 m circle beside the
+    # end be flown first (it leaves the 200 m wide terrain); the path flown back can, turning round to the right
     hill[120:146, 925:941] = 30.0
     fp = build_flight_plan(spec_of(flat_site(hill), path, finish="rtl"), path, np.zeros(len(path), bool))
-    assert not fp.ok and "the turn and climb towards home" in fp.problems()[0]
-    # nor can a circle beside the end be flown first: a 60 m circle to either side leaves the 200 m wide terrain
-    assert "nor after a climb on a circle: the left circle leaves the terrain read; the right circle" in fp.problems()[0]
+    (back,) = [c for c in fp.sorties[0].checks if c.name == "return"]
+    assert fp.ok and back.figures["way_back"]["turn_round"][0] == "R"
+    # a 200 m path is too short to turn round on and follow back: refused, each return with its reason
+    path = straight(700.0, 900.0, n=41)
+    fp = build_flight_plan(spec_of(flat_site(hill), path, finish="rtl"), path, np.zeros(len(path), bool))
+    (line,) = fp.problems()
+    assert line.startswith("return to launch: the turn and climb towards home at the climb limit come within the margin")
+    assert "; nor after a climb on a circle: the left circle leaves the terrain read; the right circle" in line
+    assert line.endswith("; nor along the path flown back: the path (200 m) is too short to turn round on and follow back")
 
 
 def wide_site(heights):
@@ -260,3 +267,53 @@ def test_altitude_frames_write_what_the_autopilot_reads():
         wps = [i for i in doc["mission"]["items"] if i["command"] == 16]
         assert {(i["AltitudeMode"], i["frame"]) for i in wps} == {(mode, mav)}
         assert wps[0]["Altitude"] == {"amsl": 620.0, "relative": 20.0, "terrain": 20.0}[frame]
+
+
+def around_a_hill(block=False):
+    """A 200 m hill (radius 300 m, centre (1000, 0)) on flat ground, 2 m cells, x 0-2000 m, y -200-1000 m, and
+    a path at 20 m round it on a semicircle of 800 m from (200, 0) to (1800, 0), arriving heading south;
+    ``block``: a 50 m wall south of the end (x 1700-1900, y -100 to -20), where the aircraft turns round."""
+    x, y = np.meshgrid(np.arange(0.0, 2001.0, 2.0), np.arange(-200.0, 1001.0, 2.0))
+    z = np.where(np.hypot(x - 1000.0, y) < 300.0, 200.0, 0.0)
+    if block:
+        z[(x >= 1700) & (x <= 1900) & (y >= -100) & (y <= -20)] = 50.0
+    site = Site(GridTerrain(z, origin=(0.0, -200.0), cell=2.0, name="hill"), GeoReference(46.5, 7.5, 600.0), "hill")
+    t = np.linspace(0.0, math.pi, 2001)
+    return site, np.column_stack([1000.0 - 800.0 * np.cos(t), 800.0 * np.sin(t), np.full(t.size, 20.0)])
+
+
+def test_an_end_behind_a_hill_higher_than_the_ceiling_flies_the_path_back_round_it():
+    # the way home from (1800, 0) crosses the hill, 205 m with the 5 m margin: over the 120 m ceiling, on a circle
+    # too; the path flown back keeps to the flat ground: a Dubins turn round (radius 1.25 R_min) leaving the end
+    # at its 20 m and rejoining the path 4 turn radii back along it, then down at the dive limit to the lowest the
+    # margin allows (5 m clearance, 1 m of the derived profiles, 1 m of waypoint tolerance: 7 m) and home, where
+    # the return circles at the margin's 5 m
+    site, path = around_a_hill()
+    fp = build_flight_plan(spec_of(site, path, launch="air", finish="rtl"), path, np.zeros(len(path), bool))
+    assert fp.ok, fp.problems()
+    (s,) = fp.sorties
+    (back,) = [c for c in s.checks if c.name == "return"]
+    radius = 1.25 * FixedWing().r_min_m
+    assert back.line.startswith("return to launch along the path flown back: a turn round (") and \
+        f"radius {radius:.0f} m" in back.line
+    assert back.figures["way_back"]["turn_radius_m"] == pytest.approx(radius)
+    way = [item for item in s.items if item.what == "way back"]
+    assert commands(s)[-len(way) - 1:] == [it.NAV_WAYPOINT] * len(way) + [it.NAV_RETURN_TO_LAUNCH]
+    xyz = np.array([item.xyz for item in way])
+    along = 800.0 * (math.pi - np.arctan2(xyz[:, 1], 1000.0 - xyz[:, 0]))  # back along the arc from the end, m
+    rejoined = (xyz[:, 1] > 0.0) & (along > 4.0 * radius + 2.0)  # past the turn round, which dips south of the end
+    assert rejoined.sum() >= 10 and np.all(np.abs(np.hypot(xyz[rejoined, 0] - 1000.0, xyz[rejoined, 1]) - 800.0) <= 1.0)
+    assert xyz[-1] == pytest.approx([200.0, 0.0, 7.0], abs=0.5) and xyz[:, 2].min() >= 7.0 - 1e-6
+    assert back.figures["way_back"]["highest_agl_m"] == pytest.approx(20.0, abs=0.5)  # it leaves the end at 20 m
+    assert dict((n, v) for n, v, _ in fp.params)["RTL_ALTITUDE"] == 5.0
+    # a wall where the aircraft turns round at the end, whichever way: no return passes, each says why
+    site, path = around_a_hill(block=True)
+    fp = build_flight_plan(spec_of(site, path, launch="air", finish="rtl"), path, np.zeros(len(path), bool))
+    assert not fp.ok
+    (line,) = fp.problems()
+    assert line.startswith("return to launch: the way home needs more than the ceiling, 120 m above home")
+    # each turn round's word, shortest first, meets the wall (57 m with the margins) before climbing to it from 20 m
+    parts = line.split("; nor along the path flown back: ")[1].split("; ")
+    assert sorted(part.split(":")[0] for part in parts) == ["LSL", "LSR", "RSL", "RSR"]
+    assert all(part.endswith("it must leave the end 31 m higher to climb over what lies ahead at the climb limit")
+               for part in parts)

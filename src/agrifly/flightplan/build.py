@@ -26,7 +26,9 @@ per sortie (:class:`Sortie`), each a list of :class:`~agrifly.flightplan.items.I
    line; climbing at the climb limit, or descending on a slope) and on the loiter circle there.
    Where none does (an end the return cannot climb away from), ``NAV_LOITER_TO_ALT`` on a circle
    beside the end first climbs to the altitude the way home needs, and a ``NAV_WAYPOINT`` over
-   home at it precedes the return (:func:`~agrifly.flightplan.ends.build_climb_return`).
+   home at it precedes the return (:func:`~agrifly.flightplan.ends.build_climb_return`); where no
+   circle does either, the mission flies the path back on waypoints of their own altitudes before
+   the return (:func:`~agrifly.flightplan.ends.build_retraced_return`).
    ``none``: the mission ends at its last waypoint; ArduPlane then returns to launch, checked
    as ``rtl``.  Every mission's ``mission.param`` carries the checked ``RTL_ALTITUDE``: a
    failsafe return flies home at it (checked from the path's end, not from everywhere).
@@ -46,7 +48,7 @@ import numpy as np
 
 from ..terrain.base import height_beyond, height_clamped
 from . import items as it
-from .ends import build_climb_return, build_landing, build_return, build_take_off, rtl_radius
+from .ends import build_climb_return, build_landing, build_retraced_return, build_return, build_take_off, rtl_radius
 from .items import NAN, Check, Item, yaw_param
 from .params import ardupilot_params
 from .waypoints import max_deviation, sprayer_waypoints
@@ -160,13 +162,18 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
         out += items
         checks.append(check)
     elif settings.finish == "rtl":
-        if not rtl_check.ok:  # an end the return cannot climb away from: climb on a circle first, where one fits
-            circled, circle_check, circle_alt = build_climb_return(spec, path, home)
-            if circle_check.ok:
-                rtl_items, rtl_check, rtl_alt = circled, circle_check, circle_alt
+        # an end the return cannot climb away from: climb on a circle first, where one fits; else fly the path back
+        for other, how in ((build_climb_return, "after a climb on a circle"),
+                           (build_retraced_return, "along the path flown back")):
+            if rtl_check.ok:
+                break
+            items, check, alt = other(spec, path, home)
+            if check.ok:
+                rtl_items, rtl_check, rtl_alt = items, check, alt
             else:
-                rtl_check = replace(rtl_check, line=f"{rtl_check.line}; nor after a climb on a circle: "
-                                    + circle_check.line.removeprefix("return to launch: "))
+                rtl_check = replace(rtl_check, line=f"{rtl_check.line}; nor {how}: "
+                                    + check.line.removeprefix("return to launch: ").removeprefix(
+                                        "return to launch along the path flown back: "))
         out += rtl_items
         checks.append(rtl_check)
     else:  # ArduPlane switches to RTL when the mission ends: the same return, without the item

@@ -3,8 +3,10 @@
 Each is built and checked against the terrain read, the margin and the no-fly zones
 (:mod:`.build`'s docstring says what a mission holds; these are its first and last items):
 :func:`build_take_off` (``NAV_TAKEOFF`` on the climb that ends at the path's first sample),
-:func:`build_landing` (``DO_LAND_START``, ``NAV_LAND`` on the glide ahead of its last one) and
-:func:`build_return` (``NAV_RETURN_TO_LAUNCH`` and the ``RTL_ALTITUDE`` that keeps the margin home).
+:func:`build_landing` (``DO_LAND_START``, ``NAV_LAND`` on the glide ahead of its last one),
+:func:`build_return` (``NAV_RETURN_TO_LAUNCH`` and the ``RTL_ALTITUDE`` that keeps the margin home)
+and, where it cannot, :func:`build_climb_return` (a climb on a circle first) and
+:func:`build_retraced_return` (the path flown back first).
 """
 
 from __future__ import annotations
@@ -14,11 +16,13 @@ import math
 import numpy as np
 
 from ..flight.margin import first_clear
-from ..flight.vertical import margin_floor
+from ..flight.vertical import CLEARANCE_MARGIN_M, flyable_profile, margin_floor
+from ..mission.dubins import WORDS, every_word, sample
 from ..terrain.base import height_beyond
 from . import items as it
 from .items import Check, Item, yaw_param
 from .params import ARDUPLANE, roll_limit_deg
+from .waypoints import thin
 
 #: Sample step (m) of the take-off and landing lines checked against the terrain.
 CHECK_STEP_M = 2.0
@@ -311,6 +315,9 @@ def build_return(spec, path, home) -> tuple[list, Check, float]:
     elif ok:
         line = (f"return to launch at {alt:g} m above home, keeping the margin on the way ({d:.0f} m) and on the "
                 f"{radius:g} m loiter circle")
+    elif need_c > top + 1e-9:  # whatever the path: every return to launch ends on this circle
+        line = (f"return to launch: the {radius:g} m loiter circle at home needs {need_c - home[2]:.0f} m above home, "
+                f"more than the ceiling ({ac.max_agl_m:g} m): no return to launch can circle there")
     elif home[2] + alt > top + 1e-9:
         line = f"return to launch: the way home needs more than the ceiling, {ac.max_agl_m:g} m above home"
     else:
@@ -441,3 +448,123 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
                   (float(home[0]), float(home[1]), z), "over home"),
              Item(it.NAV_RETURN_TO_LAUNCH, (0.0, 0.0, 0.0, 0.0), None, "return to launch")]
     return items, Check("return", True, line, figures), alt
+
+
+#: The way back turns round on circles this many times the least turn radius, and rejoins the path
+#: :data:`REJOIN_RADII` of those radii back along it.
+TURN_ROUND_FACTOR = 1.25
+REJOIN_RADII = 4.0
+
+
+def _densified(xy: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
+    """A horizontal polyline ``(K, 2)`` resampled at most ``step`` apart (every vertex kept), and the
+    distance along it of each sample."""
+    seg = np.hypot(*np.diff(xy, axis=0).T)
+    keep = np.concatenate([[True], seg > 1e-9])
+    xy, seg = xy[keep], seg[seg > 1e-9]
+    pieces = [xy[:1]]
+    for a, b, d in zip(xy[:-1], xy[1:], seg):
+        t = np.linspace(0.0, 1.0, max(int(math.ceil(d / step)), 1) + 1)[1:]
+        pieces.append(a + t[:, None] * (b - a))
+    dense = np.vstack(pieces)
+    return dense, np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(dense, axis=0).T))])
+
+
+def _legs(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The straight legs between waypoints ``(W, 3)`` sampled at most :data:`CHECK_STEP_M` apart, the
+    altitude linear in the distance along each (ArduPlane's altitude slope): ``(K, 3)`` and the
+    distance flown ``(K,)``."""
+    dense, s = _densified(points[:, :2], CHECK_STEP_M)
+    at = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points[:, :2], axis=0).T))])
+    return np.column_stack([dense, np.interp(s, at, points[:, 2])]), s
+
+
+def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
+    """The way home along the path flown back, for an end from which the straight way home cannot
+    keep the margin under the ceiling (a hill higher than the ceiling between the end and home).
+
+    The aircraft turns round on the shortest path of bounded curvature (Dubins, radius
+    :data:`TURN_ROUND_FACTOR` R_min; each of the words, shortest first, until one passes) to the
+    path :data:`REJOIN_RADII` of those radii back from its end, heading back along it, then
+    follows the path's track backwards.  Its altitudes are its own: the lowest profile over the
+    margin under the way (plus :data:`~agrifly.flight.vertical.CLEARANCE_MARGIN_M` and the
+    waypoint tolerance) that leaves the end at its altitude and arrives no lower than the altitude
+    the RTL's loiter circle at home needs, within the climb and dive limits
+    less their margins, pull-ups rounded (:func:`~agrifly.flight.vertical.flyable_profile`): a path
+    flown back climbs where it descended and descends where it climbed, so an aircraft whose limits
+    differ may fly it higher.  Thinned to the waypoint tolerance; the legs between the waypoints,
+    altitude linear along each as ArduPlane flies them, checked at 2 m against the margin, the
+    ceiling and the no-fly zones; then the return to launch from the last one (:func:`build_return`).
+
+    Returns ``(items, check, rtl_altitude_m)``; the check failed with the reasons, and no items,
+    when no turn round passes.
+    """
+    terrain, hz, margin, ac = spec.site.terrain, spec.safety.hazards, spec.clearance_m, spec.flight_aircraft
+    tol = spec.flight_plan.waypoint_tolerance_m
+    path = np.asarray(path, float)
+    last, heading = path[-1], path_heading(path, first=False)
+    radius = TURN_ROUND_FACTOR * ac.r_min_m
+
+    def refused(why: str):
+        return [], Check("return", False, "return to launch along the path flown back: " + why, {}), None
+
+    need_home, _ = _home_circle(spec, home, rtl_radius(ac))
+    over_home = float(home[2]) + max(5.0 * math.ceil((need_home - float(home[2])) / 5.0), 5.0)  # the RTL's circle
+    back, s_back = _densified(path[::-1, :2], CHECK_STEP_M)
+    if s_back[-1] < 2.0 * REJOIN_RADII * radius:
+        return refused(f"the path ({s_back[-1]:.0f} m) is too short to turn round on and follow back")
+    j0 = int(np.searchsorted(s_back, REJOIN_RADII * radius))
+    h0 = math.atan2(heading[1], heading[0])
+    h1 = math.atan2(back[j0 + 1, 1] - back[j0, 1], back[j0 + 1, 0] - back[j0, 0])
+    lengths, *pieces = every_word(last[:2], h0, back[j0], h1, radius)
+    why = []
+    for w in np.argsort(lengths):
+        if not np.isfinite(lengths[w]):
+            break
+        turn = sample(last[:2], h0, int(w), [float(p[w]) for p in pieces], radius, CHECK_STEP_M)[:, :2]
+        track = np.vstack([turn, back[j0 + 1:]])
+        s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(track, axis=0).T))])
+        ground, known = height_beyond(terrain, track[:, 0], track[:, 1])
+        if not known.all():
+            why.append(f"{WORDS[w]}: the way leaves the terrain read")
+            continue
+        floor = margin_floor(track[:, 0], track[:, 1], ground, margin, hz) + CLEARANCE_MARGIN_M + tol
+        floor[0], floor[-1] = float(last[2]), max(floor[-1], over_home)  # leave at the end's altitude, arrive at the RTL's
+        z = flyable_profile(floor, s, ac, ac.r_min_m, spacing_m=CHECK_STEP_M)[0]
+        if float(z[0]) > float(last[2]) + 0.5:
+            why.append(f"{WORDS[w]}: it must leave the end {float(z[0]) - float(last[2]):.0f} m higher to climb "
+                       "over what lies ahead at the climb limit")
+            continue
+        profile = np.column_stack([track, z])
+        points = profile[thin(profile, tol)]
+        legs, d = _legs(points)
+        g_legs, known_l = height_beyond(terrain, legs[:, 0], legs[:, 1])
+        short = margin_floor(legs[:, 0], legs[:, 1], g_legs, margin, hz) - legs[:, 2]
+        agl = legs[:, 2] - g_legs
+        if not known_l.all():
+            why.append(f"{WORDS[w]}: its legs leave the terrain read")
+        elif float(short.max()) > 1e-6:
+            k = int(np.argmax(short))
+            why.append(f"{WORDS[w]}: it comes {short[k]:.1f} m within the margin {d[k]:.0f} m along the way "
+                       f"(at {legs[k, 0]:.0f}, {legs[k, 1]:.0f})")
+        elif float(agl.max()) > ac.max_agl_m + 1e-6:
+            k = int(np.argmax(agl))
+            why.append(f"{WORDS[w]}: it rises more than the ceiling, {ac.max_agl_m:g} m above the ground, {d[k]:.0f} m "
+                       f"along the way (at {legs[k, 0]:.0f}, {legs[k, 1]:.0f})")
+        elif hz.zones and float(np.max(hz.zone_depth(legs[:, 0], legs[:, 1]))) > 0:
+            why.append(f"{WORDS[w]}: it reaches a no-fly zone's margin")
+        else:
+            tail = profile[-2:] if s[-1] - s[-2] > 1.0 else profile[-3:]
+            rtl_items, rtl_check, alt = build_return(spec, tail, home)
+            if not rtl_check.ok:
+                why.append(f"{WORDS[w]}: from its last waypoint, {rtl_check.line}")
+                continue
+            items = [Item(it.NAV_WAYPOINT, (0.0, float(spec.flight_plan.acceptance_m), 0.0, yaw_param(spec.flight_plan)),
+                          tuple(float(v) for v in p), "way back") for p in points[1:]]
+            way = {"turn_round": WORDS[w], "turn_radius_m": radius, "waypoints": len(items), "length_m": float(d[-1]),
+                   "highest_agl_m": float(agl.max())}
+            line = (f"return to launch along the path flown back: a turn round ({WORDS[w]}, radius {radius:.0f} m), "
+                    f"{len(items)} waypoints over {d[-1]:.0f} m keeping the margin (at most {agl.max():.0f} m above the "
+                    "ground), then " + rtl_check.line.removeprefix("return to launch "))
+            return items + rtl_items, Check("return", True, line, {**rtl_check.figures, "way_back": way}), alt
+    return refused("; ".join(why) or "no turn round reaches the path")

@@ -72,6 +72,26 @@ def _words(alpha, beta, d):
     return np.array(t), np.array(p), np.array(q)
 
 
+def every_word(p0, h0, p1, h1, radius: float):
+    """Each of the six words from pose ``(p0, h0)`` to ``(p1, h1)`` (shapes as :func:`shortest`).
+
+    Returns
+    -------
+    length : ndarray, shape (6, ...)
+        Path length (m) of each word of :data:`WORDS`, ``inf`` where it does not exist.
+    t, p, q : ndarray, shape (6, ...)
+        Its three pieces in units of R (NaN where it does not exist).
+    """
+    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    dx, dy = p1[..., 0] - p0[..., 0], p1[..., 1] - p0[..., 1]
+    d = np.hypot(dx, dy) / radius
+    phi = np.arctan2(dy, dx)
+    alpha, beta = _mod(np.asarray(h0, float) - phi), _mod(np.asarray(h1, float) - phi)
+    t, p, q = _words(alpha, beta, d)
+    total = t + p + q
+    return np.where(np.isnan(total), np.inf, total * radius), t, p, q
+
+
 def shortest(p0, h0, p1, h1, radius: float):
     """The shortest Dubins path from pose ``(p0, h0)`` to ``(p1, h1)``.
 
@@ -93,17 +113,10 @@ def shortest(p0, h0, p1, h1, radius: float):
     pieces : ndarray, shape (..., 3)
         Lengths of the three pieces in units of R (arcs: angles in radians).
     """
-    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
-    dx, dy = p1[..., 0] - p0[..., 0], p1[..., 1] - p0[..., 1]
-    d = np.hypot(dx, dy) / radius
-    phi = np.arctan2(dy, dx)
-    alpha, beta = _mod(np.asarray(h0, float) - phi), _mod(np.asarray(h1, float) - phi)
-    t, p, q = _words(alpha, beta, d)
-    total = t + p + q
-    total = np.where(np.isnan(total), np.inf, total)
+    total, t, p, q = every_word(p0, h0, p1, h1, radius)
     word = np.argmin(total, axis=0)
     pick = lambda a: np.take_along_axis(a, word[None], axis=0)[0]  # noqa: E731
-    return pick(total) * radius, word, np.stack([pick(t), pick(p), pick(q)], axis=-1)
+    return pick(total), word, np.stack([pick(t), pick(p), pick(q)], axis=-1)
 
 
 def sample(p0, h0, word: int, pieces, radius: float, step: float) -> np.ndarray:
