@@ -284,7 +284,7 @@ def around_a_hill(block=False):
 
 def test_an_end_behind_a_hill_higher_than_the_ceiling_flies_the_path_back_round_it():
     # the way home from (1800, 0) crosses the hill, 205 m with the 5 m margin: over the 120 m ceiling, on a circle
-    # too; the path flown back keeps to the flat ground: a Dubins turn round (radius 1.25 R_min) leaving the end
+    # too; the path flown back keeps to the flat ground: a Dubins turn round (radius R_min) leaving the end
     # at its 20 m and rejoining the path 4 turn radii back along it, then down at the dive limit to the lowest the
     # margin allows (5 m clearance, 1 m of the derived profiles, 1 m of waypoint tolerance: 7 m) and home, where
     # the return circles at the margin's 5 m
@@ -293,7 +293,7 @@ def test_an_end_behind_a_hill_higher_than_the_ceiling_flies_the_path_back_round_
     assert fp.ok, fp.problems()
     (s,) = fp.sorties
     (back,) = [c for c in s.checks if c.name == "return"]
-    radius = 1.25 * FixedWing().r_min_m
+    radius = FixedWing().r_min_m
     assert back.line.startswith("return to launch along the path flown back: a turn round (") and \
         f"radius {radius:.0f} m" in back.line
     assert back.figures["way_back"]["turn_radius_m"] == pytest.approx(radius)

@@ -450,9 +450,9 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
     return items, Check("return", True, line, figures), alt
 
 
-#: The way back turns round on circles this many times the least turn radius, and rejoins the path
-#: :data:`REJOIN_RADII` of those radii back along it.
-TURN_ROUND_FACTOR = 1.25
+#: The way back turns round on circles this many times the least turn radius (the path's own turns are
+#: planned at it, and flown within tolerance), and rejoins the path :data:`REJOIN_RADII` of those radii back.
+TURN_ROUND_FACTOR = 1.0
 REJOIN_RADII = 4.0
 
 
@@ -484,8 +484,9 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
     keep the margin under the ceiling (a hill higher than the ceiling between the end and home).
 
     The aircraft turns round on the shortest path of bounded curvature (Dubins, radius
-    :data:`TURN_ROUND_FACTOR` R_min; each of the words, shortest first, until one passes) to the
-    path :data:`REJOIN_RADII` of those radii back from its end, heading back along it, then
+    :data:`TURN_ROUND_FACTOR` R_min, the path's own least; each of the words, shortest first,
+    until one passes) to the path :data:`REJOIN_RADII` of those radii back from its end, heading
+    back along it, then
     follows the path's track backwards.  Its altitudes are its own: the lowest profile over the
     margin under the way (plus :data:`~agrifly.flight.vertical.CLEARANCE_MARGIN_M` and the
     waypoint tolerance) that leaves the end at its altitude and arrives no lower than the altitude
