@@ -215,7 +215,14 @@ def test_an_end_behind_a_hill_over_the_ceiling_flies_the_path_back_and_is_flown_
     loader = mavwp.MAVWPLoader()
     loader.load(str(files / "mission.waypoints"))
     cmds = [loader.wp(k).command for k in range(loader.count())]
-    assert cmds[-1] == 20 and cmds.count(16) > 20  # the way back's waypoints, then NAV_RETURN_TO_LAUNCH
+    # the outbound semicircle's 33 waypoints, then the way back's (the turn round, the semicircle again), the return
+    assert out.startswith("mission files for ardupilot (1 sortie(s), 33 waypoints") and cmds[-1] == 20
+    assert cmds.count(16) >= 33 + 30
+    last = loader.wp(loader.count() - 2)  # the way back's last waypoint: over the path's start, west of the hill
+    cell_lon, cell_lat = step / (111_320.0 * np.cos(np.radians(lat0))), step / 110_574.0  # local (-600, 0): node
+    assert (last.command, last.x, last.y) == (16, pytest.approx(lat0 + 175 * cell_lat, abs=2e-5),  # (100, 175)
+                                              pytest.approx(-84.3 + 100 * cell_lon, abs=2e-5))
     assert main(["simulate", str(files / "mission.plan"), *common, "--no-figure", "--json", "--out", str(sim)]) == 0
     flight = json.loads(capsys.readouterr().out)
     assert flight["flown_ok"], flight["reason"]
+    assert flight["outcome"].startswith("returned home and circled it")

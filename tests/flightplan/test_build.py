@@ -147,19 +147,23 @@ def test_rtl_checks_the_turn_round_from_the_paths_end():
     tight = 15.0 ** 2 / (9.80665 * math.tan(math.radians(50.0)))  # at ROLL_LIMIT_DEG, 35 + 15 deg
     (back,) = [c for c in s.checks if c.name == "return"]
     assert back.figures["turn_radii_m"] == pytest.approx([tight, ac.r_min_m])
-    # a 30 m hill there cannot be cleared by a climb of 14.5 deg begun at the end, nor can a 60 m circle beside the
-    # end be flown first (it leaves the 200 m wide terrain); the path flown back can, turning round to the right
-    hill[120:146, 925:941] = 30.0
+    # a 30 m hill on the right (y -45 to -20) cannot be cleared by a climb of 14.5 deg begun at the end, nor can a
+    # 60 m circle beside the end be flown first (it leaves the 200 m wide terrain); the path flown back can: the
+    # shortest turns round that begin to the right are refused, one that begins to the left is flown
+    hill[:] = 0.0
+    hill[55:81, 925:941] = 30.0
     fp = build_flight_plan(spec_of(flat_site(hill), path, finish="rtl"), path, np.zeros(len(path), bool))
     (back,) = [c for c in fp.sorties[0].checks if c.name == "return"]
-    assert fp.ok and back.figures["way_back"]["turn_round"][0] == "R"
-    # a 200 m path is too short to turn round on and follow back: refused, each return with its reason
-    path = straight(700.0, 900.0, n=41)
+    assert fp.ok, fp.problems()
+    refused, chosen = back.figures["way_back"]["refused"], back.figures["way_back"]["turn_round"]
+    assert refused and all(r.startswith("R") for r in refused) and chosen[0] == "L"
+    # a 100 m path is too short to turn round on (1.5 R_min) and follow back: refused, each return with its reason
+    path = straight(800.0, 900.0, n=21)
     fp = build_flight_plan(spec_of(flat_site(hill), path, finish="rtl"), path, np.zeros(len(path), bool))
     (line,) = fp.problems()
     assert line.startswith("return to launch: the turn and climb towards home at the climb limit come within the margin")
     assert "; nor after a climb on a circle: the left circle leaves the terrain read; the right circle" in line
-    assert line.endswith("; nor along the path flown back: the path (200 m) is too short to turn round on and follow back")
+    assert line.endswith("; nor along the path flown back: the path (100 m) is too short to turn round on and follow back")
 
 
 def wide_site(heights):
@@ -284,16 +288,16 @@ def around_a_hill(block=False):
 
 def test_an_end_behind_a_hill_higher_than_the_ceiling_flies_the_path_back_round_it():
     # the way home from (1800, 0) crosses the hill, 205 m with the 5 m margin: over the 120 m ceiling, on a circle
-    # too; the path flown back keeps to the flat ground: a Dubins turn round (radius R_min) leaving the end
-    # at its 20 m and rejoining the path 4 turn radii back along it, then down at the dive limit to the lowest the
-    # margin allows (5 m clearance, 1 m of the derived profiles, 1 m of waypoint tolerance: 7 m) and home, where
-    # the return circles at the margin's 5 m
+    # too; the path flown back keeps to the flat ground: a Dubins turn round (radius 1.5 R_min, the derived path's
+    # own) leaving the end at its 20 m and rejoining the path 4 turn radii back along it, then down to the lowest
+    # the margin allows (5 m clearance, 1 m of the derived profiles, 1 m of waypoint tolerance: 7 m) and home,
+    # where the return circles at the margin's 5 m
     site, path = around_a_hill()
     fp = build_flight_plan(spec_of(site, path, launch="air", finish="rtl"), path, np.zeros(len(path), bool))
     assert fp.ok, fp.problems()
     (s,) = fp.sorties
     (back,) = [c for c in s.checks if c.name == "return"]
-    radius = FixedWing().r_min_m
+    radius = 1.5 * FixedWing().r_min_m
     assert back.line.startswith("return to launch along the path flown back: a turn round (") and \
         f"radius {radius:.0f} m" in back.line
     assert back.figures["way_back"]["turn_radius_m"] == pytest.approx(radius)
@@ -303,17 +307,24 @@ def test_an_end_behind_a_hill_higher_than_the_ceiling_flies_the_path_back_round_
     along = 800.0 * (math.pi - np.arctan2(xyz[:, 1], 1000.0 - xyz[:, 0]))  # back along the arc from the end, m
     rejoined = (xyz[:, 1] > 0.0) & (along > 4.0 * radius + 2.0)  # past the turn round, which dips south of the end
     assert rejoined.sum() >= 10 and np.all(np.abs(np.hypot(xyz[rejoined, 0] - 1000.0, xyz[rejoined, 1]) - 800.0) <= 1.0)
-    assert xyz[-1] == pytest.approx([200.0, 0.0, 7.0], abs=0.5) and xyz[:, 2].min() >= 7.0 - 1e-6
-    assert back.figures["way_back"]["highest_agl_m"] == pytest.approx(20.0, abs=0.5)  # it leaves the end at 20 m
+    assert xyz[-1] == pytest.approx([200.0, 0.0, 7.0], abs=0.5)
+    # the legs ArduPlane flies, from the path's end (its last waypoint) on, altitude linear along each: every metre
+    # of them at least the 5 m margin above the ground and under the 120 m ceiling, read from the terrain itself
+    legs = np.vstack([path[-1], xyz])
+    for a, b in zip(legs[:-1], legs[1:]):
+        q = a + np.linspace(0.0, 1.0, int(np.hypot(*(b - a)[:2])) + 2)[:, None] * (b - a)
+        agl = q[:, 2] - site.terrain.height(q[:, 0], q[:, 1])
+        assert agl.min() >= 5.0 - 1e-6 and agl.max() <= 120.0
     assert dict((n, v) for n, v, _ in fp.params)["RTL_ALTITUDE"] == 5.0
+    why = dict((n, w) for n, _, w in fp.params)["RTL_ALTITUDE"]
+    assert "a failsafe RTL from anywhere else is not checked" in why  # behind the hill, 5 m is not safe
     # a wall where the aircraft turns round at the end, whichever way: no return passes, each says why
     site, path = around_a_hill(block=True)
     fp = build_flight_plan(spec_of(site, path, launch="air", finish="rtl"), path, np.zeros(len(path), bool))
     assert not fp.ok
     (line,) = fp.problems()
     assert line.startswith("return to launch: the way home needs more than the ceiling, 120 m above home")
-    # each turn round's word, shortest first, meets the wall (57 m with the margins) before climbing to it from 20 m
-    parts = line.split("; nor along the path flown back: ")[1].split("; ")
-    assert sorted(part.split(":")[0] for part in parts) == ["LSL", "LSR", "RSL", "RSR"]
-    assert all(part.endswith("it must leave the end 31 m higher to climb over what lies ahead at the climb limit")
-               for part in parts)
+    # each turn round's word, shortest first, meets the wall (57 m with the margins) before it can climb to it
+    words = line.split("; nor along the path flown back: ")[1].split(" / ")
+    assert sorted(part.split(":")[0] for part in words) == ["LSL", "LSR", "RSL", "RSR"]
+    assert all("higher to keep the margin ahead within the climb limit" in part for part in words)

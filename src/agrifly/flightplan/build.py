@@ -31,7 +31,8 @@ per sortie (:class:`Sortie`), each a list of :class:`~agrifly.flightplan.items.I
    the return (:func:`~agrifly.flightplan.ends.build_retraced_return`).
    ``none``: the mission ends at its last waypoint; ArduPlane then returns to launch, checked
    as ``rtl``.  Every mission's ``mission.param`` carries the checked ``RTL_ALTITUDE``: a
-   failsafe return flies home at it (checked from the path's end, not from everywhere).
+   failsafe return flies home at it (checked from the path's end, or from where the mission's own
+   return begins after a circle or the path flown back; not from everywhere).
 
 Lines that leave the planning area read the terrain beyond it where it is known
 (:func:`~agrifly.terrain.base.height_beyond`: a preset map's closed form, not a DEM's edge).

@@ -18,6 +18,7 @@ import numpy as np
 from ..flight.margin import first_clear
 from ..flight.vertical import CLEARANCE_MARGIN_M, flyable_profile, margin_floor
 from ..mission.dubins import WORDS, every_word, sample
+from ..planning.encoding import CURVE_RADIUS_FACTOR
 from ..terrain.base import height_beyond
 from . import items as it
 from .items import Check, Item, yaw_param
@@ -260,6 +261,11 @@ def _home_circle(spec, home, radius: float) -> tuple[float, bool]:
     return float(need.max()), bool(known.all())
 
 
+def _circle_over_ceiling(radius: float, need_m: float, ceiling_m: float) -> str:
+    return (f"the {radius:g} m loiter circle at home needs {need_m:.0f} m above home, more than the ceiling "
+            f"({ceiling_m:g} m): no return to launch can circle there")
+
+
 def build_return(spec, path, home) -> tuple[list, Check, float]:
     """The return to launch, and the RTL altitude (m above home, a multiple of 5 m) that keeps the margin.
 
@@ -316,8 +322,7 @@ def build_return(spec, path, home) -> tuple[list, Check, float]:
         line = (f"return to launch at {alt:g} m above home, keeping the margin on the way ({d:.0f} m) and on the "
                 f"{radius:g} m loiter circle")
     elif need_c > top + 1e-9:  # whatever the path: every return to launch ends on this circle
-        line = (f"return to launch: the {radius:g} m loiter circle at home needs {need_c - home[2]:.0f} m above home, "
-                f"more than the ceiling ({ac.max_agl_m:g} m): no return to launch can circle there")
+        line = "return to launch: " + _circle_over_ceiling(radius, need_c - home[2], ac.max_agl_m)
     elif home[2] + alt > top + 1e-9:
         line = f"return to launch: the way home needs more than the ceiling, {ac.max_agl_m:g} m above home"
     else:
@@ -450,9 +455,10 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
     return items, Check("return", True, line, figures), alt
 
 
-#: The way back turns round on circles this many times the least turn radius (the path's own turns are
-#: planned at it, and flown within tolerance), and rejoins the path :data:`REJOIN_RADII` of those radii back.
-TURN_ROUND_FACTOR = 1.0
+#: The way back turns round on circles of the derived path's own curve radius, and rounds its pull-ups
+#: to it (:data:`~agrifly.planning.encoding.CURVE_RADIUS_FACTOR` R_min: both curvatures at once stay
+#: within R_min), and rejoins the path :data:`REJOIN_RADII` of those radii back.
+TURN_ROUND_FACTOR = CURVE_RADIUS_FACTOR
 REJOIN_RADII = 4.0
 
 
@@ -484,7 +490,7 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
     keep the margin under the ceiling (a hill higher than the ceiling between the end and home).
 
     The aircraft turns round on the shortest path of bounded curvature (Dubins, radius
-    :data:`TURN_ROUND_FACTOR` R_min, the path's own least; each of the words, shortest first,
+    :data:`TURN_ROUND_FACTOR` R_min, the derived path's own; each of the words, shortest first,
     until one passes) to the path :data:`REJOIN_RADII` of those radii back from its end, heading
     back along it, then
     follows the path's track backwards.  Its altitudes are its own: the lowest profile over the
@@ -496,6 +502,10 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
     differ may fly it higher.  Thinned to the waypoint tolerance; the legs between the waypoints,
     altitude linear along each as ArduPlane flies them, checked at 2 m against the margin, the
     ceiling and the no-fly zones; then the return to launch from the last one (:func:`build_return`).
+    As the plan's own path, the way is checked on the curve planned; the autopilot's tracking error
+    is the margin's tracking allowance.  Not rounded: the join at the end, where the way back's first
+    slope meets the slope the path arrives on (ArduPlane's TECS pulls up or over there, within
+    that allowance).
 
     Returns ``(items, check, rtl_altitude_m)``; the check failed with the reasons, and no items,
     when no turn round passes.
@@ -510,6 +520,8 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
         return [], Check("return", False, "return to launch along the path flown back: " + why, {}), None
 
     need_home, _ = _home_circle(spec, home, rtl_radius(ac))
+    if need_home > float(home[2]) + ac.max_agl_m + 1e-9:
+        return refused(_circle_over_ceiling(rtl_radius(ac), need_home - float(home[2]), ac.max_agl_m))
     over_home = float(home[2]) + max(5.0 * math.ceil((need_home - float(home[2])) / 5.0), 5.0)  # the RTL's circle
     back, s_back = _densified(path[::-1, :2], CHECK_STEP_M)
     if s_back[-1] < 2.0 * REJOIN_RADII * radius:
@@ -530,12 +542,14 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
             why.append(f"{WORDS[w]}: the way leaves the terrain read")
             continue
         floor = margin_floor(track[:, 0], track[:, 1], ground, margin, hz) + CLEARANCE_MARGIN_M + tol
-        floor[0], floor[-1] = float(last[2]), max(floor[-1], over_home)  # leave at the end's altitude, arrive at the RTL's
-        z = flyable_profile(floor, s, ac, ac.r_min_m, spacing_m=CHECK_STEP_M)[0]
+        # leave at the end's altitude; arrive at the RTL's loiter altitude where the ceiling allows (else it climbs)
+        floor[0], floor[-1] = float(last[2]), max(floor[-1], min(over_home, float(ground[-1]) + ac.max_agl_m))
+        z = flyable_profile(floor, s, ac, radius, spacing_m=CHECK_STEP_M)[0]
         if float(z[0]) > float(last[2]) + 0.5:
-            why.append(f"{WORDS[w]}: it must leave the end {float(z[0]) - float(last[2]):.0f} m higher to climb "
-                       "over what lies ahead at the climb limit")
+            why.append(f"{WORDS[w]}: it would have to leave the end {float(z[0]) - float(last[2]):.1f} m higher to keep "
+                       "the margin ahead within the climb limit")
             continue
+        z[0] = float(last[2])  # where the aircraft is: the first leg is checked from there
         profile = np.column_stack([track, z])
         points = profile[thin(profile, tol)]
         legs, d = _legs(points)
@@ -555,17 +569,16 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
         elif hz.zones and float(np.max(hz.zone_depth(legs[:, 0], legs[:, 1]))) > 0:
             why.append(f"{WORDS[w]}: it reaches a no-fly zone's margin")
         else:
-            tail = profile[-2:] if s[-1] - s[-2] > 1.0 else profile[-3:]
-            rtl_items, rtl_check, alt = build_return(spec, tail, home)
+            rtl_items, rtl_check, alt = build_return(spec, points, home)  # from the last leg flown
             if not rtl_check.ok:
                 why.append(f"{WORDS[w]}: from its last waypoint, {rtl_check.line}")
                 continue
             items = [Item(it.NAV_WAYPOINT, (0.0, float(spec.flight_plan.acceptance_m), 0.0, yaw_param(spec.flight_plan)),
                           tuple(float(v) for v in p), "way back") for p in points[1:]]
             way = {"turn_round": WORDS[w], "turn_radius_m": radius, "waypoints": len(items), "length_m": float(d[-1]),
-                   "highest_agl_m": float(agl.max())}
+                   "highest_agl_m": float(agl.max()), "refused": why}
             line = (f"return to launch along the path flown back: a turn round ({WORDS[w]}, radius {radius:.0f} m), "
                     f"{len(items)} waypoints over {d[-1]:.0f} m keeping the margin (at most {agl.max():.0f} m above the "
                     "ground), then " + rtl_check.line.removeprefix("return to launch "))
             return items + rtl_items, Check("return", True, line, {**rtl_check.figures, "way_back": way}), alt
-    return refused("; ".join(why) or "no turn round reaches the path")
+    return refused(" / ".join(why) or "no turn round reaches the path")

@@ -113,8 +113,11 @@ def ardupilot_params(spec, plan, rtl_altitude_m: float | None, rtl_radius_m: flo
                                       "once from an RTL"),
                 ("LAND_FLARE_ALT", ARDUPLANE["LAND_FLARE_ALT"][0], "ArduPlane's default flare height (m)")]
     if rtl_altitude_m is not None:
-        why = ("" if fp.finish == "rtl" else "; for a failsafe RTL: checked from the path's end only, not from "
-               "anywhere along it")
+        ends_first = {item.what for s in plan.sorties for item in s.items} & {"way back", "climb on a circle"}
+        why = ("" if fp.finish == "rtl" and not ends_first else
+               "; for a failsafe RTL: checked from the path's end only, not from anywhere along it" if not ends_first
+               else "; checked from where the mission's own return begins (after the path flown back or the climb "
+               "on a circle): a failsafe RTL from anywhere else is not checked")
         out += [("RTL_ALTITUDE", float(rtl_altitude_m), "above home (m): keeps the margin on the way home and on the "
                                                        "loiter circle" + why),
                 ("RTL_RADIUS", float(rtl_radius_m), "the loiter circle the RTL altitude was checked on (m)")]
