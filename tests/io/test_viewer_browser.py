@@ -125,10 +125,11 @@ def test_mission_html_loads_with_every_layer_and_no_error(mission_page, tmp_path
     assert result["errors"] == []
     assert not [u for u in result["fetched"] if not u.startswith(("file:", "data:", "blob:"))]  # no network
     (traces,) = result["plots"]
-    assert traces == ["surface:terrain", "surface:coverage layer", "scatter3d:path (colour: m AGL)",
-                      "scatter3d:sprayer on (in the band)", "scatter3d:waypoints",
+    assert traces == ["surface:terrain", "surface:coverage layer", "scatter3d:mission file (take-off, return)",
+                      "scatter3d:path (colour: m AGL)", "scatter3d:sprayer on (in the band)", "scatter3d:waypoints",
                       "heatmap:ground (top view)", "heatmap:hillshade", "heatmap:coverage layer",
-                      "scatter:sprayer on (in the band)", "scatter:path (colour: m AGL)", "scatter:waypoints"]
+                      "scatter:mission file (take-off, return)", "scatter:sprayer on (in the band)",
+                      "scatter:path (colour: m AGL)", "scatter:waypoints"]
     assert result["webgl"] and result["notes"] == []  # the 3D view drawn (SwiftShader's WebGL)
     screenshot_is_not_blank(mission_page, tmp_path)
 

@@ -237,3 +237,46 @@ def test_hillshade_lights_slopes_facing_the_northwest():
     facing_east = hillshade(np.tile(-0.3 * x, (10, 1)), 1.0, 1.0)
     assert facing_west.mean() > flat.mean() > facing_east.mean()
     assert np.isnan(hillshade(np.full((3, 3), np.nan), 1.0, 1.0)).all()
+
+
+def test_the_mission_files_own_legs_are_drawn_from_home_round_each_circle_and_home():
+    """A hand-made sortie: home, a take-off to (0, 100, 30), a waypoint, a 60 m circle to the left climbing
+    to 80 m, the return to launch at RTL_ALTITUDE 50 m round its 70 m circle."""
+    from agrifly.flightplan import items as it
+    from agrifly.flightplan.items import Item
+    from agrifly.io.viewer import mission_file_lines
+
+    items = [Item(it.NAV_TAKEOFF, (0.0, 0.0, 0.0, 0.0), (0.0, 100.0, 30.0), "take-off"),
+             Item(it.DO_CHANGE_SPEED, (0.0, 15.0, -1.0, 0.0), None, "airspeed"),
+             Item(it.NAV_WAYPOINT, (0.0, 2.0, 0.0, 0.0), (0.0, 400.0, 30.0), "waypoint"),
+             Item(it.NAV_LOITER_TO_ALT, (1.0, -60.0, 0.0, 0.0), (-60.0, 400.0, 80.0), "climb on a circle"),
+             Item(it.NAV_RETURN_TO_LAUNCH, (0.0, 0.0, 0.0, 0.0), None, "return to launch")]
+    ((pts, what),) = mission_file_lines([((0.0, 0.0, 5.0), items, (50.0, 70.0))])
+    assert what[:3] == ["home", "take-off", "waypoint"] and pts[:3].tolist() == [[0, 0, 5], [0, 100, 30], [0, 400, 30]]
+    circle = pts[np.array(what) == "climb on a circle"]
+    assert np.allclose(np.hypot(circle[:, 0] + 60.0, circle[:, 1] - 400.0), 60.0)  # round its centre at its radius
+    assert circle[0, :2] == pytest.approx([0.0, 400.0]) and circle[1, 1] > 400.0  # from the waypoint, counter-clockwise
+    assert circle[0, 2] == pytest.approx(30.0) and circle[-1, 2] == pytest.approx(80.0)  # climbing to 80 m
+    k = what.index("return to launch")
+    assert pts[k].tolist() == [0.0, 0.0, 55.0]  # over home at RTL_ALTITUDE above it
+    loiter = pts[np.array(what) == "return to launch: loiter circle"]
+    assert np.allclose(np.hypot(loiter[:, 0], loiter[:, 1]), 70.0) and np.allclose(loiter[:, 2], 55.0)
+
+
+def test_mission_html_draws_what_the_files_fly_and_view_reads_it_back_from_them(tmp_path):
+    out = tmp_path / "run"
+    assert main(["plan", "--map", "map1", "--pop", "10", "--iters", "3", "--export", "plan,waypoints",
+                 "--allow-infeasible", "--out", str(out)]) in (0, 3)
+    name = "mission file (take-off, return)"
+    (written,) = [t for t in page_figure(out / "mission.html")["data"] if t["name"] == name and t["type"] == "scatter3d"]
+    summary = json.loads((out / "summary.json").read_text())
+    (sortie,) = summary["flight_plan"]["sorties"]
+    take_off, landing = sortie["take_off"]["ground"], sortie["landing"]["ground"]
+    x, y, z = (_array(written[k]) for k in "xyz")
+    assert [x[0], y[0], z[0]] == pytest.approx([take_off["x"], take_off["y"], take_off["z"]], abs=0.01)  # from home
+    assert [x[-1], y[-1], z[-1]] == pytest.approx([landing["x"], landing["y"], landing["z"]], abs=0.01)  # to touchdown
+    (out / "mission.html").unlink()
+    assert main(["view", str(out), "--no-open"]) == 0
+    (again,) = [t for t in page_figure(out / "mission.html")["data"] if t["name"] == name and t["type"] == "scatter3d"]
+    for k in "xyz":  # read back from mission.waypoints: positions to the file's 1e-7 deg, altitudes to its cm
+        assert np.allclose(_array(again[k]), _array(written[k]), atol=0.05)

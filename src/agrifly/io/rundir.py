@@ -16,17 +16,19 @@ import numpy as np
 from ..errors import AgriflyInputError
 from ..flight.aircraft import FixedWing
 from ..flightplan import build_flight_plan
+from ..flightplan.ends import RTL_LOITER_RADIUS_M
 from ..flightplan.waypoints import thin
 from ..spray.evaluate import IrrigationSettings, evaluate_irrigation
 from ..terrain.base import height_clamped
 from ..terrain.dem import load_dem
 from ..terrain.geo import geo_from_summary
 from ..terrain.presets import get_map
+from ..terrain.site import Site
 from .atomic import write_files
 from .figures import flight_png, render_cover_pngs, render_plan_pngs
 from .geofiles import GeoPath, cover_geojson, cover_kml, geojson, kml
 from .jsonio import summary_json
-from .missionfiles import FILE_NAMES, mission_files
+from .missionfiles import FILE_NAMES, mission_files, read_mission, read_param_file
 from .pathcsv import flown_csv, path_agl, path_csv, read_path_csv
 from .viewer import cover_mission_html, cover_view, mission_figure, mission_html, plan_mission_html
 
@@ -82,9 +84,18 @@ def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = Tru
         kept = _waypoints_shown(flight_plan, result.path)
         if figure_worker is not None:
             figure_worker.submit(result)  # drawn there while mission.html is built here
-        contents["mission.html"] = plan_mission_html(result, kept, summary).encode()
+        contents["mission.html"] = plan_mission_html(result, kept, summary, _mission_shown(flight_plan)).encode()
         contents.update(figure_worker.collect(result) if figure_worker is not None else render_plan_pngs(result))
     return write_files(out_dir, contents)
+
+
+def _mission_shown(flight_plan) -> list | None:
+    """What the mission files fly, for mission.html (:func:`~agrifly.io.viewer.mission_file_lines`)."""
+    if flight_plan is None:
+        return None
+    params = {name: value for name, value, _ in flight_plan.params}
+    rtl = (params["RTL_ALTITUDE"], params["RTL_RADIUS"]) if "RTL_ALTITUDE" in params else None
+    return [(s.home, s.items, rtl) for s in flight_plan.sorties]
 
 
 def _waypoints_shown(flight_plan, path) -> np.ndarray:
@@ -122,7 +133,7 @@ def cover_files(result, *, figure: bool = True, exports=(), flight_plan=None, fi
         if figure_worker is not None:
             figure_worker.submit(result)  # drawn there while mission.html is built here
         contents["mission.html"] = cover_mission_html(result, _waypoints_shown(flight_plan, result.path),
-                                                      summary).encode()
+                                                      summary, _mission_shown(flight_plan)).encode()
         contents.update(figure_worker.collect(result) if figure_worker is not None else render_cover_pngs(result))
     return contents
 
@@ -186,20 +197,36 @@ def read_run(run_dir) -> tuple[dict, np.ndarray, dict, object, object]:
     return summary, path, columns, terrain, geo_from_summary(summary.get("geo"))
 
 
+def _mission_read(run: Path, terrain, geo) -> list | None:
+    """What a run's mission files fly (``mission.waypoints``, else ``mission.plan``; one per sortie),
+    read back as a flight would read them, with ``mission.param``'s return; None without files."""
+    files = sorted(run.glob("mission*.waypoints")) or sorted(run.glob("mission*.plan"))
+    if not files or geo is None:
+        return None
+    files.sort(key=lambda f: int(f.stem.split("-")[-1]) if "-" in f.stem else 0)
+    params = read_param_file(run / "mission.param") if (run / "mission.param").is_file() else {}
+    rtl = (params["RTL_ALTITUDE"], params.get("RTL_RADIUS", RTL_LOITER_RADIUS_M)) if "RTL_ALTITUDE" in params else None
+    site = Site(terrain, geo, str(run))
+    return [(home, items, rtl) for _, home, items in (read_mission(f, site) for f in files)]
+
+
 def view_run(run_dir) -> Path:
-    """Regenerate ``RUN_DIR/mission.html`` from the run's ``path.csv`` and ``summary.json``; its path."""
+    """Regenerate ``RUN_DIR/mission.html`` from the run's ``path.csv``, ``summary.json`` and mission
+    files (what they fly beside the path); its path."""
     summary, path, columns, terrain, geo = read_run(run_dir)
+    mission = _mission_read(Path(run_dir), terrain, geo)
     agl = path[:, 2] - height_clamped(terrain, path[:, 0], path[:, 1])
     if summary.get("command") == "cover":
         if columns["phase"] is None or columns["spray"] is None:
             raise AgriflyInputError(f"{str(Path(run_dir) / 'path.csv')!r} has no phase and spray columns "
                                     "(not a cover run)")
-        fig = cover_view(path, agl, terrain, summary, geo, columns["phase"], columns["spray"].astype(bool))
+        fig = cover_view(path, agl, terrain, summary, geo, columns["phase"], columns["spray"].astype(bool), mission)
     else:
         irr = summary.get("irrigation", {})
         settings = IrrigationSettings(cell_m=irr.get("cell_m", 1.0), counting=irr.get("counting", "passes"))
         aircraft = FixedWing.from_dict(summary.get("aircraft", {}))
         _, (grid, counts, _, _) = evaluate_irrigation(path, terrain, aircraft, settings, return_grids=True,
                                                       with_deposition=False)
-        fig = mission_figure(path, agl, terrain, summary, geo=geo, waypoints=thin(path, 1.0), coverage=(grid, counts))
+        fig = mission_figure(path, agl, terrain, summary, geo=geo, waypoints=thin(path, 1.0), coverage=(grid, counts),
+                             mission=mission)
     return write_files(Path(run_dir), {"mission.html": mission_html(fig).encode()})["mission.html"]
