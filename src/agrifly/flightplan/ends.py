@@ -504,8 +504,9 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
     ceiling and the no-fly zones; then the return to launch from the last one (:func:`build_return`).
     As the plan's own path, the way is checked on the curve planned; the autopilot's tracking error
     is the margin's tracking allowance.  Not rounded: the join at the end, where the way back's first
-    slope meets the slope the path arrives on (ArduPlane's TECS pulls up or over there, within
-    that allowance).
+    slope meets the slope the path arrives on; rounded at the turn radius ``R`` the flight there
+    would run at most ``R (1 / cos(dg / 2) - 1)`` off the legs, ``dg`` at most the climb plus the
+    dive limit (1.7 m for agrifly's generic aircraft, 0.7 m for the aerosonde, 0.6 m for the J-3 Cub).
 
     Returns ``(items, check, rtl_altitude_m)``; the check failed with the reasons, and no items,
     when no turn round passes.
