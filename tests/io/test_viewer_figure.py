@@ -244,7 +244,7 @@ def test_the_mission_files_own_legs_are_drawn_from_home_round_each_circle_and_ho
     to 80 m, the return to launch at RTL_ALTITUDE 50 m round its 70 m circle."""
     from agrifly.flightplan import items as it
     from agrifly.flightplan.items import Item
-    from agrifly.io.viewer import mission_file_lines
+    from agrifly.io.missionlines import mission_file_lines
 
     items = [Item(it.NAV_TAKEOFF, (0.0, 0.0, 0.0, 0.0), (0.0, 100.0, 30.0), "take-off"),
              Item(it.DO_CHANGE_SPEED, (0.0, 15.0, -1.0, 0.0), None, "airspeed"),

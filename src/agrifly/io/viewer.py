@@ -32,13 +32,13 @@ import math
 import numpy as np
 
 from ..errors import AgriflyInputError
-from ..flightplan import items as it
 from ..flightplan.waypoints import thin
 from ..mission.evaluate import spray_runs
 from ..spray.deposit import CoverageGrid, straight_passes
 from ..terrain.base import Bounds
 from ..terrain.geo import radii_of_curvature
 from .figures import decimate_max, terrain_grid
+from .missionlines import mission_file_lines, mission_file_traces
 
 #: Largest side of the terrain surface and of the coverage layer as displayed in 3D.
 SURFACE_CELLS = 150
@@ -254,63 +254,6 @@ def _obstacle_traces(terrain, obstacles: dict | None) -> list:
     return out
 
 
-def mission_file_lines(sorties) -> list[tuple[np.ndarray, list[str]]]:
-    """What a mission file flies, as lines: per sortie, from home through every located item in
-    order, each loiter circle (``NAV_LOITER_TO_ALT``'s radius) once round, and the return to launch
-    to home at ``RTL_ALTITUDE`` and round its ``RTL_RADIUS``.
-
-    Parameters
-    ----------
-    sorties : list of (home, items, rtl)
-        ``home`` (x, y, z) on the ground; ``items`` :class:`~agrifly.flightplan.items.Item` in
-        order; ``rtl`` (altitude above home, radius) in m, or None (the return drawn straight
-        home at the last altitude).
-
-    Returns
-    -------
-    list of (ndarray (K, 3), list of str)
-        Each sortie's points and what each is.
-    """
-    out = []
-    ring = np.linspace(0.0, 2.0 * math.pi, 73)
-    for home, items, rtl in sorties:
-        pts, what = [tuple(float(v) for v in home)], ["home"]
-        for item in items:
-            if item.command == it.NAV_RETURN_TO_LAUNCH:
-                z = float(home[2]) + rtl[0] if rtl else pts[-1][2]
-                pts.append((float(home[0]), float(home[1]), z))
-                what.append("return to launch")
-                if rtl:
-                    pts += [(home[0] + rtl[1] * math.cos(a), home[1] + rtl[1] * math.sin(a), z) for a in ring]
-                    what += ["return to launch: loiter circle"] * len(ring)
-            elif item.xyz is not None:
-                x, y, z = (float(v) for v in item.xyz)
-                if item.command == it.NAV_LOITER_TO_ALT:
-                    r, z0 = abs(float(item.params[1])), pts[-1][2]
-                    a0 = math.atan2(pts[-1][1] - y, pts[-1][0] - x)
-                    side = -1.0 if item.params[1] > 0 else 1.0  # a negative radius circles counter-clockwise
-                    pts += [(x + r * math.cos(a0 + side * a), y + r * math.sin(a0 + side * a),
-                             z0 + (z - z0) * a / (2.0 * math.pi)) for a in ring]
-                    what += [item.what] * len(ring)
-                else:
-                    pts.append((x, y, z))
-                    what.append(item.what)
-        out.append((np.array(pts, dtype=float), what))
-    return out
-
-
-def _mission_file_traces(lines, datum: float) -> list:
-    """The 3D trace of :func:`mission_file_lines` (one, the sorties separated by breaks)."""
-    if not lines:
-        return []
-    pts = np.vstack([np.vstack([p, np.full((1, 3), np.nan)]) for p, _ in lines])[:-1]
-    what = [w for _, ws in lines for w in ws + [""]][:-1]
-    text = [f"{w}<br>{z + datum:.1f} m AMSL" if w else "" for w, z in zip(what, pts[:, 2])]
-    return [dict(type="scatter3d", x=pts[:, 0].round(2), y=pts[:, 1].round(2), z=pts[:, 2].round(2),
-                 mode="lines", name="mission file (take-off, return)", line=dict(width=3, color="#222222", dash="dash"),
-                 text=text, hovertemplate="%{text}<extra></extra>", connectgaps=False)]
-
-
 def _top_ground(terrain, ground: Bounds, top: TopView, datum: float, coverage) -> list:
     """The top view's ground: elevation (on the 3D view's colour bar), a hillshade over it, and
     the coverage layer, sampled on a regular grid of the top view's own axes."""
@@ -423,7 +366,7 @@ def mission_figure(path: np.ndarray, agl: np.ndarray, terrain, summary: dict, *,
     lanes : list of ((x, y), (x, y)), optional
         Sprayed lanes to draw on the ground.
     mission : list, optional
-        What the mission files fly (:func:`mission_file_lines`' argument): their take-off, way
+        What the mission files fly (:func:`~agrifly.io.missionlines.mission_file_lines`' argument): their take-off, way
         home and landing drawn beside the path, and inside the view.
 
     Notes
@@ -464,7 +407,7 @@ def mission_figure(path: np.ndarray, agl: np.ndarray, terrain, summary: dict, *,
         lx, ly, lz = _draped(terrain, lanes, lift=0.5)
         traces.append(dict(type="scatter3d", x=lx, y=ly, z=lz, mode="lines", name="lanes (on the ground)",
                            line=dict(width=2, color="#2b6cb0", dash="dash"), hoverinfo="skip", visible="legendonly"))
-    traces.extend(_mission_file_traces(lines, datum))
+    traces.extend(mission_file_traces(lines, datum))
     amsl = path[:, 2] + datum
     lat = lon = None
     if geo is not None:
@@ -591,7 +534,7 @@ def mission_html(fig: dict) -> str:
 
 def plan_mission_html(result, kept=None, summary: dict | None = None, mission=None) -> str:
     """``mission.html`` of a :class:`~agrifly.planning.result.PlanResult` (``summary``: its
-    ``summary()`` if already built; ``mission``: what its files fly, :func:`mission_file_lines`)."""
+    ``summary()`` if already built; ``mission``: what its files fly, :func:`~agrifly.io.missionlines.mission_file_lines`)."""
     report, (grid, counts, _, _) = result.irrigation_grids
     fig = mission_figure(result.path, result.agl, result.terrain, summary or result.summary(), geo=result.geo,
                          waypoints=kept, coverage=(grid, counts), mission=mission)
@@ -601,7 +544,7 @@ def plan_mission_html(result, kept=None, summary: dict | None = None, mission=No
 def cover_mission_html(result, waypoints=None, summary: dict | None = None, mission=None) -> str:
     """``mission.html`` of a :class:`~agrifly.mission.result.CoverResult` (``waypoints``: the
     indices kept as mission waypoints; ``summary``: its ``summary()`` if already built;
-    ``mission``: what its files fly, :func:`mission_file_lines`)."""
+    ``mission``: what its files fly, :func:`~agrifly.io.missionlines.mission_file_lines`)."""
     grid, counts, _, _ = result.grids
     fig = mission_figure(result.path, result.agl, result.terrain, summary or result.summary(), geo=result.geo,
                          waypoints=waypoints, coverage=(grid, counts), spray=result.spray, phase=result.phase,
@@ -613,7 +556,7 @@ def cover_mission_html(result, waypoints=None, summary: dict | None = None, miss
 def cover_view(path, agl, terrain, summary: dict, geo, phase, spray, mission=None) -> dict:
     """The figure of a cover run from its files (:func:`agrifly.io.rundir.view_run`): phases and
     sprayer from ``path.csv``, the field and lanes from ``summary.json``, the coverage recounted
-    from the sprayed runs; ``mission``: what its mission files fly (:func:`mission_file_lines`)."""
+    from the sprayed runs; ``mission``: what its mission files fly (:func:`~agrifly.io.missionlines.mission_file_lines`)."""
     ev = summary.get("evaluation", {})
     g = ev.get("grid", {}).get("bounds_m")
     coverage = None

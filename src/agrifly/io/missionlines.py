@@ -1,0 +1,67 @@
+"""What a mission file flies beyond the planned path, as lines for ``mission.html``
+(:mod:`agrifly.io.viewer`): the take-off, the way home, the landing, the circles."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..flightplan import items as it
+
+
+def mission_file_lines(sorties) -> list[tuple[np.ndarray, list[str]]]:
+    """What a mission file flies, as lines: per sortie, from home through every located item in
+    order, each loiter circle (``NAV_LOITER_TO_ALT``'s radius) once round, and the return to launch
+    to home at ``RTL_ALTITUDE`` and round its ``RTL_RADIUS``.
+
+    Parameters
+    ----------
+    sorties : list of (home, items, rtl)
+        ``home`` (x, y, z) on the ground; ``items`` :class:`~agrifly.flightplan.items.Item` in
+        order; ``rtl`` (altitude above home, radius) in m, or None (the return drawn straight
+        home at the last altitude).
+
+    Returns
+    -------
+    list of (ndarray (K, 3), list of str)
+        Each sortie's points and what each is.
+    """
+    out = []
+    ring = np.linspace(0.0, 2.0 * math.pi, 73)
+    for home, items, rtl in sorties:
+        pts, what = [tuple(float(v) for v in home)], ["home"]
+        for item in items:
+            if item.command == it.NAV_RETURN_TO_LAUNCH:
+                z = float(home[2]) + rtl[0] if rtl else pts[-1][2]
+                pts.append((float(home[0]), float(home[1]), z))
+                what.append("return to launch")
+                if rtl:
+                    pts += [(home[0] + rtl[1] * math.cos(a), home[1] + rtl[1] * math.sin(a), z) for a in ring]
+                    what += ["return to launch: loiter circle"] * len(ring)
+            elif item.xyz is not None:
+                x, y, z = (float(v) for v in item.xyz)
+                if item.command == it.NAV_LOITER_TO_ALT:
+                    r, z0 = abs(float(item.params[1])), pts[-1][2]
+                    a0 = math.atan2(pts[-1][1] - y, pts[-1][0] - x)
+                    side = -1.0 if item.params[1] > 0 else 1.0  # a negative radius circles counter-clockwise
+                    pts += [(x + r * math.cos(a0 + side * a), y + r * math.sin(a0 + side * a),
+                             z0 + (z - z0) * a / (2.0 * math.pi)) for a in ring]
+                    what += [item.what] * len(ring)
+                else:
+                    pts.append((x, y, z))
+                    what.append(item.what)
+        out.append((np.array(pts, dtype=float), what))
+    return out
+
+
+def mission_file_traces(lines, datum: float) -> list:
+    """The 3D trace of :func:`mission_file_lines` (one, the sorties separated by breaks)."""
+    if not lines:
+        return []
+    pts = np.vstack([np.vstack([p, np.full((1, 3), np.nan)]) for p, _ in lines])[:-1]
+    what = [w for _, ws in lines for w in ws + [""]][:-1]
+    text = [f"{w}<br>{z + datum:.1f} m AMSL" if w else "" for w, z in zip(what, pts[:, 2])]
+    return [dict(type="scatter3d", x=pts[:, 0].round(2), y=pts[:, 1].round(2), z=pts[:, 2].round(2),
+                 mode="lines", name="mission file (take-off, return)", line=dict(width=3, color="#222222", dash="dash"),
+                 text=text, hovertemplate="%{text}<extra></extra>", connectgaps=False)]
