@@ -280,3 +280,15 @@ def test_mission_html_draws_what_the_files_fly_and_view_reads_it_back_from_them(
     (again,) = [t for t in page_figure(out / "mission.html")["data"] if t["name"] == name and t["type"] == "scatter3d"]
     for k in "xyz":  # read back from mission.waypoints: positions to the file's 1e-7 deg, altitudes to its cm
         assert np.allclose(_array(again[k]), _array(written[k]), atol=0.05)
+
+
+def test_view_refuses_a_run_whose_mission_file_it_cannot_read(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["plan", "--map", "map2", "--pop", "10", "--iters", "3", "--no-figure", "--export", "waypoints",
+                 "--allow-infeasible", "--out", str(out)]) in (0, 3)
+    (out / "mission.waypoints").write_text("not a mission\n")
+    capsys.readouterr()
+    assert main(["view", str(out), "--no-open"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("agrifly: error: mission file") and "mission.waypoints" in err[0]
+    assert not (out / "mission.html").exists()  # nothing half-written
