@@ -492,14 +492,13 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
     The aircraft turns round on the shortest path of bounded curvature (Dubins, radius
     :data:`TURN_ROUND_FACTOR` R_min, the derived path's own; each of the words, shortest first,
     until one passes) to the path :data:`REJOIN_RADII` of those radii back from its end, heading
-    back along it, then
-    follows the path's track backwards.  Its altitudes are its own: the lowest profile over the
-    margin under the way (plus :data:`~agrifly.flight.vertical.CLEARANCE_MARGIN_M` and the
-    waypoint tolerance) that leaves the end at its altitude and arrives no lower than the altitude
-    the RTL's loiter circle at home needs, within the climb and dive limits
-    less their margins, pull-ups rounded (:func:`~agrifly.flight.vertical.flyable_profile`): a path
-    flown back climbs where it descended and descends where it climbed, so an aircraft whose limits
-    differ may fly it higher.  Thinned to the waypoint tolerance; the legs between the waypoints,
+    back along it, then follows the path's track backwards.  Its altitudes are its own: the lowest
+    profile over the margin under the way (plus :data:`~agrifly.flight.vertical.CLEARANCE_MARGIN_M`
+    and the waypoint tolerance) that leaves the end at its altitude and arrives no lower than the
+    altitude the RTL's loiter circle at home needs, within the climb and dive limits less their
+    margins, pull-ups rounded (:func:`~agrifly.flight.vertical.flyable_profile`): a path flown back
+    climbs where it descended and descends where it climbed, so an aircraft whose limits differ
+    may fly it higher.  Thinned to the waypoint tolerance; the legs between the waypoints,
     altitude linear along each as ArduPlane flies them, checked at 2 m against the margin, the
     ceiling and the no-fly zones; then the return to launch from the last one (:func:`build_return`).
     As the plan's own path, the way is checked on the curve planned; the autopilot's tracking error
