@@ -15,6 +15,7 @@ import math
 
 import numpy as np
 
+from ..flight.geometry import along_track, densify_linear
 from ..flight.margin import first_clear
 from ..flight.vertical import CLEARANCE_MARGIN_M, flyable_profile, margin_floor
 from ..mission.dubins import WORDS, every_word, sample
@@ -462,27 +463,9 @@ TURN_ROUND_FACTOR = CURVE_RADIUS_FACTOR
 REJOIN_RADII = 4.0
 
 
-def _densified(xy: np.ndarray, step: float) -> tuple[np.ndarray, np.ndarray]:
-    """A horizontal polyline ``(K, 2)`` resampled at most ``step`` apart (every vertex kept), and the
-    distance along it of each sample."""
-    seg = np.hypot(*np.diff(xy, axis=0).T)
-    keep = np.concatenate([[True], seg > 1e-9])
-    xy, seg = xy[keep], seg[seg > 1e-9]
-    pieces = [xy[:1]]
-    for a, b, d in zip(xy[:-1], xy[1:], seg):
-        t = np.linspace(0.0, 1.0, max(int(math.ceil(d / step)), 1) + 1)[1:]
-        pieces.append(a + t[:, None] * (b - a))
-    dense = np.vstack(pieces)
-    return dense, np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(dense, axis=0).T))])
-
-
-def _legs(points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The straight legs between waypoints ``(W, 3)`` sampled at most :data:`CHECK_STEP_M` apart, the
-    altitude linear in the distance along each (ArduPlane's altitude slope): ``(K, 3)`` and the
-    distance flown ``(K,)``."""
-    dense, s = _densified(points[:, :2], CHECK_STEP_M)
-    at = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(points[:, :2], axis=0).T))])
-    return np.column_stack([dense, np.interp(s, at, points[:, 2])]), s
+def _distinct(xy: np.ndarray) -> np.ndarray:
+    """A polyline without its repeated vertices (zero-length segments have no heading)."""
+    return xy[np.concatenate([[True], np.hypot(*np.diff(xy[:, :2], axis=0).T) > 1e-9])]
 
 
 def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
@@ -523,7 +506,8 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
     if need_home > float(home[2]) + ac.max_agl_m + 1e-9:
         return refused(_circle_over_ceiling(rtl_radius(ac), need_home - float(home[2]), ac.max_agl_m))
     over_home = float(home[2]) + max(5.0 * math.ceil((need_home - float(home[2])) / 5.0), 5.0)  # the RTL's circle
-    back, s_back = _densified(path[::-1, :2], CHECK_STEP_M)
+    back = densify_linear(_distinct(path[::-1, :2]), CHECK_STEP_M)
+    s_back = along_track(back)
     if s_back[-1] < 2.0 * REJOIN_RADII * radius:
         return refused(f"the path ({s_back[-1]:.0f} m) is too short to turn round on and follow back")
     j0 = int(np.searchsorted(s_back, REJOIN_RADII * radius))
@@ -536,7 +520,7 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
             break
         turn = sample(last[:2], h0, int(w), [float(p[w]) for p in pieces], radius, CHECK_STEP_M)[:, :2]
         track = np.vstack([turn, back[j0 + 1:]])
-        s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(track, axis=0).T))])
+        s = along_track(track)
         ground, known = height_beyond(terrain, track[:, 0], track[:, 1])
         if not known.all():
             why.append(f"{WORDS[w]}: the way leaves the terrain read")
@@ -552,7 +536,8 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
         z[0] = float(last[2])  # where the aircraft is: the first leg is checked from there
         profile = np.column_stack([track, z])
         points = profile[thin(profile, tol)]
-        legs, d = _legs(points)
+        legs = densify_linear(points, CHECK_STEP_M)  # the legs as ArduPlane flies them: altitude linear along each
+        d = along_track(legs)
         g_legs, known_l = height_beyond(terrain, legs[:, 0], legs[:, 1])
         short = margin_floor(legs[:, 0], legs[:, 1], g_legs, margin, hz) - legs[:, 2]
         agl = legs[:, 2] - g_legs

@@ -28,6 +28,7 @@ import os
 from ..errors import AgriflyInputError
 from ..flightplan import items as it
 from ..flightplan.items import FRAME_OF, Item
+from ..flightplan.params import ARDUPLANE
 from ..terrain.base import height_beyond
 
 EXPORT_FORMATS = ("plan", "waypoints", "geojson", "kml")
@@ -141,6 +142,21 @@ def sortie_names(plan, ext: str) -> list[str]:
     """``mission.EXT`` for one sortie, ``mission-1.EXT``, ``mission-2.EXT``, ... for several."""
     n = len(plan.sorties)
     return [f"mission.{ext}"] if n == 1 else [f"mission-{k + 1}.{ext}" for k in range(n)]
+
+
+def sortie_number(name) -> int:
+    """The sortie of a mission file named by :func:`sortie_names` (0 for the one of a single sortie),
+    to put a run's files in the order they are flown."""
+    stem = os.path.basename(os.fspath(name)).split(".")[0]
+    return int(stem.split("-")[-1]) if "-" in stem else 0
+
+
+def rtl_of(params: dict) -> tuple[float, float] | None:
+    """``(RTL_ALTITUDE, RTL_RADIUS)`` of ``mission.param``'s values (ArduPlane's ``WP_LOITER_RAD``
+    default when the radius is not given), or None without an RTL altitude."""
+    if "RTL_ALTITUDE" not in params:
+        return None
+    return float(params["RTL_ALTITUDE"]), float(params.get("RTL_RADIUS") or ARDUPLANE["WP_LOITER_RAD"][0])
 
 
 def mission_files(plan, geo, terrain, formats) -> dict[str, bytes]:

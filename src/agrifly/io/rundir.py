@@ -16,7 +16,6 @@ import numpy as np
 from ..errors import AgriflyInputError
 from ..flight.aircraft import FixedWing
 from ..flightplan import build_flight_plan
-from ..flightplan.ends import RTL_LOITER_RADIUS_M
 from ..flightplan.waypoints import thin
 from ..spray.evaluate import IrrigationSettings, evaluate_irrigation
 from ..terrain.base import height_clamped
@@ -28,7 +27,7 @@ from .atomic import write_files
 from .figures import flight_png, render_cover_pngs, render_plan_pngs
 from .geofiles import GeoPath, cover_geojson, cover_kml, geojson, kml
 from .jsonio import summary_json
-from .missionfiles import FILE_NAMES, mission_files, read_mission, read_param_file
+from .missionfiles import FILE_NAMES, mission_files, read_mission, read_param_file, rtl_of, sortie_number
 from .pathcsv import flown_csv, path_agl, path_csv, read_path_csv
 from .viewer import cover_mission_html, cover_view, mission_figure, mission_html, plan_mission_html
 
@@ -90,11 +89,10 @@ def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = Tru
 
 
 def _mission_shown(flight_plan) -> list | None:
-    """What the mission files fly, for mission.html (:func:`~agrifly.io.viewer.mission_file_lines`)."""
+    """What the mission files fly, for mission.html (:func:`~agrifly.io.missionlines.mission_file_lines`)."""
     if flight_plan is None:
         return None
-    params = {name: value for name, value, _ in flight_plan.params}
-    rtl = (params["RTL_ALTITUDE"], params["RTL_RADIUS"]) if "RTL_ALTITUDE" in params else None
+    rtl = rtl_of({name: value for name, value, _ in flight_plan.params})
     return [(s.home, s.items, rtl) for s in flight_plan.sorties]
 
 
@@ -203,9 +201,8 @@ def _mission_read(run: Path, terrain, geo) -> list | None:
     files = sorted(run.glob("mission*.waypoints")) or sorted(run.glob("mission*.plan"))
     if not files or geo is None:
         return None
-    files.sort(key=lambda f: int(f.stem.split("-")[-1]) if "-" in f.stem else 0)
-    params = read_param_file(run / "mission.param") if (run / "mission.param").is_file() else {}
-    rtl = (params["RTL_ALTITUDE"], params.get("RTL_RADIUS", RTL_LOITER_RADIUS_M)) if "RTL_ALTITUDE" in params else None
+    files.sort(key=sortie_number)
+    rtl = rtl_of(read_param_file(run / "mission.param") if (run / "mission.param").is_file() else {})
     site = Site(terrain, geo, str(run))
     return [(home, items, rtl) for _, home, items in (read_mission(f, site) for f in files)]
 

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import AgriflyInputError
-from ..io.missionfiles import read_mission, read_param_file
+from ..io.missionfiles import read_mission, read_param_file, sortie_number
 from ..io.pathcsv import read_path_csv
 from ..spray.evaluate import IrrigationSettings
 from .ardupilot import FlownMission, PlaneParameters, planned_track
@@ -208,8 +208,7 @@ def mission_files_written(written: dict) -> list:
     """The mission files among a run's written files, one per sortie in order: the ``.waypoints``
     (ArduPilot's own format), else the ``.plan`` files."""
     for ext in (".waypoints", ".plan"):
-        names = sorted((n for n in written if str(n).endswith(ext)),
-                       key=lambda n: int(str(n).split("-")[-1].split(".")[0]) if "-" in str(n) else 0)
+        names = sorted((n for n in written if str(n).endswith(ext)), key=sortie_number)
         if names:
             return [written[n] for n in names]
     raise AgriflyInputError("--simulate flies the mission files: include plan or waypoints in --export")
