@@ -132,6 +132,39 @@ def test_deposition_integral_and_trapezoid_overlap_is_flat():
     assert total[85:115, 50:150] == pytest.approx(np.full((30, 100), nominal), rel=1e-6)
 
 
+def test_deposition_reaches_3_5_half_swaths_across_whatever_the_heading():
+    """The Gaussian deposit stops 3.5 half-swaths (4.1 sigma) across the track in every direction: a
+    pass's total is Q / V times its length less the tails' 2 (1 - Phi(4.12)) = 3.8e-5 of the mass,
+    the same east-west and at 30 degrees (a square window of cells once made it depend on the heading)."""
+    q, v, w = 18.0, 15.0, 20.0
+    tail = math.erfc(3.5 * 10 / (w / 2.3548200450309493) / math.sqrt(2))  # both tails beyond 35 m
+    c, sn = math.cos(math.radians(30)), math.sin(math.radians(30))
+    for a, b in (((20, 100), (180, 100)), ((100 - 80 * c, 100 - 80 * sn), (100 + 80 * c, 100 + 80 * sn))):
+        dose = deposition(line(a, b, 50), GRID, w, q, v, "gaussian")
+        litres = dose.sum() * 1e-4  # L/ha over 1 m^2 cells
+        assert litres == pytest.approx(q / 60 / v * 160 * (1 - tail), rel=1e-3)
+        x, y = np.meshgrid(np.arange(200) + 0.5, np.arange(200) + 0.5)
+        across = np.abs((x - 100) * (b[1] - a[1]) - (y - 100) * (b[0] - a[0])) / 160
+        along = np.abs((x - 100) * (b[0] - a[0]) + (y - 100) * (b[1] - a[1])) / 160
+        assert dose[across > 35 + 1e-6].max() == 0.0 and dose[(across < 34) & (along < 79)].min() > 0
+
+
+def test_deposition_does_not_depend_on_the_block_of_segments(monkeypatch):
+    """Segments are deposited in blocks; each cell receives its segments' deposits in the path's order
+    whatever the block, so the sums are the same to the last bit (and a segment of no length adds nothing)."""
+    from agrifly.spray import deposit
+
+    rng = np.random.default_rng(3)
+    path = np.cumsum(rng.normal(0, 2, (300, 2)), axis=0) + 100
+    path[50] = path[49]
+    swath = rng.uniform(5, 25, 300)
+    whole = deposition(path, GRID, swath, 18.0, 15.0)
+    assert np.isfinite(whole).all() and whole.sum() > 0
+    for cells in (1, 5000):  # one segment, then a few, per block
+        monkeypatch.setattr(deposit, "DOSE_BLOCK_CELLS", cells)
+        assert np.array_equal(deposition(path, GRID, swath, 18.0, 15.0), whole)
+
+
 def test_deposition_stats_by_hand():
     s = deposition_stats(np.array([[2.0, 2.0], [2.0, 2.0]]), nominal_lpha=2.0)
     assert s["cv"] == 0.0 and s["cu"] == 1.0 and s["underdosed_share"] == 0.0

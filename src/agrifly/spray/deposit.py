@@ -28,7 +28,8 @@ flight direction by a profile ``p(y)`` of unit integral whose full width at half
 maximum is the swath (Gaussian, sigma = w / 2.3548; or trapezoid with a flat top of
 w/2 and a base of 3w/2).  Flying at airspeed V the ground below receives
 ``Q p(y) / V`` litres per square metre; each cell receives it from the segment whose
-along-track slice holds the cell's centre.  Reported in L/ha, with the coefficient of
+along-track slice holds the cell's centre, out to 3.5 half-swaths across the track (the
+trapezoid's base; 4.1 sigma of the Gaussian, whose 4e-5 of the mass beyond is dropped).  Reported in L/ha, with the coefficient of
 variation CV, Christiansen's uniformity coefficient
 ``CU = 1 - sum|d - mean| / (n mean)`` and the share of target cells dosed below a
 threshold (default half of the nominal rate ``Q / (V w)``).  Paths are resampled to
@@ -51,6 +52,8 @@ COUNTING_MODES = ("passes", "samples")
 #: (few numpy calls); above it, only the cells near each segment's rectangle (few cells).
 SMALL_BATCH = 8
 PROFILES = ("gaussian", "trapezoid")
+#: Candidate cells per block of segments deposited at once (memory against numpy calls).
+DOSE_BLOCK_CELLS = 2**20
 SWATH_MODELS = ("fixed", "cone")
 
 
@@ -199,8 +202,8 @@ def _rectangle_candidates(a, d, r, ext, nx, ny):
     return ix, iy, valid.reshape(P, -1)
 
 
-def _segment_pass(counts, last, xy, j, r, ox, oy, nx, ny, next_d, kind, dose_scale=None, profile=None):
-    """Process segment j of every path (in place): ``passes`` counts or deposition.
+def _segment_pass(counts, last, xy, j, r, ox, oy, nx, ny, next_d):
+    """Count segment j of every path (in place): ``passes`` counts.
 
     Works in the segment's frame: ``s`` along the segment from its start, ``q``
     across it.  ``next_d`` is the next segment's vector ``(P, 2)``, or None for the
@@ -236,14 +239,6 @@ def _segment_pass(counts, last, xy, j, r, ox, oy, nx, ny, next_d, kind, dose_sca
     L = length.astype(np.float32)[:, None]
     rc = r.astype(np.float32)[:, None]
     inside = valid & (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny) & (L > 0)
-    if kind == "dose":
-        # along-track slice [0, L) of this segment; the profile of the cross-track distance
-        ok = inside & (s >= 0.0) & (s < L)
-        pidx, k = np.nonzero(ok)
-        flat = pidx * (ny * nx) + iy[pidx, k] * nx + ix[pidx, k]
-        values = profile(np.abs(q[pidx, k]).astype(float), pidx) * dose_scale[pidx]
-        np.add.at(counts.reshape(-1), flat, values)
-        return
     # the segment's rectangle ...
     within = (s >= 0.0) & (s <= L) & (np.abs(q) <= rc)
     if next_d is not None:
@@ -340,7 +335,7 @@ def coverage_counts(paths, grid: CoverageGrid, swath_m, counting: str = "passes"
         last = np.full((sub.shape[0], grid.ny, grid.nx), -2, dtype=np.int16 if M < 30000 else np.int32)
         for j in range(M - 1):
             _segment_pass(counts[sl], last, sub, j, r_seg[:, j], ox, oy, grid.nx, grid.ny,
-                          next_d=seg[:, j + 1] if j < M - 2 else None, kind="passes")
+                          next_d=seg[:, j + 1] if j < M - 2 else None)
 
     _run_chunks(work, P)
     return counts.reshape(lead + grid.shape)
@@ -408,23 +403,61 @@ def deposition(paths, grid: CoverageGrid, swath_m, flow_lpm: float, airspeed_mps
     r_seg = 0.5 * (r_samples[:, 1:] + r_samples[:, :-1])
     kernel = _gaussian if profile == "gaussian" else _trapezoid
     # litres per m^2 = Q p(y) / V with p in 1/cell -> divide by the cell size; x 1e4 for L/ha
-    scale = np.full(P, flow / 60.0 / speed / grid.cell_m * 1e4)
+    scale = flow / 60.0 / speed / grid.cell_m * 1e4
     dose = np.zeros((P, grid.ny, grid.nx))
-    extent = float(np.max(np.abs(np.diff(xy, axis=1)), initial=0.0))
     spread = 1.5 if profile == "trapezoid" else 3.5  # beyond: p(y) = 0 (trapezoid) or 4e-5 of the mass (Gaussian, 4.1 sigma)
     reach = float(np.max(r_seg, initial=0.0)) * spread
-    ox, oy = _window(reach, extent)
+    block = max(1, int(DOSE_BLOCK_CELLS / (8.0 * (reach + 2.0))))  # a slice's rectangle: ~2 sqrt(2) reach cells
 
     def work(sl: slice) -> None:
-        n = sl.stop - sl.start
-        for j in range(M - 1):
-            rs = r_seg[sl, j]
-            _segment_pass(dose[sl], None, xy[sl], j, np.full(n, reach), ox, oy, grid.nx, grid.ny,
-                          next_d=None, kind="dose", dose_scale=scale[sl],
-                          profile=lambda y, pidx, rs=rs: kernel(y, rs[pidx]))
+        for j in range(0, M - 1, block):
+            _dose_block(dose[sl], xy[sl, j:j + block + 1], r_seg[sl, j:j + block], reach, scale, kernel)
 
     _run_chunks(work, P)
     return dose.reshape(lead + grid.shape)
+
+
+def _dose_block(dose, xy, r_seg, reach: float, scale: float, kernel) -> None:
+    """Add the deposit of consecutive segments of every path (in place).
+
+    Parameters
+    ----------
+    dose : ndarray, shape (P, ny, nx)
+        Deposit so far (L/ha).
+    xy : ndarray, shape (P, K + 1, 2)
+        The segments' end points (grid units).
+    r_seg : ndarray, shape (P, K)
+        Half the swath of each segment (grid units).
+    reach, scale : float
+        Cross-track distance (grid units) past which nothing is deposited; L/ha per unit of profile.
+
+    Each cell whose centre lies in a segment's along-track slice ``[0, L)`` and within ``reach``
+    across it receives ``scale p(q)``.  The (path, segment) pairs are one batch, path-major with the
+    segments in order, so that every cell receives its segments' deposits in the path's order (the sum
+    does not depend on the block size).
+    """
+    P, K = r_seg.shape
+    ny, nx = dose.shape[1:]
+    d = np.diff(xy, axis=1).reshape(-1, 2)
+    length = np.hypot(d[:, 0], d[:, 1])
+    keep = np.flatnonzero(length > 0)  # a segment of no length deposits nothing (and has no direction)
+    a, d, length, path_of = xy[:, :-1].reshape(-1, 2)[keep], d[keep], length[keep], keep // K
+    r = r_seg.reshape(-1)[keep]
+    n = a.shape[0]
+    if n == 0:
+        return
+    ux = (d[:, 0] / length).astype(np.float32)[:, None]
+    uy = (d[:, 1] / length).astype(np.float32)[:, None]
+    ix, iy, valid = _rectangle_candidates(a, d, np.full(n, reach), np.zeros(n), nx, ny)
+    cx = (ix + 0.5 - a[:, 0:1]).astype(np.float32)
+    cy = (iy + 0.5 - a[:, 1:2]).astype(np.float32)
+    s = cx * ux + cy * uy  # along-track (grid units)
+    q = np.abs(cy * ux - cx * uy)  # cross-track
+    L = length.astype(np.float32)[:, None]
+    ok = valid & (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny) & (s >= 0.0) & (s < L) & (q <= reach)
+    row, k = np.nonzero(ok)
+    flat = path_of[row] * (ny * nx) + iy[row, k] * nx + ix[row, k]
+    np.add.at(dose.reshape(-1), flat, kernel(q[row, k].astype(float), r[row]) * scale)
 
 
 def nominal_rate_lpha(flow_lpm: float, airspeed_mps: float, width_m: float) -> float:
