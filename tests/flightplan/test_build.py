@@ -328,3 +328,36 @@ def test_an_end_behind_a_hill_higher_than_the_ceiling_flies_the_path_back_round_
     words = line.split("; nor along the path flown back: ")[1].split(" / ")
     assert sorted(part.split(":")[0] for part in words) == ["LSL", "LSR", "RSL", "RSR"]
     assert all("higher to keep the margin ahead within the climb limit" in part for part in words)
+
+
+def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs(tmp_path):
+    """Ground falling at 10 % west of the start (the 14.5 deg climb is steeper, tan 0.259; the 5.5 deg
+    climb of the aerosonde-like aircraft below is not, tan 0.0963) down to a plain 150 m lower, 1.5 km west:
+    the take-off line from 60 m up meets the plain (1060 - 850) / 0.0963 = 2,181 m behind the start,
+    beyond the default 1 km read.  The site is read again, farther, until it holds the line."""
+    from agrifly.flightplan.ends import room_for_ends, take_off_slope_rad
+    from agrifly.terrain.site import open_source
+
+    x = np.arange(-6000.0, 3001.0, 20.0)
+    z = 1000.0 + 0.1 * np.maximum(x, -1500.0)
+    dem = tmp_path / "slope.npz"
+    np.savez(dem, heights=np.tile(z, (101, 1)), cell=20.0, origin=(-6000.0, -1000.0))
+    ac = FixedWing(airspeed_mps=20.0, max_climb_deg=6.0, max_dive_deg=6.0)
+    path = np.column_stack([np.linspace(0.0, 800.0, 41), np.zeros(41), 1000.0 + 0.1 * np.linspace(0.0, 800.0, 41) + 60.0])
+    src = open_source(dem=dem)
+    around = [("path", (0.0, 0.0)), ("path", (800.0, 0.0))]
+    first = src.load(around=around)
+    assert first.terrain.bounds.xmin == pytest.approx(-1000.0, abs=20.0)
+    settings = FlightPlanSettings(finish="none")
+    spec = MissionSpec(first, start=tuple(path[0]), end=tuple(path[-1]), aircraft=ac, flight_plan=settings)
+    assert "the take-off line leaves the terrain read" in build_flight_plan(spec, path).problems()[0]
+    wide = room_for_ends(src, first, around, ac, settings, path[0], path[-1])
+    run = 210.0 / math.tan(take_off_slope_rad(ac))
+    assert run == pytest.approx(2181.0, abs=1.0) and wide.terrain.bounds.xmin < -run
+    fp = build_flight_plan(MissionSpec(wide, start=tuple(path[0]), end=tuple(path[-1]), aircraft=ac,
+                                       flight_plan=settings), path)
+    assert fp.ok, fp.problems()
+    assert fp.sorties[0].take_off["run_m"] == pytest.approx(run, abs=0.5)
+    # an airborne start and no landing need no room: the first read is kept
+    air = FlightPlanSettings(launch="air", finish="none")
+    assert room_for_ends(src, first, around, ac, air, path[0], path[-1]) is first

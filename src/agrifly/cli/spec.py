@@ -12,7 +12,7 @@ from ..errors import AgriflyInputError
 from ..flight.aircraft import FixedWing
 from ..flight.presets import get_aircraft
 from ..flight.safety import Safety
-from ..flightplan.ends import ground_reach_m
+from ..flightplan.ends import room_for_ends
 from ..io.geofiles import read_field, read_obstacles
 from ..io.missionfiles import mission_points, parse_formats
 from ..io.pathcsv import read_path_csv
@@ -21,7 +21,7 @@ from ..simulation.files import FlightSpec
 from ..spec import DEFAULT_RESERVE, CoverSettings, FlightPlanSettings, MissionSpec, SearchSettings
 from ..spray.drift import Spectrum, Weather, droplet_vmd
 from ..spray.evaluate import IrrigationSettings
-from ..terrain.site import DEFAULT_READ_MARGIN_M, SiteSource, open_source, samples_inside
+from ..terrain.site import SiteSource, open_source, samples_inside
 from . import parse
 
 
@@ -45,13 +45,11 @@ def site(args, src: SiteSource, around):
 
 
 def _with_room(args, src: SiteSource, site_, around, ac: FixedWing, start, end):
-    """The site read again, farther, when the default margin around the ends would not hold the
-    mission's take-off or landing line (:func:`~agrifly.flightplan.ends.ground_reach_m`)."""
+    """The site read farther where the mission's take-off or landing line needs it
+    (:func:`~agrifly.flightplan.ends.room_for_ends`), unless the read was given (--window, --margin)."""
     if not args.dem or args.window or args.window_geo or args.margin is not None or not around or start is None:
         return site_
-    agl = [float(p[2]) - float(site_.terrain.height(p[0], p[1])) for p in (start, end)]
-    need = ground_reach_m(ac, flight_plan(args), *agl)
-    return site_ if need <= DEFAULT_READ_MARGIN_M else src.load(around=around, margin_m=need)
+    return room_for_ends(src, site_, around, ac, flight_plan(args), start, end)
 
 
 def _given(args, label: str):
@@ -182,15 +180,17 @@ def cover_spec(args) -> MissionSpec:
                        cover=cover, **_common(args, site_, ac))
 
 
-def path_site(args, path):
-    """The site of a path file's commands (evaluate, export): the terrain around its samples."""
+def path_site(args, path, ac: FixedWing | None = None):
+    """The site of a path file's commands (evaluate, export): the terrain around its samples (for
+    export, with the aircraft ``ac``, farther where its take-off or landing line needs it)."""
     src = source(args)
     around = samples_inside(src, path, os.fspath(args.path_csv))
     if around is None:
         b = src.bounds
         raise AgriflyInputError(f"the path in {args.path_csv!r} lies entirely outside the map "
                                 f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])")
-    return site(args, src, around)
+    site_ = site(args, src, around)
+    return site_ if ac is None else _with_room(args, src, site_, around, ac, path[0], path[-1])
 
 
 def flight_spec(args) -> FlightSpec:
@@ -213,5 +213,6 @@ def flight_spec(args) -> FlightSpec:
 
 def export_spec(args, path) -> MissionSpec:
     """The mission of ``agrifly export``: the path file's own start and end on its site."""
-    site_ = path_site(args, path)
-    return MissionSpec(start=tuple(path[0]), end=tuple(path[-1]), **_common(args, site_, aircraft(args), False))
+    ac = aircraft(args)
+    site_ = path_site(args, path, ac)
+    return MissionSpec(start=tuple(path[0]), end=tuple(path[-1]), **_common(args, site_, ac, False))

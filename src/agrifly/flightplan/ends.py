@@ -15,12 +15,14 @@ import math
 
 import numpy as np
 
+from ..errors import AgriflyInputError
 from ..flight.geometry import along_track, densify_linear
 from ..flight.margin import first_clear
 from ..flight.vertical import CLEARANCE_MARGIN_M, flyable_profile, margin_floor
 from ..mission.dubins import WORDS, every_word, sample
 from ..planning.encoding import CURVE_RADIUS_FACTOR
 from ..terrain.base import height_beyond
+from ..terrain.site import DEFAULT_READ_MARGIN_M
 from . import items as it
 from .items import Check, Item, yaw_param
 from .params import ARDUPLANE, roll_limit_deg
@@ -82,6 +84,45 @@ def ground_reach_m(aircraft, settings, start_agl_m: float, end_agl_m: float) -> 
         runs.append(max(end_agl_m, 0.0) / math.tan(landing_slope_rad(aircraft, settings.autopilot))
                     + float_strip_m(aircraft.airspeed_mps))
     return REACH_FACTOR * max(runs)
+
+
+#: Reads of the terrain at most, each farther, for :func:`room_for_ends`.
+ROOM_READS = 3
+
+
+def _lowest_near(terrain, p, margin_m: float) -> float:
+    """The lowest ground read (m) within ``margin_m`` (a square) of ``p``, sampled on a 101 x 101 grid."""
+    g = np.linspace(-margin_m, margin_m, 101)
+    x, y = np.meshgrid(float(p[0]) + g, float(p[1]) + g)
+    z, known = height_beyond(terrain, x.ravel(), y.ravel())
+    return float(np.min(z[known], initial=float(p[2])))
+
+
+def room_for_ends(source, site, around, aircraft, settings, start, end):
+    """The site, read again farther while its take-off or landing line may reach beyond it.
+
+    A line from an end at the take-off slope or the landing glide, on whatever heading the path
+    leaves or reaches it, meets the ground no farther than :func:`ground_reach_m` of the end's
+    height above the lowest ground read around it: ground falling away behind the start or ahead
+    of the end lengthens the line.  While that is farther than the terrain read, the terrain is read
+    that far around ``around`` (a :class:`~agrifly.terrain.site.SiteSource`'s read), at most
+    :data:`ROOM_READS` times and not past the :data:`MAX_LANDING_RUN_M` (and float strip) the checks
+    look along; a read larger than the DEM's cell limit is not made (the checks then say that the line
+    leaves the terrain read).  Returns the site (``site`` itself when it holds the lines).
+    """
+    margin = DEFAULT_READ_MARGIN_M
+    cap = MAX_LANDING_RUN_M + float_strip_m(aircraft.airspeed_mps)
+    for _ in range(ROOM_READS):
+        agl = [float(p[2]) - _lowest_near(site.terrain, p, margin) for p in (start, end)]
+        need = min(ground_reach_m(aircraft, settings, *agl), cap)
+        if need <= margin + 1e-6:
+            break
+        try:
+            site = source.load(around=around, margin_m=need)
+        except AgriflyInputError:  # more cells than a read may hold: keep the last read
+            break
+        margin = need
+    return site
 
 
 def path_heading(path: np.ndarray, first: bool) -> np.ndarray:
