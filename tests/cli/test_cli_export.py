@@ -204,3 +204,30 @@ def test_evaluate_and_export_on_a_dem(tmp_path, capsys):
     assert home[2] == pytest.approx(700.0)
     land = plan_["mission"]["items"][-1]
     assert land["command"] == 21 and land["Altitude"] == pytest.approx(700.0)
+
+
+def test_export_reads_the_dem_as_far_as_its_take_off_over_falling_ground_needs(tmp_path, capsys):
+    """Ground falling at 10 % west of the path for 1.5 km (the aerosonde's 5.5 deg take-off climbs at
+    tan 0.0963, less steeply), then a plain: the take-off line from 60 m up meets the plain 210 / 0.0963
+    = 2,181 m behind the start, beyond the 1 km read the path's samples alone ask for: the read grows."""
+    import math
+
+    import rasterio
+    from affine import Affine
+
+    x = np.arange(-6000.0, 3001.0, 20.0)  # metres east of the path's start, node centres
+    z = np.tile(1000.0 + 0.1 * np.maximum(x, -1500.0), (101, 1))
+    x0, y0 = 500000.0, 4000000.0
+    with rasterio.open(tmp_path / "slope.tif", "w", driver="GTiff", height=101, width=x.size, count=1,
+                       dtype="float64", crs="EPSG:32616",
+                       transform=Affine(20, 0, x0 - 6000 - 10, 0, -20, y0 + 1000 + 10)) as dst:
+        dst.write(z, 1)
+    csv = tmp_path / "p.csv"
+    csv.write_text("x,y,z\n" + "\n".join(f"{x0 + d:.1f},{y0:.1f},{1060.0 + 0.1 * d:.1f}" for d in range(0, 801, 20)))
+    out = tmp_path / "x"
+    assert main(["export", str(csv), "--dem", str(tmp_path / "slope.tif"), "--aircraft", "aerosonde",
+                 "--finish", "none", "--out", str(out)]) == 0, capsys.readouterr()
+    run = 210.0 / math.tan(math.radians(5.5))
+    assert f"a {run:.0f} m climb at 5.5 deg" in capsys.readouterr().out
+    home = json.loads((out / "mission.plan").read_text())["mission"]["plannedHomePosition"]
+    assert home[2] == pytest.approx(850.0)
