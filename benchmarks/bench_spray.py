@@ -14,7 +14,8 @@ import time
 import numpy as np
 
 from agrifly import make_problem
-from agrifly.spray.deposit import CoverageGrid, coverage_counts, indicators
+from agrifly.spray.deposit import CoverageGrid, coverage_counts
+from agrifly.spray.indicators import indicators
 
 
 def main() -> None:

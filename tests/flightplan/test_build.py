@@ -9,7 +9,8 @@ from agrifly.errors import AgriflyInputError
 from agrifly.flight.aircraft import FixedWing
 from agrifly.flightplan import build_flight_plan
 from agrifly.flightplan import items as it
-from agrifly.flightplan.ends import FLOAT_S, rtl_radius
+from agrifly.flightplan.ends import FLOAT_S
+from agrifly.flightplan.returns import rtl_radius
 from agrifly.flightplan.params import l1_period
 from agrifly.flightplan.waypoints import sprayer_waypoints
 from agrifly.spec import FlightPlanSettings, MissionSpec

@@ -11,7 +11,8 @@ from hypothesis.extra.numpy import arrays
 from agrifly import Bounds, FixedWing, GaussianHills, PathEncoding, PathProblem, check_path
 from agrifly.flight.geometry import turn_radii
 from agrifly.planning.problem import altitude_fluctuation, path_length, pitch_cost, turning_cost
-from agrifly.spray.deposit import CoverageGrid, coverage_counts, indicators
+from agrifly.spray.deposit import CoverageGrid, coverage_counts
+from agrifly.spray.indicators import indicators
 
 # millimetre resolution: segments far above the float resolution (sub-1e-20 m segments vanish when
 # translated, a floating-point fact, not a property of the model)

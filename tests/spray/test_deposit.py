@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from agrifly import AgriflyInputError, Bounds, FixedWing, GaussianHills
-from agrifly.spray.deposit import CoverageGrid, coverage_counts, deposition, deposition_stats, indicators, polygon_mask
+from agrifly.spray.deposit import CoverageGrid, coverage_counts, deposition, polygon_mask
+from agrifly.spray.indicators import deposition_stats, indicators
 from agrifly.spray.evaluate import IrrigationSettings, evaluate_irrigation
 
 GRID = CoverageGrid(Bounds(0, 200, 0, 200), 1.0)

@@ -2,7 +2,8 @@
 
 :mod:`.items` (MAVLink commands and frames, what ArduPlane and PX4 execute),
 :mod:`.waypoints` (waypoints thinned from the path, the sprayer's switching points kept),
-:mod:`.ends` (the take-off, the landing and the way home, each checked against the terrain),
+:mod:`.ends` (the take-off and the landing, each checked against the terrain), :mod:`.returns`
+(the way home: a return to launch, after a climb on a circle or along the path flown back),
 :mod:`.build` (take-off, speed, waypoints, pump, landing or return to launch, one mission per
 sortie, checked against the climb and dive limits and the margin), :mod:`.params`
 (``mission.param``).  The files are written and read by :mod:`agrifly.io.missionfiles`.

@@ -26,9 +26,9 @@ per sortie (:class:`Sortie`), each a list of :class:`~agrifly.flightplan.items.I
    line; climbing at the climb limit, or descending on a slope) and on the loiter circle there.
    Where none does (an end the return cannot climb away from), ``NAV_LOITER_TO_ALT`` on a circle
    beside the end first climbs to the altitude the way home needs, and a ``NAV_WAYPOINT`` over
-   home at it precedes the return (:func:`~agrifly.flightplan.ends.build_climb_return`); where no
+   home at it precedes the return (:func:`~agrifly.flightplan.returns.build_climb_return`); where no
    circle does either, the mission flies the path back on waypoints of their own altitudes before
-   the return (:func:`~agrifly.flightplan.ends.build_retraced_return`).
+   the return (:func:`~agrifly.flightplan.returns.build_retraced_return`).
    ``none``: the mission ends at its last waypoint; ArduPlane then returns to launch, checked
    as ``rtl``.  Every mission's ``mission.param`` carries the checked ``RTL_ALTITUDE``: a
    failsafe return flies home at it (checked from the path's end, or from where the mission's own
@@ -49,7 +49,8 @@ import numpy as np
 
 from ..terrain.base import height_beyond, height_clamped
 from . import items as it
-from .ends import build_climb_return, build_landing, build_retraced_return, build_return, build_take_off, rtl_radius
+from .ends import build_landing, build_take_off
+from .returns import build_climb_return, build_retraced_return, build_return, rtl_radius
 from .items import NAN, Check, Item, yaw_param
 from .params import ardupilot_params
 from .waypoints import max_deviation, sprayer_waypoints

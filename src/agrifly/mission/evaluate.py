@@ -12,7 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..flight.vertical import CLEARANCE_MARGIN_M, GRADIENT_MARGIN_DEG, safe_floor
-from ..spray.deposit import CoverageGrid, deposition_stats, indicators, nominal_rate_lpha, straight_passes
+from ..spray.deposit import CoverageGrid, nominal_rate_lpha, straight_passes
+from ..spray.indicators import deposition_stats, indicators
 from ..spray.drift import drift_report, drifted_passes, mass_balance, release_heights
 from ..spray.target import Field
 from ..terrain.base import Bounds, height_clamped

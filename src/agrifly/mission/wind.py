@@ -23,7 +23,8 @@ import warnings
 
 import numpy as np
 
-from ..spray.deposit import deposition_stats, indicators, nominal_rate_lpha
+from ..spray.deposit import nominal_rate_lpha
+from ..spray.indicators import deposition_stats, indicators
 from ..spray.drift import drift_distances, drifted_passes
 from ..spray.target import Field
 from .direction import bearing_to_math, math_to_bearing

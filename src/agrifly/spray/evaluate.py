@@ -15,8 +15,9 @@ from ..errors import AgriflyInputError, require_finite, require_positive
 from ..flight.aircraft import FixedWing
 from ..terrain.base import Bounds, GaussianHills, Terrain, height_clamped
 from .deposit import (COUNTING_MODES, PROFILES, SWATH_MODELS, CoverageGrid, coverage_counts, deposition,
-                      deposition_stats, indicators, nominal_rate_lpha, polygon_mask)
+                      nominal_rate_lpha, polygon_mask)
 from .drift import Spectrum, drift_report, drifted_deposition, mass_balance
+from .indicators import deposition_stats, indicators
 
 
 @dataclass(frozen=True)

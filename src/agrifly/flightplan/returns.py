@@ -1,0 +1,381 @@
+"""The way home: a return to launch, and where it cannot keep the margin, a climb on a circle or the
+path flown back first.
+
+Each is built and checked against the terrain read, the margin, the ceiling and the no-fly zones
+(:mod:`.build`'s docstring says what a mission holds; these are its last items):
+:func:`build_return` (``NAV_RETURN_TO_LAUNCH`` and the ``RTL_ALTITUDE`` that keeps the margin home)
+and, where it cannot, :func:`build_climb_return` (a climb on a circle first) and
+:func:`build_retraced_return` (the path flown back first).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..flight.geometry import along_track, densify_linear
+from ..flight.vertical import CLEARANCE_MARGIN_M, flyable_profile, margin_floor
+from ..mission.dubins import WORDS, every_word, sample
+from ..planning.encoding import CURVE_RADIUS_FACTOR
+from ..terrain.base import height_beyond
+from . import items as it
+from .ends import CHECK_STEP_M, RTL_LOITER_RADIUS_M, path_heading, take_off_slope_rad
+from .items import Check, Item, yaw_param
+from .params import roll_limit_deg
+from .waypoints import thin
+
+
+def rtl_radius(aircraft) -> float:
+    """The RTL loiter circle's radius (m): ArduPlane's default 60 m, or a quarter more than the
+    aircraft's least turn radius rounded up to 5 m, whichever is larger."""
+    return max(RTL_LOITER_RADIUS_M, 5.0 * math.ceil(1.25 * aircraft.r_min_m / 5.0))
+
+
+def turn_home(end, heading, home, radius: float, side: float) -> tuple[np.ndarray, np.ndarray]:
+    """The way home from ``end`` flying ``heading``: a turn of ``radius`` to ``side`` (1 left, -1
+    right) until the aircraft points at ``home``, then straight to it.
+
+    Returns the horizontal samples ``(K, 2)``, at most :data:`CHECK_STEP_M` apart, and their distance
+    flown from ``end`` ``(K,)``.  The turn ends at the tangent point from home to the circle on the
+    side the aircraft flies (exact, not a step's approximation); when home lies inside the turning
+    circle, where no course points at it, the turn is a full circle and the line runs from the end.
+    """
+    end, home = np.asarray(end, float)[:2], np.asarray(home, float)[:2]
+    u = np.asarray(heading, float)[:2] / max(float(np.hypot(*heading[:2])), 1e-12)
+    centre = end + side * radius * np.array([-u[1], u[0]])
+    a0 = math.atan2(end[1] - centre[1], end[0] - centre[0])
+    dist = float(np.hypot(*(home - centre)))
+    if dist > radius:
+        # of the two tangent points, the one where the course (side-wise along the circle) points at home
+        beta = math.acos(radius / dist)
+        a_home = math.atan2(home[1] - centre[1], home[0] - centre[0])
+        turned = (side * (a_home - side * beta - a0)) % (2 * math.pi)
+    else:
+        turned = 2 * math.pi
+    n = max(int(math.ceil(turned * radius / CHECK_STEP_M)), 1)
+    a = a0 + side * np.linspace(0.0, turned, n + 1)
+    arc = centre + radius * np.column_stack([np.cos(a), np.sin(a)])
+    p = arc[-1]
+    d = float(np.hypot(*(home - p)))
+    s_line = np.linspace(0.0, d, max(2, int(math.ceil(d / CHECK_STEP_M)) + 1))[1:]
+    line = p[None, :] + (s_line / max(d, 1e-9))[:, None] * (home - p)[None, :]
+    s_arc = np.linspace(0.0, turned * radius, n + 1)
+    return np.vstack([arc, line]), np.concatenate([s_arc, s_arc[-1] + s_line])
+
+
+def _home_circle(spec, home, radius: float) -> tuple[float, bool]:
+    """The lowest altitude (m) that keeps the margin on the RTL's loiter circle of ``radius`` around
+    ``home``, and whether the circle lies on the terrain read."""
+    a = np.linspace(0.0, 2 * math.pi, 181)
+    circle = np.asarray(home, float)[None, :2] + radius * np.column_stack([np.cos(a), np.sin(a)])
+    ground, known = height_beyond(spec.site.terrain, circle[:, 0], circle[:, 1])
+    need = margin_floor(circle[:, 0], circle[:, 1], ground, spec.clearance_m, spec.safety.hazards)
+    return float(need.max()), bool(known.all())
+
+
+def _circle_over_ceiling(radius: float, need_m: float, ceiling_m: float) -> str:
+    return (f"the {radius:g} m loiter circle at home needs {need_m:.0f} m above home, more than the ceiling "
+            f"({ceiling_m:g} m): no return to launch can circle there")
+
+
+def build_return(spec, path, home) -> tuple[list, Check, float]:
+    """The return to launch, and the RTL altitude (m above home, a multiple of 5 m) that keeps the margin.
+
+    ArduPlane turns from the path's end towards home (:func:`turn_home`), flies straight to it and
+    circles it at ``RTL_RADIUS``: below the RTL altitude it climbs at once (here at the climb limit
+    less :data:`SLOPE_MARGIN_DEG`), above it it descends on a straight slope to home.  The turn is
+    checked at the two radii the autopilot may fly it at, the aircraft's turn radius at the mission's
+    ``ROLL_LIMIT_DEG`` and its planning R_min, each to the side L1 turns (the side home is on; both
+    when home is nearly behind).  The least altitude whose way home and circle keep the margin is
+    chosen; the check fails when none up to the ceiling does, or the way leaves the terrain read.
+    """
+    terrain, hz, margin, ac = spec.site.terrain, spec.safety.hazards, spec.clearance_m, spec.flight_aircraft
+    home = np.asarray(home, float)
+    last = path[-1]
+    heading = path_heading(path, first=False)
+    to_home = home[:2] - last[:2]
+    cross = float(heading[0] * to_home[1] - heading[1] * to_home[0])
+    behind = float(heading[:2] @ to_home) < -math.cos(math.radians(30.0)) * float(np.hypot(*to_home))
+    sides = (1.0, -1.0) if behind or abs(cross) < 1e-9 else ((1.0,) if cross > 0 else (-1.0,))
+    tight = ac.airspeed_mps ** 2 / (9.80665 * math.tan(math.radians(roll_limit_deg(ac))))
+    ways = [turn_home(last, heading, home, r, side) for r in (tight, ac.r_min_m) for side in sides]
+    way = np.vstack([w for w, _ in ways])
+    s = np.concatenate([d for _, d in ways])
+    d = float(np.hypot(*(home[:2] - last[:2])))
+    radius = rtl_radius(ac)
+    need_c, known_c = _home_circle(spec, home, radius)
+    ground_way, known_way = height_beyond(terrain, way[:, 0], way[:, 1])
+    # each way on its own: the hazards are required along a polyline, and the ways are separate ones
+    grounds = np.split(ground_way, np.cumsum([len(w) for w, _ in ways])[:-1])
+    need_way = np.concatenate([margin_floor(w[:, 0], w[:, 1], g, margin, hz) for (w, _), g in zip(ways, grounds)])
+    climb = math.tan(take_off_slope_rad(ac))
+    top = home[2] + ac.max_agl_m
+    alt = max(5.0 * math.ceil((need_c - home[2]) / 5.0), 5.0)
+    figures = {"rtl_radius_m": radius, "distance_m": d, "turn_radii_m": [tight, ac.r_min_m]}
+    # a descent follows the slope of the straight leg from where the RTL began (ArduPlane's proportion)
+    proportion = np.clip(((way - last[:2]) @ (home[:2] - last[:2])) / max(d * d, 1e-9), 0.0, 1.0)
+    ok = False
+    while home[2] + alt <= top + 1e-9:
+        target = home[2] + alt
+        rise = target - float(last[2])
+        z = float(last[2]) + (np.minimum(s * climb, rise) if rise > 0 else rise * proportion)
+        short = need_way - z
+        if float(short.max()) <= 1e-6:
+            ok = True
+            break
+        k = int(np.argmax(short))
+        if rise > 0 and s[k] * climb < rise and z[k] < target:  # still climbing where it falls short: higher cannot help
+            break
+        alt += 5.0
+    figures["rtl_altitude_m"] = alt
+    if not (known_way.all() and known_c):
+        line, ok = "return to launch: the way home or the loiter circle leaves the terrain read", False
+    elif ok:
+        line = (f"return to launch at {alt:g} m above home, keeping the margin on the way ({d:.0f} m) and on the "
+                f"{radius:g} m loiter circle")
+    elif need_c > top + 1e-9:  # whatever the path: every return to launch ends on this circle
+        line = "return to launch: " + _circle_over_ceiling(radius, need_c - home[2], ac.max_agl_m)
+    elif home[2] + alt > top + 1e-9:
+        line = f"return to launch: the way home needs more than the ceiling, {ac.max_agl_m:g} m above home"
+    else:
+        line = (f"return to launch: the turn and climb towards home at the climb limit come within the margin "
+                f"{s[k]:.0f} m from the path's end (at {way[k, 0]:.0f}, {way[k, 1]:.0f})")
+    return [Item(it.NAV_RETURN_TO_LAUNCH, (0.0, 0.0, 0.0, 0.0), None, "return to launch")], \
+        Check("return", ok, line, figures), alt
+
+
+
+
+#: ArduPlane leaves a loiter for the next waypoint once its course is within this of the bearing to
+#: it (``ModeLoiter::isHeadingLinedUp``), and at once when that waypoint lies within
+#: :data:`LINED_UP_RADII` loiter radii of the centre (it can never line up from the circle).
+LINED_UP_DEG = 10.0
+LINED_UP_RADII = 1.05
+
+
+def climb_lap(end, heading, radius: float, side: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One lap of the circle of ``radius`` tangent to the path's end on ``side`` (1 left, -1 right),
+    flown from the end in the direction of flight.
+
+    Returns the samples ``(K, 2)`` (the first at the end, :data:`CHECK_STEP_M` of arc apart),
+    their unit directions of flight ``(K, 2)`` and the centre ``(2,)``.
+    """
+    end = np.asarray(end, float)[:2]
+    u = np.asarray(heading, float)[:2] / max(float(np.hypot(*heading[:2])), 1e-12)
+    centre = end + side * radius * np.array([-u[1], u[0]])
+    k = max(int(math.ceil(2 * math.pi * radius / CHECK_STEP_M)), 16)
+    a = math.atan2(end[1] - centre[1], end[0] - centre[0]) + side * np.arange(k) * (2 * math.pi / k)
+    radial = np.column_stack([np.cos(a), np.sin(a)])
+    return centre + radius * radial, side * np.column_stack([-radial[:, 1], radial[:, 0]]), centre
+
+
+def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
+    """A climb on a circle beside the path's end before the return, for an end from which
+    ArduPlane's return cannot climb on its way (an end deep in a valley).
+
+    ``NAV_LOITER_TO_ALT`` on the circle of :func:`rtl_radius` tangent to the end (:func:`climb_lap`)
+    climbs at the climb limit less :data:`SLOPE_MARGIN_DEG` to an altitude ``A``; ArduPlane then
+    circles on until its course points at the next waypoint, within :data:`LINED_UP_DEG`; a
+    ``NAV_WAYPOINT`` over home at ``A`` takes it straight there, and ``NAV_RETURN_TO_LAUNCH`` circles
+    home at ``RTL_ALTITUDE = A`` above home.  Checked, for each side: the helix and one more lap at
+    ``A`` keep the margin, the ceiling above the ground and stay out of no-fly zones; so does the
+    line to home at ``A`` from every point of the lap where the aircraft may leave it (every point
+    when home lies within :data:`LINED_UP_RADII` radii of the centre) and the RTL circle at home.
+    ``A`` is the least multiple of 5 m above home that passes, up to the ceiling above home; the
+    side with the lower ``A`` is flown.
+
+    Returns ``(items, check, rtl_altitude_m)``, the check failed (and no items) when no side passes.
+    """
+    terrain, hz, margin, ac = spec.site.terrain, spec.safety.hazards, spec.clearance_m, spec.flight_aircraft
+    home, last = np.asarray(home, float), np.asarray(path[-1], float)
+    heading = path_heading(path, first=False)
+    radius, climb, top = rtl_radius(ac), math.tan(take_off_slope_rad(ac)), home[2] + ac.max_agl_m
+    need_home, known_c = _home_circle(spec, home, radius)
+    if not known_c:
+        return [], Check("return", False, "return to launch: the loiter circle at home leaves the terrain read",
+                         {"rtl_radius_m": radius}), None
+    best, why = None, []
+    for side in (1.0, -1.0):
+        name = "left" if side > 0 else "right"
+        lap, tangent, centre = climb_lap(last, heading, radius, side)
+        closed = np.vstack([lap, lap[:1]])
+        ground, known = height_beyond(terrain, closed[:, 0], closed[:, 1])
+        floor = margin_floor(closed[:, 0], closed[:, 1], ground, margin, hz)[:-1]
+        ground = ground[:-1]
+        if not known.all():
+            why.append(f"the {name} circle leaves the terrain read")
+            continue
+        if hz.zones and float(np.max(hz.zone_depth(lap[:, 0], lap[:, 1]))) > 0:
+            why.append(f"the {name} circle reaches a no-fly zone's margin")
+            continue
+        to_home = home[None, :2] - lap
+        if float(np.hypot(*(home[:2] - centre))) < LINED_UP_RADII * radius:
+            exits = np.arange(len(lap))
+        else:
+            err = np.arctan2(tangent[:, 0] * to_home[:, 1] - tangent[:, 1] * to_home[:, 0],
+                             np.sum(tangent * to_home, axis=1))
+            exits = np.flatnonzero(np.abs(err) <= math.radians(LINED_UP_DEG))
+        lines = [lap[j] + np.linspace(0.0, 1.0, max(2, int(math.ceil(np.hypot(*to_home[j]) / CHECK_STEP_M)) + 1)
+                 )[:, None] * to_home[j] for j in exits]
+        grounds = [height_beyond(terrain, w[:, 0], w[:, 1]) for w in lines]  # each line's ground read once
+        need_lines = max((float(margin_floor(w[:, 0], w[:, 1], g, margin, hz).max()) for w, (g, _) in zip(lines, grounds)),
+                         default=-math.inf)
+        if not all(known_w.all() for _, known_w in grounds):
+            why.append(f"the way home from the {name} circle leaves the terrain read")
+            continue
+        if hz.zones and any(float(np.max(hz.zone_depth(w[:, 0], w[:, 1]))) > 0 for w in lines):
+            why.append(f"the way home from the {name} circle crosses a no-fly zone's margin")
+            continue
+        alt = max(5.0 * math.ceil((max(need_home, need_lines, float(floor.max()), float(last[2])) - home[2]) / 5.0), 5.0)
+        if home[2] + alt > top + 1e-9:
+            why.append(f"the {name} circle and the way home from it need more than the ceiling, "
+                       f"{ac.max_agl_m:g} m above home")
+            continue
+        if home[2] + alt - float(ground.min()) > ac.max_agl_m + 1e-9:
+            why.append(f"at {alt:g} m above home the {name} circle rises more than {ac.max_agl_m:g} m above the ground")
+            continue
+        # the climb, lap after lap until A, against the floor under it
+        s = np.arange(int(math.ceil((home[2] + alt - last[2]) / (climb * CHECK_STEP_M))) + 1) * CHECK_STEP_M
+        j = np.arange(len(s)) % len(lap)
+        short = floor[j] - np.minimum(last[2] + s * climb, home[2] + alt)
+        if float(short.max()) > 1e-6:
+            k = int(np.argmax(short))
+            why.append(f"the climb on the {name} circle comes within the margin {s[k]:.0f} m from the path's end "
+                       f"(at {lap[j[k], 0]:.0f}, {lap[j[k], 1]:.0f})")
+            continue
+        if best is None or alt < best[0]:
+            best = (alt, side, centre, float(s[-1]))
+    if best is None:
+        return [], Check("return", False, "return to launch: " + "; ".join(why), {"rtl_radius_m": radius}), None
+    alt, side, centre, climbed = best
+    z = float(home[2] + alt)
+    figures = {"rtl_radius_m": radius, "rtl_altitude_m": alt, "climb_circle": {
+        "side": "left" if side > 0 else "right", "centre": [float(centre[0]), float(centre[1])], "radius_m": radius,
+        "climb_m": z - float(last[2]), "laps": climbed / (2 * math.pi * radius)}}
+    how = (f"a climb on a {radius:g} m circle to the {figures['climb_circle']['side']} of the end, "
+           f"{z - float(last[2]):.0f} m up to {alt:g} m above home ({figures['climb_circle']['laps']:.1f} laps)"
+           if z - float(last[2]) >= 0.5 else
+           f"a {radius:g} m circle to the {figures['climb_circle']['side']} of the end at {alt:g} m above home")
+    line = (f"return to launch after {how}, keeping the margin on the circle, on the way home and on the loiter "
+            f"circle there")
+    # ArduPlane: a negative loiter radius circles counter-clockwise (to the left)
+    items = [Item(it.NAV_LOITER_TO_ALT, (1.0, -radius if side > 0 else radius, 0.0, 0.0), (float(centre[0]),
+                  float(centre[1]), z), "climb on a circle"),
+             Item(it.NAV_WAYPOINT, (0.0, float(spec.flight_plan.acceptance_m), 0.0, yaw_param(spec.flight_plan)),
+                  (float(home[0]), float(home[1]), z), "over home"),
+             Item(it.NAV_RETURN_TO_LAUNCH, (0.0, 0.0, 0.0, 0.0), None, "return to launch")]
+    return items, Check("return", True, line, figures), alt
+
+
+#: The way back turns round on circles of the derived path's own curve radius, and rounds its pull-ups
+#: to it (:data:`~agrifly.planning.encoding.CURVE_RADIUS_FACTOR` R_min: both curvatures at once stay
+#: within R_min), and rejoins the path :data:`REJOIN_RADII` of those radii back.
+TURN_ROUND_FACTOR = CURVE_RADIUS_FACTOR
+REJOIN_RADII = 4.0
+
+
+def _distinct(xy: np.ndarray) -> np.ndarray:
+    """A polyline without its repeated vertices (zero-length segments have no heading)."""
+    return xy[np.concatenate([[True], np.hypot(*np.diff(xy[:, :2], axis=0).T) > 1e-9])]
+
+
+def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
+    """The way home along the path flown back, for an end from which the straight way home cannot
+    keep the margin under the ceiling (a hill higher than the ceiling between the end and home).
+
+    The aircraft turns round on the shortest path of bounded curvature (Dubins, radius
+    :data:`TURN_ROUND_FACTOR` R_min, the derived path's own; each of the words, shortest first,
+    until one passes) to the path :data:`REJOIN_RADII` of those radii back from its end, heading
+    back along it, then follows the path's track backwards.  Its altitudes are its own: the lowest
+    profile over the margin under the way (plus :data:`~agrifly.flight.vertical.CLEARANCE_MARGIN_M`
+    and the waypoint tolerance) that leaves the end at its altitude and arrives no lower than the
+    altitude the RTL's loiter circle at home needs, within the climb and dive limits less their
+    margins, pull-ups rounded (:func:`~agrifly.flight.vertical.flyable_profile`): a path flown back
+    climbs where it descended and descends where it climbed, so an aircraft whose limits differ
+    may fly it higher.  Thinned to the waypoint tolerance; the legs between the waypoints,
+    altitude linear along each as ArduPlane flies them, checked at 2 m against the margin, the
+    ceiling and the no-fly zones; then the return to launch from the last one (:func:`build_return`).
+    As the plan's own path, the way is checked on the curve planned; the autopilot's tracking error
+    is the margin's tracking allowance.  Not rounded: the join at the end, where the way back's first
+    slope meets the slope the path arrives on; rounded at the turn radius ``R`` the flight there
+    would run at most ``R (1 / cos(dg / 2) - 1)`` off the legs, ``dg`` at most the climb plus the
+    dive limit (1.7 m for agrifly's generic aircraft, 0.7 m for the aerosonde, 0.6 m for the J-3 Cub).
+
+    Returns ``(items, check, rtl_altitude_m)``; the check failed with the reasons, and no items,
+    when no turn round passes.
+    """
+    terrain, hz, margin, ac = spec.site.terrain, spec.safety.hazards, spec.clearance_m, spec.flight_aircraft
+    tol = spec.flight_plan.waypoint_tolerance_m
+    path = np.asarray(path, float)
+    last, heading = path[-1], path_heading(path, first=False)
+    radius = TURN_ROUND_FACTOR * ac.r_min_m
+
+    def refused(why: str):
+        return [], Check("return", False, "return to launch along the path flown back: " + why, {}), None
+
+    need_home, _ = _home_circle(spec, home, rtl_radius(ac))
+    if need_home > float(home[2]) + ac.max_agl_m + 1e-9:
+        return refused(_circle_over_ceiling(rtl_radius(ac), need_home - float(home[2]), ac.max_agl_m))
+    over_home = float(home[2]) + max(5.0 * math.ceil((need_home - float(home[2])) / 5.0), 5.0)  # the RTL's circle
+    back = densify_linear(_distinct(path[::-1, :2]), CHECK_STEP_M)
+    s_back = along_track(back)
+    if s_back[-1] < 2.0 * REJOIN_RADII * radius:
+        return refused(f"the path ({s_back[-1]:.0f} m) is too short to turn round on and follow back")
+    j0 = int(np.searchsorted(s_back, REJOIN_RADII * radius))
+    h0 = math.atan2(heading[1], heading[0])
+    h1 = math.atan2(back[j0 + 1, 1] - back[j0, 1], back[j0 + 1, 0] - back[j0, 0])
+    lengths, *pieces = every_word(last[:2], h0, back[j0], h1, radius)
+    why = []
+    for w in np.argsort(lengths):
+        if not np.isfinite(lengths[w]):
+            break
+        turn = sample(last[:2], h0, int(w), [float(p[w]) for p in pieces], radius, CHECK_STEP_M)[:, :2]
+        track = np.vstack([turn, back[j0 + 1:]])
+        s = along_track(track)
+        ground, known = height_beyond(terrain, track[:, 0], track[:, 1])
+        if not known.all():
+            why.append(f"{WORDS[w]}: the way leaves the terrain read")
+            continue
+        floor = margin_floor(track[:, 0], track[:, 1], ground, margin, hz) + CLEARANCE_MARGIN_M + tol
+        # leave at the end's altitude; arrive at the RTL's loiter altitude where the ceiling allows (else it climbs)
+        floor[0], floor[-1] = float(last[2]), max(floor[-1], min(over_home, float(ground[-1]) + ac.max_agl_m))
+        z = flyable_profile(floor, s, ac, radius, spacing_m=CHECK_STEP_M)[0]
+        if float(z[0]) > float(last[2]) + 0.5:
+            why.append(f"{WORDS[w]}: it would have to leave the end {float(z[0]) - float(last[2]):.1f} m higher to keep "
+                       "the margin ahead within the climb limit")
+            continue
+        z[0] = float(last[2])  # where the aircraft is: the first leg is checked from there
+        profile = np.column_stack([track, z])
+        points = profile[thin(profile, tol)]
+        legs = densify_linear(points, CHECK_STEP_M)  # the legs as ArduPlane flies them: altitude linear along each
+        d = along_track(legs)
+        g_legs, known_l = height_beyond(terrain, legs[:, 0], legs[:, 1])
+        short = margin_floor(legs[:, 0], legs[:, 1], g_legs, margin, hz) - legs[:, 2]
+        agl = legs[:, 2] - g_legs
+        if not known_l.all():
+            why.append(f"{WORDS[w]}: its legs leave the terrain read")
+        elif float(short.max()) > 1e-6:
+            k = int(np.argmax(short))
+            why.append(f"{WORDS[w]}: it comes {short[k]:.1f} m within the margin {d[k]:.0f} m along the way "
+                       f"(at {legs[k, 0]:.0f}, {legs[k, 1]:.0f})")
+        elif float(agl.max()) > ac.max_agl_m + 1e-6:
+            k = int(np.argmax(agl))
+            why.append(f"{WORDS[w]}: it rises more than the ceiling, {ac.max_agl_m:g} m above the ground, {d[k]:.0f} m "
+                       f"along the way (at {legs[k, 0]:.0f}, {legs[k, 1]:.0f})")
+        elif hz.zones and float(np.max(hz.zone_depth(legs[:, 0], legs[:, 1]))) > 0:
+            why.append(f"{WORDS[w]}: it reaches a no-fly zone's margin")
+        else:
+            rtl_items, rtl_check, alt = build_return(spec, points, home)  # from the last leg flown
+            if not rtl_check.ok:
+                why.append(f"{WORDS[w]}: from its last waypoint, {rtl_check.line}")
+                continue
+            items = [Item(it.NAV_WAYPOINT, (0.0, float(spec.flight_plan.acceptance_m), 0.0, yaw_param(spec.flight_plan)),
+                          tuple(float(v) for v in p), "way back") for p in points[1:]]
+            way = {"turn_round": WORDS[w], "turn_radius_m": radius, "waypoints": len(items), "length_m": float(d[-1]),
+                   "highest_agl_m": float(agl.max()), "refused": why}
+            line = (f"return to launch along the path flown back: a turn round ({WORDS[w]}, radius {radius:.0f} m), "
+                    f"{len(items)} waypoints over {d[-1]:.0f} m keeping the margin (at most {agl.max():.0f} m above the "
+                    "ground), then " + rtl_check.line.removeprefix("return to launch "))
+            return items + rtl_items, Check("return", True, line, {**rtl_check.figures, "way_back": way}), alt
+    return refused(" / ".join(why) or "no turn round reaches the path")
