@@ -439,6 +439,11 @@ class MissionSpec:
     flight_plan : FlightPlanSettings
         How the path becomes the mission files an autopilot flies (take-off, return, frames,
         the pump's output).
+    check_site : Site or None
+        A wider read of the same DEM that the mission files' checks (and a flight of them) read,
+        where the take-off or landing line reaches beyond the terrain searched
+        (:func:`~agrifly.flightplan.ends.room_for_ends`); None: ``site``.  The plan does not see
+        it: a wider search area would change the plan, not only its checks.
     """
 
     site: Site
@@ -451,6 +456,7 @@ class MissionSpec:
     evaluation: IrrigationSettings = field(default_factory=IrrigationSettings)
     cover: CoverSettings | None = None
     flight_plan: FlightPlanSettings = field(default_factory=FlightPlanSettings)
+    check_site: Site | None = None
 
     def __post_init__(self):
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 (frozen dataclass)
@@ -482,6 +488,13 @@ class MissionSpec:
             if c.spray_agl_m < margin.total_m + CLEARANCE_MARGIN_M:
                 raise AgriflyInputError(f"the spray height {c.spray_agl_m:g} m is below the safety margin "
                                         f"{margin.total_m:g} m plus {CLEARANCE_MARGIN_M:g} m ({margin.describe()})")
+
+    def for_files(self) -> "MissionSpec":
+        """The spec the mission files are built, checked and flown with: over ``check_site`` (with the
+        safety over it, :meth:`~agrifly.flight.safety.Safety.over`) when there is one."""
+        if self.check_site is None:
+            return self
+        return replace(self, site=self.check_site, safety=self.safety.over(self.check_site.terrain), check_site=None)
 
     @property
     def margin(self) -> Margin:

@@ -206,22 +206,30 @@ def test_evaluate_and_export_on_a_dem(tmp_path, capsys):
     assert land["command"] == 21 and land["Altitude"] == pytest.approx(700.0)
 
 
-def test_export_reads_the_dem_as_far_as_its_take_off_over_falling_ground_needs(tmp_path, capsys):
-    """Ground falling at 10 % west of the path for 1.5 km (the aerosonde's 5.5 deg take-off climbs at
-    tan 0.0963, less steeply), then a plain: the take-off line from 60 m up meets the plain 210 / 0.0963
-    = 2,181 m behind the start, beyond the 1 km read the path's samples alone ask for: the read grows."""
-    import math
+X0, Y0 = 500000.0, 4000000.0  # the slope DEM's path start (UTM 16N)
 
+
+def _slope_dem(path):
+    """Ground falling at 10 % west of (X0, Y0) for 1.5 km, then a plain 150 m lower; rising east."""
     import rasterio
     from affine import Affine
 
     x = np.arange(-6000.0, 3001.0, 20.0)  # metres east of the path's start, node centres
-    z = np.tile(1000.0 + 0.1 * np.maximum(x, -1500.0), (101, 1))
-    x0, y0 = 500000.0, 4000000.0
-    with rasterio.open(tmp_path / "slope.tif", "w", driver="GTiff", height=101, width=x.size, count=1,
-                       dtype="float64", crs="EPSG:32616",
-                       transform=Affine(20, 0, x0 - 6000 - 10, 0, -20, y0 + 1000 + 10)) as dst:
+    z = np.tile(1000.0 + 0.1 * np.maximum(x, -1500.0), (301, 1))  # 6 km north-south
+    with rasterio.open(path, "w", driver="GTiff", height=301, width=x.size, count=1, dtype="float64",
+                       crs="EPSG:32616", transform=Affine(20, 0, X0 - 6000 - 10, 0, -20, Y0 + 3000 + 10)) as dst:
         dst.write(z, 1)
+    return path
+
+
+def test_export_reads_the_dem_as_far_as_its_take_off_over_falling_ground_needs(tmp_path, capsys):
+    """The aerosonde's 5.5 deg take-off climbs at tan 0.0963, less steeply than the ground falls: the
+    take-off line from 60 m up meets the plain 210 / 0.0963 = 2,181 m behind the start, beyond the 1 km
+    read the path's samples alone ask for: the read grows."""
+    import math
+
+    _slope_dem(tmp_path / "slope.tif")
+    x0, y0 = X0, Y0
     csv = tmp_path / "p.csv"
     csv.write_text("x,y,z\n" + "\n".join(f"{x0 + d:.1f},{y0:.1f},{1060.0 + 0.1 * d:.1f}" for d in range(0, 801, 20)))
     out = tmp_path / "x"
@@ -231,3 +239,25 @@ def test_export_reads_the_dem_as_far_as_its_take_off_over_falling_ground_needs(t
     assert f"a {run:.0f} m climb at 5.5 deg" in capsys.readouterr().out
     home = json.loads((out / "mission.plan").read_text())["mission"]["plannedHomePosition"]
     assert home[2] == pytest.approx(850.0)
+
+
+def test_a_plan_searches_its_own_read_and_its_files_are_checked_as_far_as_the_take_off_reaches(tmp_path, capsys):
+    """The same slope planned: the search keeps the 1 km read round its ends (a wider one would change the
+    plan), the mission files' checks read the DEM down to the plain 2,181 m behind the start."""
+    import math
+
+    dem = _slope_dem(tmp_path / "slope.tif")
+    out = tmp_path / "p"
+    argv = ["plan", "--dem", str(dem), "--start", f"{X0},{Y0},1060", "--end", f"{X0 + 800},{Y0},1140",
+            "--aircraft", "aerosonde", "--finish", "none", "--pop", "10", "--iters", "3", "--no-figure",
+            "--allow-infeasible", "--json", "--out", str(out)]
+    assert main(argv) == 0
+    s = json.loads(capsys.readouterr().out)
+    xmin, ymin, xmax, ymax = s["terrain_bounds_m"]
+    assert xmin == pytest.approx(X0 - 1000, abs=20) and xmax == pytest.approx(X0 + 1800, abs=20)
+    (sortie,) = s["flight_plan"]["sorties"]
+    take_off = next(c for c in sortie["checks"] if c["name"] == "take-off")
+    assert take_off["ok"], take_off["line"]
+    # the line back along the path's first heading meets the plain at 850 m, 210 m below the start
+    assert take_off["run_m"] == pytest.approx(210.0 / math.tan(math.radians(5.5)), abs=1.0)
+    assert sortie["home"]["z"] == pytest.approx(850.0)

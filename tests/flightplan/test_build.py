@@ -352,13 +352,15 @@ def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs
     settings = FlightPlanSettings(finish="none")
     spec = MissionSpec(first, start=tuple(path[0]), end=tuple(path[-1]), aircraft=ac, flight_plan=settings)
     assert "the take-off line leaves the terrain read" in build_flight_plan(spec, path).problems()[0]
-    wide = room_for_ends(src, first, around, ac, settings, path[0], path[-1])
+    search, wide = room_for_ends(src, first, around, ac, settings, path[0], path[-1])
+    # the search keeps the 1 km read (flat ground's reach, 60 / 0.0963 x 1.5 = 935 m): a wider one would change
+    # the plan; the checks read as far as the take-off needs
     run = 210.0 / math.tan(take_off_slope_rad(ac))
-    assert run == pytest.approx(2181.0, abs=1.0) and wide.terrain.bounds.xmin < -run
-    fp = build_flight_plan(MissionSpec(wide, start=tuple(path[0]), end=tuple(path[-1]), aircraft=ac,
-                                       flight_plan=settings), path)
+    assert search is first and run == pytest.approx(2181.0, abs=1.0) and wide.terrain.bounds.xmin < -run
+    fp = build_flight_plan(MissionSpec(first, start=tuple(path[0]), end=tuple(path[-1]), aircraft=ac,
+                                       flight_plan=settings, check_site=wide), path)
     assert fp.ok, fp.problems()
     assert fp.sorties[0].take_off["run_m"] == pytest.approx(run, abs=0.5)
-    # an airborne start and no landing need no room: the first read is kept
+    # an airborne start and no landing need no room: the first read is kept for both
     air = FlightPlanSettings(launch="air", finish="none")
-    assert room_for_ends(src, first, around, ac, air, path[0], path[-1]) is first
+    assert room_for_ends(src, first, around, ac, air, path[0], path[-1]) == (first, first)

@@ -45,10 +45,10 @@ def site(args, src: SiteSource, around):
 
 
 def _with_room(args, src: SiteSource, site_, around, ac: FixedWing, start, end):
-    """The site read farther where the mission's take-off or landing line needs it
-    (:func:`~agrifly.flightplan.ends.room_for_ends`), unless the read was given (--window, --margin)."""
+    """``(the search's read, the checks' read)``: the site read farther where the mission's take-off or
+    landing line needs it (:func:`~agrifly.flightplan.ends.room_for_ends`), unless the read was given."""
     if not args.dem or args.window or args.window_geo or args.margin is not None or not around or start is None:
-        return site_
+        return site_, site_
     return room_for_ends(src, site_, around, ac, flight_plan(args), start, end)
 
 
@@ -121,15 +121,16 @@ def weather(args, limit: bool) -> Weather:
     return Weather(parse.wind(args.wind), Spectrum(vmd_um=vmd), args.max_wind if limit else None)
 
 
-def _common(args, site_, ac: FixedWing, with_weather: bool = True) -> dict:
-    """What plan and cover take alike: the safety over the site, the weather."""
+def _common(args, site_, ac: FixedWing, with_weather: bool = True, wide=None) -> dict:
+    """What plan and cover take alike: the safety over the site, the weather, the checks' wider read."""
     formats = parse_formats(args.export)
     require_georeference(site_.geo, formats, hint="use --export none")
     if getattr(args, "simulate", False) and not {"plan", "waypoints"} & set(formats):
         raise AgriflyInputError("--simulate flies the mission files: include plan or waypoints in --export")
     if getattr(args, "simulate", False) and args.autopilot == "px4":
         raise AgriflyInputError("--simulate flies ArduPlane's mission logic; PX4 missions are not simulated")
-    return {"site": site_, "aircraft": ac, "safety": safety(args, site_, ac), "flight_plan": flight_plan(args),
+    return {"site": site_, "check_site": None if wide is site_ else wide, "aircraft": ac,
+            "safety": safety(args, site_, ac), "flight_plan": flight_plan(args),
             "weather": weather(args, limit=True) if with_weather else Weather()}
 
 
@@ -143,9 +144,9 @@ def plan_spec(args) -> MissionSpec:
                             weights=args.weights, band_weight=args.band_weight,
                             kinematic_penalty=not args.no_kinematic_penalty, helices=args.helices)
     start, end, ac = _endpoint(args, site_, "start", None), _endpoint(args, site_, "end", None), aircraft(args)
-    site_ = _with_room(args, src, site_, _points(args, src, ("start", "end")), ac, start, end)
+    site_, wide = _with_room(args, src, site_, _points(args, src, ("start", "end")), ac, start, end)
     return MissionSpec(start=start, end=end, search=search, evaluation=IrrigationSettings(cell_m=args.cell),
-                       **_common(args, site_, ac))
+                       **_common(args, site_, ac, wide=wide))
 
 
 def cover_spec(args) -> MissionSpec:
@@ -159,7 +160,7 @@ def cover_spec(args) -> MissionSpec:
     site_ = site(args, src, around)
     home, ac = _endpoint(args, site_, "home", None), aircraft(args)
     end = _endpoint(args, site_, "end", home)
-    site_ = _with_room(args, src, site_, around, ac, home, end)
+    site_, wide = _with_room(args, src, site_, around, ac, home, end)
     if args.flow is not None and args.rate is not None:
         raise AgriflyInputError("give --flow or --rate, not both")
     preset = get_aircraft(args.aircraft) if args.aircraft else None
@@ -177,7 +178,7 @@ def cover_spec(args) -> MissionSpec:
     flow = {} if args.flow is None else {"flow_lpm": args.flow}
     return MissionSpec(start=home, end=end, search=SearchSettings(algorithm=args.algorithm, seed=args.seed),
                        evaluation=IrrigationSettings(cell_m=args.cell, profile=args.profile, **flow),
-                       cover=cover, **_common(args, site_, ac))
+                       cover=cover, **_common(args, site_, ac, wide=wide))
 
 
 def path_site(args, path, ac: FixedWing | None = None):
@@ -190,7 +191,7 @@ def path_site(args, path, ac: FixedWing | None = None):
         raise AgriflyInputError(f"the path in {args.path_csv!r} lies entirely outside the map "
                                 f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])")
     site_ = site(args, src, around)
-    return site_ if ac is None else _with_room(args, src, site_, around, ac, path[0], path[-1])
+    return site_ if ac is None else _with_room(args, src, site_, around, ac, path[0], path[-1])[1]
 
 
 def flight_spec(args) -> FlightSpec:
@@ -214,5 +215,4 @@ def flight_spec(args) -> FlightSpec:
 def export_spec(args, path) -> MissionSpec:
     """The mission of ``agrifly export``: the path file's own start and end on its site."""
     ac = aircraft(args)
-    site_ = path_site(args, path, ac)
-    return MissionSpec(start=tuple(path[0]), end=tuple(path[-1]), **_common(args, site_, ac, False))
+    return MissionSpec(start=tuple(path[0]), end=tuple(path[-1]), **_common(args, path_site(args, path, ac), ac, False))

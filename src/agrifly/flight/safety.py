@@ -80,6 +80,12 @@ class Safety:
             warnings.warn(warning, stacklevel=2)
         return safety
 
+    def over(self, terrain) -> "Safety":
+        """The same safety over another read of the same DEM (a wider one): the coarse cells' maxima
+        of that read, everything else as it is (accuracy, canopy, zones, wires and masts)."""
+        high = None if self.hazards.high_ground is None else cell_maximum_surface(terrain)
+        return replace(self, hazards=replace(self.hazards, high_ground=high))
+
     def margin(self, aircraft: FixedWing) -> Margin:
         """The whole margin above the ground, in its parts, for ``aircraft``'s own clearance."""
         return Margin(aircraft.min_clearance_m, self.dem_accuracy_m, self.accuracy_source, self.canopy_m,

@@ -216,6 +216,7 @@ def build_flight_plan(spec, path: np.ndarray, spray: np.ndarray | None = None,
         The sortie of each sample (a tank mission); default one sortie.
     """
     path = np.asarray(path, dtype=float)
+    spec = spec.for_files()  # the checks read as far as the take-off and landing reach
     ac = spec.flight_aircraft
     if spray is None:
         spray = band_spray(spec, path)

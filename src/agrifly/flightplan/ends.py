@@ -93,30 +93,47 @@ def _lowest_near(terrain, p, margin_m: float) -> float:
 
 
 def room_for_ends(source, site, around, aircraft, settings, start, end):
-    """The site, read again farther while its take-off or landing line may reach beyond it.
+    """The terrain a mission searches and the terrain its files' checks read: ``site`` read again
+    farther while a take-off or landing line may reach beyond it.
 
-    A line from an end at the take-off slope or the landing glide, on whatever heading the path
-    leaves or reaches it, meets the ground no farther than :func:`ground_reach_m` of the end's
-    height above the lowest ground read around it: ground falling away behind the start or ahead
-    of the end lengthens the line.  While that is farther than the terrain read, the terrain is read
-    that far around ``around`` (a :class:`~agrifly.terrain.site.SiteSource`'s read), at most
-    :data:`ROOM_READS` times and not past the :data:`MAX_LANDING_RUN_M` (and float strip) the checks
-    look along; a read larger than the DEM's cell limit is not made (the checks then say that the line
-    leaves the terrain read).  Returns the site (``site`` itself when it holds the lines).
+    A line from an end at the take-off slope or the landing glide meets the ground no farther than
+    :func:`ground_reach_m` of the end's height above the ground it passes over.  The search's read
+    holds flat ground's reach (the height above the ground under the end): a wider search area
+    would change the plan, not only its checks.  The checks' read holds the reach down to the
+    lowest ground read around the end, on whatever heading the path leaves or reaches it, read
+    again while that is farther than the read, at most :data:`ROOM_READS` times and not past the
+    :data:`MAX_LANDING_RUN_M` (and float strip) the checks look along; a read larger than the DEM's
+    cell limit is not made (the checks then say that the line leaves the terrain read).
+
+    Parameters
+    ----------
+    source : SiteSource
+        The DEM, read around ``around`` (:meth:`~agrifly.terrain.site.SiteSource.load`).
+    site : Site
+        Its read with the default margin.
+    start, end : (x, y, z)
+        The mission's ends (m).
+
+    Returns
+    -------
+    (Site, Site)
+        The search's read and the checks' (``site`` itself where it holds the lines).
     """
-    margin = DEFAULT_READ_MARGIN_M
     cap = MAX_LANDING_RUN_M + float_strip_m(aircraft.airspeed_mps)
-    for _ in range(ROOM_READS):
-        agl = [float(p[2]) - _lowest_near(site.terrain, p, margin) for p in (start, end)]
-        need = min(ground_reach_m(aircraft, settings, *agl), cap)
-        if need <= margin + 1e-6:
+    margin, search = DEFAULT_READ_MARGIN_M, None
+    for falling in (False,) + (True,) * ROOM_READS:
+        below = [_lowest_near(site.terrain, p, margin) if falling else float(site.terrain.height(p[0], p[1]))
+                 for p in (start, end)]
+        need = min(ground_reach_m(aircraft, settings, *(float(p[2]) - g for p, g in zip((start, end), below))), cap)
+        if need > margin + 1e-6:
+            try:
+                site, margin = source.load(around=around, margin_m=need), need
+            except AgriflyInputError:  # more cells than a read may hold: keep the last read
+                break
+        elif falling:
             break
-        try:
-            site = source.load(around=around, margin_m=need)
-        except AgriflyInputError:  # more cells than a read may hold: keep the last read
-            break
-        margin = need
-    return site
+        search = search or site
+    return search or site, site
 
 
 def path_heading(path: np.ndarray, first: bool) -> np.ndarray:

@@ -165,7 +165,7 @@ def flight_spec_of(spec, preset, counted_width_m: float | None = None) -> Flight
     ``counted_width_m``: the width each pass is counted to treat (a cover mission's lane spacing,
     its ``evaluation.counted_width_m``), so that the flown and planned spray are scored as the
     cover mission's own evaluation scores them; default the aircraft's swath."""
-    evaluation = spec.evaluation
+    spec, evaluation = spec.for_files(), spec.evaluation  # the files are flown over the terrain they were checked on
     if counted_width_m is not None:
         evaluation = replace(evaluation or IrrigationSettings(), swath_m=float(counted_width_m))
     return FlightSpec(spec.site, preset, spec.aircraft, spec.safety, spec.weather, spec.flight_plan,
