@@ -331,7 +331,7 @@ def test_an_end_behind_a_hill_higher_than_the_ceiling_flies_the_path_back_round_
     assert all("higher to keep the margin ahead within the climb limit" in part for part in words)
 
 
-def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs(tmp_path):
+def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs(tmp_path, monkeypatch):
     """Ground falling at 10 % west of the start (the 14.5 deg climb is steeper, tan 0.259; the 5.5 deg
     climb of the aerosonde-like aircraft below is not, tan 0.0963) down to a plain 150 m lower, 1.5 km west:
     the take-off line from 60 m up meets the plain (1060 - 850) / 0.0963 = 2,181 m behind the start,
@@ -364,3 +364,7 @@ def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs
     # an airborne start and no landing need no room: the first read is kept for both
     air = FlightPlanSettings(launch="air", finish="none")
     assert room_for_ends(src, first, around, ac, air, path[0], path[-1]) == (first, first)
+    # a read the DEM's cell limit refuses is not made: the checks then say the line leaves the read
+    import agrifly.terrain.dem as dem_module
+    monkeypatch.setattr(dem_module, "MAX_DEM_CELLS", first.terrain.heights.size + 1)
+    assert room_for_ends(src, first, around, ac, settings, path[0], path[-1]) == (first, first)
