@@ -229,3 +229,19 @@ def test_a_segment_clipping_a_cells_corner_keeps_the_margin_over_that_cell():
     assert float(cells.over_segments(np.array([10.0, 290.0]), np.array([250.0, 250.0]))[0]) == 50.0
     # a long diagonal is cut into pieces no longer than a cell: only the cells near its line count
     assert float(cells.over_segments(np.array([10.0, 290.0]), np.array([10.0, 150.0]))[0]) == 0.0
+
+
+def test_the_same_safety_over_a_wider_read_takes_that_reads_cell_maxima_and_keeps_the_rest():
+    """A 100 m cell DEM read over 400 m, then over 800 m with a 300 m ridge cell beyond the first read:
+    over the wider read the coarse cells' maxima see the ridge; accuracy, canopy and zones stay."""
+    near = GridTerrain(np.zeros((5, 5)), cell=100.0, name="near")
+    wide_z = np.zeros((9, 9))
+    wide_z[4, 7:] = 300.0
+    wide = GridTerrain(wide_z, cell=100.0, name="wide")
+    zone = _zone(0.0, 0.0, 50.0, 50.0, "pen")
+    s = Safety.for_site(near, AC, dem_accuracy_m=1.0, canopy_m=0.5, hazards=Hazards(zones=(zone,), margin_m=5.0))
+    o = s.over(wide)
+    assert (o.dem_accuracy_m, o.accuracy_source, o.canopy_m, o.hazards.zones) == (1.0, "given", 0.5, (zone,))
+    top = lambda h, x, y: float(h.high_ground.height_unchecked(np.array([x]), np.array([y]))[0])  # noqa: E731
+    assert top(s.hazards, 350.0, 350.0) == 0.0 and top(o.hazards, 650.0, 410.0) == 300.0
+    assert Safety.for_site(FLAT, AC).over(wide).hazards.high_ground is None  # no cell maxima: none over it either
