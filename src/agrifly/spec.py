@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -491,7 +492,11 @@ class MissionSpec:
 
     def for_files(self) -> "MissionSpec":
         """The spec the mission files are built, checked and flown with: over ``check_site`` (with the
-        safety over it, :meth:`~agrifly.flight.safety.Safety.over`) when there is one."""
+        safety over it, :meth:`~agrifly.flight.safety.Safety.over`) when there is one; made once."""
+        return self._for_files
+
+    @cached_property
+    def _for_files(self) -> "MissionSpec":  # the wider read's cell maxima are computed once per spec
         if self.check_site is None:
             return self
         return replace(self, site=self.check_site, safety=self.safety.over(self.check_site.terrain), check_site=None)

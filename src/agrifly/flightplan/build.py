@@ -113,7 +113,12 @@ class FlightPlan:
                              "take_off": x.take_off and {**x.take_off, "ground": place(x.take_off.get("ground"))},
                              "landing": x.landing and {**x.landing, "ground": place(x.landing.get("ground"))}}
                             for x in self.sorties],
-                "parameters": {name: value for name, value, _ in self.params}}
+                "parameters": self.parameters}
+
+    @property
+    def parameters(self) -> dict:
+        """``mission.param``'s values by name."""
+        return {name: value for name, value, _ in self.params}
 
 
 def pump_item(settings, on: bool) -> Item:

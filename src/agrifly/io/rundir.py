@@ -92,7 +92,7 @@ def _mission_shown(flight_plan) -> list | None:
     """What the mission files fly, for mission.html (:func:`~agrifly.io.missionlines.mission_file_lines`)."""
     if flight_plan is None:
         return None
-    rtl = rtl_of({name: value for name, value, _ in flight_plan.params})
+    rtl = rtl_of(flight_plan.parameters)
     return [(s.home, s.items, rtl) for s in flight_plan.sorties]
 
 

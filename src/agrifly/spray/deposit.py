@@ -29,8 +29,8 @@ maximum is the swath (Gaussian, sigma = w / 2.3548; or trapezoid with a flat top
 w/2 and a base of 3w/2).  Flying at airspeed V the ground below receives
 ``Q p(y) / V`` litres per square metre; each cell receives it from the segment whose
 along-track slice holds the cell's centre, out to 3.5 half-swaths across the track (the
-trapezoid's base; 4.1 sigma of the Gaussian, whose 4e-5 of the mass beyond is dropped).  Reported in L/ha, with the coefficient of
-variation CV, Christiansen's uniformity coefficient
+trapezoid's base; 4.1 sigma of the Gaussian, whose 4e-5 of the mass beyond is dropped).
+Reported in L/ha, with the coefficient of variation CV, Christiansen's uniformity coefficient
 ``CU = 1 - sum|d - mean| / (n mean)`` and the share of target cells dosed below a
 threshold (default half of the nominal rate ``Q / (V w)``).  Paths are resampled to
 at most half a cell between samples first.
@@ -202,21 +202,30 @@ def _rectangle_candidates(a, d, r, ext, nx, ny):
     return ix, iy, valid.reshape(P, -1)
 
 
+def _in_frame(a, d, length, ix, iy):
+    """Cells ``(ix, iy)`` in the frames of segments from ``a`` along ``d`` (length ``length``, 0
+    allowed): ``cx, cy`` from the segment's start, ``s`` along it, ``q`` across it (left
+    positive), all float32 grid units, exact for grids below ~10^5 cells a side at the
+    resolution that matters (cell centres against lines)."""
+    safe = np.where(length > 0, length, 1.0)
+    ux = (d[:, 0] / safe).astype(np.float32)[:, None]
+    uy = (d[:, 1] / safe).astype(np.float32)[:, None]
+    cx = (ix + 0.5 - a[:, 0:1]).astype(np.float32)
+    cy = (iy + 0.5 - a[:, 1:2]).astype(np.float32)
+    return cx, cy, cx * ux + cy * uy, cy * ux - cx * uy
+
+
 def _segment_pass(counts, last, xy, j, r, ox, oy, nx, ny, next_d):
     """Count segment j of every path (in place): ``passes`` counts.
 
-    Works in the segment's frame: ``s`` along the segment from its start, ``q``
-    across it.  ``next_d`` is the next segment's vector ``(P, 2)``, or None for the
-    last segment.  Coordinates are float32 (grid units), exact for grids below
-    ~10^5 cells a side at the resolution that matters (cell centres vs. lines).
+    Works in the segment's frame (:func:`_in_frame`).  ``next_d`` is the next segment's vector
+    ``(P, 2)``, or None for the last segment.
     """
     P = xy.shape[0]
     a = xy[:, j]
     d = xy[:, j + 1] - a
     length = np.hypot(d[:, 0], d[:, 1])
     safe = np.where(length > 0, length, 1.0)
-    ux = (d[:, 0] / safe).astype(np.float32)[:, None]
-    uy = (d[:, 1] / safe).astype(np.float32)[:, None]
     if ox is not None:  # a square window of fixed offsets: fewest operations, for few paths
         lo = np.floor(np.minimum(a, a + d) - r[:, None]).astype(np.intp)  # window corner (P, 2)
         ix = lo[:, 0:1] + ox
@@ -232,10 +241,7 @@ def _segment_pass(counts, last, xy, j, r, ox, oy, nx, ny, next_d):
             sin_a = np.sqrt(np.clip(1.0 - cos_a * cos_a, 0.0, 1.0))
             ext = np.where(cos_a <= 0, r, r * sin_a) + 1e-3
         ix, iy, valid = _rectangle_candidates(a, d, r, ext, nx, ny)
-    cx = (ix + 0.5 - a[:, 0:1]).astype(np.float32)
-    cy = (iy + 0.5 - a[:, 1:2]).astype(np.float32)
-    s = cx * ux + cy * uy  # along-track (grid units)
-    q = cy * ux - cx * uy  # cross-track
+    cx, cy, s, q = _in_frame(a, d, length, ix, iy)
     L = length.astype(np.float32)[:, None]
     rc = r.astype(np.float32)[:, None]
     inside = valid & (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny) & (L > 0)
@@ -446,13 +452,9 @@ def _dose_block(dose, xy, r_seg, reach: float, scale: float, kernel) -> None:
     n = a.shape[0]
     if n == 0:
         return
-    ux = (d[:, 0] / length).astype(np.float32)[:, None]
-    uy = (d[:, 1] / length).astype(np.float32)[:, None]
     ix, iy, valid = _rectangle_candidates(a, d, np.full(n, reach), np.zeros(n), nx, ny)
-    cx = (ix + 0.5 - a[:, 0:1]).astype(np.float32)
-    cy = (iy + 0.5 - a[:, 1:2]).astype(np.float32)
-    s = cx * ux + cy * uy  # along-track (grid units)
-    q = np.abs(cy * ux - cx * uy)  # cross-track
+    _, _, s, q = _in_frame(a, d, length, ix, iy)
+    q = np.abs(q)
     L = length.astype(np.float32)[:, None]
     ok = valid & (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny) & (s >= 0.0) & (s < L) & (q <= reach)
     row, k = np.nonzero(ok)
