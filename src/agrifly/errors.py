@@ -8,8 +8,11 @@ The command line turns it into one line on stderr and exit status 2.
 from __future__ import annotations
 
 import math
+import numbers
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:
+    import numpy as np
 
 
 class AgriflyInputError(ValueError):
@@ -30,6 +33,8 @@ def require_finite(name: str, value) -> np.ndarray:
     value : array_like
         Number or array of numbers.
     """
+    import numpy as np  # here, not above: the command line imports this module, and `agrifly --help` needs no NumPy
+
     arr = np.asarray(value, dtype=float)
     if not np.all(np.isfinite(arr)):
         raise AgriflyInputError(f"{name} must be finite, got {_show(value)}")
@@ -46,7 +51,7 @@ def require_positive(name: str, value: float) -> float:
 
 def require_int_at_least(name: str, value, minimum: int) -> int:
     """Return ``value`` as an int, refusing non-integers and values below ``minimum``."""
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral):  # NumPy's integers are Integral
         if isinstance(value, float) and math.isfinite(value) and value == int(value):
             value = int(value)
         else:
@@ -57,6 +62,8 @@ def require_int_at_least(name: str, value, minimum: int) -> int:
 
 
 def _show(value) -> str:
+    import numpy as np  # as in require_finite
+
     arr = np.asarray(value)
     if arr.ndim == 0:
         return repr(value)

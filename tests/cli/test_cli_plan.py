@@ -147,6 +147,27 @@ def test_listings():
     assert code == 0 and [line.split("\t")[0] for line in out.splitlines()] == ["map1", "map2", "map3"]
 
 
+
+def test_the_command_list_loads_no_numpy_and_each_command_gets_all_its_flags():
+    import subprocess
+    import sys
+
+    import agrifly.cli.flags as flags
+    from agrifly.cli.parser import COMMANDS
+
+    code = ("import sys, contextlib, io\nfrom agrifly.cli import main\nwith contextlib.redirect_stdout(io.StringIO()):\n"
+            "    try: main(['--help'])\n    except SystemExit: pass\nprint(sorted(m for m in sys.modules if m.split('.')[0] "
+            "in ('numpy', 'scipy', 'numba')))")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.strip() == "[]"  # issue 26: `agrifly --help` at Python's start-up cost
+    every = build_parser()._subparsers._group_actions[0].choices
+    for name in COMMANDS:  # the parser of a command run alone holds every flag of that command
+        alone = build_parser([name])._subparsers._group_actions[0].choices[name]
+        assert sorted(alone._option_string_actions) == sorted(every[name]._option_string_actions)
+        assert (len(alone._option_string_actions) > 2) == hasattr(flags, name)  # -h and --help
+    assert {f for f in vars(flags) if callable(getattr(flags, f)) and f in COMMANDS} | {"algorithms", "maps"} == set(COMMANDS)
+
+
 BAD = [
     (["plan", "--pop", "1"], "pop (population size) must be >= 2, got 1"),
     (["plan", "--iters", "0"], "iters (iterations) must be >= 1, got 0"),

@@ -1,4 +1,4 @@
-"""The ``agrifly`` command line: :mod:`.parser` declares the flags, :mod:`.parse` turns their text
+"""The ``agrifly`` command line: :mod:`.parser` and :mod:`.flags` declare the commands and flags, :mod:`.parse` turns their text
 into values, :mod:`.spec` builds the :class:`~agrifly.spec.MissionSpec` from them (the only
 code that knows flag names), :mod:`.commands` calls the public API, the writers and
 :mod:`agrifly.io.report`.  Nothing below this package sees the arguments.
@@ -30,7 +30,8 @@ def main(argv=None) -> int:
     debug = "--debug" in argv
     warnings.showwarning = _show_warning
     try:
-        parser = build_parser()
+        command = next((a for a in argv if not a.startswith("-")), None)  # the only option before it is --debug
+        parser = build_parser([command])
         args = parser.parse_args(argv)
         if args.command is None:
             parser.print_help()
