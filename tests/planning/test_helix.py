@@ -65,6 +65,22 @@ def test_unused_helices_repeat_their_tangent_point_and_leave_the_terrain_followi
     assert enc.helices(X) == []
 
 
+def test_the_ground_under_a_population_is_each_samples_own_whether_computed_or_repeated():
+    """The heights are computed for the track and the looped stations only, the rest taken from
+    their tangent point: bit for bit what computing every sample gives."""
+    from agrifly.terrain.base import height_clamped
+    from agrifly.terrain.presets import get_map
+
+    hills = get_map("map3")
+    enc = HelicalEncoding(hills, (0.0, 0.0, 10.0), (200.0, 200.0, 30.0), aircraft=AIRCRAFT)
+    rng = np.random.default_rng(3)
+    X = rng.uniform(enc.lower, enc.upper, (40, enc.dim))
+    X[:30, 2 * enc.n_nodes:] *= rng.random((30, enc.n_nodes + 2)) < 0.2  # most stations without a loop
+    x, y, *_, ground = enc._derive_rows(X)
+    assert ground.shape == (40, enc.samples_per_path)
+    assert np.array_equal(ground, height_clamped(hills, x, y))
+
+
 def test_a_climb_too_steep_for_the_route_is_flown_in_circles_that_pass_every_check():
     enc = helical()
     plain = TerrainFollowingEncoding(FLAT, START, HIGH_END, aircraft=AIRCRAFT)

@@ -409,11 +409,11 @@ class TerrainFollowingEncoding(PathEncoding):
         # the paper's altitude spline through the nodes (ground at the node + its height)
         return (x, y, *self._profile(x, y, apply_basis(self.basis, self.nodes(X)[..., 2])))
 
-    def _profile(self, x, y, wanted):
+    def _profile(self, x, y, wanted, ground=None):
         """``z, raise_start, raise_end, ground`` over tracks ``x, y`` ``(B, M)``: the flyable profile
         (:func:`~agrifly.flight.vertical.flyable_profile`) over the higher of ``wanted`` and the safe
-        floor, its ends pinned to the mission's."""
-        ground = height_clamped(self.terrain, x, y)
+        floor, its ends pinned to the mission's; ``ground`` the heights under ``x, y`` if known."""
+        ground = height_clamped(self.terrain, x, y) if ground is None else ground
         floor = np.maximum(wanted, safe_floor(x, y, ground, self.aircraft.min_clearance_m, self.hazards))
         z, up_start, up_end = flyable_profile(floor, along_track(np.stack([x, y], axis=-1)), self.aircraft,
                                               self.curve_radius_m, z_start=self.start[2], z_end=self.end[2],

@@ -39,6 +39,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import AgriflyInputError, require_int_at_least
+from ..terrain.base import height_clamped
 from .encoding import TerrainFollowingEncoding, apply_basis
 
 #: Default largest number of full turns at one node.
@@ -167,26 +168,44 @@ class HelicalEncoding(TerrainFollowingEncoding):
         r = self.helix_radius_m
         j = np.arange(1, self.slot_samples + 1) / self.slot_samples
         for k, i in enumerate(at):
-            hx, hy = x[:, i + 1] - x[:, i - 1], y[:, i + 1] - y[:, i - 1]  # the track's heading at the node
+            # no loop: the station's samples repeat the tangent point exactly (most stations of a population)
+            xf[:, slot_pos[k]], yf[:, slot_pos[k]] = x[:, i, None], y[:, i, None]
+            loop = turns[:, k] != 0
+            if not np.any(loop):
+                continue
+            xl, yl, tl = x[loop], y[loop], turns[loop, k]
+            hx, hy = xl[:, i + 1] - xl[:, i - 1], yl[:, i + 1] - yl[:, i - 1]  # the track's heading at the node
             norm = np.maximum(np.hypot(hx, hy), 1e-12)
             ux, uy = hx / norm, hy / norm
-            side = np.where(turns[:, k] < 0, -1.0, 1.0)
-            cx, cy = x[:, i] - side * r * uy, y[:, i] + side * r * ux  # centre on the left (side 1) or right
-            theta = side[:, None] * 2.0 * np.pi * np.abs(turns[:, k])[:, None] * j  # counter-clockwise for left
-            ox, oy = x[:, i] - cx, y[:, i] - cy
+            side = np.where(tl < 0, -1.0, 1.0)
+            cx, cy = xl[:, i] - side * r * uy, yl[:, i] + side * r * ux  # centre on the left (side 1) or right
+            theta = side[:, None] * 2.0 * np.pi * np.abs(tl)[:, None] * j  # counter-clockwise for left
+            ox, oy = xl[:, i] - cx, yl[:, i] - cy
             c, s = np.cos(theta), np.sin(theta)
-            xf[:, slot_pos[k]] = cx[:, None] + c * ox[:, None] - s * oy[:, None]
-            yf[:, slot_pos[k]] = cy[:, None] + s * ox[:, None] + c * oy[:, None]
-            done = turns[:, k] == 0  # no loop: the node's samples repeat the tangent point exactly
-            if np.any(done):
-                xf[np.ix_(done, slot_pos[k])] = x[done, i][:, None]
-                yf[np.ix_(done, slot_pos[k])] = y[done, i][:, None]
+            xf[np.ix_(loop, slot_pos[k])] = cx[:, None] + c * ox[:, None] - s * oy[:, None]
+            yf[np.ix_(loop, slot_pos[k])] = cy[:, None] + s * ox[:, None] + c * oy[:, None]
         wanted_track = apply_basis(self.basis, self.nodes(X)[..., 2])
         wanted = np.empty((rows, total))
         wanted[:, track_pos] = wanted_track
         for k, i in enumerate(at):
             wanted[:, slot_pos[k]] = wanted_track[:, i, None]
-        return (xf, yf, *self._profile(xf, yf, wanted))
+        return (xf, yf, *self._profile(xf, yf, wanted, self._ground(xf, yf, turns)))
+
+    def _ground(self, xf, yf, turns):
+        """The heights under decoded samples ``(B, samples_per_path)``, each computed once: a station
+        without a loop repeats its tangent point, and its samples take that point's height (most
+        stations have none, and Eq. 1's hills cost a helix stage a third of its time)."""
+        at, track_pos, slot_pos = self._layout
+        own = np.zeros(xf.shape, dtype=bool)
+        own[:, track_pos] = True
+        for k in range(at.size):
+            own[np.ix_(turns[:, k] != 0, slot_pos[k])] = True
+        ground = np.empty(xf.shape)
+        ground[own] = height_clamped(self.terrain, xf[own], yf[own])
+        for k, i in enumerate(at):
+            done = turns[:, k] == 0
+            ground[np.ix_(done, slot_pos[k])] = ground[done, track_pos[i], None]
+        return ground
 
     def helices(self, X, path=None) -> list[dict]:
         """The helices of one decision vector ``(D,)``: station (``start``, ``node k``, ``end``), turns,
