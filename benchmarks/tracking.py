@@ -1,6 +1,6 @@
 """How much height does each preset's autopilot lose against its plan? The tracking allowance, measured.
 
-    python benchmarks/tracking.py [--missions 8] [--write docs/tracking-results.md]
+    python benchmarks/tracking.py [--missions 8] [--steep 0] [--aircraft NAME] [--write docs/tracking-results.md]
 
 A flight of a mission file leaves the planned path: ArduPlane's L1 law settles outside a
 turn flown as waypoint legs, TECS lags a changing slope, and over sloping ground a lateral
@@ -10,7 +10,11 @@ error is a height error.  For each aircraft preset this flies, from their files
 * ``--missions`` plans on the Jacksboro DEM (the USGS 3-arc-second tile matplotlib ships),
   drawn with seed 7, 8-25 R_min long;
 * cover missions over a 16 ha and a 36 ha field on the 2 km synthetic valley side
-  (slopes to 18 deg), the fields placed away from ``benchmarks/simulate.py``'s.
+  (slopes to 18 deg), the fields placed away from ``benchmarks/simulate.py``'s;
+* with ``--steep N``, N steep missions drawn as ``benchmarks/ompl_peer.py`` draws its own (1-3 km,
+  ends 60 m above ground, height differences to 500 m) but from the next seed, so that they are
+  not the missions ``benchmarks/simulate.py --only-steep`` judges; flown from the air and back to
+  launch (``--launch air --finish rtl``: a take-off from a mountainside is not what is measured).
 
 The height lost at a flown sample of the waypoint legs is the planned path's height above
 the ground at the nearest planned sample of the leg being flown less the flown height above
@@ -42,7 +46,7 @@ from cover import field_geojson, hillside_npz, rect  # noqa: E402
 from flyable import endpoint_agl, jacksboro_npz  # noqa: E402
 from _common import read_columns  # noqa: E402
 
-PRESETS = ("aerosonde", "j3cub")
+PRESETS = ["aerosonde", "j3cub"]
 
 
 def _run(command: str, args: list[str]) -> tuple[int, dict | None, str]:
@@ -120,6 +124,20 @@ def plan_runs(n: int, tmp: Path):
             yield name, f"plan {k} ({length / 1000:.1f} km)", out, s, err
 
 
+def steep_runs(n: int, tmp: Path):
+    from ompl_peer import MISSION_SEED, draw_missions
+
+    dem_path = tmp / "jacksboro.npz"
+    if not dem_path.exists():
+        jacksboro_npz(dem_path)
+    for m in draw_missions(dem_path, n, seed=MISSION_SEED + 1):
+        for name in PRESETS:
+            out = tmp / f"steep-{name}-{m['label']}"
+            _, s, err = _run("plan", [*m["argv"], "--aircraft", name, "--launch", "air", "--finish", "rtl",
+                                         "--simulate", "--out", str(out)])
+            yield name, f"steep {m['label']} ({m['length_m'] / 1000:.1f} km, {m['dh_m']:.0f} m)", out, s, err
+
+
 def cover_runs(tmp: Path):
     from agrifly.terrain.dem import load_dem
 
@@ -143,15 +161,19 @@ def cover_runs(tmp: Path):
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--missions", type=int, default=8)
+    ap.add_argument("--steep", type=int, default=0, metavar="N")
+    ap.add_argument("--aircraft", choices=PRESETS, default=None, help="one preset only (default both)")
     ap.add_argument("--write", default=None)
     a = ap.parse_args()
+    if a.aircraft:
+        PRESETS[:] = [a.aircraft]
     began = time.perf_counter()
     lines = ["| aircraft | mission | flown | samples | loss p50 m | loss p99 m | loss max m | note |",
              "|---|---|---|---|---|---|---|---|"]
     worst = {name: [] for name in PRESETS}
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
-        for name, label, out, s, err in [*plan_runs(a.missions, tmp), *cover_runs(tmp)]:
+        for name, label, out, s, err in [*plan_runs(a.missions, tmp), *cover_runs(tmp), *steep_runs(a.steep, tmp)]:
             sim = (s or {}).get("simulation")
             if s is not None and not s["feasibility"]["feasible"]:
                 lines.append(f"| {name} | {label} | no | - | - | - | - | plan not flyable: not a tracking measurement |")
@@ -175,7 +197,9 @@ def main() -> int:
     import jsbsim
 
     text = "\n".join([f"# Tracking allowance (measured {time.strftime('%Y-%m-%d')}, JSBSim {jsbsim.__version__})", "",
-                      f"`python benchmarks/tracking.py --missions {a.missions}`", "", *lines, "",
+                      f"`python benchmarks/tracking.py --missions {a.missions}"
+                      + (f" --steep {a.steep}" if a.steep else "") + (f" --aircraft {a.aircraft}" if a.aircraft else "")
+                      + "`", "", *lines, "",
                       f"(benchmark total {time.perf_counter() - began:.0f} s)"]) + "\n"
     print(text)
     if a.write:

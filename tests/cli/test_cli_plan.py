@@ -152,7 +152,7 @@ def test_the_command_list_loads_no_numpy_and_each_command_gets_all_its_flags():
     import subprocess
     import sys
 
-    import agrifly.cli.flags as flags
+    from agrifly.cli import flags
     from agrifly.cli.parser import COMMANDS
 
     code = ("import sys, contextlib, io\nfrom agrifly.cli import main\nwith contextlib.redirect_stdout(io.StringIO()):\n"
