@@ -60,13 +60,22 @@ def _run(command: str, args: list[str]) -> tuple[int, dict | None, str]:
 
 
 def _item_samples(run: Path, plan: dict) -> dict[int, int]:
-    """The planned sample each waypoint of ``mission.waypoints`` stands on, by item number."""
+    """The planned sample each waypoint of ``mission.waypoints`` stands on, by item number.
+
+    In order along the path, each the first sample after the last one's that the waypoint stands on
+    (within 1e-6 degrees, about 0.1 m): a path that circles passes the same point again a turn
+    higher, and the nearest of all would be a turn off.  The first waypoint that stands on no later
+    sample ends the path's legs: what follows (a landing, a climb on a circle, a way home flown back
+    along the path, whose altitudes are not the path's) is not the path, and not measured here."""
     out, start = {}, 0
     for line in (run / "mission.waypoints").read_text().splitlines()[1:]:
         f = line.split("\t")
-        if int(f[0]) > 0 and int(f[3]) == 16:  # in order along the path: search forward from the last
+        if int(f[0]) > 0 and int(f[3]) == 16:
             d = np.hypot(plan["lat"][start:] - float(f[8]), plan["lon"][start:] - float(f[9]))
-            start += int(np.argmin(d))
+            on = np.flatnonzero(d < 1e-6)
+            if not on.size:
+                break
+            start += int(on[0])
             out[int(f[0])] = start
     return out
 

@@ -292,7 +292,9 @@ def test_the_tank_and_endurance_default_to_the_aircraft_s(aircraft, tank, endura
     from agrifly.cli.parser import build_parser
     from agrifly.cli.spec import cover_spec
 
-    argv = ["cover", "--map", "map1", "--field", MAP_FIELD, "--home", "0,0,40"] + (["--aircraft", aircraft] * bool(aircraft))
+    # 17 m: above each preset's margin and the metre over it (5 m clearance + its 9.5 or 10 m tracking allowance)
+    argv = ["cover", "--map", "map1", "--field", MAP_FIELD, "--home", "0,0,40", "--spray-agl", "17"] + (
+        ["--aircraft", aircraft] * bool(aircraft))
     c = cover_spec(build_parser().parse_args(argv)).cover
     assert (c.tank_l, c.endurance_s, c.reserve) == (tank, endurance, 0.2)
     c = cover_spec(build_parser().parse_args(argv + ["--tank", "7", "--endurance", "30", "--reserve", "0.3"])).cover

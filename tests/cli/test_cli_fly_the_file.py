@@ -96,7 +96,7 @@ def test_a_cover_missions_flown_spray_is_scored_as_its_plan_is(flat, tmp_path, c
     field.write_text(json.dumps({"type": "Polygon", "coordinates": [[[float(b), float(a)] for a, b in zip(lat, lon)]]}))
     hl, ho = d.geo.to_geo(cx - 400, cy - 300)
     code = main(["cover", "--aircraft", "aerosonde", "--dem", str(dem), *ACCURACY, "--field", str(field),
-                 "--home-geo", f"{float(hl)},{float(ho)},20", "--spray-agl", "15", "--simulate", "--json",
+                 "--home-geo", f"{float(hl)},{float(ho)},20", "--spray-agl", "17", "--simulate", "--json",
                  "--tank", "none",  # one flight: the aerosonde's 2.5 L would make some 18 sorties of this 6 ha
                  "--no-figure", "--out", str(tmp_path / "c")])
     s = json.loads(capsys.readouterr().out)
@@ -176,19 +176,19 @@ def test_an_end_behind_a_ridge_climbs_on_a_circle_before_it_returns_and_is_flown
     common = ["--dem", str(dem), "--dem-accuracy", "3", "--aircraft", "aerosonde"]
     assert main(["export", str(csv), *common, "--launch", "air", "--finish", "rtl", "--out", str(files)]) == 0
     out = capsys.readouterr().out
-    # margin 13.5 m (5 + 3 + the aerosonde's 5.5 m tracking allowance): 113.5 m over home's 300 m, rounded to 115
-    assert "after a climb on a 140 m circle to the left of the end, 75 m up to 115 m above home" in out
+    # margin 17.5 m (5 + 3 + the aerosonde's 9.5 m tracking allowance): 117.5 m over home's 300 m, rounded to 120
+    assert "after a climb on a 140 m circle to the left of the end, 80 m up to 120 m above home" in out
     from pymavlink import mavwp
     loader = mavwp.MAVWPLoader()
     loader.load(str(files / "mission.waypoints"))
     cmds = [loader.wp(k).command for k in range(loader.count())]
     assert cmds[-3:] == [31, 16, 20]  # NAV_LOITER_TO_ALT, NAV_WAYPOINT over home, NAV_RETURN_TO_LAUNCH
     climb = loader.wp(loader.count() - 3)
-    assert (climb.param1, climb.param2, climb.z) == (1.0, -140.0, pytest.approx(415.0))
+    assert (climb.param1, climb.param2, climb.z) == (1.0, -140.0, pytest.approx(420.0))
     assert main(["simulate", str(files / "mission.plan"), *common, "--no-figure", "--json", "--out", str(sim)]) == 0
     flight = json.loads(capsys.readouterr().out)
     assert flight["flown_ok"], flight["reason"]
-    assert "returned home and circled it once at 115 m above home" in flight["outcome"]
+    assert "returned home and circled it once at 120 m above home" in flight["outcome"]
 
 
 def test_an_end_behind_a_hill_over_the_ceiling_flies_the_path_back_and_is_flown_so(tmp_path, capsys):

@@ -63,7 +63,7 @@ def test_plan_with_a_preset_uses_its_limits_and_flies(tmp_path, capsys):
     a = get_aircraft("aerosonde").aircraft
     assert s["aircraft"]["airspeed_mps"] == a.airspeed_mps and s["aircraft"]["max_climb_deg"] == a.max_climb_deg
     margin = s["safety"]["margin"]
-    assert margin["tracking_m"] == a.tracking_m == 5.5 and margin["floor_m"] == 5.0
+    assert margin["tracking_m"] == a.tracking_m == 9.5 and margin["floor_m"] == 5.0
     assert code in (0, 3)
 
 

@@ -132,14 +132,15 @@ def _build(name: str, description: str, model: str, own_model: bool, measured: d
 
 # measured by benchmarks/aircraft_performance.py (JSBSim 1.3.3, 2,000 m above sea level); tracking_m, the
 # height the autopilot flying the mission files lost against the plan, by benchmarks/tracking.py
-# (docs/tracking-results.md: the largest loss over 8 aerosonde and 4 J-3 Cub flights, rounded up to 0.5 m); the
+# (docs/tracking-results.md: the largest loss over 28 aerosonde and 13 J-3 Cub flights, steep missions among them,
+# rounded up to 0.5 m; 5.5 and 8 m before 2026-12-23, measured on fewer and gentler flights); the
 # cruise draw by agrifly.simulation.performance.cruise_draw (the aerosonde's at the motor file's 44.4 V)
 PRESETS["aerosonde"] = _build(
     "aerosonde", "Aerosonde-class UAV (Beard & McLain, Appendix E), 13.5 kg, 25 m/s; agrifly's JSBSim model",
     "aerosonde", True, swath_m=20.0, roll_limit_deg=45.0, tank_l=2.5,
     measured={"airspeed_mps": 25.0, "trim": {"throttle": 0.798, "pitch_deg": 5.74, "elevator": -0.503},
               "climb_full_throttle_mps": 3.761, "climb_angle_deg": 8.65, "sink_idle_mps": 2.015,
-              "glide_angle_deg": 4.62, "bank_held_deg": 60.0, "stall_mps": 19.53, "tracking_m": 5.5,
+              "glide_angle_deg": 4.62, "bank_held_deg": 60.0, "stall_mps": 19.53, "tracking_m": 9.5,
               "cruise_power_w": 380.2},
 )
 PRESETS["j3cub"] = _build(
@@ -147,6 +148,6 @@ PRESETS["j3cub"] = _build(
     swath_m=30.0, roll_limit_deg=45.0, k_roll=2.0, k_roll_rate=0.3, k_pitch=3.0, k_pitch_rate=0.5,
     measured={"airspeed_mps": 30.0, "trim": {"throttle": 0.648, "pitch_deg": 0.22, "elevator": 0.071},
               "climb_full_throttle_mps": 1.834, "climb_angle_deg": 3.51, "sink_idle_mps": 2.387,
-              "glide_angle_deg": 4.56, "bank_held_deg": 40.0, "stall_mps": 20.8, "tracking_m": 8.0,
+              "glide_angle_deg": 4.56, "bank_held_deg": 40.0, "stall_mps": 20.8, "tracking_m": 10.0,
               "fuel_kg_per_s": 0.0018248, "fuel_endurance_s": 16160.0},
 )
