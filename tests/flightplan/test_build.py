@@ -1,6 +1,7 @@
 """A planned path as the mission an autopilot flies: take-off, speed, waypoints, pump, return; checked."""
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -9,7 +10,7 @@ from agrifly.errors import AgriflyInputError
 from agrifly.flight.aircraft import FixedWing
 from agrifly.flightplan import build_flight_plan
 from agrifly.flightplan import items as it
-from agrifly.flightplan.ends import FLOAT_S
+from agrifly.flightplan.ends import CHECK_STEP_M, CLIMB_OUT_SHARE, FLOAT_S
 from agrifly.flightplan.returns import rtl_radius
 from agrifly.flightplan.params import l1_period
 from agrifly.flightplan.waypoints import sprayer_waypoints
@@ -94,6 +95,28 @@ def test_a_hedge_the_climb_comes_back_down_to_is_found():
     fp = build_flight_plan(spec_of(site, path), path, np.zeros(len(path), bool))
     (problem,) = fp.problems()
     assert problem.startswith("take-off:") and "comes back within 3." in problem
+
+
+def test_a_hill_under_the_climb_out_fails_the_take_off_before_the_line_ever_clears_the_margin():
+    """Ground rising under the climb at 0.9 of its slope for 50 m from the launch, then falling away:
+    the line is 0.1 TAN s over it (at most 1.3 m, under the 5 m margin), so it never clears the margin
+    before the hill's edge, where it has climbed 12.9 m; it must keep min(margin, 0.8 / 3.3 of the
+    height climbed), PANS-OPS' obstacle clearance on departure."""
+    launch = 500.0 - 20.0 / TAN
+    x = np.arange(2001.0)
+    hill = np.where((x >= launch) & (x <= launch + 50.0), 0.9 * TAN * (x - launch), 0.0)
+    site, path = flat_site(np.tile(hill, (201, 1))), straight()
+    (problem,) = build_flight_plan(spec_of(site, path), path).problems()
+    got = re.match(r"take-off: the take-off at 14.5 deg passes ([\d.]+) m over the ground or an obstacle ([\d.]+) m "
+                   r"from its ground end, ([\d.]+) m above that end", problem)
+    clear, away, climbed = (float(v) for v in got.groups())
+    # the shortfall min(5, k TAN s) - 0.1 TAN s, k = 0.8 / 3.3, grows over the whole hill (k TAN s reaches
+    # 5 m only at 80 m): the worst point is the hill's edge, 50 m out, 12.9 m up, 1.3 m over it
+    assert abs(away - 50.0) <= CHECK_STEP_M and clear == pytest.approx(0.1 * climbed, abs=0.1)
+    assert climbed == pytest.approx(50.0 * TAN, abs=CHECK_STEP_M * TAN) and clear < CLIMB_OUT_SHARE * climbed
+    assert "(5 m), or where lower 24% of its height above that end" in problem
+    fine = flat_site()  # the same line over flat ground keeps exactly its height climbed: it passes
+    assert build_flight_plan(spec_of(fine, path), path).ok
 
 
 def test_a_take_off_off_the_terrain_read_fails_and_a_closed_form_terrain_is_read_beyond_its_square():

@@ -24,6 +24,11 @@ from .params import ARDUPLANE
 
 #: Sample step (m) of the take-off and landing lines checked against the terrain.
 CHECK_STEP_M = 2.0
+#: Before a take-off line first clears the margin, the share of its height above the launch point it keeps
+#: over the ground and obstacles (a landing's the same, above the touchdown): ICAO PANS-OPS departures
+#: (Doc 8168, Vol. II) climb at 3.3 % over an obstacle identification surface of 2.5 %, a clearance of
+#: 0.8 % of the distance flown, 0.8 / 3.3 of the height gained.
+CLIMB_OUT_SHARE = 0.8 / 3.3
 #: Farthest a landing may touch down beyond the last waypoint (m).
 MAX_LANDING_RUN_M = 5000.0
 #: ArduPlane's default loiter radius (WP_LOITER_RAD), the circle an RTL ends on (m).
@@ -167,7 +172,9 @@ def _to_ground(spec, p, u, gamma: float, what: str):
     ``run_m`` (horizontal length), ``ground`` (x, y, z where it meets the terrain),
     ``least_clearance_m`` over the part more than the margin above that ground, and why it
     fails, if it does: it leaves the known terrain, it does not reach the ground within
-    :data:`MAX_LANDING_RUN_M`, it comes within the margin, it meets a no-fly zone's margin.
+    :data:`MAX_LANDING_RUN_M`, it comes within the margin after clearing it, before clearing it it
+    passes lower over the ground or an obstacle than :data:`CLIMB_OUT_SHARE` of its height above
+    its ground end (a hill under the climb-out), it meets a no-fly zone's margin.
     """
     terrain, hz, margin = spec.site.terrain, spec.safety.hazards, spec.clearance_m
     s = np.arange(0.0, MAX_LANDING_RUN_M, CHECK_STEP_M)
@@ -191,12 +198,23 @@ def _to_ground(spec, p, u, gamma: float, what: str):
     on = s[:k + 1] <= run
     xs, ys = xy[:k + 1][on, 0], xy[:k + 1][on, 1]
     floor = margin_floor(xs, ys, ground[:k + 1][on], margin, hz)
-    least = _least_clearance_once_clear((z[:k + 1][on] - floor + margin)[::-1], margin)
+    clear = (z[:k + 1][on] - floor + margin)[::-1]  # from the ground end
+    least = _least_clearance_once_clear(clear, margin)
     figures.update(run_m=run, ground=end, least_clearance_m=least, height_m=float(p[2]) - end[2])
     problems = []
+    # before it first clears the margin the line keeps a share of its height above its ground end: a
+    # hill under the climb-out (or before the touchdown) that it passes lower than that fails
+    climbed = (z[:k + 1][on] - end[2])[::-1]
+    short = np.minimum(margin, CLIMB_OUT_SHARE * climbed) - clear
     if least < margin - 1e-6:
         problems.append(f"the {what} at {math.degrees(gamma):.1f} deg comes back within {least:.1f} m of the ground "
                         f"or an obstacle after clearing the margin ({margin:g} m)")
+    elif short.size and float(short.max()) > 1e-6:
+        j = int(np.argmax(short))
+        away = float(np.hypot(xs[::-1][j] - end[0], ys[::-1][j] - end[1]))
+        problems.append(f"the {what} at {math.degrees(gamma):.1f} deg passes {clear[j]:.1f} m over the ground or an "
+                        f"obstacle {away:.0f} m from its ground end, {climbed[j]:.1f} m above that end: it keeps "
+                        f"the margin ({margin:g} m), or where lower {CLIMB_OUT_SHARE:.0%} of its height above that end")
     if hz.zones and float(hz.zone_depth(np.array([end[0]]), np.array([end[1]]))[0]) > 0:
         problems.append(f"the {what} point lies inside a no-fly zone's margin")
     return figures, problems
