@@ -24,7 +24,7 @@ from .params import ARDUPLANE
 
 #: Sample step (m) of the take-off and landing lines checked against the terrain.
 CHECK_STEP_M = 2.0
-#: Before a take-off line first clears the margin, the share of its height above the launch point it keeps
+#: Before a take-off line first clears the margin, the share of its height above the launch point it gains
 #: over the ground and obstacles (a landing's the same, above the touchdown): ICAO PANS-OPS departures
 #: (Doc 8168, Vol. II) climb at 3.3 % over an obstacle identification surface of 2.5 %, a clearance of
 #: 0.8 % of the distance flown, 0.8 / 3.3 of the height gained.
@@ -202,10 +202,12 @@ def _to_ground(spec, p, u, gamma: float, what: str):
     least = _least_clearance_once_clear(clear, margin)
     figures.update(run_m=run, ground=end, least_clearance_m=least, height_m=float(p[2]) - end[2])
     problems = []
-    # before it first clears the margin the line keeps a share of its height above its ground end: a
-    # hill under the climb-out (or before the touchdown) that it passes lower than that fails
+    # before it first clears the margin the line gains over the ground and obstacles a share of its height
+    # above its ground end, from the clearance it has there (below zero where a coarse cell's highest
+    # node or an obstacle stands above the launch point): a hill under the climb-out fails it
     climbed = (z[:k + 1][on] - end[2])[::-1]
-    short = np.minimum(margin, CLIMB_OUT_SHARE * climbed) - clear
+    below = min(0.0, float(clear[0] - climbed[0])) if clear.size else 0.0
+    short = np.minimum(margin, below + CLIMB_OUT_SHARE * climbed) - clear
     if least < margin - 1e-6:
         problems.append(f"the {what} at {math.degrees(gamma):.1f} deg comes back within {least:.1f} m of the ground "
                         f"or an obstacle after clearing the margin ({margin:g} m)")
