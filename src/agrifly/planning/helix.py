@@ -165,12 +165,13 @@ class HelicalEncoding(TerrainFollowingEncoding):
         xf, yf = np.empty((rows, total)), np.empty((rows, total))
         xf[:, track_pos], yf[:, track_pos] = x, y
         turns = self.turns(X)
+        looped = turns != 0  # (B, stations): most stations of a population carry no loop
         r = self.helix_radius_m
         j = np.arange(1, self.slot_samples + 1) / self.slot_samples
         for k, i in enumerate(at):
             # no loop: the station's samples repeat the tangent point exactly (most stations of a population)
             xf[:, slot_pos[k]], yf[:, slot_pos[k]] = x[:, i, None], y[:, i, None]
-            loop = turns[:, k] != 0
+            loop = looped[:, k]
             if not np.any(loop):
                 continue
             xl, yl, tl = x[loop], y[loop], turns[loop, k]
@@ -189,9 +190,9 @@ class HelicalEncoding(TerrainFollowingEncoding):
         wanted[:, track_pos] = wanted_track
         for k, i in enumerate(at):
             wanted[:, slot_pos[k]] = wanted_track[:, i, None]
-        return (xf, yf, *self._profile(xf, yf, wanted, self._ground(xf, yf, turns)))
+        return (xf, yf, *self._profile(xf, yf, wanted, self._ground(xf, yf, looped)))
 
-    def _ground(self, xf, yf, turns):
+    def _ground(self, xf, yf, looped):
         """The heights under decoded samples ``(B, samples_per_path)``, each computed once: a station
         without a loop repeats its tangent point, and its samples take that point's height (most
         stations have none, and Eq. 1's hills cost a helix stage a third of its time)."""
@@ -199,11 +200,11 @@ class HelicalEncoding(TerrainFollowingEncoding):
         own = np.zeros(xf.shape, dtype=bool)
         own[:, track_pos] = True
         for k in range(at.size):
-            own[np.ix_(turns[:, k] != 0, slot_pos[k])] = True
+            own[np.ix_(looped[:, k], slot_pos[k])] = True
         ground = np.empty(xf.shape)
         ground[own] = height_clamped(self.terrain, xf[own], yf[own])
         for k, i in enumerate(at):
-            done = turns[:, k] == 0
+            done = ~looped[:, k]
             ground[np.ix_(done, slot_pos[k])] = ground[done, track_pos[i], None]
         return ground
 
