@@ -93,7 +93,8 @@ def margin_line(safety: dict | None) -> str:
     if not safety or not safety.get("margin"):
         return ""
     m = safety["margin"]
-    margin = Margin(m["min_clearance_m"], m["dem_accuracy_m"], m["dem_accuracy_source"], m["canopy_m"])
+    margin = Margin(m["min_clearance_m"], m["dem_accuracy_m"], m["dem_accuracy_source"], m["canopy_m"],
+                    m.get("tracking_m", 0.0))  # what the plan keeps, the autopilot's allowance included
     text = f"safety margin {margin.total_m:g} m = {margin.describe()}"
     o = safety.get("obstacles") or {}
     counts = [f"{len(o.get(k, []))} {k}" for k in ("zones", "wires", "masts") if o.get(k)]
