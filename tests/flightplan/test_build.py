@@ -8,6 +8,7 @@ import pytest
 
 from agrifly.errors import AgriflyInputError
 from agrifly.flight.aircraft import FixedWing
+from agrifly.flight.hazards import Hazards
 from agrifly.flightplan import build_flight_plan
 from agrifly.flightplan import items as it
 from agrifly.flightplan.ends import CHECK_STEP_M, CLIMB_OUT_SHARE, FLOAT_S
@@ -117,6 +118,29 @@ def test_a_hill_under_the_climb_out_fails_the_take_off_before_the_line_ever_clea
     assert "(5 m), or where lower 24% of its height above that end" in problem
     fine = flat_site()  # the same line over flat ground keeps exactly its height climbed: it passes
     assert build_flight_plan(spec_of(fine, path), path).ok
+
+
+def test_a_launch_in_a_coarse_cell_whose_highest_node_stands_above_it_counts_the_climb_out_from_there():
+    """A 100 m DEM, flat at 0 m but for one node 4 m up beside the line: the cell maxima keep the
+    launch point 4 m *under* their surface, so the line's clearance starts at -4 m.  The climb-out
+    share is counted from that start (over the flat cells its clearance gains all it climbs, more
+    than the 24 % asked); counted from zero its first 20 m would fail, though no launch there is higher."""
+    from agrifly.flight.margin import CellMaxima
+    from agrifly.flight.safety import Safety
+
+    z = np.zeros((3, 21))
+    z[2, 4] = 4.0  # the node (400, 100): the highest of the two cells over x in [300, 500] along y = 0
+    ground = GridTerrain(z, origin=(0.0, -100.0), cell=100.0, name="coarse")
+    site = Site(ground, GeoReference(46.5, 7.5, 600.0), "coarse")
+    path = straight()
+    safety = Safety(hazards=Hazards(high_ground=CellMaxima(ground)))
+    spec = MissionSpec(site, start=tuple(path[0]), end=tuple(path[-1]), safety=safety,
+                       flight_plan=FlightPlanSettings())
+    fp = build_flight_plan(spec, path)
+    assert fp.ok, fp.problems()
+    launch = fp.sorties[0].home
+    assert launch == pytest.approx((500.0 - 20.0 / TAN, 0.0, 0.0), abs=0.05)  # 422.6 m east: in those cells
+    assert fp.sorties[0].take_off["least_clearance_m"] == pytest.approx(5.0, abs=CHECK_STEP_M * TAN)
 
 
 def test_a_take_off_off_the_terrain_read_fails_and_a_closed_form_terrain_is_read_beyond_its_square():
