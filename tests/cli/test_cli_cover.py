@@ -305,19 +305,24 @@ def test_the_tank_and_endurance_default_to_the_aircraft_s(aircraft, tank, endura
             cover_spec(build_parser().parse_args(argv + ["--reserve", "0.3"]))
 
 
-@pytest.mark.parametrize("extra, reach", [([], 1.5 * 40 / np.tan(np.radians(2.0))),  # the Cub's 2 deg take-off
-                                          (["--launch", "air", "--finish", "none"], 1000.0),  # no line: 1 km
+#: the J-3 Cub's route search reaches 8 curve radii of 1.5 R_min (196.8 m) round the ends: 2,362 m
+CUB_ROUTE_ROOM = 8 * 1.5 * 196.81096281182698
+
+
+@pytest.mark.parametrize("extra, reach", [([], 1.5 * 60 / np.tan(np.radians(2.0))),  # the Cub's 2 deg take-off
+                                          (["--launch", "air", "--finish", "none"], CUB_ROUTE_ROOM),  # no line
                                           (["--margin", "600"], 600.0)])  # a margin given is the user's
 def test_the_dem_is_read_far_enough_for_the_take_off_and_landing_lines(tmp_path, extra, reach):
-    # the Cub climbs out at 2 deg: from 40 m above flat ground its take-off line runs 1,145 m from home; the
-    # default 1 km read around the field and home left it off the terrain read (the files then failed)
+    # the Cub climbs out at 2 deg: from 60 m above flat ground its take-off line runs 1,718 m from home, 2,577 m
+    # with the read's 1.5 times; the default 1 km read around the field and home left it off the terrain read
+    # (the files then failed).  Without a take-off or landing the read holds the route search's reach.
     from agrifly.cli.parser import build_parser
     from agrifly.cli.spec import cover_spec
 
     dem = tmp_path / "flat.npy"
-    np.save(dem, np.zeros((601, 601)))
+    np.save(dem, np.zeros((801, 801)))
     argv = ["cover", "--dem", str(dem), "--dem-cell", "10", "--dem-origin", "0,0", "--aircraft", "j3cub",
-            "--field", "2800,2800;3200,2800;3200,3100;2800,3100", "--home", "3000,2500,40", "--spray-agl", "20",
+            "--field", "3800,3800;4200,3800;4200,4100;3800,4100", "--home", "4000,3500,60", "--spray-agl", "20",
             "--export", "none", *extra]
     b = cover_spec(build_parser().parse_args(argv)).site.terrain.bounds
-    assert b.ymin == pytest.approx(2500.0 - reach, abs=10.0) and b.ymax == pytest.approx(3100.0 + reach, abs=10.0)
+    assert b.ymin == pytest.approx(3500.0 - reach, abs=10.0) and b.ymax == pytest.approx(4100.0 + reach, abs=10.0)

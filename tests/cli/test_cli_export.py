@@ -242,9 +242,16 @@ def test_export_reads_the_dem_as_far_as_its_take_off_over_falling_ground_needs(t
 
 
 def test_a_plan_searches_its_own_read_and_its_files_are_checked_as_far_as_the_take_off_reaches(tmp_path, capsys):
-    """The same slope planned: the search keeps the 1 km read round its ends (a wider one would change the
-    plan), the mission files' checks read the DEM down to the plain 2,181 m behind the start."""
+    """The same slope planned: the search reads round its ends as far as its route search's goal reaches,
+    8 x 1.5 R_min = 1,325 m for the aerosonde (a wider read would change the plan), the mission files'
+    checks read the DEM down to the plain 2,181 m behind the start."""
     import math
+
+    from agrifly.flight.presets import get_aircraft
+    from agrifly.planning.route import route_room_m
+
+    room = route_room_m(get_aircraft("aerosonde").aircraft)
+    assert room == pytest.approx(8 * 1.5 * get_aircraft("aerosonde").aircraft.r_min_m)
 
     dem = _slope_dem(tmp_path / "slope.tif")
     out = tmp_path / "p"
@@ -254,7 +261,7 @@ def test_a_plan_searches_its_own_read_and_its_files_are_checked_as_far_as_the_ta
     assert main(argv) == 0
     s = json.loads(capsys.readouterr().out)
     xmin, ymin, xmax, ymax = s["terrain_bounds_m"]
-    assert xmin == pytest.approx(X0 - 1000, abs=20) and xmax == pytest.approx(X0 + 1800, abs=20)
+    assert xmin == pytest.approx(X0 - room, abs=20) and xmax == pytest.approx(X0 + 800 + room, abs=20)
     (sortie,) = s["flight_plan"]["sorties"]
     take_off = next(c for c in sortie["checks"] if c["name"] == "take-off")
     assert take_off["ok"], take_off["line"]

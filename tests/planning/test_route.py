@@ -12,8 +12,8 @@ from agrifly.flight.aircraft import FixedWing
 from agrifly.flight.feasibility import check_path
 from agrifly.flight.geometry import without_repeats
 from agrifly.planning.encoding import CURVE_RADIUS_FACTOR
-from agrifly.planning.route import (HEADINGS, ROUTE_GRADIENT_MARGIN_DEG, Route, RouteEncoding, find_route,
-                                    search_route)
+from agrifly.planning.route import (HEADINGS, ROUTE_GRADIENT_MARGIN_DEG, ROUTE_SLACK_M, Route, RouteEncoding,
+                                    find_route, search_route)
 from agrifly.terrain.base import GridTerrain
 
 FLAT = GaussianHills(np.zeros((0, 5)), Bounds(-600, 1600, -1100, 1100), name="flat")
@@ -92,6 +92,20 @@ def test_an_end_at_the_bottom_of_a_pit_is_refused_with_its_reason():
     assert found.route is None and found.exhausted
     assert found.why == "every straight way into the end breaks the margin or the ceiling"
     assert found.to_dict()["found"] is False
+
+
+def test_the_second_search_keeps_the_corridors_slack_on_the_line_into_the_end():
+    """An end 1 m above its 5 m margin over flat ground: the first search may arrive along the margin
+    (the line descending into the end at the dive limit stays above it), the second keeps
+    ROUTE_SLACK_M inside the margin on every sample of that line but the end itself, and finds no
+    way in: the line is 1 + s tan(14.25 deg) m above the margin, under 2 m for the first 3.9 m.  An
+    end 4 m above the margin is reached by both."""
+    start = (0.0, 0.0, 60.0)
+    low = (1000.0, 0.0, 6.0)
+    assert search_route(FLAT, start, low, AIRCRAFT).route is not None
+    strict = search_route(FLAT, start, low, AIRCRAFT, end_slack_m=ROUTE_SLACK_M)
+    assert strict.route is None and strict.why == "every straight way into the end breaks the margin or the ceiling"
+    assert search_route(FLAT, start, (1000.0, 0.0, 9.0), AIRCRAFT, end_slack_m=ROUTE_SLACK_M).route is not None
 
 
 def test_a_plan_that_finds_no_route_says_so():

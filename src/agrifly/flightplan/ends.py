@@ -16,6 +16,7 @@ import numpy as np
 from ..errors import AgriflyInputError
 from ..flight.margin import first_clear
 from ..flight.vertical import margin_floor
+from ..planning.route import route_room_m
 from ..terrain.base import height_beyond
 from ..terrain.site import DEFAULT_READ_MARGIN_M
 from . import items as it
@@ -104,7 +105,9 @@ def room_for_ends(source, site, around, aircraft, settings, start, end):
     A line from an end at the take-off slope or the landing glide meets the ground no farther than
     :func:`ground_reach_m` of the end's height above the ground it passes over.  The search's read
     holds flat ground's reach (the height above the ground under the end): a wider search area
-    would change the plan, not only its checks.  The checks' read holds the reach down to the
+    would change the plan, not only its checks; and at least the route search's goal reach
+    (:func:`~agrifly.planning.route.route_room_m`), for a route that must wind or circle near the
+    ends.  The checks' read holds the reach down to the
     lowest ground read around the end, on whatever heading the path leaves or reaches it, read
     again while that is farther than the read, at most :data:`ROOM_READS` times and not past the
     :data:`MAX_LANDING_RUN_M` (and float strip) the checks look along; a read larger than the DEM's
@@ -130,6 +133,7 @@ def room_for_ends(source, site, around, aircraft, settings, start, end):
         below = [_lowest_near(site.terrain, p, margin) if falling else float(site.terrain.height(p[0], p[1]))
                  for p in (start, end)]
         need = min(ground_reach_m(aircraft, settings, *(float(p[2]) - g for p, g in zip((start, end), below))), cap)
+        need = need if falling else max(need, route_room_m(aircraft))
         if need > margin + 1e-6:
             try:
                 site, margin = source.load(around=around, margin_m=need), need

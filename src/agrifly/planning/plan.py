@@ -31,8 +31,8 @@ from .encoding import CURVE_RADIUS_FACTOR, PathEncoding, TerrainFollowingEncodin
 from .helix import HelicalEncoding
 from .problem import PathProblem
 from .result import PlanResult
-from .route import (DETOUR_FACTOR, EXPANSIONS_PER_SECOND, FIRST_EXPANSIONS, MAX_EXPANSIONS, Route, RouteEncoding,
-                    RouteSearch, least_length_m, search_route)
+from .route import (DETOUR_FACTOR, EXPANSIONS_PER_SECOND, FIRST_EXPANSIONS, MAX_EXPANSIONS, ROUTE_SLACK_M, Route,
+                    RouteEncoding, RouteSearch, least_length_m, search_route)
 from .solve import polish, solve
 
 #: The paper's mission on the preset maps (the keyword API's defaults).
@@ -114,11 +114,16 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
     :data:`~agrifly.planning.route.FIRST_EXPANSIONS`; so is a flyable one that flies more than
     :data:`~agrifly.planning.route.DETOUR_FACTOR` times the least length any path needs
     (:func:`~agrifly.planning.route.least_length_m`) and by more than a circle of the curve
-    radius, the shorter flyable path kept; with ``helices="auto"`` (the default) a seed still
+    radius, the shorter flyable path kept; a seed planned along that route and still not flyable is
+    planned along a second route, searched keeping :data:`~agrifly.planning.route.ROUTE_SLACK_M`
+    inside the margin on its lines out of the start and into the end as well (``end_slack_m``), and
+    kept if flyable; with ``helices="auto"`` (the default) a seed still
     not flyable then is planned with the helical encoding (:mod:`~agrifly.planning.helix`),
     from the same seed; and when the first route search stopped at its cap, the route is
     searched once more with up to :data:`~agrifly.planning.route.MAX_EXPANSIONS` for the seeds
-    still not flyable or detoured.  A search does not depend on the seed: it runs once for all
+    still not flyable or detoured (and again with the slack, as above).  A plan along a route that
+    a later stage does not make flyable stays: it says what the route search found.  A search does
+    not depend on the seed: it runs once for all
     seeds that need it, its time shared among them.  ``helices="never"``
     (and the paper's formulation) does none of this.  Each result counts every stage's
     evaluations, time and attempts.
@@ -155,36 +160,50 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
     def todo(which) -> list[int]:
         return [k for k, r in enumerate(results) if which(r)]
 
-    def routed(most: int, which) -> RouteSearch | None:
-        """Search a route and plan along it the seeds ``which`` picks; None when it picks none."""
+    def counted(old: PlanResult, new: PlanResult) -> PlanResult:
+        """``old`` kept, with the evaluations, time and attempts of the stage that replanned it."""
+        return replace(old, attempts=new.attempts, result=replace(old.result, evaluations=new.result.evaluations,
+                                                                  wall_time_s=new.result.wall_time_s))
+
+    def routed(most: int, which, end_slack_m: float = 0.0) -> RouteSearch | None:
+        """Search a route and plan along it the seeds ``which`` picks; None when it picks none.  With
+        ``end_slack_m`` (a second search, for plans along a first route that found no profile over it)
+        the earlier plans stay unless the new route's is flyable."""
         ks = todo(which)
         if not ks or not more():
             return None
         cap = most if left() is None else max(1, min(most, int(left() * EXPANSIONS_PER_SECOND)))
         found = search_route(spec.site.terrain, spec.start, spec.end, spec.flight_aircraft, spec.safety.hazards,
-                             max_expansions=cap)
+                             max_expansions=cap, end_slack_m=end_slack_m)
         if found.route is None:  # its time counts, and the results not flyable say why
             for k in ks:
                 r = results[k]
-                results[k] = replace(r, route_search=None if r.feasibility.feasible else found, result=replace(
+                why = r.route_search if end_slack_m else None if r.feasibility.feasible else found
+                results[k] = replace(r, route_search=why, result=replace(
                     r.result, wall_time_s=r.result.wall_time_s + found.seconds / len(ks)))
             return found
         for k, r in zip(ks, run(s, [seeds[k] for k in ks], left(), [results[k] for k in ks], found)):
             old = results[k]
             shorter = r.feasibility.feasible and r.feasibility.length_m < old.feasibility.length_m
-            if old.feasibility.feasible and not shorter:
-                # the detoured plan stays, shorter than the route's: the route's search counts
-                r = replace(old, attempts=r.attempts, result=replace(old.result, evaluations=r.result.evaluations,
-                                                                     wall_time_s=r.result.wall_time_s))
+            if (old.feasibility.feasible and not shorter) or (end_slack_m and not r.feasibility.feasible):
+                r = counted(old, r)  # the detoured plan stays, shorter than the route's; or the first route's
             results[k] = r
         return found
 
+    def along(found: RouteSearch | None):
+        """The seeds planned along ``found``'s route and still not flyable."""
+        return lambda r: (found is not None and found.route is not None and r.route_search is found
+                          and not r.feasibility.feasible)
+
     def again(stage):
-        """Plan the seeds whose path is not yet flyable again in ``stage``."""
+        """Plan the seeds whose path is not yet flyable again in ``stage``; a plan along a searched route
+        stays unless the stage's is flyable (it says what the route search found)."""
         ks = todo(lambda r: not r.feasibility.feasible)
         if ks and more():
             for k, r in zip(ks, stage([seeds[k] for k in ks], [results[k] for k in ks])):
-                results[k] = r
+                old = results[k]
+                on_route = old.route_search is not None and old.route_search.route is not None
+                results[k] = counted(old, r) if on_route and not r.feasibility.feasible else r
 
     results = run(s, seeds, s.time_limit_s)
     if s.formulation == "paper" or s.helices == "never":
@@ -199,11 +218,15 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
     # quick: under the ceilings of spraying missions a route is found in 10^2-10^6 expansions; and a flyable
     # plan that flies far more than any path must is planned along a route too, the shorter kept
     first = routed(FIRST_EXPANSIONS, lambda r: not r.feasibility.feasible or detoured(r))
+    # a track may arrive along the margin itself, where the derived profile, a metre above it, finds no
+    # room: searched again keeping the corridor's slack on the lines out of the start and into the end
+    routed(FIRST_EXPANSIONS, along(first), end_slack_m=ROUTE_SLACK_M)
     if s.helices == "auto":  # no circles at stations unless needed: the seeds still not flyable
         again(lambda ks, earlier: run(replace(s, helices="always"), ks, left(), earlier))
     last = first
     if first is not None and first.route is None and not first.exhausted:  # the cap stopped it: in full
         last = routed(MAX_EXPANSIONS, lambda r: not r.feasibility.feasible or detoured(r)) or first
+        routed(MAX_EXPANSIONS, along(last), end_slack_m=ROUTE_SLACK_M)
     if last is not None and last.route is None:  # the helical stage's results too say why no route was found
         results = [r if r.feasibility.feasible or r.route_search is not None else replace(r, route_search=last)
                    for r in results]

@@ -245,25 +245,27 @@ def _bin_height(piece_m: float, tan_c: float, tan_d: float) -> float:
     return max(2.0, piece_m * min(tan_c, tan_d) / 1.5)
 
 
-def _clear(terrain: Terrain, aircraft: FixedWing, hazards, x, y, z) -> np.ndarray:
+def _clear(terrain: Terrain, aircraft: FixedWing, hazards, x, y, z, slack=0.0) -> np.ndarray:
     """Whether each track of samples ``(..., M)`` (1 m apart) at altitudes ``z`` keeps the margin
-    the checks measure (:func:`~agrifly.flight.vertical.margin_floor`) and the ceiling, inside the
-    terrain and out of every no-fly zone's margin: ``(...)`` bool."""
+    the checks measure (:func:`~agrifly.flight.vertical.margin_floor`) and the ceiling, ``slack``
+    (m, per sample) inside both, inside the terrain and out of every no-fly zone's margin: ``(...)`` bool."""
     ground = height_clamped(terrain, x, y)
     tol = 1e-6  # an end point may lie exactly on the margin: the mission's own validation allows it
-    ok = (z >= margin_floor(x, y, ground, aircraft.min_clearance_m, hazards) - tol) & (z <= ground + aircraft.max_agl_m + tol)
+    ok = ((z - slack >= margin_floor(x, y, ground, aircraft.min_clearance_m, hazards) - tol)
+          & (z + slack <= ground + aircraft.max_agl_m + tol))
     ok &= terrain.bounds.contains(x, y, tol=0.0)
     if hazards is not None and hazards.zones:
         ok &= hazards.zone_signed_distance(x, y) >= hazards.margin_m
     return np.all(ok, axis=-1)
 
 
-def _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan_d):
+def _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan_d, slack_m=0.0):
     """The ways out of the start and into the end that keep the margin, checked on samples 1 m apart.
 
     The corridor's widening (a raster step each way, over coarse cells' maxima) closes around
     an end point that lies, as a mission's may, only just above its margin; near the ends the
-    search therefore asks these exact masks instead.
+    search therefore asks these exact masks instead.  ``slack_m``: kept inside the margin and the
+    ceiling by every sample but the end point itself (:func:`search_route`'s ``end_slack_m``).
 
     Returns
     -------
@@ -277,16 +279,26 @@ def _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan
         ``end - s tan_c``).  Both neighbouring degrees must pass as well, for the headings in between.
     """
     s = np.linspace(0.0, piece, int(math.ceil(piece)) + 1)
+    room = np.where(s > 0.0, slack_m, 0.0)
     tracks = np.array([[_advance(float(start[0]), float(start[1]), 2.0 * math.pi * h / HEADINGS, t, s, radius)[:2]
                         for t in (-1, 0, 1)] for h in range(HEADINGS)])  # (HEADINGS, 3 turns, 2, samples)
     x, y = (np.broadcast_to(tracks[:, :, None, k], (HEADINGS, 3, 3, s.size)) for k in (0, 1))
     z = start[2] + np.array([-tan_d, 0.0, tan_c])[:, None] * s  # (3 grades, samples)
-    start_ok = _clear(terrain, aircraft, hazards, x, y, np.broadcast_to(z, x.shape))  # one pass over all 144
+    start_ok = _clear(terrain, aircraft, hazards, x, y, np.broadcast_to(z, x.shape), room)  # one pass over all 144
     a = np.radians(np.arange(360.0))[:, None]
     x, y = end[0] - s * np.cos(a), end[1] - s * np.sin(a)  # (360, samples): the arrival line, end first
-    raw = np.stack([_clear(terrain, aircraft, hazards, x, y, end[2] + tan_d * s),
-                    _clear(terrain, aircraft, hazards, x, y, end[2] - tan_c * s)])
+    raw = np.stack([_clear(terrain, aircraft, hazards, x, y, end[2] + tan_d * s, room),
+                    _clear(terrain, aircraft, hazards, x, y, end[2] - tan_c * s, room)])
     return start_ok, raw & np.roll(raw, 1, axis=1) & np.roll(raw, -1, axis=1)
+
+
+def route_room_m(aircraft: FixedWing) -> float:
+    """How far (m) around a mission's ends the terrain is read by default for the route search: the
+    reach of its goal connection, :data:`GOAL_REACH_FACTOR` curve radii (2.4 km for the J-3 Cub,
+    1.3 km for the aerosonde preset; :func:`~agrifly.flightplan.ends.room_for_ends`).  A read
+    narrower than the circles a route winds on walls the search in: with the default 1 km the J-3
+    Cub's searches on three steep missions found no track that a read this wide holds."""
+    return GOAL_REACH_FACTOR * CURVE_RADIUS_FACTOR * aircraft.r_min_m
 
 
 def least_length_m(start, end, aircraft: FixedWing) -> float:
@@ -338,7 +350,7 @@ def find_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None, 
 
 
 def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None, *,
-                 weight: float = WEIGHT, max_expansions: int = MAX_EXPANSIONS) -> RouteSearch:
+                 weight: float = WEIGHT, max_expansions: int = MAX_EXPANSIONS, end_slack_m: float = 0.0) -> RouteSearch:
     """Search a track from ``start`` to ``end`` over which a profile within the aircraft's limits
     keeps the margin and the ceiling (module docstring).
 
@@ -352,6 +364,13 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
         ``max_agl_m`` the ceiling, ``r_min_m`` and the climb and dive limits the motion's.
     hazards : agrifly.flight.hazards.Hazards, optional
         No-fly zones (walls), wires, masts and coarse cells' maxima (in the floor).
+    end_slack_m : float
+        Metres the first primitive out of the start and the line into the end keep inside the
+        margin and the ceiling (but at the end points themselves), as the rest of the track keeps
+        :data:`ROUTE_SLACK_M`.  0 (the first search) lets a track arrive along the margin itself,
+        where the profile derived over it, which keeps
+        :data:`~agrifly.flight.vertical.CLEARANCE_MARGIN_M` above it, may find no room;
+        :func:`~agrifly.planning.plan.plan_batch` then searches again with :data:`ROUTE_SLACK_M`.
 
     Returns
     -------
@@ -375,7 +394,7 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
     bxy = max(bxy, math.sqrt((b.xmax - b.xmin) * (b.ymax - b.ymin) * per_xy / MAX_BINS))
     nbx, nby = int((b.xmax - b.xmin) / bxy) + 1, int((b.ymax - b.ymin) / bxy) + 1
     reach = max(GOAL_REACH_FACTOR * radius, 1500.0)
-    start_ok, end_ok = _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan_d)
+    start_ok, end_ok = _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan_d, end_slack_m)
     if not start_ok.any():
         return RouteSearch(None, 0, True, time.perf_counter() - began,
                            "every way out of the start breaks the margin or the ceiling within one primitive")
