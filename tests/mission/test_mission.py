@@ -272,20 +272,11 @@ def test_the_sprayer_opens_only_on_lanes_inside_the_band(ten_hectares):
     assert r.evaluation["liquid_l"] == pytest.approx(18.0 / 60.0 * r.evaluation["spray_time_s"])
 
 
-@pytest.mark.parametrize("threads", [1, 3])
-def test_cover_is_deterministic_whatever_the_threads_its_transits_are_planned_on(ten_hectares, threads, monkeypatch):
-    from agrifly.mission import transit
-
-    monkeypatch.setattr(transit, "_workers", lambda: threads)
+def test_cover_is_deterministic(ten_hectares):
     ground = hillside()
     again = cover(ground, SQUARE, home=(100.0, 100.0, float(ground.height(100, 100)) + 10.0))
     assert np.array_equal(again.path, ten_hectares.path)
     assert np.array_equal(again.spray, ten_hectares.spray)
-    def plans(r):  # each transit's plan as summary.json says it, less its wall time
-        return [{k: v for k, v in t[way].items() if k != "wall_time_s"} for t in r.transits
-                for way in ("to_field", "from_field")]
-
-    assert plans(again) == plans(ten_hectares)
 
 
 def test_a_tank_splits_the_mission_into_flyable_sorties(ten_hectares):

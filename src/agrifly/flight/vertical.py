@@ -47,7 +47,6 @@ Every function takes arrays shaped ``(..., M)`` and returns the same shape.
 from __future__ import annotations
 
 import math
-import threading
 
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
@@ -219,7 +218,6 @@ def _envelope_rows_py(z, s, ext, odd, radius, out):  # pragma: no cover - compil
 
 
 _lower_envelope = _lower_envelope_py  # the compiled kernel replaces it (numba resolves globals when compiling)
-_COMPILING = threading.Lock()
 _envelope_rows = None  # compiled on first use: importing numba costs a command ~0.3 s, loading its cache ~0.5 s
 
 
@@ -228,15 +226,14 @@ def _compiled_rows():
     reference and the fallback.  Compiled (or loaded from numba's cache) on the first call only,
     so that commands that derive no profile do not pay for numba."""
     global _envelope_rows, _lower_envelope
-    with _COMPILING:  # cover's transits are planned on several threads
-        if _envelope_rows is None:
-            try:
-                import numba  # lazy: ~0.8 s with its cache, only where a profile is derived
-            except ImportError:  # pragma: no cover - numba has wheels wherever agrifly is tested
-                _envelope_rows = False
-                return None
-            _lower_envelope = numba.njit(cache=True, nogil=True)(_lower_envelope_py)
-            _envelope_rows = numba.njit(cache=True, nogil=True)(_envelope_rows_py)
+    if _envelope_rows is None:
+        try:
+            import numba  # lazy: ~0.8 s with its cache, only where a profile is derived
+        except ImportError:  # pragma: no cover - numba has wheels wherever agrifly is tested
+            _envelope_rows = False
+            return None
+        _lower_envelope = numba.njit(cache=True, nogil=True)(_lower_envelope_py)
+        _envelope_rows = numba.njit(cache=True, nogil=True)(_envelope_rows_py)
     return _envelope_rows or None
 
 

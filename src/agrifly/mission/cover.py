@@ -49,7 +49,7 @@ from .lanes import DepositEdge, count_reason, effective_swath, joins, layout, or
 from .result import CoverResult
 from .sorties import Unreachable, sortie_profile, split_for_sorties, sprayed_along, tank_capacity_m
 from .track import PHASES, Track, add_legs, resampled, spraying_segments
-from .transit import best_transits, transit_summary, zone_links
+from .transit import best_transit, transit_summary, zone_links
 from .wind import mean_drift, wind_direction
 from .zones import cut_at_zones
 
@@ -197,19 +197,18 @@ def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
     c, terrain, seed = spec.cover, spec.site.terrain, spec.search.seed
     home, end = np.asarray(spec.start, float), np.asarray(spec.end, float)
 
-    def key(leg, other, k: int, arrive: bool):
+    def transit(leg, other, k: int, arrive: bool):
         point = leg.entry if arrive else leg.exit
-        return (arrive, *np.round(point, 9), round(leg.heading, 12), *np.round(other, 9), k)
+        key = (arrive, *np.round(point, 9), round(leg.heading, 12), *np.round(other, 9), k)
+        if key not in planned:
+            planned[key] = best_transit(spec, leg, other, radius, k, arrive=arrive, callback=callback)
+        return planned[key]
 
-    requests = []  # each sortie's transit to its first lane and from its last, planned together
-    for k, group in enumerate(groups):
-        stop = end if k == len(groups) - 1 else home
-        requests += [(group[0], home, seed + 2 * k, True), (group[-1], stop, seed + 2 * k + 1, False)]
-    missing = list({key(*r): r for r in requests if key(*r) not in planned}.items())
-    planned.update(zip((k for k, _ in missing), best_transits(spec, [r for _, r in missing], radius, callback)))
     transits, pieces = [], []
     for k, group in enumerate(groups):
-        (p_in, join_in, r_in), (p_out, join_out, r_out) = (planned[key(*r)] for r in requests[2 * k:2 * k + 2])
+        stop = end if k == len(groups) - 1 else home
+        p_in, join_in, r_in = transit(group[0], home, seed + 2 * k, True)
+        p_out, join_out, r_out = transit(group[-1], stop, seed + 2 * k + 1, False)
         links = []
         track = Track()
         track.add(p_in[:, :2], "transit", z=p_in[:, 2])

@@ -3,7 +3,7 @@
 A transit is planned over the terrain by :func:`agrifly.plan` (the mission's spec with the
 transit's end points, :meth:`agrifly.spec.MissionSpec.with_route`) and joined to the lanes by
 a Dubins path.  Where it meets the lanes is chosen among a few candidate junctions
-(:func:`junctions`), each planned and judged in full (:func:`best_transits`): flyable first,
+(:func:`junctions`), each planned and judged in full (:func:`best_transit`): flyable first,
 then on the terrain, clear of zones, reachable from home within the climb and dive limits,
 and shortest.
 """
@@ -11,8 +11,6 @@ and shortest.
 from __future__ import annotations
 
 import math
-import os
-from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 
 import numpy as np
@@ -124,66 +122,23 @@ def home_raise(spec, transit: np.ndarray, join: np.ndarray, arrive: bool) -> flo
     return up_start if arrive else up_end
 
 
-def _candidate(spec, q, other, seed: int, arrive: bool, callback):
-    """The transit planned between ``other`` and the junction ``q`` at its meeting altitude."""
-    z = meeting_altitude(spec, q)
-    if arrive:
-        return planned(spec, other, (q[0], q[1], z), seed, reverse=False, callback=callback)
-    return planned(spec, (q[0], q[1], z), other, seed, reverse=True, callback=callback)
-
-
-def _workers() -> int:
-    """Threads for the candidates' plans: the cores this process may use."""
-    try:
-        return max(1, len(os.sched_getaffinity(0)))
-    except AttributeError:  # pragma: no cover - not on Linux
-        return max(1, os.cpu_count() or 1)
-
-
-def best_transits(spec, requests, radius: float, callback=None) -> list:
-    """:func:`best_transit` of each request ``(leg, other, seed, arrive)``, their candidates' plans run
-    on a thread per core.
-
-    Each plan is a function of its spec and seed alone and the choice is made in the candidates'
-    order, so the result does not depend on the threads; the searches spend much of their time in
-    NumPy and the compiled envelope kernel, which release the GIL (``docs/performance.md``).
-    """
-    tasks = []  # (request index, junction)
-    for i, (leg, other, _, arrive) in enumerate(requests):
-        point = leg.entry if arrive else leg.exit
-        tasks += [(i, q) for q in junctions(spec, point, leg.heading, other, radius, arrive)]
-
-    def run(task):
-        i, q = task
-        _, other, seed, arrive = requests[i]
-        return _candidate(spec, q, np.asarray(other, float), seed, arrive, callback)
-
-    workers = min(_workers(), len(tasks))
-    if workers > 1:
-        pool = ThreadPoolExecutor(max_workers=workers)
-        try:
-            plans = list(pool.map(run, tasks))
-        finally:  # an error or Ctrl-C: the plans not begun are dropped, those running finish
-            pool.shutdown(wait=True, cancel_futures=True)
-    else:
-        plans = [run(t) for t in tasks]
-    return [best_transit(spec, leg, other, radius, arrive,
-                         [plan_ for (j, _), plan_ in zip(tasks, plans) if j == i])
-            for i, (leg, other, _, arrive) in enumerate(requests)]
-
-
-def best_transit(spec, leg: Leg, other, radius: float, arrive: bool, plans: list):
+def best_transit(spec, leg: Leg, other, radius: float, seed: int, arrive: bool, callback=None):
     """The planned transit and Dubins join between ``other`` and a lane end that are shortest
-    and flyable, over the candidates' ``plans`` (``(path, plan result)`` of each junction of
-    :func:`junctions`, in its order).
+    and flyable, over the candidates of :func:`junctions`.
 
     Returns ``(transit path, join samples (K, 2), plan result)``; for ``arrive`` the join
     runs from the transit's end into the leg's entry, otherwise from the leg's exit to the
     transit's start.
     """
     terrain, hz = spec.site.terrain, spec.safety.hazards
+    point, other = (leg.entry if arrive else leg.exit), np.asarray(other, float)
     best = None
-    for path, res in plans:
+    for q in junctions(spec, point, leg.heading, other, radius, arrive):
+        z = meeting_altitude(spec, q)
+        if arrive:
+            path, res = planned(spec, other, (q[0], q[1], z), seed, reverse=False, callback=callback)
+        else:
+            path, res = planned(spec, (q[0], q[1], z), other, seed, reverse=True, callback=callback)
         # the join may also leave the transit up to 3 turn radii before its end (after its start)
         along = along_track(path[:, :2])
         for cut in (0.0, radius, 2.0 * radius, 3.0 * radius):

@@ -9,7 +9,6 @@ holds only the loops.  It imports nothing of agrifly's.
 from __future__ import annotations
 
 import math
-import threading
 
 import numpy as np
 
@@ -206,21 +205,19 @@ def _search_py(floor, ceiling, x0, y0, step, bx0, by0, bxy, nbx, nby, bz, nbz,
 
 _band, _tail, _push, _pop, _search = _band_py, _tail_py, _push_py, _pop_py, _search_py
 _compiled_search = None
-_COMPILING = threading.Lock()
 
 
 def kernel():
     """The compiled search (numba; its cache kept), or the Python one without numba."""
     global _band, _tail, _push, _pop, _search, _compiled_search
-    with _COMPILING:  # cover's transits are planned on several threads
-        if _compiled_search is None:
-            try:
-                import numba  # lazy: loaded only when a route is searched
-            except ImportError:  # pragma: no cover - numba has wheels wherever agrifly is tested
-                _compiled_search = _search_py
-                return _compiled_search
-            jit = numba.njit(cache=True, nogil=True)
-            # the helpers first: numba resolves the globals the search calls when it compiles it
-            _band, _tail, _push, _pop = jit(_band_py), jit(_tail_py), jit(_push_py), jit(_pop_py)
-            _compiled_search = _search = jit(_search_py)
+    if _compiled_search is None:
+        try:
+            import numba  # lazy: loaded only when a route is searched
+        except ImportError:  # pragma: no cover - numba has wheels wherever agrifly is tested
+            _compiled_search = _search_py
+            return _compiled_search
+        jit = numba.njit(cache=True, nogil=True)
+        # the helpers first: numba resolves the globals the search calls when it compiles it
+        _band, _tail, _push, _pop = jit(_band_py), jit(_tail_py), jit(_push_py), jit(_pop_py)
+        _compiled_search = _search = jit(_search_py)
     return _compiled_search
