@@ -27,8 +27,8 @@ IJRR 29(5), 2010): states are continuous, and a grid of bins keeps one state per
 * **The ends** (:func:`_end_masks`): a mission's end point may lie only just above its margin,
   where the corridor's widening closes, or on the terrain's edge; the first primitive out of the
   start and the last primitive's length into the end (a line at the dive or the climb limit) are
-  therefore checked exactly instead (samples 1 m apart against the checks' own margin), once per
-  heading before the search.
+  therefore checked exactly instead (samples 1 m apart against the checks' own margin; in a second
+  search, ``end_slack_m``, :data:`ROUTE_SLACK_M` inside it), once per heading before the search.
 * **Goal**: from each state expanded within :data:`GOAL_REACH_FACTOR` ``x R`` of the end, the
   Dubins connection with a free final heading (an arc, then a straight line of at least one
   primitive to the end point, either way round) is tried, its altitudes propagated as the
