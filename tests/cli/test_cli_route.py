@@ -56,3 +56,42 @@ def test_a_long_detour_is_planned_along_a_route_too_and_the_shorter_path_kept(ja
     assert offsets["feasibility"]["feasible"] and auto["feasibility"]["feasible"] and auto["route"]["found"]
     assert auto["feasibility"]["length_m"] < offsets["feasibility"]["length_m"] - 1000.0
     assert "route" not in offsets and auto["evaluations"] > offsets["evaluations"]  # both searches count
+
+
+def test_a_cub_route_whose_first_track_leaves_no_room_at_the_end_is_searched_again_and_flown(jacksboro, tmp_path):
+    """J-3 Cub down 341 m over 2.8 km: the first route's derived profile found no room in its last 84 m
+    (its line into the end was certified along the margin itself); the second search, with the
+    corridor's slack on that line, gives a flyable plan (before 2026-12-24 this mission was refused)."""
+    from agrifly.cli import main
+
+    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.538142,-84.379432,60",
+            "--end-geo", "36.537443,-84.347918,60", "--aircraft", "j3cub", "--export", "none", "--no-figure",
+            "--out", str(tmp_path)]
+    assert main(argv) == 0
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["feasibility"]["feasible"] and s["route"]["found"]
+    assert s["route"]["length_m"] > 341.0 / np.tan(np.radians(4.5 - 0.75))  # the descent at the route's gradient
+
+
+def test_an_air_launched_cub_mission_reads_the_dem_as_far_as_its_route_search_reaches(jacksboro, tmp_path):
+    """With no take-off or landing line to read for, the read round the ends is the route search's goal
+    reach, 8 curve radii of 1.5 R_min (2.4 km for the Cub), not the default 1 km in which this mission
+    (down 248 m over 1.7 km at 4.5 deg) found no track."""
+    from agrifly.cli import main
+    from agrifly.cli.parser import build_parser
+    from agrifly.cli.spec import plan_spec
+    from agrifly.flight.presets import get_aircraft
+    from agrifly.planning.route import route_room_m
+
+    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.647463,-84.291946,60",
+            "--end-geo", "36.652195,-84.273577,60", "--aircraft", "j3cub", "--launch", "air", "--finish", "rtl",
+            "--export", "none", "--no-figure"]
+    assert main([*argv, "--out", str(tmp_path)]) == 0
+    s = json.loads((tmp_path / "summary.json").read_text())
+    assert s["feasibility"]["feasible"] and s["route"]["found"]
+    spec = plan_spec(build_parser().parse_args(argv))
+    b, room = spec.site.terrain.bounds, route_room_m(get_aircraft("j3cub").aircraft)
+    ends = np.array([spec.start[:2], spec.end[:2]])
+    assert room == pytest.approx(2361.7, abs=0.1)
+    assert b.xmin <= ends[:, 0].min() - room + 100 and b.xmax >= ends[:, 0].max() + room - 100  # a 92 m grid
+    assert b.ymin <= ends[:, 1].min() - room + 100 and b.ymax >= ends[:, 1].max() + room - 100
