@@ -78,8 +78,10 @@ WEIGHT = 1.5
 TURN_COST = 0.05
 #: The goal connection is tried from states within this many curve radii of the end (or 1.5 km).
 GOAL_REACH_FACTOR = 8.0
-#: States expanded before the search gives up (a search of the default missions expands 10^3-10^5).
-MAX_EXPANSIONS = 1_500_000
+#: States expanded before the search gives up (a search of the default missions expands 10^3-10^5; the
+#: J-3 Cub's steep mission 4 of ``benchmarks/ompl_peer.py`` finds its 11.6 km route after 3.65 million,
+#: 23 s; the arrays are sized by it, at most 62 bytes a state, paged in as used).
+MAX_EXPANSIONS = 4_000_000
 #: States a plan's first route search expands at most (about two seconds; the Jacksboro missions of
 #: ``benchmarks/ompl_peer.py`` need up to 0.7 million), before it tries helices at stations, which
 #: answer in open sky, where this search's state space is widest (module docstring).
