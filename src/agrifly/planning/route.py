@@ -76,8 +76,10 @@ ROUTE_SLACK_M = 2.0
 WEIGHT = 1.5
 #: Added cost of a turning primitive, as a share of its length.
 TURN_COST = 0.05
-#: The goal connection is tried from states within this many curve radii of the end (or 1.5 km).
+#: The goal connection is tried from states within this many curve radii of the end ...
 GOAL_REACH_FACTOR = 8.0
+#: ... or within this distance (m), if farther.
+GOAL_REACH_MIN_M = 1500.0
 #: States expanded before the search gives up (a search of the default missions expands 10^3-10^5; the
 #: J-3 Cub's steep mission 4 of ``benchmarks/ompl_peer.py`` finds its 11.6 km route after 3.65 million,
 #: 23 s; the arrays are sized by it, at most 62 bytes a state, paged in as used).
@@ -295,12 +297,13 @@ def _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan
 
 
 def route_room_m(aircraft: FixedWing) -> float:
-    """How far (m) around a mission's ends the terrain is read by default for the route search: the
-    reach of its goal connection, :data:`GOAL_REACH_FACTOR` curve radii (2.4 km for the J-3 Cub,
-    1.3 km for the aerosonde preset; :func:`~agrifly.flightplan.ends.room_for_ends`).  A read
+    """How far (m) around a mission's ends the terrain is read by default for the route search:
+    :data:`GOAL_REACH_FACTOR` curve radii, the reach of its goal connection (which
+    :func:`search_route` widens to :data:`GOAL_REACH_MIN_M`, the read not): 2.4 km for the J-3 Cub,
+    1.3 km for the aerosonde preset (:func:`~agrifly.flightplan.ends.room_for_ends`).  A read
     narrower than the circles a route winds on walls the search in: with the default 1 km the J-3
     Cub's searches on three steep missions found no track that a read this wide holds."""
-    return GOAL_REACH_FACTOR * CURVE_RADIUS_FACTOR * aircraft.r_min_m
+    return GOAL_REACH_FACTOR * (CURVE_RADIUS_FACTOR * aircraft.r_min_m)
 
 
 def least_length_m(start, end, aircraft: FixedWing) -> float:
@@ -395,7 +398,7 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
     per_xy = HEADINGS * nbz
     bxy = max(bxy, math.sqrt((b.xmax - b.xmin) * (b.ymax - b.ymin) * per_xy / MAX_BINS))
     nbx, nby = int((b.xmax - b.xmin) / bxy) + 1, int((b.ymax - b.ymin) / bxy) + 1
-    reach = max(GOAL_REACH_FACTOR * radius, 1500.0)
+    reach = max(route_room_m(aircraft), GOAL_REACH_MIN_M)
     start_ok, end_ok = _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan_d, end_slack_m)
     if not start_ok.any():
         return RouteSearch(None, 0, True, time.perf_counter() - began,
