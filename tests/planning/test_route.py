@@ -63,6 +63,35 @@ def test_on_flat_ground_the_route_is_the_straight_line():
     assert len(route.turns) == 0 and route.tail_arc_rad == pytest.approx(0.0, abs=1e-9)
 
 
+def test_a_route_from_an_aircraft_already_flying_leaves_on_its_heading():
+    # from (0, 0) flying 100 deg (counter-clockwise from +x, between the lattice's 90 and 112.5) to (1000, 0) on
+    # flat ground: the shortest way is a right turn at the curve radius, then straight: a Dubins RS path, here
+    # found by root-finding the turn after which the straight points at the end (an oracle of its own)
+    from scipy.optimize import brentq
+
+    phi, radius = math.radians(100.0), CURVE_RADIUS_FACTOR * AIRCRAFT.r_min_m
+    found = search_route(FLAT, (0.0, 0.0, 60.0), (1000.0, 0.0, 60.0), AIRCRAFT, start_heading=phi)
+    route = found.route
+    assert route is not None and route.heading0 == pytest.approx(phi, abs=1e-12)
+    centre = radius * np.array([math.sin(phi), -math.cos(phi)])  # right of the heading
+
+    def after(a):  # position and heading after a right turn through a
+        h = phi - a
+        return centre + radius * np.array([-math.sin(h), math.cos(h)]), h
+
+    def aim(a):  # cross product of the heading and the way to the end: zero when it points there
+        p, h = after(a)
+        return math.cos(h) * (0.0 - p[1]) - math.sin(h) * (1000.0 - p[0])
+
+    a = brentq(aim, 0.5, 2.5)
+    p, _ = after(a)
+    assert route.length_m == pytest.approx(radius * a + math.hypot(1000.0 - p[0], p[1]), abs=1e-6)
+    x, y = route.sample(2001)
+    assert math.atan2(y[1] - y[0], x[1] - x[0]) == pytest.approx(phi, abs=math.radians(0.5))
+    # any of the lattice's headings when none is given: straight to the end
+    assert search_route(FLAT, (0.0, 0.0, 60.0), (1000.0, 0.0, 60.0), AIRCRAFT).route.length_m == pytest.approx(1000.0)
+
+
 def test_a_slope_steeper_than_the_climb_is_climbed_on_a_longer_route_that_passes_every_check():
     # the ground rises 25 % to the east and the ceiling is 120 m above it: straight up the slope the
     # aircraft (6 deg) falls under the margin, so the route must wind across it

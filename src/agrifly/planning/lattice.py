@@ -117,9 +117,10 @@ def _pop_py(hf, hi, size):
 
 def _search_py(floor, ceiling, x0, y0, step, bx0, by0, bxy, nbx, nby, bz, nbz,
                xs, ys, zs, xe, ye, ze, radius, tan_c, tan_d, near_m, reach_m, weight, turn_cost,
-               max_expansions, capacity, start_ok, end_ok):
-    """Hybrid A* (module docstring).  Returns ``(goal state, tail turn, tail arc, tail straight,
-    expansions, parent, turn, heading)``; goal -1 when no track was found."""
+               max_expansions, capacity, start_ok, end_ok, phi0):
+    """Hybrid A* (module docstring), on the headings ``phi0 + k 2 pi / HEADINGS``.  Returns ``(goal state,
+    tail turn, tail arc, tail straight, expansions, parent, turn, heading index k)``; goal -1 when no track
+    was found."""
     nth = HEADINGS
     dphi = 2.0 * math.pi / nth
     piece = radius * dphi
@@ -134,6 +135,8 @@ def _search_py(floor, ceiling, x0, y0, step, bx0, by0, bxy, nbx, nby, bz, nbz,
     best = np.full(nbx * nby * nth * nbz, -1, np.int32)
     size, n, expansions = 0, 0, 0
     for k in range(nth):
+        if not start_ok[k].any():
+            continue  # no way out on this heading: not even its goal connection (a tail the masks did not check)
         sx[n], sy[n], sz[n], sg[n], parent[n], turn[n], head[n], key[n] = xs, ys, zs, 0.0, -1, 0, k, -1
         size = _push(hf, hi, size, 0.0, n)
         n += 1
@@ -142,7 +145,7 @@ def _search_py(floor, ceiling, x0, y0, step, bx0, by0, bxy, nbx, nby, bz, nbz,
         if key[i] >= 0 and best[key[i]] != i:
             continue  # a shorter track reached its bin since it was pushed
         expansions += 1
-        x, y, z, phi = sx[i], sy[i], sz[i], head[i] * dphi
+        x, y, z, phi = sx[i], sy[i], sz[i], phi0 + head[i] * dphi
         to_end = math.hypot(x - xe, y - ye)
         longest = to_end + radius * (2.0 * math.pi + 1.0)  # no tail is longer: a full circle, then the rest
         if to_end <= reach_m and z - tan_d * longest <= ze <= z + tan_c * longest:

@@ -263,13 +263,14 @@ def _clear(terrain: Terrain, aircraft: FixedWing, hazards, x, y, z, slack=0.0) -
     return np.all(ok, axis=-1)
 
 
-def _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan_d, slack_m=0.0):
+def _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan_d, slack_m=0.0, phi0=0.0):
     """The ways out of the start and into the end that keep the margin, checked on samples 1 m apart.
 
     The corridor's widening (a raster step each way, over coarse cells' maxima) closes around
     an end point that lies, as a mission's may, only just above its margin; near the ends the
     search therefore asks these exact masks instead.  ``slack_m``: kept inside the margin and the
-    ceiling by every sample but the end point itself (:func:`search_route`'s ``end_slack_m``).
+    ceiling by every sample but the end point itself (:func:`search_route`'s ``end_slack_m``).  The
+    lattice's headings are ``phi0 + 2 pi h / HEADINGS``.
 
     Returns
     -------
@@ -284,7 +285,8 @@ def _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan
     """
     s = np.linspace(0.0, piece, int(math.ceil(piece)) + 1)
     room = np.where(s > 0.0, slack_m, 0.0)
-    tracks = np.array([[_advance(float(start[0]), float(start[1]), 2.0 * math.pi * h / HEADINGS, t, s, radius)[:2]
+    x0, y0 = float(start[0]), float(start[1])
+    tracks = np.array([[_advance(x0, y0, phi0 + 2.0 * math.pi * h / HEADINGS, t, s, radius)[:2]
                         for t in (-1, 0, 1)] for h in range(HEADINGS)])  # (HEADINGS, 3 turns, 2, samples)
     x, y = (np.broadcast_to(tracks[:, :, None, k], (HEADINGS, 3, 3, s.size)) for k in (0, 1))
     z = start[2] + np.array([-tan_d, 0.0, tan_c])[:, None] * s  # (3 grades, samples)
@@ -355,7 +357,8 @@ def find_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None, 
 
 
 def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None, *,
-                 weight: float = WEIGHT, max_expansions: int = MAX_EXPANSIONS, end_slack_m: float = 0.0) -> RouteSearch:
+                 weight: float = WEIGHT, max_expansions: int = MAX_EXPANSIONS, end_slack_m: float = 0.0,
+                 start_heading: float | None = None) -> RouteSearch:
     """Search a track from ``start`` to ``end`` over which a profile within the aircraft's limits
     keeps the margin and the ceiling (module docstring).
 
@@ -376,6 +379,10 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
         where the profile derived over it, which keeps
         :data:`~agrifly.flight.vertical.CLEARANCE_MARGIN_M` above it, may find no room;
         :func:`~agrifly.planning.plan.plan_batch` then searches again with :data:`ROUTE_SLACK_M`.
+    start_heading : float, optional
+        The heading (rad, counter-clockwise from +x) the track must leave the start on (an aircraft
+        already flying, :func:`~agrifly.flightplan.returns.build_searched_return`); the lattice's
+        headings are then turned to it.  Default: any of the lattice's :data:`HEADINGS`.
 
     Returns
     -------
@@ -399,7 +406,11 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
     bxy = max(bxy, math.sqrt((b.xmax - b.xmin) * (b.ymax - b.ymin) * per_xy / MAX_BINS))
     nbx, nby = int((b.xmax - b.xmin) / bxy) + 1, int((b.ymax - b.ymin) / bxy) + 1
     reach = max(route_room_m(aircraft), GOAL_REACH_MIN_M)
-    start_ok, end_ok = _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan_d, end_slack_m)
+    phi0 = 0.0 if start_heading is None else float(start_heading) % (2.0 * math.pi)
+    start_ok, end_ok = _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan_d,
+                                  end_slack_m, phi0)
+    if start_heading is not None:
+        start_ok[1:] = False  # the lattice's heading 0 is the one given
     if not start_ok.any():
         return RouteSearch(None, 0, True, time.perf_counter() - began,
                            "every way out of the start breaks the margin or the ceiling within one primitive")
@@ -411,7 +422,7 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
     goal, tail_turn, tail_arc, tail_len, expansions, parent, turn, head = search(
         corridor.floor, corridor.ceiling, corridor.x0, corridor.y0, corridor.step, b.xmin, b.ymin, bxy, nbx, nby,
         bz, nbz, start[0], start[1], start[2], end[0], end[1], end[2], radius, tan_c, tan_d, piece, reach,
-        float(weight), TURN_COST, int(max_expansions), int(capacity), start_ok, end_ok)
+        float(weight), TURN_COST, int(max_expansions), int(capacity), start_ok, end_ok, phi0)
     if goal < 0:
         exhausted = expansions < max_expansions and expansions >= 0
         why = (f"no track of the search's lattice reaches the end ({abs(expansions):,} states expanded, none left)"
@@ -423,7 +434,7 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
         turns.append(int(turn[i]))
         i = int(parent[i])
     seconds = time.perf_counter() - began
-    route = Route(start=start[:2].copy(), heading0=float(head[i]) * 2.0 * math.pi / HEADINGS, radius_m=radius,
+    route = Route(start=start[:2].copy(), heading0=phi0 + float(head[i]) * 2.0 * math.pi / HEADINGS, radius_m=radius,
                   piece_m=piece, turns=np.array(turns[::-1], dtype=int), tail_turn=int(tail_turn),
                   tail_arc_rad=float(tail_arc), tail_straight_m=float(tail_len), expansions=int(expansions),
                   seconds=seconds)
