@@ -205,13 +205,32 @@ def test_rtl_checks_the_turn_round_from_the_paths_end():
     assert fp.ok, fp.problems()
     refused, chosen = back.figures["way_back"]["refused"], back.figures["way_back"]["turn_round"]
     assert refused and all(r.startswith("R") for r in refused) and chosen[0] == "L"
-    # a 100 m path is too short to turn round on (1.5 R_min) and follow back: refused, each return with its reason
+    # a 100 m path is too short to turn round on (1.5 R_min) and follow back, and the circles leave the terrain:
+    # a way home is searched, leaving east as the aircraft flies, turning round to the left (clear of the hill)
+    # within the 200 m width, down to the margin's 5 m (and the profile's 1 m and the tolerance's 1 m) and home
     path = straight(800.0, 900.0, n=21)
-    fp = build_flight_plan(spec_of(flat_site(hill), path, finish="rtl"), path, np.zeros(len(path), bool))
-    (line,) = fp.problems()
-    assert line.startswith("return to launch: the turn and climb towards home at the climb limit come within the margin")
-    assert "; nor after a climb on a circle: the left circle leaves the terrain read; the right circle" in line
-    assert line.endswith("; nor along the path flown back: the path (100 m) is too short to turn round on and follow back")
+    site = flat_site(hill)
+    fp = build_flight_plan(spec_of(site, path, finish="rtl"), path, np.zeros(len(path), bool))
+    assert fp.ok, fp.problems()
+    (s,) = fp.sorties
+    (back,) = [c for c in s.checks if c.name == "return"]
+    assert back.line.startswith("return to launch along a way home searched: ")
+    way = np.array([item.xyz for item in s.items if item.what == "way back"])
+    assert way[0, 0] > 900.0 and abs(way[0, 1]) < 5.0  # on east first
+    assert np.all(way[:, 1] > -20.0) and way[:, 1].max() > 90.0  # round to the left, north of the hill
+    assert way[-1] == pytest.approx([*s.home[:2], 7.0], abs=0.5)
+    assert back.figures["way_searched"]["turn_radius_m"] == pytest.approx(1.5 * ac.r_min_m)
+    assert_legs_keep(site, np.vstack([path[-1], way]), 5.0, 120.0)
+    assert commands(s)[-len(way) - 1:] == [it.NAV_WAYPOINT] * len(way) + [it.NAV_RETURN_TO_LAUNCH]
+
+
+def assert_legs_keep(site, legs, margin, ceiling):
+    """Every metre of the legs ``(K, 3)`` ArduPlane flies, altitude linear along each, at least ``margin`` above
+    the ground and at most ``ceiling``, read from the terrain itself."""
+    for a, b in zip(legs[:-1], legs[1:]):
+        q = a + np.linspace(0.0, 1.0, int(np.hypot(*(b - a)[:2])) + 2)[:, None] * (b - a)
+        agl = q[:, 2] - site.terrain.height(q[:, 0], q[:, 1])
+        assert agl.min() >= margin - 1e-6 and agl.max() <= ceiling
 
 
 def wide_site(heights):
@@ -253,11 +272,24 @@ def test_an_end_below_a_ridge_climbs_on_the_circle_to_the_height_the_way_home_ne
     (back,) = [c for c in s.checks if c.name == "return"]
     assert back.figures["climb_circle"]["laps"] == pytest.approx(85.0 / TAN / (2 * math.pi * 60.0), abs=0.01)
     assert "85 m up to 105 m above home" in back.line
-    # 30 m higher, the way home needs 135 m above home: over the 120 m ceiling, refused with both reasons
+    # 30 m higher, the way home needs 135 m above home: over the 120 m ceiling, and on the circles; nor can the path
+    # be flown back (the turn round to it, 4 radii back, crosses the ridge); a way home is searched: on east, round
+    # and back through the gap the path came through, at the margin's height (5 m, the profile's 1 m and the
+    # tolerance's 1 m)
     ridge[ridge > 0] = 130.0
-    fp = build_flight_plan(spec_of(wide_site(ridge), path, launch="air", finish="rtl"), path, np.zeros(len(path), bool))
-    assert not fp.ok
-    assert "the left circle and the way home from it need more than the ceiling, 120 m above home" in fp.problems()[0]
+    site = wide_site(ridge)
+    fp = build_flight_plan(spec_of(site, path, launch="air", finish="rtl"), path, np.zeros(len(path), bool))
+    assert fp.ok, fp.problems()
+    (s,) = fp.sorties
+    (back,) = [c for c in s.checks if c.name == "return"]
+    assert back.line.startswith("return to launch along a way home searched: ")
+    way = np.array([item.xyz for item in s.items if item.what == "way back"])
+    assert way[0, 0] > 900.0 and way[-1] == pytest.approx([500.0, 0.0, 7.0], abs=0.5)
+    legs = np.vstack([path[-1], way])
+    assert_legs_keep(site, legs, 5.0, 120.0)
+    dense = np.vstack([a + np.linspace(0.0, 1.0, 200)[:, None] * (b - a) for a, b in zip(legs[:-1], legs[1:])])
+    assert np.all(np.abs(dense[(dense[:, 0] >= 779.0) & (dense[:, 0] <= 821.0), 1]) < 10.0)  # through the gap
+    assert dict((n, v) for n, v, _ in fp.params)["RTL_ALTITUDE"] == 5.0
 
 
 def test_finish_none_ends_at_the_last_waypoint_and_checks_ardupilots_own_return():
@@ -358,11 +390,7 @@ def test_an_end_behind_a_hill_higher_than_the_ceiling_flies_the_path_back_round_
     assert xyz[-1] == pytest.approx([200.0, 0.0, 7.0], abs=0.5)
     # the legs ArduPlane flies, from the path's end (its last waypoint) on, altitude linear along each: every metre
     # of them at least the 5 m margin above the ground and under the 120 m ceiling, read from the terrain itself
-    legs = np.vstack([path[-1], xyz])
-    for a, b in zip(legs[:-1], legs[1:]):
-        q = a + np.linspace(0.0, 1.0, int(np.hypot(*(b - a)[:2])) + 2)[:, None] * (b - a)
-        agl = q[:, 2] - site.terrain.height(q[:, 0], q[:, 1])
-        assert agl.min() >= 5.0 - 1e-6 and agl.max() <= 120.0
+    assert_legs_keep(site, np.vstack([path[-1], xyz]), 5.0, 120.0)
     assert dict((n, v) for n, v, _ in fp.params)["RTL_ALTITUDE"] == 5.0
     why = dict((n, w) for n, _, w in fp.params)["RTL_ALTITUDE"]
     assert "a failsafe RTL from anywhere else is not checked" in why  # behind the hill, 5 m is not safe
@@ -372,10 +400,13 @@ def test_an_end_behind_a_hill_higher_than_the_ceiling_flies_the_path_back_round_
     assert not fp.ok
     (line,) = fp.problems()
     assert line.startswith("return to launch: the way home needs more than the ceiling, 120 m above home")
-    # each turn round's word, shortest first, meets the wall (57 m with the margins) before it can climb to it
-    words = line.split("; nor along the path flown back: ")[1].split(" / ")
+    # each turn round's word, shortest first, meets the wall (57 m with the margins) before it can climb to it;
+    # so does every first primitive of the way home searched, leaving south at the end's 20 m
+    back, searched = line.split("; nor along the path flown back: ")[1].split("; nor along a way home searched: ")
+    words = back.split(" / ")
     assert sorted(part.split(":")[0] for part in words) == ["LSL", "LSR", "RSL", "RSR"]
     assert all("higher to keep the margin ahead within the climb limit" in part for part in words)
+    assert searched == "every way out of the start breaks the margin or the ceiling within one primitive"
 
 
 def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs(tmp_path, monkeypatch):

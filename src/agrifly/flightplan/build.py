@@ -28,7 +28,9 @@ per sortie (:class:`Sortie`), each a list of :class:`~agrifly.flightplan.items.I
    beside the end first climbs to the altitude the way home needs, and a ``NAV_WAYPOINT`` over
    home at it precedes the return (:func:`~agrifly.flightplan.returns.build_climb_return`); where no
    circle does either, the mission flies the path back on waypoints of their own altitudes before
-   the return (:func:`~agrifly.flightplan.returns.build_retraced_return`).
+   the return (:func:`~agrifly.flightplan.returns.build_retraced_return`); where that fails too, it
+   flies a way home searched as the plans' routes are, from the heading it arrives on
+   (:func:`~agrifly.flightplan.returns.build_searched_return`).
    ``none``: the mission ends at its last waypoint; ArduPlane then returns to launch, checked
    as ``rtl``.  Every mission's ``mission.param`` carries the checked ``RTL_ALTITUDE``: a
    failsafe return flies home at it (checked from the path's end, or from where the mission's own
@@ -50,7 +52,7 @@ import numpy as np
 from ..terrain.base import height_beyond, height_clamped
 from . import items as it
 from .ends import build_landing, build_take_off
-from .returns import build_climb_return, build_retraced_return, build_return, rtl_radius
+from .returns import build_climb_return, build_retraced_return, build_return, build_searched_return, rtl_radius
 from .items import NAN, Check, Item, yaw_param
 from .params import ardupilot_params
 from .waypoints import max_deviation, sprayer_waypoints
@@ -171,7 +173,8 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
     elif settings.finish == "rtl":
         # an end the return cannot climb away from: climb on a circle first, where one fits; else fly the path back
         for other, how in ((build_climb_return, "after a climb on a circle"),
-                           (build_retraced_return, "along the path flown back")):
+                           (build_retraced_return, "along the path flown back"),
+                           (build_searched_return, "along a way home searched")):
             if rtl_check.ok:
                 break
             items, check, alt = other(spec, path, home)
@@ -180,7 +183,8 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
             else:
                 rtl_check = replace(rtl_check, line=f"{rtl_check.line}; nor {how}: "
                                     + check.line.removeprefix("return to launch: ").removeprefix(
-                                        "return to launch along the path flown back: "))
+                                        "return to launch along the path flown back: ").removeprefix(
+                                        "return to launch along a way home searched: "))
         out += rtl_items
         checks.append(rtl_check)
     else:  # ArduPlane switches to RTL when the mission ends: the same return, without the item

@@ -1,11 +1,12 @@
-"""The way home: a return to launch, and where it cannot keep the margin, a climb on a circle or the
-path flown back first.
+"""The way home: a return to launch, and where it cannot keep the margin, a climb on a circle, the
+path flown back or a way home searched first.
 
 Each is built and checked against the terrain read, the margin, the ceiling and the no-fly zones
 (:mod:`.build`'s docstring says what a mission holds; these are its last items):
 :func:`build_return` (``NAV_RETURN_TO_LAUNCH`` and the ``RTL_ALTITUDE`` that keeps the margin home)
 and, where it cannot, :func:`build_climb_return` (a climb on a circle first) and
-:func:`build_retraced_return` (the path flown back first).
+:func:`build_retraced_return` (the path flown back first) and :func:`build_searched_return` (a way
+home searched as the plans' routes are).
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ from ..flight.geometry import along_track, densify_linear
 from ..flight.vertical import CLEARANCE_MARGIN_M, flyable_profile, margin_floor
 from ..mission.dubins import WORDS, every_word, sample
 from ..planning.encoding import CURVE_RADIUS_FACTOR
+from ..planning.route import FIRST_EXPANSIONS, ROUTE_SLACK_M, search_route
 from ..terrain.base import height_beyond
 from . import items as it
 from .ends import CHECK_STEP_M, RTL_LOITER_RADIUS_M, path_heading, take_off_slope_rad
@@ -287,26 +289,18 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
     The aircraft turns round on the shortest path of bounded curvature (Dubins, radius
     :data:`TURN_ROUND_FACTOR` R_min, the derived path's own; each of the words, shortest first,
     until one passes) to the path :data:`REJOIN_RADII` of those radii back from its end, heading
-    back along it, then follows the path's track backwards.  Its altitudes are its own: the lowest
-    profile over the margin under the way (plus :data:`~agrifly.flight.vertical.CLEARANCE_MARGIN_M`
-    and the waypoint tolerance) that leaves the end at its altitude and arrives no lower than the
-    altitude the RTL's loiter circle at home needs, within the climb and dive limits less their
-    margins, pull-ups rounded (:func:`~agrifly.flight.vertical.flyable_profile`): a path flown back
-    climbs where it descended and descends where it climbed, so an aircraft whose limits differ
-    may fly it higher.  Thinned to the waypoint tolerance; the legs between the waypoints,
-    altitude linear along each as ArduPlane flies them, checked at 2 m against the margin, the
-    ceiling and the no-fly zones; then the return to launch from the last one (:func:`build_return`).
-    As the plan's own path, the way is checked on the curve planned; the autopilot's tracking error
-    is the margin's tracking allowance.  Not rounded: the join at the end, where the way back's first
-    slope meets the slope the path arrives on; rounded at the turn radius ``R`` the flight there
-    would run at most ``R (1 / cos(dg / 2) - 1)`` off the legs, ``dg`` at most the climb plus the
+    back along it, then follows the path's track backwards, on waypoints of altitudes of their own
+    (:func:`_way_home`): a path flown back climbs where it descended and descends where it climbed,
+    so an aircraft whose limits differ may fly it higher.  As the plan's own path, the way is checked
+    on the curve planned; the autopilot's tracking error is the margin's tracking allowance.  Not
+    rounded: the join at the end, where the way back's first slope meets the slope the path arrives
+    on; rounded at the turn radius ``R`` the flight there would run at most ``R (1 / cos(dg / 2) - 1)`` off the legs, ``dg`` at most the climb plus the
     dive limit (1.7 m for agrifly's generic aircraft, 0.7 m for the aerosonde, 0.6 m for the J-3 Cub).
 
     Returns ``(items, check, rtl_altitude_m)``; the check failed with the reasons, and no items,
     when no turn round passes.
     """
-    terrain, hz, margin, ac = spec.site.terrain, spec.safety.hazards, spec.clearance_m, spec.flight_aircraft
-    tol = spec.flight_plan.waypoint_tolerance_m
+    ac = spec.flight_aircraft
     path = np.asarray(path, float)
     last, heading = path[-1], path_heading(path, first=False)
     radius = TURN_ROUND_FACTOR * ac.r_min_m
@@ -317,7 +311,7 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
     need_home, _ = _home_circle(spec, home, rtl_radius(ac))
     if need_home > float(home[2]) + ac.max_agl_m + 1e-9:
         return refused(_circle_over_ceiling(rtl_radius(ac), need_home - float(home[2]), ac.max_agl_m))
-    over_home = float(home[2]) + max(5.0 * math.ceil((need_home - float(home[2])) / 5.0), 5.0)  # the RTL's circle
+    over_home = _over_home(home, need_home)
     back = densify_linear(_distinct(path[::-1, :2]), CHECK_STEP_M)
     s_back = along_track(back)
     if s_back[-1] < 2.0 * REJOIN_RADII * radius:
@@ -331,51 +325,128 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
         if not np.isfinite(lengths[w]):
             break
         turn = sample(last[:2], h0, int(w), [float(p[w]) for p in pieces], radius, CHECK_STEP_M)[:, :2]
-        track = np.vstack([turn, back[j0 + 1:]])
-        s = along_track(track)
-        ground, known = height_beyond(terrain, track[:, 0], track[:, 1])
-        if not known.all():
-            why.append(f"{WORDS[w]}: the way leaves the terrain read")
+        way = _way_home(spec, np.vstack([turn, back[j0 + 1:]]), last, home, over_home, radius)
+        if isinstance(way, str):
+            why.append(f"{WORDS[w]}: {way}")
             continue
-        floor = margin_floor(track[:, 0], track[:, 1], ground, margin, hz) + CLEARANCE_MARGIN_M + tol
-        # leave at the end's altitude; arrive at the RTL's loiter altitude where the ceiling allows (else it climbs)
-        floor[0], floor[-1] = float(last[2]), max(floor[-1], min(over_home, float(ground[-1]) + ac.max_agl_m))
-        z = flyable_profile(floor, s, ac, radius, spacing_m=CHECK_STEP_M)[0]
-        if float(z[0]) > float(last[2]) + 0.5:
-            why.append(f"{WORDS[w]}: it would have to leave the end {float(z[0]) - float(last[2]):.1f} m higher to keep "
-                       "the margin ahead within the climb limit")
-            continue
-        z[0] = float(last[2])  # where the aircraft is: the first leg is checked from there
-        profile = np.column_stack([track, z])
-        points = profile[thin(profile, tol)]
-        legs = densify_linear(points, CHECK_STEP_M)  # the legs as ArduPlane flies them: altitude linear along each
-        d = along_track(legs)
-        g_legs, known_l = height_beyond(terrain, legs[:, 0], legs[:, 1])
-        short = margin_floor(legs[:, 0], legs[:, 1], g_legs, margin, hz) - legs[:, 2]
-        agl = legs[:, 2] - g_legs
-        if not known_l.all():
-            why.append(f"{WORDS[w]}: its legs leave the terrain read")
-        elif float(short.max()) > 1e-6:
-            k = int(np.argmax(short))
-            why.append(f"{WORDS[w]}: it comes {short[k]:.1f} m within the margin {d[k]:.0f} m along the way "
-                       f"(at {legs[k, 0]:.0f}, {legs[k, 1]:.0f})")
-        elif float(agl.max()) > ac.max_agl_m + 1e-6:
-            k = int(np.argmax(agl))
-            why.append(f"{WORDS[w]}: it rises more than the ceiling, {ac.max_agl_m:g} m above the ground, {d[k]:.0f} m "
-                       f"along the way (at {legs[k, 0]:.0f}, {legs[k, 1]:.0f})")
-        elif hz.zones and float(np.max(hz.zone_depth(legs[:, 0], legs[:, 1]))) > 0:
-            why.append(f"{WORDS[w]}: it reaches a no-fly zone's margin")
-        else:
-            rtl_items, rtl_check, alt = build_return(spec, points, home)  # from the last leg flown
-            if not rtl_check.ok:
-                why.append(f"{WORDS[w]}: from its last waypoint, {rtl_check.line}")
-                continue
-            items = [Item(it.NAV_WAYPOINT, (0.0, float(spec.flight_plan.acceptance_m), 0.0, yaw_param(spec.flight_plan)),
-                          tuple(float(v) for v in p), "way back") for p in points[1:]]
-            way = {"turn_round": WORDS[w], "turn_radius_m": radius, "waypoints": len(items), "length_m": float(d[-1]),
-                   "highest_agl_m": float(agl.max()), "refused": why}
-            line = (f"return to launch along the path flown back: a turn round ({WORDS[w]}, radius {radius:.0f} m), "
-                    f"{len(items)} waypoints over {d[-1]:.0f} m keeping the margin (at most {agl.max():.0f} m above the "
-                    "ground), then " + rtl_check.line.removeprefix("return to launch "))
-            return items + rtl_items, Check("return", True, line, {**rtl_check.figures, "way_back": way}), alt
+        items, rtl_items, rtl_check, alt, figures = way
+        line = (f"return to launch along the path flown back: a turn round ({WORDS[w]}, radius {radius:.0f} m), "
+                f"{len(items)} waypoints over {figures['length_m']:.0f} m keeping the margin (at most "
+                f"{figures['highest_agl_m']:.0f} m above the ground), then "
+                + rtl_check.line.removeprefix("return to launch "))
+        figures = {"turn_round": WORDS[w], "turn_radius_m": radius, **figures, "refused": why}
+        return items + rtl_items, Check("return", True, line, {**rtl_check.figures, "way_back": figures}), alt
     return refused(" / ".join(why) or "no turn round reaches the path")
+
+
+def _over_home(home, need_home: float) -> float:
+    """The altitude (m) a way home arrives at over ``home``: the RTL's loiter altitude there (above the
+    ``need_home`` of :func:`_home_circle`, a multiple of 5 m above home, at least 5 m)."""
+    return float(home[2]) + max(5.0 * math.ceil((need_home - float(home[2])) / 5.0), 5.0)
+
+
+def _way_home(spec, track, last, home, over_home: float, radius: float):
+    """The way home along ``track`` ``(K, 2)`` (its first sample the path's end ``last``, its last home) on
+    waypoints of their own altitudes, checked, then the return to launch from the last one.
+
+    The altitudes: the lowest profile over the margin under the track (plus
+    :data:`~agrifly.flight.vertical.CLEARANCE_MARGIN_M` and the waypoint tolerance) that leaves the end
+    at its altitude and arrives no lower than ``over_home`` where the ceiling allows, within the climb
+    and dive limits less their margins, pull-ups rounded at ``radius``
+    (:func:`~agrifly.flight.vertical.flyable_profile`).  Thinned to the waypoint tolerance; the legs
+    between the waypoints, altitude linear along each as ArduPlane flies them, checked at 2 m against
+    the margin, the ceiling and the no-fly zones; then :func:`build_return` from the last waypoint.
+
+    Returns ``(waypoint items, RTL items, RTL check, RTL altitude, figures)``, or why not (a str).
+    """
+    terrain, hz, margin, ac = spec.site.terrain, spec.safety.hazards, spec.clearance_m, spec.flight_aircraft
+    tol = spec.flight_plan.waypoint_tolerance_m
+    s = along_track(track)
+    ground, known = height_beyond(terrain, track[:, 0], track[:, 1])
+    if not known.all():
+        return "the way leaves the terrain read"
+    floor = margin_floor(track[:, 0], track[:, 1], ground, margin, hz) + CLEARANCE_MARGIN_M + tol
+    # leave at the end's altitude; arrive at the RTL's loiter altitude where the ceiling allows (else it climbs)
+    floor[0], floor[-1] = float(last[2]), max(floor[-1], min(over_home, float(ground[-1]) + ac.max_agl_m))
+    z = flyable_profile(floor, s, ac, radius, spacing_m=CHECK_STEP_M)[0]
+    if float(z[0]) > float(last[2]) + 0.5:
+        return (f"it would have to leave the end {float(z[0]) - float(last[2]):.1f} m higher to keep the margin "
+                "ahead within the climb limit")
+    z[0] = float(last[2])  # where the aircraft is: the first leg is checked from there
+    profile = np.column_stack([track, z])
+    points = profile[thin(profile, tol)]
+    legs = densify_linear(points, CHECK_STEP_M)  # the legs as ArduPlane flies them: altitude linear along each
+    d = along_track(legs)
+    g_legs, known_l = height_beyond(terrain, legs[:, 0], legs[:, 1])
+    short = margin_floor(legs[:, 0], legs[:, 1], g_legs, margin, hz) - legs[:, 2]
+    agl = legs[:, 2] - g_legs
+    if not known_l.all():
+        return "its legs leave the terrain read"
+    if float(short.max()) > 1e-6:
+        k = int(np.argmax(short))
+        return (f"it comes {short[k]:.1f} m within the margin {d[k]:.0f} m along the way "
+                f"(at {legs[k, 0]:.0f}, {legs[k, 1]:.0f})")
+    if float(agl.max()) > ac.max_agl_m + 1e-6:
+        k = int(np.argmax(agl))
+        return (f"it rises more than the ceiling, {ac.max_agl_m:g} m above the ground, {d[k]:.0f} m along the way "
+                f"(at {legs[k, 0]:.0f}, {legs[k, 1]:.0f})")
+    if hz.zones and float(np.max(hz.zone_depth(legs[:, 0], legs[:, 1]))) > 0:
+        return "it reaches a no-fly zone's margin"
+    rtl_items, rtl_check, alt = build_return(spec, points, home)  # from the last leg flown
+    if not rtl_check.ok:
+        return f"from its last waypoint, {rtl_check.line}"
+    items = [Item(it.NAV_WAYPOINT, (0.0, float(spec.flight_plan.acceptance_m), 0.0, yaw_param(spec.flight_plan)),
+                  tuple(float(v) for v in p), "way back") for p in points[1:]]
+    return items, rtl_items, rtl_check, alt, {"waypoints": len(items), "length_m": float(d[-1]),
+                                              "highest_agl_m": float(agl.max())}
+
+
+#: States the search of a way home expands at most: it runs only where no return above passes.
+WAY_HOME_EXPANSIONS = FIRST_EXPANSIONS
+
+
+def build_searched_return(spec, path, home) -> tuple[list, Check, float | None]:
+    """The way home searched, for an end from which neither ArduPlane's return, nor a climb on a circle,
+    nor the path flown back keeps the margin under the ceiling (an end in a valley narrower than a turn
+    round, or a path that flown back would climb where the aircraft glides).
+
+    The route search of the plans (:func:`~agrifly.planning.route.search_route`: hybrid A* over
+    position, heading and altitude, arcs of 1.5 R_min that may wind and circle) from the path's end,
+    leaving on the heading the aircraft arrives on, to the RTL's loiter altitude over home, within
+    :data:`WAY_HOME_EXPANSIONS` states; its track is then flown as :func:`_way_home` says (waypoints of
+    their own altitudes, checked), and the return to launch from its last waypoint.
+
+    Returns ``(items, check, rtl_altitude_m)``; the check failed with the reason, and no items, when
+    the search finds no way or its way fails a check.
+    """
+    ac = spec.flight_aircraft
+    path, home = np.asarray(path, float), np.asarray(home, float)
+    last, heading = path[-1], path_heading(path, first=False)
+
+    def refused(why: str):
+        return [], Check("return", False, "return to launch along a way home searched: " + why, {}), None
+
+    need_home, _ = _home_circle(spec, home, rtl_radius(ac))
+    if need_home > float(home[2]) + ac.max_agl_m + 1e-9:
+        return refused(_circle_over_ceiling(rtl_radius(ac), need_home - float(home[2]), ac.max_agl_m))
+    over_home = _over_home(home, need_home)
+    ground = float(height_beyond(spec.site.terrain, home[:1], home[1:2])[0][0])
+    floor = float(margin_floor(home[:1], home[1:2], np.array([ground]), spec.clearance_m, spec.safety.hazards)[0])
+    goal = (float(home[0]), float(home[1]), min(max(over_home, floor + CLEARANCE_MARGIN_M + ROUTE_SLACK_M),
+                                                ground + ac.max_agl_m - ROUTE_SLACK_M))
+    found = search_route(spec.site.terrain, last, goal, ac, spec.safety.hazards, max_expansions=WAY_HOME_EXPANSIONS,
+                         end_slack_m=ROUTE_SLACK_M, start_heading=math.atan2(heading[1], heading[0]))
+    if found.route is None:
+        return refused(found.why)
+    route = found.route
+    x, y = route.sample(max(int(math.ceil(route.length_m / CHECK_STEP_M)) + 1, 2))
+    way = _way_home(spec, np.column_stack([x, y]), last, home, over_home, route.radius_m)
+    if isinstance(way, str):
+        return refused(f"the way found ({route.length_m:.0f} m): {way}")
+    items, rtl_items, rtl_check, alt, figures = way
+    line = (f"return to launch along a way home searched: {len(items)} waypoints over {figures['length_m']:.0f} m "
+            f"({route.turning_deg:.0f} deg of turns) keeping the margin (at most {figures['highest_agl_m']:.0f} m "
+            "above the ground), then " + rtl_check.line.removeprefix("return to launch "))
+    figures = {**figures, "turning_deg": route.turning_deg, "turn_radius_m": route.radius_m,
+               "expansions": found.expansions, "search_s": found.seconds}
+    return items + rtl_items, Check("return", True, line, {**rtl_check.figures, "way_searched": figures}), alt
