@@ -25,6 +25,7 @@ _EXPORTS = {  # name -> the module that defines it, imported on first use (PEP 5
     "FeasibilityReport": ".flight.feasibility",
     "check_path": ".flight.feasibility",
     "Safety": ".flight.safety",
+    "plan_with_way_home": ".flightplan.replan",
     "read_field": ".io.geofiles",
     "read_obstacles": ".io.geofiles",
     "CoverResult": ".mission",
@@ -85,6 +86,6 @@ __all__ = [
     "FixedWing", "GaussianHills", "GridTerrain", "IrrigationSettings", "MissionSpec", "OutsideTerrainError",
     "PathEncoding", "PathProblem", "Penalty", "PlanResult", "Result", "Safety", "Search", "SearchSettings", "Site",
     "Spectrum", "Terrain", "Weather", "Weights", "Wind", "algorithm_names", "check_path", "cover", "get_algorithm",
-    "get_map", "make_problem", "map_names", "minimize", "plan", "plan_batch", "read_field", "read_obstacles",
+    "get_map", "make_problem", "map_names", "minimize", "plan", "plan_batch", "plan_with_way_home", "read_field", "read_obstacles",
     "run_batch",
 ]

@@ -95,3 +95,40 @@ def test_an_air_launched_cub_mission_reads_the_dem_as_far_as_its_route_search_re
     assert room == pytest.approx(2361.7, abs=0.1)
     assert b.xmin <= ends[:, 0].min() - room + 100 and b.xmax >= ends[:, 0].max() + room - 100  # a 92 m grid
     assert b.ymin <= ends[:, 1].min() - room + 100 and b.ymax >= ends[:, 1].max() + room - 100
+
+
+def test_a_return_to_launch_that_cannot_leave_the_end_on_the_plans_heading_is_planned_to_arrive_on_another(
+        jacksboro, tmp_path, capsys):
+    """The aerosonde 248 m down the fault over 1.7 km, air-launched, returning to launch: the route the plan
+    first finds arrives heading south-south-west where every way on breaks the margin or the ceiling, so no
+    return passes; planned again to arrive on a heading a way home leaves the end on, the files pass (here
+    the path flown back, after a turn round the end now allows)."""
+    from pymavlink import mavutil, mavwp
+
+    from agrifly.cli import main
+
+    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.647463,-84.291946,60",
+            "--end-geo", "36.652195,-84.273577,60", "--aircraft", "aerosonde", "--launch", "air", "--finish", "rtl",
+            "--export", "plan,waypoints", "--no-figure"]
+    assert main([*argv, "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    s = json.loads((tmp_path / "summary.json").read_text())
+    w = s["way_home"]
+    assert w["found"] and w["planned_again"] >= 1 and w["end_heading_deg"] in w["with_way_home_deg"]
+    assert w["end_heading_deg"] != w["arrived_deg"] and s["route"]["end_heading_deg"] == w["end_heading_deg"]
+    assert (f"way home: no return to launch passed from the {w['arrived_deg']:.0f} deg the first plan arrived on; "
+            f"planned again to arrive on {w['end_heading_deg']:.0f} deg") in out
+    assert s["feasibility"]["feasible"] and s["flight_plan"]["ok"], s["flight_plan"]["problems"]
+    # the path as written arrives on that heading (compass), here on an arc: its last chord off the tangent by
+    # half the angle it subtends at the curve radius (1.5 R_min, 165.6 m); the way home leaves on the chord's
+    path = np.loadtxt(tmp_path / "path.csv", delimiter=",", skiprows=1)
+    d = path[-1, :2] - path[-2, :2]
+    off = np.degrees(np.arcsin(np.hypot(*d) / (2.0 * s["route"]["curve_radius_m"])))
+    assert np.degrees(np.arctan2(d[0], d[1])) % 360.0 == pytest.approx(w["end_heading_deg"], abs=off + 0.1)
+    # the mission file, read back by pymavlink: the way home's waypoints, then the return to launch
+    wp = mavwp.MAVWPLoader()
+    wp.load(str(tmp_path / "mission.waypoints"))
+    cmds = [wp.wp(i).command for i in range(wp.count())]
+    assert cmds[-1] == mavutil.mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH
+    (ret,) = [c for c in s["flight_plan"]["sorties"][0]["checks"] if c["name"] == "return"]
+    assert ret["ok"] and ret["line"].startswith("return to launch along the path flown back: a turn round")

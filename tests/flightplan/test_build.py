@@ -406,7 +406,7 @@ def test_an_end_behind_a_hill_higher_than_the_ceiling_flies_the_path_back_round_
     words = back.split(" / ")
     assert sorted(part.split(":")[0] for part in words) == ["LSL", "LSR", "RSL", "RSR"]
     assert all("higher to keep the margin ahead within the climb limit" in part for part in words)
-    assert searched == "every way out of the start breaks the margin or the ceiling within one primitive"
+    assert searched == "every way on from the path's end breaks the margin or the ceiling within one primitive"
 
 
 def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs(tmp_path, monkeypatch):

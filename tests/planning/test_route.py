@@ -176,3 +176,33 @@ def test_the_route_samples_match_the_direct_lines_spacing():
     assert RouteEncoding.samples_for(circle(radius=50.0), 10.0, 100) == 100  # 314 m at 10 m: 33, at least 100
     assert RouteEncoding.samples_for(circle(radius=500.0), 10.0, 100) == math.ceil(2 * math.pi * 500 / 10) + 1
     assert RouteEncoding.samples_for(circle(radius=5000.0), 1.0, 100) == 4000
+
+
+def test_a_route_asked_to_arrive_on_a_heading_is_searched_backwards_with_the_climb_and_dive_exchanged():
+    # 80 m up over 1 km of flat ground with a 3 deg climb and a 10 deg dive: flown forwards the track needs
+    # at least 80 / tan(3 - 0.75 deg) = 2,036 m of climbing; searched from the end backwards it descends, so
+    # the search must dive at the (exchanged) 3 deg: with the limits left as they are it would dive at 10 deg
+    # and go straight, a track too short for the climb
+    aircraft = FixedWing(max_climb_deg=3.0, max_dive_deg=10.0, max_agl_m=200.0)
+    start, end, north = (0.0, 0.0, 30.0), (1000.0, 0.0, 110.0), math.pi / 2
+    found = search_route(FLAT, start, end, aircraft, end_heading=north, arrive_straight=True)
+    route = found.route
+    assert route is not None and route.backwards and found.end_heading == north
+    assert found.to_dict()["end_heading_deg"] == 0.0  # compass: north
+    least = 80.0 / math.tan(math.radians(3.0 - ROUTE_GRADIENT_MARGIN_DEG - 0.5))
+    assert route.length_m >= least
+    x, y = route.sample(4001)
+    np.testing.assert_allclose([x[0], y[0], x[-1], y[-1]], [0.0, 0.0, 1000.0, 0.0], atol=1e-6)  # as flown
+    assert math.atan2(y[-1] - y[-2], x[-1] - x[-2]) == pytest.approx(north, abs=1e-9)  # a straight last piece
+    # the net turning as flown: the heading's change along the samples, in turns
+    h = np.unwrap(np.arctan2(np.diff(y), np.diff(x)))
+    assert route.net_turns == pytest.approx((h[-1] - h[0]) / (2 * math.pi), abs=0.01)
+    enc = encoding(route, start=start, end=end, aircraft=aircraft)
+    path = without_repeats(enc.decode(enc.seed_routes()[0]))
+    report = check_path(path, FLAT, aircraft)
+    assert report.feasible and report.max_climb_deg <= 3.0, report.problems()
+    # on an arc into the end, the tangent there is the heading asked
+    x, y = search_route(FLAT, start, end, aircraft, end_heading=north).route.sample(40001)
+    assert math.atan2(y[-1] - y[-2], x[-1] - x[-2]) == pytest.approx(north, abs=math.radians(0.1))
+    with pytest.raises(ValueError, match="a start_heading or an end_heading, not both"):
+        search_route(FLAT, start, end, aircraft, start_heading=0.0, end_heading=north)

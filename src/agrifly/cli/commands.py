@@ -9,6 +9,7 @@ import webbrowser
 from ..experiments import reproduce
 from ..flight.presets import get_aircraft
 from ..flightplan import flight_plan_of, planned_spray
+from ..flightplan.replan import plan_with_way_home
 from ..io import report as text
 from ..io.figures import FigureWorker, render_cover_pngs, render_plan_pngs
 from ..io.jsonio import summary_json
@@ -19,7 +20,6 @@ from ..io.rundir import view_run, write_cover_outputs, write_export, write_plan_
 from ..mission import cover
 from ..optimizers import algorithm_names, get_algorithm
 from ..optimizers.bench import run_bench, summary_table
-from ..planning.plan import plan
 from ..simulation.files import flight_spec_of, mission_files_written, simulate_files
 from ..spray.evaluate import IrrigationSettings, evaluate_irrigation
 from ..spray.target import parse_vertices
@@ -86,7 +86,7 @@ def _mission(args, build_spec, search, label: str, write, render, describe, what
 
 
 def cmd_plan(args) -> int:
-    return _mission(args, build.plan_spec, plan, "planning", write_plan_outputs, render_plan_pngs, text.plan_text,
+    return _mission(args, build.plan_spec, plan_with_way_home, "planning", write_plan_outputs, render_plan_pngs, text.plan_text,
                     "the best path found is not flyable")
 
 

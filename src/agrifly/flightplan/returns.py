@@ -19,7 +19,7 @@ from ..flight.geometry import along_track, densify_linear
 from ..flight.vertical import CLEARANCE_MARGIN_M, flyable_profile, margin_floor
 from ..mission.dubins import WORDS, every_word, sample
 from ..planning.encoding import CURVE_RADIUS_FACTOR
-from ..planning.route import FIRST_EXPANSIONS, ROUTE_SLACK_M, search_route
+from ..planning.route import FIRST_EXPANSIONS, ROUTE_SLACK_M, RouteSearch, search_route
 from ..terrain.base import height_beyond
 from . import items as it
 from .ends import CHECK_STEP_M, RTL_LOITER_RADIUS_M, path_heading, take_off_slope_rad
@@ -392,17 +392,53 @@ def _way_home(spec, track, last, home, over_home: float, radius: float):
                 f"(at {legs[k, 0]:.0f}, {legs[k, 1]:.0f})")
     if hz.zones and float(np.max(hz.zone_depth(legs[:, 0], legs[:, 1]))) > 0:
         return "it reaches a no-fly zone's margin"
-    rtl_items, rtl_check, alt = build_return(spec, points, home)  # from the last leg flown
-    if not rtl_check.ok:
-        return f"from its last waypoint, {rtl_check.line}"
+    # the return to launch from the last waypoint; else from the latest earlier one whose return passes (its
+    # turn at home, tangent to the heading the way arrives on, may not keep the margin where a straight run in does)
+    first_line = None
+    for k in range(len(points), max(len(points) - RTL_CUTS, 1), -1):
+        rtl_items, rtl_check, alt = build_return(spec, points[:k], home)  # from the last leg flown
+        if rtl_check.ok:
+            break
+        first_line = first_line or rtl_check.line
+    else:
+        return f"from its last waypoint, {first_line}"
+    flown = points[:k]
+    legs = densify_linear(flown, CHECK_STEP_M)
     items = [Item(it.NAV_WAYPOINT, (0.0, float(spec.flight_plan.acceptance_m), 0.0, yaw_param(spec.flight_plan)),
-                  tuple(float(v) for v in p), "way back") for p in points[1:]]
-    return items, rtl_items, rtl_check, alt, {"waypoints": len(items), "length_m": float(d[-1]),
+                  tuple(float(v) for v in p), "way back") for p in flown[1:]]
+    agl = legs[:, 2] - height_beyond(terrain, legs[:, 0], legs[:, 1])[0]
+    return items, rtl_items, rtl_check, alt, {"waypoints": len(items), "length_m": float(along_track(legs)[-1]),
                                               "highest_agl_m": float(agl.max())}
+
+
+#: Waypoints of a way home, from its last, from which its return to launch is tried (:func:`_way_home`).
+RTL_CUTS = 12
 
 
 #: States the search of a way home expands at most: it runs only where no return above passes.
 WAY_HOME_EXPANSIONS = FIRST_EXPANSIONS
+
+
+def search_way_home(spec, end, home, heading: float | None = None) -> RouteSearch | str:
+    """The route search (:func:`~agrifly.planning.route.search_route`) of a way home from ``end``
+    ``(3,)``, leaving on ``heading`` (rad, counter-clockwise from +x; None: any of the lattice's), to the
+    RTL's loiter altitude over ``home`` (:func:`_over_home`, kept inside the margin and the ceiling
+    there), within :data:`WAY_HOME_EXPANSIONS` states.
+
+    Returns the search, or why none can end there (the loiter circle at home needs more than the
+    ceiling).
+    """
+    ac = spec.flight_aircraft
+    home = np.asarray(home, float)
+    need_home, _ = _home_circle(spec, home, rtl_radius(ac))
+    if need_home > float(home[2]) + ac.max_agl_m + 1e-9:
+        return _circle_over_ceiling(rtl_radius(ac), need_home - float(home[2]), ac.max_agl_m)
+    ground = float(height_beyond(spec.site.terrain, home[:1], home[1:2])[0][0])
+    floor = float(margin_floor(home[:1], home[1:2], np.array([ground]), spec.clearance_m, spec.safety.hazards)[0])
+    goal = (float(home[0]), float(home[1]), min(max(_over_home(home, need_home), floor + CLEARANCE_MARGIN_M
+                                                    + ROUTE_SLACK_M), ground + ac.max_agl_m - ROUTE_SLACK_M))
+    return search_route(spec.site.terrain, np.asarray(end, float), goal, ac, spec.safety.hazards,
+                        max_expansions=WAY_HOME_EXPANSIONS, end_slack_m=ROUTE_SLACK_M, start_heading=heading)
 
 
 def build_searched_return(spec, path, home) -> tuple[list, Check, float | None]:
@@ -419,25 +455,18 @@ def build_searched_return(spec, path, home) -> tuple[list, Check, float | None]:
     Returns ``(items, check, rtl_altitude_m)``; the check failed with the reason, and no items, when
     the search finds no way or its way fails a check.
     """
-    ac = spec.flight_aircraft
     path, home = np.asarray(path, float), np.asarray(home, float)
     last, heading = path[-1], path_heading(path, first=False)
 
     def refused(why: str):
         return [], Check("return", False, "return to launch along a way home searched: " + why, {}), None
 
-    need_home, _ = _home_circle(spec, home, rtl_radius(ac))
-    if need_home > float(home[2]) + ac.max_agl_m + 1e-9:
-        return refused(_circle_over_ceiling(rtl_radius(ac), need_home - float(home[2]), ac.max_agl_m))
-    over_home = _over_home(home, need_home)
-    ground = float(height_beyond(spec.site.terrain, home[:1], home[1:2])[0][0])
-    floor = float(margin_floor(home[:1], home[1:2], np.array([ground]), spec.clearance_m, spec.safety.hazards)[0])
-    goal = (float(home[0]), float(home[1]), min(max(over_home, floor + CLEARANCE_MARGIN_M + ROUTE_SLACK_M),
-                                                ground + ac.max_agl_m - ROUTE_SLACK_M))
-    found = search_route(spec.site.terrain, last, goal, ac, spec.safety.hazards, max_expansions=WAY_HOME_EXPANSIONS,
-                         end_slack_m=ROUTE_SLACK_M, start_heading=math.atan2(heading[1], heading[0]))
+    found = search_way_home(spec, last, home, math.atan2(heading[1], heading[0]))
+    if isinstance(found, str):
+        return refused(found)
     if found.route is None:
-        return refused(found.why)
+        return refused(found.why.replace("out of the start", "on from the path's end"))
+    over_home = _over_home(home, _home_circle(spec, home, rtl_radius(spec.flight_aircraft))[0])
     route = found.route
     x, y = route.sample(max(int(math.ceil(route.length_m / CHECK_STEP_M)) + 1, 2))
     way = _way_home(spec, np.column_stack([x, y]), last, home, over_home, route.radius_m)

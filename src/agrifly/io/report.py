@@ -63,7 +63,23 @@ def plan_text(result, written) -> str:
     margin = margin_line(s.get("safety"))
     if margin:
         lines.insert(-2, margin)
+    if s.get("way_home"):
+        lines.insert(-2, way_home_line(s["way_home"]))
     return "\n".join(lines)
+
+
+def way_home_line(w: dict) -> str:
+    """What :func:`~agrifly.flightplan.replan.plan_with_way_home` did, in one line."""
+    first = f"no return to launch passed from the {w['arrived_deg']:.0f} deg the first plan arrived on"
+    if w["found"]:
+        return (f"way home: {first}; planned again to arrive on {w['end_heading_deg']:.0f} deg, from which one "
+                f"leaves the end")
+    if not w["with_way_home_deg"]:
+        return f"way home: {first}, and none leaves the end on any of the {w['headings_tried']} other headings searched"
+    tried = ("no route of the search arrives on any of them" if not w["planned_again"] else
+             f"no route arriving on the {w['planned_again']} tried gave a flyable plan whose return passes")
+    return (f"way home: {first}; one leaves the end on {len(w['with_way_home_deg'])} of the {w['headings_tried']} "
+            f"other headings searched, but {tried}")
 
 
 def route_line(route: dict | None) -> str:
@@ -72,9 +88,11 @@ def route_line(route: dict | None) -> str:
         return ""
     if not route["found"]:
         return f"a route was searched, none found: {route['why']}"
+    arriving = ("" if route.get("end_heading_deg") is None else
+                f", arriving on {route['end_heading_deg']:.0f} deg, the heading a way home leaves the end on")
     return (f"flown along a searched route: {route['length_m'] / 1000:.2f} km, "
             f"{route['turning_deg']:.0f} deg of turns ({route['net_turns']:+.2f} turns net) on a "
-            f"{route['curve_radius_m']:.0f} m radius, found in {route['seconds']:.2f} s")
+            f"{route['curve_radius_m']:.0f} m radius, found in {route['seconds']:.2f} s{arriving}")
 
 
 def helix_line(helices: list | None) -> str:

@@ -136,20 +136,7 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
 
     def run(search: SearchSettings, seeds_: list[int], time_limit, earlier=None, found: RouteSearch | None = None,
             ) -> list[PlanResult]:
-        problem = make_problem(replace(spec, search=search), route=found and found.route)
-        solved = solve(problem, _algorithm(s.algorithm), s.pop, s.iters, seeds_, restarts=s.restarts,
-                       patience=s.patience, time_limit=time_limit, callback=callback, give_up=s.give_up)
-        out = []
-        for k, (r, attempts) in enumerate(solved):
-            r = polish(problem, r, s.polish)
-            if earlier:  # the earlier stages count too
-                e = earlier[k]
-                r = replace(r, evaluations=r.evaluations + e.result.evaluations,
-                            wall_time_s=r.wall_time_s + e.result.wall_time_s + (found.seconds / len(seeds_) if found else 0.0))
-                attempts += e.attempts
-            out.append(finish(spec if r.seed == s.seed else replace(spec, search=replace(s, seed=int(r.seed))),
-                              problem, r, attempts, found))
-        return out
+        return _run(spec, search, seeds_, time_limit, callback, earlier, found)
 
     def left():
         return None if s.time_limit_s is None else s.time_limit_s - (time.perf_counter() - began)
@@ -231,6 +218,54 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
         results = [r if r.feasibility.feasible or r.route_search is not None else replace(r, route_search=last)
                    for r in results]
     return results
+
+
+def _run(spec: MissionSpec, search: SearchSettings, seeds: list[int], time_limit, callback=None, earlier=None,
+         found: RouteSearch | None = None) -> list[PlanResult]:
+    """One stage of :func:`plan_batch`: ``spec`` searched with ``search`` for ``seeds`` (along
+    ``found``'s route, if given), each best vector polished; ``earlier`` results' evaluations,
+    time and attempts counted in."""
+    s = spec.search
+    problem = make_problem(replace(spec, search=search), route=found and found.route)
+    solved = solve(problem, _algorithm(s.algorithm), s.pop, s.iters, seeds, restarts=s.restarts,
+                   patience=s.patience, time_limit=time_limit, callback=callback, give_up=s.give_up)
+    out = []
+    for k, (r, attempts) in enumerate(solved):
+        r = polish(problem, r, s.polish)
+        if earlier:  # the earlier stages count too
+            e = earlier[k]
+            r = replace(r, evaluations=r.evaluations + e.result.evaluations,
+                        wall_time_s=r.wall_time_s + e.result.wall_time_s + (found.seconds / len(seeds) if found else 0.0))
+            attempts += e.attempts
+        out.append(finish(spec if r.seed == s.seed else replace(spec, search=replace(s, seed=int(r.seed))),
+                          problem, r, attempts, found))
+    return out
+
+
+def plan_arriving(spec: MissionSpec, heading: float, *, callback: Callback | None = None) -> PlanResult | None:
+    """The plan of ``spec`` along a route searched to arrive at the end on ``heading`` (rad,
+    counter-clockwise from +x, to the nearest degree: :func:`~agrifly.planning.route.search_route`'s
+    ``end_heading``), for an aircraft that flies on from the end (a return to launch).
+
+    As :func:`plan_batch`'s route stages: searched with up to
+    :data:`~agrifly.planning.route.MAX_EXPANSIONS` states, first letting the track arrive along the
+    margin, then, if the profile over it is not flyable, with :data:`~agrifly.planning.route.ROUTE_SLACK_M`
+    kept at the ends; first arriving on a straight primitive (the path's last chord on the heading),
+    then on any.  None when no route arrives on that heading; else the first flyable plan, or the
+    last plan made, its ``route_search`` saying what was asked.
+    """
+    out = None
+    for straight in (True, False):
+        for slack in (0.0, ROUTE_SLACK_M):
+            found = search_route(spec.site.terrain, spec.start, spec.end, spec.flight_aircraft, spec.safety.hazards,
+                                 max_expansions=MAX_EXPANSIONS, end_slack_m=slack, end_heading=heading,
+                                 arrive_straight=straight)
+            if found.route is None:
+                break
+            out = _run(spec, spec.search, [spec.search.seed], spec.search.time_limit_s, callback, None, found)[0]
+            if out.feasibility.feasible:
+                return out
+    return out
 
 
 def plan(spec="map1", start=DEFAULT_START, end=DEFAULT_END, *, callback: Callback | None = None,

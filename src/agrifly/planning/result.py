@@ -45,6 +45,10 @@ class PlanResult:
     route_search : RouteSearch, optional
         The route search (:mod:`~agrifly.planning.route`) when the plan needed one: the track
         the path follows, or why none was found.
+    way_home : dict, optional
+        For a mission that returns to launch, what
+        :func:`~agrifly.flightplan.replan.plan_with_way_home` did where no return passed from the
+        heading the first plan arrived on (``summary.json``'s ``way_home``).
     """
 
     spec: MissionSpec
@@ -57,6 +61,7 @@ class PlanResult:
     feasibility: FeasibilityReport
     attempts: int = 1
     route_search: RouteSearch | None = None
+    way_home: dict | None = None
 
     @property
     def terrain(self) -> Terrain:
@@ -156,6 +161,7 @@ class PlanResult:
             "geo": geo_summary(site.geo),
             **({"helices": self.helices} if self.helices is not None else {}),
             **({"route": self.route_search.to_dict()} if self.route_search is not None else {}),
+            **({"way_home": self.way_home} if self.way_home is not None else {}),
         }
 
     @cached_property

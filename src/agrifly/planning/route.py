@@ -55,7 +55,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -171,6 +171,11 @@ class Route:
         States the search expanded.
     seconds : float
         Wall time of the search (s), the corridor included.
+    backwards : bool
+        The track was searched from the mission's end back to its start (an arrival heading asked,
+        :func:`search_route`'s ``end_heading``): ``start`` and ``heading0`` are then the end's and the
+        reverse of the arrival heading, and the track is flown the other way, :meth:`sample` running
+        from the tail's end to ``start``.
     """
 
     start: np.ndarray
@@ -183,6 +188,7 @@ class Route:
     tail_straight_m: float
     expansions: int
     seconds: float
+    backwards: bool = False
 
     @property
     def length_m(self) -> float:
@@ -197,9 +203,10 @@ class Route:
 
     @property
     def net_turns(self) -> float:
-        """Left turning less right turning, in full turns (a circle to climb counts one)."""
+        """Left turning less right turning, in full turns (a circle to climb counts one), as flown."""
         per = 1.0 / HEADINGS
-        return float(per * np.sum(self.turns) + self.tail_turn * self.tail_arc_rad / (2.0 * math.pi))
+        net = float(per * np.sum(self.turns) + self.tail_turn * self.tail_arc_rad / (2.0 * math.pi))
+        return -net if self.backwards else net  # a left turn flown the other way is a right one
 
     def _pieces(self):
         """``(x, y, heading, turn, length)`` of each piece in order: primitives, the tail's arc, its straight."""
@@ -214,8 +221,9 @@ class Route:
         return out
 
     def sample(self, n: int) -> tuple[np.ndarray, np.ndarray]:
-        """``x, y`` (each ``(n,)``) at ``n`` equal steps of horizontal length along the track, the
-        first at the start and the last at the tail's end (the end point)."""
+        """``x, y`` (each ``(n,)``) at ``n`` equal steps of horizontal length along the track as flown,
+        from the mission's start to its end (the search's start to the tail's end, or the reverse for
+        a track searched :attr:`backwards`)."""
         pieces = self._pieces()
         lengths = np.array([p[4] for p in pieces])
         ends = np.cumsum(lengths)
@@ -226,7 +234,7 @@ class Route:
             sel = which == k
             if np.any(sel):
                 x[sel], y[sel], _h = _advance(px, py, phi, t, s[sel] - (ends[k] - lengths[k]), self.radius_m)
-        return x, y
+        return (x[::-1].copy(), y[::-1].copy()) if self.backwards else (x, y)
 
     def to_dict(self) -> dict:
         return {"method": METHOD,
@@ -336,6 +344,8 @@ class RouteSearch:
         Wall time (s).
     why : str
         Why none was found ("" when one was).
+    end_heading : float or None
+        The heading the track was asked to arrive on (rad, counter-clockwise from +x), if any.
     """
 
     route: Route | None
@@ -343,12 +353,15 @@ class RouteSearch:
     exhausted: bool
     seconds: float
     why: str = ""
+    end_heading: float | None = None
 
     def to_dict(self) -> dict:
+        asked = ({} if self.end_heading is None else
+                 {"end_heading_deg": round((90.0 - math.degrees(self.end_heading)) % 360.0, 1)})  # compass
         if self.route is not None:
-            return {"found": True, **self.route.to_dict()}
+            return {"found": True, **self.route.to_dict(), **asked}
         return {"found": False, "method": METHOD, "expansions": self.expansions, "exhausted": self.exhausted,
-                "seconds": self.seconds, "why": self.why}
+                "seconds": self.seconds, "why": self.why, **asked}
 
 
 def find_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None, **options) -> Route | None:
@@ -358,7 +371,8 @@ def find_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None, 
 
 def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None, *,
                  weight: float = WEIGHT, max_expansions: int = MAX_EXPANSIONS, end_slack_m: float = 0.0,
-                 start_heading: float | None = None) -> RouteSearch:
+                 start_heading: float | None = None, end_heading: float | None = None,
+                 leave_straight: bool = False, arrive_straight: bool = False) -> RouteSearch:
     """Search a track from ``start`` to ``end`` over which a profile within the aircraft's limits
     keeps the margin and the ceiling (module docstring).
 
@@ -383,6 +397,18 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
         The heading (rad, counter-clockwise from +x) the track must leave the start on (an aircraft
         already flying, :func:`~agrifly.flightplan.returns.build_searched_return`); the lattice's
         headings are then turned to it.  Default: any of the lattice's :data:`HEADINGS`.
+    end_heading : float, optional
+        The heading (rad, counter-clockwise from +x) the track must arrive at the end on: one from
+        which the aircraft can fly on (:func:`~agrifly.flightplan.replan.plan_with_way_home`).  The
+        goal connection (an arc and a straight) cannot end on a heading given, so the track is
+        searched backwards, from the end leaving on the reverse heading to the start, for an
+        aircraft whose climb and dive limits are exchanged (a climb flown backwards is a dive), and
+        returned as flown (:attr:`Route.backwards`).  Not with ``start_heading``.  Default: any.
+    leave_straight, arrive_straight : bool
+        The first primitive out of the start (the last into the end, with ``end_heading``) is a
+        straight one, so that the path's first (last) chord, from which the flight plan takes the
+        heading the aircraft flies on (:func:`~agrifly.flightplan.ends.path_heading`), lies on the
+        heading given rather than a few degrees off it on an arc.
 
     Returns
     -------
@@ -390,6 +416,17 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
     """
     began = time.perf_counter()
     start, end = np.asarray(start, dtype=float).reshape(3), np.asarray(end, dtype=float).reshape(3)
+    if end_heading is not None:
+        if start_heading is not None:
+            raise ValueError("search_route takes a start_heading or an end_heading, not both")
+        back = search_route(terrain, end, start, replace(aircraft, max_climb_deg=aircraft.max_dive_deg,
+                                                         max_dive_deg=aircraft.max_climb_deg), hazards,
+                            weight=weight, max_expansions=max_expansions, end_slack_m=end_slack_m,
+                            start_heading=float(end_heading) + math.pi, leave_straight=arrive_straight)
+        route = back.route and replace(back.route, backwards=True, seconds=time.perf_counter() - began)
+        return replace(back, route=route, seconds=time.perf_counter() - began, end_heading=float(end_heading),
+                       why=back.why.replace("the start", "the end (flown backwards)").replace(
+                           "into the end", "out of the start") if back.why else "")
     radius = CURVE_RADIUS_FACTOR * aircraft.r_min_m
     piece = 2.0 * math.pi * radius / HEADINGS
     hazards = None if hazards is None or hazards.empty else hazards
@@ -411,6 +448,8 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
                                   end_slack_m, phi0)
     if start_heading is not None:
         start_ok[1:] = False  # the lattice's heading 0 is the one given
+    if leave_straight:
+        start_ok[:, [0, 2]] = False  # turn index: right, straight, left
     if not start_ok.any():
         return RouteSearch(None, 0, True, time.perf_counter() - began,
                            "every way out of the start breaks the margin or the ceiling within one primitive")

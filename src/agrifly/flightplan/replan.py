@@ -1,0 +1,105 @@
+"""A plan whose end leaves the aircraft a way home: ``plan_with_way_home(spec)``.
+
+A mission that returns to launch (``finish="rtl"``) flies on from the path's end.  The plan
+(:func:`~agrifly.planning.plan.plan`) knows nothing of that, and on a mountainside its path may
+arrive on a heading on which every way on breaks the margin or the ceiling: over a drop deeper
+than the ceiling allows, or at a slope steeper than the climb limit, with no room to turn.  Then
+no return of :mod:`.returns` passes, though one may leave the end on another heading.  This
+module plans such a mission again to arrive on that heading.
+
+It lives here, not in :mod:`agrifly.planning`, because only the flight plan knows which return
+the autopilot will fly (:func:`~agrifly.flightplan.build.build_flight_plan`'s chain); the plan
+stays the planning stage's own, searched afresh with the heading asked
+(:func:`~agrifly.planning.plan.plan_arriving`), never patched.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+from ..planning.lattice import HEADINGS
+from ..planning.plan import plan, plan_arriving
+from .build import build_flight_plan, band_spray
+from .ends import path_heading
+from .returns import search_way_home
+
+#: Plans made again along routes arriving on headings with a way home, at most.
+MAX_REPLANS = 4
+
+
+def _return_ok(result) -> tuple[bool, tuple]:
+    """Whether the return of ``result``'s flight plan passes, and its home ``(x, y, z)``."""
+    fp = build_flight_plan(result.spec, result.path, band_spray(result.spec, result.path))
+    sortie = fp.sorties[0]
+    return all(c.ok for c in sortie.checks if c.name == "return"), sortie.home
+
+
+def plan_with_way_home(spec, *, callback=None):
+    """:func:`~agrifly.planning.plan.plan` of ``spec``, with a way home where the mission returns to launch.
+
+    Where ``spec.flight_plan.finish`` is ``"rtl"``, the plan is flyable, and no return of its flight
+    plan passes (:mod:`.returns`: ArduPlane's, after a climb on a circle, along the path flown back,
+    along a way home searched from the heading the path arrives on), a way home is searched from the
+    end (:func:`~.returns.search_way_home`) leaving on each of the route search's
+    :data:`~agrifly.planning.lattice.HEADINGS` headings turned to the one the path arrives on, the
+    least change of heading first; for each with a way home (at most :data:`MAX_REPLANS`), the
+    mission is planned again along a route arriving on that heading
+    (:func:`~agrifly.planning.plan.plan_arriving`), and the first such plan that is flyable with a
+    return that passes is returned.  Otherwise (and for the paper's formulation, or ``helices="never"``, which
+    search no routes) the first plan is returned as it is, its flight plan saying why no return passes.
+
+    Parameters
+    ----------
+    spec : MissionSpec
+    callback : callable, optional
+        As :func:`~agrifly.planning.plan.plan`'s, for every search.
+
+    Returns
+    -------
+    PlanResult
+        The replanned one says so: its ``route_search`` holds the heading asked (``end_heading``,
+        ``summary.json``'s ``route.end_heading_deg``).
+    """
+    first = plan(spec, callback=callback)
+    s = spec.search
+    if (spec.flight_plan.finish != "rtl" or s.formulation == "paper" or s.helices == "never"
+            or not first.feasibility.feasible):
+        return first
+    ok, home = _return_ok(first)
+    if ok:
+        return first
+    files, spent, tried = spec.for_files(), first.result.wall_time_s, 0
+    arrives = path_heading(first.path, first=False)
+    arrives = math.atan2(arrives[1], arrives[0])
+    record = {"arrived_deg": _compass(arrives), "headings_tried": 0, "with_way_home_deg": [], "planned_again": 0,
+              "found": False}
+    for k in sorted(range(1, HEADINGS), key=lambda k: min(k, HEADINGS - k)):  # the least change of heading first
+        heading = arrives + 2.0 * math.pi * k / HEADINGS
+        way = search_way_home(files, spec.end, home, heading)
+        if isinstance(way, str):
+            break  # no way home ends at home, from any heading (the first plan's return says why)
+        spent += way.seconds
+        record["headings_tried"] += 1
+        if way.route is None:
+            continue
+        record["with_way_home_deg"].append(_compass(heading))
+        if tried == MAX_REPLANS:
+            continue  # the ways home are still counted
+        again = plan_arriving(spec, heading, callback=callback)
+        if again is None:  # no route arrives on it: a quick refusal, not counted
+            continue
+        tried += 1
+        record["planned_again"] = tried
+        if again.feasibility.feasible and _return_ok(again)[0]:
+            record.update(found=True, end_heading_deg=_compass(heading))
+            return replace(again, attempts=again.attempts + first.attempts, way_home=record, result=replace(
+                again.result, evaluations=again.result.evaluations + first.result.evaluations,  # every search counts
+                wall_time_s=again.result.wall_time_s + spent))
+        spent += again.result.wall_time_s
+    return replace(first, way_home=record) if record["headings_tried"] else first
+
+
+def _compass(heading: float) -> float:
+    """Compass bearing (deg from north, clockwise) of a heading (rad, counter-clockwise from +x)."""
+    return round((90.0 - math.degrees(heading)) % 360.0, 1)
