@@ -29,6 +29,12 @@ EXPECTED = HERE / "expected.json"
 #: Outputs compared, by file name (others, such as figures, are not).
 COMPARED = ("path.csv", "summary.json", "mission.plan", "mission.waypoints", "mission.param", "path.geojson",
             "path.kml", "simulation.json", "flown.csv")
+#: numpy's AVX-512 loops, off for the golden runs (numpy 2.4's names, and the older ones; unknown names are
+#: ignored).  On a CPU that has AVX-512 numpy dispatches some float64 functions to loops whose last bits
+#: differ from the AVX2 ones, and a DEM plan's search turns a last bit into another path: the golden set,
+#: recorded on AVX2 machines, then differed in 44 outputs on an AVX-512 one (2026-12-24).  With these off,
+#: every x86-64 machine with AVX2 computes the same bits.
+NUMPY_WITHOUT = "X86_V4 AVX512_ICL AVX512_SPR AVX512F AVX512CD AVX512_SKX AVX512_CLX AVX512_CNL"
 #: Keys of summary.json / simulation.json that hold wall-clock times.
 TIMING_KEYS = {"timings_s", "wall_time_s", "seconds", "time_s"}
 
@@ -145,7 +151,8 @@ def run_case(name: str, args: list[str], runs: Path, inputs_dir: Path) -> dict[s
     out = runs / name
     argv = [a.replace("{out}", str(out)).replace("{runs}", str(runs)) for a in args]
     proc = subprocess.run([sys.executable, "-m", "agrifly", *argv], capture_output=True, timeout=600,
-                          env={**os.environ, "MPLBACKEND": "Agg", "AGRIFLY_PROGRESS": "0"})
+                          env={**os.environ, "MPLBACKEND": "Agg", "AGRIFLY_PROGRESS": "0",
+                               "NPY_DISABLE_CPU_FEATURES": NUMPY_WITHOUT})
     got = {"exit": str(proc.returncode),
            "stdout": hashlib.sha256(normalised("stdout", proc.stdout, runs, inputs_dir)).hexdigest()}
     files = {}

@@ -338,7 +338,7 @@ def plan_spec(terrain="map1", start=DEFAULT_START, end=DEFAULT_END, *, algorithm
         iterations (default 10); None runs every iteration.
     time_limit : float, optional
         Wall-clock limit in seconds on the search (restarts included); results then
-        depend on the machine only when the limit cuts a search.
+        depend on the machine's speed only when the limit cuts a search.
     polish_evaluations : int
         Evaluations of a final compass-search polish of the best path
         (:func:`~agrifly.planning.solve.polish`; default 600, 0 for none).

@@ -84,7 +84,7 @@ def solve(problem: PathProblem, algorithm: Algorithm, pop: int, iters: int, seed
     time_limit : float, optional
         Wall-clock seconds for the whole call: no restart starts after it, and a
         running search stops at it.  Only when this limit cuts a search does a
-        run's result depend on the machine; otherwise every seed's result is the
+        run's result depend on the machine's speed; otherwise every seed's result is the
         same alone or batched.
 
     Returns
