@@ -3,10 +3,11 @@
 :mod:`.items` (MAVLink commands and frames, what ArduPlane and PX4 execute),
 :mod:`.waypoints` (waypoints thinned from the path, the sprayer's switching points kept),
 :mod:`.ends` (the take-off and the landing, each checked against the terrain), :mod:`.returns`
-(the way home: a return to launch, after a climb on a circle or along the path flown back),
-:mod:`.build` (take-off, speed, waypoints, pump, landing or return to launch, one mission per
-sortie, checked against the climb and dive limits and the margin), :mod:`.params`
-(``mission.param``).  The files are written and read by :mod:`agrifly.io.missionfiles`.
+(the way home: a return to launch, after a climb on a circle, along the path flown back or along
+a way home searched), :mod:`.build` (take-off, speed, waypoints, pump, landing or return to
+launch, one mission per sortie, checked against the climb and dive limits and the margin),
+:mod:`.params` (``mission.param``), :mod:`.replan` (a plan that returns to launch, planned again
+to arrive on a heading a way home leaves the end on where none leaves on its own).  The files are written and read by :mod:`agrifly.io.missionfiles`.
 
 May import: errors, terrain, flight, spray, optimizers, spec, planning, mission.
 """
