@@ -20,7 +20,9 @@ The height lost at a flown sample of the waypoint legs is the planned path's hei
 the ground at the nearest planned sample of the leg being flown less the flown height above
 the ground there (the leg from the take-off to the path's first sample is the take-off's).  The
 allowance a preset carries (``measured["tracking_m"]`` in :mod:`agrifly.flight.presets`) is
-the largest loss over all its flights, rounded up to 0.5 m.  ``benchmarks/simulate.py``
+the largest loss over all its flights, rounded up to 0.5 m; its cross-track allowance
+(``measured["cross_track_m"]``) the largest cross-track error on the same legs, likewise: the
+coarse cells' maxima are taken that far round every track (``docs/safety.md``).  ``benchmarks/simulate.py``
 then judges other missions, planned with that allowance, against the margin without it:
 calibrated on these missions, judged on those.
 
@@ -80,13 +82,14 @@ def _item_samples(run: Path, plan: dict) -> dict[int, int]:
     return out
 
 
-def losses(run: Path) -> np.ndarray:
+def losses(run: Path) -> tuple[np.ndarray, np.ndarray]:
     """Height lost (m) at each flown sample on the waypoint legs against the nearest planned sample
-    of the leg being flown (between the waypoint before it and the one it flies to)."""
+    of the leg being flown (between the waypoint before it and the one it flies to), and the
+    sample's cross-track error (m, unsigned: its distance from the leg, the navigator's own)."""
     plan, flown = read_columns(run / "path.csv"), read_columns(run / "flown.csv")
     at = _item_samples(run, plan)
     items = sorted(at)
-    out = []
+    out, cross = [], []
     for k in np.flatnonzero(flown["phase"] == "auto"):
         item = int(flown["item"][k])
         if item not in at:
@@ -99,7 +102,8 @@ def losses(run: Path) -> np.ndarray:
         span = slice(max(0, lo - 2), hi + 3)
         d = np.hypot(plan["x"][span] - flown["x"][k], plan["y"][span] - flown["y"][k])
         out.append(plan["agl"][span][int(np.argmin(d))] - flown["agl"][k])
-    return np.array(out)
+        cross.append(abs(float(flown["cross_track_m"][k])))
+    return np.array(out), np.array(cross)
 
 
 def plan_runs(n: int, tmp: Path):
@@ -177,32 +181,36 @@ def main() -> int:
     if a.aircraft:
         PRESETS[:] = [a.aircraft]
     began = time.perf_counter()
-    lines = ["| aircraft | mission | flown | samples | loss p50 m | loss p99 m | loss max m | note |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = ["| aircraft | mission | flown | samples | loss p50 m | loss p99 m | loss max m | cross-track p99 m | "
+             "cross-track max m | note |", "|---|---|---|---|---|---|---|---|---|---|"]
     worst = {name: [] for name in PRESETS}
+    wide = {name: [] for name in PRESETS}
     with tempfile.TemporaryDirectory() as tmp_name:
         tmp = Path(tmp_name)
         for name, label, out, s, err in [*plan_runs(a.missions, tmp), *cover_runs(tmp), *steep_runs(a.steep, tmp)]:
             sim = (s or {}).get("simulation")
             if s is not None and not s["feasibility"]["feasible"]:
-                lines.append(f"| {name} | {label} | no | - | - | - | - | plan not flyable: not a tracking measurement |")
+                lines.append(f"| {name} | {label} | no | - | - | - | - | - | - | plan not flyable: not a tracking measurement |")
                 continue
             if sim is None or not (out / "flown.csv").exists():
-                lines.append(f"| {name} | {label} | no | - | - | - | - | {err[:120]} |")
+                lines.append(f"| {name} | {label} | no | - | - | - | - | - | - | {err[:120]} |")
                 continue
-            loss = losses(out)
+            loss, cross = losses(out)
             if not loss.size:
-                lines.append(f"| {name} | {label} | yes | 0 | - | - | - | no waypoint legs flown |")
+                lines.append(f"| {name} | {label} | yes | 0 | - | - | - | - | - | no waypoint legs flown |")
                 continue
             worst[name].append(float(loss.max()))
+            wide[name].append(float(cross.max()))
             note = "" if sim["flown_ok"] else sim["reason"][:120]
             lines.append(f"| {name} | {label} | yes | {loss.size} | {np.percentile(loss, 50):.2f} | "
-                         f"{np.percentile(loss, 99):.2f} | {loss.max():.2f} | {note} |")
+                         f"{np.percentile(loss, 99):.2f} | {loss.max():.2f} | {np.percentile(cross, 99):.2f} | "
+                         f"{cross.max():.2f} | {note} |")
     lines.append("")
     for name, w in worst.items():
         if w:
             lines.append(f"* {name}: largest loss {max(w):.2f} m over {len(w)} flights: tracking allowance "
-                         f"{math.ceil(2 * max(w)) / 2:g} m")
+                         f"{math.ceil(2 * max(w)) / 2:g} m; largest cross-track error {max(wide[name]):.2f} m: "
+                         f"cross-track allowance {math.ceil(2 * max(wide[name])) / 2:g} m")
     import jsbsim
 
     text = "\n".join([f"# Tracking allowance (measured {time.strftime('%Y-%m-%d')}, JSBSim {jsbsim.__version__})", "",
