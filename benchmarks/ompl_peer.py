@@ -105,7 +105,7 @@ def draw_missions(dem_path: Path, n: int, seed: int = MISSION_SEED) -> list[dict
         warnings.simplefilter("ignore")
         checks = [(get_aircraft(p).aircraft, Safety.for_site(t, get_aircraft(p).aircraft)) for p in PRESETS]
     cells = CellMaxima(t)
-    reach = CHECK_STEP_M / 2
+    reach = CHECK_STEP_M / 2 + max(ac.cross_track_m for ac, _ in checks)  # as the OMPL checker's states
 
     def valid(p) -> bool:
         """agrifly accepts the end, and OMPL's checker too (module docstring: its buffer and reach)."""
@@ -250,6 +250,7 @@ def ompl_worker(job: dict) -> dict:
     from agrifly.cli.spec import plan_spec
     from agrifly.flight.feasibility import check_path
     from agrifly.io.pathcsv import read_path_csv
+    from agrifly.flight.margin import EDGE_REACH_M
     from agrifly.terrain.base import height_clamped
 
     ou.setLogLevel(ou.LOG_ERROR)
@@ -260,7 +261,10 @@ def ompl_worker(job: dict) -> dict:
     if hazards is not None and (hazards.zones or hazards.wires or hazards.masts):
         raise NotImplementedError("obstacles are not modelled in the OMPL validity checker")
     high = hazards.high_ground if hazards is not None else None
-    ground, top, top_near = _surfaces(terrain, high, CHECK_STEP_M / 2)
+    # a state keeps the margin over the cells within half a check step, and within the aircraft's cross-track
+    # allowance beyond it as agrifly's cell maxima do (their reach; the 1 mm edge reach of an aircraft without one)
+    lateral = high.reach_m if high is not None and high.reach_m > EDGE_REACH_M else 0.0
+    ground, top, top_near = _surfaces(terrain, high, CHECK_STEP_M / 2 + lateral)
     b = terrain.bounds
     rng = np.random.default_rng(0)
     qx, qy = rng.uniform(b.xmin, b.xmax, 5000), rng.uniform(b.ymin, b.ymax, 5000)

@@ -292,7 +292,7 @@ def test_the_tank_and_endurance_default_to_the_aircraft_s(aircraft, tank, endura
     from agrifly.cli.parser import build_parser
     from agrifly.cli.spec import cover_spec
 
-    # 17 m: above each preset's margin and the metre over it (5 m clearance + its 9.5 or 10 m tracking allowance)
+    # 17 m: above each preset's margin and the metre over it (5 m clearance + its 10 m tracking allowance)
     argv = ["cover", "--map", "map1", "--field", MAP_FIELD, "--home", "0,0,40", "--spray-agl", "17"] + (
         ["--aircraft", aircraft] * bool(aircraft))
     c = cover_spec(build_parser().parse_args(argv)).cover

@@ -176,7 +176,7 @@ def test_an_end_behind_a_ridge_climbs_on_a_circle_before_it_returns_and_is_flown
     common = ["--dem", str(dem), "--dem-accuracy", "3", "--aircraft", "aerosonde"]
     assert main(["export", str(csv), *common, "--launch", "air", "--finish", "rtl", "--out", str(files)]) == 0
     out = capsys.readouterr().out
-    # margin 17.5 m (5 + 3 + the aerosonde's 9.5 m tracking allowance): 117.5 m over home's 300 m, rounded to 120
+    # margin 18 m (5 + 3 + the aerosonde's 10 m tracking allowance): 118 m over home's 300 m, rounded to 120
     assert "after a climb on a 140 m circle to the left of the end, 80 m up to 120 m above home" in out
     from pymavlink import mavwp
     loader = mavwp.MAVWPLoader()

@@ -270,7 +270,7 @@ def test_view_regenerates_mission_html(tmp_path, capsys):
 
 
 def test_a_plan_for_a_modelled_aircraft_does_not_say_it_is_unchecked(tmp_path):
-    code, stdout, stderr = run_cli("plan", "--map", "map1", "--aircraft", "aerosonde", "--start", "0,0,15", "--pop", "10",
+    code, stdout, stderr = run_cli("plan", "--map", "map1", "--aircraft", "aerosonde", "--start", "0,0,16", "--pop", "10",
                                    "--iters", "2", "--restarts", "0", "--helices", "never", "--no-figure", "--export", "none",
                                    "--allow-infeasible", "--out", str(tmp_path / "a"))
     assert code == 0, stderr

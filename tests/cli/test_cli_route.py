@@ -46,9 +46,11 @@ def test_a_descent_no_offset_route_makes_is_flown_along_a_searched_route(jacksbo
 def test_a_long_detour_is_planned_along_a_route_too_and_the_shorter_path_kept(jacksboro, tmp_path):
     from agrifly.cli import main
 
+    # with a 10 m DEM accuracy (the default for these cells is 16 m, with which the offset search's path is the
+    # route's, and neither detours), and without routes or circles, the offset search flies far round the ridge
     argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.583744,-84.341914,60",
-            "--end-geo", "36.606572,-84.339096,60", "--aircraft", "aerosonde", "--export", "none", "--no-figure"]
-    # without routes or circles the offset search flies far around the ridge between the ends
+            "--end-geo", "36.606572,-84.339096,60", "--aircraft", "aerosonde", "--dem-accuracy", "10", "--export", "none",
+            "--no-figure"]
     assert main([*argv, "--helices", "never", "--out", str(tmp_path / "never")]) == 0
     offsets = json.loads((tmp_path / "never" / "summary.json").read_text())
     assert main([*argv, "--out", str(tmp_path / "auto")]) == 0
@@ -75,16 +77,16 @@ def test_a_cub_route_whose_first_track_leaves_no_room_at_the_end_is_searched_aga
 
 def test_an_air_launched_cub_mission_reads_the_dem_as_far_as_its_route_search_reaches(jacksboro, tmp_path):
     """With no take-off or landing line to read for, the read round the ends is the route search's goal
-    reach, 8 curve radii of 1.5 R_min (2.4 km for the Cub), not the default 1 km in which this mission
-    (down 248 m over 1.7 km at 4.5 deg) found no track."""
+    reach, 8 curve radii of 1.5 R_min (2.4 km for the Cub), not the default 1 km, in which the Cub's
+    routes on steep missions found no track (this one: 180 m over 2.6 km, flown along a route)."""
     from agrifly.cli import main
     from agrifly.cli.parser import build_parser
     from agrifly.cli.spec import plan_spec
     from agrifly.flight.presets import get_aircraft
     from agrifly.planning.route import route_room_m
 
-    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.647463,-84.291946,60",
-            "--end-geo", "36.652195,-84.273577,60", "--aircraft", "j3cub", "--launch", "air", "--finish", "rtl",
+    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.623101,-84.226597,60",
+            "--end-geo", "36.617831,-84.198617,60", "--aircraft", "j3cub", "--launch", "air", "--finish", "rtl",
             "--export", "none", "--no-figure"]
     assert main([*argv, "--out", str(tmp_path)]) == 0
     s = json.loads((tmp_path / "summary.json").read_text())
@@ -99,16 +101,15 @@ def test_an_air_launched_cub_mission_reads_the_dem_as_far_as_its_route_search_re
 
 def test_a_return_to_launch_that_cannot_leave_the_end_on_the_plans_heading_is_planned_to_arrive_on_another(
         jacksboro, tmp_path, capsys):
-    """The aerosonde 248 m down the fault over 1.7 km, air-launched, returning to launch: the route the plan
-    first finds arrives heading south-south-west where every way on breaks the margin or the ceiling, so no
-    return passes; planned again to arrive on a heading a way home leaves the end on, the files pass (here
-    the path flown back, after a turn round the end now allows)."""
+    """The J-3 Cub 52 m up the fault over 2.6 km, air-launched, returning to launch: the path the plan first
+    finds arrives heading north-north-east, from which no return passes (no way home leaves the end on it);
+    planned again to arrive on a heading a way home leaves the end on, the files pass, the way home searched."""
     from pymavlink import mavutil, mavwp
 
     from agrifly.cli import main
 
-    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.647463,-84.291946,60",
-            "--end-geo", "36.652195,-84.273577,60", "--aircraft", "aerosonde", "--launch", "air", "--finish", "rtl",
+    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.583744,-84.341914,60",
+            "--end-geo", "36.606572,-84.339096,60", "--aircraft", "j3cub", "--launch", "air", "--finish", "rtl",
             "--export", "plan,waypoints", "--no-figure"]
     assert main([*argv, "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
@@ -119,8 +120,8 @@ def test_a_return_to_launch_that_cannot_leave_the_end_on_the_plans_heading_is_pl
     assert (f"way home: no return to launch passed from the {w['arrived_deg']:.0f} deg the first plan arrived on; "
             f"planned again to arrive on {w['end_heading_deg']:.0f} deg") in out
     assert s["feasibility"]["feasible"] and s["flight_plan"]["ok"], s["flight_plan"]["problems"]
-    # the path as written arrives on that heading (compass), here on an arc: its last chord off the tangent by
-    # half the angle it subtends at the curve radius (1.5 R_min, 165.6 m); the way home leaves on the chord's
+    # the path as written arrives on that heading (compass), on an arc or a straight: its last chord off the
+    # tangent by at most half the angle it subtends at the curve radius (1.5 R_min); the way home leaves on the chord's
     path = np.loadtxt(tmp_path / "path.csv", delimiter=",", skiprows=1)
     d = path[-1, :2] - path[-2, :2]
     off = np.degrees(np.arcsin(np.hypot(*d) / (2.0 * s["route"]["curve_radius_m"])))
@@ -131,4 +132,4 @@ def test_a_return_to_launch_that_cannot_leave_the_end_on_the_plans_heading_is_pl
     cmds = [wp.wp(i).command for i in range(wp.count())]
     assert cmds[-1] == mavutil.mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH
     (ret,) = [c for c in s["flight_plan"]["sorties"][0]["checks"] if c["name"] == "return"]
-    assert ret["ok"] and ret["line"].startswith("return to launch along the path flown back: a turn round")
+    assert ret["ok"] and ret["line"].startswith("return to launch along a way home searched: ")

@@ -55,7 +55,7 @@ def test_cli_mistakes_exit_2(tmp_path, capsys, argv, fragment):
 
 
 def test_plan_with_a_preset_uses_its_limits_and_flies(tmp_path, capsys):
-    code = main(["plan", "--aircraft", "aerosonde", "--map", "map1", "--start", "0,0,15", "--out", str(tmp_path / "p"),
+    code = main(["plan", "--aircraft", "aerosonde", "--map", "map1", "--start", "0,0,16", "--out", str(tmp_path / "p"),
                  "--json",
                  "--no-figure", "--export", "none", "--iters", "5", "--restarts", "0", "--polish", "0",
                  "--allow-infeasible"])
@@ -63,11 +63,11 @@ def test_plan_with_a_preset_uses_its_limits_and_flies(tmp_path, capsys):
     a = get_aircraft("aerosonde").aircraft
     assert s["aircraft"]["airspeed_mps"] == a.airspeed_mps and s["aircraft"]["max_climb_deg"] == a.max_climb_deg
     margin = s["safety"]["margin"]
-    assert margin["tracking_m"] == a.tracking_m == 9.5 and margin["floor_m"] == 5.0
+    assert margin["tracking_m"] == a.tracking_m == 10.0 and margin["floor_m"] == 5.0
     assert code in (0, 3)
 
 
-STEEP = ["plan", "--aircraft", "aerosonde", "--map", "map3", "--start", "0,0,15", "--end", "200,200,120", "--iters", "3",
+STEEP = ["plan", "--aircraft", "aerosonde", "--map", "map3", "--start", "0,0,16", "--end", "200,200,120", "--iters", "3",
          "--pop", "6", "--restarts", "0", "--helices", "never", "--polish", "0", "--simulate", "--no-figure"]
 
 

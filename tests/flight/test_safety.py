@@ -231,6 +231,41 @@ def test_a_segment_clipping_a_cells_corner_keeps_the_margin_over_that_cell():
     assert float(cells.over_segments(np.array([10.0, 290.0]), np.array([10.0, 150.0]))[0]) == 0.0
 
 
+def test_the_cell_maxima_are_taken_within_the_aircrafts_cross_track_allowance_of_the_track():
+    """3 x 3 cells of 100 m, the middle column's nodes at x = 200 m standing 50 m high: cells west of
+    x = 100 m top at 0, the two columns east of it at 50.  A track flown 5 m west of that edge stands over
+    0 m; an aircraft that may fly 8 m beside it may stand over the 50 m cells, one allowed 4 m may not."""
+    z = np.zeros((4, 4))
+    z[:, 2] = 50.0
+    terrain = GridTerrain(z, cell=100.0)
+    x, y = np.array([95.0, 95.0]), np.array([20.0, 280.0])  # a leg along the edge, 5 m west of it
+    for reach, top in ((0.0, 0.0), (4.0, 0.0), (8.0, 50.0)):
+        cells = CellMaxima(terrain, reach_m=reach)
+        assert float(cells.height(x[:1], y[:1])[0]) == top
+        assert float(cells.over_segments(x, y)[0]) == top
+        assert float(cells.at_point().height(x[:1], y[:1])[0]) == 0.0  # where the aircraft is, by which it is judged
+    # a diagonal leg 5 m off the edge at its nearest is cut into pieces short enough for the reach to hold
+    assert float(CellMaxima(terrain, reach_m=8.0).over_segments(np.array([10.0, 95.0]), np.array([10.0, 290.0]))[0]) \
+        == 50.0
+    # the aircraft's allowance is the reach of a coarse DEM's cell maxima, kept over a wider read
+    ac = FixedWing(cross_track_m=8.0)
+    safety = Safety.for_site(terrain, ac, dem_accuracy_m=1.0)
+    assert safety.hazards.high_ground.reach_m == 8.0 and safety.over(terrain).hazards.high_ground.reach_m == 8.0
+    # level at 55 m along that leg with a 6 m margin: 5 m over the 50 m cells beside it, too low for the
+    # aircraft allowed 8 m off its track; 55 m over the ground beneath it for one allowed none
+    leg = np.column_stack([np.full(27, 95.0), np.linspace(20.0, 280.0, 27), np.full(27, 55.0)])
+    for reach, ok in ((8.0, False), (0.0, True)):
+        hz = Hazards(high_ground=CellMaxima(terrain, reach_m=reach))
+        assert check_path(leg, terrain, FixedWing(min_clearance_m=6.0), hz).feasible is ok
+    # a reach wider than half a cell reads every cell it spans: 120 m round x = 95 m reaches x = 215 m,
+    # the third column (whose nodes at x = 200 m stand 50 m high too)
+    z3 = np.zeros((4, 6))
+    z3[:, 3] = 50.0  # nodes at x = 300 m: the cells from x = 200 m to 400 m top at 50
+    far = GridTerrain(z3, cell=100.0)
+    assert float(CellMaxima(far, reach_m=120.0).height(x[:1], y[:1])[0]) == 50.0
+    assert float(CellMaxima(far, reach_m=100.0).height(x[:1], y[:1])[0]) == 0.0
+
+
 def test_the_same_safety_over_a_wider_read_takes_that_reads_cell_maxima_and_keeps_the_rest():
     """A 100 m cell DEM read over 400 m, then over 800 m with a 300 m ridge cell beyond the first read:
     over the wider read the coarse cells' maxima see the ridge; accuracy, canopy and zones stay."""

@@ -45,6 +45,12 @@ class FixedWing:
         error (m): paths keep it on top of the safety margin, and a simulated flight may use
         it (:class:`~agrifly.flight.margin.Margin`).  Default 0 (an aircraft without a flight
         model); the presets' is measured in JSBSim (:mod:`agrifly.flight.presets`).
+    cross_track_m : float
+        How far (m) the autopilot may fly beside the planned track, its lateral flight
+        technical error: a coarse DEM's cell maxima are taken this far round every track
+        (:class:`~agrifly.flight.margin.CellMaxima`'s reach), since beside a cell edge a few
+        metres of it can put the aircraft over a cell whose highest node is tens of metres
+        higher.  Default 0; the presets' is measured in JSBSim with ``tracking_m``.
 
     Notes
     -----
@@ -62,6 +68,7 @@ class FixedWing:
     swath_m: float = 20.0
     max_agl_m: float = 120.0
     tracking_m: float = 0.0
+    cross_track_m: float = 0.0
 
     def __post_init__(self):
         require_positive("airspeed_mps", self.airspeed_mps)
@@ -70,7 +77,7 @@ class FixedWing:
             value = float(require_finite(name, getattr(self, name)))
             if not 0.0 < value < 90.0:
                 raise AgriflyInputError(f"{name} must lie in (0, 90) degrees, got {value:g}")
-        for name in ("min_clearance_m", "spray_agl_min_m", "spray_agl_max_m", "tracking_m"):
+        for name in ("min_clearance_m", "spray_agl_min_m", "spray_agl_max_m", "tracking_m", "cross_track_m"):
             value = float(require_finite(name, getattr(self, name)))
             if value < 0:
                 raise AgriflyInputError(f"{name} must be >= 0, got {value:g}")
@@ -109,13 +116,14 @@ class FixedWing:
                 "max_climb_deg": self.max_climb_deg, "max_dive_deg": self.max_dive_deg,
                 "min_clearance_m": self.min_clearance_m,
                 "spray_agl_band_m": [self.spray_agl_min_m, self.spray_agl_max_m], "swath_m": self.swath_m,
-                "r_min_m": self.r_min_m, "max_agl_m": self.max_agl_m, "tracking_m": self.tracking_m}
+                "r_min_m": self.r_min_m, "max_agl_m": self.max_agl_m, "tracking_m": self.tracking_m,
+                "cross_track_m": self.cross_track_m}
 
     @classmethod
     def from_dict(cls, d: dict) -> "FixedWing":
         """The aircraft of a :meth:`to_dict` record (missing entries take the defaults)."""
         keys = ("airspeed_mps", "max_bank_deg", "max_climb_deg", "max_dive_deg", "min_clearance_m", "swath_m",
-                "max_agl_m", "tracking_m")
+                "max_agl_m", "tracking_m", "cross_track_m")
         given = {k: float(d[k]) for k in keys if d.get(k) is not None}
         if d.get("spray_agl_band_m"):
             given["spray_agl_min_m"], given["spray_agl_max_m"] = (float(v) for v in d["spray_agl_band_m"])

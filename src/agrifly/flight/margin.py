@@ -134,7 +134,10 @@ class CellMaxima:
     terrain : GridTerrain
     reach_m : float
         A point this close to a cell edge (m) touches the cell beyond it too (default
-        :data:`EDGE_REACH_M`).
+        :data:`EDGE_REACH_M`): the aircraft's cross-track allowance
+        (:attr:`~agrifly.flight.aircraft.FixedWing.cross_track_m`), so that the surface at a point
+        is the highest node of every cell within that distance of it along either axis (a square
+        round it).
 
     Notes
     -----
@@ -149,30 +152,48 @@ class CellMaxima:
         z = np.asarray(terrain.heights, dtype=float)
         self._z = np.maximum(np.maximum(z[:-1, :-1], z[:-1, 1:]), np.maximum(z[1:, :-1], z[1:, 1:]))
         self.origin, self.cells, self.bounds = terrain.origin, terrain.cells, terrain.bounds
-        self.reach_m = EDGE_REACH_M if reach_m is None else float(reach_m)
+        self.reach_m = EDGE_REACH_M if reach_m is None else max(float(reach_m), EDGE_REACH_M)
         self.name = f"{terrain.name} (cell maxima)"
+
+    def at_point(self) -> "CellMaxima":
+        """The same surface without the cross-track reach (the :data:`EDGE_REACH_M` of an edge only):
+        what a point itself stands over, by which a flown position is judged."""
+        out = object.__new__(CellMaxima)
+        out.__dict__.update(self.__dict__, reach_m=EDGE_REACH_M)
+        return out
+
+    def _ranges(self, xa, ya, xb, yb):
+        """Index ranges ``(i0, i1, j0, j1)`` of the cells meeting each box ``[xa, xb] x [ya, yb]`` widened
+        by the reach, clipped to the grid."""
+        ny, nx = self._z.shape
+        (ox, oy), (cx, cy), r = self.origin, self.cells, self.reach_m
+        i0, i1 = (np.clip(np.floor((v - ox) / cx).astype(np.intp), 0, nx - 1) for v in (xa - r, xb + r))
+        j0, j1 = (np.clip(np.floor((v - oy) / cy).astype(np.intp), 0, ny - 1) for v in (ya - r, yb + r))
+        return i0, i1, j0, j1
+
+    def _block_max(self, i0, i1, j0, j1) -> np.ndarray:
+        """The highest node of the cells ``i0..i1`` x ``j0..j1`` (inclusive) of each entry."""
+        z = self._z[j0, i0]
+        for di in range(int(np.max(i1 - i0, initial=0)) + 1):
+            for dj in range(int(np.max(j1 - j0, initial=0)) + 1):
+                if di or dj:  # a range shorter than the longest reads its last cell again: harmless
+                    z = np.maximum(z, self._z[np.minimum(j0 + dj, j1), np.minimum(i0 + di, i1)])
+        return z
 
     def height_unchecked(self, x, y) -> np.ndarray:
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        ny, nx = self._z.shape
-        fx, fy = (x - self.origin[0]) / self.cells[0], (y - self.origin[1]) / self.cells[1]
-        i, j = np.floor(fx), np.floor(fy)
-        rx, ry = self.reach_m / self.cells[0], self.reach_m / self.cells[1]
-        ii, jj = np.clip(i.astype(np.intp), 0, nx - 1), np.clip(j.astype(np.intp), 0, ny - 1)
-        z = np.asarray(self._z[jj, ii])
-        near = (fx - i < rx) | (fx - i > 1.0 - rx) | (fy - j < ry) | (fy - j > 1.0 - ry)
-        if near.any():  # rare: only points on an edge or a node look at the cells beyond it
-            fx, fy = fx[near], fy[near]
-            i0, i1 = (np.clip(np.floor(fx + d).astype(np.intp), 0, nx - 1) for d in (-rx, rx))
-            j0, j1 = (np.clip(np.floor(fy + d).astype(np.intp), 0, ny - 1) for d in (-ry, ry))
-            z[near] = np.maximum(np.maximum(self._z[j0, i0], self._z[j0, i1]),
-                                 np.maximum(self._z[j1, i0], self._z[j1, i1]))
+        i0, i1, j0, j1 = self._ranges(x, y, x, y)
+        z = np.array(self._z[j0, i0])
+        near = (i1 != i0) | (j1 != j0)
+        if near.any():  # only points within the reach of an edge or a node look at the cells beyond it
+            z[near] = self._block_max(i0[near], i1[near], j0[near], j1[near])
         return z
 
     height = height_unchecked
 
     def over_segments(self, x, y) -> np.ndarray:
-        """The highest node of every cell each segment between consecutive samples may cross.
+        """The highest node of every cell each segment between consecutive samples may cross, or pass
+        within the reach of.
 
         Parameters
         ----------
@@ -185,11 +206,11 @@ class CellMaxima:
 
         Notes
         -----
-        Each segment is cut into pieces no longer than a cell along either axis, so that a
-        piece's bounding box spans at most two cells each way and the four cells at its corners
-        are every cell it can touch.  The result is the maximum over those: never below the
-        cells the segment crosses (the probes of the check, 1 m apart, see a subset of them),
-        above them only where a piece passes near a cell corner it does not cross.
+        Each segment is cut into pieces no longer than a cell along either axis, and each piece's
+        bounding box, widened by the reach, is read whole: every cell it meets.  The result is
+        never below the cells the segment crosses or passes within the reach of (the probes of the
+        check, 1 m apart, see a subset of them), above them only where a piece's box reaches a
+        cell corner the piece itself does not come near.
         """
         x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
         dx, dy = np.diff(x, axis=-1), np.diff(y, axis=-1)
@@ -199,20 +220,17 @@ class CellMaxima:
         t = np.linspace(0.0, 1.0, pieces + 1)[:, None]
         px = x[..., None, :-1] + t * dx[..., None, :]  # (..., pieces + 1, M - 1)
         py = y[..., None, :-1] + t * dy[..., None, :]
+        b = self.bounds
+        px, py = np.clip(px, b.xmin, b.xmax), np.clip(py, b.ymin, b.ymax)
         x0, x1 = np.minimum(px[..., :-1, :], px[..., 1:, :]), np.maximum(px[..., :-1, :], px[..., 1:, :])
         y0, y1 = np.minimum(py[..., :-1, :], py[..., 1:, :]), np.maximum(py[..., :-1, :], py[..., 1:, :])
-        z = np.maximum(np.maximum(self._clamped(x0, y0), self._clamped(x0, y1)),
-                       np.maximum(self._clamped(x1, y0), self._clamped(x1, y1)))
-        return np.max(z, axis=-2)
-
-    def _clamped(self, x, y) -> np.ndarray:
-        b = self.bounds
-        return self.height_unchecked(np.clip(x, b.xmin, b.xmax), np.clip(y, b.ymin, b.ymax))
+        return np.max(self._block_max(*self._ranges(x0, y0, x1, y1)), axis=-2)
 
 
-def cell_maximum_surface(terrain) -> CellMaxima:
-    """The cell-maximum surface of a grid terrain (module docstring)."""
-    return CellMaxima(terrain)
+def cell_maximum_surface(terrain, cross_track_m: float = 0.0) -> CellMaxima:
+    """The cell-maximum surface of a grid terrain (module docstring), each point reaching the cells
+    within ``cross_track_m`` of it (the aircraft's cross-track allowance)."""
+    return CellMaxima(terrain, reach_m=cross_track_m)
 
 
 def is_coarse(terrain, swath_m: float) -> bool:

@@ -58,7 +58,7 @@ class Safety:
 
         The DEM accuracy is ``dem_accuracy_m`` when given, else what the file says, else a
         figure for its cell size (:func:`~agrifly.flight.margin.default_accuracy`); a coarse DEM's
-        cell maxima are cleared too; the obstacle margin defaults to the aircraft's clearance.
+        cell maxima are cleared too, within the aircraft's cross-track allowance of the track; the obstacle margin defaults to the aircraft's clearance.
         Refuses a margin that reaches the ceiling; warns when the spraying band lies below it
         (unless ``band_warning`` is False: a flight that only checks the margin).
         """
@@ -69,7 +69,7 @@ class Safety:
         margin_m = aircraft.min_clearance_m if obstacle_margin_m is None else obstacle_margin_m
         if hazards is None:
             hazards = Hazards(margin_m=margin_m)
-        high = cell_maximum_surface(terrain) if is_coarse(terrain, aircraft.swath_m) else None
+        high = cell_maximum_surface(terrain, aircraft.cross_track_m) if is_coarse(terrain, aircraft.swath_m) else None
         safety = cls(accuracy, source, canopy_m, replace(hazards, high_ground=high))
         margin = safety.margin(aircraft)
         if not margin.total_m < aircraft.max_agl_m:
@@ -83,7 +83,8 @@ class Safety:
     def over(self, terrain) -> "Safety":
         """The same safety over another read of the same DEM (a wider one): the coarse cells' maxima
         of that read, everything else as it is (accuracy, canopy, zones, wires and masts)."""
-        high = None if self.hazards.high_ground is None else cell_maximum_surface(terrain)
+        old = self.hazards.high_ground
+        high = None if old is None else cell_maximum_surface(terrain, old.reach_m)
         return replace(self, hazards=replace(self.hazards, high_ground=high))
 
     def margin(self, aircraft: FixedWing) -> Margin:

@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -308,6 +308,8 @@ def _judged_columns(cols: dict, ground, margin_m: float, hazards) -> None:
     ``in_zone`` columns, added to ``cols``."""
     x, y, z = cols["x"], cols["y"], cols["z"]
     cols["agl"] = z - ground
+    if hazards is not None and hazards.high_ground is not None:  # where the aircraft is, not a cross-track off it
+        hazards = replace(hazards, high_ground=hazards.high_ground.at_point())
     cols["clearance_m"] = z - margin_floor(x, y, ground, margin_m, hazards) + margin_m
     cols["in_zone"] = ((hazards.zone_depth(x, y) > 0) if hazards is not None and hazards.zones
                        else np.zeros(x.shape, bool))
