@@ -133,3 +133,21 @@ def test_a_return_to_launch_that_cannot_leave_the_end_on_the_plans_heading_is_pl
     assert cmds[-1] == mavutil.mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH
     (ret,) = [c for c in s["flight_plan"]["sorties"][0]["checks"] if c["name"] == "return"]
     assert ret["ok"] and ret["line"].startswith("return to launch along a way home searched: ")
+
+
+def test_the_cross_track_allowance_is_the_aircrafts_or_the_one_given(jacksboro, capsys):
+    """On the coarse Jacksboro cells the margin is kept over the cells within the allowance of the track:
+    the aerosonde's measured 14 m, the one --cross-track-allowance gives, none without a preset."""
+    from agrifly.cli import main
+    from agrifly.cli.parser import build_parser
+    from agrifly.cli.spec import plan_spec
+
+    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.583744,-84.341914,60",
+            "--end-geo", "36.606572,-84.339096,60", "--no-figure"]
+    reach = lambda *extra: plan_spec(build_parser().parse_args([*argv, *extra])).safety.hazards.high_ground.reach_m  # noqa: E731
+    assert reach("--aircraft", "aerosonde") == 14.0
+    assert reach("--aircraft", "aerosonde", "--cross-track-allowance", "3") == 3.0
+    assert reach() == pytest.approx(1e-3)  # the edge reach only: an aircraft without a flight model
+    assert main([*argv, "--aircraft", "aerosonde", "--cross-track-allowance", "-1"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["agrifly: error: cross_track_m must be >= 0, got -1"]

@@ -35,8 +35,7 @@ def _fly(args, result, written: dict) -> dict | None:
         return None
     counted = (getattr(result, "evaluation", None) or {}).get("counted_width_m")  # a cover mission's lane spacing
     flown = flight_spec_of(result.spec, get_aircraft(args.aircraft), counted)  # the result's: a --rate's flow
-    sims, flight = simulate_files(flown, mission_files_written(written),
-                                  planned=(result.path, planned_spray(result)))
+    sims, flight = simulate_files(flown, mission_files_written(written), planned=(result.path, planned_spray(result)))
     written.update(write_simulation_outputs(sims, flight, args.out, figure=not args.no_figure))
     return flight
 
@@ -86,8 +85,8 @@ def _mission(args, build_spec, search, label: str, write, render, describe, what
 
 
 def cmd_plan(args) -> int:
-    return _mission(args, build.plan_spec, plan_with_way_home, "planning", write_plan_outputs, render_plan_pngs, text.plan_text,
-                    "the best path found is not flyable")
+    return _mission(args, build.plan_spec, plan_with_way_home, "planning", write_plan_outputs, render_plan_pngs,
+                    text.plan_text, "the best path found is not flyable")
 
 
 def cmd_cover(args) -> int:

@@ -62,6 +62,8 @@ def _aircraft(p, simulate: bool = True) -> None:
         ("--max-agl", float, "M", "ceiling above ground the path may rise to where the terrain demands (default 120 m)"),
         ("--tracking-allowance", float, "M", "height the autopilot may lose against the path, kept on top of the margin "
                                              "(default the --aircraft's, measured in JSBSim, else 0)"),
+        ("--cross-track-allowance", float, "M", "how far beside its track the aircraft may fly: a coarse DEM's cell "
+                                                "maxima are kept that far round it (default the --aircraft's, else 0)"),
         *[("--simulate", False, None, "fly the result in JSBSim with --aircraft's model (extra sim): flown.csv, "
                                       "simulation.json, flight.png; exit 3 when not flown within tolerance")] * simulate])
 

@@ -85,7 +85,7 @@ def aircraft(args) -> FixedWing:
     base = get_aircraft(args.aircraft).aircraft if args.aircraft else FixedWing()
     given = {"airspeed_mps": args.airspeed, "max_bank_deg": args.max_bank, "max_climb_deg": args.max_climb,
              "max_dive_deg": args.max_dive, "min_clearance_m": args.min_clearance, "swath_m": args.swath,
-             "max_agl_m": args.max_agl, "tracking_m": args.tracking_allowance}
+             "max_agl_m": args.max_agl, "tracking_m": args.tracking_allowance, "cross_track_m": args.cross_track_allowance}
     if args.spray_band is not None:
         given["spray_agl_min_m"], given["spray_agl_max_m"] = parse.numbers(args.spray_band, 2, "--spray-band")
     if getattr(args, "simulate", False) and not args.aircraft:
