@@ -111,15 +111,15 @@ def jacksboro_npz(path: Path) -> None:
              origin=np.array([float(d["xmin"]), float(d["ymax"])]), crs="geographic")
 
 
-def endpoint_agl(terrain, p, extra_m: float = 0.0) -> float:
+def endpoint_agl(terrain, p, extra_m: float = 0.0, reach_m: float = 0.0) -> float:
     """30 m above the ground, or higher where the safety margin demands it at the end point:
     the default margin (5 m clearance + the SRTM-class 16 m accuracy of these 75-92 m cells +
-    ``extra_m``, an aircraft's tracking allowance) above the highest node of the end point's
-    coarse cell, plus 1 m."""
+    ``extra_m``, an aircraft's tracking allowance) above the highest node of the coarse cells
+    within ``reach_m`` (its cross-track allowance) of the end point, plus 1 m."""
     from agrifly.flight.margin import CellMaxima, default_accuracy
 
     accuracy, _ = default_accuracy(terrain)
-    top = float(CellMaxima(terrain).height(p[0], p[1]))
+    top = float(CellMaxima(terrain, reach_m=reach_m).height(p[0], p[1]))
     return max(30.0, top - float(terrain.height(p[0], p[1])) + 5.0 + accuracy + extra_m + 1.0)
 
 

@@ -148,7 +148,7 @@ def plan_missions(n: int) -> list[str]:
                 p0, p1 = np.array([cx, cy]) - d, np.array([cx, cy]) + d
                 lo, hi = np.minimum(p0, p1) - margin, np.maximum(p0, p1) + margin
                 (la0, lo0), (la1, lo1) = (geo.to_geo(*q) for q in (p0, p1))
-                h0, h1 = (endpoint_agl(t, q, p.aircraft.tracking_m) for q in (p0, p1))
+                h0, h1 = (endpoint_agl(t, q, p.aircraft.tracking_m, p.aircraft.cross_track_m) for q in (p0, p1))
                 args = ["--aircraft", name, "--dem", str(path),
                         "--window", f"{lo[0]:.1f},{lo[1]:.1f},{hi[0]:.1f},{hi[1]:.1f}",
                         "--start-geo", f"{float(la0):.6f},{float(lo0):.6f},{h0:.1f}",

@@ -5,7 +5,7 @@
 A flight of a mission file leaves the planned path: ArduPlane's L1 law settles outside a
 turn flown as waypoint legs, TECS lags a changing slope, and over sloping ground a lateral
 error is a height error.  For each aircraft preset this flies, from their files
-(``agrifly plan/cover --simulate``, planned with ``--tracking-allowance 0``):
+(``agrifly plan/cover --simulate``, planned with ``--tracking-allowance 0 --cross-track-allowance 0``):
 
 * ``--missions`` plans on the Jacksboro DEM (the USGS 3-arc-second tile matplotlib ships),
   drawn with seed 7, 8-25 R_min long;
@@ -53,7 +53,8 @@ PRESETS = ["aerosonde", "j3cub"]
 
 def _run(command: str, args: list[str]) -> tuple[int, dict | None, str]:
     proc = subprocess.run([sys.executable, "-m", "agrifly", command, *args, "--json", "--tracking-allowance", "0",
-                           "--allow-infeasible", "--no-figure"], capture_output=True, text=True)
+                           "--cross-track-allowance", "0", "--allow-infeasible", "--no-figure"],
+                          capture_output=True, text=True)
     try:
         summary = json.loads(proc.stdout)
     except json.JSONDecodeError:
