@@ -419,11 +419,13 @@ RTL_CUTS = 12
 WAY_HOME_EXPANSIONS = FIRST_EXPANSIONS
 
 
-def search_way_home(spec, end, home, heading: float | None = None) -> RouteSearch | str:
+def search_way_home(spec, end, home, heading: float | None = None, end_slack_m: float = 0.0) -> RouteSearch | str:
     """The route search (:func:`~agrifly.planning.route.search_route`) of a way home from ``end``
     ``(3,)``, leaving on ``heading`` (rad, counter-clockwise from +x; None: any of the lattice's), to the
     RTL's loiter altitude over ``home`` (:func:`_over_home`, kept inside the margin and the ceiling
-    there), within :data:`WAY_HOME_EXPANSIONS` states.
+    there), within :data:`WAY_HOME_EXPANSIONS` states.  ``end_slack_m`` as the route search's: 0 lets the
+    first primitive leave along the margin itself (an end a metre above it, as a plan's may be, has no
+    way out that keeps 2 m inside it), :data:`~agrifly.planning.route.ROUTE_SLACK_M` keeps that room.
 
     Returns the search, or why none can end there (the loiter circle at home needs more than the
     ceiling).
@@ -438,7 +440,7 @@ def search_way_home(spec, end, home, heading: float | None = None) -> RouteSearc
     goal = (float(home[0]), float(home[1]), min(max(_over_home(home, need_home), floor + CLEARANCE_MARGIN_M
                                                     + ROUTE_SLACK_M), ground + ac.max_agl_m - ROUTE_SLACK_M))
     return search_route(spec.site.terrain, np.asarray(end, float), goal, ac, spec.safety.hazards,
-                        max_expansions=WAY_HOME_EXPANSIONS, end_slack_m=ROUTE_SLACK_M, start_heading=heading)
+                        max_expansions=WAY_HOME_EXPANSIONS, end_slack_m=end_slack_m, start_heading=heading)
 
 
 def build_searched_return(spec, path, home) -> tuple[list, Check, float | None]:
@@ -461,17 +463,24 @@ def build_searched_return(spec, path, home) -> tuple[list, Check, float | None]:
     def refused(why: str):
         return [], Check("return", False, "return to launch along a way home searched: " + why, {}), None
 
-    found = search_way_home(spec, last, home, math.atan2(heading[1], heading[0]))
-    if isinstance(found, str):
-        return refused(found)
-    if found.route is None:
-        return refused(found.why.replace("out of the start", "on from the path's end"))
     over_home = _over_home(home, _home_circle(spec, home, rtl_radius(spec.flight_aircraft))[0])
-    route = found.route
-    x, y = route.sample(max(int(math.ceil(route.length_m / CHECK_STEP_M)) + 1, 2))
-    way = _way_home(spec, np.column_stack([x, y]), last, home, over_home, route.radius_m)
-    if isinstance(way, str):
-        return refused(f"the way found ({route.length_m:.0f} m): {way}")
+    first_why = None
+    # first letting the way leave along the margin itself; where the profile over it then finds no room near
+    # the end, searched again keeping the route search's slack there (as the plans' second route search)
+    for slack in (0.0, ROUTE_SLACK_M):
+        found = search_way_home(spec, last, home, math.atan2(heading[1], heading[0]), end_slack_m=slack)
+        if isinstance(found, str):
+            return refused(found)
+        if found.route is None:
+            return refused(first_why or found.why.replace("out of the start", "on from the path's end"))
+        route = found.route
+        x, y = route.sample(max(int(math.ceil(route.length_m / CHECK_STEP_M)) + 1, 2))
+        way = _way_home(spec, np.column_stack([x, y]), last, home, over_home, route.radius_m)
+        if not isinstance(way, str):
+            break
+        first_why = first_why or f"the way found ({route.length_m:.0f} m): {way}"
+    else:
+        return refused(first_why)
     items, rtl_items, rtl_check, alt, figures = way
     line = (f"return to launch along a way home searched: {len(items)} waypoints over {figures['length_m']:.0f} m "
             f"({route.turning_deg:.0f} deg of turns) keeping the margin (at most {figures['highest_agl_m']:.0f} m "
