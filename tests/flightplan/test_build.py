@@ -222,6 +222,19 @@ def test_rtl_checks_the_turn_round_from_the_paths_end():
     assert back.figures["way_searched"]["turn_radius_m"] == pytest.approx(1.5 * ac.r_min_m)
     assert_legs_keep(site, np.vstack([path[-1], way]), 5.0, 120.0)
     assert commands(s)[-len(way) - 1:] == [it.NAV_WAYPOINT] * len(way) + [it.NAV_RETURN_TO_LAUNCH]
+    # the same path a metre above its 5 m margin, as a plan's end may be: no first primitive keeps the search's
+    # 2 m slack inside the margin, so the way leaves along the margin itself first (and keeps it, checked)
+    path = straight(800.0, 900.0, z=6.0, n=21)
+    fp = build_flight_plan(spec_of(site, path, finish="rtl"), path, np.zeros(len(path), bool))
+    assert fp.ok, fp.problems()
+    (s,) = fp.sorties
+    way = np.array([item.xyz for item in s.items if item.what == "way back"])
+    assert_legs_keep(site, np.vstack([path[-1], way]), 5.0, 120.0)
+    # half a metre lower the lowest profile over the way would have to leave 1 m higher: refused, and why
+    path = straight(800.0, 900.0, z=5.5, n=21)
+    (line,) = build_flight_plan(spec_of(site, path, finish="rtl"), path, np.zeros(len(path), bool)).problems()
+    assert line.endswith("nor along a way home searched: the way found (314 m): it would have to leave the end 1.0 m "
+                         "higher to keep the margin ahead within the climb limit")
 
 
 def assert_legs_keep(site, legs, margin, ceiling):
