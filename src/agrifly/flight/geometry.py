@@ -9,6 +9,7 @@ never over a length-3 axis.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -92,6 +93,11 @@ class Segments:
     def climb_angles(self) -> np.ndarray:
         """Flight-path angle ``atan2(dz, hypot(dx, dy))`` of each segment (rad), climbing > 0."""
         return np.arctan2(self.dz, self.horizontal)
+
+
+def compass_deg(heading: float) -> float:
+    """Compass bearing (deg from north, clockwise, to 0.1 deg) of a heading (rad, counter-clockwise from +x)."""
+    return round((90.0 - math.degrees(heading)) % 360.0, 1)
 
 
 def turn_cosines(path) -> np.ndarray:

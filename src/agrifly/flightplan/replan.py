@@ -18,11 +18,12 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
+from ..flight.geometry import compass_deg
 from ..planning.lattice import HEADINGS
 from ..planning.plan import plan, plan_arriving
-from .build import build_flight_plan, band_spray
+from . import flight_plan_of
 from .ends import path_heading
-from .returns import search_way_home
+from .returns import search_way_home, way_home_goal
 
 #: Plans made again along routes arriving on headings with a way home, at most.
 MAX_REPLANS = 4
@@ -30,8 +31,7 @@ MAX_REPLANS = 4
 
 def _return_ok(result) -> tuple[bool, tuple]:
     """Whether the return of ``result``'s flight plan passes, and its home ``(x, y, z)``."""
-    fp = build_flight_plan(result.spec, result.path, band_spray(result.spec, result.path))
-    sortie = fp.sorties[0]
+    sortie = flight_plan_of(result).sorties[0]
     return all(c.ok for c in sortie.checks if c.name == "return"), sortie.home
 
 
@@ -70,20 +70,21 @@ def plan_with_way_home(spec, *, callback=None):
     if ok:
         return first
     files, spent, tried = spec.for_files(), first.result.wall_time_s, 0
+    target = way_home_goal(files, home)
+    if isinstance(target, str):
+        return first  # no way home ends at home, from any heading (the first plan's return says why)
     arrives = path_heading(first.path, first=False)
     arrives = math.atan2(arrives[1], arrives[0])
-    record = {"arrived_deg": _compass(arrives), "headings_tried": 0, "with_way_home_deg": [], "planned_again": 0,
+    record = {"arrived_deg": compass_deg(arrives), "headings_tried": 0, "with_way_home_deg": [], "planned_again": 0,
               "found": False}
     for k in sorted(range(1, HEADINGS), key=lambda k: min(k, HEADINGS - k)):  # the least change of heading first
         heading = arrives + 2.0 * math.pi * k / HEADINGS
-        way = search_way_home(files, spec.end, home, heading)
-        if isinstance(way, str):
-            break  # no way home ends at home, from any heading (the first plan's return says why)
+        way = search_way_home(files, spec.end, target[0], heading)
         spent += way.seconds
         record["headings_tried"] += 1
         if way.route is None:
             continue
-        record["with_way_home_deg"].append(_compass(heading))
+        record["with_way_home_deg"].append(compass_deg(heading))
         if tried == MAX_REPLANS:
             continue  # the ways home are still counted
         again = plan_arriving(spec, heading, callback=callback)
@@ -92,14 +93,9 @@ def plan_with_way_home(spec, *, callback=None):
         tried += 1
         record["planned_again"] = tried
         if again.feasibility.feasible and _return_ok(again)[0]:
-            record.update(found=True, end_heading_deg=_compass(heading))
+            record.update(found=True, end_heading_deg=compass_deg(heading))
             return replace(again, attempts=again.attempts + first.attempts, way_home=record, result=replace(
                 again.result, evaluations=again.result.evaluations + first.result.evaluations,  # every search counts
                 wall_time_s=again.result.wall_time_s + spent))
         spent += again.result.wall_time_s
-    return replace(first, way_home=record) if record["headings_tried"] else first
-
-
-def _compass(heading: float) -> float:
-    """Compass bearing (deg from north, clockwise) of a heading (rad, counter-clockwise from +x)."""
-    return round((90.0 - math.degrees(heading)) % 360.0, 1)
+    return replace(first, way_home=record)

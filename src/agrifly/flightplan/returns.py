@@ -113,7 +113,7 @@ def build_return(spec, path, home) -> tuple[list, Check, float]:
     need_way = np.concatenate([margin_floor(w[:, 0], w[:, 1], g, margin, hz) for (w, _), g in zip(ways, grounds)])
     climb = math.tan(take_off_slope_rad(ac))
     top = home[2] + ac.max_agl_m
-    alt = max(5.0 * math.ceil((need_c - home[2]) / 5.0), 5.0)
+    alt = _rtl_step(need_c, home)
     figures = {"rtl_radius_m": radius, "distance_m": d, "turn_radii_m": [tight, ac.r_min_m]}
     # a descent follows the slope of the straight leg from where the RTL began (ArduPlane's proportion)
     proportion = np.clip(((way - last[:2]) @ (home[:2] - last[:2])) / max(d * d, 1e-9), 0.0, 1.0)
@@ -229,7 +229,7 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
         if hz.zones and any(float(np.max(hz.zone_depth(w[:, 0], w[:, 1]))) > 0 for w in lines):
             why.append(f"the way home from the {name} circle crosses a no-fly zone's margin")
             continue
-        alt = max(5.0 * math.ceil((max(need_home, need_lines, float(floor.max()), float(last[2])) - home[2]) / 5.0), 5.0)
+        alt = _rtl_step(max(need_home, need_lines, float(floor.max()), float(last[2])), home)
         if home[2] + alt > top + 1e-9:
             why.append(f"the {name} circle and the way home from it need more than the ceiling, "
                        f"{ac.max_agl_m:g} m above home")
@@ -308,10 +308,9 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
     def refused(why: str):
         return [], Check("return", False, "return to launch along the path flown back: " + why, {}), None
 
-    need_home, _ = _home_circle(spec, home, rtl_radius(ac))
-    if need_home > float(home[2]) + ac.max_agl_m + 1e-9:
-        return refused(_circle_over_ceiling(rtl_radius(ac), need_home - float(home[2]), ac.max_agl_m))
-    over_home = _over_home(home, need_home)
+    over_home = _over_home(spec, home)
+    if isinstance(over_home, str):
+        return refused(over_home)
     back = densify_linear(_distinct(path[::-1, :2]), CHECK_STEP_M)
     s_back = along_track(back)
     if s_back[-1] < 2.0 * REJOIN_RADII * radius:
@@ -339,10 +338,20 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
     return refused(" / ".join(why) or "no turn round reaches the path")
 
 
-def _over_home(home, need_home: float) -> float:
-    """The altitude (m) a way home arrives at over ``home``: the RTL's loiter altitude there (above the
-    ``need_home`` of :func:`_home_circle`, a multiple of 5 m above home, at least 5 m)."""
-    return float(home[2]) + max(5.0 * math.ceil((need_home - float(home[2])) / 5.0), 5.0)
+def _over_home(spec, home) -> float | str:
+    """The altitude (m) a way home arrives at over ``home``: the RTL's loiter altitude there (the least
+    multiple of 5 m above home, at least 5 m, that keeps the margin on its circle, :func:`_home_circle`);
+    or why none can (that circle needs more than the ceiling: no return to launch can circle there)."""
+    ac, home = spec.flight_aircraft, np.asarray(home, float)
+    need_home, _ = _home_circle(spec, home, rtl_radius(ac))
+    if need_home > float(home[2]) + ac.max_agl_m + 1e-9:
+        return _circle_over_ceiling(rtl_radius(ac), need_home - float(home[2]), ac.max_agl_m)
+    return float(home[2]) + _rtl_step(need_home, home)
+
+
+def _rtl_step(need_m: float, home) -> float:
+    """The least ``RTL_ALTITUDE`` (m above home: a multiple of 5 m, at least 5 m) at or above the altitude ``need_m``."""
+    return max(5.0 * math.ceil((need_m - float(home[2])) / 5.0), 5.0)
 
 
 def _way_home(spec, track, last, home, over_home: float, radius: float):
@@ -403,12 +412,11 @@ def _way_home(spec, track, last, home, over_home: float, radius: float):
     else:
         return f"from its last waypoint, {first_line}"
     flown = points[:k]
-    legs = densify_linear(flown, CHECK_STEP_M)
+    length = float(along_track(flown)[-1])  # the legs flown: those checked above, up to the k-th waypoint
     items = [Item(it.NAV_WAYPOINT, (0.0, float(spec.flight_plan.acceptance_m), 0.0, yaw_param(spec.flight_plan)),
                   tuple(float(v) for v in p), "way back") for p in flown[1:]]
-    agl = legs[:, 2] - height_beyond(terrain, legs[:, 0], legs[:, 1])[0]
-    return items, rtl_items, rtl_check, alt, {"waypoints": len(items), "length_m": float(along_track(legs)[-1]),
-                                              "highest_agl_m": float(agl.max())}
+    return items, rtl_items, rtl_check, alt, {"waypoints": len(items), "length_m": length,
+                                              "highest_agl_m": float(agl[d <= length + 1e-6].max())}
 
 
 #: Waypoints of a way home, from its last, from which its return to launch is tried (:func:`_way_home`).
@@ -419,27 +427,30 @@ RTL_CUTS = 12
 WAY_HOME_EXPANSIONS = FIRST_EXPANSIONS
 
 
-def search_way_home(spec, end, home, heading: float | None = None, end_slack_m: float = 0.0) -> RouteSearch | str:
-    """The route search (:func:`~agrifly.planning.route.search_route`) of a way home from ``end``
-    ``(3,)``, leaving on ``heading`` (rad, counter-clockwise from +x; None: any of the lattice's), to the
-    RTL's loiter altitude over ``home`` (:func:`_over_home`, kept inside the margin and the ceiling
-    there), within :data:`WAY_HOME_EXPANSIONS` states.  ``end_slack_m`` as the route search's: 0 lets the
-    first primitive leave along the margin itself (an end a metre above it, as a plan's may be, has no
-    way out that keeps 2 m inside it), :data:`~agrifly.planning.route.ROUTE_SLACK_M` keeps that room.
-
-    Returns the search, or why none can end there (the loiter circle at home needs more than the
-    ceiling).
+def way_home_goal(spec, home) -> tuple[tuple[float, float, float], float] | str:
+    """Where a searched way home ends: over ``home`` at the RTL's loiter altitude (:func:`_over_home`),
+    kept :data:`~agrifly.planning.route.ROUTE_SLACK_M` inside the margin and the ceiling there; with that
+    loiter altitude.  Or why no way home can end there (the loiter circle needs more than the ceiling).
     """
-    ac = spec.flight_aircraft
-    home = np.asarray(home, float)
-    need_home, _ = _home_circle(spec, home, rtl_radius(ac))
-    if need_home > float(home[2]) + ac.max_agl_m + 1e-9:
-        return _circle_over_ceiling(rtl_radius(ac), need_home - float(home[2]), ac.max_agl_m)
+    ac, home = spec.flight_aircraft, np.asarray(home, float)
+    over_home = _over_home(spec, home)
+    if isinstance(over_home, str):
+        return over_home
     ground = float(height_beyond(spec.site.terrain, home[:1], home[1:2])[0][0])
     floor = float(margin_floor(home[:1], home[1:2], np.array([ground]), spec.clearance_m, spec.safety.hazards)[0])
-    goal = (float(home[0]), float(home[1]), min(max(_over_home(home, need_home), floor + CLEARANCE_MARGIN_M
-                                                    + ROUTE_SLACK_M), ground + ac.max_agl_m - ROUTE_SLACK_M))
-    return search_route(spec.site.terrain, np.asarray(end, float), goal, ac, spec.safety.hazards,
+    z = min(max(over_home, floor + CLEARANCE_MARGIN_M + ROUTE_SLACK_M), ground + ac.max_agl_m - ROUTE_SLACK_M)
+    return (float(home[0]), float(home[1]), z), over_home
+
+
+def search_way_home(spec, end, goal, heading: float | None = None, end_slack_m: float = 0.0) -> RouteSearch:
+    """The route search (:func:`~agrifly.planning.route.search_route`) of a way home from ``end``
+    ``(3,)`` to ``goal`` (:func:`way_home_goal`), leaving on ``heading`` (rad, counter-clockwise from +x;
+    None: any of the lattice's), within :data:`WAY_HOME_EXPANSIONS` states.  ``end_slack_m`` as the
+    route search's: 0 lets the first primitive leave along the margin itself (an end a metre above it,
+    as a plan's may be, has no way out that keeps 2 m inside it),
+    :data:`~agrifly.planning.route.ROUTE_SLACK_M` keeps that room.
+    """
+    return search_route(spec.site.terrain, np.asarray(end, float), goal, spec.flight_aircraft, spec.safety.hazards,
                         max_expansions=WAY_HOME_EXPANSIONS, end_slack_m=end_slack_m, start_heading=heading)
 
 
@@ -463,14 +474,15 @@ def build_searched_return(spec, path, home) -> tuple[list, Check, float | None]:
     def refused(why: str):
         return [], Check("return", False, "return to launch along a way home searched: " + why, {}), None
 
-    over_home = _over_home(home, _home_circle(spec, home, rtl_radius(spec.flight_aircraft))[0])
+    target = way_home_goal(spec, home)
+    if isinstance(target, str):
+        return refused(target)
+    goal, over_home = target
     first_why = None
     # first letting the way leave along the margin itself; where the profile over it then finds no room near
     # the end, searched again keeping the route search's slack there (as the plans' second route search)
     for slack in (0.0, ROUTE_SLACK_M):
-        found = search_way_home(spec, last, home, math.atan2(heading[1], heading[0]), end_slack_m=slack)
-        if isinstance(found, str):
-            return refused(found)
+        found = search_way_home(spec, last, goal, math.atan2(heading[1], heading[0]), end_slack_m=slack)
         if found.route is None:
             return refused(first_why or found.why.replace("out of the start", "on from the path's end"))
         route = found.route

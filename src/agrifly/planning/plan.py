@@ -254,18 +254,22 @@ def plan_arriving(spec: MissionSpec, heading: float, *, callback: Callback | Non
     then on any.  None when no route arrives on that heading; else the first flyable plan, or the
     last plan made, its ``route_search`` saying what was asked.
     """
-    out = None
+    out, searched = None, 0.0
     for straight in (True, False):
         for slack in (0.0, ROUTE_SLACK_M):
             found = search_route(spec.site.terrain, spec.start, spec.end, spec.flight_aircraft, spec.safety.hazards,
                                  max_expansions=MAX_EXPANSIONS, end_slack_m=slack, end_heading=heading,
                                  arrive_straight=straight)
+            searched += found.seconds
             if found.route is None:
                 break
             out = _run(spec, spec.search, [spec.search.seed], spec.search.time_limit_s, callback, None, found)[0]
             if out.feasibility.feasible:
-                return out
-    return out
+                break
+        if out is not None and out.feasibility.feasible:
+            break
+    # every route search made counts in the plan's time
+    return out and replace(out, result=replace(out.result, wall_time_s=out.result.wall_time_s + searched))
 
 
 def plan(spec="map1", start=DEFAULT_START, end=DEFAULT_END, *, callback: Callback | None = None,

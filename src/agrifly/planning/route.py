@@ -61,6 +61,7 @@ import numpy as np
 
 from ..errors import AgriflyInputError
 from ..flight.aircraft import FixedWing
+from ..flight.geometry import compass_deg
 from ..flight.vertical import margin_floor
 from ..terrain.base import Terrain, height_clamped
 from .encoding import CURVE_RADIUS_FACTOR, TerrainFollowingEncoding, apply_basis
@@ -357,7 +358,7 @@ class RouteSearch:
 
     def to_dict(self) -> dict:
         asked = ({} if self.end_heading is None else
-                 {"end_heading_deg": round((90.0 - math.degrees(self.end_heading)) % 360.0, 1)})  # compass
+                 {"end_heading_deg": compass_deg(self.end_heading)})
         if self.route is not None:
             return {"found": True, **self.route.to_dict(), **asked}
         return {"found": False, "method": METHOD, "expansions": self.expansions, "exhausted": self.exhausted,
