@@ -168,6 +168,21 @@ def test_the_command_list_loads_no_numpy_and_each_command_gets_all_its_flags():
     assert {f for f in vars(flags) if callable(getattr(flags, f)) and f in COMMANDS} | {"algorithms", "maps"} == set(COMMANDS)
 
 
+def test_the_agrifly_command_is_console_which_returns_the_status_and_freezes_what_is_left():
+    import subprocess
+    import sys
+    from importlib.metadata import entry_points
+
+    (script,) = [e for e in entry_points(group="console_scripts") if e.name == "agrifly"]
+    assert script.value == "agrifly.__main__:console"
+    code = ("import gc, contextlib, io\nfrom agrifly.__main__ import console\nwith contextlib.redirect_stdout(io.StringIO()):\n"
+            "    status = console(['maps'])\nprint(status, gc.get_freeze_count() > 0)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.split() == ["0", "True"]
+    code, _, err = run_cli("plan", "--pop", "1")  # python -m agrifly: the same function, the same statuses
+    assert code == 2 and err.startswith("agrifly: error:")
+
+
 BAD = [
     (["plan", "--pop", "1"], "pop (population size) must be >= 2, got 1"),
     (["plan", "--iters", "0"], "iters (iterations) must be >= 1, got 0"),

@@ -131,6 +131,32 @@ def test_figures_drawn_by_the_worker_process_equal_those_drawn_here(tmp_path):
     assert again["plan.png"].read_bytes() == here["plan.png"].read_bytes()
 
 
+def test_figures_drawn_by_forked_children_equal_those_drawn_one_after_another(monkeypatch):
+    import os
+
+    from agrifly import plan
+    from agrifly.io import figures
+
+    r = plan("map2", pop=10, iters=3, restarts=0, polish_evaluations=0)
+    alone = figures.render_plan_pngs(r)
+    assert list(alone) == ["plan.png", "coverage.png"] and all(v.startswith(b"\x89PNG") for v in alone.values())
+    assert figures.render_plan_pngs(r, fork=True) == alone
+    parent = os.getpid()
+    drawn_here = []
+
+    def fails_in_a_child(result):
+        if os.getpid() != parent:
+            raise RuntimeError("a child that cannot draw")
+        drawn_here.append(True)
+        return b"drawn by the parent"
+
+    # a child that fails exits non-zero, and the parent draws its figure itself
+    out = figures._render(r, {"plan.png": figures.plan_figure_png, "x.png": fails_in_a_child}, fork=True)
+    assert out["x.png"] == b"drawn by the parent" and drawn_here == [True]
+    monkeypatch.delattr(os, "fork")  # no fork on this platform: drawn one after another
+    assert figures.render_plan_pngs(r, fork=True) == alone
+
+
 def test_a_run_removes_the_mission_files_of_an_earlier_run_it_does_not_rewrite(tmp_path):
     from agrifly.io.atomic import write_files
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import contextlib
 import io
+import os
 
 import numpy as np
 
@@ -273,34 +274,97 @@ def flight_png(sims) -> bytes:
     return buf.getvalue()
 
 
-def render_plan_pngs(result) -> dict[str, bytes]:
-    """``plan.png`` and ``coverage.png`` of a plan, as bytes."""
+def _coverage_png(result) -> bytes:
     report, (grid, counts, _, _) = result.irrigation_grids  # the counts behind summary.json
     title = f"{result.map_name or 'terrain'} - {result.result.algorithm}, seed {result.result.seed}"
-    return {"plan.png": plan_figure_png(result),
-            "coverage.png": figure_png(coverage_figure(result.terrain, result.path, counts, grid, report, title,
-                                                       result.spec.safety.hazards.to_dict()))}
+    return figure_png(coverage_figure(result.terrain, result.path, counts, grid, report, title,
+                                      result.spec.safety.hazards.to_dict()))
 
 
-def render_cover_pngs(result) -> dict[str, bytes]:
-    """``cover.png`` of a cover mission, as bytes."""
+def _forked(draw, result):
+    """``(pid, read end)`` of a child process drawing ``draw(result)`` into a pipe, or None without
+    ``os.fork`` (the parent then draws it itself)."""
+    if not hasattr(os, "fork"):
+        return None
+    r, w = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # pragma: no cover - the child: draw, send, leave without the parent's clean-up
+        code = 1
+        try:
+            with os.fdopen(w, "wb") as out:
+                out.write(draw(result))
+            code = 0
+        finally:
+            os._exit(code)
+    os.close(w)
+    return pid, r
+
+
+def _joined(child, draw, result) -> bytes:
+    """The PNG a :func:`_forked` child drew, or ``draw(result)`` here when it could not."""
+    if child is not None:
+        pid, r = child
+        with os.fdopen(r, "rb") as inp:
+            data = inp.read()  # read before waiting: the PNG is larger than a pipe's buffer
+        if os.waitpid(pid, 0)[1] == 0:
+            return data
+    return draw(result)
+
+
+def _render(result, figures: dict, fork: bool) -> dict[str, bytes]:
+    """``{name: PNG bytes}`` of ``figures`` (name -> function of the result); with ``fork``, every
+    figure after the first is drawn at the same time by a forked child (POSIX), for the cores that
+    would otherwise wait.  The same bytes either way: each figure is drawn from the same result."""
+    first, *rest = figures.items()
+    children = [(name, draw, _forked(draw, result) if fork else None) for name, draw in rest]
+    out = {first[0]: first[1](result)}
+    out.update({name: _joined(child, draw, result) for name, draw, child in children})
+    return out
+
+
+def render_plan_pngs(result, fork: bool = False) -> dict[str, bytes]:
+    """``plan.png`` and ``coverage.png`` of a plan, as bytes (``fork``: :func:`_render`)."""
+    return _render(result, {"plan.png": plan_figure_png, "coverage.png": _coverage_png}, fork)
+
+
+def render_cover_pngs(result, fork: bool = False) -> dict[str, bytes]:
+    """``cover.png`` of a cover mission, as bytes (one figure: ``fork`` changes nothing)."""
     return {"cover.png": figure_png(cover_figure(result))}
+
+
+def _warm_up() -> None:  # pragma: no cover - runs in the worker process
+    """Draw a small figure of the artists the real ones use (text, a legend, filled and line
+    contours, a colour bar, a PNG), discarded: matplotlib loads its fonts and builds its caches
+    on a first draw, ~0.1 s that would otherwise follow the search."""
+    plt = pyplot()
+    fig, ax = plt.subplots(figsize=(2, 2))
+    z = np.add.outer(np.arange(8.0), np.arange(8.0))
+    fig.colorbar(ax.contourf(z, levels=4, cmap="terrain"), ax=ax, label="m")
+    ax.contour(z, levels=4, colors="k", linewidths=0.3)
+    ax.fill_between([0, 1], [0, 1], alpha=0.5, label="a")
+    ax.plot([0, 1], [1, 0], "o-", label="b")
+    ax.legend(fontsize=8)
+    fig.suptitle("warm-up", fontsize=10)
+    figure_png(fig, dpi=30)
 
 
 def _figure_worker(conn, render) -> None:  # pragma: no cover - runs in the worker process
     import matplotlib  # lazy: matplotlib, loaded when a figure is drawn
 
     matplotlib.use("Agg")
-    import matplotlib.pyplot  # noqa: F401 - the import is what is worth doing early
-
+    _warm_up()
     try:
         result = conn.recv()
     except EOFError:
         return
     try:
-        conn.send(("ok", render(result)))
+        conn.send(("ok", render(result, fork=True)))
     except Exception as exc:  # reported to the parent, which then draws them itself
         conn.send(("error", f"{type(exc).__name__}: {exc}"))
+    conn.close()
+    # Leave at once: tearing down matplotlib and NumPy takes ~0.1 s that the parent would wait
+    # for in close(), and this process holds nothing that needs it (the figures are sent).
+    os._exit(0)
 
 
 class FigureWorker:
