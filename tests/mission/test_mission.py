@@ -437,3 +437,24 @@ def test_each_sortie_reports_its_time_liquid_and_area_and_the_mission_its_work_r
     # the treated area: sprayed length x spacing, about the field's area for a field sprayed whole
     assert sum(x["treated_ha"] for x in rows) == pytest.approx(r.field.area_m2 / 1e4, rel=0.1)
     assert ev["work_rate_ha_per_h"] == pytest.approx(r.field.area_m2 / 1e4 / (ev["flight_time_s"] / 3600.0))
+
+
+def test_the_transits_natural_spline_is_scipys_and_exact_on_a_cubic_and_a_line():
+    from scipy.interpolate import CubicSpline
+
+    from agrifly.mission.transit import densify, natural_spline
+
+    rng = np.random.default_rng(7)
+    for n in (3, 4, 9, 120):  # SciPy's CubicSpline(bc_type="natural") as the oracle
+        s = np.concatenate([[0.0], np.cumsum(rng.uniform(0.2, 40.0, n - 1))])
+        y = rng.normal(0.0, 60.0, (n, 3))
+        t = np.linspace(0.0, s[-1], 501)
+        want = CubicSpline(s, y, axis=0, bc_type="natural")(t)
+        assert np.allclose(natural_spline(s, y, t), want, rtol=0, atol=1e-9 * np.abs(y).max())
+    s = np.array([0.0, 1.0, 2.5, 4.0])  # a line is its own natural spline; so is a cubic whose ends bend 0
+    line = np.stack([3.0 * s - 2.0, -s, np.full(4, 7.0)], axis=1)
+    t = np.linspace(0.0, 4.0, 17)
+    assert np.allclose(natural_spline(s, line, t), np.stack([3.0 * t - 2.0, -t, np.full(17, 7.0)], axis=1), atol=1e-12)
+    path = np.array([[0.0, 0.0, 10.0], [30.0, 0.0, 10.0], [60.0, 0.0, 10.0]])
+    dense = densify(path, 0.5)
+    assert dense.shape == (121, 3) and np.allclose(dense[:, 0], np.arange(121) * 0.5) and np.all(dense[:, 2] == 10.0)

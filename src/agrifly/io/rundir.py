@@ -114,6 +114,8 @@ def cover_files(result, *, figure: bool = True, exports=(), flight_plan=None, fi
     geo = result.geo
     exports = list(exports)
     require_georeference(geo, exports)
+    if figure and figure_worker is not None:
+        figure_worker.submit(result)  # first (its grids are computed): drawn there while the rest is made here
     summary = _summary(result, flight_plan)
     extra = {"phase": result.phase, "spray": result.spray.astype(int), "sortie": result.sortie}
     contents = {"path.csv": path_csv(result.path, result.agl, geo, extra).encode(),
@@ -128,8 +130,6 @@ def cover_files(result, *, figure: bool = True, exports=(), flight_plan=None, fi
         if "kml" in exports:
             contents[FILE_NAMES["kml"]] = cover_kml(result, geo, gp, f"agrifly cover on {summary['map']}").encode()
     if figure:
-        if figure_worker is not None:
-            figure_worker.submit(result)  # drawn there while mission.html is built here
         contents["mission.html"] = cover_mission_html(result, _waypoints_shown(flight_plan, result.path),
                                                       summary, _mission_shown(flight_plan)).encode()
         contents.update(figure_worker.collect(result) if figure_worker is not None else render_cover_pngs(result))

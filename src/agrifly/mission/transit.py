@@ -33,20 +33,46 @@ def transit_summary(res) -> dict:
             "feasible": res.feasibility.feasible, "attempts": res.attempts, "wall_time_s": res.result.wall_time_s}
 
 
-def densify(path: np.ndarray, step: float) -> np.ndarray:
-    """A smooth path resampled every ``step`` m or less: cubic splines of x, y, z over the
-    horizontal distance, through every sample.  Resampling a polyline linearly more finely
-    would sharpen its vertices under the fillet model; the spline keeps their curvature."""
-    from scipy.interpolate import CubicSpline  # lazy: scipy, loaded by transits only
+def natural_spline(s: np.ndarray, y: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """The natural cubic spline through ``(s_i, y_i)`` at ``t``: ``(N,)``, ``(N, K)`` -> ``(len(t), K)``.
 
+    On each interval ``h_i = s_{i+1} - s_i`` the spline is
+    ``y_i + b_i u + M_i u^2 / 2 + (M_{i+1} - M_i) u^3 / (6 h_i)`` with ``u = t - s_i``,
+    ``b_i = (y_{i+1} - y_i) / h_i - h_i (2 M_i + M_{i+1}) / 6``, and its second derivatives
+    ``M`` solve the tridiagonal system
+    ``h_{i-1} M_{i-1} + 2 (h_{i-1} + h_i) M_i + h_i M_{i+1} = 6 (d_i - d_{i-1})``,
+    ``d_i = (y_{i+1} - y_i) / h_i``, with ``M_0 = M_{N-1} = 0`` (de Boor, "A Practical Guide to
+    Splines", 1978, ch. IV).  The same spline as SciPy's ``CubicSpline(bc_type="natural")``
+    (the tests compare them), solved by LAPACK through ``scipy.linalg.solve_banded``: importing
+    ``scipy.interpolate`` for it cost a cover mission 0.24 s of its 1.7 s (issue 26).
+    ``s`` strictly increasing, ``N >= 3``; ``t`` within ``[s_0, s_{N-1}]``.
+    """
+    from scipy.linalg import solve_banded  # lazy: scipy.linalg, already loaded by numba's kernels here
+
+    h = np.diff(s)
+    d = np.diff(y, axis=0) / h[:, None]
+    bands = np.zeros((3, len(s) - 2))
+    bands[0, 1:], bands[1], bands[2, :-1] = h[1:-1], 2.0 * (h[:-1] + h[1:]), h[1:-1]
+    m = np.zeros_like(y)
+    m[1:-1] = solve_banded((1, 1), bands, 6.0 * np.diff(d, axis=0), check_finite=False)
+    i = np.clip(np.searchsorted(s, t, side="right") - 1, 0, len(s) - 2)
+    u, hi = (t - s[i])[:, None], h[i][:, None]
+    b = d[i] - hi * (2.0 * m[i] + m[i + 1]) / 6.0
+    return y[i] + u * (b + u * (0.5 * m[i] + u * (m[i + 1] - m[i]) / (6.0 * hi)))
+
+
+def densify(path: np.ndarray, step: float) -> np.ndarray:
+    """A smooth path resampled every ``step`` m or less: natural cubic splines of x, y, z over
+    the horizontal distance, through every sample (:func:`natural_spline`).  Resampling a
+    polyline linearly more finely would sharpen its vertices under the fillet model; the spline
+    keeps their curvature."""
     s = along_track(path[:, :2])
     keep = np.concatenate([[True], np.diff(s) > 1e-9])
     s, path = s[keep], path[keep]
     if len(s) < 3:
         return path
     n = max(1, int(math.ceil(s[-1] / step)))
-    t = np.linspace(0.0, s[-1], n + 1)
-    return CubicSpline(s, path, axis=0, bc_type="natural")(t)
+    return natural_spline(s, path, np.linspace(0.0, s[-1], n + 1))
 
 
 def planned(spec, start, end, seed: int, reverse: bool, callback=None):
