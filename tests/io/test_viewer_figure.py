@@ -292,3 +292,18 @@ def test_view_refuses_a_run_whose_mission_file_it_cannot_read(tmp_path, capsys):
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("agrifly: error: mission file") and "mission.waypoints" in err[0]
     assert not (out / "mission.html").exists()  # nothing half-written
+
+
+def test_the_page_is_the_same_whichever_json_engine_plotly_writes_it_with(monkeypatch):
+    pytest.importorskip("orjson")  # a dependency: plotly's faster engine (issue 26)
+    import plotly.io as pio
+
+    from agrifly import plan
+    from agrifly.io.viewer import plan_mission_html
+
+    r = plan("map2", pop=10, iters=3, restarts=0, polish_evaluations=0)
+    pages = {}
+    for engine in ("json", "orjson"):
+        monkeypatch.setattr(pio.json.config, "default_engine", engine)
+        pages[engine] = plan_mission_html(r)
+    assert pages["json"] == pages["orjson"]
