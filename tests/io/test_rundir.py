@@ -166,3 +166,29 @@ def test_a_run_removes_the_mission_files_of_an_earlier_run_it_does_not_rewrite(t
     write_files(tmp_path, {"mission.plan": b"new", "mission.waypoints": b"new"})
     assert sorted(p.name for p in tmp_path.iterdir()) == ["mission.plan", "mission.waypoints", "notes.txt"]
     assert (tmp_path / "mission.waypoints").read_text() == "new"
+
+
+def test_a_tight_figure_is_saved_with_one_draw_and_the_same_bytes():
+    import io
+
+    import numpy as np
+
+    from agrifly.io.figures import figure_png, pyplot
+
+    plt = pyplot()
+
+    def tight_figure():
+        fig, ax = plt.subplots(figsize=(3, 2))
+        fig.colorbar(ax.imshow(np.arange(12.0).reshape(3, 4)), ax=ax, label="m")
+        ax.set_title("tight")
+        fig.tight_layout()  # leaves a placeholder layout engine, for which savefig draws once more
+        return fig
+
+    fig = tight_figure()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=110)
+    plt.close(fig)
+    fig = tight_figure()
+    draws = []
+    fig.canvas.mpl_connect("draw_event", lambda event: draws.append(event))
+    assert figure_png(fig) == buf.getvalue() and len(draws) == 1

@@ -165,6 +165,11 @@ def coverage_figure(terrain, path, counts, grid, report: dict, title: str = "", 
 def figure_png(fig, dpi: int = 110) -> bytes:
     """PNG bytes of a figure (the figure is closed)."""
     plt = pyplot()
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine  # lazy: matplotlib
+
+    if isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine):
+        # what tight_layout leaves behind: savefig would draw the laid-out figure once more first
+        fig.set_layout_engine(None)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)
     plt.close(fig)
@@ -268,10 +273,7 @@ def flight_png(sims) -> bytes:
     ax2.set_title(f"profile: {verdict}")
     ax2.legend(loc="best")
     fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=110)
-    plt.close(fig)
-    return buf.getvalue()
+    return figure_png(fig)
 
 
 def _coverage_png(result) -> bytes:
