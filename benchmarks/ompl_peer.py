@@ -10,7 +10,8 @@ docs/ompl-peer.md explains the method at length; in short, for each mission and 
 1. agrifly as a user runs it: ``python -m agrifly plan --dem FILE --start-geo
    LAT,LON,60 --end-geo LAT,LON,60 --aircraft P --json --out DIR`` (default settings otherwise,
    seed 0), one process per plan: exit status, whether the summary says flyable, the path's 3D
-   length, the wall time of the whole command and the search time the summary states;
+   length, the wall time of the whole command and the search time the summary states; and again
+   with the length objective (``--weights 1,0,0,0``, OMPL's), the like-for-like row for "shorter";
 2. OMPL on the very same problem: the agrifly argument list is parsed by agrifly's own parser
    and turned into the mission by agrifly's own :func:`agrifly.cli.spec.plan_spec` (the same DEM
    read the same way, the same margin, coarse-cell maxima, ceiling and aircraft), solved
@@ -413,10 +414,15 @@ def least_horizontal(dh: float, ac) -> float:
     return abs(dh) / math.tan(math.radians(limit))
 
 
+#: agrifly's objective made OMPL's: the path length alone (Eq. 6's weights 1, 0, 0, 0), the like-for-like row.
+LENGTH_OBJECTIVE = ["--weights", "1,0,0,0"]
+
+
 def evaluate(label: str, argv: list[str], seeds: int, budget: float, space: str, tmp: Path, info: dict) -> dict:
     a = run_agrifly(argv, tmp / f"agrifly-{label}")
+    shortest = run_agrifly([*argv, *LENGTH_OBJECTIVE], tmp / f"agrifly-length-{label}")
     runs = [run_ompl(argv, s, budget, space, a["path_csv"] if s == 0 else None) for s in range(seeds)]
-    return {**info, "label": label, "agrifly": a, "ompl": runs}
+    return {**info, "label": label, "agrifly": a, "agrifly_length": shortest, "ompl": runs}
 
 
 def _passes(r) -> bool:
@@ -433,7 +439,7 @@ def _ompl_time(r) -> float:
 
 
 HEADER = ("| mission | length km | height diff m | least horizontal / direct | agrifly exit | agrifly flyable | "
-          "agrifly length km | agrifly wall s (search s) | OMPL solved | OMPL passes checks | OMPL passes but for "
+          "agrifly length km | agrifly length km, length objective | agrifly wall s (search s) | OMPL solved | OMPL passes checks | OMPL passes but for "
           "pitch changes | OMPL length km | OMPL first solution s | OMPL passing within agrifly's wall | "
           "flyable path exists | why OMPL's paths fail |")
 RULE = "|" + "|".join(["---"] * (HEADER.count("|") - 1)) + "|"
@@ -446,6 +452,14 @@ def _reason(p: str) -> str:
     if p.startswith("height above ground"):
         return "ceiling"
     return p.split(" ")[0]
+
+
+def _shortest(c: dict) -> str:
+    """The length-objective run's length (km), or why none: not flyable, or not measured."""
+    a = c.get("agrifly_length")
+    if a is None:
+        return "-"
+    return _f(a["length_m"] / 1000 if a["length_m"] else None) + ("" if a["flyable"] else " (not flyable)")
 
 
 def row(c: dict, budget: float) -> str:
@@ -474,23 +488,23 @@ def row(c: dict, budget: float) -> str:
     length_text = _f(length) + (" (p)" if length is not None and not passing else "")
     return (f"| {c['label']} | {c['direct_m'] / 1000:.2f} | {c['dh_m']:.0f} | {_f(c.get('least_ratio'))} | "
             f"{a['exit']} | {'yes' if a['flyable'] else 'no'} | "
-            f"{_f(a['length_m'] / 1000 if a['length_m'] else None)} | "
+            f"{_f(a['length_m'] / 1000 if a['length_m'] else None)} | {_shortest(c)} | "
             f"{a['wall_s']:.1f} ({_f(a['search_s'], '{:.1f}')}) | {len(solved)}/{n} | {len(passing)}/{n} | "
             f"{len(nearly)}/{n} | {length_text} | {t_text} | {len(within)}/{n} | {exists} | "
             f"{'; '.join(fails)[:200]} |")
 
 
-def _compare(cases: list[dict], ok) -> tuple:
-    """Missions both solve (agrifly flyable, an OMPL seed ``ok``): median agrifly / OMPL length ratio,
-    wall / OMPL time and search / OMPL time (OMPL: the median over its ``ok`` seeds)."""
-    both = [c for c in cases if c["agrifly"]["flyable"] and any(ok(r) for r in c["ompl"])]
+def _compare(cases: list[dict], ok, which: str = "agrifly") -> tuple:
+    """Missions both solve (agrifly's run ``which`` flyable, an OMPL seed ``ok``): median agrifly / OMPL
+    length ratio, wall / OMPL time and search / OMPL time (OMPL: the median over its ``ok`` seeds)."""
+    both = [c for c in cases if c[which]["flyable"] and any(ok(r) for r in c["ompl"])]
 
     def o(c, key):
         return _med([key(r) for r in c["ompl"] if ok(r)])
 
-    length = _med([c["agrifly"]["length_m"] / o(c, lambda r: r["length_m"]) for c in both])
-    wall = _med([c["agrifly"]["wall_s"] / o(c, _ompl_time) for c in both])
-    search = _med([c["agrifly"]["search_s"] / o(c, _ompl_time) for c in both if c["agrifly"]["search_s"]])
+    length = _med([c[which]["length_m"] / o(c, lambda r: r["length_m"]) for c in both])
+    wall = _med([c[which]["wall_s"] / o(c, _ompl_time) for c in both])
+    search = _med([c[which]["search_s"] / o(c, _ompl_time) for c in both if c[which]["search_s"]])
     return both, length, wall, search
 
 
@@ -522,6 +536,17 @@ def summary(name: str, cases: list[dict], budget: float) -> list[str]:
                    f"mission{'' if len(both) == 1 else 's'} both solve, median length agrifly / OMPL {_f(length, '{:.3f}')}, median time agrifly's "
                    f"whole-command wall / OMPL's first solution + simplification {_f(wall)}, agrifly's search alone / "
                    f"the same {_f(search)}.")
+    if all("agrifly_length" in c for c in cases):  # measurements saved before this row have none
+        short = [c for c in cases if c["agrifly_length"]["flyable"]]
+        out.append(f"  * agrifly with the length objective (`{' '.join(LENGTH_OBJECTIVE)}`, OMPL's): flyable on "
+                   f"{pct(len(short), n)} missions.")
+        for what, ok, which in (("passes the checks", _passes, o_ok), ("passes but for pitch changes", _nearly, o_nearly)):
+            missed = [c["label"] for c in which if not c["agrifly_length"]["flyable"]]
+            both, length, wall, search = _compare(cases, ok, "agrifly_length")
+            out.append(f"    * OMPL's path {what}: flyable on each of those missions: "
+                       f"{'yes' if not missed else 'no (missions ' + ', '.join(missed) + ')'}; on the {len(both)} "
+                       f"mission{'' if len(both) == 1 else 's'} both solve, median length agrifly / OMPL "
+                       f"{_f(length, '{:.3f}')}, whole command / OMPL {_f(wall)}, search alone / OMPL {_f(search)}.")
     out.append(f"  * median time to OMPL's first solution over its solved runs "
                f"{_f(_med([r['solve_s'] for r in solved]))} s; agrifly's wall time median "
                f"{_f(_med([c['agrifly']['wall_s'] for c in cases]))} s, its search "
@@ -583,7 +608,10 @@ margin 5 m).
 --start-geo LAT,LON,60 --end-geo LAT,LON,60 --aircraft P --json --out DIR`, every other setting
 at its default (seed 0), one process per plan. Its time is the wall time of that whole command
 (start-up, DEM read, search, every output file and figure); the search time its summary states
-(`wall_time_s`) is shown in brackets.
+(`wall_time_s`) is shown in brackets. agrifly's default objective is the paper's Eq. 6 (length,
+altitude, turning and pitch, weighted), OMPL's the length alone, so each mission is planned a
+second time with the length objective (`--weights 1,0,0,0`, every other setting the same): the
+like-for-like row for "shorter".
 
 **OMPL gets the same problem by construction.** The same argument list is parsed by agrifly's
 own parser and turned into the mission by agrifly's own `agrifly.cli.spec.plan_spec`, so the DEM
