@@ -101,15 +101,17 @@ def test_an_air_launched_cub_mission_reads_the_dem_as_far_as_its_route_search_re
 
 def test_a_return_to_launch_that_cannot_leave_the_end_on_the_plans_heading_is_planned_to_arrive_on_another(
         jacksboro, tmp_path, capsys):
-    """The J-3 Cub 52 m up the fault over 2.6 km, air-launched, returning to launch: the path the plan first
-    finds arrives heading north-north-east, from which no return passes (no way home leaves the end on it);
-    planned again to arrive on a heading a way home leaves the end on, the files pass, the way home searched."""
+    """The J-3 Cub 74 m up over 1.9 km, air-launched, returning to launch: no return passes from the heading
+    the path the plan first finds arrives on; planned again to arrive on a heading a way home leaves the end
+    on, the files pass, the path flown back from there. (The mission of this test until 2026-12-24, 52 m up the fault over 2.6 km, is refused
+    since: the Cub's 250 m loiter circle at its home needs 45 m above home for the margin, and the ceiling
+    over the lowest ground under that circle leaves 19 m, whatever the path.)"""
     from pymavlink import mavutil, mavwp
 
     from agrifly.cli import main
 
-    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.583744,-84.341914,60",
-            "--end-geo", "36.606572,-84.339096,60", "--aircraft", "j3cub", "--launch", "air", "--finish", "rtl",
+    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.651407,-84.190709,60",
+            "--end-geo", "36.667464,-84.198246,60", "--aircraft", "j3cub", "--launch", "air", "--finish", "rtl",
             "--export", "plan,waypoints", "--no-figure"]
     assert main([*argv, "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
@@ -132,7 +134,7 @@ def test_a_return_to_launch_that_cannot_leave_the_end_on_the_plans_heading_is_pl
     cmds = [wp.wp(i).command for i in range(wp.count())]
     assert cmds[-1] == mavutil.mavlink.MAV_CMD_NAV_RETURN_TO_LAUNCH
     (ret,) = [c for c in s["flight_plan"]["sorties"][0]["checks"] if c["name"] == "return"]
-    assert ret["ok"] and ret["line"].startswith("return to launch along a way home searched: ")
+    assert ret["ok"] and ret["line"].startswith("return to launch along the path flown back: ")  # from the new heading
 
 
 def test_the_cross_track_allowance_is_the_aircrafts_or_the_one_given(jacksboro, capsys):

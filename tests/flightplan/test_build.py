@@ -180,6 +180,63 @@ def test_rtl_altitude_is_the_least_that_keeps_the_margin_home_and_on_the_circle(
     assert fp.ok and dict((n, v) for n, v, _ in fp.params)["RTL_ALTITUDE"] == 35.0  # 30 m + the 5 m margin
 
 
+def test_a_return_to_launch_over_a_valley_deeper_than_the_ceiling_is_refused_and_another_way_flown():
+    # the corner-cutting mission above, with a pit 140 m deep under the way home (x 900-1000, y -28 to 100):
+    # at the 5 m RTL altitude that keeps the margin the way passes 145 m and more above the pit's floor, over the
+    # 120 m ceiling (ArduPlane holds RTL_ALTITUDE above home whatever lies below; higher only rises further); so
+    # do the lines home from a circle beside the end; the path flown back (along y = -30) keeps out of the pit
+    east, north = straight(800.0, 1200.0, n=41), straight(-30.0, 40.0, n=8)
+    east[:, 1] = -30.0
+    north = np.column_stack([np.full(8, 1200.0), north[:, 0], north[:, 2]])
+    path = np.concatenate([east, north[1:]])
+    pit = np.zeros((201, 2001))
+    pit[72:, 900:1001] = -140.0
+    spec = spec_of(flat_site(pit), path, finish="rtl")
+    from agrifly.flightplan.returns import build_climb_return, build_return
+
+    _, plain, _ = build_return(spec, path, np.array([723.0, -30.0, 0.0]))
+    assert not plain.ok and re.search(r"at 5 m above home, the least that keeps the margin, the way home rises "
+                                      r"\d+ m over the ceiling \(120 m above the ground\)", plain.line), plain.line
+    _, climbed, _ = build_climb_return(spec, path, np.array([723.0, -30.0, 0.0]))
+    assert not climbed.ok and "the way home from the" in climbed.line and "rises more than 120 m above the ground" \
+        in climbed.line, climbed.line
+    fp = build_flight_plan(spec, path, np.zeros(len(path), bool))
+    (back,) = [c for c in fp.sorties[0].checks if c.name == "return"]
+    assert fp.ok and "along the path flown back" in back.line, fp.problems()  # it flies round the pit
+
+
+def test_a_loiter_circle_at_home_over_a_pit_deeper_than_the_ceiling_refuses_every_return():
+    # home at (400, 0) on flat ground; a pit 130 m deep under the east of its 60 m RTL circle (x 455-465): the
+    # margin needs 5 m above home, the ceiling over the pit's floor leaves -10 m: no RTL_ALTITUDE can circle there
+    from agrifly.flightplan.returns import build_retraced_return, build_return
+
+    pit = np.zeros((201, 2001))
+    pit[95:106, 455:466] = -130.0
+    path = straight()
+    spec = spec_of(flat_site(pit), path, finish="rtl")
+    home = np.array([400.0, 0.0, 0.0])
+    why = ("the 60 m loiter circle at home needs 5 m above home to keep the margin, but the ceiling (120 m above the "
+           "ground under it and above home) leaves -10 m: no return to launch can circle there")
+    _, plain, _ = build_return(spec, path, home)
+    assert not plain.ok and plain.line == "return to launch: " + why
+    _, back, _ = build_retraced_return(spec, path, home)  # whatever the way home, it ends on that circle
+    assert not back.ok and back.line.endswith(why)
+    _, flat, _ = build_return(spec_of(flat_site(), path, finish="rtl"), path, home)
+    assert flat.ok
+
+
+def test_a_take_off_line_over_a_valley_deeper_than_the_ceiling_is_refused():
+    # the take-off climbs at 14.5 deg to the path's start 20 m up, 77 m back; a pit 130 m deep under its last
+    # 20 m (x 480-495) puts the line 130 m and more above the pit's floor, over the 120 m ceiling
+    pit = np.zeros((201, 2001))
+    pit[95:106, 480:496] = -130.0
+    path = straight()
+    fp = build_flight_plan(spec_of(flat_site(pit), path), path, np.zeros(len(path), bool))
+    assert any(re.fullmatch(r"take-off: the take-off line rises 1[34]\d m above the ground \d+ m from its ground end, "
+                            r"over the ceiling \(120 m\)", p) for p in fp.problems()), fp.problems()
+    assert build_flight_plan(spec_of(flat_site(), path), path, np.zeros(len(path), bool)).ok
+
+
 def test_rtl_checks_the_turn_round_from_the_paths_end():
     # east at 20 m with home behind: ArduPlane turns round before it heads home. An 18 m hill beyond the
     # end, where a left turn at R_min (32.7 m, centre (900, 32.7)) passes (932.7, 32.7), is off the

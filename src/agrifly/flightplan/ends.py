@@ -178,7 +178,8 @@ def _to_ground(spec, p, u, gamma: float, what: str):
     fails, if it does: it leaves the known terrain, it does not reach the ground within
     :data:`MAX_LANDING_RUN_M`, it comes within the margin after clearing it, before clearing it it
     passes lower over the ground or an obstacle than :data:`CLIMB_OUT_SHARE` of its height above
-    its ground end (a hill under the climb-out), it meets a no-fly zone's margin.
+    its ground end (a hill under the climb-out), it rises over the ceiling above the ground (a
+    valley under it), it meets a no-fly zone's margin.
     """
     terrain, hz, margin = spec.site.terrain, spec.safety.hazards, spec.clearance_m
     s = np.arange(0.0, MAX_LANDING_RUN_M, CHECK_STEP_M)
@@ -221,6 +222,13 @@ def _to_ground(spec, p, u, gamma: float, what: str):
         problems.append(f"the {what} at {math.degrees(gamma):.1f} deg passes {clear[j]:.1f} m over the ground or an "
                         f"obstacle {away:.0f} m from its ground end, {climbed[j]:.1f} m above that end: it keeps "
                         f"the margin ({margin:g} m), or where lower {CLIMB_OUT_SHARE:.0%} of its height above that end")
+    agl = z[:k + 1][on] - ground[:k + 1][on]  # over a valley the straight line may rise over the ceiling
+    ceiling = spec.flight_aircraft.max_agl_m
+    if agl.size and float(agl.max()) > ceiling + 1e-6:
+        j = int(np.argmax(agl))
+        away = float(np.hypot(xs[j] - end[0], ys[j] - end[1]))
+        problems.append(f"the {what} line rises {agl[j]:.0f} m above the ground {away:.0f} m from its ground end, "
+                        f"over the ceiling ({ceiling:g} m)")
     if hz.zones and float(hz.zone_depth(np.array([end[0]]), np.array([end[1]]))[0]) > 0:
         problems.append(f"the {what} point lies inside a no-fly zone's margin")
     return figures, problems

@@ -66,19 +66,27 @@ def turn_home(end, heading, home, radius: float, side: float) -> tuple[np.ndarra
     return np.vstack([arc, line]), np.concatenate([s_arc, s_arc[-1] + s_line])
 
 
-def _home_circle(spec, home, radius: float) -> tuple[float, bool]:
-    """The lowest altitude (m) that keeps the margin on the RTL's loiter circle of ``radius`` around
-    ``home``, and whether the circle lies on the terrain read."""
+def _home_circle(spec, home, radius: float) -> tuple[float, float, bool]:
+    """The RTL's loiter circle of ``radius`` around ``home``: the lowest altitude (m) that keeps the
+    margin on it, the highest that keeps it under the ceiling, over the lowest ground under it and
+    over home, and whether it lies on the terrain read."""
     a = np.linspace(0.0, 2 * math.pi, 181)
     circle = np.asarray(home, float)[None, :2] + radius * np.column_stack([np.cos(a), np.sin(a)])
     ground, known = height_beyond(spec.site.terrain, circle[:, 0], circle[:, 1])
     need = margin_floor(circle[:, 0], circle[:, 1], ground, spec.clearance_m, spec.safety.hazards)
-    return float(need.max()), bool(known.all())
+    top = min(float(ground.min()), float(home[2])) + spec.flight_aircraft.max_agl_m
+    return float(need.max()), top, bool(known.all())
 
 
-def _circle_over_ceiling(radius: float, need_m: float, ceiling_m: float) -> str:
-    return (f"the {radius:g} m loiter circle at home needs {need_m:.0f} m above home, more than the ceiling "
-            f"({ceiling_m:g} m): no return to launch can circle there")
+def _circle_over_ceiling(spec, home, radius: float, need_m: float, top_m: float) -> str | None:
+    """Why no ``RTL_ALTITUDE`` (a multiple of 5 m above home) lies between ``need_m`` and ``top_m``
+    (:func:`_home_circle`), whatever the path: or None when one does."""
+    home_z = float(home[2])
+    if home_z + _rtl_step(need_m, home) <= top_m + 1e-9:
+        return None
+    return (f"the {radius:g} m loiter circle at home needs {_rtl_step(need_m, home):g} m above home to keep the "
+            f"margin, but the ceiling ({spec.flight_aircraft.max_agl_m:g} m above the ground under it and above home) "
+            f"leaves {top_m - home_z:.0f} m: no return to launch can circle there")
 
 
 def build_return(spec, path, home) -> tuple[list, Check, float]:
@@ -90,7 +98,9 @@ def build_return(spec, path, home) -> tuple[list, Check, float]:
     checked at the two radii the autopilot may fly it at, the aircraft's turn radius at the mission's
     ``ROLL_LIMIT_DEG`` and its planning R_min, each to the side L1 turns (the side home is on; both
     when home is nearly behind).  The least altitude whose way home and circle keep the margin is
-    chosen; the check fails when none up to the ceiling does, or the way leaves the terrain read.
+    chosen; the check fails when none up to the ceiling above home does, when the way at that
+    altitude rises over the ceiling above the ground under it (a valley between the end and home:
+    a higher altitude would only rise further), or when the way leaves the terrain read.
     """
     terrain, hz, margin, ac = spec.site.terrain, spec.safety.hazards, spec.clearance_m, spec.flight_aircraft
     home = np.asarray(home, float)
@@ -106,7 +116,7 @@ def build_return(spec, path, home) -> tuple[list, Check, float]:
     s = np.concatenate([d for _, d in ways])
     d = float(np.hypot(*(home[:2] - last[:2])))
     radius = rtl_radius(ac)
-    need_c, known_c = _home_circle(spec, home, radius)
+    need_c, top_c, known_c = _home_circle(spec, home, radius)
     ground_way, known_way = height_beyond(terrain, way[:, 0], way[:, 1])
     # each way on its own: the hazards are required along a polyline, and the ways are separate ones
     grounds = np.split(ground_way, np.cumsum([len(w) for w, _ in ways])[:-1])
@@ -131,13 +141,23 @@ def build_return(spec, path, home) -> tuple[list, Check, float]:
             break
         alt += 5.0
     figures["rtl_altitude_m"] = alt
+    # the ceiling along the way: ArduPlane holds RTL_ALTITUDE above home over whatever lies below (a valley)
+    over = z - ground_way - ac.max_agl_m if ok else np.zeros(1)
     if not (known_way.all() and known_c):
         line, ok = "return to launch: the way home or the loiter circle leaves the terrain read", False
+    elif (circling := _circle_over_ceiling(spec, home, radius, need_c, top_c)) is not None:  # whatever the path
+        line, ok = "return to launch: " + circling, False
+    elif ok and home[2] + alt > top_c + 1e-9:
+        line, ok = (f"return to launch: at {alt:g} m above home, the least that keeps the margin on the way, the "
+                    f"{radius:g} m loiter circle at home rises more than the ceiling above the ground under it"), False
+    elif ok and float(over.max()) > 1e-6:
+        j = int(np.argmax(over))
+        line, ok = (f"return to launch: at {alt:g} m above home, the least that keeps the margin, the way home rises "
+                    f"{float(over[j]):.0f} m over the ceiling ({ac.max_agl_m:g} m above the ground) {s[j]:.0f} m from "
+                    f"the path's end (at {way[j, 0]:.0f}, {way[j, 1]:.0f})"), False
     elif ok:
         line = (f"return to launch at {alt:g} m above home, keeping the margin on the way ({d:.0f} m) and on the "
                 f"{radius:g} m loiter circle")
-    elif need_c > top + 1e-9:  # whatever the path: every return to launch ends on this circle
-        line = "return to launch: " + _circle_over_ceiling(radius, need_c - home[2], ac.max_agl_m)
     elif home[2] + alt > top + 1e-9:
         line = f"return to launch: the way home needs more than the ceiling, {ac.max_agl_m:g} m above home"
     else:
@@ -183,7 +203,8 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
     home at ``RTL_ALTITUDE = A`` above home.  Checked, for each side: the helix and one more lap at
     ``A`` keep the margin, the ceiling above the ground and stay out of no-fly zones; so does the
     line to home at ``A`` from every point of the lap where the aircraft may leave it (every point
-    when home lies within :data:`LINED_UP_RADII` radii of the centre) and the RTL circle at home.
+    when home lies within :data:`LINED_UP_RADII` radii of the centre); the RTL circle at home keeps
+    the margin.
     ``A`` is the least multiple of 5 m above home that passes, up to the ceiling above home; the
     side with the lower ``A`` is flown.
 
@@ -193,7 +214,8 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
     home, last = np.asarray(home, float), np.asarray(path[-1], float)
     heading = path_heading(path, first=False)
     radius, climb, top = rtl_radius(ac), math.tan(take_off_slope_rad(ac)), home[2] + ac.max_agl_m
-    need_home, known_c = _home_circle(spec, home, radius)
+    need_home, top_home, known_c = _home_circle(spec, home, radius)
+    top = min(top, top_home)  # the RTL circles home at A
     if not known_c:
         return [], Check("return", False, "return to launch: the loiter circle at home leaves the terrain read",
                          {"rtl_radius_m": radius}), None
@@ -236,6 +258,10 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
             continue
         if home[2] + alt - float(ground.min()) > ac.max_agl_m + 1e-9:
             why.append(f"at {alt:g} m above home the {name} circle rises more than {ac.max_agl_m:g} m above the ground")
+            continue
+        if home[2] + alt - min((float(g.min()) for g, _ in grounds), default=math.inf) > ac.max_agl_m + 1e-9:
+            why.append(f"at {alt:g} m above home the way home from the {name} circle rises more than "
+                       f"{ac.max_agl_m:g} m above the ground")
             continue
         # the climb, lap after lap until A, against the floor under it
         s = np.arange(int(math.ceil((home[2] + alt - last[2]) / (climb * CHECK_STEP_M))) + 1) * CHECK_STEP_M
@@ -343,10 +369,9 @@ def _over_home(spec, home) -> float | str:
     multiple of 5 m above home, at least 5 m, that keeps the margin on its circle, :func:`_home_circle`);
     or why none can (that circle needs more than the ceiling: no return to launch can circle there)."""
     ac, home = spec.flight_aircraft, np.asarray(home, float)
-    need_home, _ = _home_circle(spec, home, rtl_radius(ac))
-    if need_home > float(home[2]) + ac.max_agl_m + 1e-9:
-        return _circle_over_ceiling(rtl_radius(ac), need_home - float(home[2]), ac.max_agl_m)
-    return float(home[2]) + _rtl_step(need_home, home)
+    need_home, top_home, _ = _home_circle(spec, home, rtl_radius(ac))
+    circling = _circle_over_ceiling(spec, home, rtl_radius(ac), need_home, top_home)
+    return circling if circling is not None else float(home[2]) + _rtl_step(need_home, home)
 
 
 def _rtl_step(need_m: float, home) -> float:
