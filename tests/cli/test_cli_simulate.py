@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import re
 
 import numpy as np
 import pytest
@@ -16,7 +17,7 @@ from support import line
 
 def test_cli_simulate_writes_files_and_exits_by_verdict(tmp_path, capsys):
     src = tmp_path / "line.csv"
-    p = line(length=250.0, bearing_deg=45.0, z=150.0) + np.array([10.0, 10.0, 0.0])
+    p = line(length=250.0, bearing_deg=45.0, z=120.0) + np.array([10.0, 10.0, 0.0])
     src.write_text("x,y,z\n" + "\n".join(f"{a:.3f},{b:.3f},{c:.3f}" for a, b, c in p) + "\n")
     out = tmp_path / "sim"
     code = main(["simulate", str(src), "--map", "map1", "--out", str(out), "--json"])
@@ -31,9 +32,22 @@ def test_cli_simulate_writes_files_and_exits_by_verdict(tmp_path, capsys):
 
     zig = tmp_path / "zig.csv"
     xy = [(20 + 15.0 * i, 20 + 15.0 * (i % 2)) for i in range(12)]
-    zig.write_text("x,y,z\n" + "\n".join(f"{a},{b},150" for a, b in xy) + "\n")
+    zig.write_text("x,y,z\n" + "\n".join(f"{a},{b},120" for a, b in xy) + "\n")
     assert main(["simulate", str(zig), "--map", "map1", "--out", str(tmp_path / "zig")]) == 3
     assert "not flown within tolerance" in capsys.readouterr().err
+
+
+def test_a_flight_over_the_ceiling_is_not_within_tolerance(tmp_path, capsys):
+    # the line above 30 m higher, over map1's low ground (0-80 m): up to 150 m above it, over the aerosonde's
+    # 120 m ceiling plus its 10 m tracking allowance, which a flight may use above the ceiling as below the margin
+    src = tmp_path / "high.csv"
+    p = line(length=250.0, bearing_deg=45.0, z=150.0) + np.array([10.0, 10.0, 0.0])
+    src.write_text("x,y,z\n" + "\n".join(f"{a:.3f},{b:.3f},{c:.3f}" for a, b, c in p) + "\n")
+    assert main(["simulate", str(src), "--map", "map1", "--out", str(tmp_path / "high"), "--json"]) == 3
+    s = json.loads(capsys.readouterr().out)
+    assert not s["flown_ok"] and s["max_agl_m"] > 130.0
+    assert re.search(r"rose to 1\d\d\.\d m above the ground, over the 130 m the plan's ceiling and tracking allowance "
+                     r"leave", s["reason"]), s["reason"]
 
 
 @pytest.mark.parametrize("argv, fragment", [

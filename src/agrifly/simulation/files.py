@@ -112,6 +112,12 @@ class FlightSpec:
         """The plan's margin; a flight must keep its ``floor_m`` (without the tracking allowance)."""
         return self.safety.margin(self.aircraft)
 
+    @property
+    def ceiling_m(self) -> float:
+        """The height above the ground a flight may not rise over: the plan's ceiling plus the same
+        tracking allowance the flight may use below the margin."""
+        return self.aircraft.max_agl_m + self.margin.tracking_m
+
     def pump_output(self) -> tuple:
         """``(kind, number, pwm_on, pwm_off)`` of the pump."""
         kind, number = self.pump.pump
@@ -129,7 +135,7 @@ def fly_path_file(spec: FlightSpec, path, sortie=None) -> list:
     site = spec.site
     return simulate_sorties(path, sortie, site.terrain, aircraft=spec.preset, wind=spec.weather.wind, geo=site.geo,
                             airspeed_mps=spec.airspeed_mps, min_clearance_m=spec.margin.floor_m,
-                            hazards=spec.safety.hazards, gains=spec.gains(),
+                            hazards=spec.safety.hazards, gains=spec.gains(), ceiling_m=spec.ceiling_m,
                             xtrack_limit_m=spec.xtrack_limit_m, terrain_name=site.name)
 
 
@@ -144,7 +150,7 @@ def fly_mission_files(spec: FlightSpec, files) -> tuple[list, list[FlownMission]
         m.params = m.params.overridden(NAVL1_PERIOD=spec.l1_period_s, NAVL1_DAMPING=spec.l1_damping)
     sims = fly_files(missions, spec.site, aircraft=spec.preset, margin_m=spec.margin.floor_m,
                      pump=spec.pump_output(), swath_m=spec.aircraft.swath_m, hazards=spec.safety.hazards,
-                     wind=spec.weather.wind, xtrack_limit_m=spec.xtrack_limit_m)
+                     wind=spec.weather.wind, xtrack_limit_m=spec.xtrack_limit_m, ceiling_m=spec.ceiling_m)
     return sims, missions
 
 

@@ -99,7 +99,8 @@ def _frame(geo):
 def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, airspeed_mps: float | None = None,
              gains: Gains | None = None, min_clearance_m: float | None = None, hazards=None,
              xtrack_limit_m: float = DEFAULT_XTRACK_LIMIT_M, lead_in_s: float = 10.0, dt: float = 0.01,
-             control_every: int = 2, max_time_s: float | None = None, terrain_name: str = "") -> Simulation:
+             control_every: int = 2, max_time_s: float | None = None, terrain_name: str = "",
+             ceiling_m: float | None = None) -> Simulation:
     """Fly ``path`` in JSBSim with the autopilot and score the flight.
 
     Parameters
@@ -133,6 +134,8 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
         JSBSim steps per autopilot step (default 2: 50 Hz).
     max_time_s : float, optional
         Give up after this much flight (default: twice the path's time at the airspeed + 60 s).
+    ceiling_m : float, optional
+        Height above the ground the flight may not rise over (:func:`over_ceiling`; default: not judged).
 
     Returns
     -------
@@ -183,7 +186,7 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
         cols["outside"] = ~terrain.bounds.contains(cols["x"], cols["y"])
     if geo is not None and len(data) and hasattr(geo, "to_geo"):
         cols["lat"], cols["lon"] = (np.asarray(v, dtype=float) for v in geo.to_geo(cols["x"], cols["y"]))
-    metrics, ok, reason = _score(cols, track, preset, v_air, clearance, xtrack_limit_m, reached, t_limit)
+    metrics, ok, reason = _score(cols, track, preset, v_air, clearance, xtrack_limit_m, reached, t_limit, ceiling_m)
     settings = {"airspeed_mps": v_air, "l1_period_s": gains.l1_period_s, "l1_damping": gains.l1_damping,
                 "roll_limit_deg": gains.roll_limit_deg, "tecs_time_const_s": gains.tecs_time_const_s,
                 "dt_s": dt, "control_hz": round(1.0 / control_dt, 6), "lead_in_s": lead_in_s,
@@ -319,7 +322,25 @@ def _percentile(values: np.ndarray, q: float) -> float:
     return float(np.percentile(values, q)) if values.size else float("nan")
 
 
-def _score(cols, track, preset, v_air, clearance, xtrack_limit, reached, t_limit):
+def over_ceiling(cols: dict, judged: np.ndarray, ceiling_m: float | None) -> tuple[float | None, str]:
+    """``(highest height above the ground flown on the samples judged, why it is over the ceiling)``.
+
+    ``ceiling_m`` is the plan's ceiling plus its tracking allowance (the height error the
+    autopilot may make against a path planned up to the ceiling, as it may below the margin);
+    None judges nothing, "" is within it."""
+    if not judged.any():
+        return None, ""
+    agl = cols["agl"][judged]
+    top = float(agl.max())
+    if ceiling_m is None or top <= ceiling_m + 1e-6:
+        return top, ""
+    i = int(np.flatnonzero(judged)[int(np.argmax(agl))])
+    where = f", {cols['phase'][i]} phase" if "phase" in cols else ""
+    return top, (f"rose to {top:.1f} m above the ground, over the {ceiling_m:g} m the plan's ceiling and tracking "
+                 f"allowance leave, at ({cols['x'][i]:.0f}, {cols['y'][i]:.0f}), t = {cols['time_s'][i]:.1f} s{where}")
+
+
+def _score(cols, track, preset, v_air, clearance, xtrack_limit, reached, t_limit, ceiling_m=None):
     """(metrics, flown_ok, reason) of a flight."""
     xt = np.abs(cols["cross_track_m"])
     he = cols["height_error_m"]
@@ -341,12 +362,16 @@ def _score(cols, track, preset, v_air, clearance, xtrack_limit, reached, t_limit
                          "max": round(float(cols["airspeed_mps"].max()), 2) if xt.size else None},
         "stall_mps": preset.stall_mps,
         "min_agl_m": None,
+        "max_agl_m": None,
     }
     if not xt.size:
         return m, False, "the aircraft never reached the path's first sample"
     if "agl" in cols:
         agl = cols["agl"]
         m["min_agl_m"] = round(float(agl.min()), 3)
+        top, over = over_ceiling(cols, np.ones(agl.size, bool), ceiling_m)
+        m["max_agl_m"] = round(top, 3)
+        reasons += [over] if over else []
         if agl.min() < 0:
             i = int(np.argmax(agl < 0))
             reasons.append(f"flew into the ground {cols['along_m'][i]:.0f} m along the path "
@@ -394,13 +419,14 @@ def mission_summary(sims: list[Simulation]) -> dict:
     reasons = [f"sortie {i + 1}: {s.reason}" for i, s in enumerate(sims) if not s.flown_ok]
     xt = np.concatenate([np.abs(s.columns["cross_track_m"]) for s in sims])
     agl = [s.metrics["min_agl_m"] for s in sims if s.metrics["min_agl_m"] is not None]
+    top = [s.metrics["max_agl_m"] for s in sims if s.metrics.get("max_agl_m") is not None]
     clear = [s.metrics["min_clearance_en_route_m"] for s in sims if s.metrics.get("min_clearance_en_route_m") is not None]
     return {"aircraft": first["aircraft"], "model": first["model"], "terrain": first["terrain"],
             "flown_ok": not reasons, "reason": "; ".join(reasons),
             "flight_time_s": round(sum(s.metrics["flight_time_s"] for s in sims), 2),
             "cross_track_m": {"mean": round(float(xt.mean()), 3), "p95": round(float(np.percentile(xt, 95)), 3),
                               "max": round(float(xt.max()), 3)},
-            "min_agl_m": min(agl) if agl else None,
+            "min_agl_m": min(agl) if agl else None, "max_agl_m": max(top) if top else None,
             **({"min_clearance_en_route_m": min(c for c in clear)} if clear else {}),
             "outcome": "; ".join(f"sortie {i + 1}: {s.metrics['outcome']}" for i, s in enumerate(sims)
                                  if s.metrics.get("outcome")),

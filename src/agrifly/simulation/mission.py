@@ -41,6 +41,7 @@ from .flight import (
     _jsbsim,
     _judged_columns,
     _percentile,
+    over_ceiling,
 )
 from .navigator import LAUNCH_HEIGHT_M, MissionGuide
 from .presets import gains as preset_gains
@@ -63,7 +64,8 @@ def _ground_fn(terrain, frame):
 def simulate_mission(items, home, site, *, params: PlaneParameters | None = None, aircraft="aerosonde", wind=None,
                      margin_m: float, pump: tuple, swath_m: float, hazards=None, gains=None,
                      xtrack_limit_m: float = DEFAULT_XTRACK_LIMIT_M, lead_in_s: float = 10.0, dt: float = 0.01,
-                     control_every: int = 2, max_time_s: float | None = None, source: str = "") -> Simulation:
+                     control_every: int = 2, max_time_s: float | None = None, source: str = "",
+                     ceiling_m: float | None = None) -> Simulation:
     """Fly one mission's items with ArduPlane's navigator in JSBSim and score it (module docstring).
 
     Parameters
@@ -92,6 +94,9 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
         As :func:`agrifly.simulation.simulate`.
     source : str
         The file flown, for the summary.
+    ceiling_m : float, optional
+        Height above the ground no airborne sample may rise over
+        (:func:`~agrifly.simulation.flight.over_ceiling`; default: not judged).
 
     Returns
     -------
@@ -170,7 +175,7 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
     if site.geo is not None and len(data) and hasattr(site.geo, "to_geo"):
         cols["lat"], cols["lon"] = (np.asarray(v, dtype=float) for v in site.geo.to_geo(cols["x"], cols["y"]))
     metrics, ok, reason = score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit_m, swath_m,
-                                        reached, t_limit, ground_local)
+                                        reached, t_limit, ground_local, ceiling_m)
     settings = {"airspeed_mps": v_air, "l1_period_s": guide.period, "l1_damping": guide.damping,
                 "roll_limit_deg": round(math.degrees(guide.roll_limit), 3),
                 "tecs_time_const_s": gains.tecs_time_const_s, "dt_s": dt,
@@ -216,7 +221,7 @@ def _switching(guide, items) -> list[dict]:
 
 
 def score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit, swath_m, reached, t_limit,
-                  ground_local) -> tuple[dict, bool, str]:
+                  ground_local, ceiling_m=None) -> tuple[dict, bool, str]:
     """``(metrics, flown_ok, reason)`` of a mission's flight (module docstring)."""
     n = cols["x"].size
     reasons = []
@@ -240,6 +245,7 @@ def score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit, swat
                          "max": round(float(cols["airspeed_mps"].max()), 2) if n else None},
         "stall_mps": preset.stall_mps,
         "min_agl_m": None,
+        "max_agl_m": None,
         "min_clearance_en_route_m": None,
         "margin_m": margin_m,
         "pump_switches": switching,
@@ -262,6 +268,9 @@ def score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit, swat
         i = int(np.argmax(below)) if below.any() else n - 1
         reasons.append(f"flew into the ground at ({cols['x'][i]:.0f}, {cols['y'][i]:.0f}), t = {cols['time_s'][i]:.1f} s, "
                        f"{cols['phase'][i]} phase")
+    top, over = over_ceiling(cols, airborne, ceiling_m)
+    m["max_agl_m"] = None if top is None else round(top, 3)
+    reasons += [over] if over else []
     judged = airborne & ~_exempt(cols, margin_m)
     if judged.any():
         clear = cols["clearance_m"][judged]
