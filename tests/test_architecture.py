@@ -63,8 +63,9 @@ def test_no_source_file_is_overgrown_and_the_command_line_is_thin():
     # simulate's safety and parameter flags), --helices and the unknown-option hint followed
     # + --min-coverage, --allow-incomplete, a latitude refused by flag; + issue 24's sortie flags (--endurance,
     # --reserve, --rate, --max-flow, --tank none) and the DEM read far enough for the take-off and landing;
-    # + the flags declared for the command run only (issue 26: `agrifly --help` without NumPy)
-    assert sum(sizes[p] for p in cli) < 865
+    # + the flags declared for the command run only (issue 26: `agrifly --help` without NumPy); simulate's
+    # --max-agl (its ceiling judged, issue 25) paid for by a one-use helper folded into its caller
+    assert sum(sizes[p] for p in cli) < 863
     handlers = [n for p in cli for n in ast.parse(p.read_text()).body
                 if isinstance(n, ast.FunctionDef) and n.name.startswith("cmd_")]
     assert handlers and max(n.end_lineno - n.lineno + 1 for n in handlers) <= 30

@@ -48,6 +48,11 @@ def test_a_flight_over_the_ceiling_is_not_within_tolerance(tmp_path, capsys):
     assert not s["flown_ok"] and s["max_agl_m"] > 130.0
     assert re.search(r"rose to 1\d\d\.\d m above the ground, over the 130 m the plan's ceiling and tracking allowance "
                      r"leave", s["reason"]), s["reason"]
+    # a plan made with a higher ceiling is judged against it when simulate is told
+    assert main(["simulate", str(src), "--map", "map1", "--max-agl", "150", "--out", str(tmp_path / "h2"), "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["flown_ok"]
+    assert main(["simulate", str(src), "--map", "map1", "--max-agl", "-5", "--out", str(tmp_path / "h3")]) == 2
+    assert capsys.readouterr().err.startswith("agrifly: error:")
 
 
 @pytest.mark.parametrize("argv, fragment", [

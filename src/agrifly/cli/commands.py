@@ -40,11 +40,6 @@ def _fly(args, result, written: dict) -> dict | None:
     return flight
 
 
-def _flight_plan(args, result):
-    """The mission the files hold, when mission files are asked for."""
-    return flight_plan_of(result) if {"plan", "waypoints"} & set(parse_formats(args.export)) else None
-
-
 def _report(args, result, describe, what: str, flight: dict | None, plan=None) -> int:
     """Print the summary (JSON with --json, else ``describe()``); exit 3 when not flyable, or its
     mission files fail their checks, unless allowed; or when --simulate's flight was not within tolerance."""
@@ -77,7 +72,7 @@ def _mission(args, build_spec, search, label: str, write, render, describe, what
         spec = build_spec(args)
         with SearchProgress(label, progress_wanted(args.json)) as progress:
             result = search(spec, callback=progress)
-        fp = _flight_plan(args, result)
+        fp = flight_plan_of(result) if {"plan", "waypoints"} & set(parse_formats(args.export)) else None  # files asked for
         written = write(result, args.out, figure=not args.no_figure, exports=parse_formats(args.export),
                         flight_plan=fp, figure_worker=worker)
     flight = _fly(args, result, written)

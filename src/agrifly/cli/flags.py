@@ -204,7 +204,9 @@ def simulate(m) -> None:
         ("--airspeed", float, "M/S", "a path CSV's airspeed (default the aircraft's); a mission's is its own")])
     _wind(m, limit=False)
     _flags(m, [("--min-clearance", float, "M", "the aircraft's clearance, the first part of the margin (default the "
-                                                "aircraft's)")])
+                                                "aircraft's)"),
+               ("--max-agl", float, "M", "the plan's ceiling above ground, judged with the tracking allowance (default "
+                                         "the aircraft's)")])
     _safety(m)
     _flags(m, [("--params", str, "FILE", "ArduPlane parameters of the mission (default mission.param beside the first "
                                          "file, if any)")])

@@ -196,7 +196,7 @@ def path_site(args, path, ac: FixedWing | None = None):
 
 def flight_spec(args) -> FlightSpec:
     """The flight of ``agrifly simulate``: the terrain under its files, the aircraft flown, its margin
-    (clearance, DEM accuracy, canopy, obstacles), the wind, the pump's output, the field."""
+    (clearance, DEM accuracy, canopy, obstacles) and ceiling, the wind, the pump's output, the field."""
     src = source(args)
     files = [os.fspath(f) for f in args.files]
     if len(files) == 1 and files[0].lower().endswith(".csv"):
@@ -205,7 +205,8 @@ def flight_spec(args) -> FlightSpec:
         around = [(f, xy) for f in files if not f.lower().endswith(".csv") for xy in mission_points(f, src.geo)]
     site_ = site(args, src, around)
     preset = get_aircraft(args.aircraft)
-    ac = replace(preset.aircraft, **({"min_clearance_m": args.min_clearance} if args.min_clearance is not None else {}))
+    given = {"min_clearance_m": args.min_clearance, "max_agl_m": args.max_agl}
+    ac = replace(preset.aircraft, **{k: v for k, v in given.items() if v is not None})
     field = read_field(args.field, site_.geo, what="--field") if args.field else None
     return FlightSpec(site_, preset, ac, safety(args, site_, ac, band_warning=False), weather(args, limit=False),
                       FlightPlanSettings(**_pump(args)), IrrigationSettings(), field, args.params, args.airspeed,
