@@ -198,8 +198,8 @@ def test_a_return_to_launch_over_a_valley_deeper_than_the_ceiling_is_refused_and
     assert not plain.ok and re.search(r"at 5 m above home, the least that keeps the margin, the way home rises "
                                       r"\d+ m over the ceiling \(120 m above the ground\)", plain.line), plain.line
     _, climbed, _ = build_climb_return(spec, path, np.array([723.0, -30.0, 0.0]))
-    assert not climbed.ok and "the way home from the" in climbed.line and "rises more than 120 m above the ground" \
-        in climbed.line, climbed.line
+    assert not climbed.ok and re.search(r"the way home from the (left|right) circle rises more than 120 m above the "
+                                        r"ground", climbed.line), climbed.line
     fp = build_flight_plan(spec, path, np.zeros(len(path), bool))
     (back,) = [c for c in fp.sorties[0].checks if c.name == "return"]
     assert fp.ok and "along the path flown back" in back.line, fp.problems()  # it flies round the pit

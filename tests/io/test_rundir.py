@@ -153,6 +153,18 @@ def test_figures_drawn_by_forked_children_equal_those_drawn_one_after_another(mo
     # a child that fails exits non-zero, and the parent draws its figure itself
     out = figures._render(r, {"plan.png": figures.plan_figure_png, "x.png": fails_in_a_child}, fork=True)
     assert out["x.png"] == b"drawn by the parent" and drawn_here == [True]
+    # a child that hangs is killed after CHILD_TIMEOUT_S and its figure drawn by the parent
+    import time
+
+    def hangs_in_a_child(result):
+        if os.getpid() != parent:
+            time.sleep(60)
+        return b"drawn by the parent"
+
+    monkeypatch.setattr(figures, "CHILD_TIMEOUT_S", 0.5)
+    began = time.monotonic()
+    out = figures._render(r, {"plan.png": figures.plan_figure_png, "x.png": hangs_in_a_child}, fork=True)
+    assert out["x.png"] == b"drawn by the parent" and time.monotonic() - began < 20
     monkeypatch.delattr(os, "fork")  # no fork on this platform: drawn one after another
     assert figures.render_plan_pngs(r, fork=True) == alone
 

@@ -253,8 +253,9 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
             continue
         alt = _rtl_step(max(need_home, need_lines, float(floor.max()), float(last[2])), home)
         if home[2] + alt > top + 1e-9:
-            why.append(f"the {name} circle and the way home from it need more than the ceiling, "
-                       f"{ac.max_agl_m:g} m above home")
+            why.append(f"the {name} circle and the way home from it need {alt:g} m above home, more than the "
+                       f"ceiling ({ac.max_agl_m:g} m above home and above the lowest ground under the loiter circle "
+                       f"there) leaves")
             continue
         if home[2] + alt - float(ground.min()) > ac.max_agl_m + 1e-9:
             why.append(f"at {alt:g} m above home the {name} circle rises more than {ac.max_agl_m:g} m above the ground")

@@ -9,6 +9,10 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import select
+import signal
+import sys
+import time
 
 import numpy as np
 
@@ -165,11 +169,14 @@ def coverage_figure(terrain, path, counts, grid, report: dict, title: str = "", 
 def figure_png(fig, dpi: int = 110) -> bytes:
     """PNG bytes of a figure (the figure is closed)."""
     plt = pyplot()
-    from matplotlib.layout_engine import PlaceHolderLayoutEngine  # lazy: matplotlib
+    import matplotlib  # lazy: matplotlib
+    from matplotlib.layout_engine import PlaceHolderLayoutEngine
 
     if isinstance(fig.get_layout_engine(), PlaceHolderLayoutEngine):
         # what tight_layout leaves behind: savefig would draw the laid-out figure once more first
-        fig.set_layout_engine(None)
+        # (with the rc settings off: None would otherwise mean a layout engine again)
+        with matplotlib.rc_context({"figure.autolayout": False, "figure.constrained_layout.use": False}):
+            fig.set_layout_engine(None)
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=dpi)
     plt.close(fig)
@@ -283,10 +290,15 @@ def _coverage_png(result) -> bytes:
                                       result.spec.safety.hazards.to_dict()))
 
 
+#: Seconds the worker waits for a forked child's figure before it kills the child and draws it itself.
+CHILD_TIMEOUT_S = 60.0
+
+
 def _forked(draw, result):
-    """``(pid, read end)`` of a child process drawing ``draw(result)`` into a pipe, or None without
-    ``os.fork`` (the parent then draws it itself)."""
-    if not hasattr(os, "fork"):
+    """``(pid, read end)`` of a child process drawing ``draw(result)`` into a pipe, or None where
+    forking is not safe enough to rely on (the parent then draws it itself): on Linux only, as macOS
+    system libraries may not survive a fork and Windows has none."""
+    if not (sys.platform.startswith("linux") and hasattr(os, "fork")):
         return None
     r, w = os.pipe()
     pid = os.fork()
@@ -306,10 +318,19 @@ def _joined(child, draw, result) -> bytes:
     """The PNG a :func:`_forked` child drew, or ``draw(result)`` here when it could not."""
     if child is not None:
         pid, r = child
-        with os.fdopen(r, "rb") as inp:
-            data = inp.read()  # read before waiting: the PNG is larger than a pipe's buffer
-        if os.waitpid(pid, 0)[1] == 0:
-            return data
+        chunks, deadline = [], time.monotonic() + CHILD_TIMEOUT_S
+        with os.fdopen(r, "rb", buffering=0) as inp:  # read before waiting: the PNG is larger than a pipe's buffer
+            while time.monotonic() < deadline:
+                if select.select([inp], [], [], max(deadline - time.monotonic(), 0.0))[0]:
+                    chunk = inp.read(1 << 16)
+                    if not chunk:
+                        break
+                    chunks.append(chunk)
+            else:  # a child that hangs (a fork's inherited lock) is killed, its figure drawn here
+                os.kill(pid, signal.SIGKILL)
+                chunks = None
+        if os.waitpid(pid, 0)[1] == 0 and chunks is not None:
+            return b"".join(chunks)
     return draw(result)
 
 
@@ -354,7 +375,10 @@ def _figure_worker(conn, render) -> None:  # pragma: no cover - runs in the work
     import matplotlib  # lazy: matplotlib, loaded when a figure is drawn
 
     matplotlib.use("Agg")
-    _warm_up()
+    try:
+        _warm_up()
+    except Exception:  # a warm-up only: the figures are drawn, and checked, as before
+        pass
     try:
         result = conn.recv()
     except EOFError:

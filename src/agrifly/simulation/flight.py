@@ -437,9 +437,11 @@ def mission_summary(sims: list[Simulation]) -> dict:
 
 def fly_mission(spec, path, sortie=None, aircraft: str | Preset = "aerosonde", **kwargs) -> list[Simulation]:
     """Fly a planned mission of ``spec`` (a :class:`~agrifly.spec.MissionSpec`) sortie by sortie
-    (:func:`simulate_sorties`): its terrain, georeference and wind, the planned airspeed, and
-    the aircraft's own clearance as the floor of the verdict.  ``kwargs`` go to :func:`simulate`."""
-    site = spec.site
+    (:func:`simulate_sorties`): its terrain, georeference and wind, the planned airspeed, the
+    aircraft's own clearance as the floor of the verdict and its ceiling plus tracking allowance as
+    the top (:func:`over_ceiling`).  ``kwargs`` go to :func:`simulate`."""
+    site, ac = spec.site, spec.aircraft
+    kwargs.setdefault("ceiling_m", ac.max_agl_m + ac.tracking_m)
     return simulate_sorties(path, sortie, site.terrain, aircraft=aircraft, wind=spec.weather.wind, geo=site.geo,
-                            airspeed_mps=spec.aircraft.airspeed_mps, min_clearance_m=spec.aircraft.min_clearance_m,
+                            airspeed_mps=ac.airspeed_mps, min_clearance_m=ac.min_clearance_m,
                             terrain_name=site.name, **kwargs)
