@@ -350,9 +350,13 @@ def render_plan_pngs(result, fork: bool = False) -> dict[str, bytes]:
     return _render(result, {"plan.png": plan_figure_png, "coverage.png": _coverage_png}, fork)
 
 
+def _cover_png(result) -> bytes:
+    return figure_png(cover_figure(result))
+
+
 def render_cover_pngs(result, fork: bool = False) -> dict[str, bytes]:
-    """``cover.png`` of a cover mission, as bytes (one figure: ``fork`` changes nothing)."""
-    return {"cover.png": figure_png(cover_figure(result))}
+    """``cover.png`` of a cover mission, as bytes (:func:`_render`)."""
+    return _render(result, {"cover.png": _cover_png}, fork)
 
 
 def _warm_up() -> None:  # pragma: no cover - runs in the worker process

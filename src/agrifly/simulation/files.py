@@ -20,7 +20,7 @@ from ..io.missionfiles import read_mission, read_param_file, sortie_number
 from ..io.pathcsv import read_path_csv
 from ..spray.evaluate import IrrigationSettings
 from .ardupilot import FlownMission, PlaneParameters, planned_track
-from .flight import mission_summary, simulate_sorties
+from .flight import judged_ceiling_m, mission_summary, simulate_sorties
 from .mission import simulate_mission
 from .presets import gains as preset_gains
 from .spray import flown_spray
@@ -114,9 +114,8 @@ class FlightSpec:
 
     @property
     def ceiling_m(self) -> float:
-        """The height above the ground a flight may not rise over: the plan's ceiling plus the same
-        tracking allowance the flight may use below the margin."""
-        return self.aircraft.max_agl_m + self.margin.tracking_m
+        """The height above the ground a flight may not rise over (:func:`~.flight.judged_ceiling_m`)."""
+        return judged_ceiling_m(self.aircraft)
 
     def pump_output(self) -> tuple:
         """``(kind, number, pwm_on, pwm_off)`` of the pump."""

@@ -322,6 +322,12 @@ def _percentile(values: np.ndarray, q: float) -> float:
     return float(np.percentile(values, q)) if values.size else float("nan")
 
 
+def judged_ceiling_m(aircraft) -> float:
+    """The height above the ground a flight of a plan for ``aircraft`` may not rise over: the plan's
+    ceiling plus the tracking allowance the flight may also use below the margin."""
+    return aircraft.max_agl_m + aircraft.tracking_m
+
+
 def over_ceiling(cols: dict, judged: np.ndarray, ceiling_m: float | None) -> tuple[float | None, str]:
     """``(highest height above the ground flown on the samples judged, why it is over the ceiling)``.
 
@@ -439,9 +445,9 @@ def fly_mission(spec, path, sortie=None, aircraft: str | Preset = "aerosonde", *
     """Fly a planned mission of ``spec`` (a :class:`~agrifly.spec.MissionSpec`) sortie by sortie
     (:func:`simulate_sorties`): its terrain, georeference and wind, the planned airspeed, the
     aircraft's own clearance as the floor of the verdict and its ceiling plus tracking allowance as
-    the top (:func:`over_ceiling`).  ``kwargs`` go to :func:`simulate`."""
+    the top (:func:`judged_ceiling_m`).  ``kwargs`` go to :func:`simulate`."""
     site, ac = spec.site, spec.aircraft
-    kwargs.setdefault("ceiling_m", ac.max_agl_m + ac.tracking_m)
+    kwargs.setdefault("ceiling_m", judged_ceiling_m(ac))
     return simulate_sorties(path, sortie, site.terrain, aircraft=aircraft, wind=spec.weather.wind, geo=site.geo,
                             airspeed_mps=ac.airspeed_mps, min_clearance_m=ac.min_clearance_m,
                             terrain_name=site.name, **kwargs)
