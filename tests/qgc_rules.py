@@ -58,6 +58,13 @@ def plan_problems(doc: dict) -> list[str]:
     rp, gf = doc["rallyPoints"], doc["geoFence"]
     if rp.get("version") != 2 or not isinstance(rp.get("points"), list):
         out.append("rallyPoints is not {version: 2, points: [...]}")
+    # JsonHelper::loadGeoCoordinateArray (altitude required); RallyPointManager uploads each in
+    # MAV_FRAME_GLOBAL_RELATIVE_ALT, and ArduPilot's MissionItemProtocol_Rally stores the altitude as int16 metres
+    for k, p in enumerate(rp.get("points") or [], start=1):
+        if not (isinstance(p, list) and len(p) == 3 and all(_number(v) for v in p)):
+            out.append(f"rally point {k} is not [lat, lon, alt]")
+        elif not (-32768 <= p[2] <= 32767 and float(p[2]).is_integer()):
+            out.append(f"rally point {k}: altitude {p[2]} is not whole metres (ArduPilot truncates it)")
     if not isinstance(gf.get("circles", []), list) or not isinstance(gf.get("polygons", []), list):
         out.append("geoFence circles/polygons are not arrays")
     for k, item in enumerate(m["items"]):

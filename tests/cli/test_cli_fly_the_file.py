@@ -158,24 +158,35 @@ def test_a_mission_that_sprays_nothing_is_flown_and_says_so(flat, tmp_path, caps
     assert "FLOWN WITHIN TOLERANCE" in out and "the mission plans no spray" in out
 
 
+def exported_air_rtl(tmp_path, dem, csv, capsys):
+    """``agrifly export`` of ``csv`` over ``dem`` for the aerosonde, air-launched, returning to launch:
+    ``(files dir, simulation dir, the terrain and aircraft flags, the report)``."""
+    files, sim = tmp_path / "files", tmp_path / "sim"
+    common = ["--dem", str(dem), "--dem-accuracy", "3", "--aircraft", "aerosonde"]
+    assert main(["export", str(csv), *common, "--launch", "air", "--finish", "rtl", "--out", str(files)]) == 0
+    return files, sim, common, capsys.readouterr().out
+
+
+def plain_and_path(tmp_path, name, relief):
+    """A geographic DEM of 4 m cells, 4 km east-west by 1.6 km, at 36.7 N: a plain at 300 m plus ``relief(x, y)``
+    (local metres from its centre); and a path east along y = 0 from x -700 to 500 m at 340 m."""
+    step, lat0 = 4.0, 36.7
+    xx, yy = np.meshgrid((np.arange(1001) - 500) * step, (np.arange(401) - 200) * step)
+    dem = tmp_path / f"{name}.npz"
+    np.savez(dem, heights=300.0 + relief(xx, yy), origin=np.array([-84.3, lat0]), crs="geographic",
+             cell=np.array([step / (111_320.0 * np.cos(np.radians(lat0))), step / 110_574.0]))
+    csv = tmp_path / "path.csv"
+    csv.write_text("x,y,z\n" + "\n".join(f"{v:g},0,340" for v in np.arange(-700.0, 501.0, 10.0)) + "\n")
+    return dem, csv
+
+
 def test_an_end_behind_a_ridge_climbs_on_a_circle_before_it_returns_and_is_flown_so(tmp_path, capsys):
     """A 100 m ridge between the end and home, open only where the path came through: ArduPlane's return
     cannot climb over it on its way, so the file climbs on a circle beside the end first
     (NAV_LOITER_TO_ALT), flies over home at that altitude and returns; JSBSim flies it over the ridge."""
-    step, lat0 = 4.0, 36.7
-    x = (np.arange(1001) - 500) * step
-    y = (np.arange(401) - 200) * step
-    xx, yy = np.meshgrid(x, y)
-    heights = 300.0 + np.where((xx >= 300) & (xx <= 340) & (np.abs(yy) >= 40), 100.0, 0.0)
-    dem = tmp_path / "ridge.npz"
-    np.savez(dem, heights=heights, cell=np.array([step / (111_320.0 * np.cos(np.radians(lat0))), step / 110_574.0]),
-             origin=np.array([-84.3, lat0]), crs="geographic")
-    csv = tmp_path / "path.csv"
-    csv.write_text("x,y,z\n" + "\n".join(f"{v:g},0,340" for v in np.arange(-700.0, 501.0, 10.0)) + "\n")
-    files, sim = tmp_path / "files", tmp_path / "sim"
-    common = ["--dem", str(dem), "--dem-accuracy", "3", "--aircraft", "aerosonde"]
-    assert main(["export", str(csv), *common, "--launch", "air", "--finish", "rtl", "--out", str(files)]) == 0
-    out = capsys.readouterr().out
+    dem, csv = plain_and_path(tmp_path, "ridge", lambda xx, yy: np.where((xx >= 300) & (xx <= 340) & (np.abs(yy) >= 40),
+                                                                          100.0, 0.0))
+    files, sim, common, out = exported_air_rtl(tmp_path, dem, csv, capsys)
     # margin 18 m (5 + 3 + the aerosonde's 10 m tracking allowance): 118 m over home's 300 m, rounded to 120
     assert "after a climb on a 140 m circle to the left of the end, 80 m up to 120 m above home" in out
     from pymavlink import mavwp
@@ -206,10 +217,7 @@ def test_an_end_behind_a_hill_over_the_ceiling_flies_the_path_back_and_is_flown_
     t = np.linspace(0.0, np.pi, 189)
     csv = tmp_path / "path.csv"
     csv.write_text("x,y,z\n" + "\n".join(f"{-600 * np.cos(a):.3f},{600 * np.sin(a):.3f},340" for a in t) + "\n")
-    files, sim = tmp_path / "files", tmp_path / "sim"
-    common = ["--dem", str(dem), "--dem-accuracy", "3", "--aircraft", "aerosonde"]
-    assert main(["export", str(csv), *common, "--launch", "air", "--finish", "rtl", "--out", str(files)]) == 0
-    out = capsys.readouterr().out
+    files, sim, common, out = exported_air_rtl(tmp_path, dem, csv, capsys)
     assert "return to launch along the path flown back: a turn round (" in out, out
     from pymavlink import mavwp
     loader = mavwp.MAVWPLoader()
@@ -226,3 +234,32 @@ def test_an_end_behind_a_hill_over_the_ceiling_flies_the_path_back_and_is_flown_
     flight = json.loads(capsys.readouterr().out)
     assert flight["flown_ok"], flight["reason"]
     assert flight["outcome"].startswith("returned home and circled it")
+
+
+def test_a_home_no_loiter_circle_fits_over_returns_to_a_rally_point_and_is_flown_there(tmp_path, capsys):
+    """A pit 200 m deep under the 140 m loiter circle round home: the ceiling over it (120 m above its bottom)
+    lies under the margin over home, so no return to launch can circle there, whatever the path. The file
+    returns to a rally point (in the .plan's rallyPoints, in mission.rally beside the .waypoints) where its
+    circle fits, the nearest the end two radii from it; JSBSim flies there and circles it."""
+    dem, csv = plain_and_path(tmp_path, "pit", lambda xx, yy: np.where((np.abs(xx + 700) <= 20) & (np.abs(yy + 140) <= 20),
+                                                                      -200.0, 0.0))
+    files, sim, common, out = exported_air_rtl(tmp_path, dem, csv, capsys)
+    # margin 18 m over the 300 m plain: the rally point's circle at 20 m above home, the least multiple of 5 m
+    assert "return to a rally point 280 m from the path's end, at 20 m above home" in out, out
+    from pymavlink import mavwp
+    rally = mavwp.MAVRallyLoader()
+    assert rally.load(str(files / "mission.rally")) == 1 and rally.rally_point(0).alt == 20
+    params = (files / "mission.param").read_text()
+    assert "RALLY_LIMIT_KM,0" in params and "RALLY_INCL_HOME,0" in params and "RTL_RADIUS,140" in params
+    for mission in ("mission.plan", "mission.waypoints"):
+        assert main(["simulate", str(files / mission), *common, "--no-figure", "--json", "--out", str(sim)]) == 0
+        flight = json.loads(capsys.readouterr().out)
+        assert flight["flown_ok"], flight["reason"]
+        assert flight["outcome"] == "flew to the rally point and circled it once at 20 m above home"
+    # without the rally file beside it the .waypoints' RTL flies home (at the default 100 m: no RTL_ALTITUDE is
+    # written), over the pit, higher above its bottom than the ceiling
+    (files / "mission.rally").unlink()
+    assert main(["simulate", str(files / "mission.waypoints"), *common, "--no-figure", "--json", "--out", str(sim)]) == 3
+    flight = json.loads(capsys.readouterr().out)
+    assert not flight["flown_ok"] and "returned home" in flight["outcome"], flight["reason"]
+    assert "above the ground" in flight["reason"], flight["reason"]

@@ -288,10 +288,25 @@ def test_rtl_checks_the_turn_round_from_the_paths_end():
     way = np.array([item.xyz for item in s.items if item.what == "way back"])
     assert_legs_keep(site, np.vstack([path[-1], way]), 5.0, 120.0)
     # half a metre lower the lowest profile over the way would have to leave 1 m higher: refused, and why
+    # (PX4, which agrifly writes no rally points for)
     path = straight(800.0, 900.0, z=5.5, n=21)
-    (line,) = build_flight_plan(spec_of(site, path, finish="rtl"), path, np.zeros(len(path), bool)).problems()
+    (line,) = build_flight_plan(spec_of(site, path, finish="rtl", autopilot="px4"), path,
+                                np.zeros(len(path), bool)).problems()
     assert line.endswith("nor along a way home searched: the way found (314 m): it would have to leave the end 1.0 m "
                          "higher to keep the margin ahead within the climb limit")
+    # an ArduPilot mission returns to a rally point instead, the nearest place to the end where the 60 m circle
+    # keeps the 5 m margin within the 200 m of terrain and ArduPlane's return reaches it
+    fp = build_flight_plan(spec_of(site, path, finish="rtl"), path, np.zeros(len(path), bool))
+    assert fp.ok, fp.problems()
+    (s,) = fp.sorties
+    (back,) = [c for c in s.checks if c.name == "return"]
+    assert back.line.startswith("return to a rally point ") and s.rally is not None
+    assert back.figures["rally_point"] == list(s.rally) and commands(s)[-1] == it.NAV_RETURN_TO_LAUNCH
+    assert s.rally[2] - s.home[2] == back.figures["rtl_altitude_m"] and s.rally[2] % 5.0 == 0.0  # home on 0 m ground
+    assert abs(s.rally[1]) <= 100.0 - 60.0 + 1e-9  # its circle on the terrain read
+    params = dict((n, v) for n, v, _ in fp.params)
+    assert params["RALLY_LIMIT_KM"] == 0.0 and params["RALLY_INCL_HOME"] == 0.0 and params["RTL_RADIUS"] == 60.0
+    assert "RTL_ALTITUDE" not in params  # the RTL flies to the rally point at its own altitude
 
 
 def assert_legs_keep(site, legs, margin, ceiling):
@@ -473,10 +488,16 @@ def test_an_end_behind_a_hill_higher_than_the_ceiling_flies_the_path_back_round_
     # each turn round's word, shortest first, meets the wall (57 m with the margins) before it can climb to it;
     # so does every first primitive of the way home searched, leaving south at the end's 20 m
     back, searched = line.split("; nor along the path flown back: ")[1].split("; nor along a way home searched: ")
+    searched, rally = searched.split("; nor to a rally point: ")
     words = back.split(" / ")
     assert sorted(part.split(":")[0] for part in words) == ["LSL", "LSR", "RSL", "RSR"]
     assert all("higher to keep the margin ahead within the climb limit" in part for part in words)
     assert searched == "every way on from the path's end breaks the margin or the ceiling within one primitive"
+    # nor can the return climb over the wall to any place where a rally point's circle fits, the nearest first
+    assert re.fullmatch(r"none of the 400 nearest of \d+ places where its loiter circle fits passes; the nearest: "
+                        r"the turn and climb towards the rally point at the climb limit come within the margin .*; nor a "
+                        r"way searched to the 3 nearest: every way on from the path's end breaks the margin or the "
+                        r"ceiling within one primitive", rally), rally
 
 
 def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs(tmp_path, monkeypatch):

@@ -166,6 +166,31 @@ def test_rtl_circles_home_once_and_autoland_jumps_to_the_landing():
     assert any("RTL_AUTOLAND 2" in e.what for e in guide.events) and guide.land is not None
 
 
+def test_rtl_flies_to_the_rally_point_ardupilot_chooses():
+    """``AP_Rally::calc_best_rally_or_home_location``: the nearest rally point (horizontally) from where the RTL
+    begins, at its own altitude; home beyond ``RALLY_LIMIT_KM`` (0: no limit), or when ``RALLY_INCL_HOME`` is 1
+    and home is nearer."""
+    rally = [(0.0, 1000.0, 90.0), (400.0, 300.0, 70.0)]
+    items = [wp(0, 300, 60), Item(it.NAV_RETURN_TO_LAUNCH)]
+
+    def guide(**params):
+        p = PlaneParameters.from_file_values({"RTL_ALTITUDE": 60, "RTL_RADIUS": 80, **params})
+        return MissionGuide(items, (0.0, 0.0, 0.0), p, Gains(), 20.0, lambda x, y: 0.0, PUMP, airborne=True, rally=rally)
+
+    g = guide()  # ArduPlane's defaults: RALLY_LIMIT_KM 5, RALLY_INCL_HOME 0
+    assert g.rtl_target(0.0, 300.0, 60.0) == (400.0, 300.0, 70.0)  # 400 m away, the other 700 m
+    assert g.rtl_target(0.0, 900.0, 60.0) == (0.0, 1000.0, 90.0)
+    assert guide(RALLY_LIMIT_KM=0.3).rtl_target(0.0, 300.0, 60.0) == (0.0, 0.0, 60.0)  # 400 m > 300 m: home
+    assert guide(RALLY_LIMIT_KM=0).rtl_target(0.0, 5300.0, 60.0) == (0.0, 1000.0, 90.0)  # no limit
+    assert guide(RALLY_INCL_HOME=1).rtl_target(0.0, 300.0, 60.0) == (0.0, 0.0, 60.0)  # home 300 m, nearer
+    assert guide(RALLY_INCL_HOME=1).rtl_target(0.0, 900.0, 60.0) == (0.0, 1000.0, 90.0)
+    g = guide()
+    track, _ = fly(g, (0.0, -100.0, 60.0), 0.0)
+    assert g.done and g.outcome == "flew to the rally point and circled it once at 70 m above home"
+    ring = np.hypot(track[-300:, 0] - 400.0, track[-300:, 1] - 300.0)
+    assert ring == pytest.approx(80.0, abs=8.0) and track[-1, 2] == pytest.approx(70.0, abs=1.0)
+
+
 def test_commands_the_navigator_cannot_fly_are_refused():
     with pytest.raises(AgriflyInputError, match="DO_SPRAYER does nothing on ArduPlane"):
         guide_of([wp(0, 0, 10), Item(it.DO_SPRAYER, (1.0, 0, 0, 0))])

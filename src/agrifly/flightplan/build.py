@@ -30,9 +30,14 @@ per sortie (:class:`Sortie`), each a list of :class:`~agrifly.flightplan.items.I
    circle does either, the mission flies the path back on waypoints of their own altitudes before
    the return (:func:`~agrifly.flightplan.returns.build_retraced_return`); where that fails too, it
    flies a way home searched as the plans' routes are, from the heading it arrives on
-   (:func:`~agrifly.flightplan.returns.build_searched_return`).
-   ``none``: the mission ends at its last waypoint; ArduPlane then returns to launch, checked
-   as ``rtl``.  Every mission's ``mission.param`` carries the checked ``RTL_ALTITUDE``: a
+   (:func:`~agrifly.flightplan.returns.build_searched_return`).  Where none of these reaches home (on
+   a mountainside the loiter circle at home may need more than the ceiling leaves), an ArduPilot
+   mission returns to a rally point instead: the nearest place to the path's end where the loiter
+   circle fits and ArduPlane's return reaches it
+   (:func:`~agrifly.flightplan.rally.build_rally_return`; written in the ``.plan``'s
+   ``rallyPoints`` and a ``.rally`` file beside the ``.waypoints``).
+   ``none``: the mission ends at its last waypoint; ArduPlane then returns to launch (or to the rally
+   point), checked as the plain ``rtl``.  Every mission's ``mission.param`` carries the checked ``RTL_ALTITUDE``: a
    failsafe return flies home at it (checked from the path's end, or from where the mission's own
    return begins after a circle or the path flown back; not from everywhere).
 
@@ -52,6 +57,7 @@ import numpy as np
 from ..terrain.base import height_beyond, height_clamped
 from . import items as it
 from .ends import build_landing, build_take_off
+from .rally import build_rally_return
 from .returns import build_climb_return, build_retraced_return, build_return, build_searched_return, rtl_radius
 from .items import NAN, Check, Item, yaw_param
 from .params import ardupilot_params
@@ -68,6 +74,7 @@ class Sortie:
     home: tuple  # (x, y, ground z): the launch point, or the ground under the path's start
     take_off: dict | None = None
     landing: dict | None = None
+    rally: tuple | None = None  # (x, y, z): the rally point the RTL flies to instead of home, if any
 
     @property
     def ok(self) -> bool:
@@ -113,6 +120,7 @@ class FlightPlan:
                              "waypoints": int(np.count_nonzero(x.waypoint_samples >= 0)),
                              "checks": [{"name": c.name, "ok": c.ok, "line": c.line, **c.figures} for c in x.checks],
                              "take_off": x.take_off and {**x.take_off, "ground": place(x.take_off.get("ground"))},
+                             **({"rally_point": place(x.rally)} if x.rally else {}),
                              "landing": x.landing and {**x.landing, "ground": place(x.landing.get("ground"))}}
                             for x in self.sorties],
                 "parameters": self.parameters}
@@ -142,7 +150,7 @@ def pump_item(settings, on: bool) -> Item:
 def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
     settings, ac = spec.flight_plan, spec.flight_aircraft
     kept, cmd = sprayer_waypoints(path, spray, tol)
-    checks, out, take_off, landing, rtl_alt = [], [], None, None, None
+    checks, out, take_off, landing, rtl_alt, rally = [], [], None, None, None, None
     terrain = spec.site.terrain
     home = (float(path[0, 0]), float(path[0, 1]), float(height_beyond(terrain, path[0, 0], path[0, 1])[0]))
     if settings.launch == "ground":
@@ -185,9 +193,11 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
                                     + check.line.removeprefix("return to launch: ").removeprefix(
                                         "return to launch along the path flown back: ").removeprefix(
                                         "return to launch along a way home searched: "))
+        rtl_items, rtl_check, rtl_alt, rally = _rally_if_needed(spec, path, home, rtl_items, rtl_check, rtl_alt)
         out += rtl_items
         checks.append(rtl_check)
     else:  # ArduPlane switches to RTL when the mission ends: the same return, without the item
+        _, rtl_check, rtl_alt, rally = _rally_if_needed(spec, path, home, rtl_items, rtl_check, rtl_alt)
         checks.append(replace(rtl_check, line="end of the mission, then ArduPlane's " + rtl_check.line))
     if settings.finish == "land" and not rtl_check.ok:
         rtl_alt = None  # no altitude keeps the margin home from the end: mission.param says so
@@ -196,7 +206,20 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
     checks.append(Check("waypoints", deviation <= tol + 1e-6,
                         f"waypoints: {len(samples)} within {deviation:.2f} m of the path (tolerance {tol:g} m)",
                         {"count": len(samples), "max_deviation_m": deviation}))
-    return Sortie(out, checks, wp, home, take_off, landing), rtl_alt
+    return Sortie(out, checks, wp, home, take_off, landing, rally), (None if rally else rtl_alt)
+
+
+def _rally_if_needed(spec, path, home, items, check, alt):
+    """``(items, check, RTL altitude, rally point)``: the return as built, or where it failed, on an ArduPilot
+    mission, the return to a rally point (:func:`~agrifly.flightplan.rally.build_rally_return`) when one
+    passes; else the failed check with the rally point's reason added."""
+    if check.ok or spec.flight_plan.autopilot != "ardupilot":
+        return items, check, alt, None
+    r_items, r_check, r_alt, rally = build_rally_return(spec, path, home)
+    if r_check.ok:
+        return r_items, r_check, r_alt, rally
+    return items, replace(check, line=f"{check.line}; nor to a rally point: "
+                          + r_check.line.removeprefix("return to a rally point: ")), alt, None
 
 
 def band_spray(spec, path: np.ndarray) -> np.ndarray:
@@ -241,5 +264,5 @@ def build_flight_plan(spec, path: np.ndarray, spray: np.ndarray | None = None,
     plan = FlightPlan(spec.flight_plan, sorties, [], float(ac.airspeed_mps))
     if spec.flight_plan.autopilot == "ardupilot":
         plan.params = ardupilot_params(spec, plan, max((a for a in rtl_alts if a is not None), default=None),
-                                       rtl_radius(ac))
+                                       rtl_radius(ac), rally=any(s.rally for s in sorties))
     return plan

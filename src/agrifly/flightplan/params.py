@@ -15,13 +15,15 @@ from . import items as it
 
 #: ArduPlane's parameters agrifly writes or its simulation reads: name -> (the firmware's default, the old
 #: name, the old name's scale); from ArduPlane 4.5's ``Parameters.cpp``, ``AP_L1_Control.cpp``,
-#: ``AP_Landing.cpp`` and ``AP_TECS.cpp`` (docs/autopilots.md).  The one place these defaults stand.
+#: ``AP_Landing.cpp``, ``AP_TECS.cpp`` and ``AP_Rally.cpp`` (docs/autopilots.md).  The one place these defaults stand.
 ARDUPLANE = {
     "WP_RADIUS": (90.0, None, 1.0),
     "WP_LOITER_RAD": (60.0, None, 1.0),
     "RTL_RADIUS": (0.0, None, 1.0),
     "RTL_ALTITUDE": (100.0, "ALT_HOLD_RTL", 0.01),
     "RTL_AUTOLAND": (0.0, None, 1.0),
+    "RALLY_LIMIT_KM": (5.0, None, 1.0),
+    "RALLY_INCL_HOME": (0.0, None, 1.0),
     "ALT_SLOPE_MIN": (15.0, "GLIDE_SLOPE_MIN", 1.0),
     "ALT_SLOPE_MAXHGT": (5.0, "GLIDE_SLOPE_THR", 1.0),
     "AIRSPEED_CRUISE": (None, "TRIM_ARSPD_CM", 0.01),
@@ -75,7 +77,8 @@ def roll_limit_deg(aircraft) -> float:
     return float(min(aircraft.max_bank_deg + 15.0, 65.0))
 
 
-def ardupilot_params(spec, plan, rtl_altitude_m: float | None, rtl_radius_m: float) -> list[tuple[str, float, str]]:
+def ardupilot_params(spec, plan, rtl_altitude_m: float | None, rtl_radius_m: float,
+                     rally: bool = False) -> list[tuple[str, float, str]]:
     """``[(name, value, why)]`` of ``mission.param`` for a flight plan (module docstring)."""
     ac, fp = spec.flight_aircraft, spec.flight_plan
     v = ac.airspeed_mps
@@ -121,6 +124,13 @@ def ardupilot_params(spec, plan, rtl_altitude_m: float | None, rtl_radius_m: flo
         out += [("RTL_ALTITUDE", float(rtl_altitude_m), "above home (m): keeps the margin on the way home and on the "
                                                        "loiter circle" + why),
                 ("RTL_RADIUS", float(rtl_radius_m), "the loiter circle the RTL altitude was checked on (m)")]
+    if rally:
+        out += [("RALLY_LIMIT_KM", 0.0, "the RTL flies to the mission's rally point however far it is (5 km: home "
+                                        "beyond it)"),
+                ("RALLY_INCL_HOME", 0.0, "the RTL flies to the rally point, not home, even where home is nearer "
+                                         "(ArduPlane's default)")]
+        if rtl_altitude_m is None:
+            out.append(("RTL_RADIUS", float(rtl_radius_m), "the loiter circle the rally point was checked on (m)"))
     if fp.altitude_frame == "terrain":
         out.append(("TERRAIN_ENABLE", 1.0, "the altitudes are above the terrain: the autopilot's terrain data decides"))
     return out

@@ -23,16 +23,19 @@ from ..planning.lattice import HEADINGS
 from ..planning.plan import plan, plan_arriving
 from . import flight_plan_of
 from .ends import path_heading
-from .returns import search_way_home, way_home_goal
+from .rally import rally_sites
+from .returns import rtl_radius, search_way_home, way_home_goal
 
 #: Plans made again along routes arriving on headings with a way home, at most.
 MAX_REPLANS = 4
 
 
-def _return_ok(result) -> tuple[bool, tuple]:
-    """Whether the return of ``result``'s flight plan passes, and its home ``(x, y, z)``."""
+def _return_ok(result, rally: bool = False) -> tuple[bool, tuple]:
+    """Whether a return of ``result``'s flight plan passes (one to a rally point only when ``rally``: the last
+    resort, unless no return can circle at home), and its home ``(x, y, z)``."""
     sortie = flight_plan_of(result).sorties[0]
-    return all(c.ok for c in sortie.checks if c.name == "return"), sortie.home
+    ok = all(c.ok for c in sortie.checks if c.name == "return") and (rally or sortie.rally is None)
+    return ok, sortie.home
 
 
 def plan_with_way_home(spec, *, callback=None):
@@ -46,8 +49,13 @@ def plan_with_way_home(spec, *, callback=None):
     least change of heading first; for each with a way home (at most :data:`MAX_REPLANS`), the
     mission is planned again along a route arriving on that heading
     (:func:`~agrifly.planning.plan.plan_arriving`), and the first such plan that is flyable with a
-    return that passes is returned.  Otherwise (and for the paper's formulation, or ``helices="never"``, which
-    search no routes) the first plan is returned as it is, its flight plan saying why no return passes.
+    return home that passes is returned (a first plan whose only return that passes flies to a rally
+    point, :func:`~.rally.build_rally_return`, is planned again too, and kept where none returns home).
+    Where no return can circle at home whatever the path (its loiter circle over a mountainside), the
+    ways are searched to the nearest place a rally point's circle fits (:func:`~.rally.rally_sites`),
+    and a plan made again whose return to a rally point passes is returned.
+    Otherwise (and for the paper's formulation, or ``helices="never"``, which search no routes) the
+    first plan is returned as it is, its flight plan saying why no return passes.
 
     Parameters
     ----------
@@ -70,7 +78,15 @@ def plan_with_way_home(spec, *, callback=None):
     if ok:
         return first
     files, spent, tried = spec.for_files(), first.result.wall_time_s, 0
-    target = way_home_goal(files, home)
+    target, rally = way_home_goal(files, home), False
+    if isinstance(target, str) and spec.flight_plan.autopilot == "ardupilot":
+        # no return can circle at home, from any heading: the ways are searched to the nearest rally point's place
+        places = rally_sites(files, spec.end, float(home[2]), rtl_radius(files.flight_aircraft))
+        if not len(places):
+            return first
+        target, rally = way_home_goal(files, places[0], float(home[2]), "at the rally point"), True
+        if _return_ok(first, rally)[0]:
+            return first
     if isinstance(target, str):
         return first  # no way home ends at home, from any heading (the first plan's return says why)
     arrives = path_heading(first.path, first=False)
@@ -92,7 +108,7 @@ def plan_with_way_home(spec, *, callback=None):
             continue
         tried += 1
         record["planned_again"] = tried
-        if again.feasibility.feasible and _return_ok(again)[0]:
+        if again.feasibility.feasible and _return_ok(again, rally)[0]:
             record.update(found=True, end_heading_deg=compass_deg(heading))
             return replace(again, attempts=again.attempts + first.attempts, way_home=record, result=replace(
                 again.result, evaluations=again.result.evaluations + first.result.evaluations,  # every search counts

@@ -6,7 +6,7 @@ Each is built and checked against the terrain read, the margin, the ceiling and 
 :func:`build_return` (``NAV_RETURN_TO_LAUNCH`` and the ``RTL_ALTITUDE`` that keeps the margin home)
 and, where it cannot, :func:`build_climb_return` (a climb on a circle first) and
 :func:`build_retraced_return` (the path flown back first) and :func:`build_searched_return` (a way
-home searched as the plans' routes are).
+home searched as the plans' routes are); where none passes, :mod:`.rally`'s return to a rally point.
 """
 
 from __future__ import annotations
@@ -66,30 +66,36 @@ def turn_home(end, heading, home, radius: float, side: float) -> tuple[np.ndarra
     return np.vstack([arc, line]), np.concatenate([s_arc, s_arc[-1] + s_line])
 
 
-def _home_circle(spec, home, radius: float) -> tuple[float, float, bool]:
-    """The RTL's loiter circle of ``radius`` around ``home``: the lowest altitude (m) that keeps the
-    margin on it, the highest that keeps it under the ceiling, over the lowest ground under it and
-    over home, and whether it lies on the terrain read."""
+def _home_circle(spec, home, radius: float) -> tuple[float, float, bool, bool]:
+    """The RTL's loiter circle of ``radius`` around ``home`` (a rally point's place too, ``z`` the ground
+    there): the lowest altitude (m) that keeps the margin on it, the highest that keeps it under the
+    ceiling, over the lowest ground under it and over its centre, whether it lies on the terrain read and
+    whether it reaches a no-fly zone's margin."""
     a = np.linspace(0.0, 2 * math.pi, 181)
     circle = np.asarray(home, float)[None, :2] + radius * np.column_stack([np.cos(a), np.sin(a)])
     ground, known = height_beyond(spec.site.terrain, circle[:, 0], circle[:, 1])
     need = margin_floor(circle[:, 0], circle[:, 1], ground, spec.clearance_m, spec.safety.hazards)
     top = min(float(ground.min()), float(home[2])) + spec.flight_aircraft.max_agl_m
-    return float(need.max()), top, bool(known.all())
+    zones = spec.safety.hazards.zones and float(np.max(spec.safety.hazards.zone_depth(circle[:, 0], circle[:, 1]))) > 0
+    return float(need.max()), top, bool(known.all()), bool(zones)
 
 
-def _circle_over_ceiling(spec, home, radius: float, need_m: float, top_m: float) -> str | None:
-    """Why no ``RTL_ALTITUDE`` (a multiple of 5 m above home) lies between ``need_m`` and ``top_m``
-    (:func:`_home_circle`), whatever the path: or None when one does."""
-    home_z = float(home[2])
-    if home_z + _rtl_step(need_m, home) <= top_m + 1e-9:
+def _circle_refused(spec, home, radius: float, need_m: float, top_m: float, in_zone: bool, ref_z: float,
+                    at: str = "at home") -> str | None:
+    """Why no ``RTL_ALTITUDE`` (a multiple of 5 m above ``ref_z``, home's ground) can circle ``home``
+    (:func:`_home_circle`) whatever the path: the circle reaches a no-fly zone's margin, or no such
+    altitude lies between ``need_m`` and ``top_m``; or None when one can."""
+    if in_zone:
+        return f"the {radius:g} m loiter circle {at} reaches a no-fly zone's margin: no return to launch can circle there"
+    if ref_z + _rtl_step(need_m, ref_z) <= top_m + 1e-9:
         return None
-    return (f"the {radius:g} m loiter circle at home needs {_rtl_step(need_m, home):g} m above home to keep the "
-            f"margin, but the ceiling ({spec.flight_aircraft.max_agl_m:g} m above the ground under it and above home) "
-            f"leaves {top_m - home_z:.0f} m: no return to launch can circle there")
+    return (f"the {radius:g} m loiter circle {at} needs {_rtl_step(need_m, ref_z):g} m above home to keep the "
+            f"margin, but the ceiling ({spec.flight_aircraft.max_agl_m:g} m above the ground under it and above "
+            f"{'home' if at == 'at home' else 'its centre'}) leaves {top_m - ref_z:.0f} m: no return to launch can "
+            "circle there")
 
 
-def build_return(spec, path, home) -> tuple[list, Check, float]:
+def build_return(spec, path, home, ref_z: float | None = None, at: str = "at home") -> tuple[list, Check, float]:
     """The return to launch, and the RTL altitude (m above home, a multiple of 5 m) that keeps the margin.
 
     ArduPlane turns from the path's end towards home (:func:`turn_home`), flies straight to it and
@@ -100,10 +106,18 @@ def build_return(spec, path, home) -> tuple[list, Check, float]:
     when home is nearly behind).  The least altitude whose way home and circle keep the margin is
     chosen; the check fails when none up to the ceiling above home does, when the way at that
     altitude rises over the ceiling above the ground under it (a valley between the end and home:
-    a higher altitude would only rise further), or when the way leaves the terrain read.
+    a higher altitude would only rise further), when the way or the circle reaches a no-fly zone's
+    margin, or when the way leaves the terrain read.
+
+    ``home`` is where the return circles, ``z`` the ground there; the altitude is counted from ``ref_z``
+    (default that ground): for a rally point (:func:`~agrifly.flightplan.rally.build_rally_return`),
+    home's ground, as ArduPlane counts a rally point's altitude; ``at`` names the circle in the line.
     """
     terrain, hz, margin, ac = spec.site.terrain, spec.safety.hazards, spec.clearance_m, spec.flight_aircraft
     home = np.asarray(home, float)
+    ref = float(home[2]) if ref_z is None else float(ref_z)
+    to = "home" if at == "at home" else "the rally point"
+    way_to = "way home" if at == "at home" else "way to the rally point"
     last = path[-1]
     heading = path_heading(path, first=False)
     to_home = home[:2] - last[:2]
@@ -116,20 +130,20 @@ def build_return(spec, path, home) -> tuple[list, Check, float]:
     s = np.concatenate([d for _, d in ways])
     d = float(np.hypot(*(home[:2] - last[:2])))
     radius = rtl_radius(ac)
-    need_c, top_c, known_c = _home_circle(spec, home, radius)
+    need_c, top_c, known_c, zone_c = _home_circle(spec, home, radius)
     ground_way, known_way = height_beyond(terrain, way[:, 0], way[:, 1])
     # each way on its own: the hazards are required along a polyline, and the ways are separate ones
     grounds = np.split(ground_way, np.cumsum([len(w) for w, _ in ways])[:-1])
     need_way = np.concatenate([margin_floor(w[:, 0], w[:, 1], g, margin, hz) for (w, _), g in zip(ways, grounds)])
     climb = math.tan(take_off_slope_rad(ac))
     top = home[2] + ac.max_agl_m
-    alt = _rtl_step(need_c, home)
+    alt = _rtl_step(need_c, ref)
     figures = {"rtl_radius_m": radius, "distance_m": d, "turn_radii_m": [tight, ac.r_min_m]}
     # a descent follows the slope of the straight leg from where the RTL began (ArduPlane's proportion)
     proportion = np.clip(((way - last[:2]) @ (home[:2] - last[:2])) / max(d * d, 1e-9), 0.0, 1.0)
     ok = False
-    while home[2] + alt <= top + 1e-9:
-        target = home[2] + alt
+    while ref + alt <= top + 1e-9:
+        target = ref + alt
         rise = target - float(last[2])
         z = float(last[2]) + (np.minimum(s * climb, rise) if rise > 0 else rise * proportion)
         short = need_way - z
@@ -144,24 +158,27 @@ def build_return(spec, path, home) -> tuple[list, Check, float]:
     # the ceiling along the way: ArduPlane holds RTL_ALTITUDE above home over whatever lies below (a valley)
     over = z - ground_way - ac.max_agl_m if ok else np.zeros(1)
     if not (known_way.all() and known_c):
-        line, ok = "return to launch: the way home or the loiter circle leaves the terrain read", False
-    elif (circling := _circle_over_ceiling(spec, home, radius, need_c, top_c)) is not None:  # whatever the path
+        line, ok = f"return to launch: the {way_to} or the loiter circle leaves the terrain read", False
+    elif (circling := _circle_refused(spec, home, radius, need_c, top_c, zone_c, ref, at)) is not None:  # any path
         line, ok = "return to launch: " + circling, False
-    elif ok and home[2] + alt > top_c + 1e-9:
+    elif hz.zones and float(np.max(hz.zone_depth(way[:, 0], way[:, 1]))) > 0:
+        line, ok = f"return to launch: the turn or the straight {way_to} reaches a no-fly zone's margin", False
+    elif ok and ref + alt > top_c + 1e-9:
         line, ok = (f"return to launch: at {alt:g} m above home, the least that keeps the margin on the way, the "
-                    f"{radius:g} m loiter circle at home rises more than the ceiling above the ground under it"), False
+                    f"{radius:g} m loiter circle {at} rises more than the ceiling above the ground under it"), False
     elif ok and float(over.max()) > 1e-6:
         j = int(np.argmax(over))
-        line, ok = (f"return to launch: at {alt:g} m above home, the least that keeps the margin, the way home rises "
+        line, ok = (f"return to launch: at {alt:g} m above home, the least that keeps the margin, the {way_to} rises "
                     f"{float(over[j]):.0f} m over the ceiling ({ac.max_agl_m:g} m above the ground) {s[j]:.0f} m from "
                     f"the path's end (at {way[j, 0]:.0f}, {way[j, 1]:.0f})"), False
     elif ok:
         line = (f"return to launch at {alt:g} m above home, keeping the margin on the way ({d:.0f} m) and on the "
                 f"{radius:g} m loiter circle")
-    elif home[2] + alt > top + 1e-9:
-        line = f"return to launch: the way home needs more than the ceiling, {ac.max_agl_m:g} m above home"
+    elif ref + alt > top + 1e-9:
+        line = (f"return to launch: the {way_to} needs more than the ceiling, {ac.max_agl_m:g} m above "
+                + ("home" if at == "at home" else "the ground there"))
     else:
-        line = (f"return to launch: the turn and climb towards home at the climb limit come within the margin "
+        line = (f"return to launch: the turn and climb towards {to} at the climb limit come within the margin "
                 f"{s[k]:.0f} m from the path's end (at {way[k, 0]:.0f}, {way[k, 1]:.0f})")
     return [Item(it.NAV_RETURN_TO_LAUNCH, (0.0, 0.0, 0.0, 0.0), None, "return to launch")], \
         Check("return", ok, line, figures), alt
@@ -214,10 +231,11 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
     home, last = np.asarray(home, float), np.asarray(path[-1], float)
     heading = path_heading(path, first=False)
     radius, climb, top = rtl_radius(ac), math.tan(take_off_slope_rad(ac)), home[2] + ac.max_agl_m
-    need_home, top_home, known_c = _home_circle(spec, home, radius)
+    need_home, top_home, known_c, zone_c = _home_circle(spec, home, radius)
     top = min(top, top_home)  # the RTL circles home at A
-    if not known_c:
-        return [], Check("return", False, "return to launch: the loiter circle at home leaves the terrain read",
+    if not known_c or zone_c:
+        why = "leaves the terrain read" if not known_c else "reaches a no-fly zone's margin"
+        return [], Check("return", False, f"return to launch: the loiter circle at home {why}",
                          {"rtl_radius_m": radius}), None
     best, why = None, []
     for side in (1.0, -1.0):
@@ -251,7 +269,7 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
         if hz.zones and any(float(np.max(hz.zone_depth(w[:, 0], w[:, 1]))) > 0 for w in lines):
             why.append(f"the way home from the {name} circle crosses a no-fly zone's margin")
             continue
-        alt = _rtl_step(max(need_home, need_lines, float(floor.max()), float(last[2])), home)
+        alt = _rtl_step(max(need_home, need_lines, float(floor.max()), float(last[2])), float(home[2]))
         if home[2] + alt > top + 1e-9:
             why.append(f"the {name} circle and the way home from it need {alt:g} m above home, more than the "
                        f"ceiling ({ac.max_agl_m:g} m above home and above the lowest ground under the loiter circle "
@@ -365,22 +383,25 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
     return refused(" / ".join(why) or "no turn round reaches the path")
 
 
-def _over_home(spec, home) -> float | str:
+def _over_home(spec, home, ref_z: float | None = None, at: str = "at home") -> float | str:
     """The altitude (m) a way home arrives at over ``home``: the RTL's loiter altitude there (the least
     multiple of 5 m above home, at least 5 m, that keeps the margin on its circle, :func:`_home_circle`);
     or why none can (that circle needs more than the ceiling: no return to launch can circle there)."""
     ac, home = spec.flight_aircraft, np.asarray(home, float)
-    need_home, top_home, _ = _home_circle(spec, home, rtl_radius(ac))
-    circling = _circle_over_ceiling(spec, home, rtl_radius(ac), need_home, top_home)
-    return circling if circling is not None else float(home[2]) + _rtl_step(need_home, home)
+    ref = float(home[2]) if ref_z is None else float(ref_z)
+    need_home, top_home, _, zone = _home_circle(spec, home, rtl_radius(ac))
+    circling = _circle_refused(spec, home, rtl_radius(ac), need_home, top_home, zone, ref, at)
+    return circling if circling is not None else ref + _rtl_step(need_home, ref)
 
 
-def _rtl_step(need_m: float, home) -> float:
-    """The least ``RTL_ALTITUDE`` (m above home: a multiple of 5 m, at least 5 m) at or above the altitude ``need_m``."""
-    return max(5.0 * math.ceil((need_m - float(home[2])) / 5.0), 5.0)
+def _rtl_step(need_m: float, ref_z: float) -> float:
+    """The least ``RTL_ALTITUDE`` (m above home's ground ``ref_z``: a multiple of 5 m, at least 5 m) at or above
+    the altitude ``need_m``."""
+    return max(5.0 * math.ceil((need_m - ref_z) / 5.0), 5.0)
 
 
-def _way_home(spec, track, last, home, over_home: float, radius: float):
+def _way_home(spec, track, last, home, over_home: float, radius: float, ref_z: float | None = None,
+              at: str = "at home"):
     """The way home along ``track`` ``(K, 2)`` (its first sample the path's end ``last``, its last home) on
     waypoints of their own altitudes, checked, then the return to launch from the last one.
 
@@ -431,7 +452,7 @@ def _way_home(spec, track, last, home, over_home: float, radius: float):
     # turn at home, tangent to the heading the way arrives on, may not keep the margin where a straight run in does)
     first_line = None
     for k in range(len(points), max(len(points) - RTL_CUTS, 1), -1):
-        rtl_items, rtl_check, alt = build_return(spec, points[:k], home)  # from the last leg flown
+        rtl_items, rtl_check, alt = build_return(spec, points[:k], home, ref_z, at)  # from the last leg flown
         if rtl_check.ok:
             break
         first_line = first_line or rtl_check.line
@@ -453,13 +474,14 @@ RTL_CUTS = 12
 WAY_HOME_EXPANSIONS = FIRST_EXPANSIONS
 
 
-def way_home_goal(spec, home) -> tuple[tuple[float, float, float], float] | str:
+def way_home_goal(spec, home, ref_z: float | None = None,
+                  at: str = "at home") -> tuple[tuple[float, float, float], float] | str:
     """Where a searched way home ends: over ``home`` at the RTL's loiter altitude (:func:`_over_home`),
     kept :data:`~agrifly.planning.route.ROUTE_SLACK_M` inside the margin and the ceiling there; with that
     loiter altitude.  Or why no way home can end there (the loiter circle needs more than the ceiling).
     """
     ac, home = spec.flight_aircraft, np.asarray(home, float)
-    over_home = _over_home(spec, home)
+    over_home = _over_home(spec, home, ref_z, at)
     if isinstance(over_home, str):
         return over_home
     ground = float(height_beyond(spec.site.terrain, home[:1], home[1:2])[0][0])
@@ -480,7 +502,8 @@ def search_way_home(spec, end, goal, heading: float | None = None, end_slack_m: 
                         max_expansions=WAY_HOME_EXPANSIONS, end_slack_m=end_slack_m, start_heading=heading)
 
 
-def build_searched_return(spec, path, home) -> tuple[list, Check, float | None]:
+def build_searched_return(spec, path, home, ref_z: float | None = None, at: str = "at home"
+                          ) -> tuple[list, Check, float | None]:
     """The way home searched, for an end from which neither ArduPlane's return, nor a climb on a circle,
     nor the path flown back keeps the margin under the ceiling (an end in a valley narrower than a turn
     round, or a path that flown back would climb where the aircraft glides).
@@ -489,7 +512,8 @@ def build_searched_return(spec, path, home) -> tuple[list, Check, float | None]:
     position, heading and altitude, arcs of 1.5 R_min that may wind and circle) from the path's end,
     leaving on the heading the aircraft arrives on, to the RTL's loiter altitude over home, within
     :data:`WAY_HOME_EXPANSIONS` states; its track is then flown as :func:`_way_home` says (waypoints of
-    their own altitudes, checked), and the return to launch from its last waypoint.
+    their own altitudes, checked), and the return to launch from its last waypoint.  ``home``, ``ref_z``
+    and ``at`` as :func:`build_return`'s (a rally point's place, and home's ground).
 
     Returns ``(items, check, rtl_altitude_m)``; the check failed with the reason, and no items, when
     the search finds no way or its way fails a check.
@@ -500,7 +524,7 @@ def build_searched_return(spec, path, home) -> tuple[list, Check, float | None]:
     def refused(why: str):
         return [], Check("return", False, "return to launch along a way home searched: " + why, {}), None
 
-    target = way_home_goal(spec, home)
+    target = way_home_goal(spec, home, ref_z, at)
     if isinstance(target, str):
         return refused(target)
     goal, over_home = target
@@ -513,7 +537,7 @@ def build_searched_return(spec, path, home) -> tuple[list, Check, float | None]:
             return refused(first_why or found.why.replace("out of the start", "on from the path's end"))
         route = found.route
         x, y = route.sample(max(int(math.ceil(route.length_m / CHECK_STEP_M)) + 1, 2))
-        way = _way_home(spec, np.column_stack([x, y]), last, home, over_home, route.radius_m)
+        way = _way_home(spec, np.column_stack([x, y]), last, home, over_home, route.radius_m, ref_z, at)
         if not isinstance(way, str):
             break
         first_why = first_why or f"the way found ({route.length_m:.0f} m): {way}"

@@ -13,10 +13,17 @@ Written (:func:`mission_files`), one mission per sortie (``mission.plan``, or ``
 * ``.waypoints`` (``QGC WPL 110``): line 0 is home, then the items, tab-separated, 12 fields.
 * ``mission.param`` (ArduPilot): ``NAME,VALUE`` lines with full-line ``#`` comments, the format
   Mission Planner, MAVProxy/pymavlink and the firmware's defaults parser all read.
+* A sortie whose return flies to a rally point (:func:`~agrifly.flightplan.rally.build_rally_return`)
+  carries it in the ``.plan``'s ``rallyPoints`` (``[lat, lon, alt]``, the altitude above home, as
+  QGroundControl's ``RallyPointController`` saves it and ``RallyPointManager`` uploads it, in
+  ``MAV_FRAME_GLOBAL_RELATIVE_ALT``), and beside a ``.waypoints`` in ``mission.rally`` (MAVProxy's
+  rally file, ``RALLY lat lon alt break_alt land_dir flags``, as pymavlink's ``MAVRallyLoader``
+  reads it).  ArduPilot stores the altitude in whole metres (``RallyLocation.alt``, int16): agrifly's
+  is a multiple of 5 m.
 
 Read (:func:`read_mission`): a ``.plan`` or ``.waypoints`` file into its home and items in the
 terrain's local frame, refusing (one line) another vehicle type, an empty mission, a command or a
-frame agrifly cannot fly.
+frame agrifly cannot fly; :func:`read_rally` its rally points.
 """
 
 from __future__ import annotations
@@ -33,6 +40,8 @@ from ..terrain.base import height_beyond
 
 EXPORT_FORMATS = ("plan", "waypoints", "geojson", "kml")
 FILE_NAMES = {"plan": "mission.plan", "waypoints": "mission.waypoints", "geojson": "path.geojson", "kml": "path.kml"}
+#: The rally file beside a ``.waypoints`` file: its name with this extension.
+RALLY_EXT = ".rally"
 #: QGroundControl's AltitudeMode of each altitude frame agrifly writes (QGroundControlQmlGlobal::AltMode).
 QGC_ALT_MODE = {"amsl": 2, "relative": 1, "terrain": 4}
 #: The located frames agrifly reads and flies.
@@ -85,6 +94,14 @@ def _json_number(v: float):
     return None if math.isnan(v) else round(v, 8)
 
 
+def _rally_points(sortie, geo) -> list[list[float]]:
+    """``[[lat, lon, alt above home]]`` of a sortie's rally point (none when its return flies home)."""
+    if sortie.rally is None:
+        return []
+    lat, lon = (float(v) for v in geo.to_geo(sortie.rally[0], sortie.rally[1]))
+    return [[round(lat, 8), round(lon, 8), round(float(sortie.rally[2] - sortie.home[2]), 3)]]
+
+
 def qgc_plan(sortie, plan, geo, terrain) -> str:
     """QGroundControl ``.plan`` of one sortie (module docstring)."""
     frame_name = plan.settings.altitude_frame
@@ -105,7 +122,7 @@ def qgc_plan(sortie, plan, geo, terrain) -> str:
                        "plannedHomePosition": [round(home_lat, 8), round(home_lon, 8),
                                                round(float(geo.amsl(sortie.home[2])), 3)],
                        "vehicleType": it.MAV_TYPE_FIXED_WING, "version": 2},
-           "rallyPoints": {"points": [], "version": 2}, "version": 1}
+           "rallyPoints": {"points": _rally_points(sortie, geo), "version": 2}, "version": 1}
     return json.dumps(doc, indent=2) + "\n"
 
 
@@ -126,6 +143,12 @@ def qgc_wpl(sortie, plan, geo, terrain) -> str:
                    f"{p[6]:.3f}" if not math.isnan(p[6]) else "nan", "1"]
         lines.append("\t".join(fields))
     return "\n".join(lines) + "\n"
+
+
+def rally_file(sortie, geo) -> str:
+    """MAVProxy's rally file of a sortie's rally point (module docstring): break altitude 0, no landing
+    direction, no flags (ArduPlane's RTL reads the position and altitude only)."""
+    return "".join(f"RALLY {lat:.8f}\t{lon:.8f}\t{alt:.0f}\t0\t0\t0\n" for lat, lon, alt in _rally_points(sortie, geo))
 
 
 def param_file(plan) -> str:
@@ -156,7 +179,13 @@ def rtl_of(params: dict) -> tuple[float, float] | None:
     default when the radius is not given), or None without an RTL altitude."""
     if "RTL_ALTITUDE" not in params:
         return None
-    return float(params["RTL_ALTITUDE"]), float(params.get("RTL_RADIUS") or ARDUPLANE["WP_LOITER_RAD"][0])
+    return float(params["RTL_ALTITUDE"]), rtl_radius_of(params)
+
+
+def rtl_radius_of(params: dict) -> float:
+    """The RTL's loiter radius (m) of ``mission.param``'s values: ``RTL_RADIUS``, else ArduPlane's
+    ``WP_LOITER_RAD`` default (at home or at a rally point alike)."""
+    return float(params.get("RTL_RADIUS") or ARDUPLANE["WP_LOITER_RAD"][0])
 
 
 def mission_files(plan, geo, terrain, formats) -> dict[str, bytes]:
@@ -169,6 +198,8 @@ def mission_files(plan, geo, terrain, formats) -> dict[str, bytes]:
         if fmt in formats:
             for name, sortie in zip(sortie_names(plan, ext), plan.sorties):
                 out[name] = writer(sortie, plan, geo, terrain).encode()
+                if fmt == "waypoints" and sortie.rally is not None:
+                    out[os.path.splitext(name)[0] + RALLY_EXT] = rally_file(sortie, geo).encode()
     if plan.params:
         out["mission.param"] = param_file(plan).encode()
     return out
@@ -250,6 +281,7 @@ def mission_points(filename, geo) -> list[tuple[float, float]]:
     if geo is None:
         _refuse(name, "its positions are in degrees and this terrain has no geographic reference")
     pts = [(home[0], home[1])] + [(p[4], p[5]) for c, _, p in rows if c in it.WITH_LOCATION]
+    pts += [(lat, lon) for lat, lon, _ in _rally_rows(name)[1]]
     return [tuple(float(v) for v in geo.from_geo(lat, lon)) for lat, lon in pts]
 
 
@@ -294,6 +326,48 @@ def read_mission(filename, site) -> tuple[str, tuple, list]:
         else:
             items.append(Item(command, tuple(p[:4]), None, it.NAMES[command], tail=tuple(p[4:7])))
     return firmware, (hx, hy, home_z), items
+
+
+def _rally_rows(name: str) -> tuple[str, list[tuple[float, float, float]]]:
+    """``(the file read, [(lat, lon, alt above home)])``: a ``.plan``'s ``rallyPoints``, or the rally file
+    beside a ``.waypoints`` (its name with :data:`RALLY_EXT`; none when there is none)."""
+    points, source = [], name
+    if os.path.splitext(name)[1].lower() == ".plan":
+        with open(name, encoding="utf-8", errors="replace") as fh:
+            rally = json.load(fh).get("rallyPoints") or {}
+        for k, p in enumerate(rally.get("points") or [], start=1):
+            if not (isinstance(p, list) and len(p) == 3 and all(isinstance(v, (int, float)) for v in p)):
+                _refuse(name, f"rally point {k} must be [lat, lon, alt]")
+            points.append(tuple(float(v) for v in p))
+    else:
+        source = os.path.splitext(name)[0] + RALLY_EXT
+        if not os.path.isfile(source):
+            return source, []
+        with open(source, encoding="utf-8", errors="replace") as fh:
+            for n, line in enumerate(fh, start=1):
+                fields = line.split()
+                if not fields or fields[0].startswith("#"):
+                    continue
+                if len(fields) != 7 or fields[0].upper() != "RALLY":
+                    _refuse(source, f"line {n} is not RALLY lat lon alt break_alt land_dir flags")
+                try:
+                    points.append((float(fields[1]), float(fields[2]), float(fields[3])))
+                except ValueError:
+                    _refuse(source, f"line {n} holds a field that is not a number")
+    for k, (lat, lon, alt) in enumerate(points, start=1):
+        if not all(math.isfinite(v) for v in (lat, lon, alt)) or abs(lat) > 90 or abs(lon) > 180:
+            _refuse(source, f"rally point {k} is not a position")
+    return source, points
+
+
+def read_rally(filename, site) -> list[tuple[float, float, float]]:
+    """The rally points of a mission file (:func:`_rally_rows`), local ``(x, y, z)``, ``z`` above the datum
+    (ArduPilot counts a rally point's altitude above home); refused (one line) when malformed."""
+    name, _, home, _ = _read_rows(filename)
+    if site.geo is None:
+        _refuse(name, "its positions are in degrees and this terrain has no geographic reference")
+    home_z = float(home[2]) - float(site.geo.amsl(0.0))
+    return [(*(float(v) for v in site.geo.from_geo(lat, lon)), home_z + alt) for lat, lon, alt in _rally_rows(name)[1]]
 
 
 def read_param_file(filename) -> dict[str, float]:

@@ -13,14 +13,15 @@ from ..flightplan import items as it
 def mission_file_lines(sorties) -> list[tuple[np.ndarray, list[str]]]:
     """What a mission file flies, as lines: per sortie, from home through every located item in
     order, each loiter circle (``NAV_LOITER_TO_ALT``'s radius) once round, and the return to launch
-    to home at ``RTL_ALTITUDE`` and round its ``RTL_RADIUS``.
+    to home at ``RTL_ALTITUDE`` and round its ``RTL_RADIUS`` (or to the rally point and round it).
 
     Parameters
     ----------
-    sorties : list of (home, items, rtl)
+    sorties : list of (home, items, rtl[, rally])
         ``home`` (x, y, z) on the ground; ``items`` :class:`~agrifly.flightplan.items.Item` in
         order; ``rtl`` (altitude above home, radius) in m, or None (the return drawn straight
-        home at the last altitude).
+        home at the last altitude); ``rally`` (x, y, z, radius) in m, or None: the rally point
+        the return flies to instead of home.
 
     Returns
     -------
@@ -29,10 +30,17 @@ def mission_file_lines(sorties) -> list[tuple[np.ndarray, list[str]]]:
     """
     out = []
     ring = np.linspace(0.0, 2.0 * math.pi, 73)
-    for home, items, rtl in sorties:
+    for home, items, rtl, *rally in sorties:
+        rally = rally[0] if rally else None
         pts, what = [tuple(float(v) for v in home)], ["home"]
         for item in items:
-            if item.command == it.NAV_RETURN_TO_LAUNCH:
+            if item.command == it.NAV_RETURN_TO_LAUNCH and rally is not None:
+                x, y, z, r = (float(v) for v in rally)
+                pts.append((x, y, z))
+                what.append("return to the rally point")
+                pts += [(x + r * math.cos(a), y + r * math.sin(a), z) for a in ring]
+                what += ["rally point: loiter circle"] * len(ring)
+            elif item.command == it.NAV_RETURN_TO_LAUNCH:
                 z = float(home[2]) + rtl[0] if rtl else pts[-1][2]
                 pts.append((float(home[0]), float(home[1]), z))
                 what.append("return to launch")

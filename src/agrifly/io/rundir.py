@@ -27,7 +27,8 @@ from .atomic import write_files
 from .figures import flight_png, render_cover_pngs, render_plan_pngs
 from .geofiles import GeoPath, cover_geojson, cover_kml, geojson, kml
 from .jsonio import summary_json
-from .missionfiles import FILE_NAMES, mission_files, read_mission, read_param_file, rtl_of, sortie_number
+from .missionfiles import (FILE_NAMES, mission_files, read_mission, read_param_file, read_rally, rtl_of,
+                           rtl_radius_of, sortie_number)
 from .pathcsv import flown_csv, path_agl, path_csv, read_path_csv
 from .viewer import cover_mission_html, cover_view, mission_figure, mission_html, plan_mission_html
 
@@ -92,8 +93,9 @@ def _mission_shown(flight_plan) -> list | None:
     """What the mission files fly, for mission.html (:func:`~agrifly.io.missionlines.mission_file_lines`)."""
     if flight_plan is None:
         return None
-    rtl = rtl_of(flight_plan.parameters)
-    return [(s.home, s.items, rtl) for s in flight_plan.sorties]
+    rtl, radius = rtl_of(flight_plan.parameters), rtl_radius_of(flight_plan.parameters)
+    return [(s.home, s.items, rtl, s.rally and (*s.rally, radius)) for s in flight_plan.sorties]
+
 
 
 def _waypoints_shown(flight_plan, path) -> np.ndarray:
@@ -202,9 +204,14 @@ def _mission_read(run: Path, terrain, geo) -> list | None:
     if not files or geo is None:
         return None
     files.sort(key=sortie_number)
-    rtl = rtl_of(read_param_file(run / "mission.param") if (run / "mission.param").is_file() else {})
-    site = Site(terrain, geo, str(run))
-    return [(home, items, rtl) for _, home, items in (read_mission(f, site) for f in files)]
+    params = read_param_file(run / "mission.param") if (run / "mission.param").is_file() else {}
+    rtl, radius, site = rtl_of(params), rtl_radius_of(params), Site(terrain, geo, str(run))
+    out = []
+    for f in files:
+        _, home, items = read_mission(f, site)
+        rally = read_rally(f, site)
+        out.append((home, items, rtl, (*rally[0], radius) if rally else None))
+    return out
 
 
 def view_run(run_dir) -> Path:

@@ -115,10 +115,11 @@ def planned_track(items, home, pump: tuple) -> tuple[np.ndarray, np.ndarray]:
 
 @dataclass
 class FlownMission:
-    """A mission file as read for a flight: home, items and the parameters beside it."""
+    """A mission file as read for a flight: home, items, the parameters beside it and its rally points."""
 
     firmware: str
     home: tuple
     items: list
     params: PlaneParameters = field(default_factory=lambda: PlaneParameters.from_file_values({}))
     source: str = ""
+    rally: tuple = ()  # the rally points loaded with it, local (x, y, z)

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import AgriflyInputError
-from ..io.missionfiles import read_mission, read_param_file, sortie_number
+from ..io.missionfiles import read_mission, read_param_file, read_rally, sortie_number
 from ..io.pathcsv import read_path_csv
 from ..spray.evaluate import IrrigationSettings
 from .ardupilot import FlownMission, PlaneParameters, planned_track
@@ -46,7 +46,7 @@ def read_flights(files, site, params_file=None) -> list[FlownMission]:
         if firmware == "px4":
             raise AgriflyInputError(f"mission file {name!r} is for PX4: agrifly's navigator flies ArduPlane's "
                                     "mission logic only (PX4's is not simulated)")
-        out.append(FlownMission(firmware or "ardupilot", home, items, params, name))
+        out.append(FlownMission(firmware or "ardupilot", home, items, params, name, tuple(read_rally(name, site))))
     return out
 
 
@@ -55,7 +55,8 @@ def fly_files(missions: list[FlownMission], site, *, aircraft, margin_m: float, 
     """Fly each mission (:func:`read_flights`) in JSBSim; one :class:`~agrifly.simulation.flight.Simulation`
     per mission.  Keyword arguments are :func:`~agrifly.simulation.mission.simulate_mission`'s."""
     extra = {} if xtrack_limit_m is None else {"xtrack_limit_m": xtrack_limit_m}
-    return [simulate_mission(m.items, m.home, site, params=m.params, aircraft=aircraft, wind=wind, margin_m=margin_m,
+    return [simulate_mission(m.items, m.home, site, params=m.params, rally=m.rally, aircraft=aircraft, wind=wind,
+                             margin_m=margin_m,
                              pump=pump, swath_m=swath_m, hazards=hazards, gains=gains, source=m.source, **extra, **kwargs)
             for m in missions]
 

@@ -65,7 +65,7 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
                      margin_m: float, pump: tuple, swath_m: float, hazards=None, gains=None,
                      xtrack_limit_m: float = DEFAULT_XTRACK_LIMIT_M, lead_in_s: float = 10.0, dt: float = 0.01,
                      control_every: int = 2, max_time_s: float | None = None, source: str = "",
-                     ceiling_m: float | None = None) -> Simulation:
+                     ceiling_m: float | None = None, rally=()) -> Simulation:
     """Fly one mission's items with ArduPlane's navigator in JSBSim and score it (module docstring).
 
     Parameters
@@ -97,6 +97,8 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
     ceiling_m : float, optional
         Height above the ground no airborne sample may rise over
         (:func:`~agrifly.simulation.flight.over_ceiling`; default: not judged).
+    rally : sequence of (x, y, z)
+        The rally points loaded with the mission (:func:`agrifly.io.missionfiles.read_rally`), default none.
 
     Returns
     -------
@@ -123,7 +125,7 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
     if not take_off and not located:
         raise AgriflyInputError("a mission without a take-off needs a waypoint to start from")
     guide = MissionGuide(items, home, params, gains, preset.aircraft.airspeed_mps, ground_local,
-                         pump, airborne=not take_off)
+                         pump, airborne=not take_off, rally=rally)
     v_air = guide.cruise
     if not v_air > preset.stall_mps:
         raise AgriflyInputError(f"the cruise airspeed {v_air:g} m/s is not above the {preset.name}'s stall speed "
@@ -144,6 +146,7 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
         start = (p0[0] - ux * back, p0[1] - uy * back, p0[2])
     plan_xyz = np.array([home] + [item.xyz for item in located], dtype=float)
     length = float(np.hypot(*np.diff(plan_xyz[:, :2], axis=0).T).sum())
+    length += max((math.hypot(r[0] - home[0], r[1] - home[1]) for r in rally), default=0.0)  # the way to one and back
     loiter = 2.0 * math.pi * max(params["RTL_RADIUS"] or params["WP_LOITER_RAD"], params["WP_LOITER_RAD"])
     loiter *= 1 + sum(max(item.params[0], 1.0) for item in items if item.command == it.NAV_LOITER_TURNS)
     # a climb on a circle: its height at a shallow 1.5 deg, and one lap more to line up with what follows

@@ -34,13 +34,16 @@ each control step.  What it reproduces, with the source it follows (ArduPilot ma
 * **Landing** (``AP_Landing_Slope``): ``NAV_LAND``'s approach from the previous waypoint, the
   height on the straight slope to the land point, the aim 200 m beyond it; the flare below
   ``LAND_FLARE_ALT`` at idle, sinking at ``TECS_LAND_SINK``; the flight ends on the ground.
-* **RTL** (``NAV_RETURN_TO_LAUNCH`` or the end of the mission, ``mode_rtl.cpp``): home at
-  ``RTL_ALTITUDE`` above it (a slope only when descending), then one circle of ``RTL_RADIUS``
+* **RTL** (``NAV_RETURN_TO_LAUNCH`` or the end of the mission, ``mode_rtl.cpp``, ``Plane::do_RTL``):
+  home at ``RTL_ALTITUDE`` above it, or the rally point ``AP_Rally::calc_best_rally_or_home_location``
+  chooses (the nearest, horizontally, from where the RTL begins, at its own altitude above home;
+  home instead when it lies farther than ``RALLY_LIMIT_KM``, 0 no limit, or when ``RALLY_INCL_HOME``
+  is 1 and home is nearer); a slope only when descending; then one circle of ``RTL_RADIUS``
   (``WP_LOITER_RAD`` when 0), and the flight ends; ``RTL_AUTOLAND`` 1 or 2 with a
   ``DO_LAND_START`` jumps to the landing sequence instead.
 
-Not modelled: pass-by distances (param3 of a waypoint), ``WP_MAX_RADIUS``, rally points,
-``DO_JUMP`` and the commands :data:`FLOWN` does not list (a mission holding one is refused).
+Not modelled: pass-by distances (param3 of a waypoint), ``WP_MAX_RADIUS``, ``DO_JUMP`` and the
+commands :data:`FLOWN` does not list (a mission holding one is refused).
 """
 
 from __future__ import annotations
@@ -102,10 +105,12 @@ class MissionGuide:
     airborne : bool
         The flight starts in the air before the first waypoint (a mission without take-off):
         it is scored from that waypoint on.  Otherwise from the start.
+    rally : sequence of (x, y, z)
+        The rally points loaded (``z`` above the datum), default none.
     """
 
     def __init__(self, items, home, params: PlaneParameters, gains, cruise_mps: float, ground, pump,
-                 airborne: bool = False):
+                 airborne: bool = False, rally=()):
         bad = [(k + 1, item.name) for k, item in enumerate(items) if item.command not in FLOWN]
         if bad and bad[0][1] == "DO_SPRAYER":
             raise AgriflyInputError(f"item {bad[0][0]}: DO_SPRAYER does nothing on ArduPlane, which has no sprayer "
@@ -117,6 +122,8 @@ class MissionGuide:
             raise AgriflyInputError("the mission has no navigation item (waypoint, take-off, landing, loiter or RTL)")
         self.items, self.home, self.p, self.ground = list(items), tuple(float(v) for v in home), params, ground
         self.pump = tuple(pump)
+        self.rally = [tuple(float(v) for v in r) for r in rally]
+        self.rtl_to_rally = False
         self.pump_kind, self.pump_number, self.pwm_on, self.pwm_off = pump
         self.period = params["NAVL1_PERIOD"] if "NAVL1_PERIOD" in params.given else gains.l1_period_s
         self.damping = params["NAVL1_DAMPING"] if "NAVL1_DAMPING" in params.given else gains.l1_damping
@@ -248,13 +255,29 @@ class MissionGuide:
         self._log(self.index + 1, f"{why}: return to launch")
         x, y, z = self._pos
         alt = self.p["RTL_ALTITUDE"]
-        target_z = z if alt < 0 else self.home[2] + alt
+        tx, ty, target_z = self.rtl_target(x, y, z if alt < 0 else self.home[2] + alt)
         radius = self.p["RTL_RADIUS"] or self.p["WP_LOITER_RAD"]
         descend = z > target_z
-        self.leg = _Leg((x, y, z), (self.home[0], self.home[1], target_z), offset=(target_z - z) if descend else 0.0)
-        self.loiter = (self.home[0], self.home[1], abs(radius), -1.0 if radius < 0 else 1.0)
+        self.leg = _Leg((x, y, z), (tx, ty, target_z), offset=(target_z - z) if descend else 0.0)
+        self.loiter = (tx, ty, abs(radius), -1.0 if radius < 0 else 1.0)
         self.loiter_angle, self.loiter_last, self.loiter_reached = 0.0, None, False
         self.rtl_autoland = bool(landing and autoland == 1)
+
+    def rtl_target(self, x: float, y: float, home_z: float) -> tuple[float, float, float]:
+        """Where an RTL begun at ``(x, y)`` flies: home at ``home_z``, or the rally point
+        ``AP_Rally::calc_best_rally_or_home_location`` chooses (module docstring)."""
+        home = (self.home[0], self.home[1], home_z)
+        if not self.rally:
+            return home
+        near = min(self.rally, key=lambda r: math.hypot(r[0] - x, r[1] - y))
+        d = math.hypot(near[0] - x, near[1] - y)
+        limit = self.p["RALLY_LIMIT_KM"]
+        if limit > 0 and d > 1000.0 * limit:
+            return home
+        if self.p["RALLY_INCL_HOME"] and not d < math.hypot(home[0] - x, home[1] - y):
+            return home
+        self.rtl_to_rally = True
+        return near
 
     def _set_leg(self, a, item, k: int) -> None:
         """A new leg to ``item``: ArduPlane's ``set_next_WP`` and ``setup_alt_slope``."""
@@ -454,7 +477,8 @@ class MissionGuide:
                 return self.step_again(st, vg)
             if self.loiter_angle >= 2.0 * math.pi:
                 self.done = True
-                self.outcome = f"returned home and circled it once at {leg.b[2] - self.home[2]:.0f} m above home"
+                where = "flew to the rally point" if self.rtl_to_rally else "returned home"
+                self.outcome = f"{where} and circled it once at {leg.b[2] - self.home[2]:.0f} m above home"
                 self._log(self.index + 1, "RTL: one circle flown")
         else:
             item = self.items[self.index]

@@ -1,0 +1,185 @@
+"""The return to a rally point: chosen where no return reaches home, written in the files the ground stations
+and pymavlink read, and flown there; and the no-fly zones checked on the plain return to launch."""
+
+import json
+
+import numpy as np
+import pytest
+from shapely.geometry import Polygon
+
+from agrifly.errors import AgriflyInputError
+from agrifly.flight.hazards import Hazards, Zone
+from agrifly.flight.safety import Safety
+from agrifly.flightplan import build_flight_plan
+from agrifly.flightplan import items as it
+from agrifly.flightplan.rally import RALLY_REACH_M, rally_sites
+from agrifly.flightplan.returns import build_return, rtl_radius
+from agrifly.io.missionfiles import mission_files, read_rally
+from agrifly.spec import FlightPlanSettings, MissionSpec
+from agrifly.terrain.base import GridTerrain
+from agrifly.terrain.geo import GeoReference
+from agrifly.terrain.site import Site
+
+from qgc_rules import plan_problems
+
+
+def flat_site(heights=None):
+    """Flat ground at 0 m, 2 km east-west by 200 m, 1 m cells, placed near Bern at 600 m."""
+    z = np.zeros((201, 2001)) if heights is None else heights
+    return Site(GridTerrain(z, origin=(0.0, -100.0), cell=1.0, name="flat"), GeoReference(46.5, 7.5, 600.0), "flat")
+
+
+def east(z=20.0):
+    """East along y = 0 from x 500 to 900 at ``z``, 5 m apart."""
+    return np.column_stack([np.linspace(500.0, 900.0, 81), np.zeros(81), np.full(81, z)])
+
+
+def zone(x0, y0, x1, y1):
+    box = [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
+    return Zone("zone", (np.array(box + box[:1]),), Polygon(box))
+
+
+def spec_of(site, path, hazards=None, **settings):
+    safety = Safety(hazards=hazards) if hazards is not None else Safety()
+    return MissionSpec(site, start=tuple(path[0]), end=tuple(path[-1]), safety=safety,
+                       flight_plan=FlightPlanSettings(launch="air", finish=settings.pop("finish", "rtl"), **settings))
+
+
+def a_pit_under_home():
+    """A pit 200 m deep under the home circle's south side (home the ground under the path's start, (500, 0)):
+    the ceiling over it, 120 m above its bottom, lies 80 m below home, under any altitude the margin needs."""
+    z = np.zeros((201, 2001))
+    z[30:50, 480:520] = -200.0  # x 480-519, y -70 to -51
+    return flat_site(z)
+
+
+def test_rally_sites_are_where_the_circle_fits_nearest_the_end_first():
+    # the 60 m circle fits on the 200 m strip only with its centre within 40 m of y = 0, and not over the pit
+    site, path = a_pit_under_home(), east()
+    spec = spec_of(site, path)
+    radius = rtl_radius(spec.flight_aircraft)
+    assert radius == 60.0  # ArduPlane's default WP_LOITER_RAD: more than 1.25 x 32.7 m
+    sites = rally_sites(spec, path[-1], 0.0, radius)
+    d = np.hypot(sites[:, 0] - 900.0, sites[:, 1])
+    # two radii from the end at least (nearer, ArduPlane would begin the loiter from inside its circle), nearest first
+    assert sites[0].tolist() == [780.0, 0.0, 0.0] and np.all(np.diff(d) >= 0) and d.min() == 120.0
+    assert set(np.round(sites[:, 1], 6)) == {-30.0, 0.0, 30.0}  # the grid of half the radius, inside the strip
+    assert np.all(d <= RALLY_REACH_M) and np.all((sites[:, 0] >= 60.0) & (sites[:, 0] <= 1940.0))
+    # the grid's places x = 900 + 30 k from 60 to 1940 m, y -30, 0 or 30, less those whose circle (the ring flown,
+    # here sampled every 0.5 deg) crosses the pit
+    a = np.linspace(0.0, 2 * np.pi, 721)
+    def crosses(x, y):
+        rx, ry = x + 60.0 * np.cos(a), y + 60.0 * np.sin(a)
+        return bool(np.any((rx >= 480) & (rx < 520) & (ry >= -70) & (ry < -50)))
+    grid = [(900.0 + 30.0 * k, y) for k in range(-28, 35) for y in (-30.0, 0.0, 30.0)
+            if np.hypot(30.0 * k, y) >= 120.0]
+    assert sorted(map(tuple, sites[:, :2].tolist())) == sorted(p for p in grid if not crosses(*p))
+    assert any(crosses(*p) for p in grid)
+
+
+def test_a_home_whose_circle_no_altitude_fits_returns_to_a_rally_point_written_and_read_back(tmp_path):
+    from pymavlink import mavwp
+
+    site, path = a_pit_under_home(), east()
+    px4 = build_flight_plan(spec_of(site, path, autopilot="px4"), path, np.zeros(81, bool))
+    (line,) = px4.problems()  # PX4: agrifly writes no safe points, and every return to home is refused
+    assert line.startswith("return to launch: the 60 m loiter circle at home needs 5 m above home to keep the margin, "
+                           "but the ceiling (120 m above the ground under it and above home) leaves -80 m: no return "
+                           "to launch can circle there")
+    fp = build_flight_plan(spec_of(site, path), path, np.zeros(81, bool))
+    assert fp.ok, fp.problems()
+    (s,) = fp.sorties
+    (back,) = [c for c in s.checks if c.name == "return"]
+    # the nearest place, 120 m behind the end: ArduPlane circles it at the least multiple of 5 m that keeps the margin
+    assert s.rally == (780.0, 0.0, 5.0) and back.figures["rally_tried"] == 1
+    assert back.line == ("return to a rally point 120 m from the path's end, at 5 m above home, keeping the margin on "
+                         "the way and on the 60 m loiter circle there (ArduPlane's RTL flies to it instead of home)")
+    assert [i.command for i in s.items][-1] == it.NAV_RETURN_TO_LAUNCH
+    params = fp.parameters
+    assert params["RALLY_LIMIT_KM"] == 0 and params["RALLY_INCL_HOME"] == 0 and params["RTL_RADIUS"] == 60.0
+    assert "RTL_ALTITUDE" not in params
+    summary = fp.to_dict(site.geo)["sorties"][0]["rally_point"]
+    assert (summary["x"], summary["y"], summary["z"]) == (780.0, 0.0, 5.0)
+    # the files: the .plan's rallyPoints as QGroundControl loads them, the .rally beside the .waypoints as pymavlink
+    files = mission_files(fp, site.geo, site.terrain, ["plan", "waypoints"])
+    assert sorted(files) == ["mission.param", "mission.plan", "mission.rally", "mission.waypoints"]
+    for name, data in files.items():
+        (tmp_path / name).write_bytes(data)
+    doc = json.loads(files["mission.plan"])
+    assert plan_problems(doc) == []
+    lat, lon = site.geo.to_geo(780.0, 0.0)
+    assert doc["rallyPoints"] == {"points": [[round(float(lat), 8), round(float(lon), 8), 5.0]], "version": 2}
+    loader = mavwp.MAVRallyLoader()
+    assert loader.load(str(tmp_path / "mission.rally")) == 1
+    p = loader.rally_point(0)
+    assert (p.lat, p.lng, p.alt) == (pytest.approx(float(lat) * 1e7, abs=1), pytest.approx(float(lon) * 1e7, abs=1), 5)
+    # and read back into the local frame from either file (the altitude above home, home on 0 m ground)
+    for name in ("mission.plan", "mission.waypoints"):
+        (x, y, z), = read_rally(tmp_path / name, site)
+        assert (x, y, z) == (pytest.approx(780.0, abs=0.01), pytest.approx(0.0, abs=0.01), 5.0)
+    # malformed: refused in one line naming the file
+    (tmp_path / "mission.rally").write_text("RALLY 46.5 7.5 20\n")
+    with pytest.raises(AgriflyInputError, match=r"mission.rally.*line 1 is not RALLY lat lon alt break_alt"):
+        read_rally(tmp_path / "mission.waypoints", site)
+    (tmp_path / "mission.rally").write_text("RALLY 96.5 7.5 20 0 0 0\n")
+    with pytest.raises(AgriflyInputError, match="rally point 1 is not a position"):
+        read_rally(tmp_path / "mission.waypoints", site)
+    doc["rallyPoints"]["points"] = [[46.5, 7.5]]
+    (tmp_path / "mission.plan").write_text(json.dumps(doc))
+    with pytest.raises(AgriflyInputError, match=r"rally point 1 must be \[lat, lon, alt\]"):
+        read_rally(tmp_path / "mission.plan", site)
+    (tmp_path / "mission.rally").unlink()
+    assert read_rally(tmp_path / "mission.waypoints", site) == []  # no rally file, no rally point
+
+
+def test_a_home_return_is_kept_where_one_passes_and_a_finish_none_returns_to_the_rally_point_too():
+    path = east()
+    fp = build_flight_plan(spec_of(flat_site(), path), path, np.zeros(81, bool))
+    assert fp.ok and fp.sorties[0].rally is None and "RALLY_LIMIT_KM" not in fp.parameters
+    # ending the mission without a return: ArduPlane's RTL at its end flies to the rally point all the same
+    site = a_pit_under_home()
+    fp = build_flight_plan(spec_of(site, path, finish="none"), path, np.zeros(81, bool))
+    assert fp.ok, fp.problems()
+    (back,) = [c for c in fp.sorties[0].checks if c.name == "return"]
+    assert back.line.startswith("end of the mission, then ArduPlane's return to a rally point 120 m from the path's end")
+    assert fp.sorties[0].rally == (780.0, 0.0, 5.0) and fp.sorties[0].items[-1].command != it.NAV_RETURN_TO_LAUNCH
+
+
+def test_the_plain_return_to_launch_keeps_out_of_no_fly_zones():
+    # the aircraft flies east away from home (500, 0): ArduPlane turns round to either side (home lies behind); a
+    # zone north of the end, where the left turn at R_min (centre (900, 32.7)) passes, is met by the way home.
+    # Before 2026-12-24 the plain return's way and circle were not checked against the zones.
+    site, path = flat_site(), east()
+    hz = Hazards(zones=(zone(880.0, 55.0, 940.0, 90.0),), margin_m=5.0)
+    _, check, _ = build_return(spec_of(site, path, hz).for_files(), path, (500.0, 0.0, 0.0))
+    assert not check.ok and check.line == "return to launch: the turn or the straight way home reaches a no-fly zone's margin"
+    # the mission flies the path back instead, turning round to the right, clear of it
+    fp = build_flight_plan(spec_of(site, path, hz), path, np.zeros(81, bool))
+    (back,) = [c for c in fp.sorties[0].checks if c.name == "return"]
+    assert fp.ok and back.figures["way_back"]["turn_round"][0] == "R" and fp.sorties[0].rally is None
+    way = np.array([i.xyz for i in fp.sorties[0].items if i.what == "way back"])
+    assert float(np.max(hz.zone_depth(way[:, 0], way[:, 1]))) == 0.0
+    # a zone over the circle at home: no return to launch can circle there, whatever the path
+    hz = Hazards(zones=(zone(540.0, -20.0, 560.0, 20.0),), margin_m=5.0)
+    (line,) = build_flight_plan(spec_of(site, path, hz, autopilot="px4"), path, np.zeros(81, bool)).problems()
+    assert line.startswith("return to launch: the 60 m loiter circle at home reaches a no-fly zone's margin: no return "
+                           "to launch can circle there")
+    # ArduPilot: to a rally point whose circle and way keep out of the zone (its margin, 5 m)
+    fp = build_flight_plan(spec_of(site, path, hz), path, np.zeros(81, bool))
+    assert fp.ok, fp.problems()
+    x, y, _ = fp.sorties[0].rally
+    a = np.linspace(0.0, 2 * np.pi, 721)
+    assert float(np.max(hz.zone_depth(x + 60.0 * np.cos(a), y + 60.0 * np.sin(a)))) == 0.0
+
+
+def test_mission_html_draws_the_return_to_the_rally_point_and_its_circle():
+    from agrifly.flightplan.items import Item
+    from agrifly.io.missionlines import mission_file_lines
+
+    items = [Item(it.NAV_WAYPOINT, (0.0, 2.0, 0.0, 0.0), (900.0, 0.0, 20.0), "waypoint"),
+             Item(it.NAV_RETURN_TO_LAUNCH, (0.0, 0.0, 0.0, 0.0), None, "return to launch")]
+    (pts, what), = mission_file_lines([((500.0, 0.0, 0.0), items, None, (900.0, 30.0, 5.0, 60.0))])
+    k = what.index("return to the rally point")
+    assert pts[k].tolist() == [900.0, 30.0, 5.0] and what[k + 1:] == ["rally point: loiter circle"] * 73
+    assert np.hypot(pts[k + 1:, 0] - 900.0, pts[k + 1:, 1] - 30.0) == pytest.approx(60.0)
+    assert np.all(pts[k + 1:, 2] == 5.0)
