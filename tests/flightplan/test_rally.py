@@ -183,3 +183,32 @@ def test_mission_html_draws_the_return_to_the_rally_point_and_its_circle():
     assert pts[k].tolist() == [900.0, 30.0, 5.0] and what[k + 1:] == ["rally point: loiter circle"] * 73
     assert np.hypot(pts[k + 1:, 0] - 900.0, pts[k + 1:, 1] - 30.0) == pytest.approx(60.0)
     assert np.all(pts[k + 1:, 2] == 5.0)
+
+
+def test_a_return_begun_near_its_circle_keeps_the_margin_over_the_disc_the_capture_may_sweep():
+    # the path ends 60 m east of home, within two 60 m radii: ArduPlane captures the circle from inside and may swing
+    # out to 90 m; a 40 m block 80 m north of home, off the circle and off the way in, is within that disc
+    z = np.zeros((201, 2001))
+    z[178:186, 495:506] = 40.0  # x 495-505, y 78-85
+    site, path = flat_site(z), np.column_stack([np.linspace(500.0, 560.0, 13), np.zeros(13), np.full(13, 20.0)])
+    _, check, _ = build_return(spec_of(site, path).for_files(), path, (500.0, 0.0, 0.0))
+    assert not check.ok and check.line == ("return to launch: it begins 60 m from the loiter circle's centre, where "
+                                           "ArduPlane may swing out to 1.5 radii capturing it, and between 5 and 20 m "
+                                           "that disc needs 45 to 120 m")
+    _, check, _ = build_return(spec_of(flat_site(), path).for_files(), path, (500.0, 0.0, 0.0))
+    assert check.ok  # without the block
+
+
+def test_stale_rally_files_are_removed_and_malformed_rally_points_refused(tmp_path):
+    from agrifly.io.atomic import write_files
+
+    write_files(tmp_path, {"mission.waypoints": b"QGC WPL 110\n", "mission.rally": b"RALLY 46.5 7.5 20 0 0 0\n"})
+    write_files(tmp_path, {"mission.waypoints": b"QGC WPL 110\n"})  # a later run returning home: no rally file
+    assert not (tmp_path / "mission.rally").exists()
+    site, path = a_pit_under_home(), east()
+    fp = build_flight_plan(spec_of(site, path), path, np.zeros(81, bool))
+    doc = json.loads(mission_files(fp, site.geo, site.terrain, ["plan"])["mission.plan"])
+    doc["rallyPoints"] = [[46.5, 7.5, 20]]
+    (tmp_path / "bad.plan").write_text(json.dumps(doc))
+    with pytest.raises(AgriflyInputError, match=r"rallyPoints must be \{version: 2, points"):
+        read_rally(tmp_path / "bad.plan", site)

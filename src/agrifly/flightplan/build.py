@@ -197,7 +197,7 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
         out += rtl_items
         checks.append(rtl_check)
     else:  # ArduPlane switches to RTL when the mission ends: the same return, without the item
-        _, rtl_check, rtl_alt, rally = _rally_if_needed(spec, path, home, rtl_items, rtl_check, rtl_alt)
+        _, rtl_check, rtl_alt, rally = _rally_if_needed(spec, path, home, rtl_items, rtl_check, rtl_alt, straight=True)
         checks.append(replace(rtl_check, line="end of the mission, then ArduPlane's " + rtl_check.line))
     if settings.finish == "land" and not rtl_check.ok:
         rtl_alt = None  # no altitude keeps the margin home from the end: mission.param says so
@@ -209,13 +209,14 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
     return Sortie(out, checks, wp, home, take_off, landing, rally), (None if rally else rtl_alt)
 
 
-def _rally_if_needed(spec, path, home, items, check, alt):
+def _rally_if_needed(spec, path, home, items, check, alt, straight: bool = False):
     """``(items, check, RTL altitude, rally point)``: the return as built, or where it failed, on an ArduPilot
     mission, the return to a rally point (:func:`~agrifly.flightplan.rally.build_rally_return`) when one
-    passes; else the failed check with the rally point's reason added."""
+    passes; else the failed check with the rally point's reason added.  ``straight``: ArduPlane's straight
+    return only (a mission without return items, ``finish="none"``, cannot carry a way searched)."""
     if check.ok or spec.flight_plan.autopilot != "ardupilot":
         return items, check, alt, None
-    r_items, r_check, r_alt, rally = build_rally_return(spec, path, home)
+    r_items, r_check, r_alt, rally = build_rally_return(spec, path, home, searches=0 if straight else None)
     if r_check.ok:
         return r_items, r_check, r_alt, rally
     return items, replace(check, line=f"{check.line}; nor to a rally point: "

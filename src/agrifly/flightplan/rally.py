@@ -62,7 +62,7 @@ def rally_sites(spec, end, ref_z: float, radius: float) -> np.ndarray:
     return np.column_stack([centre[fits], g0[fits]])[order]
 
 
-def build_rally_return(spec, path, home) -> tuple[list, Check, float | None, tuple | None]:
+def build_rally_return(spec, path, home, searches: int | None = None) -> tuple[list, Check, float | None, tuple | None]:
     """The return to launch flown to a rally point, for a home whose loiter circle cannot keep the margin
     under the ceiling (a mountainside) or that no return reaches (ArduPilot missions only).
 
@@ -71,6 +71,8 @@ def build_rally_return(spec, path, home) -> tuple[list, Check, float | None, tup
     radii, the climb at the climb limit or the descent on a slope, the margin, the ceiling, the no-fly
     zones, the circle): the first that passes is the rally point, its altitude the least multiple of 5 m
     above home that keeps the margin (module docstring).
+
+    ``searches``: how many places a way is searched to (default :data:`RALLY_SEARCHES`; 0: straight returns only).
 
     Returns ``(items, check, altitude above home, rally point (x, y, z))``; the check failed with the
     reason, and no rally point, when no place passes.
@@ -83,8 +85,9 @@ def build_rally_return(spec, path, home) -> tuple[list, Check, float | None, tup
                          f"the path's end where a {radius:g} m loiter circle keeps the margin under the ceiling, on "
                          "the terrain read and outside no-fly zones", {"rtl_radius_m": radius}), None, None
     first = searched = None
+    searches = RALLY_SEARCHES if searches is None else searches
     tries = [(k, False) for k in range(min(len(sites), RALLY_TRIES))] + [(k, True) for k in range(min(len(sites),
-                                                                                                 RALLY_SEARCHES))]
+                                                                                                 searches))]
     for k, search in tries:
         site = sites[k]
         build = build_searched_return if search else build_return
@@ -97,14 +100,14 @@ def build_rally_return(spec, path, home) -> tuple[list, Check, float | None, tup
             line = (f"return to a rally point {d:.0f} m from the path's end, at {alt:g} m above home, {how} keeping the "
                     f"margin on the way and on the {radius:g} m loiter circle there (ArduPlane's RTL flies to it "
                     "instead of home)").replace(",  keeping", ", keeping")
-            figures = {**check.figures, "rally_point": list(rally), "rally_places": int(len(sites)), "rally_tried": k + 1,
-                       "rally_way_searched": search}
+            figures = {**check.figures, "rally_point": list(rally), "rally_places": int(len(sites)),
+                       "rally_tried": k + 1 + (min(len(sites), RALLY_TRIES) if search else 0), "rally_way_searched": search}
             return items, Check("return", True, line, figures), alt, rally
         if search:
             searched = searched or check.line.removeprefix("return to launch along a way home searched: ")
         else:
             first = first or check.line.removeprefix("return to launch: ")
+    searched = f"; nor a way searched to the {min(len(sites), searches)} nearest: {searched}" if searches else ""
     return [], Check("return", False, f"return to a rally point: none of the {min(len(sites), RALLY_TRIES)} nearest of "
-                     f"{len(sites)} places where its loiter circle fits passes; the nearest: {first}; nor a way "
-                     f"searched to the {min(len(sites), RALLY_SEARCHES)} nearest: {searched}",
+                     f"{len(sites)} places where its loiter circle fits passes; the nearest: {first}{searched}",
                      {"rtl_radius_m": radius}), None, None

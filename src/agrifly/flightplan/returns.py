@@ -66,6 +66,45 @@ def turn_home(end, heading, home, radius: float, side: float) -> tuple[np.ndarra
     return np.vstack([arc, line]), np.concatenate([s_arc, s_arc[-1] + s_line])
 
 
+def _low_ground(terrain, xy: np.ndarray, ground: np.ndarray, reach_m: float) -> np.ndarray:
+    """The lowest ground (m) within ``reach_m`` of each sample ``(K, 2)`` (its own, ``ground``, and eight
+    points round it): what the ceiling is kept over where the aircraft may fly beside the track."""
+    if reach_m <= 0:
+        return ground
+    low = ground
+    for a in np.arange(8) * (math.pi / 4):
+        low = np.minimum(low, height_beyond(terrain, xy[:, 0] + reach_m * math.cos(a), xy[:, 1] + reach_m * math.sin(a))[0])
+    return low
+
+
+#: Where the return begins within this many loiter radii of the circle's centre, ArduPlane captures the circle
+#: from near or inside it and may swing out to CAPTURE_SWEEP radii (a J-3 Cub flight from 210 m inside its 250 m
+#: circle swung out to 351 m, 2026-12-24): the whole disc is checked then.
+CAPTURE_RADII = 2.0
+CAPTURE_SWEEP = 1.5
+
+
+def _capture_refused(spec, centre, radius: float, d: float, z_from: float, z_to: float) -> str | None:
+    """Why a return begun ``d`` m from the loiter circle's ``centre`` fails, when that is within
+    :data:`CAPTURE_RADII` radii: every altitude between ``z_from`` and ``z_to`` must keep the margin and the
+    ceiling over the disc of :data:`CAPTURE_SWEEP` radii; None when it does or the return begins farther."""
+    if d >= CAPTURE_RADII * radius:
+        return None
+    reach = CAPTURE_SWEEP * radius
+    g = np.arange(-reach, reach + 1e-9, CHECK_STEP_M)  # the disc on a grid of the checks' step
+    gx, gy = np.meshgrid(g, g)
+    inside = np.hypot(gx, gy) <= reach
+    x, y = (float(centre[0]) + gx[inside])[None, :], (float(centre[1]) + gy[inside])[None, :]
+    ground, known = height_beyond(spec.site.terrain, x, y)
+    need = float(margin_floor(x, y, ground, spec.clearance_m, spec.safety.hazards).max())
+    top = float(ground.min()) + spec.flight_aircraft.max_agl_m
+    if known.all() and need <= min(z_from, z_to) + 1e-9 and max(z_from, z_to) <= top + 1e-9:
+        return None
+    return (f"it begins {d:.0f} m from the loiter circle's centre, where ArduPlane may swing out to "
+            f"{CAPTURE_SWEEP:g} radii capturing it, and between {min(z_from, z_to):.0f} and {max(z_from, z_to):.0f} m "
+            f"that disc needs {need:.0f} to {top:.0f} m" + ("" if known.all() else " and leaves the terrain read"))
+
+
 def _home_circle(spec, home, radius: float) -> tuple[float, float, bool, bool]:
     """The RTL's loiter circle of ``radius`` around ``home`` (a rally point's place too, ``z`` the ground
     there): the lowest altitude (m) that keeps the margin on it, the highest that keeps it under the
@@ -155,14 +194,17 @@ def build_return(spec, path, home, ref_z: float | None = None, at: str = "at hom
             break
         alt += 5.0
     figures["rtl_altitude_m"] = alt
-    # the ceiling along the way: ArduPlane holds RTL_ALTITUDE above home over whatever lies below (a valley)
-    over = z - ground_way - ac.max_agl_m if ok else np.zeros(1)
+    # the ceiling along the way: ArduPlane holds RTL_ALTITUDE above home over whatever lies below (a valley),
+    # over the lowest ground within the cross-track allowance (the turn it flies lies between the radii checked)
+    over = z - _low_ground(terrain, way, ground_way, ac.cross_track_m) - ac.max_agl_m if ok else np.zeros(1)
     if not (known_way.all() and known_c):
         line, ok = f"return to launch: the {way_to} or the loiter circle leaves the terrain read", False
     elif (circling := _circle_refused(spec, home, radius, need_c, top_c, zone_c, ref, at)) is not None:  # any path
         line, ok = "return to launch: " + circling, False
     elif hz.zones and float(np.max(hz.zone_depth(way[:, 0], way[:, 1]))) > 0:
         line, ok = f"return to launch: the turn or the straight {way_to} reaches a no-fly zone's margin", False
+    elif ok and (captured := _capture_refused(spec, home, radius, d, float(last[2]), ref + alt)) is not None:
+        line, ok = f"return to launch: {captured}", False
     elif ok and ref + alt > top_c + 1e-9:
         line, ok = (f"return to launch: at {alt:g} m above home, the least that keeps the margin on the way, the "
                     f"{radius:g} m loiter circle {at} rises more than the ceiling above the ground under it"), False

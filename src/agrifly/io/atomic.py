@@ -48,7 +48,7 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> None:
 #: A run's mission files: when a run writes any, those of an earlier run into the same directory
 #: that it does not write again are removed (a tank mission's ``mission-2.plan`` beside a later
 #: single ``mission.plan`` would be flown as part of it).
-MISSION_FILE = re.compile(r"^mission(-\d+)?\.(plan|waypoints)$")
+MISSION_FILE = re.compile(r"^mission(-\d+)?\.(plan|waypoints|rally)$")
 
 
 def write_files(out_dir: str | os.PathLike, contents: dict[str, bytes]) -> dict[str, Path]:

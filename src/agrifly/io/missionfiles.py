@@ -335,6 +335,8 @@ def _rally_rows(name: str) -> tuple[str, list[tuple[float, float, float]]]:
     if os.path.splitext(name)[1].lower() == ".plan":
         with open(name, encoding="utf-8", errors="replace") as fh:
             rally = json.load(fh).get("rallyPoints") or {}
+        if not isinstance(rally, dict) or not isinstance(rally.get("points", []), list):
+            _refuse(name, "rallyPoints must be {version: 2, points: [[lat, lon, alt], ...]}")
         for k, p in enumerate(rally.get("points") or [], start=1):
             if not (isinstance(p, list) and len(p) == 3 and all(isinstance(v, (int, float)) for v in p)):
                 _refuse(name, f"rally point {k} must be [lat, lon, alt]")
