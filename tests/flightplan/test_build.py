@@ -12,7 +12,7 @@ from agrifly.flight.hazards import Hazards
 from agrifly.flightplan import build_flight_plan
 from agrifly.flightplan import items as it
 from agrifly.flightplan.ends import CHECK_STEP_M, CLIMB_OUT_SHARE, FLOAT_S
-from agrifly.flightplan.returns import rtl_radius
+from agrifly.flightplan.loiter import rtl_radius
 from agrifly.flightplan.params import l1_period
 from agrifly.flightplan.waypoints import sprayer_waypoints
 from agrifly.spec import FlightPlanSettings, MissionSpec

@@ -13,7 +13,8 @@ from agrifly.flight.safety import Safety
 from agrifly.flightplan import build_flight_plan
 from agrifly.flightplan import items as it
 from agrifly.flightplan.rally import RALLY_REACH_M, rally_sites
-from agrifly.flightplan.returns import build_return, rtl_radius
+from agrifly.flightplan.loiter import rtl_radius
+from agrifly.flightplan.returns import build_return
 from agrifly.io.missionfiles import mission_files, read_rally
 from agrifly.spec import FlightPlanSettings, MissionSpec
 from agrifly.terrain.base import GridTerrain
@@ -212,3 +213,25 @@ def test_stale_rally_files_are_removed_and_malformed_rally_points_refused(tmp_pa
     (tmp_path / "bad.plan").write_text(json.dumps(doc))
     with pytest.raises(AgriflyInputError, match=r"rallyPoints must be \{version: 2, points"):
         read_rally(tmp_path / "bad.plan", site)
+
+
+def test_every_sortie_gets_a_rally_file_once_one_has_a_rally_point(tmp_path):
+    """ArduPilot keeps rally points between missions: a tank mission's sortie that returns home gets an empty
+    mission-N.rally beside its .waypoints, which loaded clears the one an earlier sortie left."""
+    from dataclasses import replace
+
+    from pymavlink import mavwp
+
+    site, path = a_pit_under_home(), east()
+    fp = build_flight_plan(spec_of(site, path), path, np.zeros(81, bool))
+    fp.sorties = [fp.sorties[0], replace(fp.sorties[0], rally=None)]
+    files = mission_files(fp, site.geo, site.terrain, ["waypoints"])
+    assert sorted(files) == ["mission-1.rally", "mission-1.waypoints", "mission-2.rally", "mission-2.waypoints",
+                             "mission.param"]
+    counts = []
+    for name in ("mission-1.rally", "mission-2.rally"):
+        (tmp_path / name).write_bytes(files[name])
+        counts.append(mavwp.MAVRallyLoader().load(str(tmp_path / name)))
+    assert counts == [1, 0]
+    fp.sorties = [replace(fp.sorties[0], rally=None)]
+    assert "mission.rally" not in mission_files(fp, site.geo, site.terrain, ["waypoints"])  # none has one: no file

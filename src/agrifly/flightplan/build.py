@@ -58,7 +58,8 @@ from ..terrain.base import height_beyond, height_clamped
 from . import items as it
 from .ends import build_landing, build_take_off
 from .rally import build_rally_return
-from .returns import build_climb_return, build_retraced_return, build_return, build_searched_return, rtl_radius
+from .loiter import rtl_radius
+from .returns import build_climb_return, build_retraced_return, build_return, build_searched_return
 from .items import NAN, Check, Item, yaw_param
 from .params import ardupilot_params
 from .waypoints import max_deviation, sprayer_waypoints

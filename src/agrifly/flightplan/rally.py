@@ -11,14 +11,13 @@ safe points.
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
-from ..flight.vertical import margin_floor
 from ..terrain.base import height_beyond
 from .items import Check
-from .returns import build_return, build_searched_return, rtl_radius
+from .loiter import loiter_circles, rtl_radius, rtl_step
+from .returns import build_return, build_searched_return
 
 #: A rally point is looked for within this distance (m) of the path's end, on a grid of half the RTL radius.
 RALLY_REACH_M = 3000.0
@@ -36,8 +35,8 @@ def rally_sites(spec, end, ref_z: float, radius: float) -> np.ndarray:
     """Where a rally point's loiter circle of ``radius`` fits within :data:`RALLY_REACH_M` of ``end`` (and
     :data:`RALLY_MIN_RADII` radii from it at least): on the
     terrain read, outside the no-fly zones' margins, with a multiple of 5 m above home's ground ``ref_z``
-    between the margin's need on the circle and the ceiling (as :func:`~agrifly.flightplan.returns.build_return`
-    checks the circle at home, for every place at once).
+    between the margin's need on the circle and the ceiling (:func:`~agrifly.flightplan.loiter.loiter_circles`,
+    the rule the circle at home is held to, for every place at once).
 
     Returns ``(K, 3)``: each place's ``x, y`` and the ground there, nearest ``end`` first.
     """
@@ -46,20 +45,12 @@ def rally_sites(spec, end, ref_z: float, radius: float) -> np.ndarray:
     gx, gy = np.meshgrid(np.arange(-n, n + 1) * step, np.arange(-n, n + 1) * step)
     near = (np.hypot(gx, gy) <= RALLY_REACH_M) & (np.hypot(gx, gy) >= RALLY_MIN_RADII * radius - 1e-9)
     centre = np.column_stack([float(end[0]) + gx[near], float(end[1]) + gy[near]])
-    a = np.linspace(0.0, 2 * math.pi, 181)  # the circle as returns._home_circle samples it
-    cx = centre[:, :1] + radius * np.cos(a)[None, :]
-    cy = centre[:, 1:] + radius * np.sin(a)[None, :]
-    terrain, hz = spec.site.terrain, spec.safety.hazards
-    ground, known = height_beyond(terrain, cx, cy)
-    g0, known0 = height_beyond(terrain, centre[:, 0], centre[:, 1])
-    need = margin_floor(cx, cy, ground, spec.clearance_m, hz).max(axis=1)
-    top = np.minimum(ground.min(axis=1), g0) + spec.flight_aircraft.max_agl_m
-    alt = ref_z + np.maximum(5.0 * np.ceil((need - ref_z) / 5.0), 5.0)  # returns._rtl_step, for every place
-    fits = known.all(axis=1) & known0 & (alt <= top + 1e-9)
-    if hz.zones:
-        fits &= np.max(hz.zone_depth(cx, cy), axis=1) <= 0
+    g0, known0 = height_beyond(spec.site.terrain, centre[:, 0], centre[:, 1])
+    places = np.column_stack([centre, g0])
+    need, top, known, zone = loiter_circles(spec, places, radius)  # the rule the circle at home is held to
+    fits = known & known0 & ~zone & (ref_z + rtl_step(need, ref_z) <= top + 1e-9)
     order = np.argsort(np.hypot(*(centre[fits] - np.asarray(end, float)[:2]).T), kind="stable")
-    return np.column_stack([centre[fits], g0[fits]])[order]
+    return places[fits][order]
 
 
 def build_rally_return(spec, path, home, searches: int | None = None) -> tuple[list, Check, float | None, tuple | None]:

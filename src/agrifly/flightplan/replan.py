@@ -24,7 +24,8 @@ from ..planning.plan import plan, plan_arriving
 from . import flight_plan_of
 from .ends import path_heading
 from .rally import rally_sites
-from .returns import rtl_radius, search_way_home, way_home_goal
+from .loiter import rtl_radius
+from .returns import search_way_home, way_home_goal
 
 #: Plans made again along routes arriving on headings with a way home, at most.
 MAX_REPLANS = 4

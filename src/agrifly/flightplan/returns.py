@@ -22,16 +22,11 @@ from ..planning.encoding import CURVE_RADIUS_FACTOR
 from ..planning.route import FIRST_EXPANSIONS, ROUTE_SLACK_M, RouteSearch, search_route
 from ..terrain.base import height_beyond
 from . import items as it
-from .ends import CHECK_STEP_M, RTL_LOITER_RADIUS_M, path_heading, take_off_slope_rad
+from .ends import CHECK_STEP_M, path_heading, take_off_slope_rad
 from .items import Check, Item, yaw_param
+from .loiter import capture_refused, circle_refused, home_circle, rtl_radius, rtl_step
 from .params import roll_limit_deg
 from .waypoints import thin
-
-
-def rtl_radius(aircraft) -> float:
-    """The RTL loiter circle's radius (m): ArduPlane's default 60 m, or a quarter more than the
-    aircraft's least turn radius rounded up to 5 m, whichever is larger."""
-    return max(RTL_LOITER_RADIUS_M, 5.0 * math.ceil(1.25 * aircraft.r_min_m / 5.0))
 
 
 def turn_home(end, heading, home, radius: float, side: float) -> tuple[np.ndarray, np.ndarray]:
@@ -77,63 +72,6 @@ def _low_ground(terrain, xy: np.ndarray, ground: np.ndarray, reach_m: float) -> 
     return low
 
 
-#: Where the return begins within this many loiter radii of the circle's centre, ArduPlane captures the circle
-#: from near or inside it and may swing out to CAPTURE_SWEEP radii (a J-3 Cub flight from 210 m inside its 250 m
-#: circle swung out to 351 m, 2026-12-24): the whole disc is checked then.
-CAPTURE_RADII = 2.0
-CAPTURE_SWEEP = 1.5
-
-
-def _capture_refused(spec, centre, radius: float, d: float, z_from: float, z_to: float) -> str | None:
-    """Why a return begun ``d`` m from the loiter circle's ``centre`` fails, when that is within
-    :data:`CAPTURE_RADII` radii: every altitude between ``z_from`` and ``z_to`` must keep the margin and the
-    ceiling over the disc of :data:`CAPTURE_SWEEP` radii; None when it does or the return begins farther."""
-    if d >= CAPTURE_RADII * radius:
-        return None
-    reach = CAPTURE_SWEEP * radius
-    g = np.arange(-reach, reach + 1e-9, CHECK_STEP_M)  # the disc on a grid of the checks' step
-    gx, gy = np.meshgrid(g, g)
-    inside = np.hypot(gx, gy) <= reach
-    x, y = (float(centre[0]) + gx[inside])[None, :], (float(centre[1]) + gy[inside])[None, :]
-    ground, known = height_beyond(spec.site.terrain, x, y)
-    need = float(margin_floor(x, y, ground, spec.clearance_m, spec.safety.hazards).max())
-    top = float(ground.min()) + spec.flight_aircraft.max_agl_m
-    if known.all() and need <= min(z_from, z_to) + 1e-9 and max(z_from, z_to) <= top + 1e-9:
-        return None
-    return (f"it begins {d:.0f} m from the loiter circle's centre, where ArduPlane may swing out to "
-            f"{CAPTURE_SWEEP:g} radii capturing it, and between {min(z_from, z_to):.0f} and {max(z_from, z_to):.0f} m "
-            f"that disc needs {need:.0f} to {top:.0f} m" + ("" if known.all() else " and leaves the terrain read"))
-
-
-def _home_circle(spec, home, radius: float) -> tuple[float, float, bool, bool]:
-    """The RTL's loiter circle of ``radius`` around ``home`` (a rally point's place too, ``z`` the ground
-    there): the lowest altitude (m) that keeps the margin on it, the highest that keeps it under the
-    ceiling, over the lowest ground under it and over its centre, whether it lies on the terrain read and
-    whether it reaches a no-fly zone's margin."""
-    a = np.linspace(0.0, 2 * math.pi, 181)
-    circle = np.asarray(home, float)[None, :2] + radius * np.column_stack([np.cos(a), np.sin(a)])
-    ground, known = height_beyond(spec.site.terrain, circle[:, 0], circle[:, 1])
-    need = margin_floor(circle[:, 0], circle[:, 1], ground, spec.clearance_m, spec.safety.hazards)
-    top = min(float(ground.min()), float(home[2])) + spec.flight_aircraft.max_agl_m
-    zones = spec.safety.hazards.zones and float(np.max(spec.safety.hazards.zone_depth(circle[:, 0], circle[:, 1]))) > 0
-    return float(need.max()), top, bool(known.all()), bool(zones)
-
-
-def _circle_refused(spec, home, radius: float, need_m: float, top_m: float, in_zone: bool, ref_z: float,
-                    at: str = "at home") -> str | None:
-    """Why no ``RTL_ALTITUDE`` (a multiple of 5 m above ``ref_z``, home's ground) can circle ``home``
-    (:func:`_home_circle`) whatever the path: the circle reaches a no-fly zone's margin, or no such
-    altitude lies between ``need_m`` and ``top_m``; or None when one can."""
-    if in_zone:
-        return f"the {radius:g} m loiter circle {at} reaches a no-fly zone's margin: no return to launch can circle there"
-    if ref_z + _rtl_step(need_m, ref_z) <= top_m + 1e-9:
-        return None
-    return (f"the {radius:g} m loiter circle {at} needs {_rtl_step(need_m, ref_z):g} m above home to keep the "
-            f"margin, but the ceiling ({spec.flight_aircraft.max_agl_m:g} m above the ground under it and above "
-            f"{'home' if at == 'at home' else 'its centre'}) leaves {top_m - ref_z:.0f} m: no return to launch can "
-            "circle there")
-
-
 def build_return(spec, path, home, ref_z: float | None = None, at: str = "at home") -> tuple[list, Check, float]:
     """The return to launch, and the RTL altitude (m above home, a multiple of 5 m) that keeps the margin.
 
@@ -169,14 +107,14 @@ def build_return(spec, path, home, ref_z: float | None = None, at: str = "at hom
     s = np.concatenate([d for _, d in ways])
     d = float(np.hypot(*(home[:2] - last[:2])))
     radius = rtl_radius(ac)
-    need_c, top_c, known_c, zone_c = _home_circle(spec, home, radius)
+    need_c, top_c, known_c, zone_c = home_circle(spec, home, radius)
     ground_way, known_way = height_beyond(terrain, way[:, 0], way[:, 1])
     # each way on its own: the hazards are required along a polyline, and the ways are separate ones
     grounds = np.split(ground_way, np.cumsum([len(w) for w, _ in ways])[:-1])
     need_way = np.concatenate([margin_floor(w[:, 0], w[:, 1], g, margin, hz) for (w, _), g in zip(ways, grounds)])
     climb = math.tan(take_off_slope_rad(ac))
     top = home[2] + ac.max_agl_m
-    alt = _rtl_step(need_c, ref)
+    alt = rtl_step(need_c, ref)
     figures = {"rtl_radius_m": radius, "distance_m": d, "turn_radii_m": [tight, ac.r_min_m]}
     # a descent follows the slope of the straight leg from where the RTL began (ArduPlane's proportion)
     proportion = np.clip(((way - last[:2]) @ (home[:2] - last[:2])) / max(d * d, 1e-9), 0.0, 1.0)
@@ -199,11 +137,11 @@ def build_return(spec, path, home, ref_z: float | None = None, at: str = "at hom
     over = z - _low_ground(terrain, way, ground_way, ac.cross_track_m) - ac.max_agl_m if ok else np.zeros(1)
     if not (known_way.all() and known_c):
         line, ok = f"return to launch: the {way_to} or the loiter circle leaves the terrain read", False
-    elif (circling := _circle_refused(spec, home, radius, need_c, top_c, zone_c, ref, at)) is not None:  # any path
+    elif (circling := circle_refused(spec, home, radius, need_c, top_c, zone_c, ref, at)) is not None:  # any path
         line, ok = "return to launch: " + circling, False
     elif hz.zones and float(np.max(hz.zone_depth(way[:, 0], way[:, 1]))) > 0:
         line, ok = f"return to launch: the turn or the straight {way_to} reaches a no-fly zone's margin", False
-    elif ok and (captured := _capture_refused(spec, home, radius, d, float(last[2]), ref + alt)) is not None:
+    elif ok and (captured := capture_refused(spec, home, radius, d, float(last[2]), ref + alt)) is not None:
         line, ok = f"return to launch: {captured}", False
     elif ok and ref + alt > top_c + 1e-9:
         line, ok = (f"return to launch: at {alt:g} m above home, the least that keeps the margin on the way, the "
@@ -273,7 +211,7 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
     home, last = np.asarray(home, float), np.asarray(path[-1], float)
     heading = path_heading(path, first=False)
     radius, climb, top = rtl_radius(ac), math.tan(take_off_slope_rad(ac)), home[2] + ac.max_agl_m
-    need_home, top_home, known_c, zone_c = _home_circle(spec, home, radius)
+    need_home, top_home, known_c, zone_c = home_circle(spec, home, radius)
     top = min(top, top_home)  # the RTL circles home at A
     if not known_c or zone_c:
         why = "leaves the terrain read" if not known_c else "reaches a no-fly zone's margin"
@@ -311,7 +249,7 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
         if hz.zones and any(float(np.max(hz.zone_depth(w[:, 0], w[:, 1]))) > 0 for w in lines):
             why.append(f"the way home from the {name} circle crosses a no-fly zone's margin")
             continue
-        alt = _rtl_step(max(need_home, need_lines, float(floor.max()), float(last[2])), float(home[2]))
+        alt = rtl_step(max(need_home, need_lines, float(floor.max()), float(last[2])), float(home[2]))
         if home[2] + alt > top + 1e-9:
             why.append(f"the {name} circle and the way home from it need {alt:g} m above home, more than the "
                        f"ceiling ({ac.max_agl_m:g} m above home and above the lowest ground under the loiter circle "
@@ -427,19 +365,13 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
 
 def _over_home(spec, home, ref_z: float | None = None, at: str = "at home") -> float | str:
     """The altitude (m) a way home arrives at over ``home``: the RTL's loiter altitude there (the least
-    multiple of 5 m above home, at least 5 m, that keeps the margin on its circle, :func:`_home_circle`);
+    multiple of 5 m above home, at least 5 m, that keeps the margin on its circle, :func:`~.loiter.home_circle`);
     or why none can (that circle needs more than the ceiling: no return to launch can circle there)."""
     ac, home = spec.flight_aircraft, np.asarray(home, float)
     ref = float(home[2]) if ref_z is None else float(ref_z)
-    need_home, top_home, _, zone = _home_circle(spec, home, rtl_radius(ac))
-    circling = _circle_refused(spec, home, rtl_radius(ac), need_home, top_home, zone, ref, at)
-    return circling if circling is not None else ref + _rtl_step(need_home, ref)
-
-
-def _rtl_step(need_m: float, ref_z: float) -> float:
-    """The least ``RTL_ALTITUDE`` (m above home's ground ``ref_z``: a multiple of 5 m, at least 5 m) at or above
-    the altitude ``need_m``."""
-    return max(5.0 * math.ceil((need_m - ref_z) / 5.0), 5.0)
+    need_home, top_home, _, zone = home_circle(spec, home, rtl_radius(ac))
+    circling = circle_refused(spec, home, rtl_radius(ac), need_home, top_home, zone, ref, at)
+    return circling if circling is not None else ref + rtl_step(need_home, ref)
 
 
 def _way_home(spec, track, last, home, over_home: float, radius: float, ref_z: float | None = None,

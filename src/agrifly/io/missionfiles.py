@@ -147,8 +147,9 @@ def qgc_wpl(sortie, plan, geo, terrain) -> str:
 
 def rally_file(sortie, geo) -> str:
     """MAVProxy's rally file of a sortie's rally point (module docstring): break altitude 0, no landing
-    direction, no flags (ArduPlane's RTL reads the position and altitude only)."""
-    return "".join(f"RALLY {lat:.8f}\t{lon:.8f}\t{alt:.0f}\t0\t0\t0\n" for lat, lon, alt in _rally_points(sortie, geo))
+    direction, no flags (ArduPlane's RTL reads the position and altitude only); a comment alone for a
+    sortie that returns home (loaded, it clears the rally points an earlier sortie left)."""
+    return "# agrifly: the rally points of this sortie (none: its return flies home)\n" + "".join(f"RALLY {lat:.8f}\t{lon:.8f}\t{alt:.0f}\t0\t0\t0\n" for lat, lon, alt in _rally_points(sortie, geo))
 
 
 def param_file(plan) -> str:
@@ -198,7 +199,9 @@ def mission_files(plan, geo, terrain, formats) -> dict[str, bytes]:
         if fmt in formats:
             for name, sortie in zip(sortie_names(plan, ext), plan.sorties):
                 out[name] = writer(sortie, plan, geo, terrain).encode()
-                if fmt == "waypoints" and sortie.rally is not None:
+                # every sortie's, once one has a rally point: an empty file clears what an earlier sortie loaded
+                # (ArduPilot keeps rally points between missions; QGroundControl uploads each .plan's, empty or not)
+                if fmt == "waypoints" and any(x.rally is not None for x in plan.sorties):
                     out[os.path.splitext(name)[0] + RALLY_EXT] = rally_file(sortie, geo).encode()
     if plan.params:
         out["mission.param"] = param_file(plan).encode()
