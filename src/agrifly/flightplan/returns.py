@@ -201,7 +201,8 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
     ``A`` keep the margin, the ceiling above the ground and stay out of no-fly zones; so does the
     line to home at ``A`` from every point of the lap where the aircraft may leave it (every point
     when home lies within :data:`LINED_UP_RADII` radii of the centre); the RTL circle at home keeps
-    the margin.
+    the margin, and so does the disc ArduPlane may sweep capturing it from over home
+    (:func:`~.loiter.capture_refused`).
     ``A`` is the least multiple of 5 m above home that passes, up to the ceiling above home; the
     side with the lower ``A`` is flown.
 
@@ -261,6 +262,10 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
         if home[2] + alt - min((float(g.min()) for g, _ in grounds), default=math.inf) > ac.max_agl_m + 1e-9:
             why.append(f"at {alt:g} m above home the way home from the {name} circle rises more than "
                        f"{ac.max_agl_m:g} m above the ground")
+            continue
+        # the RTL begins over home, at its loiter circle's centre: the disc ArduPlane may sweep capturing it, at A
+        if (captured := capture_refused(spec, home, radius, 0.0, home[2] + alt, home[2] + alt)) is not None:
+            why.append(f"at {alt:g} m above home the return to launch from over home: {captured}")
             continue
         # the climb, lap after lap until A, against the floor under it
         s = np.arange(int(math.ceil((home[2] + alt - last[2]) / (climb * CHECK_STEP_M))) + 1) * CHECK_STEP_M
