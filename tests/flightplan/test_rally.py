@@ -235,3 +235,23 @@ def test_every_sortie_gets_a_rally_file_once_one_has_a_rally_point(tmp_path):
     assert counts == [1, 0]
     fp.sorties = [replace(fp.sorties[0], rally=None)]
     assert "mission.rally" not in mission_files(fp, site.geo, site.terrain, ["waypoints"])  # none has one: no file
+
+
+def test_a_rally_point_may_circle_below_a_home_on_a_plateau():
+    """Home on a plateau 200 m above the valley the path ends in: the return cannot climb the cliff to home's
+    circle, nor circle up over the valley (the ceiling), nor fly the path back up it; a rally point in the valley
+    circles 195 m below home (ArduPilot's rally altitude is a signed number of metres above home)."""
+    z = np.zeros((201, 2001))
+    z[:, :700] = 200.0  # the plateau west of x = 700
+    site = flat_site(z)
+    n = 81
+    x = np.linspace(500.0, 900.0, n)
+    path = np.column_stack([x, np.zeros(n), np.where(x < 700.0, 220.0, 20.0)])
+    fp = build_flight_plan(spec_of(site, path), path, np.zeros(n, bool))
+    assert fp.ok, fp.problems()
+    (s,) = fp.sorties
+    (back,) = [c for c in s.checks if c.name == "return"]
+    assert s.home[2] == 200.0 and s.rally[2] == 5.0 and s.rally[0] >= 760.0  # over the valley, 5 m up
+    assert "at 195 m below home" in back.line
+    doc = json.loads(mission_files(fp, site.geo, site.terrain, ["plan"])["mission.plan"])
+    assert doc["rallyPoints"]["points"][0][2] == -195.0 and plan_problems(doc) == []

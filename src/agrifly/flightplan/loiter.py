@@ -79,16 +79,20 @@ def circle_refused(spec, home, radius: float, need_m: float, top_m: float, in_zo
     altitude lies between ``need_m`` and ``top_m``; or None when one can."""
     if in_zone:
         return f"the {radius:g} m loiter circle {at} reaches a no-fly zone's margin: no return to launch can circle there"
-    if ref_z + rtl_step(need_m, ref_z) <= top_m + 1e-9:
+    step = rtl_step(need_m, ref_z, rally=at != "at home")
+    if ref_z + step <= top_m + 1e-9:
         return None
-    return (f"the {radius:g} m loiter circle {at} needs {rtl_step(need_m, ref_z):g} m above home to keep the "
+    return (f"the {radius:g} m loiter circle {at} needs {step:g} m above home to keep the "
             f"margin, but the ceiling ({spec.flight_aircraft.max_agl_m:g} m above the ground under it and above "
             f"{'home' if at == 'at home' else 'its centre'}) leaves {top_m - ref_z:.0f} m: no return to launch can "
             "circle there")
 
 
-def rtl_step(need_m, ref_z: float):
+def rtl_step(need_m, ref_z: float, rally: bool = False):
     """The least ``RTL_ALTITUDE`` (m above home's ground ``ref_z``: a multiple of 5 m, at least 5 m) at or above
-    the altitude ``need_m`` (a number, or an array of them)."""
-    step = np.maximum(5.0 * np.ceil((np.asarray(need_m, float) - ref_z) / 5.0), 5.0)
+    the altitude ``need_m`` (a number, or an array of them); for a rally point (``rally``) any multiple of 5 m,
+    below home too (``RallyLocation.alt`` is a signed int16, metres above home: a rally point in the valley below
+    a mountainside home circles below it)."""
+    step = 5.0 * np.ceil((np.asarray(need_m, float) - ref_z) / 5.0)
+    step = step if rally else np.maximum(step, 5.0)
     return float(step) if step.ndim == 0 else step

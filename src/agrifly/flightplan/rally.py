@@ -34,7 +34,7 @@ RALLY_SEARCHES = 3
 def rally_sites(spec, end, ref_z: float, radius: float) -> np.ndarray:
     """Where a rally point's loiter circle of ``radius`` fits within :data:`RALLY_REACH_M` of ``end`` (and
     :data:`RALLY_MIN_RADII` radii from it at least): on the
-    terrain read, outside the no-fly zones' margins, with a multiple of 5 m above home's ground ``ref_z``
+    terrain read, outside the no-fly zones' margins, with a multiple of 5 m above (or below) home's ground ``ref_z``
     between the margin's need on the circle and the ceiling (:func:`~agrifly.flightplan.loiter.loiter_circles`,
     the rule the circle at home is held to, for every place at once).
 
@@ -48,7 +48,7 @@ def rally_sites(spec, end, ref_z: float, radius: float) -> np.ndarray:
     g0, known0 = height_beyond(spec.site.terrain, centre[:, 0], centre[:, 1])
     places = np.column_stack([centre, g0])
     need, top, known, zone = loiter_circles(spec, places, radius)  # the rule the circle at home is held to
-    fits = known & known0 & ~zone & (ref_z + rtl_step(need, ref_z) <= top + 1e-9)
+    fits = known & known0 & ~zone & (ref_z + rtl_step(need, ref_z, rally=True) <= top + 1e-9)
     order = np.argsort(np.hypot(*(centre[fits] - np.asarray(end, float)[:2]).T), kind="stable")
     return places[fits][order]
 
@@ -61,7 +61,7 @@ def build_rally_return(spec, path, home, searches: int | None = None) -> tuple[l
     checked as :func:`~agrifly.flightplan.returns.build_return` checks home (the turn towards it at both
     radii, the climb at the climb limit or the descent on a slope, the margin, the ceiling, the no-fly
     zones, the circle): the first that passes is the rally point, its altitude the least multiple of 5 m
-    above home that keeps the margin (module docstring).
+    above home that keeps the margin (below home where the place lies lower; module docstring).
 
     ``searches``: how many places a way is searched to (default :data:`RALLY_SEARCHES`; 0: straight returns only).
 
@@ -88,7 +88,8 @@ def build_rally_return(spec, path, home, searches: int | None = None) -> tuple[l
             d = float(np.hypot(*(site[:2] - last[:2])))
             how = ("along a way searched: " + check.line.removeprefix("return to launch along a way home searched: ")
                    .split(", then ")[0] + ", then" if search else "")
-            line = (f"return to a rally point {d:.0f} m from the path's end, at {alt:g} m above home, {how} keeping the "
+            level = f"{alt:g} m above home" if alt >= 0 else f"{-alt:g} m below home"
+            line = (f"return to a rally point {d:.0f} m from the path's end, at {level}, {how} keeping the "
                     f"margin on the way and on the {radius:g} m loiter circle there (ArduPlane's RTL flies to it "
                     "instead of home)").replace(",  keeping", ", keeping")
             figures = {**check.figures, "rally_point": list(rally), "rally_places": int(len(sites)),

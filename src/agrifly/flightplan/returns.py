@@ -114,7 +114,7 @@ def build_return(spec, path, home, ref_z: float | None = None, at: str = "at hom
     need_way = np.concatenate([margin_floor(w[:, 0], w[:, 1], g, margin, hz) for (w, _), g in zip(ways, grounds)])
     climb = math.tan(take_off_slope_rad(ac))
     top = home[2] + ac.max_agl_m
-    alt = rtl_step(need_c, ref)
+    alt = rtl_step(need_c, ref, rally=at != "at home")
     figures = {"rtl_radius_m": radius, "distance_m": d, "turn_radii_m": [tight, ac.r_min_m]}
     # a descent follows the slope of the straight leg from where the RTL began (ArduPlane's proportion)
     proportion = np.clip(((way - last[:2]) @ (home[:2] - last[:2])) / max(d * d, 1e-9), 0.0, 1.0)
@@ -376,7 +376,7 @@ def _over_home(spec, home, ref_z: float | None = None, at: str = "at home") -> f
     ref = float(home[2]) if ref_z is None else float(ref_z)
     need_home, top_home, _, zone = home_circle(spec, home, rtl_radius(ac))
     circling = circle_refused(spec, home, rtl_radius(ac), need_home, top_home, zone, ref, at)
-    return circling if circling is not None else ref + rtl_step(need_home, ref)
+    return circling if circling is not None else ref + rtl_step(need_home, ref, rally=at != "at home")
 
 
 def _way_home(spec, track, last, home, over_home: float, radius: float, ref_z: float | None = None,

@@ -478,7 +478,8 @@ class MissionGuide:
             if self.loiter_angle >= 2.0 * math.pi:
                 self.done = True
                 where = "flew to the rally point" if self.rtl_to_rally else "returned home"
-                self.outcome = f"{where} and circled it once at {leg.b[2] - self.home[2]:.0f} m above home"
+                h = leg.b[2] - self.home[2]
+                self.outcome = f"{where} and circled it once at {abs(h):.0f} m {'above' if h >= -0.5 else 'below'} home"
                 self._log(self.index + 1, "RTL: one circle flown")
         else:
             item = self.items[self.index]
