@@ -55,7 +55,8 @@ def a_pit_under_home():
 
 
 def test_rally_sites_are_where_the_circle_fits_nearest_the_end_first():
-    # the 60 m circle fits on the 200 m strip only with its centre within 40 m of y = 0, and not over the pit
+    # the 60 m circle fits on the 200 m strip only with its centre within 40 m of y = 0, and the 90 m disc its capture
+    # may sweep within 10 m: on y = 0; neither over the pit
     site, path = a_pit_under_home(), east()
     spec = spec_of(site, path)
     radius = rtl_radius(spec.flight_aircraft)
@@ -64,18 +65,14 @@ def test_rally_sites_are_where_the_circle_fits_nearest_the_end_first():
     d = np.hypot(sites[:, 0] - 900.0, sites[:, 1])
     # two radii from the end at least (nearer, ArduPlane would begin the loiter from inside its circle), nearest first
     assert sites[0].tolist() == [780.0, 0.0, 0.0] and np.all(np.diff(d) >= 0) and d.min() == 120.0
-    assert set(np.round(sites[:, 1], 6)) == {-30.0, 0.0, 30.0}  # the grid of half the radius, inside the strip
-    assert np.all(d <= RALLY_REACH_M) and np.all((sites[:, 0] >= 60.0) & (sites[:, 0] <= 1940.0))
-    # the grid's places x = 900 + 30 k from 60 to 1940 m, y -30, 0 or 30, less those whose circle (the ring flown,
-    # here sampled every 0.5 deg) crosses the pit
-    a = np.linspace(0.0, 2 * np.pi, 721)
-    def crosses(x, y):
-        rx, ry = x + 60.0 * np.cos(a), y + 60.0 * np.sin(a)
-        return bool(np.any((rx >= 480) & (rx < 520) & (ry >= -70) & (ry < -50)))
-    grid = [(900.0 + 30.0 * k, y) for k in range(-28, 35) for y in (-30.0, 0.0, 30.0)
-            if np.hypot(30.0 * k, y) >= 120.0]
-    assert sorted(map(tuple, sites[:, :2].tolist())) == sorted(p for p in grid if not crosses(*p))
-    assert any(crosses(*p) for p in grid)
+    assert set(sites[:, 1]) == {0.0} and np.all(d <= RALLY_REACH_M)
+    # the grid's places x = 900 + 30 k from 90 to 1910 m, less those whose disc reaches the pit (x 480-519, y -70 to
+    # -51; sampled on a 6 m grid, the exact check follows: undecided within 6 m of the disc's edge)
+    gap = np.hypot(np.maximum(np.maximum(480.0 - (900.0 + 30.0 * np.arange(-27, 34)), 0.0),
+                              (900.0 + 30.0 * np.arange(-27, 34)) - 519.0), 51.0)  # from each place to the pit
+    xs = 900.0 + 30.0 * np.arange(-27, 34)
+    clear, over = set(xs[(gap > 96.0) & (np.abs(xs - 900.0) >= 120.0)]), set(xs[gap < 84.0])
+    assert clear <= set(sites[:, 0]) and not over & set(sites[:, 0]) and over
 
 
 def test_a_home_whose_circle_no_altitude_fits_returns_to_a_rally_point_written_and_read_back(tmp_path):
@@ -193,9 +190,21 @@ def test_a_return_begun_near_its_circle_keeps_the_margin_over_the_disc_the_captu
     z[178:186, 495:506] = 40.0  # x 495-505, y 78-85
     site, path = flat_site(z), np.column_stack([np.linspace(500.0, 560.0, 13), np.zeros(13), np.full(13, 20.0)])
     _, check, _ = build_return(spec_of(site, path).for_files(), path, (500.0, 0.0, 0.0))
-    assert not check.ok and check.line == ("return to launch: it begins 60 m from the loiter circle's centre, where "
-                                           "ArduPlane may swing out to 1.5 radii capturing it, and between 5 and 20 m "
+    # the RTL altitude the disc needs, 45 m, but the return begins at 20 m inside it
+    assert not check.ok and check.line == ("return to launch: it begins 60 m from the loiter circle's centre, and "
+                                           "ArduPlane may swing out to 1.5 radii capturing it: between 20 and 45 m "
                                            "that disc needs 45 to 120 m")
+    path[:, 2] = 50.0  # begun at 50 m, it climbs to nothing: the RTL altitude 45 m is below it, the disc kept
+    _, check, alt = build_return(spec_of(site, path).for_files(), path, (500.0, 0.0, 0.0))
+    assert check.ok and alt == 45.0
+    # from 400 m away a return home is not held to the disc; a return to a rally point always is (its place is chosen
+    # where the circle fits, and a simulated J-3 Cub arriving from 515 m swung out to 1.24 radii and hit the slope)
+    far = np.column_stack([np.linspace(900.0, 960.0, 13), np.zeros(13), np.full(13, 20.0)])
+    spec = spec_of(site, far).for_files()
+    _, home, _ = build_return(spec, far, (500.0, 0.0, 0.0))
+    _, rally, alt = build_return(spec, far, (500.0, 0.0, 0.0), ref_z=0.0, at="at the rally point")
+    assert home.ok and home.figures["rtl_altitude_m"] == 5.0
+    assert rally.ok and alt == 45.0  # over the block; the climb at 14.5 deg has reached it where the disc begins
     _, check, _ = build_return(spec_of(flat_site(), path).for_files(), path, (500.0, 0.0, 0.0))
     assert check.ok  # without the block
 

@@ -22,30 +22,44 @@ def rtl_radius(aircraft) -> float:
 
 #: Where the return begins within this many loiter radii of the circle's centre, ArduPlane captures the circle
 #: from near or inside it and may swing out to CAPTURE_SWEEP radii (a J-3 Cub flight from 210 m inside its 250 m
-#: circle swung out to 351 m, 2026-12-24): the whole disc is checked then.
+#: circle swung out to 351 m, 2026-12-24): the whole disc is checked then; round a rally point always (its place
+#: is chosen where the circle fits: a Cub arriving from 515 m swung out to 1.24 radii over a slope there, and
+#: flew into it, 2026-12-24).
 CAPTURE_RADII = 2.0
 CAPTURE_SWEEP = 1.5
 
 
-def capture_refused(spec, centre, radius: float, d: float, z_from: float, z_to: float) -> str | None:
-    """Why a return begun ``d`` m from the loiter circle's ``centre`` fails, when that is within
-    :data:`CAPTURE_RADII` radii: every altitude between ``z_from`` and ``z_to`` must keep the margin and the
-    ceiling over the disc of :data:`CAPTURE_SWEEP` radii; None when it does or the return begins farther."""
-    if d >= CAPTURE_RADII * radius:
-        return None
+def capture_discs(spec, centres, radius: float, step_m: float = CHECK_STEP_M):
+    """The discs of :data:`CAPTURE_SWEEP` radii round ``centres`` ``(N, 2+)`` ArduPlane may sweep capturing
+    their loiter circles, sampled on a grid of ``step_m``: the lowest altitude (m) that keeps the margin over
+    each, the highest that keeps the ceiling, and whether each lies on the terrain read; each ``(N,)``."""
+    centres = np.asarray(centres, float).reshape(-1, np.shape(centres)[-1])
     reach = CAPTURE_SWEEP * radius
-    g = np.arange(-reach, reach + 1e-9, CHECK_STEP_M)  # the disc on a grid of the checks' step
+    g = np.arange(-reach, reach + 1e-9, step_m)
     gx, gy = np.meshgrid(g, g)
     inside = np.hypot(gx, gy) <= reach
-    x, y = (float(centre[0]) + gx[inside])[None, :], (float(centre[1]) + gy[inside])[None, :]
+    x, y = centres[:, :1] + gx[inside][None, :], centres[:, 1:2] + gy[inside][None, :]
     ground, known = height_beyond(spec.site.terrain, x, y)
-    need = float(margin_floor(x, y, ground, spec.clearance_m, spec.safety.hazards).max())
-    top = float(ground.min()) + spec.flight_aircraft.max_agl_m
-    if known.all() and need <= min(z_from, z_to) + 1e-9 and max(z_from, z_to) <= top + 1e-9:
+    need = margin_floor(x, y, ground, spec.clearance_m, spec.safety.hazards).max(axis=1)
+    return need, ground.min(axis=1) + spec.flight_aircraft.max_agl_m, known.all(axis=1)
+
+
+def capture_refused(disc, d: float, z_from: float, z_to: float) -> str | None:
+    """Why a return begun ``d`` m from the centre of a loiter circle whose capture disc is ``disc`` (one
+    :func:`capture_discs` row: need, top, known) fails: every altitude between ``z_from`` and ``z_to`` must keep
+    the margin and the ceiling over it; None when it does."""
+    need, top, known = (float(disc[0]), float(disc[1]), bool(disc[2]))
+    if known and need <= min(z_from, z_to) + 1e-9 and max(z_from, z_to) <= top + 1e-9:
         return None
-    return (f"it begins {d:.0f} m from the loiter circle's centre, where ArduPlane may swing out to "
-            f"{CAPTURE_SWEEP:g} radii capturing it, and between {min(z_from, z_to):.0f} and {max(z_from, z_to):.0f} m "
-            f"that disc needs {need:.0f} to {top:.0f} m" + ("" if known.all() else " and leaves the terrain read"))
+    return (f"it begins {d:.0f} m from the loiter circle's centre, and ArduPlane may swing out to "
+            f"{CAPTURE_SWEEP:g} radii capturing it: between {min(z_from, z_to):.0f} and {max(z_from, z_to):.0f} m "
+            f"that disc needs {need:.0f} to {top:.0f} m" + ("" if known else " and leaves the terrain read"))
+
+
+def capture_disc(spec, centre, radius: float) -> tuple[float, float, bool]:
+    """:func:`capture_discs` of the one disc round ``centre``, as numbers."""
+    need, top, known = capture_discs(spec, centre, radius)
+    return float(need[0]), float(top[0]), bool(known[0])
 
 
 def loiter_circles(spec, centres, radius: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

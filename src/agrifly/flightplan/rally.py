@@ -16,7 +16,8 @@ import numpy as np
 
 from ..terrain.base import height_beyond
 from .items import Check
-from .loiter import loiter_circles, rtl_radius, rtl_step
+from .ends import CHECK_STEP_M
+from .loiter import capture_discs, loiter_circles, rtl_radius, rtl_step
 from .returns import build_return, build_searched_return
 
 #: A rally point is looked for within this distance (m) of the path's end, on a grid of half the RTL radius.
@@ -49,6 +50,11 @@ def rally_sites(spec, end, ref_z: float, radius: float) -> np.ndarray:
     places = np.column_stack([centre, g0])
     need, top, known, zone = loiter_circles(spec, places, radius)  # the rule the circle at home is held to
     fits = known & known0 & ~zone & (ref_z + rtl_step(need, ref_z, rally=True) <= top + 1e-9)
+    # and the disc the capture may sweep (loiter.capture_discs), on a coarser grid first: the exact check follows
+    if fits.any():
+        d_need, d_top, d_known = capture_discs(spec, places[fits], radius, step_m=max(CHECK_STEP_M, radius / 10.0))
+        alt = ref_z + rtl_step(np.maximum(need[fits], d_need), ref_z, rally=True)
+        fits[np.flatnonzero(fits)] = d_known & (alt <= np.minimum(top[fits], d_top) + 1e-9)
     order = np.argsort(np.hypot(*(centre[fits] - np.asarray(end, float)[:2]).T), kind="stable")
     return places[fits][order]
 

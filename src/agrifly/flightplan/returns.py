@@ -24,7 +24,7 @@ from ..terrain.base import height_beyond
 from . import items as it
 from .ends import CHECK_STEP_M, path_heading, take_off_slope_rad
 from .items import Check, Item, yaw_param
-from .loiter import capture_refused, circle_refused, home_circle, rtl_radius, rtl_step
+from .loiter import CAPTURE_RADII, CAPTURE_SWEEP, capture_disc, capture_refused, circle_refused, home_circle, rtl_radius, rtl_step
 from .params import roll_limit_deg
 from .waypoints import thin
 
@@ -72,6 +72,13 @@ def _low_ground(terrain, xy: np.ndarray, ground: np.ndarray, reach_m: float) -> 
     return low
 
 
+def _lowest_within(way: np.ndarray, z: np.ndarray, centre, reach_m: float, default: float) -> float:
+    """The lowest altitude (m) of the way's samples ``(K, 2)`` at ``z`` ``(K,)`` within ``reach_m`` of ``centre``:
+    where the aircraft enters the disc its capture may sweep (``default`` when none is)."""
+    inside = np.hypot(way[:, 0] - float(centre[0]), way[:, 1] - float(centre[1])) <= reach_m
+    return float(z[inside].min()) if inside.any() else default
+
+
 def build_return(spec, path, home, ref_z: float | None = None, at: str = "at home") -> tuple[list, Check, float]:
     """The return to launch, and the RTL altitude (m above home, a multiple of 5 m) that keeps the margin.
 
@@ -114,7 +121,9 @@ def build_return(spec, path, home, ref_z: float | None = None, at: str = "at hom
     need_way = np.concatenate([margin_floor(w[:, 0], w[:, 1], g, margin, hz) for (w, _), g in zip(ways, grounds)])
     climb = math.tan(take_off_slope_rad(ac))
     top = home[2] + ac.max_agl_m
-    alt = rtl_step(need_c, ref, rally=at != "at home")
+    # a return begun near its circle's centre, or to a rally point, may sweep the disc capturing it (loiter.py)
+    disc = capture_disc(spec, home, radius) if at != "at home" or d < CAPTURE_RADII * radius else None
+    alt = rtl_step(max(need_c, disc[0]) if disc and disc[2] else need_c, ref, rally=at != "at home")
     figures = {"rtl_radius_m": radius, "distance_m": d, "turn_radii_m": [tight, ac.r_min_m]}
     # a descent follows the slope of the straight leg from where the RTL began (ArduPlane's proportion)
     proportion = np.clip(((way - last[:2]) @ (home[:2] - last[:2])) / max(d * d, 1e-9), 0.0, 1.0)
@@ -141,7 +150,8 @@ def build_return(spec, path, home, ref_z: float | None = None, at: str = "at hom
         line, ok = "return to launch: " + circling, False
     elif hz.zones and float(np.max(hz.zone_depth(way[:, 0], way[:, 1]))) > 0:
         line, ok = f"return to launch: the turn or the straight {way_to} reaches a no-fly zone's margin", False
-    elif ok and (captured := capture_refused(spec, home, radius, d, float(last[2]), ref + alt)) is not None:
+    elif ok and disc and (captured := capture_refused(disc, d, _lowest_within(way, z, home, CAPTURE_SWEEP * radius,
+                                                                            ref + alt), ref + alt)) is not None:
         line, ok = f"return to launch: {captured}", False
     elif ok and ref + alt > top_c + 1e-9:
         line, ok = (f"return to launch: at {alt:g} m above home, the least that keeps the margin on the way, the "
@@ -213,6 +223,7 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
     heading = path_heading(path, first=False)
     radius, climb, top = rtl_radius(ac), math.tan(take_off_slope_rad(ac)), home[2] + ac.max_agl_m
     need_home, top_home, known_c, zone_c = home_circle(spec, home, radius)
+    disc = capture_disc(spec, home, radius)  # the RTL begins over home, at its circle's centre
     top = min(top, top_home)  # the RTL circles home at A
     if not known_c or zone_c:
         why = "leaves the terrain read" if not known_c else "reaches a no-fly zone's margin"
@@ -250,7 +261,7 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
         if hz.zones and any(float(np.max(hz.zone_depth(w[:, 0], w[:, 1]))) > 0 for w in lines):
             why.append(f"the way home from the {name} circle crosses a no-fly zone's margin")
             continue
-        alt = rtl_step(max(need_home, need_lines, float(floor.max()), float(last[2])), float(home[2]))
+        alt = rtl_step(max(need_home, need_lines, float(floor.max()), float(last[2]), disc[0]), float(home[2]))
         if home[2] + alt > top + 1e-9:
             why.append(f"the {name} circle and the way home from it need {alt:g} m above home, more than the "
                        f"ceiling ({ac.max_agl_m:g} m above home and above the lowest ground under the loiter circle "
@@ -264,7 +275,7 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
                        f"{ac.max_agl_m:g} m above the ground")
             continue
         # the RTL begins over home, at its loiter circle's centre: the disc ArduPlane may sweep capturing it, at A
-        if (captured := capture_refused(spec, home, radius, 0.0, home[2] + alt, home[2] + alt)) is not None:
+        if (captured := capture_refused(disc, 0.0, home[2] + alt, home[2] + alt)) is not None:
             why.append(f"at {alt:g} m above home the return to launch from over home: {captured}")
             continue
         # the climb, lap after lap until A, against the floor under it
