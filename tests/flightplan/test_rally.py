@@ -264,3 +264,16 @@ def test_a_rally_point_may_circle_below_a_home_on_a_plateau():
     assert "at 195 m below home" in back.line
     doc = json.loads(mission_files(fp, site.geo, site.terrain, ["plan"])["mission.plan"])
     assert doc["rallyPoints"]["points"][0][2] == -195.0 and plan_problems(doc) == []
+
+
+def test_the_rtl_loiter_radius_is_rtl_radius_else_wp_loiter_rad_as_ardupilot_reads_them():
+    """``ModeRTL::navigate``: RTL_RADIUS, or WP_LOITER_RAD where it is 0; the sign is the direction (negative:
+    counter-clockwise); a parameter file that gives neither: ArduPlane's 60 m default. The navigator and the
+    viewer read the same rule."""
+    from agrifly.flightplan.params import rtl_loiter_radius
+    from agrifly.simulation.ardupilot import PlaneParameters
+
+    assert rtl_loiter_radius({"RTL_RADIUS": 140.0, "WP_LOITER_RAD": 80.0}) == 140.0
+    assert rtl_loiter_radius({"RTL_RADIUS": 0.0, "WP_LOITER_RAD": -80.0}) == -80.0
+    assert rtl_loiter_radius({"WP_LOITER_RAD": 75.0}) == 75.0 and rtl_loiter_radius({}) == 60.0
+    assert rtl_loiter_radius(PlaneParameters.from_file_values({"WP_LOITER_RAD": 90})) == 90.0

@@ -39,6 +39,18 @@ ARDUPLANE = {
     "TKOFF_LVL_ALT": (10.0, None, 1.0),
 }
 
+def rtl_loiter_radius(params) -> float:
+    """The radius (m, signed: negative circles counter-clockwise) ArduPlane's RTL circles home or a rally point
+    at, from parameter values by name (a ``mission.param``'s, or the navigator's): ``RTL_RADIUS``, else
+    ``WP_LOITER_RAD`` (``ModeRTL::navigate``), else its default."""
+    def value(name):
+        try:
+            return params[name]
+        except KeyError:
+            return None
+    return float(value("RTL_RADIUS") or value("WP_LOITER_RAD") or ARDUPLANE["WP_LOITER_RAD"][0])
+
+
 #: ArduPlane's L1 navigation defaults (NAVL1_PERIOD, NAVL1_DAMPING).
 L1_PERIOD_S = ARDUPLANE["NAVL1_PERIOD"][0]
 L1_DAMPING = ARDUPLANE["NAVL1_DAMPING"][0]

@@ -35,7 +35,7 @@ import os
 from ..errors import AgriflyInputError
 from ..flightplan import items as it
 from ..flightplan.items import FRAME_OF, Item
-from ..flightplan.params import ARDUPLANE
+from ..flightplan.params import rtl_loiter_radius
 from ..terrain.base import height_beyond
 
 EXPORT_FORMATS = ("plan", "waypoints", "geojson", "kml")
@@ -176,17 +176,11 @@ def sortie_number(name) -> int:
 
 
 def rtl_of(params: dict) -> tuple[float, float] | None:
-    """``(RTL_ALTITUDE, RTL_RADIUS)`` of ``mission.param``'s values (ArduPlane's ``WP_LOITER_RAD``
-    default when the radius is not given), or None without an RTL altitude."""
+    """``(RTL_ALTITUDE, the loiter radius)`` of ``mission.param``'s values
+    (:func:`~agrifly.flightplan.params.rtl_loiter_radius`), or None without an RTL altitude."""
     if "RTL_ALTITUDE" not in params:
         return None
-    return float(params["RTL_ALTITUDE"]), rtl_radius_of(params)
-
-
-def rtl_radius_of(params: dict) -> float:
-    """The RTL's loiter radius (m) of ``mission.param``'s values: ``RTL_RADIUS``, else ArduPlane's
-    ``WP_LOITER_RAD`` default (at home or at a rally point alike)."""
-    return float(params.get("RTL_RADIUS") or ARDUPLANE["WP_LOITER_RAD"][0])
+    return float(params["RTL_ALTITUDE"]), abs(rtl_loiter_radius(params))
 
 
 def mission_files(plan, geo, terrain, formats) -> dict[str, bytes]:

@@ -16,6 +16,7 @@ import numpy as np
 from ..errors import AgriflyInputError
 from ..flight.aircraft import FixedWing
 from ..flightplan import build_flight_plan
+from ..flightplan.params import rtl_loiter_radius
 from ..flightplan.waypoints import thin
 from ..spray.evaluate import IrrigationSettings, evaluate_irrigation
 from ..terrain.base import height_clamped
@@ -27,8 +28,7 @@ from .atomic import write_files
 from .figures import flight_png, render_cover_pngs, render_plan_pngs
 from .geofiles import GeoPath, cover_geojson, cover_kml, geojson, kml
 from .jsonio import summary_json
-from .missionfiles import (FILE_NAMES, mission_files, read_mission, read_param_file, read_rally, rtl_of,
-                           rtl_radius_of, sortie_number)
+from .missionfiles import FILE_NAMES, mission_files, read_mission, read_param_file, read_rally, rtl_of, sortie_number
 from .pathcsv import flown_csv, path_agl, path_csv, read_path_csv
 from .viewer import cover_mission_html, cover_view, mission_figure, mission_html, plan_mission_html
 
@@ -93,7 +93,7 @@ def _mission_shown(flight_plan) -> list | None:
     """What the mission files fly, for mission.html (:func:`~agrifly.io.missionlines.mission_file_lines`)."""
     if flight_plan is None:
         return None
-    rtl, radius = rtl_of(flight_plan.parameters), rtl_radius_of(flight_plan.parameters)
+    rtl, radius = rtl_of(flight_plan.parameters), abs(rtl_loiter_radius(flight_plan.parameters))
     return [(s.home, s.items, rtl, s.rally and (*s.rally, radius)) for s in flight_plan.sorties]
 
 
@@ -205,7 +205,7 @@ def _mission_read(run: Path, terrain, geo) -> list | None:
         return None
     files.sort(key=sortie_number)
     params = read_param_file(run / "mission.param") if (run / "mission.param").is_file() else {}
-    rtl, radius, site = rtl_of(params), rtl_radius_of(params), Site(terrain, geo, str(run))
+    rtl, radius, site = rtl_of(params), abs(rtl_loiter_radius(params)), Site(terrain, geo, str(run))
     out = []
     for f in files:
         _, home, items = read_mission(f, site)

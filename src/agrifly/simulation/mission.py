@@ -28,6 +28,7 @@ from ..flight.margin import first_clear
 from ..flight.presets import Preset, get_aircraft
 from ..flightplan import items as it
 from ..flightplan.ends import float_strip_m
+from ..flightplan.params import rtl_loiter_radius
 from ..terrain.base import height_beyond
 from .ardupilot import NAV, PlaneParameters
 from .autopilot import Autopilot
@@ -147,7 +148,7 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
     plan_xyz = np.array([home] + [item.xyz for item in located], dtype=float)
     length = float(np.hypot(*np.diff(plan_xyz[:, :2], axis=0).T).sum())
     length += max((math.hypot(r[0] - home[0], r[1] - home[1]) for r in rally), default=0.0)  # the way to one and back
-    loiter = 2.0 * math.pi * max(params["RTL_RADIUS"] or params["WP_LOITER_RAD"], params["WP_LOITER_RAD"])
+    loiter = 2.0 * math.pi * max(abs(rtl_loiter_radius(params)), params["WP_LOITER_RAD"])
     loiter *= 1 + sum(max(item.params[0], 1.0) for item in items if item.command == it.NAV_LOITER_TURNS)
     # a climb on a circle: its height at a shallow 1.5 deg, and one lap more to line up with what follows
     loiter += sum(abs(b.xyz[2] - a.xyz[2]) / math.tan(math.radians(1.5)) + 2.0 * math.pi * abs(b.params[1] or 60.0)

@@ -54,6 +54,7 @@ from dataclasses import dataclass
 from ..errors import AgriflyInputError
 from ..flight.aircraft import G
 from ..flightplan import items as it
+from ..flightplan.params import rtl_loiter_radius
 from . import l1
 from .ardupilot import FLOWN, NAV, PlaneParameters, output_of, pump_after
 from .autopilot import Demand
@@ -256,7 +257,7 @@ class MissionGuide:
         x, y, z = self._pos
         alt = self.p["RTL_ALTITUDE"]
         tx, ty, target_z = self.rtl_target(x, y, z if alt < 0 else self.home[2] + alt)
-        radius = self.p["RTL_RADIUS"] or self.p["WP_LOITER_RAD"]
+        radius = rtl_loiter_radius(self.p)
         descend = z > target_z
         self.leg = _Leg((x, y, z), (tx, ty, target_z), offset=(target_z - z) if descend else 0.0)
         self.loiter = (tx, ty, abs(radius), -1.0 if radius < 0 else 1.0)
