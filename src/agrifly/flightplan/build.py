@@ -76,6 +76,7 @@ class Sortie:
     take_off: dict | None = None
     landing: dict | None = None
     rally: tuple | None = None  # (x, y, z): the rally point the RTL flies to instead of home, if any
+    failsafe: str | None = None  # a landing mission's failsafe RTL from the path's end, as checked
 
     @property
     def ok(self) -> bool:
@@ -122,6 +123,7 @@ class FlightPlan:
                              "checks": [{"name": c.name, "ok": c.ok, "line": c.line, **c.figures} for c in x.checks],
                              "take_off": x.take_off and {**x.take_off, "ground": place(x.take_off.get("ground"))},
                              **({"rally_point": place(x.rally)} if x.rally else {}),
+                             **({"failsafe_rtl": x.failsafe} if x.failsafe else {}),
                              "landing": x.landing and {**x.landing, "ground": place(x.landing.get("ground"))}}
                             for x in self.sorties],
                 "parameters": self.parameters}
@@ -200,14 +202,19 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
     else:  # ArduPlane switches to RTL when the mission ends: the same return, without the item
         _, rtl_check, rtl_alt, rally = _rally_if_needed(spec, path, home, rtl_items, rtl_check, rtl_alt, straight=True)
         checks.append(replace(rtl_check, line="end of the mission, then ArduPlane's " + rtl_check.line))
-    if settings.finish == "land" and not rtl_check.ok:
-        rtl_alt = None  # no altitude keeps the margin home from the end: mission.param says so
+    failsafe = None
+    if settings.finish == "land":  # the return is a failsafe's only: said, not a check the mission fails
+        failsafe = rtl_check.line.removeprefix("return to launch").lstrip(": ")
+        if not rtl_check.ok:  # no altitude keeps the margin home from the end: mission.param leaves the autopilot's
+            rtl_alt = None
+            failsafe = (f"not checked safe ({failsafe}); mission.param sets no RTL_ALTITUDE: the autopilot's own "
+                        "applies")
     wp = np.array([item.sample for item in out], dtype=int)
     deviation = max_deviation(path, kept)
     checks.append(Check("waypoints", deviation <= tol + 1e-6,
                         f"waypoints: {len(samples)} within {deviation:.2f} m of the path (tolerance {tol:g} m)",
                         {"count": len(samples), "max_deviation_m": deviation}))
-    return Sortie(out, checks, wp, home, take_off, landing, rally), (None if rally else rtl_alt)
+    return Sortie(out, checks, wp, home, take_off, landing, rally, failsafe), (None if rally else rtl_alt)
 
 
 def _rally_if_needed(spec, path, home, items, check, alt, straight: bool = False):

@@ -264,4 +264,6 @@ def flight_plan_line(plan) -> str:
     head = (f"mission files for {s.autopilot} ({len(plan.sorties)} sortie(s), {wp} waypoints, launch {s.launch}, "
             f"finish {s.finish}, {s.altitude_frame} altitudes, pump on {kind} {number})")
     checks = [c.line for x in plan.sorties[:1] for c in x.checks]
-    return head + ": " + ("; ".join(checks) if plan.ok else "FAILED: " + "; ".join(plan.problems()))
+    failsafe = [f"failsafe RTL: {x.failsafe}" for x in plan.sorties[:1] if x.failsafe]
+    return head + ": " + ("; ".join(checks) if plan.ok else "FAILED: " + "; ".join(plan.problems())) + \
+        "".join(f"; {f}" for f in failsafe)
