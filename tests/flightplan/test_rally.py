@@ -280,18 +280,22 @@ def test_the_rtl_loiter_radius_is_rtl_radius_else_wp_loiter_rad_as_ardupilot_rea
 
 
 def test_a_landing_missions_failsafe_rtl_is_said_checked_or_not():
-    """With --finish land the return is a failsafe's only: not a check the mission fails, but said in the report
-    and summary.json, and where no altitude keeps the margin home, no RTL_ALTITUDE is written (no rally point: the
-    mission's own return is the landing)."""
+    """With --finish land the return is a failsafe's only (and ArduPlane's RTL_AUTOLAND 2, written beside the
+    mission's DO_LAND_START, flies the landing sequence at once instead): not a check the mission fails, but said in
+    the report and summary.json, and where no altitude keeps the margin home, no RTL_ALTITUDE is written."""
     from agrifly.io.report import flight_plan_line
 
     path = east()
     fp = build_flight_plan(spec_of(flat_site(), path, finish="land"), path, np.zeros(81, bool))
-    assert fp.sorties[0].failsafe == "at 5 m above home, keeping the margin on the way (400 m) and on the 60 m loiter circle"
+    assert fp.sorties[0].failsafe == ("RTL_AUTOLAND 2 flies the landing sequence at once; with RTL_AUTOLAND 1, the "
+                                      "return home: at 5 m above home, keeping the margin on the way (400 m) and on the "
+                                      "60 m loiter circle")
+    assert fp.parameters["RTL_AUTOLAND"] == 2.0
     assert fp.parameters["RTL_ALTITUDE"] == 5.0 and flight_plan_line(fp).endswith("; failsafe RTL: " + fp.sorties[0].failsafe)
     site = a_pit_under_home()
     fp = build_flight_plan(spec_of(site, path, finish="land"), path, np.zeros(81, bool))
     assert fp.ok and fp.sorties[0].rally is None and "RTL_ALTITUDE" not in fp.parameters
-    assert fp.sorties[0].failsafe.startswith("not checked safe (the 60 m loiter circle at home needs 5 m above home")
+    assert fp.sorties[0].failsafe.startswith("RTL_AUTOLAND 2 flies the landing sequence at once; with RTL_AUTOLAND 1, "
+                                             "the return home: not checked safe (the 60 m loiter circle at home needs 5 m")
     assert fp.sorties[0].failsafe.endswith("mission.param sets no RTL_ALTITUDE: the autopilot's own applies")
     assert fp.to_dict(site.geo)["sorties"][0]["failsafe_rtl"] == fp.sorties[0].failsafe

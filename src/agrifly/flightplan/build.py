@@ -209,6 +209,9 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
             rtl_alt = None
             failsafe = (f"not checked safe ({failsafe}); mission.param sets no RTL_ALTITUDE: the autopilot's own "
                         "applies")
+        if settings.autopilot == "ardupilot":  # ardupilot_params writes RTL_AUTOLAND 2 beside DO_LAND_START
+            failsafe = ("RTL_AUTOLAND 2 flies the landing sequence at once; with RTL_AUTOLAND 1, the return home: "
+                        + failsafe)
     wp = np.array([item.sample for item in out], dtype=int)
     deviation = max_deviation(path, kept)
     checks.append(Check("waypoints", deviation <= tol + 1e-6,

@@ -133,8 +133,9 @@ def ardupilot_params(spec, plan, rtl_altitude_m: float | None, rtl_radius_m: flo
                "; for a failsafe RTL: checked from the path's end only, not from anywhere along it" if not ends_first
                else "; checked from where the mission's own return begins (after the path flown back or the climb "
                "on a circle): a failsafe RTL from anywhere else is not checked")
+        landing = " (used with RTL_AUTOLAND 1 only: the 2 written lands at once)" if it.DO_LAND_START in commands else ""
         out += [("RTL_ALTITUDE", float(rtl_altitude_m), "above home (m): keeps the margin on the way home and on the "
-                                                       "loiter circle" + why),
+                                                       "loiter circle" + why + landing),
                 ("RTL_RADIUS", float(rtl_radius_m), "the loiter circle the RTL altitude was checked on (m)")]
     if rally:
         out += [("RALLY_LIMIT_KM", 0.0, "the RTL flies to the mission's rally point however far it is (5 km: home "
