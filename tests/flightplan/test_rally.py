@@ -299,3 +299,14 @@ def test_a_landing_missions_failsafe_rtl_is_said_checked_or_not():
                                              "the return home: not checked safe (the 60 m loiter circle at home needs 5 m")
     assert fp.sorties[0].failsafe.endswith("mission.param sets no RTL_ALTITUDE: the autopilot's own applies")
     assert fp.to_dict(site.geo)["sorties"][0]["failsafe_rtl"] == fp.sorties[0].failsafe
+
+
+def test_no_rally_point_where_no_circle_and_capture_disc_fit_says_so():
+    # a strip 100 m wide: the 60 m circle at home leaves it, and no 90 m capture disc fits anywhere on it
+    site = Site(GridTerrain(np.zeros((101, 2001)), origin=(0.0, -50.0), cell=1.0, name="strip"),
+                GeoReference(46.5, 7.5, 600.0), "strip")
+    path = east()
+    (line,) = build_flight_plan(spec_of(site, path), path, np.zeros(81, bool)).problems()
+    assert line.endswith("nor to a rally point: no place within 3 km of the path's end where a 60 m loiter circle, "
+                         "and the 90 m disc its capture may sweep, keep the margin under the ceiling, on the terrain "
+                         "read and outside no-fly zones")

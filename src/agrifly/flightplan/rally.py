@@ -17,7 +17,7 @@ import numpy as np
 from ..terrain.base import height_beyond
 from .items import Check
 from .ends import CHECK_STEP_M
-from .loiter import capture_discs, loiter_circles, rtl_radius, rtl_step
+from .loiter import CAPTURE_SWEEP, capture_discs, loiter_circles, rtl_radius, rtl_step
 from .returns import build_return, build_searched_return
 
 #: A rally point is looked for within this distance (m) of the path's end, on a grid of half the RTL radius.
@@ -79,8 +79,9 @@ def build_rally_return(spec, path, home, searches: int | None = None) -> tuple[l
     sites = rally_sites(spec, last, ref, radius)
     if not len(sites):
         return [], Check("return", False, f"return to a rally point: no place within {RALLY_REACH_M / 1000:g} km of "
-                         f"the path's end where a {radius:g} m loiter circle keeps the margin under the ceiling, on "
-                         "the terrain read and outside no-fly zones", {"rtl_radius_m": radius}), None, None
+                         f"the path's end where a {radius:g} m loiter circle, and the {CAPTURE_SWEEP * radius:g} m disc "
+                         "its capture may sweep, keep the margin under the ceiling, on the terrain read and outside "
+                         "no-fly zones", {"rtl_radius_m": radius}), None, None
     first = searched = None
     searches = RALLY_SEARCHES if searches is None else searches
     tries = [(k, False) for k in range(min(len(sites), RALLY_TRIES))] + [(k, True) for k in range(min(len(sites),
