@@ -494,7 +494,7 @@ def test_an_end_behind_a_hill_higher_than_the_ceiling_flies_the_path_back_round_
     assert all("higher to keep the margin ahead within the climb limit" in part for part in words)
     assert searched == "every way on from the path's end breaks the margin or the ceiling within one primitive"
     # nor can the return climb over the wall to any place where a rally point's circle fits, the nearest first
-    assert re.fullmatch(r"none of the 400 nearest of \d+ places where its loiter circle fits passes; the nearest: "
+    assert re.fullmatch(r"none of the 400 nearest places where its loiter circle fits passes; the nearest: "
                         r"the turn and climb towards the rally point at the climb limit come within the margin .*; nor a "
                         r"way searched to the 3 nearest: every way on from the path's end breaks the margin or the "
                         r"ceiling within one primitive", rally), rally

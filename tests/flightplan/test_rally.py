@@ -310,3 +310,16 @@ def test_no_rally_point_where_no_circle_and_capture_disc_fit_says_so():
     assert line.endswith("nor to a rally point: no place within 3 km of the path's end where a 60 m loiter circle, "
                          "and the 90 m disc its capture may sweep, keep the margin under the ceiling, on the terrain "
                          "read and outside no-fly zones")
+
+
+def test_a_descent_into_the_capture_disc_keeps_the_ceiling_at_the_altitude_it_enters_at():
+    # the path ends 60 m from home at 110 m: the return descends to 5 m, and may sweep the 90 m disc at any altitude
+    # between; a hollow 30 m deep 70-80 m west of home, off the circle, puts the ceiling there at 90 m
+    z = np.zeros((201, 2001))
+    z[95:106, 420:433] = -30.0
+    site = flat_site(z)
+    path = np.column_stack([np.linspace(500.0, 560.0, 13), np.zeros(13), np.full(13, 110.0)])
+    _, check, _ = build_return(spec_of(site, path).for_files(), path, (500.0, 0.0, 0.0))
+    assert not check.ok and check.line.endswith("between 5 and 110 m that disc needs 5 to 90 m"), check.line
+    _, check, _ = build_return(spec_of(flat_site(), path).for_files(), path, (500.0, 0.0, 0.0))
+    assert check.ok

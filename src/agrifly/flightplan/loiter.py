@@ -96,10 +96,15 @@ def circle_refused(spec, home, radius: float, need_m: float, top_m: float, in_zo
     step = rtl_step(need_m, ref_z, rally=at != "at home")
     if ref_z + step <= top_m + 1e-9:
         return None
-    return (f"the {radius:g} m loiter circle {at} needs {step:g} m above home to keep the "
+    return (f"the {radius:g} m loiter circle {at} needs {above_home(step)} to keep the "
             f"margin, but the ceiling ({spec.flight_aircraft.max_agl_m:g} m above the ground under it and above "
             f"{'home' if at == 'at home' else 'its centre'}) leaves {top_m - ref_z:.0f} m: no return to launch can "
             "circle there")
+
+
+def above_home(alt_m: float) -> str:
+    """``"45 m above home"``, or for a rally point's negative altitude ``"195 m below home"``."""
+    return f"{alt_m:g} m above home" if alt_m >= 0 else f"{-alt_m:g} m below home"
 
 
 def rtl_step(need_m, ref_z: float, rally: bool = False):

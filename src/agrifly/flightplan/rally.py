@@ -17,7 +17,7 @@ import numpy as np
 from ..terrain.base import height_beyond
 from .items import Check
 from .ends import CHECK_STEP_M
-from .loiter import CAPTURE_SWEEP, capture_discs, loiter_circles, rtl_radius, rtl_step
+from .loiter import CAPTURE_SWEEP, above_home, capture_discs, loiter_circles, rtl_radius, rtl_step
 from .returns import build_return, build_searched_return
 
 #: A rally point is looked for within this distance (m) of the path's end, on a grid of half the RTL radius.
@@ -28,35 +28,46 @@ RALLY_REACH_M = 3000.0
 RALLY_MIN_RADII = 2.0
 #: Places :func:`build_rally_return` tries ArduPlane's straight return to, at most, nearest the path's end first.
 RALLY_TRIES = 400
+#: Places examined at once by :func:`rally_sites` (memory: their circles and discs).
+RALLY_CHUNK = 512
 #: Places it then searches a way to (:func:`~agrifly.flightplan.returns.build_searched_return`), nearest first.
 RALLY_SEARCHES = 3
 
 
-def rally_sites(spec, end, ref_z: float, radius: float) -> np.ndarray:
+def rally_sites(spec, end, ref_z: float, radius: float, limit: int | None = None) -> np.ndarray:
     """Where a rally point's loiter circle of ``radius`` fits within :data:`RALLY_REACH_M` of ``end`` (and
     :data:`RALLY_MIN_RADII` radii from it at least): on the
     terrain read, outside the no-fly zones' margins, with a multiple of 5 m above (or below) home's ground ``ref_z``
     between the margin's need on the circle and the ceiling (:func:`~agrifly.flightplan.loiter.loiter_circles`,
     the rule the circle at home is held to, for every place at once).
 
-    Returns ``(K, 3)``: each place's ``x, y`` and the ground there, nearest ``end`` first.
+    Returns ``(K, 3)``: each place's ``x, y`` and the ground there, nearest ``end`` first, at most ``limit``
+    (default :data:`RALLY_TRIES`; the places are examined :data:`RALLY_CHUNK` at a time, nearest first).
     """
+    limit = RALLY_TRIES if limit is None else limit
     step = 0.5 * radius
     n = int(RALLY_REACH_M // step)
     gx, gy = np.meshgrid(np.arange(-n, n + 1) * step, np.arange(-n, n + 1) * step)
     near = (np.hypot(gx, gy) <= RALLY_REACH_M) & (np.hypot(gx, gy) >= RALLY_MIN_RADII * radius - 1e-9)
     centre = np.column_stack([float(end[0]) + gx[near], float(end[1]) + gy[near]])
-    g0, known0 = height_beyond(spec.site.terrain, centre[:, 0], centre[:, 1])
-    places = np.column_stack([centre, g0])
-    need, top, known, zone = loiter_circles(spec, places, radius)  # the rule the circle at home is held to
-    fits = known & known0 & ~zone & (ref_z + rtl_step(need, ref_z, rally=True) <= top + 1e-9)
-    # and the disc the capture may sweep (loiter.capture_discs), on a coarser grid first: the exact check follows
-    if fits.any():
-        d_need, d_top, d_known = capture_discs(spec, places[fits], radius, step_m=max(CHECK_STEP_M, radius / 10.0))
-        alt = ref_z + rtl_step(np.maximum(need[fits], d_need), ref_z, rally=True)
-        fits[np.flatnonzero(fits)] = d_known & (alt <= np.minimum(top[fits], d_top) + 1e-9)
-    order = np.argsort(np.hypot(*(centre[fits] - np.asarray(end, float)[:2]).T), kind="stable")
-    return places[fits][order]
+    centre = centre[np.argsort(np.hypot(*(centre - np.asarray(end, float)[:2]).T), kind="stable")]
+    # the disc's coarse grid: a multiple of the exact check's step, so that its samples are among the exact ones
+    coarse = CHECK_STEP_M * max(1, round(radius / 10.0 / CHECK_STEP_M))
+    out = []
+    for k in range(0, len(centre), RALLY_CHUNK):  # nearest first, until ``limit`` fit
+        c = centre[k:k + RALLY_CHUNK]
+        g0, known0 = height_beyond(spec.site.terrain, c[:, 0], c[:, 1])
+        places = np.column_stack([c, g0])
+        need, top, known, zone = loiter_circles(spec, places, radius)  # the rule the circle at home is held to
+        fits = known & known0 & ~zone & (ref_z + rtl_step(need, ref_z, rally=True) <= top + 1e-9)
+        if fits.any():  # and the disc the capture may sweep (loiter.capture_discs): the exact check follows
+            d_need, d_top, d_known = capture_discs(spec, places[fits], radius, step_m=coarse)
+            alt = ref_z + rtl_step(np.maximum(need[fits], d_need), ref_z, rally=True)
+            fits[np.flatnonzero(fits)] = d_known & (alt <= np.minimum(top[fits], d_top) + 1e-9)
+        out.append(places[fits])
+        if sum(len(p) for p in out) >= limit:
+            break
+    return np.vstack(out)[:limit] if out else np.zeros((0, 3))
 
 
 def build_rally_return(spec, path, home, searches: int | None = None) -> tuple[list, Check, float | None, tuple | None]:
@@ -95,7 +106,7 @@ def build_rally_return(spec, path, home, searches: int | None = None) -> tuple[l
             d = float(np.hypot(*(site[:2] - last[:2])))
             how = ("along a way searched: " + check.line.removeprefix("return to launch along a way home searched: ")
                    .split(", then ")[0] + ", then" if search else "")
-            level = f"{alt:g} m above home" if alt >= 0 else f"{-alt:g} m below home"
+            level = above_home(alt)
             line = (f"return to a rally point {d:.0f} m from the path's end, at {level}, {how} keeping the "
                     f"margin on the way and on the {radius:g} m loiter circle there (ArduPlane's RTL flies to it "
                     "instead of home)").replace(",  keeping", ", keeping")
@@ -107,6 +118,6 @@ def build_rally_return(spec, path, home, searches: int | None = None) -> tuple[l
         else:
             first = first or check.line.removeprefix("return to launch: ")
     searched = f"; nor a way searched to the {min(len(sites), searches)} nearest: {searched}" if searches else ""
-    return [], Check("return", False, f"return to a rally point: none of the {min(len(sites), RALLY_TRIES)} nearest of "
-                     f"{len(sites)} places where its loiter circle fits passes; the nearest: {first}{searched}",
+    return [], Check("return", False, f"return to a rally point: none of the {len(sites)} nearest places where its "
+                     f"loiter circle fits passes; the nearest: {first}{searched}",
                      {"rtl_radius_m": radius}), None, None

@@ -12,6 +12,7 @@ home searched as the plans' routes are); where none passes, :mod:`.rally`'s retu
 from __future__ import annotations
 
 import math
+import weakref
 
 import numpy as np
 
@@ -24,7 +25,7 @@ from ..terrain.base import height_beyond
 from . import items as it
 from .ends import CHECK_STEP_M, path_heading, take_off_slope_rad
 from .items import Check, Item, yaw_param
-from .loiter import CAPTURE_RADII, CAPTURE_SWEEP, capture_disc, capture_refused, circle_refused, home_circle, rtl_radius, rtl_step
+from .loiter import CAPTURE_RADII, CAPTURE_SWEEP, above_home, capture_disc, capture_refused, circle_refused, home_circle, rtl_radius, rtl_step
 from .params import roll_limit_deg
 from .waypoints import thin
 
@@ -72,11 +73,33 @@ def _low_ground(terrain, xy: np.ndarray, ground: np.ndarray, reach_m: float) -> 
     return low
 
 
-def _lowest_within(way: np.ndarray, z: np.ndarray, centre, reach_m: float, default: float) -> float:
-    """The lowest altitude (m) of the way's samples ``(K, 2)`` at ``z`` ``(K,)`` within ``reach_m`` of ``centre``:
-    where the aircraft enters the disc its capture may sweep (``default`` when none is)."""
+def _range_within(way: np.ndarray, z: np.ndarray, centre, reach_m: float, target: float) -> tuple[float, float]:
+    """The lowest and highest altitude (m) the way's samples ``(K, 2)`` at ``z`` ``(K,)`` fly within ``reach_m`` of
+    ``centre`` and the circle's ``target``: what the disc its capture may sweep must keep the margin under (the
+    lowest) and the ceiling over (the highest)."""
     inside = np.hypot(way[:, 0] - float(centre[0]), way[:, 1] - float(centre[1])) <= reach_m
-    return float(z[inside].min()) if inside.any() else default
+    zs = np.append(z[inside], target)
+    return float(zs.min()), float(zs.max())
+
+
+#: The capture discs computed for a spec (by the spec's identity, dropped with it), by centre and radius: the
+#: returns tried for one mission share them.
+_DISCS: dict = {}
+
+
+def _capture_disc(spec, centre, radius: float) -> tuple[float, float, bool]:
+    """:func:`~.loiter.capture_disc`, computed once per spec, centre and radius."""
+    if id(spec) not in _DISCS:
+        try:
+            weakref.finalize(spec, _DISCS.pop, id(spec), None)
+        except TypeError:  # pragma: no cover - a spec that takes no weak reference: computed each time
+            return capture_disc(spec, centre, radius)
+        _DISCS[id(spec)] = {}
+    memo = _DISCS[id(spec)]
+    key = (float(centre[0]), float(centre[1]), float(radius))
+    if key not in memo:
+        memo[key] = capture_disc(spec, centre, radius)
+    return memo[key]
 
 
 def build_return(spec, path, home, ref_z: float | None = None, at: str = "at home") -> tuple[list, Check, float]:
@@ -121,25 +144,33 @@ def build_return(spec, path, home, ref_z: float | None = None, at: str = "at hom
     need_way = np.concatenate([margin_floor(w[:, 0], w[:, 1], g, margin, hz) for (w, _), g in zip(ways, grounds)])
     climb = math.tan(take_off_slope_rad(ac))
     top = home[2] + ac.max_agl_m
-    # a return begun near its circle's centre, or to a rally point, may sweep the disc capturing it (loiter.py)
-    disc = capture_disc(spec, home, radius) if at != "at home" or d < CAPTURE_RADII * radius else None
-    alt = rtl_step(max(need_c, disc[0]) if disc and disc[2] else need_c, ref, rally=at != "at home")
     figures = {"rtl_radius_m": radius, "distance_m": d, "turn_radii_m": [tight, ac.r_min_m]}
     # a descent follows the slope of the straight leg from where the RTL began (ArduPlane's proportion)
     proportion = np.clip(((way - last[:2]) @ (home[:2] - last[:2])) / max(d * d, 1e-9), 0.0, 1.0)
-    ok = False
-    while ref + alt <= top + 1e-9:
-        target = ref + alt
-        rise = target - float(last[2])
-        z = float(last[2]) + (np.minimum(s * climb, rise) if rise > 0 else rise * proportion)
-        short = need_way - z
-        if float(short.max()) <= 1e-6:
-            ok = True
-            break
-        k = int(np.argmax(short))
-        if rise > 0 and s[k] * climb < rise and z[k] < target:  # still climbing where it falls short: higher cannot help
-            break
-        alt += 5.0
+
+    def least_from(alt):
+        """``(ok, alt, z, k)``: the least altitude from ``alt`` up whose way keeps the margin."""
+        z, k = None, 0
+        while ref + alt <= top + 1e-9:
+            target = ref + alt
+            rise = target - float(last[2])
+            z = float(last[2]) + (np.minimum(s * climb, rise) if rise > 0 else rise * proportion)
+            short = need_way - z
+            if float(short.max()) <= 1e-6:
+                return True, alt, z, k
+            k = int(np.argmax(short))
+            if rise > 0 and s[k] * climb < rise and z[k] < target:  # still climbing where it falls short: higher cannot help
+                break
+            alt += 5.0
+        return False, alt, z, k
+
+    rally = at != "at home"
+    ok, alt, z, k = least_from(rtl_step(need_c, ref, rally=rally))
+    # a return begun near its circle's centre, or to a rally point, may sweep the disc capturing it (loiter.py):
+    # computed once the way passes, and its need raises the altitude
+    disc = _capture_disc(spec, home, radius) if ok and (rally or d < CAPTURE_RADII * radius) else None
+    if disc and disc[2] and ref + alt < disc[0] - 1e-9:
+        ok, alt, z, k = least_from(rtl_step(max(need_c, disc[0]), ref, rally=rally))
     figures["rtl_altitude_m"] = alt
     # the ceiling along the way: ArduPlane holds RTL_ALTITUDE above home over whatever lies below (a valley),
     # over the lowest ground within the cross-track allowance (the turn it flies lies between the radii checked)
@@ -150,19 +181,19 @@ def build_return(spec, path, home, ref_z: float | None = None, at: str = "at hom
         line, ok = "return to launch: " + circling, False
     elif hz.zones and float(np.max(hz.zone_depth(way[:, 0], way[:, 1]))) > 0:
         line, ok = f"return to launch: the turn or the straight {way_to} reaches a no-fly zone's margin", False
-    elif ok and disc and (captured := capture_refused(disc, d, _lowest_within(way, z, home, CAPTURE_SWEEP * radius,
-                                                                            ref + alt), ref + alt)) is not None:
+    elif ok and disc and (captured := capture_refused(disc, d, *_range_within(way, z, home, CAPTURE_SWEEP * radius,
+                                                                           ref + alt))) is not None:
         line, ok = f"return to launch: {captured}", False
     elif ok and ref + alt > top_c + 1e-9:
-        line, ok = (f"return to launch: at {alt:g} m above home, the least that keeps the margin on the way, the "
+        line, ok = (f"return to launch: at {above_home(alt)}, the least that keeps the margin on the way, the "
                     f"{radius:g} m loiter circle {at} rises more than the ceiling above the ground under it"), False
     elif ok and float(over.max()) > 1e-6:
         j = int(np.argmax(over))
-        line, ok = (f"return to launch: at {alt:g} m above home, the least that keeps the margin, the {way_to} rises "
+        line, ok = (f"return to launch: at {above_home(alt)}, the least that keeps the margin, the {way_to} rises "
                     f"{float(over[j]):.0f} m over the ceiling ({ac.max_agl_m:g} m above the ground) {s[j]:.0f} m from "
                     f"the path's end (at {way[j, 0]:.0f}, {way[j, 1]:.0f})"), False
     elif ok:
-        line = (f"return to launch at {alt:g} m above home, keeping the margin on the way ({d:.0f} m) and on the "
+        line = (f"return to launch at {above_home(alt)}, keeping the margin on the way ({d:.0f} m) and on the "
                 f"{radius:g} m loiter circle")
     elif ref + alt > top + 1e-9:
         line = (f"return to launch: the {way_to} needs more than the ceiling, {ac.max_agl_m:g} m above "
@@ -223,7 +254,7 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
     heading = path_heading(path, first=False)
     radius, climb, top = rtl_radius(ac), math.tan(take_off_slope_rad(ac)), home[2] + ac.max_agl_m
     need_home, top_home, known_c, zone_c = home_circle(spec, home, radius)
-    disc = capture_disc(spec, home, radius)  # the RTL begins over home, at its circle's centre
+    disc = _capture_disc(spec, home, radius)  # the RTL begins over home, at its circle's centre
     top = min(top, top_home)  # the RTL circles home at A
     if not known_c or zone_c:
         why = "leaves the terrain read" if not known_c else "reaches a no-fly zone's margin"
@@ -381,13 +412,21 @@ def build_retraced_return(spec, path, home) -> tuple[list, Check, float | None]:
 
 def _over_home(spec, home, ref_z: float | None = None, at: str = "at home") -> float | str:
     """The altitude (m) a way home arrives at over ``home``: the RTL's loiter altitude there (the least
-    multiple of 5 m above home, at least 5 m, that keeps the margin on its circle, :func:`~.loiter.home_circle`);
-    or why none can (that circle needs more than the ceiling: no return to launch can circle there)."""
-    ac, home = spec.flight_aircraft, np.asarray(home, float)
+    multiple of 5 m above home, at least 5 m, that keeps the margin on its circle, :func:`~.loiter.home_circle`,
+    and where the ceiling allows on the disc its capture from the centre may sweep); or why none can (that
+    circle needs more than the ceiling: no return to launch can circle there)."""
+    home, radius = np.asarray(home, float), rtl_radius(spec.flight_aircraft)
     ref = float(home[2]) if ref_z is None else float(ref_z)
-    need_home, top_home, _, zone = home_circle(spec, home, rtl_radius(ac))
-    circling = circle_refused(spec, home, rtl_radius(ac), need_home, top_home, zone, ref, at)
-    return circling if circling is not None else ref + rtl_step(need_home, ref, rally=at != "at home")
+    need_home, top_home, _, zone = home_circle(spec, home, radius)
+    circling = circle_refused(spec, home, radius, need_home, top_home, zone, ref, at)
+    if circling is not None:
+        return circling
+    alt = ref + rtl_step(need_home, ref, rally=at != "at home")
+    # a way that ends over the circle's centre begins its RTL there, and the capture may sweep the disc (loiter.py):
+    # aimed at the disc's need where the ceiling over it allows; else the return is begun from an earlier waypoint
+    need_disc, top_disc, known_disc = _capture_disc(spec, home, radius)
+    higher = ref + rtl_step(max(need_home, need_disc), ref, rally=at != "at home")
+    return higher if known_disc and higher <= min(top_home, top_disc) + 1e-9 else alt
 
 
 def _way_home(spec, track, last, home, over_home: float, radius: float, ref_z: float | None = None,

@@ -149,7 +149,9 @@ def rally_file(sortie, geo) -> str:
     """MAVProxy's rally file of a sortie's rally point (module docstring): break altitude 0, no landing
     direction, no flags (ArduPlane's RTL reads the position and altitude only); a comment alone for a
     sortie that returns home (loaded, it clears the rally points an earlier sortie left)."""
-    return "# agrifly: the rally points of this sortie (none: its return flies home)\n" + "".join(f"RALLY {lat:.8f}\t{lon:.8f}\t{alt:.0f}\t0\t0\t0\n" for lat, lon, alt in _rally_points(sortie, geo))
+    points = _rally_points(sortie, geo)
+    return ("# agrifly: the rally point of this sortie\n" if points else
+            "# agrifly: no rally point for this sortie: its return flies home\n") + "".join(f"RALLY {lat:.8f}\t{lon:.8f}\t{alt:.0f}\t0\t0\t0\n" for lat, lon, alt in points)
 
 
 def param_file(plan) -> str:
