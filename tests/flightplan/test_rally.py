@@ -181,6 +181,15 @@ def test_mission_html_draws_the_return_to_the_rally_point_and_its_circle():
     assert pts[k].tolist() == [900.0, 30.0, 5.0] and what[k + 1:] == ["rally point: loiter circle"] * 73
     assert np.hypot(pts[k + 1:, 0] - 900.0, pts[k + 1:, 1] - 30.0) == pytest.approx(60.0)
     assert np.all(pts[k + 1:, 2] == 5.0)
+    # a mission that ends at its last waypoint (--finish none): ArduPlane's RTL follows all the same
+    (pts, what), = mission_file_lines([((500.0, 0.0, 0.0), items[:1], (50.0, 70.0))])
+    k = what.index("end of the mission, then the return to launch")
+    assert pts[k].tolist() == [500.0, 0.0, 50.0] and what[k + 1:] == ["return to launch: loiter circle"] * 73
+    (pts, what), = mission_file_lines([((500.0, 0.0, 0.0), items[:1], None, (900.0, 30.0, 5.0, 60.0))])
+    assert what[-74] == "end of the mission, then the return to the rally point" and pts[-74].tolist() == [900.0, 30.0, 5.0]
+    landing = [*items[:1], Item(it.NAV_LAND, (0.0, 0.0, 0.0, 0.0), (1000.0, 0.0, 0.0), "land")]
+    (pts, what), = mission_file_lines([((500.0, 0.0, 0.0), landing, (50.0, 70.0))])
+    assert what[-1] == "land"  # a landing ends it: no return drawn
 
 
 def test_a_return_begun_near_its_circle_keeps_the_margin_over_the_disc_the_capture_may_sweep():

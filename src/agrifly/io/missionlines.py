@@ -13,7 +13,9 @@ from ..flightplan import items as it
 def mission_file_lines(sorties) -> list[tuple[np.ndarray, list[str]]]:
     """What a mission file flies, as lines: per sortie, from home through every located item in
     order, each loiter circle (``NAV_LOITER_TO_ALT``'s radius) once round, and the return to launch
-    to home at ``RTL_ALTITUDE`` and round its ``RTL_RADIUS`` (or to the rally point and round it).
+    to home at ``RTL_ALTITUDE`` and round its ``RTL_RADIUS`` (or to the rally point and round it),
+    also after the last item of a mission that ends without a return or a landing (ArduPlane
+    switches to RTL when its mission is complete).
 
     Parameters
     ----------
@@ -33,20 +35,24 @@ def mission_file_lines(sorties) -> list[tuple[np.ndarray, list[str]]]:
     for home, items, rtl, *rally in sorties:
         rally = rally[0] if rally else None
         pts, what = [tuple(float(v) for v in home)], ["home"]
-        for item in items:
-            if item.command == it.NAV_RETURN_TO_LAUNCH and rally is not None:
+        def ret(why: str) -> None:
+            """ArduPlane's RTL from the last point: to the rally point, or home at the RTL altitude, and its circle."""
+            if rally is not None:
                 x, y, z, r = (float(v) for v in rally)
-                pts.append((x, y, z))
-                what.append("return to the rally point")
-                pts += [(x + r * math.cos(a), y + r * math.sin(a), z) for a in ring]
-                what += ["rally point: loiter circle"] * len(ring)
-            elif item.command == it.NAV_RETURN_TO_LAUNCH:
-                z = float(home[2]) + rtl[0] if rtl else pts[-1][2]
-                pts.append((float(home[0]), float(home[1]), z))
-                what.append("return to launch")
-                if rtl:
-                    pts += [(home[0] + rtl[1] * math.cos(a), home[1] + rtl[1] * math.sin(a), z) for a in ring]
-                    what += ["return to launch: loiter circle"] * len(ring)
+                where, circle = f"{why} to the rally point", "rally point: loiter circle"
+            else:
+                x, y = float(home[0]), float(home[1])
+                z, r = (float(home[2]) + rtl[0], rtl[1]) if rtl else (pts[-1][2], None)
+                where, circle = why, "return to launch: loiter circle"
+            pts.append((x, y, z))
+            what.append(where)
+            if r is not None:
+                pts.extend((x + r * math.cos(a), y + r * math.sin(a), z) for a in ring)
+                what.extend([circle] * len(ring))
+
+        for item in items:
+            if item.command == it.NAV_RETURN_TO_LAUNCH:
+                ret("return to launch" if rally is None else "return")
             elif item.xyz is not None:
                 x, y, z = (float(v) for v in item.xyz)
                 if item.command == it.NAV_LOITER_TO_ALT:
@@ -59,6 +65,8 @@ def mission_file_lines(sorties) -> list[tuple[np.ndarray, list[str]]]:
                 else:
                     pts.append((x, y, z))
                     what.append(item.what)
+        if not any(item.command in (it.NAV_RETURN_TO_LAUNCH, it.NAV_LAND) for item in items):
+            ret("end of the mission, then the return to launch" if rally is None else "end of the mission, then the return")
         out.append((np.array(pts, dtype=float), what))
     return out
 
