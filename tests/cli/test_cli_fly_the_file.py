@@ -127,7 +127,13 @@ def test_bad_mission_flights_are_refused_in_one_line(flat, tmp_path, capsys):
     sprayer["mission"]["items"].insert(3, {"type": "SimpleItem", "command": 216, "frame": 2, "autoContinue": True,
                                            "params": [1, 0, 0, 0, 0, 0, 0], "doJumpId": 99})
     (tmp_path / "sprayer.plan").write_text(json.dumps(sprayer))
+    rally = dict(json.loads((files / "mission.plan").read_text()), rallyPoints={"points": [[36.5, -84.0]], "version": 2})
+    (tmp_path / "rally.plan").write_text(json.dumps(rally))
+    (tmp_path / "bad.waypoints").write_text((files / "mission.waypoints").read_text())
+    (tmp_path / "bad.rally").write_text("RALLY 36.5 -84.0 20\n")  # four fields, not seven
     cases = [
+        ([str(tmp_path / "rally.plan")], "rally point 1 must be [lat, lon, alt]"),
+        ([str(tmp_path / "bad.waypoints")], "line 1 is not RALLY lat lon alt break_alt land_dir flags"),
         ([str(px4 / "mission.plan")], "is for PX4"),
         ([str(tmp_path / "sprayer.plan")], "DO_SPRAYER does nothing on ArduPlane"),
         ([str(files / "mission.waypoints"), "--params", str(tmp_path / "none.param")], "does not exist"),
