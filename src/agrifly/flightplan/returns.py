@@ -67,10 +67,9 @@ def _low_ground(terrain, xy: np.ndarray, ground: np.ndarray, reach_m: float) -> 
     points round it): what the ceiling is kept over where the aircraft may fly beside the track."""
     if reach_m <= 0:
         return ground
-    low = ground
-    for a in np.arange(8) * (math.pi / 4):
-        low = np.minimum(low, height_beyond(terrain, xy[:, 0] + reach_m * math.cos(a), xy[:, 1] + reach_m * math.sin(a))[0])
-    return low
+    a = np.arange(8)[:, None] * (math.pi / 4)  # the eight points round every sample, read at once
+    around = height_beyond(terrain, xy[None, :, 0] + reach_m * np.cos(a), xy[None, :, 1] + reach_m * np.sin(a))[0]
+    return np.minimum(ground, around.min(axis=0))
 
 
 def _range_within(way: np.ndarray, z: np.ndarray, centre, reach_m: float, target: float) -> tuple[float, float]:

@@ -234,7 +234,7 @@ def _read_plan(name: str, text: str):
         rows.append((int(item.get("command", -1)), int(item.get("frame", -1)),
                      [math.nan if v is None else float(v) for v in params]))
     firmware = {3: "ardupilot", 12: "px4"}.get(m.get("firmwareType"), "")
-    return firmware, tuple(float(v) for v in home), rows
+    return firmware, tuple(float(v) for v in home), rows, doc.get("rallyPoints") or {}
 
 
 def _read_wpl(name: str, text: str):
@@ -256,8 +256,9 @@ def _read_wpl(name: str, text: str):
     return "ardupilot", tuple(home), rows[1:]
 
 
-def _read_rows(filename) -> tuple[str, str, tuple, list]:
-    """``(name, firmware, home (lat, lon, alt), rows)`` of a mission file, each row ``(command, frame, params[7])``."""
+def _read_rows(filename) -> tuple[str, str, tuple, list, list]:
+    """``(name, firmware, home (lat, lon, alt), rows, rally)`` of a mission file, each row ``(command, frame,
+    params[7])``, its rally points as :func:`_rally_rows` reads them."""
     name = os.fspath(filename)
     if not os.path.isfile(name):
         raise AgriflyInputError(f"mission file {name!r} does not exist")
@@ -265,29 +266,29 @@ def _read_rows(filename) -> tuple[str, str, tuple, list]:
         text = fh.read()
     ext = os.path.splitext(name)[1].lower()
     if ext == ".plan":
-        firmware, home, rows = _read_plan(name, text)
+        firmware, home, rows, rally = _read_plan(name, text)
     elif ext in (".waypoints", ".txt"):
-        firmware, home, rows = _read_wpl(name, text)
+        (firmware, home, rows), rally = _read_wpl(name, text), None
     else:
         _refuse(name, "use a .plan or .waypoints file")
-    return name, firmware, home, rows
+    return name, firmware, home, rows, _rally_rows(name, rally)
 
 
 def mission_points(filename, geo) -> list[tuple[float, float]]:
     """Local ``(x, y)`` of a mission file's home and located items, in ``geo``'s frame: where the
     terrain under it must be read."""
-    name, _, home, rows = _read_rows(filename)
+    name, _, home, rows, rally = _read_rows(filename)
     if geo is None:
         _refuse(name, "its positions are in degrees and this terrain has no geographic reference")
     pts = [(home[0], home[1])] + [(p[4], p[5]) for c, _, p in rows if c in it.WITH_LOCATION]
-    pts += [(lat, lon) for lat, lon, _ in _rally_rows(name)[1]]
+    pts += [(lat, lon) for lat, lon, _ in rally]
     return [tuple(float(v) for v in geo.from_geo(lat, lon)) for lat, lon in pts]
 
 
 def read_mission(filename, site) -> tuple[str, tuple, list]:
     """``(firmware, home (x, y, z), items)`` of a ``.plan`` or ``.waypoints`` file, in the local
     frame of ``site`` (module docstring); the items are :class:`~agrifly.flightplan.items.Item`."""
-    name, firmware, home, rows = _read_rows(filename)
+    name, firmware, home, rows, _ = _read_rows(filename)
     if site.geo is None:
         _refuse(name, "its positions are in degrees and this terrain has no geographic reference")
     if not rows:
@@ -327,13 +328,11 @@ def read_mission(filename, site) -> tuple[str, tuple, list]:
     return firmware, (hx, hy, home_z), items
 
 
-def _rally_rows(name: str) -> tuple[str, list[tuple[float, float, float]]]:
-    """``(the file read, [(lat, lon, alt above home)])``: a ``.plan``'s ``rallyPoints``, or the rally file
-    beside a ``.waypoints`` (its name with :data:`RALLY_EXT`; none when there is none)."""
+def _rally_rows(name: str, rally) -> list[tuple[float, float, float]]:
+    """``[(lat, lon, alt above home)]``: a ``.plan``'s ``rallyPoints`` object ``rally`` as parsed, or (``rally``
+    None) the rally file beside a ``.waypoints`` (its name with :data:`RALLY_EXT`; none when there is none)."""
     points, source = [], name
-    if os.path.splitext(name)[1].lower() == ".plan":
-        with open(name, encoding="utf-8", errors="replace") as fh:
-            rally = json.load(fh).get("rallyPoints") or {}
+    if rally is not None:
         if not isinstance(rally, dict) or not isinstance(rally.get("points", []), list):
             _refuse(name, "rallyPoints must be {version: 2, points: [[lat, lon, alt], ...]}")
         for k, p in enumerate(rally.get("points") or [], start=1):
@@ -343,7 +342,7 @@ def _rally_rows(name: str) -> tuple[str, list[tuple[float, float, float]]]:
     else:
         source = os.path.splitext(name)[0] + RALLY_EXT
         if not os.path.isfile(source):
-            return source, []
+            return []
         with open(source, encoding="utf-8", errors="replace") as fh:
             for n, line in enumerate(fh, start=1):
                 fields = line.split()
@@ -358,17 +357,17 @@ def _rally_rows(name: str) -> tuple[str, list[tuple[float, float, float]]]:
     for k, (lat, lon, alt) in enumerate(points, start=1):
         if not all(math.isfinite(v) for v in (lat, lon, alt)) or abs(lat) > 90 or abs(lon) > 180:
             _refuse(source, f"rally point {k} is not a position")
-    return source, points
+    return points
 
 
 def read_rally(filename, site) -> list[tuple[float, float, float]]:
     """The rally points of a mission file (:func:`_rally_rows`), local ``(x, y, z)``, ``z`` above the datum
     (ArduPilot counts a rally point's altitude above home); refused (one line) when malformed."""
-    name, _, home, _ = _read_rows(filename)
+    name, _, home, _, rally = _read_rows(filename)
     if site.geo is None:
         _refuse(name, "its positions are in degrees and this terrain has no geographic reference")
     home_z = float(home[2]) - float(site.geo.amsl(0.0))
-    return [(*(float(v) for v in site.geo.from_geo(lat, lon)), home_z + alt) for lat, lon, alt in _rally_rows(name)[1]]
+    return [(*(float(v) for v in site.geo.from_geo(lat, lon)), home_z + alt) for lat, lon, alt in rally]
 
 
 def read_param_file(filename) -> dict[str, float]:
