@@ -445,6 +445,10 @@ class MissionSpec:
         where the take-off or landing line reaches beyond the terrain searched
         (:func:`~agrifly.flightplan.ends.room_for_ends`); None: ``site``.  The plan does not see
         it: a wider search area would change the plan, not only its checks.
+    wider_site : Site or None
+        A wider read of the same DEM that :func:`~agrifly.planning.plan.plan` searches again where no
+        path over ``site`` is flyable (:data:`~agrifly.planning.route.WIDER_READ_FACTOR`); None: none.
+        Its obstacles are those of ``safety``: read over the widest read (``agrifly plan`` does so).
     """
 
     site: Site
@@ -458,6 +462,7 @@ class MissionSpec:
     cover: CoverSettings | None = None
     flight_plan: FlightPlanSettings = field(default_factory=FlightPlanSettings)
     check_site: Site | None = None
+    wider_site: Site | None = None
 
     def __post_init__(self):
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 (frozen dataclass)
@@ -500,6 +505,18 @@ class MissionSpec:
         if self.check_site is None:
             return self
         return replace(self, site=self.check_site, safety=self.safety.over(self.check_site.terrain), check_site=None)
+
+    def widened(self) -> "MissionSpec":
+        """The spec over ``wider_site`` (with the safety over it): the checks read ``check_site`` still where
+        it holds the wider read, else the wider read itself."""
+        wide = self.wider_site
+        if wide is None:
+            raise ValueError("this spec has no wider read")
+        check = self.check_site
+        keep = check is not None and all(check.bounds.contains(x, y) for x, y in (
+            (wide.bounds.xmin, wide.bounds.ymin), (wide.bounds.xmax, wide.bounds.ymax)))
+        return replace(self, site=wide, safety=self.safety.over(wide.terrain), wider_site=None,
+                       check_site=check if keep else None)
 
     @property
     def margin(self) -> Margin:

@@ -153,3 +153,51 @@ def test_the_cross_track_allowance_is_the_aircrafts_or_the_one_given(jacksboro, 
     assert main([*argv, "--aircraft", "aerosonde", "--cross-track-allowance", "-1"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err == ["agrifly: error: cross_track_m must be >= 0, got -1"]
+
+
+def test_a_plan_walled_in_by_the_default_read_is_searched_again_over_a_wider_one(tmp_path, capsys):
+    """A 600 m cliff across the direct line that ends 1.6 km to each side: beyond the aerosonde's 1.3 km read
+    (its route search's reach), inside the 1.95 km one.  ``--margin`` fixes the read: then no wider one."""
+    from agrifly.cli import main
+    from agrifly.planning.route import WIDER_READ_FACTOR, route_room_m
+    from agrifly.flight.presets import get_aircraft
+
+    room = route_room_m(get_aircraft("aerosonde").aircraft)
+    assert 1300.0 < room < 1600.0 < WIDER_READ_FACTOR * room
+    x, y = np.arange(-2500.0, 3500.1, 30.0), np.arange(-2500.0, 2500.1, 30.0)
+    X, Y = np.meshgrid(x, y)
+    dem = tmp_path / "cliff.npz"
+    np.savez(dem, heights=100.0 + np.where((np.abs(X - 500.0) <= 30.0) & (np.abs(Y) < 1600.0), 600.0, 0.0),
+             cell=30.0, origin=(-2500.0, -2500.0))
+    argv = ["plan", "--dem", str(dem), "--aircraft", "aerosonde", "--start", "0,0,140", "--end", "1000,0,140",
+            "--max-agl", "60", "--dem-accuracy", "1", "--restarts", "0", "--iters", "10", "--pop", "20",
+            "--export", "none", "--no-figure"]
+    assert main([*argv, "--out", str(tmp_path / "wide")]) == 0
+    assert "so the DEM was read 1.5 times as far round the ends and searched again" in capsys.readouterr().out
+    s = json.loads((tmp_path / "wide" / "summary.json").read_text())
+    assert s["feasibility"]["feasible"] and s["wider_read"]["flyable"] and s["route"]["found"]
+    assert s["terrain_bounds_m"] == s["wider_read"]["bounds_m"] and s["terrain_bounds_m"][1] < -1600.0
+    assert main([*argv, "--margin", f"{room:.0f}", "--out", str(tmp_path / "given")]) == 3
+    err = capsys.readouterr().err
+    assert "no track of the search's lattice reaches the end" in err and "nor over a read" not in err
+    assert "wider_read" not in json.loads((tmp_path / "given" / "summary.json").read_text())
+
+
+def test_obstacles_are_placed_on_the_widest_read_a_search_or_a_check_makes(jacksboro, tmp_path):
+    """A no-fly zone beyond the J-3 Cub's search read but inside the wider read its plan may search again
+    is kept, not ignored as off the terrain."""
+    from agrifly.cli.parser import build_parser
+    from agrifly.cli.spec import plan_spec
+
+    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.600000,-84.330000,60",
+            "--end-geo", "36.620000,-84.345000,60", "--aircraft", "j3cub", "--export", "none"]
+    bare = plan_spec(build_parser().parse_args(argv))
+    b, w = bare.site.bounds, bare.wider_site.bounds
+    x, y = (b.xmin + w.xmin) / 2.0, (b.ymin + b.ymax) / 2.0  # between the two reads' west edges
+    ring = [bare.site.geo.to_geo(x + dx, y + dy) for dx, dy in ((-50, -50), (50, -50), (50, 50), (-50, 50), (-50, -50))]
+    zone = {"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {"name": "barn"}, "geometry": {
+        "type": "Polygon", "coordinates": [[[float(lon), float(lat)] for lat, lon in ring]]}}]}
+    (tmp_path / "zone.geojson").write_text(json.dumps(zone))
+    spec = plan_spec(build_parser().parse_args([*argv, "--obstacles", str(tmp_path / "zone.geojson")]))
+    assert len(spec.safety.hazards.zones) == 1 and not spec.safety.hazards.ignored
+    assert len(spec.widened().safety.hazards.zones) == 1

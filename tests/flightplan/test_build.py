@@ -521,7 +521,7 @@ def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs
     settings = FlightPlanSettings(finish="none")
     spec = MissionSpec(first, start=tuple(path[0]), end=tuple(path[-1]), aircraft=ac, flight_plan=settings)
     assert "the take-off line leaves the terrain read" in build_flight_plan(spec, path).problems()[0]
-    search, wide = room_for_ends(src, first, around, ac, settings, path[0], path[-1])
+    search, wide, wider = room_for_ends(src, first, around, ac, settings, path[0], path[-1])
     # the search keeps the 1 km read (flat ground's reach, 60 / 0.0963 x 1.5 = 935 m): a wider one would change
     # the plan; the checks read as far as the take-off needs
     run = 210.0 / math.tan(take_off_slope_rad(ac))
@@ -530,10 +530,13 @@ def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs
                                        flight_plan=settings, check_site=wide), path)
     assert fp.ok, fp.problems()
     assert fp.sorties[0].take_off["run_m"] == pytest.approx(run, abs=0.5)
+    # the wider read a plan not flyable searches again reaches 1.5 times the search's 1 km (east, the DEM ends at 3 km)
+    assert wider.terrain.bounds.xmin == pytest.approx(-1500.0, abs=20.0)
+    assert wider.terrain.bounds.xmax == pytest.approx(800.0 + 1500.0, abs=20.0)
     # an airborne start and no landing need no room: the first read is kept for both
     air = FlightPlanSettings(launch="air", finish="none")
-    assert room_for_ends(src, first, around, ac, air, path[0], path[-1]) == (first, first)
+    assert room_for_ends(src, first, around, ac, air, path[0], path[-1])[:2] == (first, first)
     # a read the DEM's cell limit refuses is not made: the checks then say the line leaves the read
     import agrifly.terrain.dem as dem_module
     monkeypatch.setattr(dem_module, "MAX_DEM_CELLS", first.terrain.heights.size + 1)
-    assert room_for_ends(src, first, around, ac, settings, path[0], path[-1]) == (first, first)
+    assert room_for_ends(src, first, around, ac, settings, path[0], path[-1]) == (first, first, None)

@@ -12,7 +12,7 @@ from ..errors import AgriflyInputError
 from ..flight.aircraft import FixedWing
 from ..flight.presets import get_aircraft
 from ..flight.safety import Safety
-from ..flightplan.ends import room_for_ends
+from ..flightplan.ends import Reads, room_for_ends
 from ..io.geofiles import read_field, read_obstacles
 from ..io.missionfiles import mission_points, parse_formats
 from ..io.pathcsv import read_path_csv
@@ -44,12 +44,10 @@ def site(args, src: SiteSource, around):
                     around=around, margin_m=args.margin)
 
 
-def _with_room(args, src: SiteSource, site_, around, ac: FixedWing, start, end):
-    """``(the search's read, the checks' read)``: the site read farther where the mission's take-off or
-    landing line needs it (:func:`~agrifly.flightplan.ends.room_for_ends`), unless the read was given."""
-    if not args.dem or args.window or args.window_geo or args.margin is not None or not around or start is None:
-        return site_, site_
-    return room_for_ends(src, site_, around, ac, flight_plan(args), start, end)
+def _with_room(args, src: SiteSource, site_, around, ac: FixedWing, start, end) -> Reads:
+    """The search's read, the checks' and a wider one (:func:`~agrifly.flightplan.ends.room_for_ends`), unless given."""
+    given = not args.dem or args.window or args.window_geo or args.margin is not None or not around or start is None
+    return Reads(site_, site_, None) if given else room_for_ends(src, site_, around, ac, flight_plan(args), start, end)
 
 
 def _given(args, label: str):
@@ -107,10 +105,11 @@ def flight_plan(args) -> FlightPlanSettings:
                               acceptance_m=args.acceptance_radius, **_pump(args))
 
 
-def safety(args, site_, ac: FixedWing, band_warning: bool = True) -> Safety:
-    """The margin over the site: the aircraft's clearance, --dem-accuracy, --canopy, --obstacles."""
+def safety(args, site_, ac: FixedWing, band_warning: bool = True, reads: Reads | None = None) -> Safety:
+    """The margin over the site: the clearance, --dem-accuracy, --canopy, --obstacles (on the widest read)."""
     margin = ac.min_clearance_m if args.obstacle_margin is None else args.obstacle_margin
-    hazards = read_obstacles(args.obstacles, site_.geo, site_.terrain, margin, what="--obstacles") if args.obstacles else None
+    hazards = read_obstacles(args.obstacles, site_.geo, (reads.widest if reads else site_).terrain, margin,
+                             what="--obstacles") if args.obstacles else None
     return Safety.for_site(site_.terrain, ac, site_.tags, dem_accuracy_m=args.dem_accuracy, canopy_m=args.canopy,
                            hazards=hazards, obstacle_margin_m=args.obstacle_margin, band_warning=band_warning)
 
@@ -121,16 +120,16 @@ def weather(args, limit: bool) -> Weather:
     return Weather(parse.wind(args.wind), Spectrum(vmd_um=vmd), args.max_wind if limit else None)
 
 
-def _common(args, site_, ac: FixedWing, with_weather: bool = True, wide=None) -> dict:
-    """What plan and cover take alike: the safety over the site, the weather, the checks' wider read."""
-    formats = parse_formats(args.export)
+def _common(args, reads: Reads, ac: FixedWing, with_weather: bool = True) -> dict:
+    """What plan and cover take alike: the safety over the site searched, the weather, the wider reads."""
+    site_, formats = reads.search, parse_formats(args.export)
     require_georeference(site_.geo, formats, hint="use --export none")
     if getattr(args, "simulate", False) and not {"plan", "waypoints"} & set(formats):
         raise AgriflyInputError("--simulate flies the mission files: include plan or waypoints in --export")
     if getattr(args, "simulate", False) and args.autopilot == "px4":
         raise AgriflyInputError("--simulate flies ArduPlane's mission logic; PX4 missions are not simulated")
-    return {"site": site_, "check_site": None if wide is site_ else wide, "aircraft": ac,
-            "safety": safety(args, site_, ac), "flight_plan": flight_plan(args),
+    return {"site": site_, "check_site": None if reads.check is site_ else reads.check, "wider_site": reads.wider,
+            "aircraft": ac, "safety": safety(args, site_, ac, reads=reads), "flight_plan": flight_plan(args),
             "weather": weather(args, limit=True) if with_weather else Weather()}
 
 
@@ -144,9 +143,9 @@ def plan_spec(args) -> MissionSpec:
                             weights=args.weights, band_weight=args.band_weight,
                             kinematic_penalty=not args.no_kinematic_penalty, helices=args.helices)
     start, end, ac = _endpoint(args, site_, "start", None), _endpoint(args, site_, "end", None), aircraft(args)
-    site_, wide = _with_room(args, src, site_, _points(args, src, ("start", "end")), ac, start, end)
+    reads = _with_room(args, src, site_, _points(args, src, ("start", "end")), ac, start, end)
     return MissionSpec(start=start, end=end, search=search, evaluation=IrrigationSettings(cell_m=args.cell),
-                       **_common(args, site_, ac, wide=wide))
+                       **_common(args, reads, ac))
 
 
 def cover_spec(args) -> MissionSpec:
@@ -160,7 +159,7 @@ def cover_spec(args) -> MissionSpec:
     site_ = site(args, src, around)
     home, ac = _endpoint(args, site_, "home", None), aircraft(args)
     end = _endpoint(args, site_, "end", home)
-    site_, wide = _with_room(args, src, site_, around, ac, home, end)
+    reads = _with_room(args, src, site_, around, ac, home, end)._replace(wider=None)  # transits: the field's read
     if args.flow is not None and args.rate is not None:
         raise AgriflyInputError("give --flow or --rate, not both")
     preset = get_aircraft(args.aircraft) if args.aircraft else None
@@ -178,7 +177,7 @@ def cover_spec(args) -> MissionSpec:
     flow = {} if args.flow is None else {"flow_lpm": args.flow}
     return MissionSpec(start=home, end=end, search=SearchSettings(algorithm=args.algorithm, seed=args.seed),
                        evaluation=IrrigationSettings(cell_m=args.cell, profile=args.profile, **flow),
-                       cover=cover, **_common(args, site_, ac, wide=wide))
+                       cover=cover, **_common(args, reads, ac))
 
 
 def path_site(args, path, ac: FixedWing | None = None):
@@ -191,7 +190,7 @@ def path_site(args, path, ac: FixedWing | None = None):
         raise AgriflyInputError(f"the path in {args.path_csv!r} lies entirely outside the map "
                                 f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])")
     site_ = site(args, src, around)
-    return site_ if ac is None else _with_room(args, src, site_, around, ac, path[0], path[-1])[1]
+    return site_ if ac is None else _with_room(args, src, site_, around, ac, path[0], path[-1]).check
 
 
 def flight_spec(args) -> FlightSpec:
@@ -216,4 +215,5 @@ def flight_spec(args) -> FlightSpec:
 def export_spec(args, path) -> MissionSpec:
     """The mission of ``agrifly export``: the path file's own start and end on its site."""
     ac = aircraft(args)
-    return MissionSpec(start=tuple(path[0]), end=tuple(path[-1]), **_common(args, path_site(args, path, ac), ac, False))
+    site_ = path_site(args, path, ac)
+    return MissionSpec(start=tuple(path[0]), end=tuple(path[-1]), **_common(args, Reads(site_, site_, None), ac, False))

@@ -10,13 +10,14 @@ Each is built and checked against the terrain read, the margin and the no-fly zo
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
 from ..errors import AgriflyInputError
 from ..flight.margin import first_clear
 from ..flight.vertical import margin_floor
-from ..planning.route import route_room_m
+from ..planning.route import WIDER_READ_FACTOR, route_room_m
 from ..terrain.base import height_beyond
 from ..terrain.site import DEFAULT_READ_MARGIN_M
 from . import items as it
@@ -98,9 +99,27 @@ def _lowest_near(terrain, p, margin_m: float) -> float:
     return float(np.min(z[known], initial=float(p[2])))
 
 
-def room_for_ends(source, site, around, aircraft, settings, start, end):
-    """The terrain a mission searches and the terrain its files' checks read: ``site`` read again
-    farther while a take-off or landing line may reach beyond it.
+class Reads(NamedTuple):
+    """The reads of one DEM a mission needs (:func:`room_for_ends`)."""
+
+    search: object  #: Site: the terrain the plan searches
+    check: object  #: Site: the terrain the mission files' checks read (``search`` where it holds the lines)
+    wider: object  #: Site or None: the search's read :data:`~agrifly.planning.route.WIDER_READ_FACTOR` times as far
+
+    @property
+    def widest(self):
+        """The read of largest area: the one a mission's obstacles are placed on, so that none a check
+        or a search reaches is left out."""
+        def area(site):
+            b = site.bounds
+            return (b.xmax - b.xmin) * (b.ymax - b.ymin)
+        return max((r for r in self if r is not None), key=area)
+
+
+def room_for_ends(source, site, around, aircraft, settings, start, end) -> Reads:
+    """The terrain a mission searches, the terrain its files' checks read, and the wider read the plan
+    searches again where no path over the first is flyable: ``site`` read again farther while a take-off
+    or landing line may reach beyond it.
 
     A line from an end at the take-off slope or the landing glide meets the ground no farther than
     :func:`ground_reach_m` of the end's height above the ground it passes over.  The search's read
@@ -111,7 +130,8 @@ def room_for_ends(source, site, around, aircraft, settings, start, end):
     lowest ground read around the end, on whatever heading the path leaves or reaches it, read
     again while that is farther than the read, at most :data:`ROOM_READS` times and not past the
     :data:`MAX_LANDING_RUN_M` (and float strip) the checks look along; a read larger than the DEM's
-    cell limit is not made (the checks then say that the line leaves the terrain read).
+    cell limit is not made (the checks then say that the line leaves the terrain read, and there
+    is no wider read to search).
 
     Parameters
     ----------
@@ -124,11 +144,11 @@ def room_for_ends(source, site, around, aircraft, settings, start, end):
 
     Returns
     -------
-    (Site, Site)
-        The search's read and the checks' (``site`` itself where it holds the lines).
+    Reads
+        ``(search, check, wider)``: ``site`` itself where it holds the lines.
     """
     cap = MAX_LANDING_RUN_M + float_strip_m(aircraft.airspeed_mps)
-    margin, search = DEFAULT_READ_MARGIN_M, None
+    margin, search, searched_m = DEFAULT_READ_MARGIN_M, None, DEFAULT_READ_MARGIN_M
     for falling in (False,) + (True,) * ROOM_READS:
         below = [_lowest_near(site.terrain, p, margin) if falling else float(site.terrain.height(p[0], p[1]))
                  for p in (start, end)]
@@ -141,8 +161,14 @@ def room_for_ends(source, site, around, aircraft, settings, start, end):
                 break
         elif falling:
             break
-        search = search or site
-    return search or site, site
+        if search is None:
+            search, searched_m = site, margin
+    search = search or site
+    try:
+        wider = source.load(around=around, margin_m=WIDER_READ_FACTOR * searched_m)
+    except AgriflyInputError:  # more cells than a read may hold
+        wider = None
+    return Reads(search, site, wider)
 
 
 def path_heading(path: np.ndarray, first: bool) -> np.ndarray:

@@ -71,6 +71,7 @@ def plan_with_way_home(spec, *, callback=None):
         ``summary.json``'s ``route.end_heading_deg``).
     """
     first = plan(spec, callback=callback)
+    spec = first.spec  # over the wider read, where the first read's plan was not flyable
     s = spec.search
     if (spec.flight_plan.finish != "rtl" or s.formulation == "paper" or s.helices == "never"
             or not first.feasibility.feasible):

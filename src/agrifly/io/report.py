@@ -65,6 +65,10 @@ def plan_text(result, written) -> str:
         lines.insert(-2, margin)
     if s.get("way_home"):
         lines.insert(-2, way_home_line(s["way_home"]))
+    if s.get("wider_read", {}).get("flyable"):
+        w = s["wider_read"]
+        lines.insert(-2, f"terrain read: no path over the default read was flyable, so the DEM was read "
+                         f"{w['factor']:g} times as far round the ends and searched again")
     return "\n".join(lines)
 
 

@@ -31,7 +31,7 @@ from .encoding import CURVE_RADIUS_FACTOR, PathEncoding, TerrainFollowingEncodin
 from .helix import HelicalEncoding
 from .problem import PathProblem
 from .result import PlanResult
-from .route import (DETOUR_FACTOR, EXPANSIONS_PER_SECOND, FIRST_EXPANSIONS, MAX_EXPANSIONS, ROUTE_SLACK_M, Route,
+from .route import (DETOUR_FACTOR, WIDER_READ_FACTOR, EXPANSIONS_PER_SECOND, FIRST_EXPANSIONS, MAX_EXPANSIONS, ROUTE_SLACK_M, Route,
                     RouteEncoding, RouteSearch, least_length_m, search_route)
 from .solve import polish, solve
 
@@ -297,7 +297,28 @@ def plan(spec="map1", start=DEFAULT_START, end=DEFAULT_END, *, callback: Callbac
     (100, 3)
     """
     spec = _as_spec(spec, start, end, keywords, "plan")
-    return plan_batch(spec, seeds=[spec.search.seed], callback=callback)[0]
+    first = plan_batch(spec, seeds=[spec.search.seed], callback=callback)[0]
+    s = spec.search
+    if first.feasibility.feasible or spec.wider_site is None or s.formulation == "paper" or s.helices == "never":
+        return first
+    left = None if s.time_limit_s is None else s.time_limit_s - first.result.wall_time_s
+    if left is not None and left <= 0:
+        return first
+    # the route search's walls are the read's edges: searched again over a wider read of the same DEM
+    wider = spec.widened()
+    again = plan_batch(replace(wider, search=replace(s, time_limit_s=left)) if left is not None else wider,
+                       seeds=[s.seed], callback=callback)[0]
+    b = wider.site.bounds
+    record = {"factor": WIDER_READ_FACTOR, "flyable": bool(again.feasibility.feasible),
+              "bounds_m": [b.xmin, b.ymin, b.xmax, b.ymax]}
+    if again.feasibility.feasible:  # the wider read's plan, every search counted
+        return replace(again, spec=replace(again.spec, search=s), attempts=again.attempts + first.attempts,
+                       wider_read={**record, "first_why_not": first.why_not_flyable()},
+                       result=replace(again.result, evaluations=again.result.evaluations + first.result.evaluations,
+                                      wall_time_s=again.result.wall_time_s + first.result.wall_time_s))
+    return replace(first, attempts=again.attempts + first.attempts, wider_read={**record, "why_not": again.why_not_flyable()},
+                   result=replace(first.result, evaluations=again.result.evaluations + first.result.evaluations,
+                                  wall_time_s=again.result.wall_time_s + first.result.wall_time_s))
 
 
 def plan_spec(terrain="map1", start=DEFAULT_START, end=DEFAULT_END, *, algorithm=DEFAULT_ALGORITHM,

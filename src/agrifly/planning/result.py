@@ -49,6 +49,13 @@ class PlanResult:
         For a mission that returns to launch, what
         :func:`~agrifly.flightplan.replan.plan_with_way_home` did where no return passed from the
         heading the first plan arrived on (``summary.json``'s ``way_home``).
+    wider_read : dict, optional
+        Where the plan over the DEM's default read was not flyable and
+        :func:`~agrifly.planning.plan.plan` searched again over a wider one
+        (:data:`~agrifly.planning.route.WIDER_READ_FACTOR`): ``flyable`` (whether that plan is, and
+        is the one returned), ``bounds_m`` of the read searched again, and ``first_why_not`` (why the
+        first plan was not flyable) or ``why_not`` (why the wider read's was not either)
+        (``summary.json``'s ``wider_read``).
     """
 
     spec: MissionSpec
@@ -62,6 +69,7 @@ class PlanResult:
     attempts: int = 1
     route_search: RouteSearch | None = None
     way_home: dict | None = None
+    wider_read: dict | None = None
 
     @property
     def terrain(self) -> Terrain:
@@ -109,6 +117,9 @@ class PlanResult:
         found = self.route_search
         if found is not None and found.route is None:
             line += f"; no winding or circling track was found either: {found.why}"
+        w = self.wider_read
+        if w is not None and not w["flyable"]:
+            line += f"; nor over a read {w['factor']:g} times as far round the ends: {w['why_not']}"
         return line
 
     @property
@@ -162,6 +173,7 @@ class PlanResult:
             **({"helices": self.helices} if self.helices is not None else {}),
             **({"route": self.route_search.to_dict()} if self.route_search is not None else {}),
             **({"way_home": self.way_home} if self.way_home is not None else {}),
+            **({"wider_read": self.wider_read} if self.wider_read is not None else {}),
         }
 
     @cached_property

@@ -307,6 +307,15 @@ def _end_masks(terrain, aircraft, hazards, start, end, radius, piece, tan_c, tan
     return start_ok, raw & np.roll(raw, 1, axis=1) & np.roll(raw, -1, axis=1)
 
 
+#: A plan over a DEM read by default (:func:`~agrifly.flightplan.ends.room_for_ends`) that is not flyable
+#: is planned again over a read this many times as far round the ends (:func:`~agrifly.planning.plan.plan`):
+#: the route search's walls are the read's edges, and on the Jacksboro missions of ``benchmarks/simulate.py``
+#: with the J-3 Cub (2.4 km read) four steep missions found a flyable route only over a 3.5 km read
+#: (``docs/routes.md``).  Only on failure: over a wider read the search finds other routes, not always
+#: better ones (one aerosonde mission flyable over its 1.3 km read was not over a 1.95 km one).
+WIDER_READ_FACTOR = 1.5
+
+
 def route_room_m(aircraft: FixedWing) -> float:
     """How far (m) around a mission's ends the terrain is read by default for the route search:
     :data:`GOAL_REACH_FACTOR` curve radii, the reach of its goal connection (which
