@@ -280,3 +280,27 @@ def test_the_same_safety_over_a_wider_read_takes_that_reads_cell_maxima_and_keep
     top = lambda h, x, y: float(h.high_ground.height_unchecked(np.array([x]), np.array([y]))[0])  # noqa: E731
     assert top(s.hazards, 350.0, 350.0) == 0.0 and top(o.hazards, 650.0, 410.0) == 300.0
     assert Safety.for_site(FLAT, AC).over(wide).hazards.high_ground is None  # no cell maxima: none over it either
+
+
+def test_the_segments_next_to_a_tracks_ends_are_read_in_short_pieces_so_a_box_corner_does_not_pin_an_end():
+    """3 x 3 cells of 100 m, only the node (200, 200) 50 m high: the cell (100-200, 100-200) and those beyond
+    it top at 50, the cells round the origin at 0.  A 35 m segment from (70, 95) to (95, 70) passes 24.7 m
+    from the corner (100, 100) of the high cell (|100 + 100 - 165| / sqrt 2), farther than the 14 m reach;
+    read as one cell-long piece, its box widened by the reach, [56, 109] square, takes that cell in.  As a
+    track's first (or last) segment, where the profile is pinned to the mission's end, it is read in 2 m
+    pieces: 0 m.  Inside a track the box's reading stays (the profile rises over it)."""
+    from agrifly.flight.hazards import END_PIECE_M
+
+    z = np.zeros((4, 4))
+    z[2, 2] = 50.0
+    cells = CellMaxima(GridTerrain(z, cell=100.0), reach_m=14.0)
+    hz = Hazards(high_ground=cells)
+    x, y = np.array([70.0, 95.0]), np.array([95.0, 70.0])
+    assert float(cells.over_segments(x, y)[0]) == 50.0  # the box's corner
+    assert END_PIECE_M == 2.0
+    assert hz.required(x, y, 6.0).tolist() == [6.0, 6.0]  # the track is this one segment: both ends
+    # the same segment between two others: read whole, as before; the first and last are the short pieces'
+    xs, ys = np.array([40.0, 70.0, 95.0, 120.0]), np.array([125.0, 95.0, 70.0, 45.0])
+    assert hz.required(xs, ys, 6.0).tolist() == [6.0, 56.0, 56.0, 6.0]
+    # a segment that does pass within the reach of the high cell (7.1 m from its corner) keeps it, in short pieces too
+    assert hz.required(np.array([92.0, 98.0]), np.array([98.0, 92.0]), 6.0).tolist() == [56.0, 56.0]

@@ -25,6 +25,18 @@ from ..terrain.base import height_clamped
 from ..terrain.geo import latlon_text
 from .geometry import densify_linear
 
+#: Pieces (m) the first and last segment of a sampled track are read in over a coarse DEM's cell maxima.
+#: A segment's cells are read as the bounding boxes of cell-long pieces widened by the cross-track reach
+#: (:meth:`~agrifly.flight.margin.CellMaxima.over_segments`), which may take in a cell the segment never
+#: comes within the reach of, and hold both its samples to it.  Elsewhere the profile rises over that
+#: excess; next to an end pinned to the mission's altitude it cannot: on the aerosonde's Jacksboro
+#: mission 9 of ``benchmarks/simulate.py`` the start (60 m up) was held to a cell 23 m higher that the
+#: first 25 m segment's box touched, so that no profile left the start ("9.6 m higher"), though the
+#: boxes of that segment's 1 m pieces (the 14 m reach round each) meet no such cell.  Short pieces' boxes
+#: hug the segment, and never see less than it crosses or passes within the reach of.
+END_PIECE_M = 2.0
+
+
 def _point_segment_distance(px, py, ax, ay, bx, by):
     """Distance of points ``(N,)`` to segments ``(S,)``: ``(N, S)``."""
     dx, dy = bx - ax, by - ay
@@ -173,6 +185,8 @@ class Hazards:
             req = np.maximum(req, height_clamped(self.high_ground, x, y) + clearance_m)
             if x.shape[-1] >= 2:  # the cells a segment crosses between its samples: on both its samples
                 seg = self.high_ground.over_segments(x, y) + clearance_m
+                for i in {0, x.shape[-1] - 2}:  # next to the pinned ends, read in short pieces (why: END_PIECE_M)
+                    seg[..., i] = self._end_segment(x, y, i) + clearance_m
                 req[..., :-1] = np.maximum(req[..., :-1], seg)
                 req[..., 1:] = np.maximum(req[..., 1:], seg)
         if not (self.wires or self.masts) or x.shape[-1] < 2:
@@ -181,6 +195,15 @@ class Hazards:
         req[..., :-1] = np.maximum(req[..., :-1], seg_req)
         req[..., 1:] = np.maximum(req[..., 1:], seg_req)
         return req
+
+    def _end_segment(self, x, y, i: int) -> np.ndarray:
+        """:meth:`~agrifly.flight.margin.CellMaxima.over_segments` of segment ``i`` of tracks ``(..., M)``,
+        cut into pieces of at most :data:`END_PIECE_M`: ``(...)``."""
+        length = float(np.max(np.hypot(x[..., i + 1] - x[..., i], y[..., i + 1] - y[..., i]), initial=0.0))
+        t = np.linspace(0.0, 1.0, max(1, int(np.ceil(length / END_PIECE_M))) + 1)
+        xs = x[..., i, None] + t * (x[..., i + 1, None] - x[..., i, None])
+        ys = y[..., i, None] + t * (y[..., i + 1, None] - y[..., i, None])
+        return np.max(self.high_ground.over_segments(xs, ys), axis=-1)
 
     def _segment_requirements(self, x, y) -> np.ndarray:
         """``(..., M-1)``: the altitude each path segment must keep over wires and masts."""
