@@ -84,6 +84,8 @@ def test_a_home_whose_circle_no_altitude_fits_returns_to_a_rally_point_written_a
     assert line.startswith("return to launch: the 60 m loiter circle at home needs 5 m above home to keep the margin, "
                            "but the ceiling (120 m above the ground under it and above home) leaves -80 m: no return "
                            "to launch can circle there")
+    assert line.endswith("; no rally point is tried: agrifly writes rally points for ArduPilot only "
+                         "(--autopilot ardupilot)")
     fp = build_flight_plan(spec_of(site, path), path, np.zeros(81, bool))
     assert fp.ok, fp.problems()
     (s,) = fp.sorties

@@ -225,8 +225,11 @@ def _rally_if_needed(spec, path, home, items, check, alt, straight: bool = False
     mission, the return to a rally point (:func:`~agrifly.flightplan.rally.build_rally_return`) when one
     passes; else the failed check with the rally point's reason added.  ``straight``: ArduPlane's straight
     return only (a mission without return items, ``finish="none"``, cannot carry a way searched)."""
-    if check.ok or spec.flight_plan.autopilot != "ardupilot":
+    if check.ok:
         return items, check, alt, None
+    if spec.flight_plan.autopilot != "ardupilot":  # PX4's safe points are not written: say so, not nothing
+        return items, replace(check, line=f"{check.line}; no rally point is tried: agrifly writes rally points "
+                              "for ArduPilot only (--autopilot ardupilot)"), alt, None
     r_items, r_check, r_alt, rally = build_rally_return(spec, path, home, searches=0 if straight else None)
     if r_check.ok:
         return r_items, r_check, r_alt, rally
