@@ -4,7 +4,7 @@
 
 The windows: of every 20 x 20-cell window of the USGS 3-arc-second Jacksboro fault DEM that
 matplotlib ships (``benchmarks/flyable.py``), the ``--windows`` with the largest relief (highest
-node less lowest), none overlapping an earlier one. In each, one mission from 2 cells inside the
+node less lowest; ties by the lowest row, then column), none overlapping an earlier one. In each, one mission from 2 cells inside the
 window's lowest corner to 2 cells inside the opposite corner (the diagonal that climbs most), both
 ends 60 m above the ground; planned as a user would, ``agrifly plan --dem FILE --window ...
 --start-geo LAT,LON,60 --end-geo LAT,LON,60 --seed S --json`` with the generic aircraft (15 m/s,
@@ -43,7 +43,9 @@ def steepest_windows(heights: np.ndarray, n: int) -> list[tuple[int, int, float]
     win = sliding_window_view(heights, (CELLS + 1, CELLS + 1))
     relief = win.max(axis=(-1, -2)) - win.min(axis=(-1, -2))
     taken: list[tuple[int, int, float]] = []
-    for flat in np.argsort(relief, axis=None)[::-1]:
+    # most relief first, ties by the lowest row then column: an argsort's order among equal reliefs is
+    # not specified (it changed the windows between runs: (29, 221) and (2, 207) on 2026-12-23)
+    for flat in np.lexsort((np.arange(relief.size), -relief.ravel())):
         i, j = np.unravel_index(flat, relief.shape)
         if all(abs(i - a) > CELLS or abs(j - b) > CELLS for a, b, _ in taken):
             taken.append((int(i), int(j), float(relief[i, j])))
