@@ -14,7 +14,8 @@ docs/ompl-peer.md explains the method at length; in short, for each mission and 
    with the length objective (``--weights 1,0,0,0``, OMPL's), the like-for-like row for "shorter";
 2. OMPL on the very same problem: the agrifly argument list is parsed by agrifly's own parser
    and turned into the mission by agrifly's own :func:`agrifly.cli.spec.plan_spec` (the same DEM
-   read the same way, the same margin, coarse-cell maxima, ceiling and aircraft), solved
+   read the same way, the same margin, coarse-cell maxima, ceiling and aircraft; where agrifly
+   planned again over its wider read, ``summary.json``'s ``wider_read``, OMPL searches that read too), solved
    by ``ompl.base.OwenStateSpace`` (turning radius R_min + 0.1 %, pitch the smaller of the climb
    and dive limits minus 0.5 deg) with ``ompl.geometric.RRT`` (range 120 m, start and goal each at
    8 headings), states valid inside the terrain read between the margin floor (over the bilinear
@@ -174,7 +175,8 @@ def run_agrifly(argv: list[str], out: Path) -> dict:
             "bounds": (s or {}).get("terrain_bounds_m"), "why": f.get("why_not") or "",
             "err": next((e for e in reversed(err) if "warning" not in e), "") if proc.returncode else "",
             "path_csv": str(out / "path.csv") if (out / "path.csv").exists() else None,
-            "route": bool(((s or {}).get("route") or {}).get("found"))}
+            "route": bool(((s or {}).get("route") or {}).get("found")),
+            "wider": "wider_read" in (s or {})}  # planned again over the wider read (docs/routes.md)
 
 
 # ---------------------------------------------------------------------------------------------------- OMPL worker
@@ -257,6 +259,8 @@ def ompl_worker(job: dict) -> dict:
     ou.setLogLevel(ou.LOG_ERROR)
     ou.RNG.setSeed(int(job["seed"]) + 1)  # OMPL takes 0 as "no seed given"
     spec = plan_spec(build_parser().parse_args(["plan", *job["argv"]]))
+    if job.get("wider") and spec.wider_site is not None:  # agrifly's plan searched the wider read too
+        spec = spec.widened()
     terrain, ac = spec.site.terrain, spec.flight_aircraft  # its clearance is the whole margin
     hazards = None if spec.safety.hazards.empty else spec.safety.hazards
     if hazards is not None and (hazards.zones or hazards.wires or hazards.masts):
@@ -381,8 +385,10 @@ def ompl_worker(job: dict) -> dict:
     return out
 
 
-def run_ompl(argv: list[str], seed: int, budget: float, space: str = SPACE, agrifly_path: str | None = None) -> dict:
-    job = {"argv": argv, "seed": seed, "budget_s": budget, "space": space, "agrifly_path": agrifly_path}
+def run_ompl(argv: list[str], seed: int, budget: float, space: str = SPACE, agrifly_path: str | None = None,
+             wider: bool = False) -> dict:
+    job = {"argv": argv, "seed": seed, "budget_s": budget, "space": space, "agrifly_path": agrifly_path,
+           "wider": wider}
     began = time.perf_counter()
     try:
         proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--worker", json.dumps(job)],
@@ -421,7 +427,8 @@ LENGTH_OBJECTIVE = ["--weights", "1,0,0,0"]
 def evaluate(label: str, argv: list[str], seeds: int, budget: float, space: str, tmp: Path, info: dict) -> dict:
     a = run_agrifly(argv, tmp / f"agrifly-{label}")
     shortest = run_agrifly([*argv, *LENGTH_OBJECTIVE], tmp / f"agrifly-length-{label}")
-    runs = [run_ompl(argv, s, budget, space, a["path_csv"] if s == 0 else None) for s in range(seeds)]
+    # OMPL searches the terrain agrifly searched: the wider read too where agrifly planned again over it
+    runs = [run_ompl(argv, s, budget, space, a["path_csv"] if s == 0 else None, a["wider"]) for s in range(seeds)]
     return {**info, "label": label, "agrifly": a, "agrifly_length": shortest, "ompl": runs}
 
 

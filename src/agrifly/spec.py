@@ -504,7 +504,7 @@ class MissionSpec:
     def _for_files(self) -> "MissionSpec":  # the wider read's cell maxima are computed once per spec
         if self.check_site is None:
             return self
-        return replace(self, site=self.check_site, safety=self.safety.over(self.check_site.terrain), check_site=None)
+        return self._over(self.check_site, check_site=None)
 
     def widened(self) -> "MissionSpec":
         """The spec over ``wider_site`` (with the safety over it): the checks read ``check_site`` still where
@@ -515,8 +515,12 @@ class MissionSpec:
         check = self.check_site
         keep = check is not None and all(check.bounds.contains(x, y) for x, y in (
             (wide.bounds.xmin, wide.bounds.ymin), (wide.bounds.xmax, wide.bounds.ymax)))
-        return replace(self, site=wide, safety=self.safety.over(wide.terrain), wider_site=None,
-                       check_site=check if keep else None)
+        return self._over(wide, check_site=check if keep else None)
+
+    def _over(self, site: Site, check_site: Site | None) -> "MissionSpec":
+        """This spec over another read of its DEM: the safety over it (:meth:`~agrifly.flight.safety.Safety.over`),
+        no wider read to search."""
+        return replace(self, site=site, safety=self.safety.over(site.terrain), check_site=check_site, wider_site=None)
 
     @property
     def margin(self) -> Margin:
@@ -541,5 +545,5 @@ class MissionSpec:
     def with_route(self, start, end, *, seed: int | None = None, aircraft: FixedWing | None = None) -> "MissionSpec":
         """The spec of one point-to-point plan of this mission (a cover mission's transit)."""
         search = self.search if seed is None else replace(self.search, seed=int(seed))
-        return replace(self, start=tuple(start), end=tuple(end), search=search, cover=None,
-                       aircraft=self.aircraft if aircraft is None else aircraft)
+        return replace(self, start=tuple(start), end=tuple(end), search=search, cover=None, wider_site=None,
+                       aircraft=self.aircraft if aircraft is None else aircraft)  # a transit keeps to the field's read

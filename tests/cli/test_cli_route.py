@@ -190,8 +190,10 @@ def test_obstacles_are_placed_on_the_widest_read_a_search_or_a_check_makes(jacks
     from agrifly.cli.spec import plan_spec
 
     argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.600000,-84.330000,60",
-            "--end-geo", "36.620000,-84.345000,60", "--aircraft", "j3cub", "--export", "none"]
+            "--end-geo", "36.620000,-84.345000,60", "--aircraft", "j3cub", "--launch", "air", "--finish", "rtl",
+            "--export", "none"]
     bare = plan_spec(build_parser().parse_args(argv))
+    assert bare.check_site is None  # no take-off or landing line: the wider read is the widest
     b, w = bare.site.bounds, bare.wider_site.bounds
     x, y = (b.xmin + w.xmin) / 2.0, (b.ymin + b.ymax) / 2.0  # between the two reads' west edges
     ring = [bare.site.geo.to_geo(x + dx, y + dy) for dx, dy in ((-50, -50), (50, -50), (50, 50), (-50, 50), (-50, -50))]

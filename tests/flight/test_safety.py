@@ -285,7 +285,8 @@ def test_the_same_safety_over_a_wider_read_takes_that_reads_cell_maxima_and_keep
 def test_the_segments_next_to_a_tracks_ends_are_read_in_short_pieces_so_a_box_corner_does_not_pin_an_end():
     """3 x 3 cells of 100 m, only the node (200, 200) 50 m high: the cell (100-200, 100-200) and those beyond
     it top at 50, the cells round the origin at 0.  A 35 m segment from (70, 95) to (95, 70) passes 24.7 m
-    from the corner (100, 100) of the high cell (|100 + 100 - 165| / sqrt 2), farther than the 14 m reach;
+    from the corner (100, 100) of the high cell (|100 + 100 - 165| / sqrt 2); its closest point, (82.5, 82.5),
+    lies 17.5 m from the cell along each axis, beyond the 14 m reach (a square round each point);
     read as one cell-long piece, its box widened by the reach, [56, 109] square, takes that cell in.  As a
     track's first (or last) segment, where the profile is pinned to the mission's end, it is read in 2 m
     pieces: 0 m.  Inside a track the box's reading stays (the profile rises over it)."""

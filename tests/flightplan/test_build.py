@@ -293,7 +293,8 @@ def test_rtl_checks_the_turn_round_from_the_paths_end():
     (line,) = build_flight_plan(spec_of(site, path, finish="rtl", autopilot="px4"), path,
                                 np.zeros(len(path), bool)).problems()
     assert line.endswith("nor along a way home searched: the way found (314 m): it would have to leave the end 1.0 m "
-                         "higher to keep the margin ahead within the climb limit")
+                         "higher to keep the margin ahead within the climb limit; no rally point is tried: agrifly "
+                         "writes rally points for ArduPilot only (--autopilot ardupilot)")
     # an ArduPilot mission returns to a rally point instead, the nearest place to the end where the 60 m circle
     # keeps the 5 m margin within the 200 m of terrain and ArduPlane's return reaches it
     fp = build_flight_plan(spec_of(site, path, finish="rtl"), path, np.zeros(len(path), bool))

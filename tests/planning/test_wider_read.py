@@ -46,7 +46,10 @@ def test_a_route_walled_in_by_the_read_is_found_over_the_wider_read(tmp_path):
     assert s["wider_read"]["flyable"] and s["wider_read"]["factor"] == WIDER_READ_FACTOR
     assert s["wider_read"]["bounds_m"] == [-450.0, -450.0, 850.0, 450.0]
     assert "no track of the search's lattice reaches the end" in s["wider_read"]["first_why_not"]
-    assert r.result.evaluations > alone.result.evaluations  # both reads' searches count
+    wide_alone = plan(_spec(src, wider=True).widened())  # the second search, made alone: both count
+    assert r.result.evaluations == alone.result.evaluations + wide_alone.result.evaluations
+    assert r.attempts == alone.attempts + wide_alone.attempts
+    assert np.array_equal(r.path, wide_alone.path)
     assert r.spec.search == SEARCH
 
 
@@ -68,3 +71,55 @@ def test_the_wider_spec_keeps_the_checks_read_only_where_it_holds_the_wider_one(
     assert replace(spec, check_site=far).widened().check_site is far
     with pytest.raises(ValueError, match="no wider read"):
         _spec(src, wider=False).widened()
+
+
+def test_a_time_limit_spent_on_the_first_read_leaves_the_wider_one_unsearched_and_says_so(tmp_path):
+    from dataclasses import replace
+
+    spec = _spec(_cliff(tmp_path, 400.0), wider=True)
+    r = plan(replace(spec, search=replace(SEARCH, time_limit_s=0.05)))
+    assert not r.feasibility.feasible and r.spec.site.bounds.ymax == pytest.approx(300.0)
+    assert r.wider_read["why_not"] == "not searched, the time limit spent on the first read"
+    assert r.why_not_flyable().endswith("; nor over a read 1.5 times as far round the ends: not searched, the time "
+                                        "limit spent on the first read")
+
+
+def test_a_plan_made_again_for_its_way_home_keeps_the_record_of_its_wider_read(tmp_path, monkeypatch):
+    """A return-to-launch mission whose plan over the wider read has no return that passes is planned again
+    to arrive on another heading (:func:`~agrifly.flightplan.replan.plan_with_way_home`), over the same wider
+    read; its summary still says it was planned over the wider read."""
+    from dataclasses import replace
+
+    import agrifly.flightplan.replan as replan
+    from agrifly.spec import FlightPlanSettings
+
+    spec = replace(_spec(_cliff(tmp_path, 400.0), wider=True), flight_plan=FlightPlanSettings(launch="air", finish="rtl"))
+    calls = []
+    real = replan._return_ok
+
+    def first_refused(result, rally=False):  # the first plan's returns refused, every later one judged as built
+        calls.append(result)
+        ok, home = real(result, rally)
+        return ok and len(calls) > 1, home
+
+    monkeypatch.setattr(replan, "_return_ok", first_refused)
+    r = replan.plan_with_way_home(spec)
+    assert r.way_home is not None and r.way_home["found"], r.way_home
+    assert r.spec.site.bounds.ymax == pytest.approx(450.0)
+    assert r.wider_read is not None and r.wider_read["flyable"] and "wider_read" in r.summary()
+
+
+def test_no_wider_read_where_the_dem_ends_inside_the_searchs_read(tmp_path):
+    """A DEM tile the first read already holds whole: a wider read would be the same, and no plan is made twice."""
+    from agrifly.flightplan.ends import room_for_ends
+    from agrifly.spec import FlightPlanSettings
+
+    x = np.arange(-200.0, 600.1, 10.0)
+    np.savez(tmp_path / "tile.npz", heights=np.full((41, x.size), 100.0), cell=10.0, origin=(-200.0, -200.0))
+    src = open_source(dem=tmp_path / "tile.npz")
+    first = src.load(around=AROUND)
+    reads = room_for_ends(src, first, AROUND, AC, FlightPlanSettings(launch="air", finish="none"),
+                          (0.0, 0.0, 125.0), (400.0, 0.0, 125.0))
+    assert reads.search.bounds == src.bounds and reads.wider is None
+    assert room_for_ends(src, first, AROUND, AC, FlightPlanSettings(), (0.0, 0.0, 125.0), (400.0, 0.0, 125.0),
+                         wider=False).wider is None

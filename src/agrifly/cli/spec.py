@@ -44,10 +44,10 @@ def site(args, src: SiteSource, around):
                     around=around, margin_m=args.margin)
 
 
-def _with_room(args, src: SiteSource, site_, around, ac: FixedWing, start, end) -> Reads:
+def _with_room(args, src: SiteSource, site_, around, ac: FixedWing, start, end, wider: bool = False) -> Reads:
     """The search's read, the checks' and a wider one (:func:`~agrifly.flightplan.ends.room_for_ends`), unless given."""
     given = not args.dem or args.window or args.window_geo or args.margin is not None or not around or start is None
-    return Reads(site_, site_, None) if given else room_for_ends(src, site_, around, ac, flight_plan(args), start, end)
+    return Reads.one(site_) if given else room_for_ends(src, site_, around, ac, flight_plan(args), start, end, wider)
 
 
 def _given(args, label: str):
@@ -143,7 +143,7 @@ def plan_spec(args) -> MissionSpec:
                             weights=args.weights, band_weight=args.band_weight,
                             kinematic_penalty=not args.no_kinematic_penalty, helices=args.helices)
     start, end, ac = _endpoint(args, site_, "start", None), _endpoint(args, site_, "end", None), aircraft(args)
-    reads = _with_room(args, src, site_, _points(args, src, ("start", "end")), ac, start, end)
+    reads = _with_room(args, src, site_, _points(args, src, ("start", "end")), ac, start, end, wider=True)
     return MissionSpec(start=start, end=end, search=search, evaluation=IrrigationSettings(cell_m=args.cell),
                        **_common(args, reads, ac))
 
@@ -159,7 +159,7 @@ def cover_spec(args) -> MissionSpec:
     site_ = site(args, src, around)
     home, ac = _endpoint(args, site_, "home", None), aircraft(args)
     end = _endpoint(args, site_, "end", home)
-    reads = _with_room(args, src, site_, around, ac, home, end)._replace(wider=None)  # transits: the field's read
+    reads = _with_room(args, src, site_, around, ac, home, end)  # a cover's transits keep to the field's read
     if args.flow is not None and args.rate is not None:
         raise AgriflyInputError("give --flow or --rate, not both")
     preset = get_aircraft(args.aircraft) if args.aircraft else None
@@ -216,4 +216,4 @@ def export_spec(args, path) -> MissionSpec:
     """The mission of ``agrifly export``: the path file's own start and end on its site."""
     ac = aircraft(args)
     site_ = path_site(args, path, ac)
-    return MissionSpec(start=tuple(path[0]), end=tuple(path[-1]), **_common(args, Reads(site_, site_, None), ac, False))
+    return MissionSpec(start=tuple(path[0]), end=tuple(path[-1]), **_common(args, Reads.one(site_), ac, False))

@@ -31,9 +31,10 @@ from .geometry import densify_linear
 #: comes within the reach of, and hold both its samples to it.  Elsewhere the profile rises over that
 #: excess; next to an end pinned to the mission's altitude it cannot: on the aerosonde's Jacksboro
 #: mission 9 of ``benchmarks/simulate.py`` the start (60 m up) was held to a cell 23 m higher that the
-#: first 25 m segment's box touched, so that no profile left the start ("9.6 m higher"), though the
-#: boxes of that segment's 1 m pieces (the 14 m reach round each) meet no such cell.  Short pieces' boxes
-#: hug the segment, and never see less than it crosses or passes within the reach of.
+#: first 25 m segment's box touched, so that no profile left the start ("9.6 m higher"), though no
+#: point of the segment has that cell within its 14 m reach.  Short pieces' boxes hug the segment, and
+#: never see less than it crosses or passes within the reach of.  Applied to every sampled track's first
+#: and last segment alike (a raster row's too): cheap, and nowhere less safe.
 END_PIECE_M = 2.0
 
 

@@ -106,6 +106,11 @@ class Reads(NamedTuple):
     check: object  #: Site: the terrain the mission files' checks read (``search`` where it holds the lines)
     wider: object  #: Site or None: the search's read :data:`~agrifly.planning.route.WIDER_READ_FACTOR` times as far
 
+    @classmethod
+    def one(cls, site) -> "Reads":
+        """A single read for all three uses (a read given, a preset map): no wider one."""
+        return cls(site, site, None)
+
     @property
     def widest(self):
         """The read of largest area: the one a mission's obstacles are placed on, so that none a check
@@ -116,7 +121,7 @@ class Reads(NamedTuple):
         return max((r for r in self if r is not None), key=area)
 
 
-def room_for_ends(source, site, around, aircraft, settings, start, end) -> Reads:
+def room_for_ends(source, site, around, aircraft, settings, start, end, wider: bool = True) -> Reads:
     """The terrain a mission searches, the terrain its files' checks read, and the wider read the plan
     searches again where no path over the first is flyable: ``site`` read again farther while a take-off
     or landing line may reach beyond it.
@@ -130,8 +135,10 @@ def room_for_ends(source, site, around, aircraft, settings, start, end) -> Reads
     lowest ground read around the end, on whatever heading the path leaves or reaches it, read
     again while that is farther than the read, at most :data:`ROOM_READS` times and not past the
     :data:`MAX_LANDING_RUN_M` (and float strip) the checks look along; a read larger than the DEM's
-    cell limit is not made (the checks then say that the line leaves the terrain read, and there
-    is no wider read to search).
+    cell limit is not made (the checks then say that the line leaves the terrain read).  The wider
+    read is none where it is not asked for (``wider=False``: a cover's transits, an export), where
+    the DEM's cell limit refuses it, or where it would hold no more than the search's (a DEM tile
+    the search's read already covers whole).
 
     Parameters
     ----------
@@ -164,11 +171,15 @@ def room_for_ends(source, site, around, aircraft, settings, start, end) -> Reads
         if search is None:
             search, searched_m = site, margin
     search = search or site
-    try:
-        wider = source.load(around=around, margin_m=WIDER_READ_FACTOR * searched_m)
-    except AgriflyInputError:  # more cells than a read may hold
-        wider = None
-    return Reads(search, site, wider)
+    more = None
+    if wider:
+        try:
+            more = source.load(around=around, margin_m=WIDER_READ_FACTOR * searched_m)
+        except AgriflyInputError:  # more cells than a read may hold
+            more = None
+        if more is not None and more.bounds == search.bounds:  # the DEM ends within the search's read
+            more = None
+    return Reads(search, site, more)
 
 
 def path_heading(path: np.ndarray, first: bool) -> np.ndarray:

@@ -112,7 +112,8 @@ def plan_with_way_home(spec, *, callback=None):
         record["planned_again"] = tried
         if again.feasibility.feasible and _return_ok(again, rally)[0]:
             record.update(found=True, end_heading_deg=compass_deg(heading))
-            return replace(again, attempts=again.attempts + first.attempts, way_home=record, result=replace(
+            return replace(again, attempts=again.attempts + first.attempts, way_home=record,
+                           wider_read=first.wider_read, result=replace(
                 again.result, evaluations=again.result.evaluations + first.result.evaluations,  # every search counts
                 wall_time_s=again.result.wall_time_s + spent))
         spent += again.result.wall_time_s

@@ -107,7 +107,7 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
     """:func:`plan` for several seeds, advanced together as one ``(runs, pop, dim)`` batch.
 
     Each seed's plan is identical to ``plan(spec with that seed)`` (unless the time limit
-    cuts a search).  ``spec`` may be a terrain with :func:`plan_spec`'s keywords.
+    cuts a search, or :func:`plan` searches its wider read, which this does not).  ``spec`` may be a terrain with :func:`plan_spec`'s keywords.
 
     A seed whose path is not flyable is planned again along a track found by the route search
     (:mod:`~agrifly.planning.route`), which may wind and circle anywhere, first with at most
@@ -274,7 +274,10 @@ def plan_arriving(spec: MissionSpec, heading: float, *, callback: Callback | Non
 
 def plan(spec="map1", start=DEFAULT_START, end=DEFAULT_END, *, callback: Callback | None = None,
          **keywords) -> PlanResult:
-    """Plan one flight from the mission's start to its end.
+    """Plan one flight from the mission's start to its end: :func:`plan_batch` for the spec's seed, and
+    where that plan is not flyable and the spec holds a wider read of its DEM (``wider_site``), again
+    over that read (within what ``time_limit_s`` leaves), the flyable one kept (``wider_read`` says
+    what was done).
 
     Parameters
     ----------
@@ -297,28 +300,28 @@ def plan(spec="map1", start=DEFAULT_START, end=DEFAULT_END, *, callback: Callbac
     (100, 3)
     """
     spec = _as_spec(spec, start, end, keywords, "plan")
+    began = time.perf_counter()
     first = plan_batch(spec, seeds=[spec.search.seed], callback=callback)[0]
     s = spec.search
     if first.feasibility.feasible or spec.wider_site is None or s.formulation == "paper" or s.helices == "never":
         return first
-    left = None if s.time_limit_s is None else s.time_limit_s - first.result.wall_time_s
-    if left is not None and left <= 0:
-        return first
-    # the route search's walls are the read's edges: searched again over a wider read of the same DEM
     wider = spec.widened()
-    again = plan_batch(replace(wider, search=replace(s, time_limit_s=left)) if left is not None else wider,
-                       seeds=[s.seed], callback=callback)[0]
     b = wider.site.bounds
-    record = {"factor": WIDER_READ_FACTOR, "flyable": bool(again.feasibility.feasible),
-              "bounds_m": [b.xmin, b.ymin, b.xmax, b.ymax]}
-    if again.feasibility.feasible:  # the wider read's plan, every search counted
-        return replace(again, spec=replace(again.spec, search=s), attempts=again.attempts + first.attempts,
-                       wider_read={**record, "first_why_not": first.why_not_flyable()},
-                       result=replace(again.result, evaluations=again.result.evaluations + first.result.evaluations,
-                                      wall_time_s=again.result.wall_time_s + first.result.wall_time_s))
-    return replace(first, attempts=again.attempts + first.attempts, wider_read={**record, "why_not": again.why_not_flyable()},
-                   result=replace(first.result, evaluations=again.result.evaluations + first.result.evaluations,
-                                  wall_time_s=again.result.wall_time_s + first.result.wall_time_s))
+    record = {"factor": WIDER_READ_FACTOR, "flyable": False, "bounds_m": [b.xmin, b.ymin, b.xmax, b.ymax]}
+    left = None if s.time_limit_s is None else s.time_limit_s - (time.perf_counter() - began)
+    if left is not None and left <= 0:
+        return replace(first, wider_read={**record, "why_not": "not searched, the time limit spent on the first read"})
+    # the route search's walls are the read's edges: searched again over a wider read of the same DEM
+    again = plan_batch(wider if left is None else replace(wider, search=replace(s, time_limit_s=left)),
+                       seeds=[s.seed], callback=callback)[0]
+    if again.feasibility.feasible:  # the wider read's plan, with the search settings asked
+        keep, record = replace(again, spec=replace(again.spec, search=s)), {
+            **record, "flyable": True, "first_why_not": first.why_not_flyable()}
+    else:
+        keep, record = first, {**record, "why_not": again.why_not_flyable()}
+    return replace(keep, attempts=first.attempts + again.attempts, wider_read=record, result=replace(  # both count
+        keep.result, evaluations=first.result.evaluations + again.result.evaluations,
+        wall_time_s=first.result.wall_time_s + again.result.wall_time_s))
 
 
 def plan_spec(terrain="map1", start=DEFAULT_START, end=DEFAULT_END, *, algorithm=DEFAULT_ALGORITHM,
