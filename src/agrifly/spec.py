@@ -234,6 +234,13 @@ class SearchSettings:
         set_("n_samples", require_int_at_least("n_samples", self.n_samples, 3))
 
     @property
+    def searches_routes(self) -> bool:
+        """Whether a path not flyable along the offset routes may be searched further (a route that winds
+        and circles, helices, a wider read, a way home): not under the paper's formulation, nor with
+        ``helices="never"``."""
+        return self.formulation != "paper" and self.helices != "never"
+
+    @property
     def problem_penalty(self) -> Penalty:
         """The penalty the problem uses (:attr:`penalty`, or the formulation's default)."""
         return self.penalty or Penalty(feasibility_first=self.formulation != "paper")

@@ -44,7 +44,8 @@ def _terrain(p) -> None:
                                                  "DEM's centre, or the CRS's own coordinates of a projected one"),
         ("--window-geo", str, "LAT1,LON1,LAT2,LON2", "read only this part of the DEM, two opposite corners in degrees"),
         ("--margin", float, "M", f"without a window, read the DEM this far around the route (default "
-                                 f"{DEFAULT_READ_MARGIN_M:g} m, farther where the take-off, landing or route search needs)"),
+                                 f"{DEFAULT_READ_MARGIN_M:g} m, farther where the take-off, landing or route search needs, "
+                                 "and 1.5 times as far for a plan not flyable over that)"),
         ("--origin", str, "LAT,LON[,ALT]", "place a preset map on Earth: its (0,0) and datum altitude (default "
                                            "25.0,102.7,1900)")])
 

@@ -107,9 +107,8 @@ def flight_plan(args) -> FlightPlanSettings:
 
 def safety(args, site_, ac: FixedWing, band_warning: bool = True, reads: Reads | None = None) -> Safety:
     """The margin over the site: the clearance, --dem-accuracy, --canopy, --obstacles (on the widest read)."""
-    margin = ac.min_clearance_m if args.obstacle_margin is None else args.obstacle_margin
-    hazards = read_obstacles(args.obstacles, site_.geo, (reads.widest if reads else site_).terrain, margin,
-                             what="--obstacles") if args.obstacles else None
+    hazards = read_obstacles(args.obstacles, site_.geo, (reads.widest if reads else site_).terrain,
+                             Safety.obstacle_margin(ac, args.obstacle_margin), what="--obstacles") if args.obstacles else None
     return Safety.for_site(site_.terrain, ac, site_.tags, dem_accuracy_m=args.dem_accuracy, canopy_m=args.canopy,
                            hazards=hazards, obstacle_margin_m=args.obstacle_margin, band_warning=band_warning)
 

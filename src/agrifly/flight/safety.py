@@ -50,6 +50,12 @@ class Safety:
             if v < 0:
                 raise AgriflyInputError(f"{name.replace('_m', '').replace('_', ' ')} must be >= 0 m, got {v:g}")
 
+    @staticmethod
+    def obstacle_margin(aircraft: FixedWing, obstacle_margin_m: float | None = None) -> float:
+        """The distance (m) kept outside no-fly zones and above wires and masts: ``obstacle_margin_m``
+        when given, else the aircraft's own clearance."""
+        return aircraft.min_clearance_m if obstacle_margin_m is None else obstacle_margin_m
+
     @classmethod
     def for_site(cls, terrain, aircraft: FixedWing, tags: dict | None = None, *, dem_accuracy_m: float | None = None,
                  canopy_m: float = 0.0, hazards: Hazards | None = None,
@@ -66,7 +72,7 @@ class Safety:
             accuracy, source = float(dem_accuracy_m), "given"
         else:
             accuracy, source = default_accuracy(terrain, tags)
-        margin_m = aircraft.min_clearance_m if obstacle_margin_m is None else obstacle_margin_m
+        margin_m = cls.obstacle_margin(aircraft, obstacle_margin_m)
         if hazards is None:
             hazards = Hazards(margin_m=margin_m)
         high = cell_maximum_surface(terrain, aircraft.cross_track_m) if is_coarse(terrain, aircraft.swath_m) else None

@@ -73,8 +73,7 @@ def plan_with_way_home(spec, *, callback=None):
     first = plan(spec, callback=callback)
     spec = first.spec  # over the wider read, where the first read's plan was not flyable
     s = spec.search
-    if (spec.flight_plan.finish != "rtl" or s.formulation == "paper" or s.helices == "never"
-            or not first.feasibility.feasible):
+    if spec.flight_plan.finish != "rtl" or not s.searches_routes or not first.feasibility.feasible:
         return first
     ok, home = _return_ok(first)
     if ok:

@@ -193,7 +193,7 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
                 results[k] = counted(old, r) if on_route and not r.feasibility.feasible else r
 
     results = run(s, seeds, s.time_limit_s)
-    if s.formulation == "paper" or s.helices == "never":
+    if not s.searches_routes:
         return results
     least = least_length_m(spec.start, spec.end, spec.flight_aircraft)
     circle = 2.0 * math.pi * CURVE_RADIUS_FACTOR * spec.flight_aircraft.r_min_m
@@ -303,7 +303,7 @@ def plan(spec="map1", start=DEFAULT_START, end=DEFAULT_END, *, callback: Callbac
     began = time.perf_counter()
     first = plan_batch(spec, seeds=[spec.search.seed], callback=callback)[0]
     s = spec.search
-    if first.feasibility.feasible or spec.wider_site is None or s.formulation == "paper" or s.helices == "never":
+    if first.feasibility.feasible or spec.wider_site is None or not s.searches_routes:
         return first
     wider = spec.widened()
     b = wider.site.bounds
