@@ -305,3 +305,29 @@ def test_the_segments_next_to_a_tracks_ends_are_read_in_short_pieces_so_a_box_co
     assert hz.required(xs, ys, 6.0).tolist() == [6.0, 56.0, 56.0, 6.0]
     # a segment that does pass within the reach of the high cell (7.1 m from its corner) keeps it, in short pieces too
     assert hz.required(np.array([92.0, 98.0]), np.array([98.0, 92.0]), 6.0).tolist() == [56.0, 56.0]
+
+
+def test_a_pinned_ends_segment_is_held_high_enough_to_clear_a_cell_it_crosses_part_way():
+    """3 x 3 cells of 100 m, the nodes of column x = 200 m at 50 m, the rest 0: the cells east of x = 100 m top at
+    50.  A track starts pinned at z0 = 10 m at x = 70 and its first sample after the start is at x = 120: the
+    segment crosses into the 50 m cells at x = 100, a share t = 30 / 50 = 0.6 of the way (to within a 2 m piece:
+    the piece beginning at x = 98 is the first to meet the cell, t = 28 / 50 = 0.56).  With a 6 m margin and the
+    derivation's 1 m, the straight segment must be at 57 m from there on: the second sample at
+    10 + (57 - 10) / 0.56 = 93.9 m at least.  The last segment, pinned at the far end over the low cells, needs
+    nothing; nor does a track with no coarse cells."""
+    from agrifly.flight.vertical import CLEARANCE_MARGIN_M, pinned_floor
+
+    z = np.zeros((4, 4))
+    z[:, 2] = 50.0
+    hz = Hazards(high_ground=CellMaxima(GridTerrain(z, cell=100.0)))
+    x, y = np.array([70.0, 120.0, 150.0, 60.0, 40.0]), np.full(5, 150.0)
+    floor = np.full(5, 20.0)
+    out = pinned_floor(floor, x, y, 6.0, hz, 10.0, 12.0)
+    need = 10.0 + (50.0 + 6.0 + CLEARANCE_MARGIN_M - 10.0) / (28.0 / 50.0)
+    assert out[1] == pytest.approx(need) and out[1] == pytest.approx(93.93, abs=0.01)
+    assert out[[0, 2, 3, 4]].tolist() == [20.0, 20.0, 20.0, 20.0]  # the last segment (60 -> 40 m) stays west
+    assert floor.tolist() == [20.0] * 5  # not changed in place
+    # batched rows, each pinned at its own altitude; and the analytic terrain's none
+    rows = pinned_floor(np.full((2, 5), 20.0), np.stack([x, x]), np.stack([y, y]), 6.0, hz, np.array([10.0, 57.0]), 12.0)
+    assert rows[0, 1] == pytest.approx(need) and rows[1, 1] == 20.0  # a start at 57 m already clears it
+    assert pinned_floor(floor, x, y, 6.0, Hazards(), 10.0, 12.0).tolist() == [20.0] * 5

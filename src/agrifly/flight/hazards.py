@@ -197,14 +197,20 @@ class Hazards:
         req[..., 1:] = np.maximum(req[..., 1:], seg_req)
         return req
 
-    def _end_segment(self, x, y, i: int) -> np.ndarray:
-        """:meth:`~agrifly.flight.margin.CellMaxima.over_segments` of segment ``i`` of tracks ``(..., M)``,
-        cut into pieces of at most :data:`END_PIECE_M`: ``(...)``."""
+    def end_pieces(self, x, y, i: int) -> tuple[np.ndarray, np.ndarray]:
+        """Segment ``i`` of tracks ``(..., M)`` cut into pieces of at most :data:`END_PIECE_M`: where each
+        piece begins, as a share of the segment ``(K,)``, and the highest node of every coarse cell it may
+        cross or pass within the reach of (:meth:`~agrifly.flight.margin.CellMaxima.over_segments`),
+        ``(..., K)``.  Needs the cell maxima (``high_ground``)."""
         length = float(np.max(np.hypot(x[..., i + 1] - x[..., i], y[..., i + 1] - y[..., i]), initial=0.0))
         t = np.linspace(0.0, 1.0, max(1, int(np.ceil(length / END_PIECE_M))) + 1)
         xs = x[..., i, None] + t * (x[..., i + 1, None] - x[..., i, None])
         ys = y[..., i, None] + t * (y[..., i + 1, None] - y[..., i, None])
-        return np.max(self.high_ground.over_segments(xs, ys), axis=-1)
+        return t[:-1], self.high_ground.over_segments(xs, ys)
+
+    def _end_segment(self, x, y, i: int) -> np.ndarray:
+        """The highest cell node segment ``i`` may cross or pass within the reach of, read in pieces: ``(...)``."""
+        return np.max(self.end_pieces(x, y, i)[1], axis=-1)
 
     def _segment_requirements(self, x, y) -> np.ndarray:
         """``(..., M-1)``: the altitude each path segment must keep over wires and masts."""

@@ -385,6 +385,36 @@ def safe_floor(x, y, ground, clearance_m: float, hazards=None) -> np.ndarray:
     return margin_floor(x, y, ground, clearance_m, hazards) + CLEARANCE_MARGIN_M
 
 
+def pinned_floor(floor, x, y, clearance_m: float, hazards, z_start, z_end) -> np.ndarray:
+    """``floor`` ``(..., M)`` with its second and last-but-one samples raised so that the straight first
+    and last segments, from ends pinned at ``z_start`` and ``z_end``, clear every coarse cell they cross.
+
+    :func:`flyable_profile` puts a pinned end's altitude in place of the floor at that sample, and with
+    it the first segment's requirement, which :meth:`~agrifly.flight.hazards.Hazards.required` holds on
+    both its samples; a segment climbing from a start just above its own cell's margin could then pass
+    under a higher cell part way (Jacksboro mission 10 of ``benchmarks/flyable.py``: 0.1 m short, 14 m
+    from the start, on every seed).  Each 2 m piece ``k`` of the segment
+    (:meth:`~agrifly.flight.hazards.Hazards.end_pieces`), beginning at share ``t_k`` of it with requirement
+    ``R_k`` (its cells' highest node + ``clearance_m`` + :data:`CLEARANCE_MARGIN_M`) above the pinned end
+    ``z_e``, needs the other sample at ``z_e + (R_k - z_e) / t_k`` at least: the straight segment is then
+    at ``R_k`` or higher from ``t_k`` on.  A piece the end itself lies in (``t_k = 0``) is left to the
+    end-point checks.  Unchanged without a coarse DEM's cell maxima or with fewer than three samples.
+    """
+    floor = np.array(floor, dtype=float)
+    if hazards is None or getattr(hazards, "high_ground", None) is None or floor.shape[-1] < 3:
+        return floor
+    x, y = np.broadcast_to(np.asarray(x, float), floor.shape), np.broadcast_to(np.asarray(y, float), floor.shape)
+    for end, z_e, at in ((0, z_start, 1), (-1, z_end, -2)):
+        xs, ys = (x, y) if end == 0 else (x[..., ::-1], y[..., ::-1])
+        t, top = hazards.end_pieces(xs, ys, 0)
+        req = top + clearance_m + CLEARANCE_MARGIN_M
+        z_e = np.asarray(z_e, dtype=float)[..., None]
+        above = (t > 0.0) & (req > z_e)
+        need = np.where(above, z_e + (req - z_e) / np.where(t > 0.0, t, 1.0), -np.inf).max(axis=-1)
+        floor[..., at] = np.maximum(floor[..., at], need)
+    return floor
+
+
 def _gradient_limits(aircraft, rows: int) -> tuple[np.ndarray, np.ndarray]:
     """Tangents of the climb and dive limits less :data:`GRADIENT_MARGIN_DEG`, one row each ``(B, 1)``."""
     climb = np.full((rows, 1), math.tan(math.radians(aircraft.max_climb_deg - GRADIENT_MARGIN_DEG)))

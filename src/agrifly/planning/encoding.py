@@ -29,7 +29,7 @@ import numpy as np
 from ..errors import AgriflyInputError, require_finite, require_int_at_least
 from ..flight.aircraft import FixedWing
 from ..flight.geometry import along_track
-from ..flight.vertical import flyable_profile, pin_ends, safe_floor, smooth_track
+from ..flight.vertical import flyable_profile, pin_ends, pinned_floor, safe_floor, smooth_track
 from ..terrain.base import Terrain, height_clamped
 
 #: Default number of control nodes (decision dimension is twice this).
@@ -414,7 +414,9 @@ class TerrainFollowingEncoding(PathEncoding):
         (:func:`~agrifly.flight.vertical.flyable_profile`) over the higher of ``wanted`` and the safe
         floor, its ends pinned to the mission's; ``ground`` the heights under ``x, y`` if known."""
         ground = height_clamped(self.terrain, x, y) if ground is None else ground
-        floor = np.maximum(wanted, safe_floor(x, y, ground, self.aircraft.min_clearance_m, self.hazards))
+        clearance = self.aircraft.min_clearance_m
+        floor = pinned_floor(np.maximum(wanted, safe_floor(x, y, ground, clearance, self.hazards)), x, y, clearance,
+                             self.hazards, self.start[2], self.end[2])
         z, up_start, up_end = flyable_profile(floor, along_track(np.stack([x, y], axis=-1)), self.aircraft,
                                               self.curve_radius_m, z_start=self.start[2], z_end=self.end[2],
                                               spacing_m=self.sample_spacing_m)
