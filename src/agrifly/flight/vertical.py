@@ -389,7 +389,8 @@ def pinned_floor(floor, x, y, clearance_m: float, hazards, z_start, z_end) -> np
     """``floor`` ``(..., M)`` with its second and last-but-one samples raised so that the straight first
     and last segments, from ends pinned at ``z_start`` and ``z_end``, clear every coarse cell they cross.
 
-    :func:`flyable_profile` puts a pinned end's altitude in place of the floor at that sample, and with
+    :func:`flyable_profile` (which calls this when given the ``track``) puts a pinned end's altitude in
+    place of the floor at that sample, and with
     it the first segment's requirement, which :meth:`~agrifly.flight.hazards.Hazards.required` holds on
     both its samples; a segment climbing from a start just above its own cell's margin could then pass
     under a higher cell part way (Jacksboro mission 10 of ``benchmarks/flyable.py``: 0.1 m short, 14 m
@@ -423,7 +424,7 @@ def _gradient_limits(aircraft, rows: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def flyable_profile(floor, s, aircraft, radius_m: float, *, z_start=None, z_end=None,
-                    spacing_m: float | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+                    spacing_m: float | None = None, track=None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """The flyable vertical profile over a floor: the one derivation every path's altitudes come from.
 
     1. the lowest profile at or above ``floor`` within the climb and dive limits less
@@ -451,6 +452,10 @@ def flyable_profile(floor, s, aircraft, radius_m: float, *, z_start=None, z_end=
         Fixed end altitudes (m); None leaves that end free.
     spacing_m : float, optional
         Sample spacing the envelope's reach is counted in (default the median spacing).
+    track : (x, y, clearance_m, hazards), optional
+        The samples' positions ``(..., M)`` (m), the margin and the hazards the floor was made with:
+        with both ends pinned, the samples next to them are held so that the straight first and last
+        segments clear the coarse cells they cross (:func:`pinned_floor`).
 
     Returns
     -------
@@ -468,6 +473,9 @@ def flyable_profile(floor, s, aircraft, radius_m: float, *, z_start=None, z_end=
     if pinned:
         z0 = np.broadcast_to(np.asarray(z_start, dtype=float), (rows,))
         z1 = np.broadcast_to(np.asarray(z_end, dtype=float), (rows,))
+        if track is not None:  # before the ends' own floor gives way to their altitudes
+            x, y, clearance_m, hazards = track
+            floor = pinned_floor(floor, np.atleast_2d(x), np.atleast_2d(y), clearance_m, hazards, z0, z1)
         floor[:, 0], floor[:, -1] = z0, z1
     climb_limit, dive_limit = math.tan(aircraft.max_climb_rad), math.tan(aircraft.max_dive_rad)
     climb, dive = _gradient_limits(aircraft, rows)

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..flight.feasibility import check_path
 from ..flight.geometry import along_track
-from ..flight.vertical import flyable_profile, pinned_floor, safe_floor
+from ..flight.vertical import flyable_profile, safe_floor
 from .lanes import Leg
 from .track import Track, add_legs, resampled
 
@@ -201,11 +201,11 @@ def sortie_profile(spec, xy: np.ndarray, ground: np.ndarray, target: np.ndarray)
     """
     ac, terrain, hazards = spec.flight_aircraft, spec.site.terrain, spec.safety.hazards
     s = along_track(xy)
-    floor = pinned_floor(np.maximum(target, safe_floor(xy[:, 0], xy[:, 1], ground, ac.min_clearance_m, hazards)),
-                         xy[:, 0], xy[:, 1], ac.min_clearance_m, hazards, target[0], target[-1])
+    floor = np.maximum(target, safe_floor(xy[:, 0], xy[:, 1], ground, ac.min_clearance_m, hazards))
     best = None
     for factor in VERTICAL_RADIUS_FACTORS:
-        z, up_start, up_end = flyable_profile(floor, s, ac, factor * ac.r_min_m, z_start=target[0], z_end=target[-1])
+        z, up_start, up_end = flyable_profile(floor, s, ac, factor * ac.r_min_m, z_start=target[0], z_end=target[-1],
+                                              track=(xy[:, 0], xy[:, 1], ac.min_clearance_m, hazards))
         piece = np.column_stack([xy, z])
         rep = check_path(piece, terrain, ac, hazards)
         if best is None or len(rep.problems()) < len(best[2].problems()):

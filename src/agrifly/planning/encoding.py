@@ -29,7 +29,7 @@ import numpy as np
 from ..errors import AgriflyInputError, require_finite, require_int_at_least
 from ..flight.aircraft import FixedWing
 from ..flight.geometry import along_track
-from ..flight.vertical import flyable_profile, pin_ends, pinned_floor, safe_floor, smooth_track
+from ..flight.vertical import flyable_profile, pin_ends, safe_floor, smooth_track
 from ..terrain.base import Terrain, height_clamped
 
 #: Default number of control nodes (decision dimension is twice this).
@@ -415,9 +415,8 @@ class TerrainFollowingEncoding(PathEncoding):
         floor, its ends pinned to the mission's; ``ground`` the heights under ``x, y`` if known."""
         ground = height_clamped(self.terrain, x, y) if ground is None else ground
         clearance = self.aircraft.min_clearance_m
-        floor = pinned_floor(np.maximum(wanted, safe_floor(x, y, ground, clearance, self.hazards)), x, y, clearance,
-                             self.hazards, self.start[2], self.end[2])
+        floor = np.maximum(wanted, safe_floor(x, y, ground, clearance, self.hazards))
         z, up_start, up_end = flyable_profile(floor, along_track(np.stack([x, y], axis=-1)), self.aircraft,
                                               self.curve_radius_m, z_start=self.start[2], z_end=self.end[2],
-                                              spacing_m=self.sample_spacing_m)
+                                              spacing_m=self.sample_spacing_m, track=(x, y, clearance, self.hazards))
         return z, up_start, up_end, ground
