@@ -20,9 +20,10 @@ def run_cli(*args, cwd=None, timeout=120):
     return proc.returncode, proc.stdout, proc.stderr
 
 
-def obstacle_file(tmp_path, features, name="obstacles.geojson"):
-    """An obstacle GeoJSON of ``(kind, local points, properties)`` features on a preset map (its default origin)."""
-    geo = GeoReference(*DEFAULT_ORIGIN)
+def obstacle_file(tmp_path, features, name="obstacles.geojson", geo=None):
+    """An obstacle GeoJSON of ``(kind, local points, properties)`` features placed by ``geo`` (default a preset
+    map's origin)."""
+    geo = geo or GeoReference(*DEFAULT_ORIGIN)
 
     def ll(points):
         a = np.asarray(points, float)

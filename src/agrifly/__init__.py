@@ -26,6 +26,8 @@ _EXPORTS = {  # name -> the module that defines it, imported on first use (PEP 5
     "check_path": ".flight.feasibility",
     "Safety": ".flight.safety",
     "plan_with_way_home": ".flightplan.replan",
+    "read_for_mission": ".flightplan.ends",
+    "mission_safety": ".io.geofiles",
     "read_field": ".io.geofiles",
     "read_obstacles": ".io.geofiles",
     "CoverResult": ".mission",
@@ -59,7 +61,9 @@ _EXPORTS = {  # name -> the module that defines it, imported on first use (PEP 5
     "Terrain": ".terrain.base",
     "get_map": ".terrain.presets",
     "map_names": ".terrain.presets",
+    "GeoPoint": ".terrain.site",
     "Site": ".terrain.site",
+    "open_source": ".terrain.site",
 }
 
 
@@ -83,9 +87,9 @@ __version__ = "0.1.0"
 
 __all__ = [
     "AgriflyInputError", "Bounds", "CoverResult", "CoverSettings", "DEFAULT_WEIGHTS", "FeasibilityReport", "Field",
-    "FixedWing", "GaussianHills", "GridTerrain", "IrrigationSettings", "MissionSpec", "OutsideTerrainError",
+    "FixedWing", "GaussianHills", "GeoPoint", "GridTerrain", "IrrigationSettings", "MissionSpec", "OutsideTerrainError",
     "PathEncoding", "PathProblem", "Penalty", "PlanResult", "Result", "Safety", "Search", "SearchSettings", "Site",
     "Spectrum", "Terrain", "Weather", "Weights", "Wind", "algorithm_names", "check_path", "cover", "get_algorithm",
-    "get_map", "make_problem", "map_names", "minimize", "plan", "plan_batch", "plan_with_way_home", "read_field", "read_obstacles",
-    "run_batch",
+    "get_map", "make_problem", "map_names", "minimize", "mission_safety", "open_source", "plan", "plan_batch",
+    "plan_with_way_home", "read_field", "read_for_mission", "read_obstacles", "run_batch",
 ]

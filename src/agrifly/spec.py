@@ -502,6 +502,14 @@ class MissionSpec:
                 raise AgriflyInputError(f"the spray height {c.spray_agl_m:g} m is below the safety margin "
                                         f"{margin.total_m:g} m plus {CLEARANCE_MARGIN_M:g} m ({margin.describe()})")
 
+    @classmethod
+    def over_reads(cls, reads, **fields) -> "MissionSpec":
+        """A spec over a mission's reads of its terrain, ``(search, check, wider)``
+        (:func:`~agrifly.flightplan.ends.read_for_mission`): ``site``, ``check_site`` where it differs,
+        ``wider_site``."""
+        search, check, wider = reads
+        return cls(site=search, check_site=None if check is search else check, wider_site=wider, **fields)
+
     def for_files(self) -> "MissionSpec":
         """The spec the mission files are built, checked and flown with: over ``check_site`` (with the
         safety over it, :meth:`~agrifly.flight.safety.Safety.over`) when there is one; made once."""

@@ -12,8 +12,8 @@ from ..errors import AgriflyInputError
 from ..flight.aircraft import FixedWing
 from ..flight.presets import get_aircraft
 from ..flight.safety import Safety
-from ..flightplan.ends import Reads, room_for_ends
-from ..io.geofiles import read_field, read_obstacles
+from ..flightplan.ends import Reads, read_for_mission
+from ..io.geofiles import mission_safety, read_field
 from ..io.missionfiles import mission_points, parse_formats
 from ..io.pathcsv import read_path_csv
 from ..io.rundir import require_georeference
@@ -21,7 +21,7 @@ from ..simulation.files import FlightSpec
 from ..spec import DEFAULT_RESERVE, CoverSettings, FlightPlanSettings, MissionSpec, SearchSettings
 from ..spray.drift import Spectrum, Weather, droplet_vmd
 from ..spray.evaluate import IrrigationSettings
-from ..terrain.site import SiteSource, open_source, samples_inside
+from ..terrain.site import GeoPoint, SiteSource, open_source, samples_inside
 from . import parse
 
 
@@ -35,47 +35,27 @@ def source(args) -> SiteSource:
                        origin=parse.lat_lon(args.origin, "--origin", with_height=False) if args.origin else None)
 
 
-def site(args, src: SiteSource, around):
-    """The terrain read: --window / --window-geo, or ``margin`` around the points ``around``."""
-    if not args.dem:
-        return src.load()
-    return src.load(window=parse.numbers(args.window, 4, "--window") if args.window else None,
-                    window_geo=parse.numbers(args.window_geo, 4, "--window-geo") if args.window_geo else None,
-                    around=around, margin_m=args.margin)
+def _read(args, src: SiteSource, start, end, ac: FixedWing | None = None, **more):
+    """:func:`~agrifly.flightplan.ends.read_for_mission` with --window, --window-geo and --margin."""
+    return read_for_mission(src, *(None if p is None else p[1] for p in (start, end)), ac,
+                            flight_plan(args) if ac is not None else None,
+                            labels=tuple(p[0] if p else "" for p in (start, end)), margin_m=args.margin,
+                            window=parse.numbers(args.window, 4, "--window") if args.window else None,
+                            window_geo=parse.numbers(args.window_geo, 4, "--window-geo") if args.window_geo else None,
+                            **more)
 
 
-def _with_room(args, src: SiteSource, site_, around, ac: FixedWing, start, end, wider: bool = False) -> Reads:
-    """The search's read, the checks' and a wider one (:func:`~agrifly.flightplan.ends.room_for_ends`), unless given."""
-    given = not args.dem or args.window or args.window_geo or args.margin is not None or not around or start is None
-    return Reads.one(site_) if given else room_for_ends(src, site_, around, ac, flight_plan(args), start, end, wider)
-
-
-def _given(args, label: str):
-    """``(flag, local (x, y, z))``, ``(flag, (lat, lon, agl))`` or None: an end point as given."""
+def _given(args, label: str, default=None, dem: str = ""):
+    """``(flag, (x, y, z) or GeoPoint)`` of an end point as given, else ``default`` (refused when ``dem`` is
+    set: the end a DEM mission must be given)."""
     local, text = getattr(args, label), getattr(args, f"{label}_geo")
     if local is not None and text is not None:
         raise AgriflyInputError(f"give --{label} or --{label}-geo, not both")
     if text is not None:
-        return f"--{label}-geo", parse.lat_lon(text, f"--{label}-geo", with_height=True), True
-    return (f"--{label}", local, False) if local is not None else None
-
-
-def _points(args, src: SiteSource, labels) -> list | None:
-    """``around`` of the end points given (each local or in degrees); None unless all are given."""
-    given = [_given(args, label) for label in labels]
-    if any(g is None for g in given):
-        return None
-    return [(flag, src.local_xy(p[0], p[1], flag) if geo else p[:2]) for flag, p, geo in given]
-
-
-def _endpoint(args, site_, label: str, default):
-    given = _given(args, label)
-    if given is None and default is None and not site_.preset:
+        return f"--{label}-geo", GeoPoint(*parse.lat_lon(text, f"--{label}-geo", with_height=True))
+    if local is None and default is None and dem:
         raise AgriflyInputError(f"with --dem, give --{label} X,Y,Z or --{label}-geo LAT,LON,AGL")
-    if given is None:
-        return default
-    flag, p, geo = given
-    return site_.point(*p, flag) if geo else p
+    return (f"--{label}", local) if local is not None else default
 
 
 def aircraft(args) -> FixedWing:
@@ -105,12 +85,10 @@ def flight_plan(args) -> FlightPlanSettings:
                               acceptance_m=args.acceptance_radius, **_pump(args))
 
 
-def safety(args, site_, ac: FixedWing, band_warning: bool = True, reads: Reads | None = None) -> Safety:
-    """The margin over the site: the clearance, --dem-accuracy, --canopy, --obstacles (on the widest read)."""
-    hazards = read_obstacles(args.obstacles, site_.geo, (reads.widest if reads else site_).terrain,
-                             Safety.obstacle_margin(ac, args.obstacle_margin), what="--obstacles") if args.obstacles else None
-    return Safety.for_site(site_.terrain, ac, site_.tags, dem_accuracy_m=args.dem_accuracy, canopy_m=args.canopy,
-                           hazards=hazards, obstacle_margin_m=args.obstacle_margin, band_warning=band_warning)
+def safety(args, reads, ac: FixedWing, band_warning: bool = True) -> Safety:
+    """The margin: clearance, --dem-accuracy, --canopy, --obstacles (:func:`~agrifly.io.geofiles.mission_safety`)."""
+    return mission_safety(reads, ac, obstacles=args.obstacles, dem_accuracy_m=args.dem_accuracy, canopy_m=args.canopy,
+                          obstacle_margin_m=args.obstacle_margin, band_warning=band_warning, what="--obstacles")
 
 
 def weather(args, limit: bool) -> Weather:
@@ -121,44 +99,37 @@ def weather(args, limit: bool) -> Weather:
 
 def _common(args, reads: Reads, ac: FixedWing, with_weather: bool = True) -> dict:
     """What plan and cover take alike: the safety over the site searched, the weather, the wider reads."""
-    site_, formats = reads.search, parse_formats(args.export)
-    require_georeference(site_.geo, formats, hint="use --export none")
+    formats = parse_formats(args.export)
+    require_georeference(reads.search.geo, formats, hint="use --export none")
     if getattr(args, "simulate", False) and not {"plan", "waypoints"} & set(formats):
         raise AgriflyInputError("--simulate flies the mission files: include plan or waypoints in --export")
     if getattr(args, "simulate", False) and args.autopilot == "px4":
         raise AgriflyInputError("--simulate flies ArduPlane's mission logic; PX4 missions are not simulated")
-    return {"site": site_, "check_site": None if reads.check is site_ else reads.check, "wider_site": reads.wider,
-            "aircraft": ac, "safety": safety(args, site_, ac, reads=reads), "flight_plan": flight_plan(args),
+    return {"aircraft": ac, "safety": safety(args, reads, ac), "flight_plan": flight_plan(args),
             "weather": weather(args, limit=True) if with_weather else Weather()}
 
 
 def plan_spec(args) -> MissionSpec:
     """The spec of ``agrifly plan``."""
     src = source(args)
-    site_ = site(args, src, _points(args, src, ("start", "end")))
     search = SearchSettings(algorithm=args.algorithm, pop=args.pop, iters=args.iters, seed=args.seed,
                             formulation=args.formulation, restarts=args.restarts, patience=args.patience or None,
                             give_up=args.give_up or None, time_limit_s=args.time_limit, polish=args.polish,
                             weights=args.weights, band_weight=args.band_weight,
                             kinematic_penalty=not args.no_kinematic_penalty, helices=args.helices)
-    start, end, ac = _endpoint(args, site_, "start", None), _endpoint(args, site_, "end", None), aircraft(args)
-    reads = _with_room(args, src, site_, _points(args, src, ("start", "end")), ac, start, end, wider=True)
-    return MissionSpec(start=start, end=end, search=search, evaluation=IrrigationSettings(cell_m=args.cell),
-                       **_common(args, reads, ac))
+    ac, ends = aircraft(args), [_given(args, label, dem=args.dem) for label in ("start", "end")]
+    reads, start, end = _read(args, src, *ends, ac, wider=True)
+    return MissionSpec.over_reads(reads, start=start, end=end, search=search,
+                                  evaluation=IrrigationSettings(cell_m=args.cell), **_common(args, reads, ac))
 
 
 def cover_spec(args) -> MissionSpec:
     """The spec of ``agrifly cover``: the field read once, in the georeference of the terrain it lies on."""
-    src = source(args)
+    src, ac = source(args), aircraft(args)
     field = read_field(args.field, src.geo, what="--field")
-    points = _points(args, src, ("home",))
-    if points is not None and (args.end is not None or args.end_geo is not None):
-        points += _points(args, src, ("end",)) or []
-    around = [("--field", tuple(xy)) for ring in field.rings() for xy in ring] + (points or [])
-    site_ = site(args, src, around)
-    home, ac = _endpoint(args, site_, "home", None), aircraft(args)
-    end = _endpoint(args, site_, "end", home)
-    reads = _with_room(args, src, site_, around, ac, home, end)  # a cover's transits keep to the field's read
+    home = _given(args, "home", dem=args.dem)
+    reads, home, end = _read(args, src, home, _given(args, "end", home), ac,  # no wider read: the transits keep to it
+                             more_around=[("--field", tuple(xy)) for ring in field.rings() for xy in ring])
     if args.flow is not None and args.rate is not None:
         raise AgriflyInputError("give --flow or --rate, not both")
     preset = get_aircraft(args.aircraft) if args.aircraft else None
@@ -174,9 +145,9 @@ def cover_spec(args) -> MissionSpec:
     if args.reserve is not None and endurance is None:  # after the settings refused a wrong value
         warnings.warn("--reserve has no endurance to apply to (give --endurance): sorties are not checked for time")
     flow = {} if args.flow is None else {"flow_lpm": args.flow}
-    return MissionSpec(start=home, end=end, search=SearchSettings(algorithm=args.algorithm, seed=args.seed),
-                       evaluation=IrrigationSettings(cell_m=args.cell, profile=args.profile, **flow),
-                       cover=cover, **_common(args, reads, ac))
+    return MissionSpec.over_reads(reads, start=home, end=end, search=SearchSettings(algorithm=args.algorithm,
+                                  seed=args.seed), evaluation=IrrigationSettings(cell_m=args.cell, profile=args.profile,
+                                  **flow), cover=cover, **_common(args, reads, ac))
 
 
 def path_site(args, path, ac: FixedWing | None = None):
@@ -188,8 +159,7 @@ def path_site(args, path, ac: FixedWing | None = None):
         b = src.bounds
         raise AgriflyInputError(f"the path in {args.path_csv!r} lies entirely outside the map "
                                 f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])")
-    site_ = site(args, src, around)
-    return site_ if ac is None else _with_room(args, src, site_, around, ac, path[0], path[-1]).check
+    return _read(args, src, ("the path's start", path[0]), ("the path's end", path[-1]), ac, around=around)[0].check
 
 
 def flight_spec(args) -> FlightSpec:
@@ -201,7 +171,7 @@ def flight_spec(args) -> FlightSpec:
         around = samples_inside(src, read_path_csv(files[0]), files[0])
     else:
         around = [(f, xy) for f in files if not f.lower().endswith(".csv") for xy in mission_points(f, src.geo)]
-    site_ = site(args, src, around)
+    site_ = _read(args, src, None, None, around=around)[0].search
     preset = get_aircraft(args.aircraft)
     given = {"min_clearance_m": args.min_clearance, "max_agl_m": args.max_agl}
     ac = replace(preset.aircraft, **{k: v for k, v in given.items() if v is not None})
@@ -214,5 +184,5 @@ def flight_spec(args) -> FlightSpec:
 def export_spec(args, path) -> MissionSpec:
     """The mission of ``agrifly export``: the path file's own start and end on its site."""
     ac = aircraft(args)
-    site_ = path_site(args, path, ac)
-    return MissionSpec(start=tuple(path[0]), end=tuple(path[-1]), **_common(args, Reads.one(site_), ac, False))
+    reads = Reads.one(path_site(args, path, ac))
+    return MissionSpec.over_reads(reads, start=tuple(path[0]), end=tuple(path[-1]), **_common(args, reads, ac, False))

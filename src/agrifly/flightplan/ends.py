@@ -18,6 +18,7 @@ from ..errors import AgriflyInputError
 from ..flight.margin import first_clear
 from ..flight.vertical import margin_floor
 from ..planning.route import WIDER_READ_FACTOR, route_room_m
+from ..spec import FlightPlanSettings
 from ..terrain.base import height_beyond
 from ..terrain.site import DEFAULT_READ_MARGIN_M
 from . import items as it
@@ -180,6 +181,57 @@ def room_for_ends(source, site, around, aircraft, settings, start, end, wider: b
         if more is not None and more.bounds == search.bounds:  # the DEM ends within the search's read
             more = None
     return Reads(search, site, more)
+
+
+def read_for_mission(source, start, end, aircraft=None, settings=None, *, window=None, window_geo=None,
+                     margin_m: float | None = None, around=None, more_around=(), wider: bool = False,
+                     labels=("the start", "the end")):
+    """The terrain a mission reads, and its end points on it: one call for the command line and the API.
+
+    A preset map is read whole.  A DEM is read within ``window`` or ``window_geo`` when given, else
+    ``margin_m`` (default :data:`~agrifly.terrain.site.DEFAULT_READ_MARGIN_M`) round ``around`` (default the
+    end points given, and ``more_around``).  Over a read by default, with both ends and the ``aircraft``,
+    :func:`room_for_ends` reads farther where a take-off, landing or route search needs; a read the caller
+    fixed (a window or a margin) is theirs, neither widened nor searched again wider.
+
+    Parameters
+    ----------
+    source : SiteSource
+        :func:`~agrifly.terrain.site.open_source`'s terrain, not read yet.
+    start, end : (x, y, z), GeoPoint or None
+        The mission's ends, local metres (z above the datum) or degrees with a height above ground
+        (:class:`~agrifly.terrain.site.GeoPoint`); None: not given (a preset map's defaults apply).
+    aircraft : FixedWing, optional
+        Without it, no farther read (a path evaluated).
+    settings : FlightPlanSettings, optional
+        The take-off and landing the mission files fly (default ``FlightPlanSettings()``).
+    around : list of (label, (x, y)), optional
+        The points a DEM is read round, instead of the ends (a path's samples).
+    more_around : list of (label, (x, y))
+        Points read round besides the ends (a field's vertices).
+    wider : bool
+        Also make the wider read a plan searches again where it is not flyable (``Reads.wider``).
+    labels : (str, str)
+        The ends' names in messages.
+
+    Returns
+    -------
+    (Reads, start, end)
+        The reads, and the ends in local ``(x, y, z)`` (None where not given).
+    """
+    given = [(label, p) for label, p in zip(labels, (start, end)) if p is not None]
+    if around is None:
+        around = list(more_around) + [(label, source.xy(p, label)) for label, p in given]
+    if source.dem is None:
+        site = source.load()
+    else:
+        site = source.load(window=window, window_geo=window_geo, around=around, margin_m=margin_m)
+    start, end = (None if p is None else site.place(p, label) for label, p in zip(labels, (start, end)))
+    fixed = source.dem is None or window is not None or window_geo is not None or margin_m is not None
+    if fixed or not around or aircraft is None or start is None or end is None:
+        return Reads.one(site), start, end
+    settings = FlightPlanSettings() if settings is None else settings
+    return room_for_ends(source, site, around, aircraft, settings, start, end, wider), start, end
 
 
 def path_heading(path: np.ndarray, first: bool) -> np.ndarray:

@@ -25,6 +25,8 @@ import numpy as np
 
 from ..errors import AgriflyInputError
 from ..flight.hazards import Hazards, Mast, Wire, Zone
+from ..flight.safety import Safety
+from ..flightplan.ends import Reads
 from ..mission.evaluate import spray_runs
 from ..spray.target import Field
 from ..terrain.base import height_beyond, height_clamped
@@ -328,6 +330,22 @@ def read_obstacles(filename, geo, terrain, margin_m: float, *, what: str = "the 
 
 
 # --------------------------------------------------------------------------- writing
+
+
+def mission_safety(reads, aircraft, *, obstacles=None, dem_accuracy_m: float | None = None, canopy_m: float = 0.0,
+                   obstacle_margin_m: float | None = None, band_warning: bool = True,
+                   what: str = "the obstacles") -> Safety:
+    """A mission's safety margin (:meth:`~agrifly.flight.safety.Safety.for_site`) over the terrain it
+    searches, with the obstacles of the file ``obstacles`` placed on the widest of its reads
+    (:class:`~agrifly.flightplan.ends.Reads`, or one :class:`~agrifly.terrain.site.Site`): a take-off or
+    landing line, or a search over the wider read, reaches beyond the search's, and a zone there must
+    not be left out."""
+    reads = reads if isinstance(reads, Reads) else Reads.one(reads)
+    site = reads.search
+    hazards = None if obstacles is None else read_obstacles(
+        obstacles, site.geo, reads.widest.terrain, Safety.obstacle_margin(aircraft, obstacle_margin_m), what=what)
+    return Safety.for_site(site.terrain, aircraft, site.tags, dem_accuracy_m=dem_accuracy_m, canopy_m=canopy_m,
+                           hazards=hazards, obstacle_margin_m=obstacle_margin_m, band_warning=band_warning)
 
 
 @dataclass(frozen=True)

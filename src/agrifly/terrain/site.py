@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -22,6 +23,15 @@ from .presets import MAP_BOUNDS, get_map
 
 #: How far around a mission's points (end points, a field, a path's samples) a DEM is read (m).
 DEFAULT_READ_MARGIN_M = 1000.0
+
+
+class GeoPoint(NamedTuple):
+    """A point given in degrees with its height above the ground (m), placed on the terrain once it
+    is read (:meth:`Site.place`); a local point is an ``(x, y, z)`` tuple, z above the datum."""
+
+    lat: float
+    lon: float
+    agl: float
 
 
 @dataclass(frozen=True)
@@ -77,6 +87,10 @@ class Site:
                                     f"y {float(y):.1f} m){outside_hint(self.geo, self.terrain.bounds, lat, lon)}")
         return float(x), float(y), float(self.terrain.height(x, y)) + float(agl)
 
+    def place(self, point, label: str = "the point") -> tuple[float, float, float]:
+        """Local ``(x, y, z)`` of a local point (as it is) or a :class:`GeoPoint`."""
+        return self.point(*point, label) if isinstance(point, GeoPoint) else tuple(float(v) for v in point)
+
 
 @dataclass(frozen=True)
 class SiteSource:
@@ -104,6 +118,10 @@ class SiteSource:
             raise AgriflyInputError(f"{label} needs a georeferenced terrain (this DEM has no CRS)")
         x, y = self.geo.from_geo(lat, lon)
         return float(x), float(y)
+
+    def xy(self, point, label: str) -> tuple[float, float]:
+        """Local ``(x, y)`` of a local point or a :class:`GeoPoint`, before the terrain is read."""
+        return self.local_xy(point.lat, point.lon, label) if isinstance(point, GeoPoint) else tuple(point[:2])
 
     def load(self, window=None, window_geo=None, around=None, margin_m: float | None = None) -> Site:
         """Read the terrain as a :class:`Site`.
