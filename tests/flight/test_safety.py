@@ -331,3 +331,36 @@ def test_a_pinned_ends_segment_is_held_high_enough_to_clear_a_cell_it_crosses_pa
     rows = pinned_floor(np.full((2, 5), 20.0), np.stack([x, x]), np.stack([y, y]), 6.0, hz, np.array([10.0, 57.0]), 12.0)
     assert rows[0, 1] == pytest.approx(need) and rows[1, 1] == 20.0  # a start at 57 m already clears it
     assert pinned_floor(floor, x, y, 6.0, Hazards(), 10.0, 12.0).tolist() == [20.0] * 5
+    # the same track flown the other way: its last segment (120 -> 70 m) pinned at 10 m at the end, the same need
+    back = pinned_floor(floor, x[::-1], y, 6.0, hz, 12.0, 10.0)
+    assert back[-2] == pytest.approx(need) and back[[0, 1, 2, 4]].tolist() == [20.0] * 4
+
+
+def test_a_query_asked_again_is_answered_as_a_fresh_one():
+    """``Hazards.required`` keeps its last answer for a search's second question of the same population (its
+    check after its floor): the same tracks under another leading axis get the same values; tracks changed in
+    place, another clearance or other tracks are computed afresh; a pickled copy carries no answer."""
+    import pickle
+
+    rng = np.random.default_rng(3)
+    z = rng.uniform(0.0, 80.0, (12, 12))
+    cells = CellMaxima(GridTerrain(z, cell=90.0), reach_m=14.0)
+    x, y = rng.uniform(50.0, 900.0, (6, 40)), rng.uniform(50.0, 900.0, (6, 40))
+    fresh = lambda *a: Hazards(high_ground=cells).required(*a)  # noqa: E731
+    hz = Hazards(high_ground=cells)
+    first = hz.required(x, y, 21.0)
+    assert np.array_equal(first, fresh(x, y, 21.0))
+    again = hz.required(x[None], y[None], 21.0)
+    assert again.shape == (1, 6, 40) and np.array_equal(again[0], first)
+    again[0, 0, 0] = -1.0  # the answer handed out is the caller's to change
+    assert np.array_equal(hz.required(x, y, 21.0), first)
+    assert np.array_equal(hz.required(x, y, 25.0), first + 4.0)
+    x[2, 7] += 30.0  # changed in place after the question
+    assert np.array_equal(hz.required(x, y, 21.0), fresh(x, y, 21.0))
+    (t0, top0), (t1, top1) = hz.end_pieces(x, y)
+    (u0, fresh0), (u1, fresh1) = Hazards(high_ground=cells).end_pieces(x, y)
+    assert np.array_equal(t0, u0) and np.array_equal(top0, fresh0) and np.array_equal(top1, fresh1)
+    assert np.array_equal(hz.required(x[:3], y[:3], 21.0), fresh(x[:3], y[:3], 21.0))
+    copy = pickle.loads(pickle.dumps(hz))
+    assert "_last" not in copy.__dict__ and copy._last is None
+    assert np.array_equal(copy.required(x, y, 21.0), fresh(x, y, 21.0))

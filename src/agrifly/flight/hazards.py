@@ -119,6 +119,7 @@ class Hazards:
     _edges: np.ndarray = field(init=False, repr=False, default=None)
     _zone_of_edge: np.ndarray = field(init=False, repr=False, default=None)
     _wire_segs: np.ndarray = field(init=False, repr=False, default=None)
+    _last: tuple = field(init=False, repr=False, compare=False, default=None)  # x, y, clearance, required, ends
 
     def __post_init__(self):
         m = float(require_finite("obstacle margin", self.margin_m))
@@ -179,38 +180,69 @@ class Hazards:
         (``-inf`` where none applies).
 
         A segment near a wire or mast puts the requirement on both its samples, so that
-        the straight segment between them clears it."""
+        the straight segment between them clears it.  The first and last segments are read in
+        pieces (:meth:`end_pieces`)."""
         x, y = np.asarray(x, float), np.asarray(y, float)
+        last = self._recall(x, y)
+        if last is not None and last[2] == clearance_m:
+            return last[3].reshape(x.shape).copy()
         req = np.full(x.shape, -np.inf)
+        ends = None
         if self.high_ground is not None:
             req = np.maximum(req, height_clamped(self.high_ground, x, y) + clearance_m)
             if x.shape[-1] >= 2:  # the cells a segment crosses between its samples: on both its samples
-                seg = self.high_ground.over_segments(x, y) + clearance_m
-                for i in {0, x.shape[-1] - 2}:  # next to the pinned ends, read in short pieces (why: END_PIECE_M)
-                    seg[..., i] = self._end_segment(x, y, i) + clearance_m
+                seg, ends = self._segments_and_ends(x, y)
+                seg = seg + clearance_m
+                for i, (_, top) in zip((0, x.shape[-1] - 2), ends):
+                    seg[..., i] = np.max(top, axis=-1) + clearance_m
                 req[..., :-1] = np.maximum(req[..., :-1], seg)
                 req[..., 1:] = np.maximum(req[..., 1:], seg)
-        if not (self.wires or self.masts) or x.shape[-1] < 2:
-            return req
-        seg_req = self._segment_requirements(x, y)
-        req[..., :-1] = np.maximum(req[..., :-1], seg_req)
-        req[..., 1:] = np.maximum(req[..., 1:], seg_req)
+        if (self.wires or self.masts) and x.shape[-1] >= 2:
+            seg_req = self._segment_requirements(x, y)
+            req[..., :-1] = np.maximum(req[..., :-1], seg_req)
+            req[..., 1:] = np.maximum(req[..., 1:], seg_req)
+        object.__setattr__(self, "_last", (x.copy(), y.copy(), clearance_m, req.copy(), ends))
         return req
 
-    def end_pieces(self, x, y, i: int) -> tuple[np.ndarray, np.ndarray]:
-        """Segment ``i`` of tracks ``(..., M)`` cut into pieces of at most :data:`END_PIECE_M`: where each
-        piece begins, as a share of the segment ``(K,)``, and the highest node of every coarse cell it may
-        cross or pass within the reach of (:meth:`~agrifly.flight.margin.CellMaxima.over_segments`),
-        ``(..., K)``.  Needs the cell maxima (``high_ground``)."""
+    def end_pieces(self, x, y) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
+        """The first and the last segment of tracks ``(..., M)``, ``M >= 2``, each cut into pieces of at most
+        :data:`END_PIECE_M`: ``((t, top), (t, top))``, where each piece begins along the segment's direction,
+        as a share of it ``(K,)``, and the highest node of every coarse cell it may cross or pass within the
+        reach of (:meth:`~agrifly.flight.margin.CellMaxima.over_segments`) ``(..., K)``.  Needs the cell
+        maxima (``high_ground``); those :meth:`required` read for the same tracks."""
+        x, y = np.asarray(x, float), np.asarray(y, float)
+        last = self._recall(x, y)
+        if last is not None and last[4] is not None:
+            return tuple((t, top.reshape(x.shape[:-1] + top.shape[-1:])) for t, top in last[4])
+        return self._segments_and_ends(x, y)[1]
+
+    def _recall(self, x, y):
+        """The last query's record if it asked of the same tracks (a search asks twice of each population:
+        for its floor, then for its check; row-wise, so the same tracks under other leading axes count)."""
+        last = self._last
+        if (last is not None and x.ndim and last[0].size == x.size and last[0].shape[-1] == x.shape[-1]
+                and np.array_equal(last[0].reshape(x.shape), x) and np.array_equal(last[1].reshape(y.shape), y)):
+            return last
+        return None
+
+    def _segments_and_ends(self, x, y):
+        """The cells every segment crosses (``(..., M - 1)``) and :meth:`end_pieces`, read at once."""
+        cut = [self._end_piece_xy(x, y, i) for i in (0, x.shape[-1] - 2)]
+        seg, *tops = self.high_ground.over_segment_groups([(x, y)] + [(xs, ys) for _, xs, ys in cut])
+        return seg, tuple((t[:-1], top) for (t, _, _), top in zip(cut, tops))
+
+    def __getstate__(self):  # the last query is not part of the hazards
+        return {k: v for k, v in self.__dict__.items() if k != "_last"}
+
+    @staticmethod
+    def _end_piece_xy(x, y, i: int):
+        """``(t, xs, ys)``: the shares ``(K + 1,)`` and the points ``(..., K + 1)`` cutting segment ``i`` into
+        pieces of at most :data:`END_PIECE_M`."""
         length = float(np.max(np.hypot(x[..., i + 1] - x[..., i], y[..., i + 1] - y[..., i]), initial=0.0))
         t = np.linspace(0.0, 1.0, max(1, int(np.ceil(length / END_PIECE_M))) + 1)
         xs = x[..., i, None] + t * (x[..., i + 1, None] - x[..., i, None])
         ys = y[..., i, None] + t * (y[..., i + 1, None] - y[..., i, None])
-        return t[:-1], self.high_ground.over_segments(xs, ys)
-
-    def _end_segment(self, x, y, i: int) -> np.ndarray:
-        """The highest cell node segment ``i`` may cross or pass within the reach of, read in pieces: ``(...)``."""
-        return np.max(self.end_pieces(x, y, i)[1], axis=-1)
+        return t, xs, ys
 
     def _segment_requirements(self, x, y) -> np.ndarray:
         """``(..., M-1)``: the altitude each path segment must keep over wires and masts."""

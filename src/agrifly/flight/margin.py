@@ -212,10 +212,27 @@ class CellMaxima:
         check, 1 m apart, see a subset of them), above them only where a piece's box reaches a
         cell corner the piece itself does not come near.
         """
-        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        return self.over_segment_groups([(x, y)])[0]
+
+    def over_segment_groups(self, groups) -> list[np.ndarray]:
+        """:meth:`over_segments` of each ``(x, y)`` of ``groups``, the cells read once for all (the same values)."""
+        boxes = [self._piece_boxes(np.asarray(x, dtype=float), np.asarray(y, dtype=float)) for x, y in groups]
+        flat = [np.concatenate([b[k].reshape(-1) for b in boxes]) for k in range(4)]
+        z = self._block_max(*self._ranges(*flat)) if flat[0].size else flat[0]
+        out, at = [], 0
+        for b in boxes:
+            n = b[0].size
+            out.append(np.max(z[at:at + n].reshape(b[0].shape), axis=-2) if n else
+                       np.empty(b[0].shape[:-2] + b[0].shape[-1:]))
+            at += n
+        return out
+
+    def _piece_boxes(self, x, y):
+        """``(x0, y0, x1, y1)``, each ``(..., pieces, M - 1)``: the bounding boxes of the pieces, no longer than a
+        cell along either axis, of every segment (clipped to the grid)."""
         dx, dy = np.diff(x, axis=-1), np.diff(y, axis=-1)
         if dx.size == 0:
-            return np.empty(dx.shape)
+            return (np.empty(dx.shape[:-1] + (1,) + dx.shape[-1:]),) * 4
         pieces = max(1, int(np.ceil(max(np.max(np.abs(dx)) / self.cells[0], np.max(np.abs(dy)) / self.cells[1]))))
         t = np.linspace(0.0, 1.0, pieces + 1)[:, None]
         px = x[..., None, :-1] + t * dx[..., None, :]  # (..., pieces + 1, M - 1)
@@ -224,7 +241,7 @@ class CellMaxima:
         px, py = np.clip(px, b.xmin, b.xmax), np.clip(py, b.ymin, b.ymax)
         x0, x1 = np.minimum(px[..., :-1, :], px[..., 1:, :]), np.maximum(px[..., :-1, :], px[..., 1:, :])
         y0, y1 = np.minimum(py[..., :-1, :], py[..., 1:, :]), np.maximum(py[..., :-1, :], py[..., 1:, :])
-        return np.max(self._block_max(*self._ranges(x0, y0, x1, y1)), axis=-2)
+        return x0, y0, x1, y1
 
 
 def cell_maximum_surface(terrain, cross_track_m: float = 0.0) -> CellMaxima:

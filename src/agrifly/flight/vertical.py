@@ -395,8 +395,8 @@ def pinned_floor(floor, x, y, clearance_m: float, hazards, z_start, z_end) -> np
     both its samples; a segment climbing from a start just above its own cell's margin could then pass
     under a higher cell part way (Jacksboro mission 10 of ``benchmarks/flyable.py``: 0.1 m short, 14 m
     from the start, on every seed).  Each 2 m piece ``k`` of the segment
-    (:meth:`~agrifly.flight.hazards.Hazards.end_pieces`), beginning at share ``t_k`` of it with requirement
-    ``R_k`` (its cells' highest node + ``clearance_m`` + :data:`CLEARANCE_MARGIN_M`) above the pinned end
+    (:meth:`~agrifly.flight.hazards.Hazards.end_pieces`), beginning a share ``t_k`` of it from the pinned end,
+    with requirement ``R_k`` (its cells' highest node + ``clearance_m`` + :data:`CLEARANCE_MARGIN_M`) above the pinned end
     ``z_e``, needs the other sample at ``z_e + (R_k - z_e) / t_k`` at least: the straight segment is then
     at ``R_k`` or higher from ``t_k`` on.  A piece the end itself lies in (``t_k = 0``) is left to the
     end-point checks.  Unchanged without a coarse DEM's cell maxima or with fewer than three samples.
@@ -405,9 +405,10 @@ def pinned_floor(floor, x, y, clearance_m: float, hazards, z_start, z_end) -> np
     if hazards is None or getattr(hazards, "high_ground", None) is None or floor.shape[-1] < 3:
         return floor
     x, y = np.broadcast_to(np.asarray(x, float), floor.shape), np.broadcast_to(np.asarray(y, float), floor.shape)
-    for end, z_e, at in ((0, z_start, 1), (-1, z_end, -2)):
-        xs, ys = (x, y) if end == 0 else (x[..., ::-1], y[..., ::-1])
-        t, top = hazards.end_pieces(xs, ys, 0)
+    (t0, top0), (t1, top1) = hazards.end_pieces(x, y)
+    # the last segment's pieces from the end: piece k of K begins a share t_k = k / K from it, at the far end of
+    # piece K - 1 - k counted from the sample before (the shares are the same K + 1 points)
+    for (t, top), z_e, at in (((t0, top0), z_start, 1), ((t1, top1[..., ::-1]), z_end, -2)):
         req = top + clearance_m + CLEARANCE_MARGIN_M
         z_e = np.asarray(z_e, dtype=float)[..., None]
         above = (t > 0.0) & (req > z_e)
