@@ -179,6 +179,32 @@ def run_agrifly(argv: list[str], out: Path) -> dict:
             "wider": "wider_read" in (s or {})}  # planned again over the wider read (docs/routes.md)
 
 
+def agrifly_warm_worker(argv: list[str]) -> dict:
+    """agrifly's plan of ``argv`` timed as OMPL's solve is, in a process whose libraries and compiled kernels
+    are loaded: the plan made twice in one process (the CLI's ``plan_with_way_home``; seeded, the same plan
+    both times), the second timed."""
+    import warnings
+
+    warnings.simplefilter("ignore")
+    from agrifly.cli.parser import build_parser
+    from agrifly.cli.spec import plan_spec
+    from agrifly.flightplan.replan import plan_with_way_home
+
+    spec = plan_spec(build_parser(["plan"]).parse_args(["plan", *argv, "--export", "none"]))
+    first = plan_with_way_home(spec)  # loads numba's kernels (the envelope's; the lattice's where a route is searched)
+    began = time.perf_counter()
+    again = plan_with_way_home(spec)
+    return {"warm_s": time.perf_counter() - began, "search_s": again.result.wall_time_s,
+            "same": bool(np.array_equal(first.path, again.path))}
+
+
+def run_agrifly_warm(argv: list[str]) -> dict:
+    proc = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--agrifly-worker", json.dumps(argv)],
+                          capture_output=True, text=True)
+    lines = [ln for ln in proc.stdout.splitlines() if ln.startswith("{")]
+    return json.loads(lines[-1]) if lines else {"warm_s": None, "search_s": None, "same": None}
+
+
 # ---------------------------------------------------------------------------------------------------- OMPL worker
 
 def _surfaces(terrain, high_ground, reach_m: float):
@@ -426,6 +452,7 @@ LENGTH_OBJECTIVE = ["--weights", "1,0,0,0"]
 
 def evaluate(label: str, argv: list[str], seeds: int, budget: float, space: str, tmp: Path, info: dict) -> dict:
     a = run_agrifly(argv, tmp / f"agrifly-{label}")
+    a["warm"] = run_agrifly_warm(argv)
     shortest = run_agrifly([*argv, *LENGTH_OBJECTIVE], tmp / f"agrifly-length-{label}")
     # OMPL searches the terrain agrifly searched: the wider read too where agrifly planned again over it
     runs = [run_ompl(argv, s, budget, space, a["path_csv"] if s == 0 else None, a["wider"]) for s in range(seeds)]
@@ -512,7 +539,9 @@ def _compare(cases: list[dict], ok, which: str = "agrifly") -> tuple:
     length = _med([c[which]["length_m"] / o(c, lambda r: r["length_m"]) for c in both])
     wall = _med([c[which]["wall_s"] / o(c, _ompl_time) for c in both])
     search = _med([c[which]["search_s"] / o(c, _ompl_time) for c in both if c[which]["search_s"]])
-    return both, length, wall, search
+    warm = _med([c[which]["warm"]["search_s"] / o(c, _ompl_time) for c in both
+                 if (c[which].get("warm") or {}).get("search_s")])
+    return both, length, wall, search, warm
 
 
 def summary(name: str, cases: list[dict], budget: float) -> list[str]:
@@ -537,19 +566,19 @@ def summary(name: str, cases: list[dict], budget: float) -> list[str]:
            f"{pct(len(exists), n)}."]
     for what, ok, which in (("passes the checks", _passes, o_ok), ("passes but for pitch changes", _nearly, o_nearly)):
         missed = [c["label"] for c in which if not c["agrifly"]["flyable"]]
-        both, length, wall, search = _compare(cases, ok)
+        both, length, wall, search, warm = _compare(cases, ok)
         out.append(f"  * OMPL's path {what}: agrifly flyable on each of those missions: "
                    f"{'yes' if not missed else 'no (missions ' + ', '.join(missed) + ')'}; on the {len(both)} "
                    f"mission{'' if len(both) == 1 else 's'} both solve, median length agrifly / OMPL {_f(length, '{:.3f}')}, median time agrifly's "
                    f"whole-command wall / OMPL's first solution + simplification {_f(wall)}, agrifly's search alone / "
-                   f"the same {_f(search)}.")
+                   f"the same {_f(search)}, agrifly's search in a warm process / the same {_f(warm)}.")
     if all("agrifly_length" in c for c in cases):  # measurements saved before this row have none
         short = [c for c in cases if c["agrifly_length"]["flyable"]]
         out.append(f"  * agrifly with the length objective (`{' '.join(LENGTH_OBJECTIVE)}`, OMPL's): flyable on "
                    f"{pct(len(short), n)} missions.")
         for what, ok, which in (("passes the checks", _passes, o_ok), ("passes but for pitch changes", _nearly, o_nearly)):
             missed = [c["label"] for c in which if not c["agrifly_length"]["flyable"]]
-            both, length, wall, search = _compare(cases, ok, "agrifly_length")
+            both, length, wall, search, _ = _compare(cases, ok, "agrifly_length")
             out.append(f"    * OMPL's path {what}: flyable on each of those missions: "
                        f"{'yes' if not missed else 'no (missions ' + ', '.join(missed) + ')'}; on the {len(both)} "
                        f"mission{'' if len(both) == 1 else 's'} both solve, median length agrifly / OMPL "
@@ -615,7 +644,11 @@ margin 5 m).
 --start-geo LAT,LON,60 --end-geo LAT,LON,60 --aircraft P --json --out DIR`, every other setting
 at its default (seed 0), one process per plan. Its time is the wall time of that whole command
 (start-up, DEM read, search, every output file and figure); the search time its summary states
-(`wall_time_s`) is shown in brackets. agrifly's default objective is the paper's Eq. 6 (length,
+(`wall_time_s`) is shown in brackets. That search time includes what a fresh process pays once, on
+its first plan, to load numba's compiled kernels from their cache (about 0.26 s, `docs/speed.md`), which
+OMPL's solve time, taken after its library and state space are set up, does not; so each mission is
+also planned twice in one process (`plan_with_way_home` of the same spec, seeded: the same plan) and
+the second plan's search time is reported as *agrifly's search in a warm process*. agrifly's default objective is the paper's Eq. 6 (length,
 altitude, turning and pitch, weighted), OMPL's the length alone, so each mission is planned a
 second time with the length objective (`--weights 1,0,0,0`, every other setting the same): the
 like-for-like row for "shorter".
@@ -802,6 +835,9 @@ def render(record: dict) -> str:
 
 
 def main() -> int:
+    if len(sys.argv) >= 3 and sys.argv[1] == "--agrifly-worker":
+        print(json.dumps(agrifly_warm_worker(json.loads(sys.argv[2]))), flush=True)
+        return 0
     if len(sys.argv) >= 3 and sys.argv[1] == "--worker":
         result = ompl_worker(json.loads(sys.argv[2]))
         print(json.dumps(result), flush=True)

@@ -1,7 +1,7 @@
 """End-to-end speed of the command line against a baseline commit: start-up, plan and cover (issue 26).
 
-    python benchmarks/speed.py [--baseline 14b4b3f] [--repeat 5] [--hill] [--keep] [--worktree DIR]
-                               [--no-pycache] [--write docs/speed.md]
+    python benchmarks/speed.py [--baseline 14b4b3f] [--repeat 5] [--hill] [--dem-plans] [--keep]
+                               [--worktree DIR] [--no-pycache] [--write docs/speed.md]
 
 Issue 26's targets: ``agrifly plan --map map1`` median <= 0.8 s end to end (start-up, search,
 every file); ``agrifly --help`` <= 0.3 s; ``agrifly cover`` of a 10 ha field <= 1.5 s, of a
@@ -25,7 +25,12 @@ directory.  Commands:
    summary, cover.png, mission.html);
 4. with ``--hill``: cover of map1's field "115,55;160,55;160,85;115,85" with the small sprayer
    of benchmarks/cover.py (10 m/s, 40 deg bank, 10 m swath, band 5-15 m, clearance 3 m, lanes
-   at 8 m) and ``--allow-incomplete``; no target.
+   at 8 m) and ``--allow-incomplete``; no target;
+5. with ``--dem-plans``: ``agrifly plan --dem jacksboro.npz --aircraft aerosonde`` on missions 0, 2 and 7
+   of ``benchmarks/ompl_peer.py`` (the Jacksboro DEM matplotlib ships; 2.3 km and 5 m up, 1.9 km and 74 m,
+   1.7 km and 248 m: the two where OMPL's path passes every check, and one only a searched route
+   flies), every default output; exit 3 is expected (their take-off or landing files fail), the
+   plan is flyable; no target (issue 25 sets these plans against OMPL's time).
 
 For each command: one unmeasured warm-up in each tree (bytecode and numba's cache are written
 then), then ``--repeat`` runs (default 5) interleaved baseline, current, baseline, current, ...;
@@ -87,7 +92,11 @@ class Case:
     runs: dict = field(default_factory=lambda: {"baseline": [], "current": []})
 
 
-def cases(tmp: Path, hill: bool) -> list[Case]:
+#: Missions of benchmarks/ompl_peer.py timed with --dem-plans (the aerosonde's).
+DEM_PLAN_MISSIONS = (0, 2, 7)
+
+
+def cases(tmp: Path, hill: bool, dem_plans: bool = False) -> list[Case]:
     dem = tmp / "flat-2km.npy"
     np.save(dem, np.zeros((DEM_NODES, DEM_NODES)))
     flat = ["--dem", str(dem), "--dem-cell", f"{DEM_CELL_M:g}", "--dem-origin", "0,0", "--home", HOME,
@@ -100,6 +109,19 @@ def cases(tmp: Path, hill: bool) -> list[Case]:
         out.append(Case("agrifly cover, map1 hill field (small sprayer)",
                         ["cover", "--map", "map1", "--field", HILL_FIELD, *SMALL, "--allow-incomplete",
                          "--out", "{out}"], None, "cover"))
+    if dem_plans:
+        sys.path.insert(0, str(ROOT / "benchmarks"))
+        from flyable import jacksboro_npz
+        from ompl_peer import draw_missions
+
+        jacksboro = tmp / "jacksboro.npz"
+        jacksboro_npz(jacksboro)
+        missions = draw_missions(jacksboro, 15)
+        for k in DEM_PLAN_MISSIONS:
+            m = missions[k]
+            out.append(Case(f"agrifly plan, Jacksboro DEM, aerosonde, mission {k} ({m['length_m'] / 1000:.1f} km, "
+                            f"{m['dh_m']:.0f} m)", ["plan", "--dem", str(jacksboro), *m["argv"][2:],
+                                                    "--aircraft", "aerosonde", "--out", "{out}"], None, "plan"))
     return out
 
 
@@ -316,9 +338,12 @@ def render(record: dict, all_cases: list[Case], bd: dict | None, command: str) -
         rows.append(f"| `{case.name}` | {b['median']:.2f} ({b['min']:.2f}) | {c['median']:.2f} ({c['min']:.2f}) | "
                     f"{c['median'] / b['median']:.2f} | {inner} | {verdict(case, c['median'])} |")
         for tree, s in (("baseline", b), ("current", c)):
+            said = {}  # each failure once, with the runs that gave it
             for r in s["failed"]:
                 last = r["stderr"].splitlines()[-1] if r["stderr"] else ""
-                notes.append(f"* {case.name}, {tree}: exit {r['exit']}: {last}")
+                said[(r["exit"], last)] = said.get((r["exit"], last), 0) + 1
+            notes += [f"* {case.name}, {tree}: exit {code} ({k} of {len(case.runs[tree])} runs): {last}"
+                      for (code, last), k in said.items()]
         fb = case.runs["baseline"][0]["files"] if case.runs["baseline"] else []
         fc = case.runs["current"][0]["files"] if case.runs["current"] else []
         if fb or fc:
@@ -367,7 +392,7 @@ as a ratio to today's code. Rerun:
     python benchmarks/speed.py --write docs/speed.md
 
 (`--baseline REV` another baseline, default 14b4b3f; `--repeat N` runs per tree, default 5;
-`--hill` adds a small hill-field cover; `--keep` keeps the baseline worktree, `--worktree DIR`
+`--hill` adds a small hill-field cover, `--dem-plans` three plans over a DEM; `--keep` keeps the baseline worktree, `--worktree DIR`
 puts it, or reuses one, there; `--no-pycache` runs with the environment's bytecode setting; see
 below.) About four minutes on 2 cores, more when the machine is busy (the results say how long).
 
@@ -397,6 +422,11 @@ search, every file written, the figure worker joined).
 4. With `--hill` only: `agrifly cover --map map1 --field "115,55;160,55;160,85;115,85" --airspeed 10
    --max-bank 40 --swath 10 --spray-band 5,15 --min-clearance 3 --spray-agl 8 --allow-incomplete`,
    the small sprayer of benchmarks/cover.py on a hill flank, every output; no target.
+5. With `--dem-plans` only: `agrifly plan --dem jacksboro.npz --start-geo ... --end-geo ... --aircraft
+   aerosonde --out DIR` on missions 0, 2 and 7 of `benchmarks/ompl_peer.py` (matplotlib's Jacksboro
+   DEM; 2.3 km and 5 m up, 1.9 km and 74 m, 1.7 km and 248 m: the two missions where OMPL's path passes
+   every check, and one that only a searched route flies), every default output; their plans are
+   flyable and their take-off or landing files fail (exit 3, as in `docs/ompl-peer.md`); no target.
 
 **The interleaving.** For each command one unmeasured warm-up in each tree (the bytecode and
 numba's compiled kernel are cached then, as after any first run), then the repetitions
@@ -435,6 +465,7 @@ def main() -> int:
                     help=f"the commit compared against (default {DEFAULT_BASELINE})")
     ap.add_argument("--repeat", type=int, default=5, metavar="N", help="measured runs per command and tree (default 5)")
     ap.add_argument("--hill", action="store_true", help="also cover a small field on map1's hills (no target)")
+    ap.add_argument("--dem-plans", action="store_true", help="also plan three Jacksboro DEM missions (no target)")
     ap.add_argument("--worktree", default=None, metavar="DIR", type=Path,
                     help="check the baseline out here (or reuse the checkout already here)")
     ap.add_argument("--keep", action="store_true", help="keep the baseline worktree")
@@ -467,7 +498,7 @@ def main() -> int:
             envs = {k: child_env(v, cache) for k, v in trees.items()}
             for k, v in trees.items():
                 check_tree(v, envs[k], work)
-            all_cases = cases(work, args.hill)
+            all_cases = cases(work, args.hill, args.dem_plans)
             measure(all_cases, trees, envs, work, args.repeat)
             bd = None if args.no_breakdown else breakdown(envs["current"], work)
     finally:
