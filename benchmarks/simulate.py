@@ -110,16 +110,20 @@ def plan_and_fly(name: str, label: str, args: list[str]) -> tuple[str, tuple[boo
     if s and (s.get("route") or {}).get("found"):
         label += " route"
     text, *flags = row(name, label, s, wall, err, note=ground)
-    return text, tuple(flags)
+    return text, (*flags, not ground)  # the last: the files passed with the take-off and landing asked first
 
 
-def totals_line(name: str, counts: list[tuple[bool, bool, bool]]) -> str:
+def totals_line(name: str, counts: list[tuple]) -> str:
     n = len(counts)
-    fl = sum(f for f, _, _ in counts)
-    fi = sum(f and g for f, g, _ in counts)
-    ok = sum(o for _, _, o in counts)
-    return (f"* {name}: {fl} of {n} plans flyable; {fi} of those with mission files that pass their checks; "
+    fl = sum(c[0] for c in counts)
+    fi = sum(c[0] and c[1] for c in counts)
+    ok = sum(c[2] for c in counts)
+    line = (f"* {name}: {fl} of {n} plans flyable; {fi} of those with mission files that pass their checks; "
             f"{ok} of those {fi} flown within tolerance")
+    if counts and len(counts[0]) > 3:  # plans: how many of those files take off and land as asked first
+        d = sum(c[0] and c[1] and c[3] for c in counts)
+        line += f"; {d} of the {fi} taking off from the start and landing ahead of the end (the default)"
+    return line
 
 
 def plan_missions(n: int) -> list[str]:

@@ -65,6 +65,8 @@ def plan_text(result, written) -> str:
         lines.insert(-2, margin)
     if s.get("way_home"):
         lines.insert(-2, way_home_line(s["way_home"]))
+    if s.get("end_headings"):
+        lines.insert(-2, end_headings_line(s["end_headings"]))
     if s.get("wider_read", {}).get("flyable"):
         w = s["wider_read"]
         lines.insert(-2, f"terrain read: no path over the default read was flyable, so the DEM was read "
@@ -84,6 +86,20 @@ def way_home_line(w: dict) -> str:
              f"no route arriving on the {w['planned_again']} tried gave a flyable plan whose return passes")
     return (f"way home: {first}; one leaves the end on {len(w['with_way_home_deg'])} of the {w['headings_tried']} "
             f"other headings searched, but {tried}")
+
+
+def end_headings_line(e: dict) -> str:
+    """What :func:`~agrifly.flightplan.replan.plan_mission` did about a take-off or landing, in one line."""
+    first = f"the {' and the '.join(e['failed'])} failed on the heading the first plan flew"
+    if e["found"]:
+        verb = "arrive" if e["replanned"] == "landing" else "leave"
+        return f"take-off and landing: {first}; planned again to {verb} on {e['heading_deg']:.0f} deg, where the files pass"
+    passing = {w: len(e.get(f"{w.replace('-', '_')}_headings_deg", [])) for w in e["failed"]}
+    found = "; ".join(f"the {w} passes on {k} of {e.get('headings', 72)} headings" for w, k in passing.items())
+    tried = ("no route of the search leaves or arrives on the ones tried" if e["headings_tried"] and
+             not e["planned_again"] else f"of the plans made again on them ({e['planned_again']}), none has mission "
+             "files that pass")
+    return f"take-off and landing: {first}; {found}" + (f"; {tried}" if e["headings_tried"] else "")
 
 
 def route_line(route: dict | None) -> str:
