@@ -108,8 +108,9 @@ def route_line(route: dict | None) -> str:
         return ""
     if not route["found"]:
         return f"a route was searched, none found: {route['why']}"
-    arriving = ("" if route.get("end_heading_deg") is None else
-                f", arriving on {route['end_heading_deg']:.0f} deg, the heading a way home leaves the end on")
+    arriving = ("" if route.get("end_heading_deg") is None else  # why: the way home's or take-off and landing's line
+                f", arriving on {route['end_heading_deg']:.0f} deg as asked") + (
+        "" if route.get("start_heading_deg") is None else f", leaving on {route['start_heading_deg']:.0f} deg as asked")
     return (f"flown along a searched route: {route['length_m'] / 1000:.2f} km, "
             f"{route['turning_deg']:.0f} deg of turns ({route['net_turns']:+.2f} turns net) on a "
             f"{route['curve_radius_m']:.0f} m radius, found in {route['seconds']:.2f} s{arriving}")
