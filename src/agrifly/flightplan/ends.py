@@ -41,7 +41,7 @@ SLOPE_MARGIN_DEG = 0.5
 #: ArduPlane's flare height (LAND_FLARE_ALT, m) and the float after it (s at the approach
 #: airspeed, ``0.9`` of the cruise: halfway from AIRSPEED_MIN, 0.8 of it, as TECS_LAND_ARSPD -1):
 #: the aircraft touches down up to that far beyond the land point (agrifly's JSBSim flights
-#: float 4-8 s).
+#: float 4-8 s; a J-3 Cub landing on a mountainside heading floated 9.6 s, docs/steep-flights.md: not a bound).
 FLARE_HEIGHT_M = ARDUPLANE["LAND_FLARE_ALT"][0]
 FLOAT_S = 8.0
 
