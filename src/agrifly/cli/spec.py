@@ -98,7 +98,7 @@ def weather(args, limit: bool) -> Weather:
 
 
 def _common(args, reads: Reads, ac: FixedWing, with_weather: bool = True) -> dict:
-    """What plan and cover take alike: the safety over the site searched, the weather, the wider reads."""
+    """What plan and cover take alike besides the reads: aircraft, safety over them, flight plan, weather."""
     formats = parse_formats(args.export)
     require_georeference(reads.search.geo, formats, hint="use --export none")
     if getattr(args, "simulate", False) and not {"plan", "waypoints"} & set(formats):

@@ -227,9 +227,10 @@ class Hazards:
 
     def _segments_and_ends(self, x, y):
         """The cells every segment crosses (``(..., M - 1)``) and :meth:`end_pieces`, read at once."""
-        cut = [self._end_piece_xy(x, y, i) for i in (0, x.shape[-1] - 2)]
+        cut = [self._end_piece_xy(x, y, i) for i in sorted({0, x.shape[-1] - 2})]  # one segment: one end piece read
         seg, *tops = self.high_ground.over_segment_groups([(x, y)] + [(xs, ys) for _, xs, ys in cut])
-        return seg, tuple((t[:-1], top) for (t, _, _), top in zip(cut, tops))
+        ends = tuple((t[:-1], top) for (t, _, _), top in zip(cut, tops))
+        return seg, ends if len(ends) == 2 else ends * 2
 
     def __getstate__(self):  # the last query is not part of the hazards
         return {k: v for k, v in self.__dict__.items() if k != "_last"}

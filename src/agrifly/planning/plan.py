@@ -107,7 +107,8 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
     """:func:`plan` for several seeds, advanced together as one ``(runs, pop, dim)`` batch.
 
     Each seed's plan is identical to ``plan(spec with that seed)`` (unless the time limit
-    cuts a search, or :func:`plan` searches its wider read, which this does not).  ``spec`` may be a terrain with :func:`plan_spec`'s keywords.
+    cuts a search, or :func:`plan` searches its wider read, which this does not).  ``spec`` may be a
+    terrain with :func:`plan_spec`'s keywords.
 
     A seed whose path is not flyable is planned again along a track found by the route search
     (:mod:`~agrifly.planning.route`), which may wind and circle anywhere, first with at most
