@@ -249,12 +249,64 @@ def bearing_deg(u) -> float:
     return math.degrees(math.atan2(u[0], u[1])) % 360.0
 
 
-def _least_clearance_once_clear(clearance: np.ndarray, margin_m: float) -> float:
-    """The least of ``clearance`` (from the ground end of a take-off or landing line) once it has
-    first reached the margin: a climb may not come back within the margin after leaving it, a
-    glide may not dip into it before its final descent (``inf`` when it never reaches the margin)."""
-    k = first_clear(clearance, margin_m)
-    return math.inf if k is None else float(np.min(clearance[k:]))
+class EndLine(NamedTuple):
+    """A take-off's climb or a landing's glide, sampled every :data:`CHECK_STEP_M` and read from its
+    ground end (the launch or touchdown point) to the path's end it joins: arrays ``(n,)``.
+
+    ``required_m`` is the one rule for where the margin applies on such a line, which the plan's
+    check holds the planned line to and the simulated flight's verdict holds the flown one to, less
+    the tracking allowance (:func:`agrifly.simulation.mission.score_mission`): from the first sample
+    that clears the margin (``boundary``, :func:`~agrifly.flight.margin.first_clear`) the margin;
+    short of it :data:`CLIMB_OUT_SHARE` of the height above the ground end, gained over the
+    clearance the ground end has (below zero where a coarse cell's highest node or an obstacle
+    stands above it), and never more than the margin.
+    """
+
+    along_m: np.ndarray  # horizontal distance from the ground end (m), increasing
+    x: np.ndarray
+    y: np.ndarray
+    climbed_m: np.ndarray  # height above the ground end (m)
+    clearance_m: np.ndarray  # above the ground, a coarse cell's maxima and the obstacles (m)
+    agl_m: np.ndarray  # above the (bilinear) ground (m)
+    required_m: np.ndarray  # what the rule asks of the planned line (m)
+    boundary: int | None  # the first sample at least the margin clear, None if none is
+    margin_m: float
+    u: np.ndarray  # (2,) unit horizontal direction from the path's end towards the ground end
+
+    def along(self, x, y) -> np.ndarray:
+        """Horizontal distance (m) from the ground end of points ``(x, y)`` projected on the line."""
+        return self.along_m[-1] - ((np.asarray(x, float) - self.x[-1]) * self.u[0]
+                                   + (np.asarray(y, float) - self.y[-1]) * self.u[1])
+
+    def required_at(self, along_m) -> np.ndarray:
+        """The rule's clearance (m) at horizontal distances ``along_m`` from the ground end, the lesser
+        of the two samples around each; the margin beyond the path's end (the last sample)."""
+        d = np.asarray(along_m, float)
+        hi = np.clip(np.searchsorted(self.along_m, d), 0, self.along_m.size - 1)
+        lo = np.maximum(hi - 1, 0)
+        need = np.minimum(self.required_m[lo], self.required_m[hi])
+        return np.where(d > self.along_m[-1], self.margin_m, need)
+
+
+def end_line(terrain, hazards, margin_m: float, p, u, gamma: float, run_m: float, end_z: float) -> EndLine:
+    """The line from ``p`` (x, y, z) along the unit ``u`` descending at ``gamma`` to its ground end
+    ``run_m`` farther at height ``end_z``, sampled from ``p`` every :data:`CHECK_STEP_M` and returned
+    from the ground end (:class:`EndLine`), with its clearance over :func:`~agrifly.flight.vertical.margin_floor`
+    and the rule's requirement at margin ``margin_m``."""
+    s = np.arange(0.0, MAX_LANDING_RUN_M, CHECK_STEP_M)
+    s = s[s <= run_m]
+    xs, ys = float(p[0]) + s * u[0], float(p[1]) + s * u[1]
+    ground = height_beyond(terrain, xs, ys)[0]
+    z = float(p[2]) - math.tan(gamma) * s
+    clear = (z - margin_floor(xs, ys, ground, margin_m, hazards) + margin_m)[::-1]
+    climbed = (z - end_z)[::-1]
+    k = first_clear(clear, margin_m)
+    below = min(0.0, float(clear[0] - climbed[0])) if clear.size else 0.0
+    required = np.minimum(margin_m, below + CLIMB_OUT_SHARE * climbed)
+    if k is not None:
+        required[k:] = margin_m
+    return EndLine((run_m - s)[::-1], xs[::-1], ys[::-1], climbed, clear, (z - ground)[::-1], required, k,
+                   float(margin_m), np.asarray(u, float))
 
 
 def _to_ground(spec, p, u, gamma: float, what: str):
@@ -289,33 +341,26 @@ def _to_ground(spec, p, u, gamma: float, what: str):
         run = 0.0
     end_xy = np.asarray(p[:2], float) + run * u
     end = (float(end_xy[0]), float(end_xy[1]), float(height_beyond(terrain, *end_xy)[0]))
-    on = s[:k + 1] <= run
-    xs, ys = xy[:k + 1][on, 0], xy[:k + 1][on, 1]
-    floor = margin_floor(xs, ys, ground[:k + 1][on], margin, hz)
-    clear = (z[:k + 1][on] - floor + margin)[::-1]  # from the ground end
-    least = _least_clearance_once_clear(clear, margin)
+    line = end_line(terrain, hz, margin, p, u, gamma, run, end[2])
+    clear = line.clearance_m
+    least = math.inf if line.boundary is None else float(np.min(clear[line.boundary:]))
     figures.update(run_m=run, ground=end, least_clearance_m=least, height_m=float(p[2]) - end[2])
     problems = []
-    # before it first clears the margin the line gains over the ground and obstacles a share of its height
-    # above its ground end, from the clearance it has there (below zero where a coarse cell's highest
-    # node or an obstacle stands above the launch point): a hill under the climb-out fails it
-    climbed = (z[:k + 1][on] - end[2])[::-1]
-    below = min(0.0, float(clear[0] - climbed[0])) if clear.size else 0.0
-    short = np.minimum(margin, below + CLIMB_OUT_SHARE * climbed) - clear
+    short = line.required_m - clear  # a climb back into the margin, or a hill under the climb-out
     if least < margin - 1e-6:
         problems.append(f"the {what} at {math.degrees(gamma):.1f} deg comes back within {least:.1f} m of the ground "
                         f"or an obstacle after clearing the margin ({margin:g} m)")
     elif short.size and float(short.max()) > 1e-6:
         j = int(np.argmax(short))
-        away = float(np.hypot(xs[::-1][j] - end[0], ys[::-1][j] - end[1]))
+        away = float(line.along_m[j])
         problems.append(f"the {what} at {math.degrees(gamma):.1f} deg passes {clear[j]:.1f} m over the ground or an "
-                        f"obstacle {away:.0f} m from its ground end, {climbed[j]:.1f} m above that end: it keeps "
+                        f"obstacle {away:.0f} m from its ground end, {line.climbed_m[j]:.1f} m above that end: it keeps "
                         f"the margin ({margin:g} m), or where lower {CLIMB_OUT_SHARE:.0%} of its height above that end")
-    agl = z[:k + 1][on] - ground[:k + 1][on]  # over a valley the straight line may rise over the ceiling
+    agl = line.agl_m  # over a valley the straight line may rise over the ceiling
     ceiling = spec.flight_aircraft.max_agl_m
     if agl.size and float(agl.max()) > ceiling + 1e-6:
         j = int(np.argmax(agl))
-        away = float(np.hypot(xs[j] - end[0], ys[j] - end[1]))
+        away = float(line.along_m[j])
         problems.append(f"the {what} line rises {agl[j]:.0f} m above the ground {away:.0f} m from its ground end, "
                         f"over the ceiling ({ceiling:g} m)")
     if hz.zones and float(hz.zone_depth(np.array([end[0]]), np.array([end[1]]))[0]) > 0:

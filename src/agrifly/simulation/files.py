@@ -149,6 +149,7 @@ def fly_mission_files(spec: FlightSpec, files) -> tuple[list, list[FlownMission]
     for m in missions:
         m.params = m.params.overridden(NAVL1_PERIOD=spec.l1_period_s, NAVL1_DAMPING=spec.l1_damping)
     sims = fly_files(missions, spec.site, aircraft=spec.preset, margin_m=spec.margin.floor_m,
+                     tracking_m=spec.margin.tracking_m,
                      pump=spec.pump_output(), swath_m=spec.aircraft.swath_m, hazards=spec.safety.hazards,
                      wind=spec.weather.wind, xtrack_limit_m=spec.xtrack_limit_m, ceiling_m=spec.ceiling_m)
     return sims, missions

@@ -7,9 +7,9 @@
 airspeed, heading for the first waypoint) or, for a mission without take-off, ``lead_in_s``
 before its first waypoint on the first leg's line, in free air until that waypoint.
 
-The verdict (:func:`score_mission`) is the plan's: never below the plan's safety margin
-(except on the take-off until the climb is the margin's height above the launch point, and on
-the landing's last margin's height above the touchdown point), never on the ground before the
+The verdict (:func:`score_mission`) is the plan's: never below the plan's safety margin less its
+tracking allowance (on the take-off and landing lines, the rule the plan's check holds them to,
+less the allowance: :func:`required_clearance`), never on the ground before the
 landing, never off the terrain read, never below the stall speed, the 95th-percentile
 cross-track error on the waypoint legs within the tolerance, the mission flown to its end (a
 touchdown, the RTL circle, or the last waypoint), and every pump switch within one swath of
@@ -27,7 +27,7 @@ from ..errors import AgriflyInputError
 from ..flight.margin import first_clear
 from ..flight.presets import Preset, get_aircraft
 from ..flightplan import items as it
-from ..flightplan.ends import float_strip_m
+from ..flightplan.ends import end_line, float_strip_m
 from ..flightplan.params import rtl_loiter_radius
 from ..terrain.base import height_beyond
 from .ardupilot import NAV, PlaneParameters
@@ -66,7 +66,7 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
                      margin_m: float, pump: tuple, swath_m: float, hazards=None, gains=None,
                      xtrack_limit_m: float = DEFAULT_XTRACK_LIMIT_M, lead_in_s: float = 10.0, dt: float = 0.01,
                      control_every: int = 2, max_time_s: float | None = None, source: str = "",
-                     ceiling_m: float | None = None, rally=()) -> Simulation:
+                     ceiling_m: float | None = None, rally=(), tracking_m: float = 0.0) -> Simulation:
     """Fly one mission's items with ArduPlane's navigator in JSBSim and score it (module docstring).
 
     Parameters
@@ -82,7 +82,8 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
     aircraft : str or Preset
     wind : Wind, optional
     margin_m : float
-        The plan's safety margin (m): the least height above the ground (and the obstacles).
+        The least height (m) above the ground (and the obstacles) the flight may reach: the plan's
+        margin less its tracking allowance.
     pump : (kind, number, pwm_on, pwm_off)
         The pump's output (``("servo", 9, 1900, 1100)``, ``("relay", 1, 0, 0)``).
     swath_m : float
@@ -100,6 +101,9 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
         (:func:`~agrifly.simulation.flight.over_ceiling`; default: not judged).
     rally : sequence of (x, y, z)
         The rally points loaded with the mission (:func:`agrifly.io.missionfiles.read_rally`), default none.
+    tracking_m : float
+        The plan's tracking allowance (m), the part of its margin above ``margin_m``: on the take-off
+        and landing lines the flight keeps the plan's rule less it (:func:`required_clearance`).
 
     Returns
     -------
@@ -176,10 +180,13 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
         ground, known = height_beyond(terrain, cols["x"], cols["y"])
         _judged_columns(cols, ground, margin_m, hazards)
         cols["outside"] = ~known
+        need = required_clearance(cols, items, home, terrain, hazards, margin_m, tracking_m)
+    else:
+        need = np.zeros(0)
     if site.geo is not None and len(data) and hasattr(site.geo, "to_geo"):
         cols["lat"], cols["lon"] = (np.asarray(v, dtype=float) for v in site.geo.to_geo(cols["x"], cols["y"]))
     metrics, ok, reason = score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit_m, swath_m,
-                                        reached, t_limit, ground_local, ceiling_m)
+                                        reached, t_limit, ground_local, ceiling_m, need=need, tracking_m=tracking_m)
     settings = {"airspeed_mps": v_air, "l1_period_s": guide.period, "l1_damping": guide.damping,
                 "roll_limit_deg": round(math.degrees(guide.roll_limit), 3),
                 "tecs_time_const_s": gains.tecs_time_const_s, "dt_s": dt,
@@ -192,20 +199,56 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
     return Simulation(preset, plan_xyz, cols, metrics, ok, reason, time.perf_counter() - began, site.name, settings)
 
 
-def _exempt(cols, margin_m: float) -> np.ndarray:
-    """Samples the margin does not apply to, the plan's rule for its take-off and landing lines:
-    from a take-off until the flight first clears the margin, and on a landing after it last
-    had the margin."""
+def _end_line(items, home, terrain, hazards, plan_margin_m: float, landing: bool):
+    """The planned take-off climb (home, the launch point, to the first waypoint after ``NAV_TAKEOFF``)
+    or landing glide (the last waypoint to ``NAV_LAND``'s point) as the plan checked it
+    (:func:`~agrifly.flightplan.ends.end_line`), or None when the file holds no such line."""
+    nav = [item for item in items if item.command in NAV]
+    if landing:
+        k = next((j for j in range(len(nav) - 1, -1, -1) if nav[j].command == it.NAV_LAND), None)
+        if k is None or nav[k].xyz is None:
+            return None
+        ground_end = nav[k].xyz
+        path_end = next((item.xyz for item in nav[k - 1::-1] if item.xyz is not None), None) if k else None
+    else:
+        if not nav or nav[0].command != it.NAV_TAKEOFF:
+            return None
+        ground_end = home
+        path_end = next((item.xyz for item in nav[1:] if item.xyz is not None), None)
+    if path_end is None or terrain is None:
+        return None
+    d = np.array([ground_end[0] - path_end[0], ground_end[1] - path_end[1]], float)
+    run = float(np.hypot(*d))
+    end_z = float(height_beyond(terrain, np.array([ground_end[0]]), np.array([ground_end[1]]))[0][0])
+    if not run > 0 or not path_end[2] > end_z:
+        return None
+    return end_line(terrain, hazards, plan_margin_m, path_end, d / run, math.atan((path_end[2] - end_z) / run), run,
+                    end_z)
+
+
+def required_clearance(cols, items, home, terrain, hazards, margin_m: float, tracking_m: float) -> np.ndarray:
+    """The clearance (m) each sample of a flight must keep: the margin ``margin_m``; on the take-off
+    and the landing the plan's rule for its lines (:class:`~agrifly.flightplan.ends.EndLine`, at the
+    plan's margin ``margin_m + tracking_m``) less the tracking allowance, at the sample's distance
+    along the planned line from its ground end.  Beyond where the planned line first clears the
+    plan's margin that is the margin itself; short of it, a share of the line's height above its
+    ground end less the allowance, which a flight within the allowance of its plan keeps.  Where the
+    file holds no line to measure along, the flight's own first (or, on a landing, last) sample at the
+    margin is taken for the boundary."""
     phase, clearance = cols["phase"], cols["clearance_m"]
-    exempt = np.zeros(phase.shape, bool)
-    if phase.size and phase[0] == "takeoff":
-        k = first_clear(clearance, margin_m)
-        exempt[: phase.size if k is None else k] = True
-    land = np.flatnonzero((phase == "land") | (phase == "flare"))
-    if land.size:
-        k = first_clear(clearance[land][::-1], margin_m)  # read back from touchdown
-        exempt[land if k is None else land[land.size - k:]] = True
-    return exempt
+    need = np.full(phase.shape, float(margin_m))
+    for landing, on in ((False, phase == "takeoff"), (True, (phase == "land") | (phase == "flare"))):
+        if not on.any():
+            continue
+        line = _end_line(items, home, terrain, hazards, margin_m + tracking_m, landing)
+        idx = np.flatnonzero(on)
+        if line is None:
+            k = first_clear(clearance[idx][::-1] if landing else clearance[idx], margin_m)
+            exempt = idx if k is None else (idx[idx.size - k:] if landing else idx[:k])
+            need[exempt] = -np.inf
+            continue
+        need[idx] = np.minimum(line.required_at(line.along(cols["x"][idx], cols["y"][idx])) - tracking_m, margin_m)
+    return need
 
 
 def _switching(guide, items) -> list[dict]:
@@ -225,8 +268,9 @@ def _switching(guide, items) -> list[dict]:
 
 
 def score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit, swath_m, reached, t_limit,
-                  ground_local, ceiling_m=None) -> tuple[dict, bool, str]:
-    """``(metrics, flown_ok, reason)`` of a mission's flight (module docstring)."""
+                  ground_local, ceiling_m=None, *, need, tracking_m: float = 0.0) -> tuple[dict, bool, str]:
+    """``(metrics, flown_ok, reason)`` of a mission's flight (module docstring); ``need`` is each
+    sample's required clearance (:func:`required_clearance`)."""
     n = cols["x"].size
     reasons = []
     auto = cols["phase"] == "auto" if n else np.zeros(0, bool)
@@ -275,15 +319,22 @@ def score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit, swat
     top, over = over_ceiling(cols, airborne, ceiling_m)
     m["max_agl_m"] = None if top is None else round(top, 3)
     reasons += [over] if over else []
-    judged = airborne & ~_exempt(cols, margin_m)
-    if judged.any():
-        clear = cols["clearance_m"][judged]
-        m["min_clearance_en_route_m"] = round(float(clear.min()), 3)
-        if not (contact or below.any()) and clear.min() < margin_m - 1e-6:
-            i = int(np.flatnonzero(judged)[int(np.argmin(clear))])
-            reasons.append(f"came within {clear.min():.1f} m of the ground or an obstacle (margin {margin_m:g} m) at "
-                           f"({cols['x'][i]:.0f}, {cols['y'][i]:.0f}), t = {cols['time_s'][i]:.1f} s, "
-                           f"{cols['phase'][i]} phase")
+    clear = cols["clearance_m"]
+    en_route = airborne & (need >= margin_m - 1e-9)  # held to the whole margin
+    if en_route.any():
+        m["min_clearance_en_route_m"] = round(float(clear[en_route].min()), 3)
+    short = np.where(airborne, need - clear, -np.inf)
+    if not (contact or below.any()) and short.max() > 1e-6:
+        i = int(np.argmax(short))
+        where = (f"at ({cols['x'][i]:.0f}, {cols['y'][i]:.0f}), t = {cols['time_s'][i]:.1f} s, "
+                 f"{cols['phase'][i]} phase")
+        if need[i] >= margin_m - 1e-9:
+            reasons.append(f"came within {clear[i]:.1f} m of the ground or an obstacle (margin {margin_m:g} m) {where}")
+        else:
+            line = "landing glide" if cols["phase"][i] in ("land", "flare") else "take-off climb"
+            reasons.append(f"came within {clear[i]:.1f} m of the ground or an obstacle on its {line} {where}, where "
+                           f"the planned line keeps {need[i] + tracking_m:.1f} m (the plan's rule short of the "
+                           f"margin) and the flight that less the {tracking_m:g} m tracking allowance")
     if cols["outside"].any():
         i = int(np.argmax(cols["outside"]))
         reasons.append(f"left the terrain read at ({cols['x'][i]:.0f}, {cols['y'][i]:.0f})")

@@ -1,0 +1,119 @@
+"""Where the margin applies to a mission's flight: the take-off and landing lines held to the plan's rule.
+
+The plan's check holds a take-off climb and a landing glide to one rule (:class:`EndLine`): the
+margin from where the planned line first clears it (read from its ground end), short of that
+0.8 / 3.3 of its height above that end.  The flown mission is held to the same rule on the planned
+line, less the tracking allowance: these are hand-computed cases over flat ground.
+"""
+
+import math
+from types import SimpleNamespace
+
+import numpy as np
+import pytest
+
+from agrifly.flightplan import build_flight_plan
+from agrifly.flightplan import items as it
+from agrifly.flightplan.ends import CHECK_STEP_M, CLIMB_OUT_SHARE, end_line
+from agrifly.simulation.mission import required_clearance, score_mission
+from agrifly.spec import MissionSpec
+from agrifly.terrain.base import GridTerrain
+from agrifly.terrain.geo import GeoReference
+from agrifly.terrain.site import Site
+
+TAN = math.tan(math.radians(14.5))  # the default aircraft's climb and dive limits (15 deg) less half a degree
+FLOOR, TRACKING = 5.0, 3.0  # the flight's margin and the plan's tracking allowance above it (m)
+PLAN = FLOOR + TRACKING
+
+
+def flat_site():
+    """Flat ground at 0 m, 2 km east-west by 200 m, 1 m cells."""
+    terrain = GridTerrain(np.zeros((201, 2001)), origin=(0.0, -100.0), cell=1.0, name="flat")
+    return Site(terrain, GeoReference(46.5, 7.5, 600.0), "flat")
+
+
+def test_an_end_line_over_flat_ground_keeps_a_share_of_its_height_until_it_clears_the_margin():
+    """The climb at 14.5 deg from (0, 0, 0) to 20 m up: its clearance is its height, so it first
+    clears the 8 m margin 8 / tan(14.5 deg) = 30.9 m out; short of that it must keep 0.8 / 3.3 of
+    its height, beyond it the margin."""
+    site = flat_site()
+    run = 20.0 / TAN
+    line = end_line(site.terrain, None, PLAN, (100.0 + run, 0.0, 20.0), np.array([-1.0, 0.0]), math.atan(TAN), run,
+                    0.0)
+    assert line.along_m[-1] == pytest.approx(run) and np.all(np.diff(line.along_m) > 0)
+    np.testing.assert_allclose(line.clearance_m, TAN * line.along_m, atol=1e-9)
+    np.testing.assert_allclose(line.climbed_m, line.clearance_m, atol=1e-9)
+    k = line.boundary
+    assert line.clearance_m[k] >= PLAN > line.clearance_m[k - 1]
+    assert line.along_m[k] == pytest.approx(PLAN / TAN, abs=CHECK_STEP_M)
+    np.testing.assert_allclose(line.required_m[:k], CLIMB_OUT_SHARE * line.climbed_m[:k], atol=1e-9)
+    assert np.all(line.required_m[k:] == PLAN)
+    # between samples the lesser of the two; beyond the path's end the margin
+    d = 0.5 * (line.along_m[3] + line.along_m[4])
+    assert line.required_at([d, run + 50.0]).tolist() == [line.required_m[3], PLAN]
+
+
+def _mission():
+    """A straight mission over flat ground: take-off climbing to 20 m at (500, 0), landing from (900, 0)."""
+    site = flat_site()
+    path = np.column_stack([np.linspace(500.0, 900.0, 81), np.zeros(81), np.full(81, 20.0)])
+    spec = MissionSpec(site, start=tuple(path[0]), end=tuple(path[-1]))
+    (sortie,) = build_flight_plan(spec, path, np.zeros(len(path), bool)).sorties
+    return site, sortie
+
+
+def _cols(x, phase, clearance):
+    x = np.asarray(x, float)
+    return {"x": x, "y": np.zeros_like(x), "phase": np.array(phase, dtype=object),
+            "clearance_m": np.asarray(clearance, float)}
+
+
+def test_the_flight_keeps_the_plans_rule_on_its_ends_less_the_tracking_allowance():
+    site, sortie = _mission()
+    launch, touch = sortie.home[0], sortie.items[-1].xyz[0]
+    out = PLAN / TAN + 10.0  # beyond where the planned lines first clear the plan's margin
+    x = [launch + 10.0, launch + out, 700.0, touch - out, touch - 10.0]
+    cols = _cols(x, ["takeoff", "takeoff", "auto", "land", "flare"], np.zeros(5))
+    need = required_clearance(cols, sortie.items, sortie.home, site.terrain, None, FLOOR, TRACKING)
+    # 10 m from either ground end the line is 10 tan(14.5 deg) = 2.6 m up: 24 % of it is 0.63 m, less
+    # the 3 m allowance (the samples round it, 2 m apart, take the lesser)
+    short = CLIMB_OUT_SHARE * TAN * 10.0 - TRACKING
+    assert need[0] == pytest.approx(short, abs=CLIMB_OUT_SHARE * TAN * CHECK_STEP_M)
+    assert need[4] == pytest.approx(short, abs=CLIMB_OUT_SHARE * TAN * CHECK_STEP_M)
+    assert need[1:4].tolist() == [FLOOR, FLOOR, FLOOR]
+
+
+def test_without_a_planned_line_the_flights_own_first_and_last_samples_at_the_margin_bound_its_ends():
+    site, sortie = _mission()
+    items = [i for i in sortie.items if i.command != it.NAV_LAND]  # no touchdown point: no glide to measure along
+    cols = _cols([950.0, 960.0, 970.0, 980.0], ["land"] * 4, [9.0, 6.0, 4.0, 1.0])
+    need = required_clearance(cols, items, sortie.home, site.terrain, None, FLOOR, TRACKING)
+    assert need.tolist() == [FLOOR, FLOOR, -np.inf, -np.inf]  # exempt after it last had the margin
+
+
+def _score(cols, need):
+    n = cols["x"].size
+    cols = {**cols, "time_s": np.arange(n, dtype=float), "z": np.zeros(n), "cross_track_m": np.zeros(n),
+            "bank_deg": np.zeros(n), "pitch_deg": np.zeros(n), "airspeed_mps": np.full(n, 15.0),
+            "pump": np.zeros(n, int), "agl": np.full(n, 50.0), "outside": np.zeros(n, bool),
+            "in_zone": np.zeros(n, bool)}
+    guide = SimpleNamespace(events=[], outcome="mission flown to its end", notes=[], touchdown=None, cruise=15.0,
+                            items=[], index=0)
+    metrics, ok, reason = score_mission(cols, guide, [], (0.0, 0.0, 0.0), SimpleNamespace(stall_mps=10.0), FLOOR,
+                                        10.0, 20.0, True, 100.0, None, need=need, tracking_m=TRACKING)
+    return metrics, ok, reason
+
+
+def test_a_take_off_below_the_margin_but_within_the_plans_rule_passes_and_below_the_rule_fails():
+    cols = _cols([0.0, 50.0, 100.0], ["takeoff", "auto", "auto"], [2.0, 7.0, 6.0])
+    metrics, ok, reason = _score(cols, np.array([1.0, FLOOR, FLOOR]))
+    assert ok, reason
+    assert metrics["min_clearance_en_route_m"] == 6.0  # the samples held to the whole margin only
+    metrics, ok, reason = _score(cols, np.array([2.5, FLOOR, FLOOR]))
+    assert not ok
+    assert reason == ("came within 2.0 m of the ground or an obstacle on its take-off climb at (0, 0), t = 0.0 s, "
+                      "takeoff phase, where the planned line keeps 5.5 m (the plan's rule short of the margin) and "
+                      "the flight that less the 3 m tracking allowance")
+    cols["clearance_m"][2] = 4.0
+    _, ok, reason = _score(cols, np.array([1.0, FLOOR, FLOOR]))
+    assert reason == "came within 4.0 m of the ground or an obstacle (margin 5 m) at (100, 0), t = 2.0 s, auto phase"
