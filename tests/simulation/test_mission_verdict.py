@@ -62,31 +62,34 @@ def _mission():
     return site, sortie
 
 
-def _cols(x, phase, clearance):
+def _cols(x, phase, clearance, item):
     x = np.asarray(x, float)
     return {"x": x, "y": np.zeros_like(x), "phase": np.array(phase, dtype=object),
-            "clearance_m": np.asarray(clearance, float)}
+            "clearance_m": np.asarray(clearance, float), "item": np.asarray(item)}
 
 
 def test_the_flight_keeps_the_plans_rule_on_its_ends_less_the_tracking_allowance():
+    """Items: take-off (1), speed (2), waypoints at (500, 0) and (900, 0) (3, 4), landing sequence
+    (5), land (6); a sample's ``item`` is the NAV item flown, 1-based."""
     site, sortie = _mission()
     launch, touch = sortie.home[0], sortie.items[-1].xyz[0]
     out = PLAN / TAN + 10.0  # beyond where the planned lines first clear the plan's margin
-    x = [launch + 10.0, launch + out, 700.0, touch - out, touch - 10.0]
-    cols = _cols(x, ["takeoff", "takeoff", "auto", "land", "flare"], np.zeros(5))
+    x = [launch + 10.0, launch + out, 700.0, touch - out, touch - 10.0, launch + 12.0]
+    # the last: the take-off complete (ArduPlane: at the first waypoint's height) and the leg to the first
+    # waypoint flown, still on the planned climb
+    cols = _cols(x, ["takeoff", "takeoff", "auto", "land", "flare", "auto"], np.zeros(6), [1, 1, 4, 6, 6, 3])
     need = required_clearance(cols, sortie.items, sortie.home, site.terrain, None, FLOOR, TRACKING)
     # 10 m from either ground end the line is 10 tan(14.5 deg) = 2.6 m up: 24 % of it is 0.63 m, less
     # the 3 m allowance (the samples round it, 2 m apart, take the lesser)
-    short = CLIMB_OUT_SHARE * TAN * 10.0 - TRACKING
-    assert need[0] == pytest.approx(short, abs=CLIMB_OUT_SHARE * TAN * CHECK_STEP_M)
-    assert need[4] == pytest.approx(short, abs=CLIMB_OUT_SHARE * TAN * CHECK_STEP_M)
+    for j, d in ((0, 10.0), (4, 10.0), (5, 12.0)):
+        assert need[j] == pytest.approx(CLIMB_OUT_SHARE * TAN * d - TRACKING, abs=CLIMB_OUT_SHARE * TAN * CHECK_STEP_M)
     assert need[1:4].tolist() == [FLOOR, FLOOR, FLOOR]
 
 
 def test_without_a_planned_line_the_flights_own_first_and_last_samples_at_the_margin_bound_its_ends():
     site, sortie = _mission()
     items = [i for i in sortie.items if i.command != it.NAV_LAND]  # no touchdown point: no glide to measure along
-    cols = _cols([950.0, 960.0, 970.0, 980.0], ["land"] * 4, [9.0, 6.0, 4.0, 1.0])
+    cols = _cols([950.0, 960.0, 970.0, 980.0], ["land"] * 4, [9.0, 6.0, 4.0, 1.0], [5] * 4)
     need = required_clearance(cols, items, sortie.home, site.terrain, None, FLOOR, TRACKING)
     assert need.tolist() == [FLOOR, FLOOR, -np.inf, -np.inf]  # exempt after it last had the margin
 
@@ -105,7 +108,7 @@ def _score(cols, need):
 
 
 def test_a_take_off_below_the_margin_but_within_the_plans_rule_passes_and_below_the_rule_fails():
-    cols = _cols([0.0, 50.0, 100.0], ["takeoff", "auto", "auto"], [2.0, 7.0, 6.0])
+    cols = _cols([0.0, 50.0, 100.0], ["takeoff", "auto", "auto"], [2.0, 7.0, 6.0], [1, 3, 3])
     metrics, ok, reason = _score(cols, np.array([1.0, FLOOR, FLOOR]))
     assert ok, reason
     assert metrics["min_clearance_en_route_m"] == 6.0  # the samples held to the whole margin only

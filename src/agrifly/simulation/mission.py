@@ -202,51 +202,59 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
 def _end_line(items, home, terrain, hazards, plan_margin_m: float, landing: bool):
     """The planned take-off climb (home, the launch point, to the first waypoint after ``NAV_TAKEOFF``)
     or landing glide (the last waypoint to ``NAV_LAND``'s point) as the plan checked it
-    (:func:`~agrifly.flightplan.ends.end_line`), or None when the file holds no such line."""
-    nav = [item for item in items if item.command in NAV]
+    (:func:`~agrifly.flightplan.ends.end_line`), and the items (0-based, ``first, last``) flown along
+    it; None when the file holds no such line."""
+    nav = [k for k, item in enumerate(items) if item.command in NAV]
     if landing:
-        k = next((j for j in range(len(nav) - 1, -1, -1) if nav[j].command == it.NAV_LAND), None)
-        if k is None or nav[k].xyz is None:
+        land = [k for k in nav if items[k].command == it.NAV_LAND]
+        if not land or items[land[-1]].xyz is None:
             return None
-        ground_end = nav[k].xyz
-        path_end = next((item.xyz for item in nav[k - 1::-1] if item.xyz is not None), None) if k else None
+        last = land[-1]
+        before = [k for k in nav if k < last and items[k].xyz is not None]
+        if not before:
+            return None
+        ground_end, path_end, flown = items[last].xyz, items[before[-1]].xyz, (before[-1] + 1, last)
     else:
-        if not nav or nav[0].command != it.NAV_TAKEOFF:
+        if not nav or items[nav[0]].command != it.NAV_TAKEOFF:
             return None
-        ground_end = home
-        path_end = next((item.xyz for item in nav[1:] if item.xyz is not None), None)
-    if path_end is None or terrain is None:
+        after = [k for k in nav[1:] if items[k].xyz is not None]
+        if not after:
+            return None
+        ground_end, path_end, flown = home, items[after[0]].xyz, (nav[0], after[0])
+    if terrain is None:
         return None
     d = np.array([ground_end[0] - path_end[0], ground_end[1] - path_end[1]], float)
     run = float(np.hypot(*d))
     end_z = float(height_beyond(terrain, np.array([ground_end[0]]), np.array([ground_end[1]]))[0][0])
     if not run > 0 or not path_end[2] > end_z:
         return None
-    return end_line(terrain, hazards, plan_margin_m, path_end, d / run, math.atan((path_end[2] - end_z) / run), run,
+    line = end_line(terrain, hazards, plan_margin_m, path_end, d / run, math.atan((path_end[2] - end_z) / run), run,
                     end_z)
+    return line, flown
 
 
 def required_clearance(cols, items, home, terrain, hazards, margin_m: float, tracking_m: float) -> np.ndarray:
-    """The clearance (m) each sample of a flight must keep: the margin ``margin_m``; on the take-off
-    and the landing the plan's rule for its lines (:class:`~agrifly.flightplan.ends.EndLine`, at the
-    plan's margin ``margin_m + tracking_m``) less the tracking allowance, at the sample's distance
-    along the planned line from its ground end.  Beyond where the planned line first clears the
-    plan's margin that is the margin itself; short of it, a share of the line's height above its
-    ground end less the allowance, which a flight within the allowance of its plan keeps.  Where the
-    file holds no line to measure along, the flight's own first (or, on a landing, last) sample at the
-    margin is taken for the boundary."""
-    phase, clearance = cols["phase"], cols["clearance_m"]
+    """The clearance (m) each sample of a flight must keep: the margin ``margin_m``; from the take-off
+    until the first waypoint is reached, and from the last waypoint on to the touchdown, the plan's
+    rule for its take-off and landing lines (:class:`~agrifly.flightplan.ends.EndLine`, at the plan's
+    margin ``margin_m + tracking_m``) less the tracking allowance, at the sample's distance along the
+    planned line from its ground end.  Beyond where the planned line first clears the plan's margin
+    that is the margin itself; short of it, a share of the line's height above its ground end less the
+    allowance, which a flight within the allowance of its plan keeps.  Where the file holds no line to
+    measure along, the flight's own first (on a landing, last) sample at the margin is taken for the
+    boundary, over the take-off (landing and flare) phase."""
+    phase, clearance, item = cols["phase"], cols["clearance_m"], cols["item"] - 1
     need = np.full(phase.shape, float(margin_m))
-    for landing, on in ((False, phase == "takeoff"), (True, (phase == "land") | (phase == "flare"))):
-        if not on.any():
-            continue
-        line = _end_line(items, home, terrain, hazards, margin_m + tracking_m, landing)
-        idx = np.flatnonzero(on)
-        if line is None:
+    for landing, phased in ((False, phase == "takeoff"), (True, (phase == "land") | (phase == "flare"))):
+        found = _end_line(items, home, terrain, hazards, margin_m + tracking_m, landing)
+        if found is None:
+            idx = np.flatnonzero(phased)
             k = first_clear(clearance[idx][::-1] if landing else clearance[idx], margin_m)
             exempt = idx if k is None else (idx[idx.size - k:] if landing else idx[:k])
             need[exempt] = -np.inf
             continue
+        line, (first, last) = found
+        idx = np.flatnonzero((item >= first) & (item <= last))
         need[idx] = np.minimum(line.required_at(line.along(cols["x"][idx], cols["y"][idx])) - tracking_m, margin_m)
     return need
 
