@@ -9,9 +9,10 @@ import pytest
 from agrifly.errors import AgriflyInputError
 from agrifly.flight.aircraft import FixedWing
 from agrifly.flight.hazards import Hazards
+from agrifly.flight.presets import get_aircraft
 from agrifly.flightplan import build_flight_plan
 from agrifly.flightplan import items as it
-from agrifly.flightplan.ends import CHECK_STEP_M, CLIMB_OUT_SHARE, FLOAT_S
+from agrifly.flightplan.ends import CHECK_STEP_M, CLIMB_OUT_SHARE, FLOAT_S, strip_fall_limit
 from agrifly.flightplan.loiter import rtl_radius
 from agrifly.flightplan.params import l1_period
 from agrifly.flightplan.waypoints import sprayer_waypoints
@@ -160,6 +161,39 @@ def test_rising_ground_in_the_landing_strip_fails_the_landing_but_the_file_keeps
     fp = build_flight_plan(spec_of(site, path), path)
     assert any("the ground rises 10.0 m" in p for p in fp.problems())
     assert commands(fp.sorties[0])[-2:] == [it.DO_LAND_START, it.NAV_LAND]
+
+
+def _falling_beyond(slope: float):
+    """Flat ground to the default landing's touchdown at 900 + 20 / tan(14.5 deg) = 977.35 m, then falling at
+    ``slope`` (m per m): 1 m cells, so the fall is exact at the nodes."""
+    touch = 900.0 + 20.0 / TAN
+    x = np.arange(2001.0)
+    return flat_site(np.tile(np.where(x > touch, -slope * (x - touch), 0.0), (201, 1))), touch
+
+
+def test_ground_falling_away_past_the_land_point_faster_than_the_flare_sinks_fails_the_landing():
+    """The default aircraft (15 m/s, not flown in JSBSim) may land where the ground beyond falls no faster
+    than ArduPlane's flare sinks (TECS_LAND_SINK, 0.25 m/s) at the approach speed, 0.9 x 15 m/s: 1.85 %."""
+    assert strip_fall_limit(FixedWing()) == pytest.approx(0.25 / 13.5)
+    path = straight()
+    site, _ = _falling_beyond(0.01)
+    assert build_flight_plan(spec_of(site, path), path).ok
+    site, _ = _falling_beyond(0.03)
+    fp = build_flight_plan(spec_of(site, path), path)
+    (problem,) = fp.problems()
+    got = re.fullmatch(r"landing: the ground falls ([\d.]+) m within (\d+) m past the land point, steeper than the "
+                       r"1.9 % over which the aircraft touches down within the 108 m strip \(its float would follow "
+                       r"the ground on past it\)", problem)
+    fall, within = float(got.group(1)), float(got.group(2))
+    assert fall == pytest.approx(0.03 * within, abs=0.06)  # the ground 3 % down where it lies farthest under 1.85 %
+    assert fp.sorties[0].landing["strip_fall_limit_pct"] == pytest.approx(100 * 0.25 / 13.5)
+    # a preset's own, measured in JSBSim (benchmarks/landing_float.py): the aerosonde touches down within its strip
+    # over ground falling at 3 %
+    aerosonde = get_aircraft("aerosonde").aircraft
+    assert strip_fall_limit(aerosonde) == 0.03
+    assert FixedWing.from_dict(aerosonde.to_dict()).strip_fall_pct == 3.0
+    with pytest.raises(AgriflyInputError, match="strip_fall_pct must be >= 0"):
+        FixedWing(strip_fall_pct=-1.0)
 
 
 def test_rtl_altitude_is_the_least_that_keeps_the_margin_home_and_on_the_circle():

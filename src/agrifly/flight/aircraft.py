@@ -51,6 +51,13 @@ class FixedWing:
         (:class:`~agrifly.flight.margin.CellMaxima`'s reach), since beside a cell edge a few
         metres of it can put the aircraft over a cell whose highest node is tens of metres
         higher.  Default 0; the presets' is measured in JSBSim with ``tracking_m``.
+    strip_fall_pct : float, optional
+        The steepest fall of the ground beyond a landing's land point (percent, a line from it) over
+        which the aircraft still touches down within the strip its landing check allows: ground
+        falling away under the flare lengthens the float.  Default None: the flare's sink
+        (ArduPlane's ``TECS_LAND_SINK``) over the approach speed
+        (:func:`~agrifly.flightplan.ends.strip_fall_limit`); the presets' is measured in JSBSim
+        (``benchmarks/landing_float.py``).
 
     Notes
     -----
@@ -69,6 +76,7 @@ class FixedWing:
     max_agl_m: float = 120.0
     tracking_m: float = 0.0
     cross_track_m: float = 0.0
+    strip_fall_pct: float | None = None
 
     def __post_init__(self):
         require_positive("airspeed_mps", self.airspeed_mps)
@@ -81,6 +89,8 @@ class FixedWing:
             value = float(require_finite(name, getattr(self, name)))
             if value < 0:
                 raise AgriflyInputError(f"{name} must be >= 0, got {value:g}")
+        if self.strip_fall_pct is not None and not float(require_finite("strip_fall_pct", self.strip_fall_pct)) >= 0:
+            raise AgriflyInputError(f"strip_fall_pct must be >= 0, got {self.strip_fall_pct:g}")
         if not float(require_finite("max_agl_m", self.max_agl_m)) > self.min_clearance_m:
             raise AgriflyInputError(
                 f"max_agl_m ({self.max_agl_m:g}) must exceed min_clearance_m ({self.min_clearance_m:g})"
@@ -117,13 +127,14 @@ class FixedWing:
                 "min_clearance_m": self.min_clearance_m,
                 "spray_agl_band_m": [self.spray_agl_min_m, self.spray_agl_max_m], "swath_m": self.swath_m,
                 "r_min_m": self.r_min_m, "max_agl_m": self.max_agl_m, "tracking_m": self.tracking_m,
-                "cross_track_m": self.cross_track_m}
+                "cross_track_m": self.cross_track_m,
+                **({} if self.strip_fall_pct is None else {"strip_fall_pct": self.strip_fall_pct})}
 
     @classmethod
     def from_dict(cls, d: dict) -> "FixedWing":
         """The aircraft of a :meth:`to_dict` record (missing entries take the defaults)."""
         keys = ("airspeed_mps", "max_bank_deg", "max_climb_deg", "max_dive_deg", "min_clearance_m", "swath_m",
-                "max_agl_m", "tracking_m", "cross_track_m")
+                "max_agl_m", "tracking_m", "cross_track_m", "strip_fall_pct")
         given = {k: float(d[k]) for k in keys if d.get(k) is not None}
         if d.get("spray_agl_band_m"):
             given["spray_agl_min_m"], given["spray_agl_max_m"] = (float(v) for v in d["spray_agl_band_m"])

@@ -127,7 +127,8 @@ def limits_from(measured: dict, roll_limit_deg: float) -> dict:
 def _build(name: str, description: str, model: str, own_model: bool, measured: dict, swath_m: float,
            roll_limit_deg: float, tank_l: float | None = None, **inner_loop) -> Preset:
     aircraft = FixedWing(airspeed_mps=measured["airspeed_mps"], swath_m=swath_m, tracking_m=measured.get("tracking_m", 0.0),
-                         cross_track_m=measured.get("cross_track_m", 0.0), **limits_from(measured, roll_limit_deg))
+                         cross_track_m=measured.get("cross_track_m", 0.0), strip_fall_pct=measured.get("strip_fall_pct"),
+                         **limits_from(measured, roll_limit_deg))
     return Preset(name, description, model, own_model, aircraft, measured, roll_limit_deg, inner_loop, tank_l,
                   measured.get("fuel_endurance_s"))
 
@@ -137,14 +138,17 @@ def _build(name: str, description: str, model: str, own_model: bool, measured: d
 # (docs/tracking-results.md: the largest loss over 29 aerosonde and 16 J-3 Cub flights, steep missions among them,
 # rounded up to 0.5 m; 5.5 and 8 m before 2026-12-23, measured on fewer and gentler flights; the aerosonde's 9.5 m
 # before 2026-12-24); cross_track_m, the largest cross-track error on the same legs, likewise; the
-# cruise draw by agrifly.simulation.performance.cruise_draw (the aerosonde's at the motor file's 44.4 V)
+# cruise draw by agrifly.simulation.performance.cruise_draw (the aerosonde's at the motor file's 44.4 V);
+# strip_fall_pct by benchmarks/landing_float.py (docs/from-plan-to-aircraft.md): the steepest fall of the ground
+# beyond the land point, in steps of 0.25 %, over which every landing flown (ends 20-120 m up) touched down within
+# 90 % of the strip the landing check allows
 PRESETS["aerosonde"] = _build(
     "aerosonde", "Aerosonde-class UAV (Beard & McLain, Appendix E), 13.5 kg, 25 m/s; agrifly's JSBSim model",
     "aerosonde", True, swath_m=20.0, roll_limit_deg=45.0, tank_l=2.5,
     measured={"airspeed_mps": 25.0, "trim": {"throttle": 0.798, "pitch_deg": 5.74, "elevator": -0.503},
               "climb_full_throttle_mps": 3.761, "climb_angle_deg": 8.65, "sink_idle_mps": 2.015,
               "glide_angle_deg": 4.62, "bank_held_deg": 60.0, "stall_mps": 19.53, "tracking_m": 10.0,
-              "cross_track_m": 14.0,
+              "cross_track_m": 14.0, "strip_fall_pct": 3.0,
               "cruise_power_w": 380.2},
 )
 PRESETS["j3cub"] = _build(
@@ -153,6 +157,6 @@ PRESETS["j3cub"] = _build(
     measured={"airspeed_mps": 30.0, "trim": {"throttle": 0.648, "pitch_deg": 0.22, "elevator": 0.071},
               "climb_full_throttle_mps": 1.834, "climb_angle_deg": 3.51, "sink_idle_mps": 2.387,
               "glide_angle_deg": 4.56, "bank_held_deg": 40.0, "stall_mps": 20.8, "tracking_m": 10.0,
-              "cross_track_m": 11.0,
+              "cross_track_m": 11.0, "strip_fall_pct": 1.25,
               "fuel_kg_per_s": 0.0018248, "fuel_endurance_s": 16160.0},
 )

@@ -52,6 +52,18 @@ def float_strip_m(cruise_mps: float) -> float:
     flight is judged by it."""
     return FLOAT_S * 0.9 * cruise_mps
 
+
+def strip_fall_limit(aircraft) -> float:
+    """The steepest fall (a gradient, m per m) of the ground beyond the land point, a line from it,
+    over which ``aircraft`` touches down within its strip: the measured
+    :attr:`~agrifly.flight.aircraft.FixedWing.strip_fall_pct` where it has one, else the flare's sink
+    (``TECS_LAND_SINK``) over the approach speed, 0.9 of the cruise: ground falling faster than the
+    flare sinks is never met.  ``benchmarks/landing_float.py`` measured the presets' (3 % and 1.25 %)
+    above this bound (1.1 % and 0.9 %)."""
+    if aircraft.strip_fall_pct is not None:
+        return aircraft.strip_fall_pct / 100.0
+    return ARDUPLANE["TECS_LAND_SINK"][0] / (0.9 * aircraft.airspeed_mps)
+
 #: PX4's default landing slope limit (FW_LND_ANG, deg): its FeasibilityChecker refuses a landing
 #: approach steeper than this plus 0.1 deg.
 PX4_LAND_ANGLE_DEG = 5.0
@@ -411,12 +423,19 @@ def build_landing(spec, path) -> tuple[list, Check, dict]:
     xy = np.asarray(touch[:2])[None, :] + s[:, None] * u[None, :]
     ground, known = height_beyond(spec.site.terrain, xy[:, 0], xy[:, 1])
     rise = float(np.max(ground - touch[2]))
-    figures.update(strip_m=strip, strip_rise_m=rise)
+    fall_limit = strip_fall_limit(ac)
+    under = touch[2] - fall_limit * s - ground  # below the steepest fall the aircraft's float follows
+    figures.update(strip_m=strip, strip_rise_m=rise, strip_fall_limit_pct=100.0 * fall_limit)
     if not known.all():
         problems.append(f"the {strip:.0f} m the aircraft may float past the land point leave the terrain read")
     elif rise > FLARE_HEIGHT_M:
         problems.append(f"the ground rises {rise:.1f} m within the {strip:.0f} m the aircraft may float past the land "
                         f"point (more than the {FLARE_HEIGHT_M:g} m flare height)")
+    elif float(under.max()) > 1e-6:
+        j = int(np.argmax(under))
+        problems.append(f"the ground falls {touch[2] - ground[j]:.1f} m within {s[j]:.0f} m past the land point, "
+                        f"steeper than the {100.0 * fall_limit:.2g} % over which the aircraft touches down within the "
+                        f"{strip:.0f} m strip (its float would follow the ground on past it)")
     hz = spec.safety.hazards
     if hz.zones and float(np.max(hz.zone_depth(xy[:, 0], xy[:, 1]))) > 0:
         problems.append(f"the {strip:.0f} m the aircraft may float past the land point reach a no-fly zone's margin")

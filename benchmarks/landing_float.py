@@ -1,0 +1,120 @@
+"""How far past the land point does each preset touch down? The landing's float, measured in JSBSim.
+
+    python benchmarks/landing_float.py [--slopes 0,1,2,3,5] [--heights 30,60] [--write FILE]
+
+A landing's check (:func:`agrifly.flightplan.ends.build_landing`) holds the ground beyond the land
+point to a strip the aircraft may float over after the flare before it touches down
+(:func:`~agrifly.flightplan.ends.float_strip_m`).  The flare begins at ``LAND_FLARE_ALT`` above the
+ground under the aircraft and sinks at ``TECS_LAND_SINK``; where the ground falls away beyond the
+land point the aircraft follows it down more slowly than it falls, and floats farther.  This flies,
+for each preset, a straight mission over flat ground whose landing glide (at the preset's dive limit
+less half a degree, from the path's end ``--heights`` above the ground) meets the ground at the land
+point, the ground beyond falling at each of ``--slopes`` percent, from its mission items
+(:func:`agrifly.simulation.mission.simulate_mission`, ArduPlane's navigator) and reports the
+touchdown's distance past the land point, the time from the flare to it, and whether it lies inside
+the strip the check allows.
+
+Nothing here is a test: it measures the shipped models and navigator.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+from _common import emit  # noqa: E402
+
+PRESETS = ("aerosonde", "j3cub")
+
+
+def fly(preset_name: str, slope_pct: float, height_m: float) -> dict:
+    """One landing of ``preset_name`` whose ground falls at ``slope_pct`` percent beyond the land point."""
+    from agrifly.flight.presets import get_aircraft
+    from agrifly.flightplan import build_flight_plan
+    from agrifly.flightplan.ends import float_strip_m, landing_slope_rad
+    from agrifly.simulation.mission import simulate_mission
+    from agrifly.spec import FlightPlanSettings, MissionSpec
+    from agrifly.terrain.base import GridTerrain
+    from agrifly.terrain.geo import GeoReference
+    from agrifly.terrain.site import Site
+
+    preset = get_aircraft(preset_name)
+    ac = preset.aircraft
+    gamma = landing_slope_rad(ac, "ardupilot")
+    x_end = 2000.0
+    x_land = x_end + height_m / math.tan(gamma)
+    x = np.arange(0.0, x_land + 3000.0, 2.0)
+    z = np.where(x > x_land, -slope_pct / 100.0 * (x - x_land), 0.0)
+    terrain = GridTerrain(np.tile(z, (101, 1)), origin=(0.0, -100.0), cell=2.0, name="slope")
+    site = Site(terrain, GeoReference(46.5, 7.5, 600.0), "slope")
+    n = 101
+    path = np.column_stack([np.linspace(500.0, x_end, n), np.zeros(n), np.full(n, height_m)])
+    spec = MissionSpec(site, start=tuple(path[0]), end=tuple(path[-1]), aircraft=ac,
+                       flight_plan=FlightPlanSettings(launch="air"))
+    (sortie,) = build_flight_plan(spec, path, np.zeros(n, bool)).sorties
+    began = time.perf_counter()
+    sim = simulate_mission(sortie.items, sortie.home, site, aircraft=preset, margin_m=0.0,
+                           pump=("servo", 9, 1900, 1100), swath_m=ac.swath_m)
+    td = sim.metrics.get("touchdown") or {}
+    events = {e["what"]: e["time_s"] for e in sim.metrics["events"]}
+    flare_t = events.get("flare")
+    land_t = events.get("touchdown", float(sim.columns["time_s"][-1]))
+    strip = float_strip_m(ac.airspeed_mps)
+    beyond = td.get("beyond_land_point_m")
+    return {"preset": preset_name, "slope_pct": slope_pct, "height_m": height_m,
+            "glide_deg": math.degrees(gamma), "beyond_m": beyond,
+            "float_s": None if flare_t is None else land_t - flare_t,
+            "sink_mps": td.get("sink_mps"), "strip_m": strip,
+            "inside": beyond is not None and -0.5 * strip <= beyond <= strip,
+            "wall_s": time.perf_counter() - began}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--slopes", default="0,1,2,3,5", help="ground falling beyond the land point, percent")
+    ap.add_argument("--heights", default="30,60", help="the path's end above the ground (m)")
+    ap.add_argument("--aircraft", default=",".join(PRESETS))
+    ap.add_argument("--write", default=None)
+    a = ap.parse_args(argv)
+    slopes = [float(v) for v in a.slopes.split(",")]
+    heights = [float(v) for v in a.heights.split(",")]
+    import jsbsim
+
+    command = " ".join(["python benchmarks/landing_float.py", *(sys.argv[1:] if argv is None else argv)])
+    lines = [f"# The landing's float, measured (`{command}`, {time.strftime('%Y-%m-%d')}, JSBSim {jsbsim.__version__})",
+             "", "Read with `docs/from-plan-to-aircraft.md` (the landing strip over falling ground).", "",
+             "| aircraft | end height m | glide deg | ground beyond falls % | touchdown past land point m | "
+             "flare to touchdown s | sink at touchdown m/s | strip checked m | inside | wall s |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
+    steepest = {}
+    for name in a.aircraft.split(","):
+        within = {}
+        for h in heights:
+            for s in slopes:
+                r = fly(name, s, h)
+                within[s] = within.get(s, True) and r["beyond_m"] is not None and r["beyond_m"] <= 0.9 * r["strip_m"]
+                fmt = lambda v, f="{:.1f}": "-" if v is None else f.format(v)  # noqa: E731
+                lines.append(f"| {name} | {h:g} | {r['glide_deg']:.1f} | {s:g} | {fmt(r['beyond_m'])} | "
+                             f"{fmt(r['float_s'])} | {fmt(r['sink_mps'], '{:.2f}')} | {r['strip_m']:.0f} | "
+                             f"{'yes' if r['inside'] else 'no'} | {r['wall_s']:.1f} |")
+                print(lines[-1], flush=True)
+        ok = [s for s in sorted(slopes) if all(within[t] for t in sorted(slopes) if t <= s)]
+        steepest[name] = ok[-1] if ok else None
+    from agrifly.flight.presets import get_aircraft
+
+    lines += [""] + [f"* {name}: the steepest fall measured over which every landing touched down within 90 % of the "
+                     f"strip: {'none' if v is None else f'{v:g} %'} (the preset carries "
+                     f"{get_aircraft(name).aircraft.strip_fall_pct} %)" for name, v in steepest.items()]
+    emit(lines, a.write)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
