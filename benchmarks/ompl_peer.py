@@ -181,19 +181,19 @@ def run_agrifly(argv: list[str], out: Path) -> dict:
 
 def agrifly_warm_worker(argv: list[str]) -> dict:
     """agrifly's plan of ``argv`` timed as OMPL's solve is, in a process whose libraries and compiled kernels
-    are loaded: the plan made twice in one process (the CLI's ``plan_with_way_home``; seeded, the same plan
+    are loaded: the plan made twice in one process (the CLI's ``plan_mission``; seeded, the same plan
     both times), the second timed."""
     import warnings
 
     warnings.simplefilter("ignore")
     from agrifly.cli.parser import build_parser
     from agrifly.cli.spec import plan_spec
-    from agrifly.flightplan.replan import plan_with_way_home
+    from agrifly.flightplan.replan import plan_mission
 
     spec = plan_spec(build_parser(["plan"]).parse_args(["plan", *argv, "--export", "none"]))
-    first = plan_with_way_home(spec)  # loads numba's kernels (the envelope's; the lattice's where a route is searched)
+    first = plan_mission(spec)  # loads numba's kernels (the envelope's; the lattice's where a route is searched)
     began = time.perf_counter()
-    again = plan_with_way_home(spec)
+    again = plan_mission(spec)
     return {"warm_s": time.perf_counter() - began, "search_s": again.result.wall_time_s,
             "same": bool(np.array_equal(first.path, again.path))}
 
@@ -647,7 +647,7 @@ at its default (seed 0), one process per plan. Its time is the wall time of that
 (`wall_time_s`) is shown in brackets. That search time includes what a fresh process pays once, on
 its first plan, to load numba's compiled kernels from their cache (about 0.26 s, `docs/speed.md`), which
 OMPL's solve time, taken after its library and state space are set up, does not; so each mission is
-also planned twice in one process (`plan_with_way_home` of the same spec, seeded: the same plan) and
+also planned twice in one process (`plan_mission` of the same spec, what the command runs, seeded: the same plan) and
 the second plan's search time is reported as *agrifly's search in a warm process*. agrifly's default objective is the paper's Eq. 6 (length,
 altitude, turning and pitch, weighted), OMPL's the length alone, so each mission is planned a
 second time with the length objective (`--weights 1,0,0,0`, every other setting the same): the

@@ -262,7 +262,7 @@ def test_internal_errors_are_not_user_errors(monkeypatch, capsys):
     def broken(*a, **k):
         raise RuntimeError("boom")
 
-    monkeypatch.setattr(agrifly.cli.commands, "plan_with_way_home", broken)
+    monkeypatch.setattr(agrifly.cli.commands, "plan_mission", broken)
     assert main(["plan"]) == 1
     err = capsys.readouterr().err
     assert "internal error" in err and "Traceback" not in err

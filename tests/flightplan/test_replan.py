@@ -75,3 +75,97 @@ def test_the_report_says_why_no_plan_was_made_again():
         "the 15 other headings searched, but no route of the search arrives on any of them")
     assert way_home_line({**base, "with_way_home_deg": [138.7], "planned_again": 1}).endswith(
         "but no route arriving on the 1 tried gave a flyable plan whose return passes")
+
+
+def test_the_headings_a_landing_passes_on_are_those_away_from_the_wall():
+    """The plateau's end point 30 m up, the wall 20 m east: the paper's aircraft glides at 14.5 deg, 116 m to
+    the ground, then floats 108 m (8 s at 0.9 x 15 m/s). Every heading whose glide and float stay west of the
+    wall passes; east of north-south, none does."""
+    from agrifly.flightplan.ends import passing_headings
+
+    spec = wall_spec(finish="land")
+    east = [round(math.degrees(h), 6) for h in passing_headings(spec, "landing")]  # counter-clockwise from east
+    reach = 30.0 / math.tan(math.radians(14.5)) + 8.0 * 0.9 * 15.0
+    expected = [k * 5.0 for k in range(72) if reach * math.cos(math.radians(k * 5.0)) <= 20.0 - 2.0]
+    assert east and set(expected) <= set(east) and 0.0 not in east and all(abs(((a + 180) % 360) - 180) > 80 for a in east)
+    assert len(passing_headings(spec, "take-off")) == 72  # the take-off ends at the start, the plateau all round
+    assert len(passing_headings(spec, "take-off", 8)) == 8
+
+
+def test_a_landing_into_a_wall_is_planned_again_to_arrive_on_a_heading_it_passes_on():
+    from agrifly.flightplan import flight_plan_of
+    from agrifly.flightplan.replan import plan_mission
+    from agrifly.io.report import end_headings_line
+
+    spec = wall_spec(finish="land")
+    first = plan(spec)
+    landing = next(c for c in flight_plan_of(first).sorties[0].checks if c.name == "landing")
+    assert first.feasibility.feasible and not landing.ok  # the glide meets the wall
+    r = plan_mission(spec)
+    e = r.end_headings
+    assert e["found"] and e["replanned"] == "landing" and e["failed"] == ["landing"]
+    assert e["heading_deg"] in e["landing_headings_deg"] and 1 <= e["planned_again"] <= e["headings_tried"]
+    assert r.feasibility.feasible and flight_plan_of(r).ok, flight_plan_of(r).problems()
+    assert math.degrees(math.atan2(*_chord(r, spec, -1)[0])) % 360.0 == pytest.approx(e["heading_deg"],
+                                                                                    abs=_chord(r, spec, -1)[1])
+    assert r.summary()["end_headings"] == e and r.summary()["route"]["end_heading_deg"] == e["heading_deg"]
+    assert r.result.evaluations > first.result.evaluations
+    assert end_headings_line(e) == ("take-off and landing: the landing failed on the heading the first plan flew; "
+                                    f"planned again to arrive on {e['heading_deg']:.0f} deg, where the files pass")
+
+
+def test_a_take_off_over_a_cliff_is_planned_again_to_leave_on_a_heading_it_passes_on():
+    """The plateau ends 90 m west of the start in a cliff 300 m deep: the take-off climbing east to the start
+    30 m up (116 m of climb behind it) would begin in the valley, its line far over the 120 m ceiling; one
+    climbing west, over the plateau east of the start, passes."""
+    from agrifly.flightplan import flight_plan_of
+    from agrifly.flightplan.replan import plan_mission
+
+    y, x = np.mgrid[-700:701:20.0, -600:1201:20.0]
+    terrain = GridTerrain(np.where(x >= -90.0, 300.0, 0.0), origin=(-600.0, -700.0), cell=20.0, name="edge")
+    spec = MissionSpec(Site.of(terrain), start=(0.0, 0.0, 330.0), end=(900.0, 0.0, 330.0),
+                       flight_plan=FlightPlanSettings(launch="ground", finish="none"))
+    first = plan(spec)
+    take_off = next(c for c in flight_plan_of(first).sorties[0].checks if c.name == "take-off")
+    assert first.feasibility.feasible and not take_off.ok
+    r = plan_mission(spec)
+    e = r.end_headings
+    assert e["found"] and e["replanned"] == "take-off", e
+    assert flight_plan_of(r).ok and r.summary()["route"]["start_heading_deg"] == e["heading_deg"]
+    assert math.degrees(math.atan2(*_chord(r, spec, 0)[0])) % 360.0 == pytest.approx(e["heading_deg"],
+                                                                                   abs=_chord(r, spec, 0)[1])
+
+
+def _chord(r, spec, at: int):
+    """The first (``at=0``) or last chord ``(east, north)`` and how far (deg) off the route's heading there it may
+    lie: on an arc into or out of the end, by half the angle the chord subtends at the curve radius."""
+    d = r.path[1, :2] - r.path[0, :2] if at == 0 else r.path[-1, :2] - r.path[-2, :2]
+    off = math.degrees(math.asin(float(np.hypot(*d)) / (2.0 * CURVE_RADIUS_FACTOR * spec.flight_aircraft.r_min_m)))
+    return (d[0], d[1]), off + 0.1
+
+
+def test_a_plan_whose_files_pass_or_that_searches_no_routes_is_not_planned_again():
+    from agrifly.flightplan.replan import plan_mission
+    from agrifly.spec import SearchSettings
+
+    spec = MissionSpec(Site.of("map1"))
+    r = plan_mission(spec)
+    assert r.end_headings is None and np.array_equal(r.path, plan(spec).path)
+    never = MissionSpec(wall_spec(finish="land").site, start=(0.0, 0.0, 330.0), end=(980.0, 0.0, 330.0),
+                        flight_plan=FlightPlanSettings(launch="air", finish="land"), search=SearchSettings(helices="never"))
+    assert plan_mission(never).end_headings is None
+
+
+def test_the_report_says_why_no_take_off_or_landing_was_planned_again():
+    from agrifly.io.report import end_headings_line
+
+    base = {"failed": ["landing", "take-off"], "found": False}
+    none = {**base, "headings_tried": 0, "planned_again": 0, "landing_headings_deg": [], "take_off_headings_deg": []}
+    assert end_headings_line(none) == ("take-off and landing: the landing and the take-off failed on the heading the "
+                                       "first plan flew; the landing passes on 0 of 72 headings; the take-off passes "
+                                       "on 0 of 72 headings")
+    tried = {**none, "take_off_headings_deg": [10.0, 20.0], "headings_tried": 2, "planned_again": 2}
+    assert end_headings_line(tried).endswith("the take-off passes on 2 of 72 headings; of the plans made again on "
+                                             "them (2), none has mission files that pass")
+    assert end_headings_line({**tried, "planned_again": 0}).endswith(
+        "no route of the search leaves or arrives on the ones tried")

@@ -9,7 +9,7 @@ import webbrowser
 from ..experiments import reproduce
 from ..flight.presets import get_aircraft
 from ..flightplan import flight_plan_of, planned_spray
-from ..flightplan.replan import plan_with_way_home
+from ..flightplan.replan import plan_mission
 from ..io import report as text
 from ..io.figures import FigureWorker, render_cover_pngs, render_plan_pngs
 from ..io.jsonio import summary_json
@@ -83,7 +83,7 @@ def _mission(args, build_spec, search, label: str, write, render, describe, what
 
 
 def cmd_plan(args) -> int:
-    return _mission(args, build.plan_spec, plan_with_way_home, "planning", write_plan_outputs, render_plan_pngs,
+    return _mission(args, build.plan_spec, plan_mission, "planning", write_plan_outputs, render_plan_pngs,
                     text.plan_text, "the best path found is not flyable")
 
 

@@ -380,6 +380,24 @@ def _to_ground(spec, p, u, gamma: float, what: str):
     return figures, problems
 
 
+def passing_headings(spec, which: str, n: int = 72) -> list[float]:
+    """The headings (rad, counter-clockwise from +x; every ``360 / n`` deg) on which ``spec``'s take-off
+    (``which="take-off"``, a climb out of the start flying that heading) or landing (``"landing"``, a glide
+    from the end) passes its check: :func:`build_take_off` and :func:`build_landing` of a path leaving or
+    arriving on it, which is all they read of a path (its first or last chord and sample)."""
+    out = []
+    for k in range(n):
+        h = 2.0 * math.pi * k / n
+        u = 50.0 * np.array([math.cos(h), math.sin(h), 0.0])
+        if which == "take-off":
+            ok = build_take_off(spec, np.stack([spec.start, np.asarray(spec.start) + u]))[1].ok
+        else:
+            ok = build_landing(spec, np.stack([np.asarray(spec.end) - u, spec.end]))[1].ok
+        if ok:
+            out.append(h)
+    return out
+
+
 def build_take_off(spec, path) -> tuple[list, Check, dict]:
     """``NAV_TAKEOFF`` from the launch point behind the path's start: the straight climb on the
     path's first heading at the climb limit less :data:`SLOPE_MARGIN_DEG` that ends at the

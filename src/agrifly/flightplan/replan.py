@@ -1,4 +1,5 @@
-"""A plan whose end leaves the aircraft a way home: ``plan_with_way_home(spec)``.
+"""A plan whose mission files can fly it: ``plan_mission(spec)`` (``plan_with_way_home(spec)``, then the
+take-off and the landing).
 
 A mission that returns to launch (``finish="rtl"``) flies on from the path's end.  The plan
 (:func:`~agrifly.planning.plan.plan`) knows nothing of that, and on a mountainside its path may
@@ -11,6 +12,12 @@ It lives here, not in :mod:`agrifly.planning`, because only the flight plan know
 the autopilot will fly (:func:`~agrifly.flightplan.build.build_flight_plan`'s chain); the plan
 stays the planning stage's own, searched afresh with the heading asked
 (:func:`~agrifly.planning.plan.plan_arriving`), never patched.
+
+The same holds for a take-off from the ground and a landing ahead of the end (:mod:`.ends`): each is a
+straight line on the heading the path leaves or arrives on, and on a mountainside it may meet the
+ground on that heading and clear it on another.  :func:`plan_mission` then plans again to leave or
+arrive on a heading where it passes (:func:`~agrifly.planning.plan.plan_departing`,
+:func:`~agrifly.planning.plan.plan_arriving`).
 """
 
 from __future__ import annotations
@@ -20,15 +27,18 @@ from dataclasses import replace
 
 from ..flight.geometry import compass_deg
 from ..planning.lattice import HEADINGS
-from ..planning.plan import plan, plan_arriving
+from ..planning.plan import plan, plan_arriving, plan_departing
 from . import flight_plan_of
-from .ends import path_heading
+from .ends import passing_headings, path_heading
 from .rally import rally_sites
 from .loiter import rtl_radius
 from .returns import search_way_home, way_home_goal
 
-#: Plans made again along routes arriving on headings with a way home, at most.
+#: Plans made again along routes arriving on headings with a way home (or for a take-off or landing that
+#: passes, for each), at most.
 MAX_REPLANS = 4
+#: Headings a take-off and a landing are tried on (every 5 deg).
+END_HEADINGS = 72
 
 
 def _return_ok(result, rally: bool = False) -> tuple[bool, tuple]:
@@ -117,3 +127,64 @@ def plan_with_way_home(spec, *, callback=None):
                 wall_time_s=again.result.wall_time_s + spent))
         spent += again.result.wall_time_s
     return replace(first, way_home=record)
+
+
+def plan_mission(spec, *, callback=None):
+    """:func:`plan_with_way_home` of ``spec``, with a take-off and a landing that pass where it asks for them.
+
+    Where the mission takes off from the ground (``launch="ground"``) or lands (``finish="land"``), the
+    plan is flyable and the take-off or the landing of its flight plan fails on the heading the path
+    leaves or arrives on, the headings on which it passes are found
+    (:func:`~.ends.passing_headings`, every 5 deg: :data:`END_HEADINGS`) and the mission is planned again
+    along a route leaving (:func:`~agrifly.planning.plan.plan_departing`) or arriving
+    (:func:`~agrifly.planning.plan.plan_arriving`) on each, those whose neighbours pass too first (a route
+    may arrive a few degrees off the heading asked), then the least change of heading, at most
+    :data:`MAX_REPLANS` plans for each end: the landing's first, then the take-off's.  The first plan
+    made again that is flyable and whose mission files pass every check is returned; otherwise the
+    first plan, as it is, its flight plan saying why its files fail.  Either way ``end_headings``
+    records what was tried (``summary.json``'s ``end_headings``).  Not for the paper's formulation or
+    ``helices="never"``, which search no routes; a search time limit, once spent, stops it.
+
+    Returns
+    -------
+    PlanResult
+    """
+    first = plan_with_way_home(spec, callback=callback)
+    spec = first.spec
+    fp = spec.flight_plan
+    if not (fp.launch == "ground" or fp.finish == "land") or not spec.search.searches_routes \
+            or not first.feasibility.feasible:
+        return first
+    checks = {c.name: c.ok for c in flight_plan_of(first).sorties[0].checks}
+    failing = [name for name in ("landing", "take-off") if checks.get(name) is False]
+    if not failing:
+        return first
+    files, spent, limit = spec.for_files(), first.result.wall_time_s, spec.search.time_limit_s
+    record = {"failed": failing, "headings": END_HEADINGS, "headings_tried": 0, "planned_again": 0, "found": False}
+    for which in failing:
+        at = path_heading(first.path, first=which == "take-off")
+        flown = math.atan2(at[1], at[0])
+        headings = passing_headings(files, which, END_HEADINGS)
+        record[f"{which.replace('-', '_')}_headings_deg"] = [compass_deg(h) for h in headings]
+        step, have = 2.0 * math.pi / END_HEADINGS, {round(h / (2.0 * math.pi / END_HEADINGS)) for h in headings}
+        # a route may arrive or leave a few degrees off the heading asked (on an arc: half the angle its chord
+        # subtends): the headings whose neighbours pass too first, then the least change of heading
+        inside = lambda h: {(round(h / step) + d) % END_HEADINGS for d in (-1, 1)} <= have  # noqa: E731
+        turned = lambda h: abs((h - flown + math.pi) % (2.0 * math.pi) - math.pi)  # noqa: E731
+        for heading in sorted(headings, key=lambda h: (not inside(h), turned(h)))[:MAX_REPLANS]:
+            if limit is not None and spent >= limit:
+                break
+            make = plan_arriving if which == "landing" else plan_departing
+            again = make(spec, heading, callback=callback)
+            record["headings_tried"] += 1
+            if again is None:  # no route leaves or arrives on it
+                continue
+            spent += again.result.wall_time_s
+            record["planned_again"] += 1
+            if again.feasibility.feasible and flight_plan_of(again).ok:
+                record.update(found=True, replanned=which, heading_deg=compass_deg(heading))
+                return replace(again, attempts=again.attempts + first.attempts, end_headings=record,
+                               wider_read=first.wider_read, result=replace(
+                    again.result, evaluations=again.result.evaluations + first.result.evaluations,
+                    wall_time_s=spent))
+    return replace(first, end_headings=record)

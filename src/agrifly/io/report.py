@@ -65,6 +65,8 @@ def plan_text(result, written) -> str:
         lines.insert(-2, margin)
     if s.get("way_home"):
         lines.insert(-2, way_home_line(s["way_home"]))
+    if s.get("end_headings"):
+        lines.insert(-2, end_headings_line(s["end_headings"]))
     if s.get("wider_read", {}).get("flyable"):
         w = s["wider_read"]
         lines.insert(-2, f"terrain read: no path over the default read was flyable, so the DEM was read "
@@ -86,14 +88,29 @@ def way_home_line(w: dict) -> str:
             f"other headings searched, but {tried}")
 
 
+def end_headings_line(e: dict) -> str:
+    """What :func:`~agrifly.flightplan.replan.plan_mission` did about a take-off or landing, in one line."""
+    first = f"the {' and the '.join(e['failed'])} failed on the heading the first plan flew"
+    if e["found"]:
+        verb = "arrive" if e["replanned"] == "landing" else "leave"
+        return f"take-off and landing: {first}; planned again to {verb} on {e['heading_deg']:.0f} deg, where the files pass"
+    passing = {w: len(e.get(f"{w.replace('-', '_')}_headings_deg", [])) for w in e["failed"]}
+    found = "; ".join(f"the {w} passes on {k} of {e.get('headings', 72)} headings" for w, k in passing.items())
+    tried = ("no route of the search leaves or arrives on the ones tried" if e["headings_tried"] and
+             not e["planned_again"] else f"of the plans made again on them ({e['planned_again']}), none has mission "
+             "files that pass")
+    return f"take-off and landing: {first}; {found}" + (f"; {tried}" if e["headings_tried"] else "")
+
+
 def route_line(route: dict | None) -> str:
     """``flown along a searched route: 7.02 km, 1314 deg of turns (+0.15 turns net) ...`` ("" without one)."""
     if route is None:
         return ""
     if not route["found"]:
         return f"a route was searched, none found: {route['why']}"
-    arriving = ("" if route.get("end_heading_deg") is None else
-                f", arriving on {route['end_heading_deg']:.0f} deg, the heading a way home leaves the end on")
+    arriving = ("" if route.get("end_heading_deg") is None else  # why: the way home's or take-off and landing's line
+                f", arriving on {route['end_heading_deg']:.0f} deg as asked") + (
+        "" if route.get("start_heading_deg") is None else f", leaving on {route['start_heading_deg']:.0f} deg as asked")
     return (f"flown along a searched route: {route['length_m'] / 1000:.2f} km, "
             f"{route['turning_deg']:.0f} deg of turns ({route['net_turns']:+.2f} turns net) on a "
             f"{route['curve_radius_m']:.0f} m radius, found in {route['seconds']:.2f} s{arriving}")

@@ -246,7 +246,7 @@ def _run(spec: MissionSpec, search: SearchSettings, seeds: list[int], time_limit
 def plan_arriving(spec: MissionSpec, heading: float, *, callback: Callback | None = None) -> PlanResult | None:
     """The plan of ``spec`` along a route searched to arrive at the end on ``heading`` (rad,
     counter-clockwise from +x, to the nearest degree: :func:`~agrifly.planning.route.search_route`'s
-    ``end_heading``), for an aircraft that flies on from the end (a return to launch).
+    ``end_heading``), for an aircraft that flies on from the end (a return to launch, a landing ahead).
 
     As :func:`plan_batch`'s route stages: searched with up to
     :data:`~agrifly.planning.route.MAX_EXPANSIONS` states, first letting the track arrive along the
@@ -255,12 +255,24 @@ def plan_arriving(spec: MissionSpec, heading: float, *, callback: Callback | Non
     then on any.  None when no route arrives on that heading; else the first flyable plan, or the
     last plan made, its ``route_search`` saying what was asked.
     """
+    return _plan_on_heading(spec, heading, "end", callback)
+
+
+def plan_departing(spec: MissionSpec, heading: float, *, callback: Callback | None = None) -> PlanResult | None:
+    """As :func:`plan_arriving`, along a route searched to leave the start on ``heading``
+    (:func:`~agrifly.planning.route.search_route`'s ``start_heading``): for a take-off that must climb
+    out on it."""
+    return _plan_on_heading(spec, heading, "start", callback)
+
+
+def _plan_on_heading(spec: MissionSpec, heading: float, at: str, callback) -> PlanResult | None:
     out, searched = None, 0.0
     for straight in (True, False):
         for slack in (0.0, ROUTE_SLACK_M):
+            asked = ({"end_heading": heading, "arrive_straight": straight} if at == "end" else
+                     {"start_heading": heading, "leave_straight": straight})
             found = search_route(spec.site.terrain, spec.start, spec.end, spec.flight_aircraft, spec.safety.hazards,
-                                 max_expansions=MAX_EXPANSIONS, end_slack_m=slack, end_heading=heading,
-                                 arrive_straight=straight)
+                                 max_expansions=MAX_EXPANSIONS, end_slack_m=slack, **asked)
             searched += found.seconds
             if found.route is None:
                 break

@@ -49,6 +49,10 @@ class PlanResult:
         For a mission that returns to launch, what
         :func:`~agrifly.flightplan.replan.plan_with_way_home` did where no return passed from the
         heading the first plan arrived on (``summary.json``'s ``way_home``).
+    end_headings : dict, optional
+        For a mission that takes off from the ground or lands, what
+        :func:`~agrifly.flightplan.replan.plan_mission` did where the take-off or the landing failed on
+        the heading the first plan left or arrived on (``summary.json``'s ``end_headings``).
     wider_read : dict, optional
         Where the plan over the DEM's default read was not flyable and
         :func:`~agrifly.planning.plan.plan` searched again over a wider one
@@ -70,6 +74,7 @@ class PlanResult:
     route_search: RouteSearch | None = None
     way_home: dict | None = None
     wider_read: dict | None = None
+    end_headings: dict | None = None
 
     @property
     def terrain(self) -> Terrain:
@@ -174,6 +179,7 @@ class PlanResult:
             **({"route": self.route_search.to_dict()} if self.route_search is not None else {}),
             **({"way_home": self.way_home} if self.way_home is not None else {}),
             **({"wider_read": self.wider_read} if self.wider_read is not None else {}),
+            **({"end_headings": self.end_headings} if self.end_headings is not None else {}),
         }
 
     @cached_property

@@ -354,8 +354,9 @@ class RouteSearch:
         Wall time (s).
     why : str
         Why none was found ("" when one was).
-    end_heading : float or None
-        The heading the track was asked to arrive on (rad, counter-clockwise from +x), if any.
+    end_heading, start_heading : float or None
+        The heading the track was asked to arrive on, or to leave the start on (rad, counter-clockwise
+        from +x), if any.
     """
 
     route: Route | None
@@ -364,10 +365,11 @@ class RouteSearch:
     seconds: float
     why: str = ""
     end_heading: float | None = None
+    start_heading: float | None = None
 
     def to_dict(self) -> dict:
-        asked = ({} if self.end_heading is None else
-                 {"end_heading_deg": compass_deg(self.end_heading)})
+        asked = {**({} if self.end_heading is None else {"end_heading_deg": compass_deg(self.end_heading)}),
+                 **({} if self.start_heading is None else {"start_heading_deg": compass_deg(self.start_heading)})}
         if self.route is not None:
             return {"found": True, **self.route.to_dict(), **asked}
         return {"found": False, "method": METHOD, "expansions": self.expansions, "exhausted": self.exhausted,
@@ -435,6 +437,7 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
                             start_heading=float(end_heading) + math.pi, leave_straight=arrive_straight)
         route = back.route and replace(back.route, backwards=True, seconds=time.perf_counter() - began)
         return replace(back, route=route, seconds=time.perf_counter() - began, end_heading=float(end_heading),
+                       start_heading=None,
                        why=back.why.replace("the start", "the end (flown backwards)").replace(
                            "into the end", "out of the start") if back.why else "")
     radius = CURVE_RADIUS_FACTOR * aircraft.r_min_m
@@ -460,12 +463,13 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
         start_ok[1:] = False  # the lattice's heading 0 is the one given
     if leave_straight:
         start_ok[:, [0, 2]] = False  # turn index: right, straight, left
+    asked = {"start_heading": None if start_heading is None else float(start_heading)}
     if not start_ok.any():
         return RouteSearch(None, 0, True, time.perf_counter() - began,
-                           "every way out of the start breaks the margin or the ceiling within one primitive")
+                           "every way out of the start breaks the margin or the ceiling within one primitive", **asked)
     if not end_ok.any():
         return RouteSearch(None, 0, True, time.perf_counter() - began,
-                           "every straight way into the end breaks the margin or the ceiling")
+                           "every straight way into the end breaks the margin or the ceiling", **asked)
     search = kernel()
     capacity = min(9 * max_expansions + HEADINGS, 40_000_000)
     goal, tail_turn, tail_arc, tail_len, expansions, parent, turn, head = search(
@@ -476,7 +480,7 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
         exhausted = expansions < max_expansions and expansions >= 0
         why = (f"no track of the search's lattice reaches the end ({abs(expansions):,} states expanded, none left)"
                if exhausted else f"the search gave up after {abs(expansions):,} states")
-        return RouteSearch(None, int(abs(expansions)), exhausted, time.perf_counter() - began, why)
+        return RouteSearch(None, int(abs(expansions)), exhausted, time.perf_counter() - began, why, **asked)
     turns = []
     i = int(goal)
     while parent[i] >= 0:
@@ -487,7 +491,7 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
                   piece_m=piece, turns=np.array(turns[::-1], dtype=int), tail_turn=int(tail_turn),
                   tail_arc_rad=float(tail_arc), tail_straight_m=float(tail_len), expansions=int(expansions),
                   seconds=seconds)
-    return RouteSearch(route, int(expansions), False, seconds)
+    return RouteSearch(route, int(expansions), False, seconds, **asked)
 
 
 @dataclass(frozen=True)
