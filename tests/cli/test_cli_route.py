@@ -205,16 +205,19 @@ def test_obstacles_are_placed_on_the_widest_read_a_search_or_a_check_makes(jacks
     assert len(spec.widened().safety.hazards.zones) == 1
 
 
-def test_files_whose_landing_the_terrain_refuses_name_the_options_that_leave_it_out(jacksboro, tmp_path, capsys):
-    """A steep Jacksboro mission (benchmarks/ompl_peer.py's mission 0): the aerosonde's plan is flyable, its take-off
-    passes, its landing ahead of the end does not (the ground rises 43 m within its float strip): exit 3, and the
-    refusal names --finish rtl; with it, the files pass."""
+def test_files_whose_take_off_and_landing_the_terrain_refuses_name_the_options_that_leave_them_out(
+        jacksboro, tmp_path, capsys):
+    """A steep Jacksboro mission (benchmarks/ompl_peer.py's mission 2): the aerosonde's plan is flyable, but its
+    take-off comes back within the margin and its landing strip rises 27.6 m on the heading planned, and the plans
+    made again to arrive or leave where they pass (the landing on 180 deg alone) fail too: exit 3, and the refusal
+    names --launch air and --finish rtl; with both, the files pass."""
     from agrifly.cli import main
 
-    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.690696,-84.367812,60", "--end-geo",
-            "36.708809,-84.379835,60", "--aircraft", "aerosonde", "--export", "plan", "--no-figure"]
+    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.651407,-84.190709,60", "--end-geo",
+            "36.667464,-84.198246,60", "--aircraft", "aerosonde", "--export", "plan", "--no-figure"]
     assert main([*argv, "--out", str(tmp_path / "land")]) == 3
     err = capsys.readouterr().err
-    assert "the mission files fail their checks: landing: the ground rises" in err and "take-off:" not in err
-    assert "where the terrain allows no take-off or landing there, --finish rtl leaves it out" in err
+    assert "the mission files fail their checks: take-off: the take-off at 5.5 deg comes back within" in err
+    assert "landing: the landing at 4.0 deg" in err
+    assert "where the terrain allows no take-off or landing there, --launch air or --finish rtl leaves it out" in err
     assert main([*argv, "--launch", "air", "--finish", "rtl", "--out", str(tmp_path / "rtl")]) == 0
