@@ -163,9 +163,35 @@ def test_the_report_says_why_no_take_off_or_landing_was_planned_again():
     none = {**base, "headings_tried": 0, "planned_again": 0, "landing_headings_deg": [], "take_off_headings_deg": []}
     assert end_headings_line(none) == ("take-off and landing: the landing and the take-off failed on the heading the "
                                        "first plan flew; the landing passes on 0 of 72 headings; the take-off passes "
-                                       "on 0 of 72 headings")
-    tried = {**none, "take_off_headings_deg": [10.0, 20.0], "headings_tried": 2, "planned_again": 2}
+                                       "on 0 of 72 headings; no plan made again can pass its landing or take-off, so "
+                                       "none was made")
+    tried = {**none, "landing_headings_deg": [180.0], "take_off_headings_deg": [10.0, 20.0], "headings_tried": 2,
+             "planned_again": 2}
     assert end_headings_line(tried).endswith("the take-off passes on 2 of 72 headings; of the plans made again on "
                                              "them (2), none has mission files that pass")
     assert end_headings_line({**tried, "planned_again": 0}).endswith(
         "no route of the search leaves or arrives on the ones tried")
+
+
+def test_a_landing_that_passes_on_no_heading_is_not_planned_again():
+    """The end 30 m over the top of a cone falling at 20 % all round: on every heading the 14.5 deg glide meets
+    the cone 500 m out, where the ground beyond falls far steeper than the 1.85 % the paper's aircraft's flare
+    follows (docs/landing-float.md). No plan made again can pass its landing, so none is made."""
+    from agrifly.flightplan import flight_plan_of
+    from agrifly.flightplan.replan import plan_mission
+    from agrifly.io.report import end_headings_line
+
+    y, x = np.mgrid[-1000:1001:10.0, -1600:1001:10.0]
+    cone = np.maximum(0.0, 150.0 - 0.2 * np.hypot(x, y))
+    terrain = GridTerrain(cone, origin=(-1600.0, -1000.0), cell=10.0, name="cone")
+    spec = MissionSpec(Site.of(terrain), start=(-1100.0, 0.0, 30.0), end=(0.0, 0.0, 180.0),
+                       flight_plan=FlightPlanSettings(launch="air", finish="land"))
+    r = plan_mission(spec)
+    e = r.end_headings
+    assert r.feasibility.feasible and not flight_plan_of(r).ok
+    assert e == {"failed": ["landing"], "headings": 72, "headings_tried": 0, "planned_again": 0, "found": False,
+                 "landing_headings_deg": []}
+    np.testing.assert_array_equal(r.path, plan_with_way_home(spec).path)
+    assert end_headings_line(e) == ("take-off and landing: the landing failed on the heading the first plan flew; the "
+                                    "landing passes on 0 of 72 headings; no plan made again can pass its landing, so "
+                                    "none was made")

@@ -139,7 +139,8 @@ def plan_mission(spec, *, callback=None):
     along a route leaving (:func:`~agrifly.planning.plan.plan_departing`) or arriving
     (:func:`~agrifly.planning.plan.plan_arriving`) on each, those whose neighbours pass too first (a route
     may arrive a few degrees off the heading asked), then the least change of heading, at most
-    :data:`MAX_REPLANS` plans for each end: the landing's first, then the take-off's.  The first plan
+    :data:`MAX_REPLANS` plans for each end: the landing's first, then the take-off's (none where a failing
+    end passes on no heading: every plan made again would fail it).  The first plan
     made again that is flyable and whose mission files pass every check is returned; otherwise the
     first plan, as it is, its flight plan saying why its files fail.  Either way ``end_headings``
     records what was tried (``summary.json``'s ``end_headings``).  Not for the paper's formulation or
@@ -161,11 +162,15 @@ def plan_mission(spec, *, callback=None):
         return first
     files, spent, limit = spec.for_files(), first.result.wall_time_s, spec.search.time_limit_s
     record = {"failed": failing, "headings": END_HEADINGS, "headings_tried": 0, "planned_again": 0, "found": False}
+    passing = {which: passing_headings(files, which, END_HEADINGS) for which in failing}
+    for which, headings in passing.items():
+        record[f"{which.replace('-', '_')}_headings_deg"] = [compass_deg(h) for h in headings]
+    if not all(passing.values()):  # an end that passes on no heading fails every plan made again
+        return replace(first, end_headings=record)
     for which in failing:
         at = path_heading(first.path, first=which == "take-off")
         flown = math.atan2(at[1], at[0])
-        headings = passing_headings(files, which, END_HEADINGS)
-        record[f"{which.replace('-', '_')}_headings_deg"] = [compass_deg(h) for h in headings]
+        headings = passing[which]
         step, have = 2.0 * math.pi / END_HEADINGS, {round(h / (2.0 * math.pi / END_HEADINGS)) for h in headings}
         # a route may arrive or leave a few degrees off the heading asked (on an arc: half the angle its chord
         # subtends): the headings whose neighbours pass too first, then the least change of heading

@@ -99,7 +99,10 @@ def end_headings_line(e: dict) -> str:
     tried = ("no route of the search leaves or arrives on the ones tried" if e["headings_tried"] and
              not e["planned_again"] else f"of the plans made again on them ({e['planned_again']}), none has mission "
              "files that pass")
-    return f"take-off and landing: {first}; {found}" + (f"; {tried}" if e["headings_tried"] else "")
+    none = [w for w, k in passing.items() if not k]
+    if none:
+        tried = f"no plan made again can pass its {' or '.join(none)}, so none was made"
+    return f"take-off and landing: {first}; {found}" + (f"; {tried}" if e["headings_tried"] or none else "")
 
 
 def route_line(route: dict | None) -> str:
