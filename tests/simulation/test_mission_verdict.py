@@ -1,9 +1,10 @@
-"""Where the margin applies to a mission's flight: the take-off and landing lines held to the plan's rule.
+"""Where the margin applies to a mission's flight: the take-off and landing lines.
 
 The plan's check holds a take-off climb and a landing glide to one rule (:class:`EndLine`): the
 margin from where the planned line first clears it (read from its ground end), short of that
-0.8 / 3.3 of its height above that end.  The flown mission is held to the same rule on the planned
-line, less the tracking allowance: these are hand-computed cases over flat ground.
+0.8 / 3.3 of its height above that end.  The flown mission is held on those lines to what the planned
+line keeps (at least that rule) less the tracking allowance, never more than the margin: these are
+hand-computed cases over flat ground.
 """
 
 import math
@@ -50,7 +51,8 @@ def test_an_end_line_over_flat_ground_keeps_a_share_of_its_height_until_it_clear
     assert np.all(line.required_m[k:] == PLAN)
     # between samples the lesser of the two; beyond the path's end the margin
     d = 0.5 * (line.along_m[3] + line.along_m[4])
-    assert line.required_at([d, run + 50.0]).tolist() == [line.required_m[3], PLAN]
+    assert line.at(line.required_m, [d, run + 50.0]).tolist() == [line.required_m[3], PLAN]
+    assert line.at(line.clearance_m, [d, -1.0]).tolist() == [line.clearance_m[3], line.clearance_m[0]]
 
 
 def _mission():
@@ -68,22 +70,39 @@ def _cols(x, phase, clearance, item):
             "clearance_m": np.asarray(clearance, float), "item": np.asarray(item)}
 
 
-def test_the_flight_keeps_the_plans_rule_on_its_ends_less_the_tracking_allowance():
+def test_the_flight_keeps_what_the_planned_line_keeps_on_its_ends_less_the_tracking_allowance():
     """Items: take-off (1), speed (2), waypoints at (500, 0) and (900, 0) (3, 4), landing sequence
     (5), land (6); a sample's ``item`` is the NAV item flown, 1-based."""
     site, sortie = _mission()
     launch, touch = sortie.home[0], sortie.items[-1].xyz[0]
     out = PLAN / TAN + 10.0  # beyond where the planned lines first clear the plan's margin
-    x = [launch + 10.0, launch + out, 700.0, touch - out, touch - 10.0, launch + 12.0]
+    x = [launch + 10.0, launch + out, 700.0, touch - out, touch - 10.0, launch + 25.0]
     # the last: the take-off complete (ArduPlane: at the first waypoint's height) and the leg to the first
-    # waypoint flown, still on the planned climb
+    # waypoint flown, still over the planned climb
     cols = _cols(x, ["takeoff", "takeoff", "auto", "land", "flare", "auto"], np.zeros(6), [1, 1, 4, 6, 6, 3])
     need = required_clearance(cols, sortie.items, sortie.home, site.terrain, None, FLOOR, TRACKING)
-    # 10 m from either ground end the line is 10 tan(14.5 deg) = 2.6 m up: 24 % of it is 0.63 m, less
-    # the 3 m allowance (the samples round it, 2 m apart, take the lesser)
-    for j, d in ((0, 10.0), (4, 10.0), (5, 12.0)):
-        assert need[j] == pytest.approx(CLIMB_OUT_SHARE * TAN * d - TRACKING, abs=CLIMB_OUT_SHARE * TAN * CHECK_STEP_M)
+    # d m from either ground end over flat ground the planned line keeps d tan(14.5 deg) (more than the 24 %
+    # the check asks), and the flight that less the 3 m allowance (the samples round it, 2 m apart, give the
+    # lesser): 10 m out -0.41 m, 25 m out 3.46 m
+    for j, d in ((0, 10.0), (4, 10.0), (5, 25.0)):
+        assert need[j] == pytest.approx(TAN * d - TRACKING, abs=TAN * CHECK_STEP_M)
     assert need[1:4].tolist() == [FLOOR, FLOOR, FLOOR]
+    # a flight that climbed clear and sank back to 0.2 m over the climb fails there
+    metrics, ok, reason = _score(_cols(x[5:], ["auto"], [0.2], [3]), need[5:])
+    assert not ok and "on its take-off climb" in reason
+
+
+def test_a_return_to_launch_before_the_landing_is_not_measured_along_the_glide():
+    """A file (not agrifly's) whose RTL comes between the last waypoint and the landing: the approach
+    is flown from the loiter at home, not along the glide from that waypoint, so the landing is bounded
+    by the flight's own last sample at the margin."""
+    site, sortie = _mission()
+    items = list(sortie.items)
+    items.insert(len(items) - 2, it.Item(it.NAV_RETURN_TO_LAUNCH, (0.0, 0.0, 0.0, 0.0), None, "return"))
+    touch = items[-1].xyz[0]
+    cols = _cols([touch - 60.0, touch - 40.0, touch - 20.0], ["land"] * 3, [9.0, 4.0, 1.0], [7, 7, 7])
+    need = required_clearance(cols, items, sortie.home, site.terrain, None, FLOOR, TRACKING)
+    assert need.tolist() == [FLOOR, -np.inf, -np.inf]
 
 
 def test_without_a_planned_line_the_flights_own_first_and_last_samples_at_the_margin_bound_its_ends():
@@ -115,8 +134,8 @@ def test_a_take_off_below_the_margin_but_within_the_plans_rule_passes_and_below_
     metrics, ok, reason = _score(cols, np.array([2.5, FLOOR, FLOOR]))
     assert not ok
     assert reason == ("came within 2.0 m of the ground or an obstacle on its take-off climb at (0, 0), t = 0.0 s, "
-                      "takeoff phase, where the planned line keeps 5.5 m (the plan's rule short of the margin) and "
-                      "the flight that less the 3 m tracking allowance")
+                      "takeoff phase, where the planned line keeps 5.5 m (short of the margin) and the flight that "
+                      "less the 3 m tracking allowance")
     cols["clearance_m"][2] = 4.0
     _, ok, reason = _score(cols, np.array([1.0, FLOOR, FLOOR]))
     assert reason == "came within 4.0 m of the ground or an obstacle (margin 5 m) at (100, 0), t = 2.0 s, auto phase"

@@ -290,14 +290,15 @@ class EndLine(NamedTuple):
         return self.along_m[-1] - ((np.asarray(x, float) - self.x[-1]) * self.u[0]
                                    + (np.asarray(y, float) - self.y[-1]) * self.u[1])
 
-    def required_at(self, along_m) -> np.ndarray:
-        """The rule's clearance (m) at horizontal distances ``along_m`` from the ground end, the lesser
-        of the two samples around each; the margin beyond the path's end (the last sample)."""
+    def at(self, values: np.ndarray, along_m) -> np.ndarray:
+        """``values`` (one per sample, e.g. :attr:`required_m` or :attr:`clearance_m`) at horizontal
+        distances ``along_m`` from the ground end: the lesser of the two samples around each, the first
+        sample's short of it; the margin beyond the path's end (the last sample), where the path's own
+        margin applies."""
         d = np.asarray(along_m, float)
         hi = np.clip(np.searchsorted(self.along_m, d), 0, self.along_m.size - 1)
         lo = np.maximum(hi - 1, 0)
-        need = np.minimum(self.required_m[lo], self.required_m[hi])
-        return np.where(d > self.along_m[-1], self.margin_m, need)
+        return np.where(d > self.along_m[-1], self.margin_m, np.minimum(values[lo], values[hi]))
 
 
 def end_line(terrain, hazards, margin_m: float, p, u, gamma: float, run_m: float, end_z: float) -> EndLine:
@@ -452,7 +453,7 @@ def build_landing(spec, path) -> tuple[list, Check, dict]:
     elif float(under.max()) > 1e-6:
         j = int(np.argmax(under))
         problems.append(f"the ground falls {touch[2] - ground[j]:.1f} m within {s[j]:.0f} m past the land point, "
-                        f"steeper than the {100.0 * fall_limit:.2g} % over which the aircraft touches down within the "
+                        f"steeper than the {100.0 * fall_limit:.3g} % over which the aircraft touches down within the "
                         f"{strip:.0f} m strip (its float would follow the ground on past it)")
     hz = spec.safety.hazards
     if hz.zones and float(np.max(hz.zone_depth(xy[:, 0], xy[:, 1]))) > 0:

@@ -8,8 +8,8 @@ airspeed, heading for the first waypoint) or, for a mission without take-off, ``
 before its first waypoint on the first leg's line, in free air until that waypoint.
 
 The verdict (:func:`score_mission`) is the plan's: never below the plan's safety margin less its
-tracking allowance (on the take-off and landing lines, the rule the plan's check holds them to,
-less the allowance: :func:`required_clearance`), never on the ground before the
+tracking allowance (on the take-off and landing lines, what the planned line keeps less the
+allowance: :func:`required_clearance`), never on the ground before the
 landing, never off the terrain read, never below the stall speed, the 95th-percentile
 cross-track error on the waypoint legs within the tolerance, the mission flown to its end (a
 touchdown, the RTL circle, or the last waypoint), and every pump switch within one swath of
@@ -200,28 +200,24 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
 
 
 def _end_line(items, home, terrain, hazards, plan_margin_m: float, landing: bool):
-    """The planned take-off climb (home, the launch point, to the first waypoint after ``NAV_TAKEOFF``)
-    or landing glide (the last waypoint to ``NAV_LAND``'s point) as the plan checked it
-    (:func:`~agrifly.flightplan.ends.end_line`), and the items (0-based, ``first, last``) flown along
-    it; None when the file holds no such line."""
+    """The planned take-off climb (home, the launch point, to the ``NAV_WAYPOINT`` that follows
+    ``NAV_TAKEOFF``) or landing glide (the ``NAV_WAYPOINT`` before ``NAV_LAND`` to its point) as the plan
+    checked it (:func:`~agrifly.flightplan.ends.end_line`), and the items (0-based, ``first, last``)
+    flown along it; None when the file holds no such line (another NAV item between, a loiter or a
+    return to launch, is not flown along it)."""
     nav = [k for k, item in enumerate(items) if item.command in NAV]
     if landing:
-        land = [k for k in nav if items[k].command == it.NAV_LAND]
-        if not land or items[land[-1]].xyz is None:
+        land = [j for j, k in enumerate(nav) if items[k].command == it.NAV_LAND]
+        if not land or not land[-1] or items[nav[land[-1]]].xyz is None:
             return None
-        last = land[-1]
-        before = [k for k in nav if k < last and items[k].xyz is not None]
-        if not before:
-            return None
-        ground_end, path_end, flown = items[last].xyz, items[before[-1]].xyz, (before[-1] + 1, last)
+        last, end = nav[land[-1]], nav[land[-1] - 1]
+        ground_end, path_end, flown = items[last].xyz, items[end].xyz, (end + 1, last)
     else:
-        if not nav or items[nav[0]].command != it.NAV_TAKEOFF:
+        if len(nav) < 2 or items[nav[0]].command != it.NAV_TAKEOFF:
             return None
-        after = [k for k in nav[1:] if items[k].xyz is not None]
-        if not after:
-            return None
-        ground_end, path_end, flown = home, items[after[0]].xyz, (nav[0], after[0])
-    if terrain is None:
+        end = nav[1]
+        ground_end, path_end, flown = home, items[end].xyz, (nav[0], end)
+    if terrain is None or items[end].command != it.NAV_WAYPOINT or path_end is None:
         return None
     d = np.array([ground_end[0] - path_end[0], ground_end[1] - path_end[1]], float)
     run = float(np.hypot(*d))
@@ -235,12 +231,14 @@ def _end_line(items, home, terrain, hazards, plan_margin_m: float, landing: bool
 
 def required_clearance(cols, items, home, terrain, hazards, margin_m: float, tracking_m: float) -> np.ndarray:
     """The clearance (m) each sample of a flight must keep: the margin ``margin_m``; from the take-off
-    until the first waypoint is reached, and from the last waypoint on to the touchdown, the plan's
-    rule for its take-off and landing lines (:class:`~agrifly.flightplan.ends.EndLine`, at the plan's
-    margin ``margin_m + tracking_m``) less the tracking allowance, at the sample's distance along the
-    planned line from its ground end.  Beyond where the planned line first clears the plan's margin
-    that is the margin itself; short of it, a share of the line's height above its ground end less the
-    allowance, which a flight within the allowance of its plan keeps.  Where the file holds no line to
+    until the first waypoint is reached, and from the last waypoint on to the touchdown, what the
+    planned line keeps there less the tracking allowance (a flight within the allowance of its plan
+    keeps it), at the sample's distance along the planned line from its ground end, and never more
+    than the margin.  What the planned line keeps is its clearance, at least the rule the plan's check
+    holds it to (:class:`~agrifly.flightplan.ends.EndLine`, at the plan's margin ``margin_m +
+    tracking_m``: a plan that breaks the rule does not lower what its flight must keep): beyond where
+    the line first clears the plan's margin that is the margin itself; short of it the line's own
+    clearance, at least a share of its height above its ground end.  Where the file holds no line to
     measure along, the flight's own first (on a landing, last) sample at the margin is taken for the
     boundary, over the take-off (landing and flare) phase."""
     phase, clearance, item = cols["phase"], cols["clearance_m"], cols["item"] - 1
@@ -255,7 +253,9 @@ def required_clearance(cols, items, home, terrain, hazards, margin_m: float, tra
             continue
         line, (first, last) = found
         idx = np.flatnonzero((item >= first) & (item <= last))
-        need[idx] = np.minimum(line.required_at(line.along(cols["x"][idx], cols["y"][idx])) - tracking_m, margin_m)
+        along = line.along(cols["x"][idx], cols["y"][idx])
+        kept = np.maximum(line.at(line.clearance_m, along), line.at(line.required_m, along))
+        need[idx] = np.minimum(kept - tracking_m, margin_m)
     return need
 
 
@@ -341,8 +341,8 @@ def score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit, swat
         else:
             line = "landing glide" if cols["phase"][i] in ("land", "flare") else "take-off climb"
             reasons.append(f"came within {clear[i]:.1f} m of the ground or an obstacle on its {line} {where}, where "
-                           f"the planned line keeps {need[i] + tracking_m:.1f} m (the plan's rule short of the "
-                           f"margin) and the flight that less the {tracking_m:g} m tracking allowance")
+                           f"the planned line keeps {need[i] + tracking_m:.1f} m (short of the margin) and the "
+                           f"flight that less the {tracking_m:g} m tracking allowance")
     if cols["outside"].any():
         i = int(np.argmax(cols["outside"]))
         reasons.append(f"left the terrain read at ({cols['x'][i]:.0f}, {cols['y'][i]:.0f})")
