@@ -155,6 +155,19 @@ def test_the_cross_track_allowance_is_the_aircrafts_or_the_one_given(jacksboro, 
     assert err == ["agrifly: error: cross_track_m must be >= 0, got -1"]
 
 
+def test_the_landing_strips_fall_is_the_aircrafts_at_its_own_cruise_only():
+    """The aerosonde's 3 % was measured at its 25 m/s cruise (docs/landing-float.md): flown faster it floats
+    farther, so --airspeed 30 leaves the flare's bound, 0.25 / (0.9 x 30) = 0.93 %."""
+    from agrifly.cli.parser import build_parser
+    from agrifly.cli.spec import aircraft
+    from agrifly.flightplan.ends import strip_fall_limit
+
+    got = lambda *extra: aircraft(build_parser().parse_args(["plan", "--aircraft", "aerosonde", *extra]))  # noqa: E731
+    assert strip_fall_limit(got()) == 0.03 and strip_fall_limit(got("--airspeed", "25")) == 0.03
+    assert got("--airspeed", "30").strip_fall_pct is None
+    assert strip_fall_limit(got("--airspeed", "30")) == pytest.approx(0.25 / 27.0)
+
+
 def test_a_plan_walled_in_by_the_default_read_is_searched_again_over_a_wider_one(tmp_path, capsys):
     """A 600 m cliff across the direct line that ends 1.6 km to each side: beyond the aerosonde's 1.3 km read
     (its route search's reach), inside the 1.95 km one.  ``--margin`` fixes the read: then no wider one."""

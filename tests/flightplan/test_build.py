@@ -182,7 +182,7 @@ def test_ground_falling_away_past_the_land_point_faster_than_the_flare_sinks_fai
     fp = build_flight_plan(spec_of(site, path), path)
     (problem,) = fp.problems()
     got = re.fullmatch(r"landing: the ground falls ([\d.]+) m within (\d+) m past the land point, steeper than the "
-                       r"1.9 % over which the aircraft touches down within the 108 m strip \(its float would follow "
+                       r"1.85 % over which the aircraft touches down within the 108 m strip \(its float would follow "
                        r"the ground on past it\)", problem)
     fall, within = float(got.group(1)), float(got.group(2))
     assert fall == pytest.approx(0.03 * within, abs=0.06)  # the ground 3 % down where it lies farthest under 1.85 %

@@ -68,7 +68,10 @@ def aircraft(args) -> FixedWing:
         given["spray_agl_min_m"], given["spray_agl_max_m"] = parse.numbers(args.spray_band, 2, "--spray-band")
     if getattr(args, "simulate", False) and not args.aircraft:
         raise AgriflyInputError("--simulate needs --aircraft NAME, the model to fly")
-    return replace(base, **{k: v for k, v in given.items() if v is not None})
+    out = replace(base, **{k: v for k, v in given.items() if v is not None})
+    if out.airspeed_mps != base.airspeed_mps:  # the strip's fall was measured at the preset's own cruise
+        out = replace(out, strip_fall_pct=None)
+    return out
 
 
 def _pump(args) -> dict:

@@ -57,7 +57,8 @@ class FixedWing:
         falling away under the flare lengthens the float.  Default None: the flare's sink
         (ArduPlane's ``TECS_LAND_SINK``) over the approach speed
         (:func:`~agrifly.flightplan.ends.strip_fall_limit`); the presets' is measured in JSBSim
-        (``benchmarks/landing_float.py``).
+        (``benchmarks/landing_float.py``) at their cruise: another airspeed floats farther, so an
+        aircraft flown faster than it was measured at should not carry it (``--airspeed`` drops it).
 
     Notes
     -----
