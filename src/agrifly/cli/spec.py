@@ -6,7 +6,6 @@ from __future__ import annotations
 
 import os
 import warnings
-from dataclasses import replace
 
 from ..errors import AgriflyInputError
 from ..flight.aircraft import FixedWing
@@ -68,10 +67,7 @@ def aircraft(args) -> FixedWing:
         given["spray_agl_min_m"], given["spray_agl_max_m"] = parse.numbers(args.spray_band, 2, "--spray-band")
     if getattr(args, "simulate", False) and not args.aircraft:
         raise AgriflyInputError("--simulate needs --aircraft NAME, the model to fly")
-    out = replace(base, **{k: v for k, v in given.items() if v is not None})
-    if out.airspeed_mps != base.airspeed_mps:  # the strip's fall was measured at the preset's own cruise
-        out = replace(out, strip_fall_pct=None)
-    return out
+    return base.overridden(**given)
 
 
 def _pump(args) -> dict:
@@ -176,8 +172,7 @@ def flight_spec(args) -> FlightSpec:
         around = [(f, xy) for f in files if not f.lower().endswith(".csv") for xy in mission_points(f, src.geo)]
     site_ = _read(args, src, None, None, around=around)[0].search
     preset = get_aircraft(args.aircraft)
-    given = {"min_clearance_m": args.min_clearance, "max_agl_m": args.max_agl}
-    ac = replace(preset.aircraft, **{k: v for k, v in given.items() if v is not None})
+    ac = preset.aircraft.overridden(min_clearance_m=args.min_clearance, max_agl_m=args.max_agl)
     field = read_field(args.field, site_.geo, what="--field") if args.field else None
     return FlightSpec(site_, preset, ac, safety(args, site_, ac, band_warning=False), weather(args, limit=False),
                       FlightPlanSettings(**_pump(args)), IrrigationSettings(), field, args.params, args.airspeed,

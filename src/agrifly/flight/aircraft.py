@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -101,6 +101,13 @@ class FixedWing:
                 f"spray_agl_max_m ({self.spray_agl_max_m:g}) must exceed "
                 f"spray_agl_min_m ({self.spray_agl_min_m:g})"
             )
+
+    def overridden(self, **given) -> "FixedWing":
+        """This aircraft with the fields ``given`` that are not None in place of its own.  A measured
+        :attr:`strip_fall_pct` holds at the airspeed it was measured at only: another airspeed drops it
+        (a faster approach floats farther)."""
+        out = replace(self, **{k: v for k, v in given.items() if v is not None})
+        return out if out.airspeed_mps == self.airspeed_mps else replace(out, strip_fall_pct=None)
 
     def in_spray_band(self, agl) -> np.ndarray:
         """Which heights above ground (m) lie in the spraying band (its edges included, to 1e-9 m):
