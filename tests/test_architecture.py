@@ -66,7 +66,8 @@ def test_no_source_file_is_overgrown_and_the_command_line_is_thin():
     # + the flags declared for the command run only (issue 26: `agrifly --help` without NumPy); simulate's
     # --max-agl (its ceiling judged, issue 25) paid for by a one-use helper folded into its caller; - the DEM
     # read and the obstacles' placement moved into the library (read_for_mission, mission_safety); + the refusal
-    # naming --launch air / --finish rtl where the terrain allows no take-off or landing
+    # naming --launch air / --finish rtl where the terrain allows no take-off or landing; - the aircraft's
+    # overrides moved into FixedWing.overridden
     assert sum(sizes[p] for p in cli) < 834
     handlers = [n for p in cli for n in ast.parse(p.read_text()).body
                 if isinstance(n, ast.FunctionDef) and n.name.startswith("cmd_")]
