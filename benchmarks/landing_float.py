@@ -34,8 +34,9 @@ from _common import emit  # noqa: E402
 PRESETS = ("aerosonde", "j3cub")
 
 
-def fly(preset_name: str, slope_pct: float, height_m: float) -> dict:
-    """One landing of ``preset_name`` whose ground falls at ``slope_pct`` percent beyond the land point."""
+def fly(preset_name: str, slope_pct: float, height_m: float, step_m: float = 0.0) -> dict:
+    """One landing of ``preset_name`` whose ground steps down ``step_m`` at the land point and falls at
+    ``slope_pct`` percent beyond it."""
     from agrifly.flight.presets import get_aircraft
     from agrifly.flightplan import build_flight_plan
     from agrifly.flightplan.ends import float_strip_m, landing_slope_rad
@@ -51,7 +52,7 @@ def fly(preset_name: str, slope_pct: float, height_m: float) -> dict:
     x_end = 2000.0
     x_land = x_end + height_m / math.tan(gamma)
     x = np.arange(0.0, x_land + 3000.0, 2.0)
-    z = np.where(x > x_land, -slope_pct / 100.0 * (x - x_land), 0.0)
+    z = np.where(x > x_land, -step_m - slope_pct / 100.0 * (x - x_land), 0.0)
     terrain = GridTerrain(np.tile(z, (101, 1)), origin=(0.0, -100.0), cell=2.0, name="slope")
     site = Site(terrain, GeoReference(46.5, 7.5, 600.0), "slope")
     n = 101
@@ -68,7 +69,7 @@ def fly(preset_name: str, slope_pct: float, height_m: float) -> dict:
     land_t = events.get("touchdown", float(sim.columns["time_s"][-1]))
     strip = float_strip_m(ac.airspeed_mps)
     beyond = td.get("beyond_land_point_m")
-    return {"preset": preset_name, "slope_pct": slope_pct, "height_m": height_m,
+    return {"preset": preset_name, "slope_pct": slope_pct, "height_m": height_m, "step_m": step_m,
             "glide_deg": math.degrees(gamma), "beyond_m": beyond,
             "float_s": None if flare_t is None else land_t - flare_t,
             "sink_mps": td.get("sink_mps"), "strip_m": strip,
@@ -76,42 +77,71 @@ def fly(preset_name: str, slope_pct: float, height_m: float) -> dict:
             "wall_s": time.perf_counter() - began}
 
 
+def _row(name: str, r: dict, step: bool = False) -> str:
+    fmt = lambda v, f="{:.1f}": "-" if v is None else f.format(v)  # noqa: E731
+    return (f"| {name} | {r['height_m']:g} | {r['glide_deg']:.1f} | {r['slope_pct']:g} | "
+            + (f"{r['step_m']:g} | " if step else "") + f"{fmt(r['beyond_m'])} | {fmt(r['float_s'])} | "
+            f"{fmt(r['sink_mps'], '{:.2f}')} | {r['strip_m']:.0f} | {'yes' if r['inside'] else 'no'} | {r['wall_s']:.1f} |")
+
+
+def _within(r: dict) -> bool:
+    """Touched down no farther past the land point than 90 % of the strip the check allows."""
+    return r["beyond_m"] is not None and r["beyond_m"] <= 0.9 * r["strip_m"]
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--slopes", default="0,1,2,3,5", help="ground falling beyond the land point, percent")
     ap.add_argument("--heights", default="30,60", help="the path's end above the ground (m)")
     ap.add_argument("--aircraft", default=",".join(PRESETS))
+    ap.add_argument("--steps", default="", help="also: the ground stepping down this far (m) at the land point, "
+                                                "then falling at the preset's strip_fall_pct")
     ap.add_argument("--write", default=None)
     a = ap.parse_args(argv)
     slopes = [float(v) for v in a.slopes.split(",")]
     heights = [float(v) for v in a.heights.split(",")]
+    steps = [float(v) for v in a.steps.split(",") if v.strip()]
     import jsbsim
 
+    from agrifly.flight.presets import get_aircraft
+    from agrifly.flightplan.ends import STRIP_DIP_M
+
     command = " ".join(["python benchmarks/landing_float.py", *(sys.argv[1:] if argv is None else argv)])
+    head = ("| aircraft | end height m | glide deg | ground beyond falls % | {}touchdown past land point m | "
+            "flare to touchdown s | sink at touchdown m/s | strip checked m | inside | wall s |")
     lines = [f"# The landing's float, measured (`{command}`, {time.strftime('%Y-%m-%d')}, JSBSim {jsbsim.__version__})",
              "", "Read with `docs/from-plan-to-aircraft.md` (the landing strip over falling ground).", "",
-             "| aircraft | end height m | glide deg | ground beyond falls % | touchdown past land point m | "
-             "flare to touchdown s | sink at touchdown m/s | strip checked m | inside | wall s |",
-             "|---|---|---|---|---|---|---|---|---|---|"]
-    steepest = {}
+             head.format(""), "|---|---|---|---|---|---|---|---|---|---|"]
+    steepest, deepest = {}, {}
     for name in a.aircraft.split(","):
         within = {}
         for h in heights:
             for s in slopes:
                 r = fly(name, s, h)
-                within[s] = within.get(s, True) and r["beyond_m"] is not None and r["beyond_m"] <= 0.9 * r["strip_m"]
-                fmt = lambda v, f="{:.1f}": "-" if v is None else f.format(v)  # noqa: E731
-                lines.append(f"| {name} | {h:g} | {r['glide_deg']:.1f} | {s:g} | {fmt(r['beyond_m'])} | "
-                             f"{fmt(r['float_s'])} | {fmt(r['sink_mps'], '{:.2f}')} | {r['strip_m']:.0f} | "
-                             f"{'yes' if r['inside'] else 'no'} | {r['wall_s']:.1f} |")
+                within[s] = within.get(s, True) and _within(r)
+                lines.append(_row(name, r))
                 print(lines[-1], flush=True)
         ok = [s for s in sorted(slopes) if all(within[t] for t in sorted(slopes) if t <= s)]
         steepest[name] = ok[-1] if ok else None
-    from agrifly.flight.presets import get_aircraft
-
     lines += [""] + [f"* {name}: the steepest fall measured over which every landing touched down within 90 % of the "
                      f"strip: {'none' if v is None else f'{v:g} %'} (the preset carries "
                      f"{get_aircraft(name).aircraft.strip_fall_pct} %)" for name, v in steepest.items()]
+    if steps:
+        lines += ["", "Stepping down at the land point, then falling at the preset's `strip_fall_pct`:", "",
+                  head.format("step down m | "), "|---|---|---|---|---|---|---|---|---|---|---|"]
+        for name in a.aircraft.split(","):
+            within = {}
+            for h in heights:
+                for st in steps:
+                    r = fly(name, get_aircraft(name).aircraft.strip_fall_pct, h, st)
+                    within[st] = within.get(st, True) and _within(r)
+                    lines.append(_row(name, r, step=True))
+                    print(lines[-1], flush=True)
+            ok = [st for st in sorted(steps) if all(within[t] for t in sorted(steps) if t <= st)]
+            deepest[name] = ok[-1] if ok else None
+        lines += [""] + [f"* {name}: the deepest step measured over which every landing touched down within 90 % of "
+                         f"the strip: {'none' if v is None else f'{v:g} m'} (the check allows {STRIP_DIP_M:g} m)"
+                         for name, v in deepest.items()]
     emit(lines, a.write)
     return 0
 

@@ -181,12 +181,17 @@ def test_ground_falling_away_past_the_land_point_faster_than_the_flare_sinks_fai
     site, _ = _falling_beyond(0.03)
     fp = build_flight_plan(spec_of(site, path), path)
     (problem,) = fp.problems()
-    got = re.fullmatch(r"landing: the ground falls ([\d.]+) m within (\d+) m past the land point, steeper than the "
-                       r"1.85 % over which the aircraft touches down within the 108 m strip \(its float would follow "
-                       r"the ground on past it\)", problem)
+    got = re.fullmatch(r"landing: the ground falls ([\d.]+) m within (\d+) m past the land point, more than 0.1 m and "
+                       r"the 1.85 % fall over which the aircraft touches down within the 108 m strip \(its float would "
+                       r"follow the ground on past it\)", problem)
     fall, within = float(got.group(1)), float(got.group(2))
     assert fall == pytest.approx(0.03 * within, abs=0.06)  # the ground 3 % down where it lies farthest under 1.85 %
     assert fp.sorties[0].landing["strip_fall_limit_pct"] == pytest.approx(100 * 0.25 / 13.5)
+    # a step down of STRIP_DIP_M (0.1 m) just past the land point is allowed, more is not
+    for step, ok in ((0.09, True), (0.2, False)):  # 0.2 m 1.65 m out: more than 0.1 m + 1.85 % of 1.65 m
+        z = np.zeros((201, 2001))
+        z[:, int(900.0 + 20.0 / TAN) + 2:] = -step
+        assert build_flight_plan(spec_of(flat_site(z), path), path).ok is ok
     # a preset's own, measured in JSBSim (benchmarks/landing_float.py): the aerosonde touches down within its strip
     # over ground falling at 3 %
     aerosonde = get_aircraft("aerosonde").aircraft

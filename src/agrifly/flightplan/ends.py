@@ -44,6 +44,11 @@ SLOPE_MARGIN_DEG = 0.5
 #: float 4-8 s; a J-3 Cub landing on a mountainside heading floated 9.6 s, docs/steep-flights.md: not a bound).
 FLARE_HEIGHT_M = ARDUPLANE["LAND_FLARE_ALT"][0]
 FLOAT_S = 8.0
+#: How far (m) the ground past the land point may lie below the line of :func:`strip_fall_limit` from it:
+#: a step of this much at the land point, then the limit's fall, kept both presets' touchdowns within 90 % of
+#: their strips in JSBSim (``benchmarks/landing_float.py --steps``, docs/landing-float.md), so that a DEM's
+#: few centimetres of noise just past the land point do not refuse a landing.
+STRIP_DIP_M = 0.1
 
 
 def float_strip_m(cruise_mps: float) -> float:
@@ -443,7 +448,7 @@ def build_landing(spec, path) -> tuple[list, Check, dict]:
     ground, known = height_beyond(spec.site.terrain, xy[:, 0], xy[:, 1])
     rise = float(np.max(ground - touch[2]))
     fall_limit = strip_fall_limit(ac)
-    under = touch[2] - fall_limit * s - ground  # below the steepest fall the aircraft's float follows
+    under = touch[2] - STRIP_DIP_M - fall_limit * s - ground  # below the steepest fall the float follows
     figures.update(strip_m=strip, strip_rise_m=rise, strip_fall_limit_pct=100.0 * fall_limit)
     if not known.all():
         problems.append(f"the {strip:.0f} m the aircraft may float past the land point leave the terrain read")
@@ -453,8 +458,8 @@ def build_landing(spec, path) -> tuple[list, Check, dict]:
     elif float(under.max()) > 1e-6:
         j = int(np.argmax(under))
         problems.append(f"the ground falls {touch[2] - ground[j]:.1f} m within {s[j]:.0f} m past the land point, "
-                        f"steeper than the {100.0 * fall_limit:.3g} % over which the aircraft touches down within the "
-                        f"{strip:.0f} m strip (its float would follow the ground on past it)")
+                        f"more than {STRIP_DIP_M:g} m and the {100.0 * fall_limit:.3g} % fall over which the aircraft "
+                        f"touches down within the {strip:.0f} m strip (its float would follow the ground on past it)")
     hz = spec.safety.hazards
     if hz.zones and float(np.max(hz.zone_depth(xy[:, 0], xy[:, 1]))) > 0:
         problems.append(f"the {strip:.0f} m the aircraft may float past the land point reach a no-fly zone's margin")
