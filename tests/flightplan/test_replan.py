@@ -191,7 +191,9 @@ def test_a_landing_that_passes_on_no_heading_is_not_planned_again():
     assert r.feasibility.feasible and not flight_plan_of(r).ok
     assert e == {"failed": ["landing"], "headings": 72, "headings_tried": 0, "planned_again": 0, "found": False,
                  "landing_headings_deg": []}
-    np.testing.assert_array_equal(r.path, plan_with_way_home(spec).path)
+    alone = plan_with_way_home(spec)
+    np.testing.assert_array_equal(r.path, alone.path)
+    assert r.result.evaluations == alone.result.evaluations  # no plan made again, none counted
     assert end_headings_line(e) == ("take-off and landing: the landing failed on the heading the first plan flew; the "
                                     "landing passes on 0 of 72 headings; no plan made again can pass its landing, so "
                                     "none was made")

@@ -23,6 +23,7 @@ arrive on a heading where it passes (:func:`~agrifly.planning.plan.plan_departin
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import replace
 
 from ..flight.geometry import compass_deg
@@ -47,6 +48,14 @@ def _return_ok(result, rally: bool = False) -> tuple[bool, tuple]:
     sortie = flight_plan_of(result).sorties[0]
     ok = all(c.ok for c in sortie.checks if c.name == "return") and (rally or sortie.rally is None)
     return ok, sortie.home
+
+
+def _counted(kept, first, began: float, evaluations: int, **fields):
+    """``kept`` (the first plan, or one made again) with ``fields`` set and every search counted: the first
+    plan's time and the wall time (s) since ``began`` (the ways home searched, the plans made again, their
+    checks), and ``evaluations`` (the first plan's and every plan made again's)."""
+    return replace(kept, **fields, result=replace(kept.result, evaluations=evaluations,
+                                                  wall_time_s=first.result.wall_time_s + time.perf_counter() - began))
 
 
 def plan_with_way_home(spec, *, callback=None):
@@ -88,7 +97,7 @@ def plan_with_way_home(spec, *, callback=None):
     ok, home = _return_ok(first)
     if ok:
         return first
-    files, spent, tried = spec.for_files(), first.result.wall_time_s, 0
+    files, tried, began, evaluations = spec.for_files(), 0, time.perf_counter(), first.result.evaluations
     target, rally = way_home_goal(files, home), False
     if isinstance(target, str) and spec.flight_plan.autopilot == "ardupilot":
         # no return can circle at home, from any heading: the ways are searched to the nearest rally point's place
@@ -107,7 +116,6 @@ def plan_with_way_home(spec, *, callback=None):
     for k in sorted(range(1, HEADINGS), key=lambda k: min(k, HEADINGS - k)):  # the least change of heading first
         heading = arrives + 2.0 * math.pi * k / HEADINGS
         way = search_way_home(files, spec.end, target[0], heading)
-        spent += way.seconds
         record["headings_tried"] += 1
         if way.route is None:
             continue
@@ -119,14 +127,12 @@ def plan_with_way_home(spec, *, callback=None):
             continue
         tried += 1
         record["planned_again"] = tried
+        evaluations += again.result.evaluations
         if again.feasibility.feasible and _return_ok(again, rally)[0]:
             record.update(found=True, end_heading_deg=compass_deg(heading))
-            return replace(again, attempts=again.attempts + first.attempts, way_home=record,
-                           wider_read=first.wider_read, result=replace(
-                again.result, evaluations=again.result.evaluations + first.result.evaluations,  # every search counts
-                wall_time_s=again.result.wall_time_s + spent))
-        spent += again.result.wall_time_s
-    return replace(first, way_home=record)
+            return _counted(again, first, began, evaluations, attempts=again.attempts + first.attempts,
+                            way_home=record, wider_read=first.wider_read)
+    return _counted(first, first, began, evaluations, way_home=record)
 
 
 def plan_mission(spec, *, callback=None):
@@ -160,13 +166,14 @@ def plan_mission(spec, *, callback=None):
     failing = [name for name in ("landing", "take-off") if checks.get(name) is False]
     if not failing:
         return first
-    files, spent, limit = spec.for_files(), first.result.wall_time_s, spec.search.time_limit_s
+    files, limit, began, evaluations = spec.for_files(), spec.search.time_limit_s, time.perf_counter(), \
+        first.result.evaluations
     record = {"failed": failing, "headings": END_HEADINGS, "headings_tried": 0, "planned_again": 0, "found": False}
     passing = {which: passing_headings(files, which, END_HEADINGS) for which in failing}
     for which, headings in passing.items():
         record[f"{which.replace('-', '_')}_headings_deg"] = [compass_deg(h) for h in headings]
     if not all(passing.values()):  # an end that passes on no heading fails every plan made again
-        return replace(first, end_headings=record)
+        return _counted(first, first, began, evaluations, end_headings=record)
     for which in failing:
         at = path_heading(first.path, first=which == "take-off")
         flown = math.atan2(at[1], at[0])
@@ -177,19 +184,17 @@ def plan_mission(spec, *, callback=None):
         inside = lambda h: {(round(h / step) + d) % END_HEADINGS for d in (-1, 1)} <= have  # noqa: E731
         turned = lambda h: abs((h - flown + math.pi) % (2.0 * math.pi) - math.pi)  # noqa: E731
         for heading in sorted(headings, key=lambda h: (not inside(h), turned(h)))[:MAX_REPLANS]:
-            if limit is not None and spent >= limit:
+            if limit is not None and first.result.wall_time_s + time.perf_counter() - began >= limit:
                 break
             make = plan_arriving if which == "landing" else plan_departing
             again = make(spec, heading, callback=callback)
             record["headings_tried"] += 1
             if again is None:  # no route leaves or arrives on it
                 continue
-            spent += again.result.wall_time_s
             record["planned_again"] += 1
+            evaluations += again.result.evaluations
             if again.feasibility.feasible and flight_plan_of(again).ok:
                 record.update(found=True, replanned=which, heading_deg=compass_deg(heading))
-                return replace(again, attempts=again.attempts + first.attempts, end_headings=record,
-                               wider_read=first.wider_read, result=replace(
-                    again.result, evaluations=again.result.evaluations + first.result.evaluations,
-                    wall_time_s=spent))
-    return replace(first, end_headings=record)
+                return _counted(again, first, began, evaluations, attempts=again.attempts + first.attempts,
+                                end_headings=record, wider_read=first.wider_read)
+    return _counted(first, first, began, evaluations, end_headings=record)
