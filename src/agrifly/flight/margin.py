@@ -115,8 +115,8 @@ def default_accuracy(terrain, tags: dict | None = None) -> tuple[float, str]:
 def first_clear(clearance, margin_m: float) -> int | None:
     """Index of the first sample at least ``margin_m`` (less 1e-9 m) clear, or None: where the
     margin starts to apply to a take-off climbing out (and, on a landing read backwards from
-    touchdown, where it stops applying) -- the one rule the plan's take-off and landing checks
-    and the simulated flight's verdict share."""
+    touchdown, where it stops applying): the boundary of :class:`~agrifly.flightplan.ends.EndLine`,
+    the rule the plan's take-off and landing checks and the simulated flight's verdict share."""
     reached = np.flatnonzero(np.asarray(clearance, float) >= margin_m - 1e-9)
     return int(reached[0]) if reached.size else None
 

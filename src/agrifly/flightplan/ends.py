@@ -306,15 +306,17 @@ class EndLine(NamedTuple):
         return np.where(d > self.along_m[-1], self.margin_m, np.minimum(values[lo], values[hi]))
 
 
-def end_line(terrain, hazards, margin_m: float, p, u, gamma: float, run_m: float, end_z: float) -> EndLine:
+def end_line(terrain, hazards, margin_m: float, p, u, gamma: float, run_m: float, end_z: float,
+             ground=None) -> EndLine:
     """The line from ``p`` (x, y, z) along the unit ``u`` descending at ``gamma`` to its ground end
     ``run_m`` farther at height ``end_z``, sampled from ``p`` every :data:`CHECK_STEP_M` and returned
     from the ground end (:class:`EndLine`), with its clearance over :func:`~agrifly.flight.vertical.margin_floor`
-    and the rule's requirement at margin ``margin_m``."""
+    and the rule's requirement at margin ``margin_m``.  ``ground``: the terrain's heights at those samples
+    from ``p`` on where the caller has read them already (any longer run is cut), else read here."""
     s = np.arange(0.0, MAX_LANDING_RUN_M, CHECK_STEP_M)
     s = s[s <= run_m]
     xs, ys = float(p[0]) + s * u[0], float(p[1]) + s * u[1]
-    ground = height_beyond(terrain, xs, ys)[0]
+    ground = height_beyond(terrain, xs, ys)[0] if ground is None else np.asarray(ground, float)[: s.size]
     z = float(p[2]) - math.tan(gamma) * s
     clear = (z - margin_floor(xs, ys, ground, margin_m, hazards) + margin_m)[::-1]
     climbed = (z - end_z)[::-1]
@@ -359,7 +361,7 @@ def _to_ground(spec, p, u, gamma: float, what: str):
         run = 0.0
     end_xy = np.asarray(p[:2], float) + run * u
     end = (float(end_xy[0]), float(end_xy[1]), float(height_beyond(terrain, *end_xy)[0]))
-    line = end_line(terrain, hz, margin, p, u, gamma, run, end[2])
+    line = end_line(terrain, hz, margin, p, u, gamma, run, end[2], ground=ground)  # the heights read above
     clear = line.clearance_m
     least = math.inf if line.boundary is None else float(np.min(clear[line.boundary:]))
     figures.update(run_m=run, ground=end, least_clearance_m=least, height_m=float(p[2]) - end[2])

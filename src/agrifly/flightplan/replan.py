@@ -178,7 +178,8 @@ def plan_mission(spec, *, callback=None):
         at = path_heading(first.path, first=which == "take-off")
         flown = math.atan2(at[1], at[0])
         headings = passing[which]
-        step, have = 2.0 * math.pi / END_HEADINGS, {round(h / (2.0 * math.pi / END_HEADINGS)) for h in headings}
+        step = 2.0 * math.pi / END_HEADINGS
+        have = {round(h / step) for h in headings}
         # a route may arrive or leave a few degrees off the heading asked (on an arc: half the angle its chord
         # subtends): the headings whose neighbours pass too first, then the least change of heading
         inside = lambda h: {(round(h / step) + d) % END_HEADINGS for d in (-1, 1)} <= have  # noqa: E731
