@@ -5,7 +5,8 @@ planning limits), :mod:`.geometry` (segments, distance along a track), :mod:`.ve
 (the one flyable vertical profile, ``flyable_profile``, over the one safe floor),
 :mod:`.margin` (clearance + DEM accuracy + canopy, coarse cells), :mod:`.hazards` (no-fly
 zones, wires, masts), :mod:`.safety` (``Safety``: the margin's parts, the hazards, the
-end-point checks), :mod:`.feasibility` (``check_path``: every hard limit, judged once).
+end-point checks), :mod:`.feasibility` (``check_path``: every hard limit, judged once),
+:mod:`.jit` (numba, loaded lazily for the compiled kernels of this stage and the route search).
 
 May import: errors, terrain.
 """

@@ -51,6 +51,8 @@ import math
 import numpy as np
 from numpy.lib.stride_tricks import sliding_window_view
 
+from . import jit
+
 #: Gradient margin (degrees) kept below the climb and dive limits by the derived profile.
 GRADIENT_MARGIN_DEG = 0.5
 #: Height (m) kept above the minimum clearance by the derived profile.
@@ -218,7 +220,7 @@ def _envelope_rows_py(z, s, ext, odd, radius, out):  # pragma: no cover - compil
 
 
 _lower_envelope = _lower_envelope_py  # the compiled kernel replaces it (numba resolves globals when compiling)
-_envelope_rows = None  # compiled on first use: importing numba costs a command ~0.3 s, loading its cache ~0.5 s
+_envelope_rows = None  # compiled on first use: loading numba and its cache costs a command ~0.35 s (flight.jit)
 
 
 def _compiled_rows():
@@ -227,13 +229,11 @@ def _compiled_rows():
     so that commands that derive no profile do not pay for numba."""
     global _envelope_rows, _lower_envelope
     if _envelope_rows is None:
-        try:
-            import numba  # lazy: ~0.8 s with its cache, only where a profile is derived
-        except ImportError:  # pragma: no cover - numba has wheels wherever agrifly is tested
+        if jit.numba() is None:  # pragma: no cover - numba has wheels wherever agrifly is tested
             _envelope_rows = False
             return None
-        _lower_envelope = numba.njit(cache=True, nogil=True)(_lower_envelope_py)
-        _envelope_rows = numba.njit(cache=True, nogil=True)(_envelope_rows_py)
+        _lower_envelope = jit.njit(_lower_envelope_py)
+        _envelope_rows = jit.njit(_envelope_rows_py)
     return _envelope_rows or None
 
 

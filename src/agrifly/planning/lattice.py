@@ -12,6 +12,8 @@ import math
 
 import numpy as np
 
+from ..flight import jit
+
 #: Headings of the lattice (each arc primitive turns through ``2 pi / HEADINGS``).
 HEADINGS = 16
 
@@ -214,13 +216,10 @@ def kernel():
     """The compiled search (numba; its cache kept), or the Python one without numba."""
     global _band, _tail, _push, _pop, _search, _compiled_search
     if _compiled_search is None:
-        try:
-            import numba  # lazy: loaded only when a route is searched
-        except ImportError:  # pragma: no cover - numba has wheels wherever agrifly is tested
+        if jit.numba() is None:  # pragma: no cover - numba has wheels wherever agrifly is tested
             _compiled_search = _search_py
             return _compiled_search
-        jit = numba.njit(cache=True, nogil=True)
         # the helpers first: numba resolves the globals the search calls when it compiles it
-        _band, _tail, _push, _pop = jit(_band_py), jit(_tail_py), jit(_push_py), jit(_pop_py)
-        _compiled_search = _search = jit(_search_py)
+        _band, _tail, _push, _pop = (jit.njit(f) for f in (_band_py, _tail_py, _push_py, _pop_py))
+        _compiled_search = _search = jit.njit(_search_py)
     return _compiled_search
