@@ -259,6 +259,30 @@ def test_lanes_follow_the_contour_where_the_slope_exceeds_the_climb_limit():
     assert abs(r.direction["bearing_deg"] - r.direction["contour_bearing_deg"]) <= 10.0
 
 
+@pytest.mark.parametrize("slope", [0.0, 12.0, 30.0])
+def test_the_direction_search_scores_in_full_only_what_can_win_and_finds_what_scoring_all_finds(slope):
+    from agrifly.mission import direction
+
+    ground = hillside(max_slope_deg=slope) if slope else hillside(max_slope_deg=1e-9)
+    spec = cover_spec(ground, SQUARE, home=(100.0, 100.0, float(ground.height(100, 100)) + 10.0))
+    ac = spec.flight_aircraft
+    radius, lead = 1.2 * ac.r_min_m, max(0.5 * ac.swath_m, 5.0)
+    spacing = 0.9 * ac.swath_m
+    angles = [direction.bearing_to_math(b) for b in np.arange(0.0, 180.0, direction.AUTO_STEP_DEG)]
+    every = [direction.score_direction(spec, spec.cover.field, a, spacing, radius, lead) for a in angles]
+    want = sorted(every, key=lambda d: d["score_s"])[:4]  # the stable sort: ties to the earlier angle
+    scored = []
+    full = direction._scored
+    try:
+        direction._scored = lambda *a: scored.append(a[1]["angle_rad"]) or full(*a)
+        got = direction.best_scores(spec, spec.cover.field, angles, spacing, radius, lead, keep=4)
+    finally:
+        direction._scored = full
+    assert got == want
+    if slope == 0.0:  # on level ground the profile adds little: the lanes' own time rules most out
+        assert len(scored) < len(angles) // 2
+
+
 def test_the_sprayer_opens_only_on_lanes_inside_the_band(ten_hectares):
     r = ten_hectares
     ac = r.spec.aircraft
@@ -458,3 +482,19 @@ def test_the_transits_natural_spline_is_scipys_and_exact_on_a_cubic_and_a_line()
     path = np.array([[0.0, 0.0, 10.0], [30.0, 0.0, 10.0], [60.0, 0.0, 10.0]])
     dense = densify(path, 0.5)
     assert dense.shape == (121, 3) and np.allclose(dense[:, 0], np.arange(121) * 0.5) and np.all(dense[:, 2] == 10.0)
+
+
+def test_the_splines_tridiagonal_solve_is_lapacks_to_the_last_bit():
+    from scipy.linalg import solve_banded
+
+    from agrifly.mission.transit import _tridiagonal_solve
+
+    rng = np.random.default_rng(11)
+    for n in (1, 2, 7, 500):  # n + 2 samples: a natural spline's system, as densify builds it
+        h = rng.uniform(0.05, 40.0, n + 1)
+        off, diag = h[1:-1], 2.0 * (h[:-1] + h[1:])
+        rhs = rng.normal(0.0, 50.0, (n, 3))
+        bands = np.zeros((3, n))
+        bands[0, 1:], bands[1], bands[2, :-1] = off, diag, off
+        want = solve_banded((1, 1), bands, rhs, check_finite=False)  # LAPACK's dgtsv
+        assert np.array_equal(_tridiagonal_solve(off, diag, rhs), want)

@@ -111,17 +111,32 @@ def zone_penalty(spec, radius: float):
     return penalty
 
 
-def score_direction(spec, field_: Field, angle_rad: float, spacing: float, radius: float, lead: float) -> dict:
-    """Flight time, lane that cannot be sprayed in the band, and misplaced spray at one direction
-    (module docstring) of the lanes laid over ``field_``."""
-    ac, terrain, c = spec.flight_aircraft, spec.site.terrain, spec.cover
+def _laid(spec, field_: Field, angle_rad: float, spacing: float, radius: float, lead: float) -> dict:
+    """The lanes at one direction, ordered and turned, with what they cost before any profile:
+    flight time and misplaced spray, and ``bound_s``, their part of the score (a lower bound of
+    :func:`_scored`'s: every other term is a non-negative addition)."""
+    ac = spec.flight_aircraft
     edge = DepositEdge.of(spec)
     s = fitted_spacing(field_, angle_rad, spacing, edge)
     lanes = layout(field_, angle_rad, spacing, edge)
     if not lanes:
-        return {"angle_rad": angle_rad, "score_s": math.inf}
+        return {"angle_rad": angle_rad, "bound_s": math.inf}
     legs, info = order_lanes(lanes, s, radius, lead, start_xy=spec.home[:2], turn_penalty=zone_penalty(spec, radius))
     length = sum(ln.length + 2 * lead for ln in lanes) + info["turn_length_m"]
+    outside, missed = _footprint_errors(field_, lanes, s)
+    time_s = length / ac.airspeed_mps
+    area_s = AREA_WEIGHT * (outside + missed) / (s * ac.airspeed_mps)
+    return {"angle_rad": angle_rad, "s": s, "lanes": lanes, "legs": legs, "info": info, "length": length,
+            "outside": outside, "missed": missed, "time_s": time_s, "area_s": area_s, "bound_s": time_s + area_s}
+
+
+def _scored(spec, laid: dict, radius: float) -> dict:
+    """:func:`score_direction` of lanes :func:`_laid`: the flyable profile over them says how
+    much lane the climb and dive limits keep outside the spraying band."""
+    if "lanes" not in laid:
+        return {"angle_rad": laid["angle_rad"], "score_s": math.inf}
+    ac, terrain, c = spec.flight_aircraft, spec.site.terrain, spec.cover
+    lanes, legs, info, s = laid["lanes"], laid["legs"], laid["info"], laid["s"]
     seg, grad = _lane_gradients(terrain, lanes)
     track = Track()
     add_legs(track, legs, radius)
@@ -141,24 +156,49 @@ def score_direction(spec, field_: Field, angle_rad: float, spacing: float, radiu
     out_band = sprayable & ((agl < ac.spray_agl_min_m) | (agl > ac.spray_agl_max_m))
     unsprayable = float(np.sum(np.diff(sd)[out_band[:-1] & sprayable[1:]]))
     lane_rise = float(np.sum(np.abs(np.diff(z))[(phase[1:] == PHASES.index("lane"))]))
-    outside, missed = _footprint_errors(field_, lanes, s)
     off_map = float(np.count_nonzero(~terrain.bounds.contains(xy[:, 0], xy[:, 1]))) * SAMPLE_STEP_M
-    time_s = length / ac.airspeed_mps
+    time_s = laid["time_s"]
     climb_time = lane_rise / (ac.airspeed_mps * math.sin(ac.max_climb_rad))
-    score = (time_s + STEEP_WEIGHT * unsprayable / ac.airspeed_mps + LEVEL_WEIGHT * climb_time
-             + AREA_WEIGHT * (outside + missed) / (s * ac.airspeed_mps))
+    score = time_s + STEEP_WEIGHT * unsprayable / ac.airspeed_mps + LEVEL_WEIGHT * climb_time + laid["area_s"]
     if off_map > 0:  # turns that leave the terrain are not flyable: any other direction first
         score += 1e6 + off_map
     hz = spec.safety.hazards
     in_zones = float(np.sum(hz.zone_depth(*densify_linear(lxy, 1.0).T))) if hz.zones else 0.0
     if in_zones > 0:  # nor are turns through a no-fly zone
         score += 1e6 + in_zones
-    return {"angle_rad": angle_rad, "bearing_deg": math_to_bearing(angle_rad), "spacing_m": s, "lanes": len(lanes),
-            "cells": info["cells"], "flight_time_s": time_s, "unsprayable_lane_m": unsprayable,
+    return {"angle_rad": laid["angle_rad"], "bearing_deg": math_to_bearing(laid["angle_rad"]), "spacing_m": s,
+            "lanes": len(lanes), "cells": info["cells"], "flight_time_s": time_s, "unsprayable_lane_m": unsprayable,
             "lane_height_change_m": lane_rise,
             "max_lane_gradient_deg": float(np.degrees(np.arctan(grad.max()))) if grad.size else 0.0,
-            "outside_m2": outside, "missed_m2": missed, "turns_off_terrain_m": off_map,
+            "outside_m2": laid["outside"], "missed_m2": laid["missed"], "turns_off_terrain_m": off_map,
             "zone_depth_m": in_zones, "score_s": score}
+
+
+def score_direction(spec, field_: Field, angle_rad: float, spacing: float, radius: float, lead: float) -> dict:
+    """Flight time, lane that cannot be sprayed in the band, and misplaced spray at one direction
+    (module docstring) of the lanes laid over ``field_``."""
+    return _scored(spec, _laid(spec, field_, angle_rad, spacing, radius, lead), radius)
+
+
+def best_scores(spec, field_: Field, angles, spacing: float, radius: float, lead: float, keep: int) -> list[dict]:
+    """The ``keep`` lowest :func:`score_direction` of ``angles``, lowest first (ties: the earlier
+    angle), scoring in full only the directions that can be among them.
+
+    The profile is most of a score's cost; each direction's lanes, turns and misplaced spray
+    (:func:`_laid`) come first, and directions are scored in the order of that lower bound
+    until the next bound exceeds the ``keep``-th score found: none after it can reach the
+    ``keep`` lowest (floating-point addition of a non-negative term never lowers a sum), so the
+    result is that of scoring every one.
+    """
+    laid = [_laid(spec, field_, a, spacing, radius, lead) for a in angles]
+    found: list[tuple[float, int, dict]] = []
+    for i in sorted(range(len(laid)), key=lambda k: (laid[k]["bound_s"], k)):
+        if len(found) >= keep and laid[i]["bound_s"] > found[keep - 1][0]:
+            break
+        sc = _scored(spec, laid[i], radius)
+        found.append((sc["score_s"], i, sc))
+        found.sort(key=lambda t: (t[0], t[1]))
+    return [sc for _, _, sc in found[:keep]]
 
 
 def field_aspect(terrain, field_: Field) -> tuple[float, float]:
@@ -190,14 +230,13 @@ def choose_direction(spec, field_: Field, spacing: float, radius: float, lead: f
         a = bearing_to_math(c.angle_deg)
         sc = score_direction(spec, field_, a, spacing, radius, lead)
         return a, {"chosen_by": "given", **_public(sc), "why": f"given as {c.angle_deg:g} deg"}
-    scores = [score_direction(spec, field_, bearing_to_math(b), spacing, radius, lead)
-              for b in np.arange(0.0, 180.0, AUTO_STEP_DEG)]
-    scores.sort(key=lambda d: d["score_s"])
+    bearings = np.arange(0.0, 180.0, AUTO_STEP_DEG)
+    scores = best_scores(spec, field_, [bearing_to_math(b) for b in bearings], spacing, radius, lead, keep=4)
     best = scores[0]
     slope, contour = field_aspect(spec.site.terrain, field_)
     off = abs((best["bearing_deg"] - contour + 90.0) % 180.0 - 90.0)
     ac = spec.flight_aircraft
-    why = (f"lowest score of {len(scores)} directions: {best['flight_time_s']:.0f} s of flight, "
+    why = (f"lowest score of {len(bearings)} directions: {best['flight_time_s']:.0f} s of flight, "
            f"{best['unsprayable_lane_m']:.0f} m of lane the {ac.max_climb_deg:g}/{ac.max_dive_deg:g} deg climb/dive "
            f"limits keep outside the spraying band (steepest lane {best['max_lane_gradient_deg']:.1f} deg, "
            f"{best['lane_height_change_m']:.0f} m of climb and descent on lanes), "

@@ -33,6 +33,32 @@ def transit_summary(res) -> dict:
             "feasible": res.feasibility.feasible, "attempts": res.attempts, "wall_time_s": res.result.wall_time_s}
 
 
+def _tridiagonal_solve(off: np.ndarray, diag: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """``x`` with ``A x = rhs`` for the symmetric tridiagonal ``A`` of diagonal ``diag`` ``(n,)``
+    and both off-diagonals ``off`` ``(n - 1,)``; ``rhs`` ``(n, K)``.
+
+    Gaussian elimination in the order and with the operations of LAPACK's ``dgtsv`` (the routine
+    SciPy's ``solve_banded`` calls for one band each side), so that the result is the same to the
+    last bit: ``f = off_i / d_i``, ``d_{i+1} - f off_i``, ``r_{i+1} - f r_i``, then
+    ``x_i = (r_i - off_i x_{i+1}) / d_i``.  ``dgtsv`` swaps rows where a sub-diagonal entry
+    outweighs the pivot; a natural spline's system never needs it (its diagonal ``2 (h_{i-1} +
+    h_i)`` exceeds the sum of its row's off-diagonals, and elimination keeps that), so there is
+    none here.  Plain Python floats (IEEE doubles, as numpy's): the recurrence is sequential.
+    """
+    n = diag.shape[0]
+    d, r = diag.tolist(), rhs.tolist()
+    f_off = off.tolist()
+    for i in range(n - 1):
+        f = f_off[i] / d[i]
+        d[i + 1] = d[i + 1] - f * f_off[i]
+        r[i + 1] = [b - f * a for a, b in zip(r[i], r[i + 1])]
+    x = [None] * n
+    x[n - 1] = [b / d[n - 1] for b in r[n - 1]]
+    for i in range(n - 2, -1, -1):
+        x[i] = [(b - f_off[i] * c) / d[i] for b, c in zip(r[i], x[i + 1])]
+    return np.array(x, dtype=float).reshape(rhs.shape)
+
+
 def natural_spline(s: np.ndarray, y: np.ndarray, t: np.ndarray) -> np.ndarray:
     """The natural cubic spline through ``(s_i, y_i)`` at ``t``: ``(N,)``, ``(N, K)`` -> ``(len(t), K)``.
 
@@ -43,18 +69,14 @@ def natural_spline(s: np.ndarray, y: np.ndarray, t: np.ndarray) -> np.ndarray:
     ``h_{i-1} M_{i-1} + 2 (h_{i-1} + h_i) M_i + h_i M_{i+1} = 6 (d_i - d_{i-1})``,
     ``d_i = (y_{i+1} - y_i) / h_i``, with ``M_0 = M_{N-1} = 0`` (de Boor, "A Practical Guide to
     Splines", 1978, ch. IV).  The same spline as SciPy's ``CubicSpline(bc_type="natural")``
-    (the tests compare them), solved by LAPACK through ``scipy.linalg.solve_banded``: importing
-    ``scipy.interpolate`` for it cost a cover mission 0.24 s of its 1.7 s (issue 26).
-    ``s`` strictly increasing, ``N >= 3``; ``t`` within ``[s_0, s_{N-1}]``.
+    (the tests compare them), the system solved by :func:`_tridiagonal_solve`: importing
+    ``scipy.interpolate`` for it cost a cover mission 0.24 s of its 1.7 s, ``scipy.linalg``
+    0.17 s (issue 26).  ``s`` strictly increasing, ``N >= 3``; ``t`` within ``[s_0, s_{N-1}]``.
     """
-    from scipy.linalg import solve_banded  # lazy: scipy.linalg, already loaded by numba's kernels here
-
     h = np.diff(s)
     d = np.diff(y, axis=0) / h[:, None]
-    bands = np.zeros((3, len(s) - 2))
-    bands[0, 1:], bands[1], bands[2, :-1] = h[1:-1], 2.0 * (h[:-1] + h[1:]), h[1:-1]
     m = np.zeros_like(y)
-    m[1:-1] = solve_banded((1, 1), bands, 6.0 * np.diff(d, axis=0), check_finite=False)
+    m[1:-1] = _tridiagonal_solve(h[1:-1], 2.0 * (h[:-1] + h[1:]), 6.0 * np.diff(d, axis=0))
     i = np.clip(np.searchsorted(s, t, side="right") - 1, 0, len(s) - 2)
     u, hi = (t - s[i])[:, None], h[i][:, None]
     b = d[i] - hi * (2.0 * m[i] + m[i + 1]) / 6.0
