@@ -162,7 +162,8 @@ def test_the_probe_sees_errors(tmp_path):
 
 @pytest.fixture(scope="module")
 def cover_page(tmp_path_factory):
-    """A cover mission with wind and a mast: every layer of the viewer."""
+    """A cover mission with wind and a mast: every layer of the viewer (a band wide enough for the
+    sprayer to open on these steep lanes: the coverage layer needs spray)."""
     from agrifly.cli import main
 
     base = tmp_path_factory.mktemp("cover")
@@ -174,7 +175,7 @@ def cover_page(tmp_path_factory):
                                      "geometry": {"type": "Point", "coordinates": [float(lon), float(lat)]}}))
     out = base / "run"
     assert main(["cover", "--map", "map1", "--field", "115,55;160,55;160,85;115,85", "--airspeed", "10",
-                 "--max-bank", "40", "--swath", "10", "--spray-band", "5,15", "--min-clearance", "3", "--spray-agl",
+                 "--max-bank", "40", "--swath", "10", "--spray-band", "5,60", "--min-clearance", "3", "--spray-agl",
                  "8", "--wind", "1,180", "--obstacles", str(obstacles), "--out", str(out), "--allow-infeasible",
                  "--export", "none"]) in (0, 3)
     return out / "mission.html"

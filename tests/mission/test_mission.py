@@ -57,6 +57,40 @@ def test_straight_ahead_is_the_distance():
     assert dubins.shortest([0, 0], 0.3, [40 * math.cos(0.3), 40 * math.sin(0.3)], 0.3, 10.0)[0] == pytest.approx(40.0)
 
 
+def test_one_arc_is_one_arc_where_rounding_loses_the_straight_piece():
+    # a U-turn two radii wide is half a circle (LSL with no straight piece)
+    length, word, pieces = dubins.shortest([0, 0], 0.0, [0, 60.0], np.pi, 30.0)
+    assert dubins.WORDS[int(word)] == "LSL" and length == pytest.approx(np.pi * 30.0)
+    # poses on one circle up to rounding (a tangent point's): the arc, not a word a full turn long
+    rng = np.random.default_rng(5)
+    for _ in range(400):
+        p, g, h = rng.uniform(-300, 300, 2), rng.uniform(-300, 300, 2), rng.uniform(-np.pi, np.pi)
+        for t, ht, whole in dubins.tangent_approaches(p, g, h, 30.0):
+            arc = whole - np.hypot(*(t - p))
+            assert dubins.shortest(t, ht, g, h, 30.0)[0] <= arc + 1e-5
+
+
+def test_a_tangent_approach_reaches_the_pose_and_no_heading_from_the_point_is_shorter():
+    rng = np.random.default_rng(9)
+    headings = np.linspace(-np.pi, np.pi, 1441)
+    for _ in range(60):
+        p, g, h = rng.uniform(-200, 200, 2), rng.uniform(-200, 200, 2), rng.uniform(-np.pi, np.pi)
+        ways = dubins.tangent_approaches(p, g, h, 25.0)
+        for t, ht, whole in ways:
+            line = t - p
+            assert abs(np.angle(np.exp(1j * (math.atan2(line[1], line[0]) - ht)))) < 1e-9  # the line's own heading
+            arc = whole - np.hypot(*line)
+            _, w, pieces = dubins.shortest(t, ht, g, h, 25.0)
+            end = dubins.sample(t, ht, int(w), pieces, 25.0, 1.0)[-1]
+            assert np.hypot(*(end[:2] - g)) < 1e-6 and abs(np.angle(np.exp(1j * (end[2] - h)))) < 1e-6
+            assert float(np.sum(pieces)) * 25.0 <= arc + 1e-5
+        if len(ways) == 2:  # outside both circles: the shorter is the shortest of any start heading
+            every = dubins.shortest(np.broadcast_to(p, (headings.size, 2)), headings,
+                                    np.broadcast_to(g, (headings.size, 2)), np.full(headings.size, h), 25.0)[0]
+            assert min(w[2] for w in ways) <= every.min() + 1e-6
+            assert min(w[2] for w in ways) >= every.min() - 0.02  # the sweep's 0.25 deg steps
+
+
 def test_sampled_arcs_keep_the_radius():
     _, w, pc = dubins.shortest([0, 0], np.pi / 2, [60, 0], -np.pi / 2, 30.0)
     pts = dubins.sample([0, 0], np.pi / 2, w, pc, 30.0, 1.0)
@@ -498,3 +532,37 @@ def test_the_splines_tridiagonal_solve_is_lapacks_to_the_last_bit():
         bands[0, 1:], bands[1], bands[2, :-1] = off, diag, off
         want = solve_banded((1, 1), bands, rhs, check_finite=False)  # LAPACK's dgtsv
         assert np.array_equal(_tridiagonal_solve(off, diag, rhs), want)
+
+
+def test_on_level_ground_the_transits_are_straight_lines_onto_a_lane_ends_turning_circle():
+    from agrifly.terrain.base import GridTerrain
+
+    flat = GridTerrain(np.zeros((151, 151)), origin=(0.0, 0.0), cell=10.0)
+    r = cover(flat, "500,500;900,500;900,750;500,750", home=(400.0, 400.0, 10.0))
+    assert r.feasibility.feasible
+    assert [(t["to_field"]["algorithm"], t["from_field"]["algorithm"]) for t in r.transits] == [("straight line",) * 2]
+    # home to the first lane: no path of the turn radius is shorter (the line, then the arc into the lane)
+    first = r.legs[0]
+    lane = int(np.argmax(r.phase == "lane"))
+    flown = float(np.hypot(*np.diff(r.path[: lane + 1, :2], axis=0).T).sum())
+    radius = r.spec.cover.turn_radius_factor * r.spec.flight_aircraft.r_min_m
+    least = min(w[2] for w in dubins.tangent_approaches(r.path[0, :2], first.entry, first.heading, radius))
+    assert least - 0.01 <= flown <= least + 0.5
+
+
+def test_where_a_no_fly_zone_stands_in_the_way_the_transit_is_searched_round_it():
+    from shapely.geometry import Polygon
+
+    from agrifly.flight.hazards import Zone
+    from agrifly.terrain.base import GridTerrain
+
+    flat = GridTerrain(np.zeros((151, 151)), origin=(0.0, 0.0), cell=10.0)
+    ring = np.array([(380.0, 150.0), (470.0, 150.0), (470.0, 500.0), (380.0, 500.0), (380.0, 150.0)])
+    zone = Zone("barn", (ring,), Polygon(ring))  # between home and the field's west end
+    r = cover(flat, "500,300;800,300;800,450;500,450", home=(250.0, 330.0, 10.0),
+              hazards=Hazards(zones=(zone,), margin_m=5.0))
+    assert r.feasibility.feasible, r.why_not_flyable()
+    algorithms = [t[k]["algorithm"] for t in r.transits for k in ("to_field", "from_field")]
+    assert "dbo" in algorithms, algorithms
+    transit = r.path[r.phase == "transit"]
+    assert not np.any(r.spec.safety.hazards.zone_depth(transit[:, 0], transit[:, 1]) > 0)

@@ -173,3 +173,22 @@ def test_give_up_restarts_a_hopeless_attempt_early():
     # the second (the last) ran all 30 iterations and found a flyable path
     assert r.attempts == 2 and r.result.evaluations == (10 + 3 * 10) + (10 + 30 * 10) and r.feasibility.feasible
     assert plan_batch("map3", seeds=[5, 0], **{k: v for k, v in kw.items() if k != "seed"})[1].result.cost == r.result.cost
+
+
+def test_the_straight_plan_is_the_line_between_the_ends_derived_and_checked_as_any_path():
+    from agrifly.planning.plan import plan_spec, straight_plan
+    from agrifly.terrain.base import GridTerrain
+
+    flat = GridTerrain(np.zeros((41, 41)), origin=(0.0, 0.0), cell=10.0)
+    res = straight_plan(plan_spec(flat, (50.0, 60.0, 10.0), (350.0, 260.0, 15.0)))
+    d = np.array([300.0, 200.0]) / np.hypot(300.0, 200.0)
+    across = (res.path[:, 0] - 50.0) * -d[1] + (res.path[:, 1] - 60.0) * d[0]
+    assert np.abs(across).max() < 1e-9  # on the line
+    assert res.length_m >= np.hypot(300.0, 200.0) and res.feasibility.feasible
+    assert res.result.algorithm == "straight line" and res.result.evaluations == 1
+    assert res.path[0].tolist() == [50.0, 60.0, 10.0] and res.path[-1].tolist() == [350.0, 260.0, 15.0]
+    # over a ridge the line climbs as the limits allow, and says so where it cannot
+    ridge = GridTerrain(np.tile(np.where(np.abs(np.arange(41) - 20) < 3, 80.0, 0.0), (41, 1)), cell=10.0)
+    steep = straight_plan(plan_spec(ridge, (50.0, 200.0, 10.0), (350.0, 200.0, 10.0)))
+    assert not steep.feasibility.feasible
+    assert straight_plan(plan_spec(flat, (50.0, 60.0, 10.0), (350.0, 260.0, 15.0), formulation="paper")) is None

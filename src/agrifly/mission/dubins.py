@@ -22,6 +22,8 @@ import numpy as np
 
 TWO_PI = 2.0 * np.pi
 WORDS = ("LSL", "RSR", "LSR", "RSL", "RLR", "LRL")
+#: A straight piece shorter than this (in units of R) between two arcs on one circle: one arc.
+ARC_ONLY = 1e-6
 
 
 def _mod(a):
@@ -41,14 +43,20 @@ def _words(alpha, beta, d):
         q.append(np.where(ok, qq, nan))
 
     with np.errstate(invalid="ignore"):
-        # LSL
+        # LSL (and RSR below): where the two circles coincide (p ~ 0, one arc), rounding can make p^2
+        # a little negative (the word lost) or lose the straight piece's direction (t + q a full turn
+        # long); the arc is then the turn from alpha to beta
         p2 = 2 + d * d - 2 * cab + 2 * d * (sa - sb)
         tmp = np.arctan2(cb - ca, d + sa - sb)
-        add(_mod(-alpha + tmp), np.sqrt(np.maximum(p2, 0)), _mod(beta - tmp), p2 >= 0)
+        tt, pp, qq = _mod(-alpha + tmp), np.sqrt(np.maximum(p2, 0)), _mod(beta - tmp)
+        arc = (pp < ARC_ONLY) & (tt + qq >= TWO_PI)
+        add(np.where(arc, _mod(beta - alpha), tt), pp, np.where(arc, 0.0, qq), p2 >= -ARC_ONLY**2)
         # RSR
         p2 = 2 + d * d - 2 * cab + 2 * d * (sb - sa)
         tmp = np.arctan2(ca - cb, d - sa + sb)
-        add(_mod(alpha - tmp), np.sqrt(np.maximum(p2, 0)), _mod(-beta + tmp), p2 >= 0)
+        tt, pp, qq = _mod(alpha - tmp), np.sqrt(np.maximum(p2, 0)), _mod(-beta + tmp)
+        arc = (pp < ARC_ONLY) & (tt + qq >= TWO_PI)
+        add(np.where(arc, _mod(alpha - beta), tt), pp, np.where(arc, 0.0, qq), p2 >= -ARC_ONLY**2)
         # LSR
         p2 = -2 + d * d + 2 * cab + 2 * d * (sa + sb)
         pp = np.sqrt(np.maximum(p2, 0))
@@ -144,3 +152,31 @@ def sample(p0, h0, word: int, pieces, radius: float, step: float) -> np.ndarray:
         out.extend(zip(xs, ys, hs))
         x, y, h = float(xs[-1]), float(ys[-1]), float(hs[-1])
     return np.array(out)
+
+
+def tangent_approaches(point, goal, goal_heading: float, radius: float) -> list[tuple[np.ndarray, float, float]]:
+    """The two shortest ways from ``point`` (any heading) onto the pose ``(goal, goal_heading)``:
+    a straight line tangent to one of the pose's turning circles, then the arc along it into the pose
+    (the shortest paths of bounded curvature from a point of free heading to a pose are of this kind
+    when the point lies outside the circle: Bui, Souères, Boissonnat and Laumond, "Shortest path
+    synthesis for Dubins non-holonomic robot", ICRA 1994, by reversing their free final heading).
+
+    Returns ``[(T, heading at T, length)]``, one per circle (left turn, then right) that ``point``
+    lies outside: ``T`` ``(2,)`` where the line meets the circle, the line's heading (rad) and the
+    whole length ``|point T| + arc`` (m).
+    """
+    p, g = np.asarray(point, float)[:2], np.asarray(goal, float)[:2]
+    out = []
+    for sign in (1.0, -1.0):  # the left (counter-clockwise) circle, then the right
+        c = g + sign * radius * np.array([-np.sin(goal_heading), np.cos(goal_heading)])
+        v = p - c
+        d = float(np.hypot(*v))
+        if d <= radius * (1.0 + 1e-9):
+            continue
+        theta = float(np.arctan2(v[1], v[0]))
+        phi = theta + sign * float(np.arccos(radius / d))  # T's angle round the centre
+        t = c + radius * np.array([np.cos(phi), np.sin(phi)])
+        phi_goal = float(np.arctan2(g[1] - c[1], g[0] - c[0]))
+        arc = float(_mod(sign * (phi_goal - phi)))
+        out.append((t, phi + sign * 0.5 * np.pi, float(np.sqrt(d * d - radius * radius)) + radius * arc))
+    return out

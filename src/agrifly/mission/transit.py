@@ -17,7 +17,7 @@ import numpy as np
 
 from ..flight.geometry import along_track
 from ..flight.vertical import CLEARANCE_MARGIN_M, profile_raises, safe_floor
-from ..planning.plan import plan
+from ..planning.plan import plan, straight_plan
 from ..terrain.base import height_clamped
 from . import dubins
 from .lanes import Leg
@@ -97,14 +97,22 @@ def densify(path: np.ndarray, step: float) -> np.ndarray:
     return natural_spline(s, path, np.linspace(0.0, s[-1], n + 1))
 
 
-def planned(spec, start, end, seed: int, reverse: bool, callback=None):
+def planned(spec, start, end, seed: int, reverse: bool, callback=None, straight: bool = False):
     """A planned transit path ``start -> end`` (or planned ``end -> start`` with the climb and dive
-    limits swapped, and reversed: the climb out of a valley planned as a descent into it)."""
+    limits swapped, and reversed: the climb out of a valley planned as a descent into it), and its
+    plan; with ``straight``, the straight line (:func:`~agrifly.planning.plan.straight_plan`) where it
+    is flyable and None where it is not, no search made."""
     aircraft = spec.aircraft
     if reverse:
         aircraft = replace(aircraft, max_climb_deg=aircraft.max_dive_deg, max_dive_deg=aircraft.max_climb_deg)
         start, end = end, start
-    res = plan(spec.with_route(start, end, seed=seed, aircraft=aircraft), callback=callback)
+    route = spec.with_route(start, end, seed=seed, aircraft=aircraft)
+    if straight:
+        res = straight_plan(route)
+        if res is None or not res.feasibility.feasible:
+            return None
+    else:
+        res = plan(route, callback=callback)
     path = densify(res.path[::-1] if reverse else res.path, 0.5)
     return path, res
 
@@ -128,20 +136,20 @@ def _join_off_terrain(spec, p0, h0, p1, h1, radius: float) -> tuple[int, float]:
 def junctions(spec, point, pose_heading: float, other, radius: float, arrive: bool) -> list[np.ndarray]:
     """Candidate points where a transit meets the lanes, best first by estimate: points 2 to 3
     turn radii from a lane end whose Dubins join (toward or from ``other``, home or the end
-    point) stays on the terrain, ordered by join length plus the straight distance to ``other``.
+    point) stays on the terrain, ordered by join length plus the straight distance to ``other``
+    (:func:`_meeting_point` says where one may lie).
 
     ``arrive``: the transit comes from ``other`` and the join leads into the pose;
     otherwise the join leaves the pose and the transit goes on to ``other``.
     """
-    b = spec.site.terrain.bounds
     p = np.asarray(point, float)
     other = np.asarray(other, float)[:2]
     found = []
     for d in (2.0 * radius, 3.0 * radius):
         for phi in np.radians(np.arange(0.0, 360.0, 30.0)):
             q = p + d * np.array([math.cos(phi), math.sin(phi)])
-            if not bool(b.contains(q[0], q[1])) or np.hypot(*(q - other)) < 2.0 * radius:
-                continue  # off the terrain, or too near home for a transit to climb or descend
+            if not _meeting_point(spec, q, other, radius):
+                continue
             h = heading(other, q) if arrive else heading(q, other)
             pose = (q, h, p, pose_heading) if arrive else (p, pose_heading, q, h)
             off, length = _join_off_terrain(spec, *pose, radius)
@@ -170,47 +178,91 @@ def home_raise(spec, transit: np.ndarray, join: np.ndarray, arrive: bool) -> flo
     return up_start if arrive else up_end
 
 
+def tangent_junctions(spec, point, pose_heading: float, other, radius: float, arrive: bool) -> list[np.ndarray]:
+    """Where a straight line from ``other`` (home or the end point) meets one of the lane end's turning
+    circles at a tangent (:func:`~agrifly.mission.dubins.tangent_approaches`), the shorter way first:
+    from there the arc leads into the lane (``arrive``; else out of it, the line then leaving the
+    circle), and no path of the turn radius from ``other`` is shorter.  Those on the terrain only."""
+    reach = pose_heading if arrive else pose_heading + math.pi  # a departure is an arrival flown backwards
+    ways = sorted(dubins.tangent_approaches(np.asarray(other, float)[:2], point, reach, radius), key=lambda w: w[2])
+    return [t for t, _, _ in ways if _meeting_point(spec, t, other, radius)]
+
+
+def _meeting_point(spec, q, other, radius: float) -> bool:
+    """Whether a transit may meet the lanes at ``q``: on the terrain, outside every no-fly zone's
+    margin (a transit cannot end there), and not so near home (``other``) that it could not climb or
+    descend (two turn radii)."""
+    q = np.asarray(q, float)
+    if not bool(spec.site.terrain.bounds.contains(q[0], q[1])):
+        return False
+    if float(spec.safety.hazards.zone_depth(q[None, 0], q[None, 1])[0]) > 0:
+        return False
+    return bool(np.hypot(*(q - np.asarray(other, float)[:2])) >= 2.0 * radius)
+
+
 def best_transit(spec, leg: Leg, other, radius: float, seed: int, arrive: bool, callback=None):
-    """The planned transit and Dubins join between ``other`` and a lane end that are shortest
-    and flyable, over the candidates of :func:`junctions`.
+    """The transit and Dubins join between ``other`` and a lane end that are shortest and flyable.
+
+    First the straight lines from ``other`` to the meeting points of :func:`tangent_junctions` and
+    :func:`junctions` (:func:`~agrifly.planning.plan.straight_plan`, no search); where one of them
+    is flyable with a join on the terrain, clear of no-fly zones and within the climb and dive
+    limits from home, the best of those is kept.  Otherwise (a hill or a zone in the way) the
+    transits to the points of :func:`junctions` are searched (:func:`agrifly.plan`), and the best
+    of all kept.
 
     Returns ``(transit path, join samples (K, 2), plan result)``; for ``arrive`` the join
     runs from the transit's end into the leg's entry, otherwise from the leg's exit to the
     transit's start.
     """
-    terrain, hz = spec.site.terrain, spec.safety.hazards
     point, other = (leg.entry if arrive else leg.exit), np.asarray(other, float)
+    found = junctions(spec, point, leg.heading, other, radius, arrive)
     best = None
-    for q in junctions(spec, point, leg.heading, other, radius, arrive):
-        z = meeting_altitude(spec, q)
-        if arrive:
-            path, res = planned(spec, other, (q[0], q[1], z), seed, reverse=False, callback=callback)
-        else:
-            path, res = planned(spec, (q[0], q[1], z), other, seed, reverse=True, callback=callback)
-        # the join may also leave the transit up to 3 turn radii before its end (after its start)
-        along = along_track(path[:, :2])
-        for cut in (0.0, radius, 2.0 * radius, 3.0 * radius):
-            if arrive:
-                n = int(np.searchsorted(along, along[-1] - cut, side="right"))
-                if n < 2:
-                    continue
-                kept = path[:n]
-                pose = (kept[-1, :2], heading(kept[-2, :2], kept[-1, :2]), leg.entry, leg.heading)
-            else:
-                m = int(np.searchsorted(along, cut, side="left"))
-                if m > len(path) - 2:
-                    continue
-                kept = path[m:]
-                pose = (leg.exit, leg.heading, kept[0, :2], heading(kept[0, :2], kept[1, :2]))
-            join = dubins_samples(*pose, radius, SAMPLE_STEP_M)
-            off = int(np.count_nonzero(~terrain.bounds.contains(join[:, 0], join[:, 1])))
-            length = float(np.hypot(*np.diff(kept[:, :2], axis=0).T).sum() + np.hypot(*np.diff(join, axis=0).T).sum())
-            up = home_raise(spec, kept, join, arrive)
-            zone = float(np.sum(hz.zone_depth(join[:, 0], join[:, 1])))
-            key = (not res.feasibility.feasible, off, zone > 0, up > 0.01, up, length)
-            if best is None or key < best[0]:
-                best = (key, kept, join, res)
+    for q in tangent_junctions(spec, point, leg.heading, other, radius, arrive) + found:
+        best = _judged(spec, leg, other, q, radius, seed, arrive, best, callback, straight=True)
+    if best is not None and best[0][:4] == (False, 0, False, False):
+        return best[1], best[2], best[3]
+    for q in found:
+        best = _judged(spec, leg, other, q, radius, seed, arrive, best, callback, straight=False)
     return best[1], best[2], best[3]
+
+
+def _judged(spec, leg: Leg, other, q, radius: float, seed: int, arrive: bool, best, callback, straight: bool):
+    """``best`` or the transit to or from meeting point ``q`` with its join, whichever is better:
+    ``(key, transit, join, plan)``, the key (not flyable, join samples off the terrain, join in a zone,
+    home raised, the raise, length) over the cuts of the transit up to three turn radii from its end."""
+    terrain, hz = spec.site.terrain, spec.safety.hazards
+    z = meeting_altitude(spec, q)
+    if arrive:
+        got = planned(spec, other, (q[0], q[1], z), seed, reverse=False, callback=callback, straight=straight)
+    else:
+        got = planned(spec, (q[0], q[1], z), other, seed, reverse=True, callback=callback, straight=straight)
+    if got is None:
+        return best
+    path, res = got
+    # the join may also leave the transit up to 3 turn radii before its end (after its start)
+    along = along_track(path[:, :2])
+    for cut in (0.0, radius, 2.0 * radius, 3.0 * radius):
+        if arrive:
+            n = int(np.searchsorted(along, along[-1] - cut, side="right"))
+            if n < 2:
+                continue
+            kept = path[:n]
+            pose = (kept[-1, :2], heading(kept[-2, :2], kept[-1, :2]), leg.entry, leg.heading)
+        else:
+            m = int(np.searchsorted(along, cut, side="left"))
+            if m > len(path) - 2:
+                continue
+            kept = path[m:]
+            pose = (leg.exit, leg.heading, kept[0, :2], heading(kept[0, :2], kept[1, :2]))
+        join = dubins_samples(*pose, radius, SAMPLE_STEP_M)
+        off = int(np.count_nonzero(~terrain.bounds.contains(join[:, 0], join[:, 1])))
+        length = float(np.hypot(*np.diff(kept[:, :2], axis=0).T).sum() + np.hypot(*np.diff(join, axis=0).T).sum())
+        up = home_raise(spec, kept, join, arrive)
+        zone = float(np.sum(hz.zone_depth(join[:, 0], join[:, 1])))
+        key = (not res.feasibility.feasible, off, zone > 0, up > 0.01, up, length)
+        if best is None or key < best[0]:
+            best = (key, kept, join, res)
+    return best
 
 
 def _approach_point(spec, point, pose_heading: float, distance: float) -> np.ndarray:
