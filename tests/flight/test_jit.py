@@ -47,3 +47,15 @@ def test_njit_compiles_a_kernel():
     twice = jit.njit(lambda x: 2.0 * x)
     assert twice(1.5) == 3.0
     assert jit.numba() is jit.numba()  # loaded once
+
+
+def test_where_scipy_is_already_imported_numba_probes_as_it_would():
+    out = _fresh("""
+        import sys
+        import scipy.linalg  # loaded by the caller first: nothing to spare, nothing hidden
+        from agrifly.flight import jit
+        jit.numba()
+        import numba.np.arraymath as arraymath
+        print(arraymath._HAVE_BLAS, any(type(f).__name__ == "_HideScipyLinalg" for f in sys.meta_path))
+    """)
+    assert out == "True False"

@@ -2,6 +2,7 @@
 
 import json
 import math
+import platform
 
 import numpy as np
 import pytest
@@ -531,7 +532,10 @@ def test_the_splines_tridiagonal_solve_is_lapacks_to_the_last_bit():
         bands = np.zeros((3, n))
         bands[0, 1:], bands[1], bands[2, :-1] = off, diag, off
         want = solve_banded((1, 1), bands, rhs, check_finite=False)  # LAPACK's dgtsv
-        assert np.array_equal(_tridiagonal_solve(off, diag, rhs), want)
+        got = _tridiagonal_solve(off, diag, rhs)
+        if platform.machine() in ("x86_64", "AMD64"):  # a LAPACK built without fused multiply-add
+            assert np.array_equal(got, want)
+        assert np.allclose(got, want, rtol=1e-13, atol=0)
 
 
 def test_on_level_ground_the_transits_are_straight_lines_onto_a_lane_ends_turning_circle():
@@ -547,6 +551,12 @@ def test_on_level_ground_the_transits_are_straight_lines_onto_a_lane_ends_turnin
     flown = float(np.hypot(*np.diff(r.path[: lane + 1, :2], axis=0).T).sum())
     radius = r.spec.cover.turn_radius_factor * r.spec.flight_aircraft.r_min_m
     least = min(w[2] for w in dubins.tangent_approaches(r.path[0, :2], first.entry, first.heading, radius))
+    assert least - 0.01 <= flown <= least + 0.5
+    # and the last lane home: the way onto it flown backwards
+    last = r.legs[-1]
+    out = len(r.phase) - 1 - int(np.argmax(r.phase[::-1] == "lane"))
+    flown = float(np.hypot(*np.diff(r.path[out:, :2], axis=0).T).sum())
+    least = min(w[2] for w in dubins.tangent_approaches(r.path[-1, :2], last.exit, last.heading + np.pi, radius))
     assert least - 0.01 <= flown <= least + 0.5
 
 
@@ -566,3 +576,32 @@ def test_where_a_no_fly_zone_stands_in_the_way_the_transit_is_searched_round_it(
     assert "dbo" in algorithms, algorithms
     transit = r.path[r.phase == "transit"]
     assert not np.any(r.spec.safety.hazards.zone_depth(transit[:, 0], transit[:, 1]) > 0)
+    # no meeting point inside the zone or its margin (there a transit would end in the zone)
+    from agrifly.mission.transit import _meeting_point, junctions, tangent_junctions
+
+    spec, home = r.spec, np.array([250.0, 330.0])
+    assert not _meeting_point(spec, (470.0 + 4.0, 330.0), home, 39.0)  # 4 m outside: within the 5 m margin
+    assert _meeting_point(spec, (470.0 + 6.0, 330.0), home, 39.0)
+    for leg in r.legs:
+        for arrive in (True, False):
+            end = leg.entry if arrive else leg.exit
+            for q in junctions(spec, end, leg.heading, home, 39.0, arrive) + \
+                    tangent_junctions(spec, end, leg.heading, home, 39.0, arrive):
+                assert spec.safety.hazards.zone_depth(np.array([q[0]]), np.array([q[1]]))[0] == 0 or \
+                    np.allclose(q, end)  # junctions' fallback: the lane end itself
+
+
+def test_a_sortie_its_straight_transits_leave_unflyable_is_flown_with_searched_ones(monkeypatch):
+    # map2's hill flank with the small sprayer of benchmarks/cover.py: the straight line home -> field
+    # passes its own checks, but joined with the lanes it asks a climb steeper than the limit
+    import importlib
+
+    cover_module = importlib.import_module("agrifly.mission.cover")  # the module, not the function
+    asked, best_transit = [], cover_module.best_transit
+    monkeypatch.setattr(cover_module, "best_transit", lambda *a, **k: asked.append(k["straight"]) or best_transit(*a, **k))
+    small = FixedWing(airspeed_mps=10.0, max_bank_deg=40.0, swath_m=10.0, spray_agl_min_m=5.0, spray_agl_max_m=15.0,
+                      min_clearance_m=3.0)
+    r = cover("map2", "85,145;130,145;130,175;85,175", aircraft=small, spray_agl_m=8.0)
+    assert asked == [True, True, False, False]  # the straight lines first, then the searches
+    assert r.feasibility.feasible, r.why_not_flyable()
+    assert [(t["to_field"]["algorithm"], t["from_field"]["algorithm"]) for t in r.transits] == [("dbo", "dbo")]

@@ -192,3 +192,5 @@ def test_the_straight_plan_is_the_line_between_the_ends_derived_and_checked_as_a
     steep = straight_plan(plan_spec(ridge, (50.0, 200.0, 10.0), (350.0, 200.0, 10.0)))
     assert not steep.feasibility.feasible
     assert straight_plan(plan_spec(flat, (50.0, 60.0, 10.0), (350.0, 260.0, 15.0), formulation="paper")) is None
+    # nor with circles at every node asked for: a cover mission then searches its transits, as before
+    assert straight_plan(plan_spec(flat, (50.0, 60.0, 10.0), (350.0, 260.0, 15.0), helices="always")) is None

@@ -124,7 +124,7 @@ def _outputs(p, out: str, figures: str, unflyable: str) -> None:
 
 
 def _search(p, transits: bool) -> None:
-    what = "optimiser of the transits no straight line flies" if transits else "optimiser"
+    what = "optimiser of the transits where no straight line is flyable" if transits else "optimiser"
     _flags(p, [("--algorithm", DEFAULT_ALGORITHM, "NAME", f"{what}; one of: " + ", ".join(algorithm_names())),
                ("--seed", 0, None, "random seed" + " of the transit planner" * transits)])
 

@@ -10,8 +10,9 @@ nothing else in a plan imports SciPy.  That module is imported here with ``scipy
 hidden from it, and its answer (``_HAVE_BLAS``) then set to what the probe would have found,
 read from the installed packages without importing them, so that numba code elsewhere in the
 process compiles as it would have (numba's ``np.dot`` and ``np.linalg`` ask for SciPy again
-when they compile).  Where SciPy's linear algebra or that numba module is already imported,
-nothing is hidden.
+when they compile).  Where SciPy's linear algebra or that numba module is already imported, or
+the installed numba's module does not hold that probe (its source is read to see), nothing is
+hidden.
 
 May import: nothing of agrifly.
 """
@@ -40,6 +41,17 @@ def _installed(name: str) -> bool:
         return False
 
 
+def _probes_blas() -> bool:
+    """Whether the installed numba's ``numba.np.arraymath`` holds the probe answered here (its source
+    read, not imported): another numba is loaded as it is, its probe untouched."""
+    try:
+        spec = importlib.util.find_spec("numba.np.arraymath")
+        with open(spec.origin, encoding="utf-8") as f:
+            return "_HAVE_BLAS = _check_blas()" in f.read()
+    except (ImportError, AttributeError, OSError, TypeError, ValueError):
+        return False
+
+
 def numba():
     """The numba module, its registries' BLAS probe answered without importing SciPy; None
     without numba."""
@@ -50,16 +62,17 @@ def numba():
         except ImportError:  # pragma: no cover - numba has wheels wherever agrifly is tested
             _numba = False
             return None
-        if "scipy.linalg" not in sys.modules and "numba.np.arraymath" not in sys.modules:
+        if "scipy.linalg" not in sys.modules and "numba.np.arraymath" not in sys.modules and _probes_blas():
             blas = _installed("scipy") and _installed("scipy.linalg")  # imports scipy's light __init__ only
+            # hidden for this one import, process-wide: a thread importing scipy.linalg meanwhile would
+            # see it refused (agrifly loads its kernels from the thread that plans)
             hide = _HideScipyLinalg()
             sys.meta_path.insert(0, hide)
             try:
                 import numba.np.arraymath as arraymath  # its probe finds no SciPy
             finally:
                 sys.meta_path.remove(hide)
-            if hasattr(arraymath, "_HAVE_BLAS"):
-                arraymath._HAVE_BLAS = blas
+            arraymath._HAVE_BLAS = blas
         _numba = nb
     return _numba or None
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from ..flight.geometry import along_track, densify_linear
 from ..flight.vertical import CLEARANCE_MARGIN_M, flyable_profile, margin_floor
-from ..mission.dubins import WORDS, every_word, sample
+from ..mission.dubins import WORDS, every_word, sample, tangent_angle
 from ..planning.encoding import CURVE_RADIUS_FACTOR
 from ..planning.route import FIRST_EXPANSIONS, ROUTE_SLACK_M, RouteSearch, search_route
 from ..terrain.base import height_beyond
@@ -43,14 +43,9 @@ def turn_home(end, heading, home, radius: float, side: float) -> tuple[np.ndarra
     u = np.asarray(heading, float)[:2] / max(float(np.hypot(*heading[:2])), 1e-12)
     centre = end + side * radius * np.array([-u[1], u[0]])
     a0 = math.atan2(end[1] - centre[1], end[0] - centre[0])
-    dist = float(np.hypot(*(home - centre)))
-    if dist > radius:
-        # of the two tangent points, the one where the course (side-wise along the circle) points at home
-        beta = math.acos(radius / dist)
-        a_home = math.atan2(home[1] - centre[1], home[0] - centre[0])
-        turned = (side * (a_home - side * beta - a0)) % (2 * math.pi)
-    else:
-        turned = 2 * math.pi
+    # of the two tangent points, the one where the course (side-wise along the circle) points at home
+    a_leave = tangent_angle(centre, radius, home, -side)
+    turned = 2 * math.pi if a_leave is None else (side * (a_leave - a0)) % (2 * math.pi)
     n = max(int(math.ceil(turned * radius / CHECK_STEP_M)), 1)
     a = a0 + side * np.linspace(0.0, turned, n + 1)
     arc = centre + radius * np.column_stack([np.cos(a), np.sin(a)])

@@ -181,6 +181,19 @@ def flight_line(flight: dict) -> str:
 
 
 
+def transits_line(transits: list, algorithm: str) -> str:
+    """How a cover mission's transits were made: straight lines, or searched by the optimiser."""
+    made = [t[k]["algorithm"] for t in transits for k in ("to_field", "from_field")]
+    links = sum(len(t["around_zones"]) for t in transits)
+    straight = made.count("straight line")
+    searched = len(made) - straight + links
+    lines = f"{straight} straight line{'s' * (straight != 1)}"
+    if not searched:
+        return f"transits: {lines}, none searched (the optimiser, {algorithm}, was not needed)"
+    return (f"transits: {lines}, {searched} searched by {algorithm}"
+            + (f" ({links} round no-fly zones between lanes)" if links else ""))
+
+
 def sortie_limits_line(sprayer: dict, sorties: dict, flown: list) -> str:
     """What bounds each sortie: the tank and the endurance, each stated or "not checked"."""
     rate = f"{sorties['rate_lpha']:g} L/ha asked: " if sorties.get("rate_lpha") is not None else ""
@@ -219,6 +232,7 @@ def cover_text(result, written) -> str:
         + ("; " + ", ".join(f"sortie {x['sortie']}: {x['flight_time_s']:.0f} s, {x['liquid_l']:.1f} L, "
                             f"{x['treated_ha']:.2f} ha" for x in ev["sorties"]) if len(ev["sorties"]) > 1 else ""),
         sortie_limits_line(s["sprayer"], sorties, ev["sorties"]),
+        transits_line(s["transit"], s["algorithm"]),
         f"min clearance {f.min_clearance_m:.1f} m (limit {f.min_clearance_limit_m:g}), tightest turn "
         f"{f.min_turn_radius_m or float('inf'):.1f} m (R_min {f.r_min_m:.1f}), max climb {f.max_climb_deg:.1f} / "
         f"dive {f.max_dive_deg:.1f} deg",

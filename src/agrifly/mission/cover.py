@@ -37,6 +37,7 @@ from ..errors import AgriflyInputError
 from ..flight.aircraft import FixedWing
 from ..flight.feasibility import combine_reports
 from ..flight.safety import Safety
+from ..planning.plan import STRAIGHT_LINE
 from ..spec import CoverSettings, MissionSpec, SearchSettings
 from ..spray.drift import Spectrum, Weather
 from ..spray.deposit import flow_for_rate
@@ -190,25 +191,28 @@ def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
 
     ``planned`` keeps the transits planned by earlier splits of the same mission (a transit is
     a function of its lane end, its other end and its seed), so that a re-split plans only the
-    transits that changed.  Returns the transit records, per sortie ``(path (M, 3), phase index,
-    sprayable, ground, sortie index)``, the end raises, feasibility reports, along-track offsets,
-    vertical rounding factors and the seconds spent deriving profiles.
+    transits that changed.  A sortie whose transits fly straight lines (:func:`best_transit`) and
+    whose whole profile is then not flyable (the straight line's own checks pass, but its join with
+    the lanes may ask a climb or a curve the limits refuse) is flown again with searched transits,
+    and that one kept where it is flyable.  Returns the transit records, per sortie ``(path (M, 3),
+    phase index, sprayable, ground, sortie index)``, the end raises, feasibility reports,
+    along-track offsets, vertical rounding factors and the seconds spent deriving profiles.
     """
     c, terrain, seed = spec.cover, spec.site.terrain, spec.search.seed
     home, end = np.asarray(spec.start, float), np.asarray(spec.end, float)
 
-    def transit(leg, other, k: int, arrive: bool):
+    def transit(leg, other, k: int, arrive: bool, straight: bool):
         point = leg.entry if arrive else leg.exit
-        key = (arrive, *np.round(point, 9), round(leg.heading, 12), *np.round(other, 9), k)
+        key = (arrive, *np.round(point, 9), round(leg.heading, 12), *np.round(other, 9), k, straight)
         if key not in planned:
-            planned[key] = best_transit(spec, leg, other, radius, k, arrive=arrive, callback=callback)
+            planned[key] = best_transit(spec, leg, other, radius, k, arrive=arrive, callback=callback,
+                                        straight=straight)
         return planned[key]
 
-    transits, pieces = [], []
-    for k, group in enumerate(groups):
+    def flown(k: int, group, straight: bool):
         stop = end if k == len(groups) - 1 else home
-        p_in, join_in, r_in = transit(group[0], home, seed + 2 * k, True)
-        p_out, join_out, r_out = transit(group[-1], stop, seed + 2 * k + 1, False)
+        p_in, join_in, r_in = transit(group[0], home, seed + 2 * k, True, straight)
+        p_out, join_out, r_out = transit(group[-1], stop, seed + 2 * k + 1, False, straight)
         links = []
         track = Track()
         track.add(p_in[:, :2], "transit", z=p_in[:, 2])
@@ -216,20 +220,32 @@ def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
         add_legs(track, group, radius, zone_links(spec, lanes, radius, seed + 1000 * (k + 1), links, callback))
         track.add(join_out, "turn")
         track.add(p_out[:, :2], "transit", z=p_out[:, 2])
-        transits.append({"sortie": k, "to_field": transit_summary(r_in), "from_field": transit_summary(r_out),
-                         "around_zones": links})
-        pieces.append(resampled(track, terrain, c.spray_agl_m))
-    t0 = time.perf_counter()
-    reports, offsets, along, parts, raises, factors = [], [], 0.0, [], [], []
-    for k, (xy, phase_i, sprayable, target, ground) in enumerate(pieces):
+        record = {"sortie": k, "to_field": transit_summary(r_in), "from_field": transit_summary(r_out),
+                  "around_zones": links}
+        xy, phase_i, sprayable, target, ground = resampled(track, terrain, c.spray_agl_m)
+        began = time.perf_counter()
         piece, up, rep, factor = sortie_profile(spec, xy, ground, target)
+        lines = STRAIGHT_LINE in (r_in.result.algorithm, r_out.result.algorithm)
+        return record, (piece, phase_i, sprayable, ground, xy), up, rep, factor, time.perf_counter() - began, lines
+
+    transits, reports, offsets, along, parts, raises, factors, profile_s = [], [], [], 0.0, [], [], [], 0.0
+    for k, group in enumerate(groups):
+        got = flown(k, group, straight=True)
+        if not got[3].feasible and got[6]:
+            again = flown(k, group, straight=False)
+            profile_s += got[5]
+            if again[3].feasible:
+                got = again
+        record, (piece, phase_i, sprayable, ground, xy), up, rep, factor, seconds, _ = got
+        transits.append(record)
         raises.append(up)
         reports.append(rep)
         factors.append(factor)
         offsets.append(along)
+        profile_s += seconds
         along += float(np.hypot(*np.diff(xy, axis=0).T).sum())
         parts.append((piece, phase_i, sprayable, ground, np.full(len(xy), k, dtype=np.int32)))
-    return transits, parts, raises, reports, offsets, factors, time.perf_counter() - t0
+    return transits, parts, raises, reports, offsets, factors, profile_s
 
 
 def _liquid(parts, ac: FixedWing, flow_lpm: float) -> list[float]:

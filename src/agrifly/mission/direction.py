@@ -6,7 +6,9 @@ Every :data:`AUTO_STEP_DEG` degrees the lanes are laid out, ordered and turned a
 flown outside the spraying band.  The score adds to the flight time the lane time lost to
 the climb/dive limits, the climb on lanes (a preference for level lanes) and the spray
 misplaced (footprint outside the field, field outside the footprints); turns off the
-terrain or through a no-fly zone rule a direction out.
+terrain or through a no-fly zone rule a direction out.  The profile is derived only for the
+directions that can still be among the best four (:func:`best_scores`): the flight time and the
+misplaced spray, known before any profile, bound each score from below.
 """
 
 from __future__ import annotations

@@ -18,6 +18,8 @@ flying its pieces and arriving at the goal.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 TWO_PI = 2.0 * np.pi
@@ -154,6 +156,20 @@ def sample(p0, h0, word: int, pieces, radius: float, step: float) -> np.ndarray:
     return np.array(out)
 
 
+def tangent_angle(centre, radius: float, point, sense: float) -> float | None:
+    """Where a straight line through ``point`` touches the circle of ``radius`` round ``centre``: the
+    angle (rad) of the tangent point round the centre, the one where a course along the line towards
+    ``point`` (``sense = -1`` for a circle flown counter-clockwise, ``+1`` clockwise) or from it
+    (``sense = +1`` counter-clockwise, ``-1`` clockwise) runs on along the circle; None where
+    ``point`` lies on or inside the circle (no line through it touches the circle).
+    """
+    v = np.asarray(point, float)[:2] - np.asarray(centre, float)[:2]
+    d = float(np.hypot(*v))
+    if not d > radius:
+        return None
+    return math.atan2(v[1], v[0]) + sense * math.acos(radius / d)
+
+
 def tangent_approaches(point, goal, goal_heading: float, radius: float) -> list[tuple[np.ndarray, float, float]]:
     """The two shortest ways from ``point`` (any heading) onto the pose ``(goal, goal_heading)``:
     a straight line tangent to one of the pose's turning circles, then the arc along it into the pose
@@ -163,20 +179,19 @@ def tangent_approaches(point, goal, goal_heading: float, radius: float) -> list[
 
     Returns ``[(T, heading at T, length)]``, one per circle (left turn, then right) that ``point``
     lies outside: ``T`` ``(2,)`` where the line meets the circle, the line's heading (rad) and the
-    whole length ``|point T| + arc`` (m).
+    whole length ``|point T| + arc`` (m).  The shorter of two is the shortest path of the radius
+    from the point; with one (the point inside the other circle) a shorter path of another kind
+    may exist.
     """
     p, g = np.asarray(point, float)[:2], np.asarray(goal, float)[:2]
     out = []
     for sign in (1.0, -1.0):  # the left (counter-clockwise) circle, then the right
         c = g + sign * radius * np.array([-np.sin(goal_heading), np.cos(goal_heading)])
-        v = p - c
-        d = float(np.hypot(*v))
-        if d <= radius * (1.0 + 1e-9):
+        phi = tangent_angle(c, radius, p, sign)  # from the point onto the circle
+        if phi is None:
             continue
-        theta = float(np.arctan2(v[1], v[0]))
-        phi = theta + sign * float(np.arccos(radius / d))  # T's angle round the centre
         t = c + radius * np.array([np.cos(phi), np.sin(phi)])
         phi_goal = float(np.arctan2(g[1] - c[1], g[0] - c[0]))
         arc = float(_mod(sign * (phi_goal - phi)))
-        out.append((t, phi + sign * 0.5 * np.pi, float(np.sqrt(d * d - radius * radius)) + radius * arc))
+        out.append((t, phi + sign * 0.5 * np.pi, float(np.hypot(*(t - p))) + radius * arc))
     return out

@@ -1,11 +1,12 @@
 """Stage 3 of a cover mission: transits from home to the lanes and back, and links around no-fly zones.
 
-A transit is planned over the terrain by :func:`agrifly.plan` (the mission's spec with the
-transit's end points, :meth:`agrifly.spec.MissionSpec.with_route`) and joined to the lanes by
-a Dubins path.  Where it meets the lanes is chosen among a few candidate junctions
-(:func:`junctions`), each planned and judged in full (:func:`best_transit`): flyable first,
-then on the terrain, clear of zones, reachable from home within the climb and dive limits,
-and shortest.
+A transit is the straight line to where it meets the lanes, derived and checked as a planned
+path (:func:`~agrifly.planning.plan.straight_plan`), where that is flyable; otherwise it is
+planned over the terrain by :func:`agrifly.plan` (the mission's spec with the transit's end
+points, :meth:`agrifly.spec.MissionSpec.with_route`).  A Dubins path joins it to the lanes.  Where
+it meets them is chosen among candidate junctions (:func:`tangent_junctions`, :func:`junctions`),
+each judged in full (:func:`best_transit`): flyable first, then on the terrain, clear of zones,
+reachable from home within the climb and dive limits, and shortest.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from . import dubins
 from .lanes import Leg
 from .track import SAMPLE_STEP_M, dubins_samples, heading
 
-#: Junction candidates tried per lane end (planned and judged in full).
+#: Junction candidates of :func:`junctions` tried per lane end (besides the tangent points).
 JUNCTION_CANDIDATES = 3
 
 
@@ -38,9 +39,9 @@ def _tridiagonal_solve(off: np.ndarray, diag: np.ndarray, rhs: np.ndarray) -> np
     and both off-diagonals ``off`` ``(n - 1,)``; ``rhs`` ``(n, K)``.
 
     Gaussian elimination in the order and with the operations of LAPACK's ``dgtsv`` (the routine
-    SciPy's ``solve_banded`` calls for one band each side), so that the result is the same to the
-    last bit: ``f = off_i / d_i``, ``d_{i+1} - f off_i``, ``r_{i+1} - f r_i``, then
-    ``x_i = (r_i - off_i x_{i+1}) / d_i``.  ``dgtsv`` swaps rows where a sub-diagonal entry
+    SciPy's ``solve_banded`` calls for one band each side): ``f = off_i / d_i``, ``d_{i+1} - f off_i``,
+    ``r_{i+1} - f r_i``, then ``x_i = (r_i - off_i x_{i+1}) / d_i``; the same bits as the LAPACK of
+    SciPy's x86-64 wheels (tested), within rounding of one built to fuse multiply and add.  ``dgtsv`` swaps rows where a sub-diagonal entry
     outweighs the pivot; a natural spline's system never needs it (its diagonal ``2 (h_{i-1} +
     h_i)`` exceeds the sum of its row's off-diagonals, and elimination keeps that), so there is
     none here.  Plain Python floats (IEEE doubles, as numpy's): the recurrence is sequential.
@@ -182,7 +183,8 @@ def tangent_junctions(spec, point, pose_heading: float, other, radius: float, ar
     """Where a straight line from ``other`` (home or the end point) meets one of the lane end's turning
     circles at a tangent (:func:`~agrifly.mission.dubins.tangent_approaches`), the shorter way first:
     from there the arc leads into the lane (``arrive``; else out of it, the line then leaving the
-    circle), and no path of the turn radius from ``other`` is shorter.  Those on the terrain only."""
+    circle); where ``other`` lies outside both circles, no path of the turn radius from it is shorter
+    than the better of the two.  Those where :func:`_meeting_point` allows only."""
     reach = pose_heading if arrive else pose_heading + math.pi  # a departure is an arrival flown backwards
     ways = sorted(dubins.tangent_approaches(np.asarray(other, float)[:2], point, reach, radius), key=lambda w: w[2])
     return [t for t, _, _ in ways if _meeting_point(spec, t, other, radius)]
@@ -200,7 +202,7 @@ def _meeting_point(spec, q, other, radius: float) -> bool:
     return bool(np.hypot(*(q - np.asarray(other, float)[:2])) >= 2.0 * radius)
 
 
-def best_transit(spec, leg: Leg, other, radius: float, seed: int, arrive: bool, callback=None):
+def best_transit(spec, leg: Leg, other, radius: float, seed: int, arrive: bool, callback=None, straight: bool = True):
     """The transit and Dubins join between ``other`` and a lane end that are shortest and flyable.
 
     First the straight lines from ``other`` to the meeting points of :func:`tangent_junctions` and
@@ -210,6 +212,9 @@ def best_transit(spec, leg: Leg, other, radius: float, seed: int, arrive: bool, 
     transits to the points of :func:`junctions` are searched (:func:`agrifly.plan`), and the best
     of all kept.
 
+    ``straight=False``: the searches only (no straight line), as :func:`~agrifly.mission.cover.cover`
+    asks for a sortie whose straight transits leave its whole profile not flyable.
+
     Returns ``(transit path, join samples (K, 2), plan result)``; for ``arrive`` the join
     runs from the transit's end into the leg's entry, otherwise from the leg's exit to the
     transit's start.
@@ -217,8 +222,10 @@ def best_transit(spec, leg: Leg, other, radius: float, seed: int, arrive: bool, 
     point, other = (leg.entry if arrive else leg.exit), np.asarray(other, float)
     found = junctions(spec, point, leg.heading, other, radius, arrive)
     best = None
-    for q in tangent_junctions(spec, point, leg.heading, other, radius, arrive) + found:
+    for q in (tangent_junctions(spec, point, leg.heading, other, radius, arrive) + found) if straight else []:
         best = _judged(spec, leg, other, q, radius, seed, arrive, best, callback, straight=True)
+    # good enough to search no further: flyable, its join on the terrain and out of zones, home raised by
+    # at most 1 cm (the key's own threshold; a searched transit with no raise at all is not looked for)
     if best is not None and best[0][:4] == (False, 0, False, False):
         return best[1], best[2], best[3]
     for q in found:

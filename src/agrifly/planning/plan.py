@@ -87,24 +87,29 @@ def finish(spec: MissionSpec, problem: PathProblem, result: Result, attempts: in
                       attempts=attempts, route_search=route_search)
 
 
+#: The ``algorithm`` of a :func:`straight_plan`'s result (``summary.json``'s transits say it).
+STRAIGHT_LINE = "straight line"
+
+
 def straight_plan(spec: MissionSpec) -> PlanResult | None:
     """The straight line from the spec's start to its end, as a plan: no cross-track offset at any
     node and the lowest height above ground the search may give each, the profile derived and the
     path checked as every searched path's (:class:`~agrifly.planning.encoding.TerrainFollowingEncoding`,
-    :func:`finish`).  None for the paper's formulation, whose path is not derived.
+    :func:`finish`).  None for the paper's formulation, whose path is not derived, and for the
+    helical encoding (``helices="always"``), whose vector also places circles.
 
     No path between two points is shorter over the ground; a cover mission's transit flies it where
     it is flyable (:func:`agrifly.mission.transit.best_transit`).  Its result says
-    ``algorithm="straight line"``, one evaluation, no iterations.
+    ``algorithm=STRAIGHT_LINE``, one evaluation, no iterations.
     """
-    if spec.search.formulation == "paper":
-        return None
     began = time.perf_counter()
     problem = make_problem(spec)
     enc = problem.encoding
+    if type(enc) is not TerrainFollowingEncoding:  # the vector below is its layout: offsets, then heights
+        return None
     x = np.concatenate([np.zeros(enc.n_nodes), np.full(enc.n_nodes, float(enc.height_bounds[0]))])
     cost = float(problem.evaluate(x[None, :])[0])
-    result = Result(algorithm="straight line", seed=spec.search.seed, x=x, cost=cost, curve=np.empty(0),
+    result = Result(algorithm=STRAIGHT_LINE, seed=spec.search.seed, x=x, cost=cost, curve=np.empty(0),
                     evaluations=1, iterations=0, wall_time_s=time.perf_counter() - began)
     return finish(spec, problem, result)
 
