@@ -326,3 +326,15 @@ def test_the_dem_is_read_far_enough_for_the_take_off_and_landing_lines(tmp_path,
             "--export", "none", *extra]
     b = cover_spec(build_parser().parse_args(argv)).site.terrain.bounds
     assert b.ymin == pytest.approx(3500.0 - reach, abs=10.0) and b.ymax == pytest.approx(4100.0 + reach, abs=10.0)
+
+
+def test_the_report_says_the_transits_flew_straight_and_the_optimiser_asked_for_was_not_needed(tmp_path):
+    dem = tmp_path / "flat.npy"
+    np.save(dem, np.zeros((121, 121)))
+    code, stdout, stderr = run_cli("cover", "--dem", str(dem), "--dem-cell", "10", "--dem-origin", "0,0",
+                                   "--field", "500,500;800,500;800,700;500,700", "--home", "400,400,10",
+                                   "--algorithm", "pso", "--export", "none", "--no-figure", "--out", str(tmp_path / "o"))
+    assert code == 0, stderr
+    assert "transits: 2 straight lines, none searched (the optimiser, pso, was not needed)" in stdout
+    summary = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert [t["to_field"]["algorithm"] for t in summary["transit"]] == ["straight line"]
