@@ -63,7 +63,7 @@ def numba():
             _numba = False
             return None
         if "scipy.linalg" not in sys.modules and "numba.np.arraymath" not in sys.modules and _probes_blas():
-            blas = _installed("scipy") and _installed("scipy.linalg")  # imports scipy's light __init__ only
+            blas = _installed("scipy.linalg")  # imports scipy's light __init__ only (None without SciPy)
             # hidden for this one import, process-wide: a thread importing scipy.linalg meanwhile would
             # see it refused (agrifly loads its kernels from the thread that plans)
             hide = _HideScipyLinalg()

@@ -6,6 +6,7 @@ from __future__ import annotations
 from ..flight.aircraft import FixedWing
 from ..flight.margin import Margin
 from ..flight.presets import aircraft_names
+from ..planning.plan import STRAIGHT_LINE
 
 
 def drift_line(drift: dict | None) -> str:
@@ -185,7 +186,7 @@ def transits_line(transits: list, algorithm: str) -> str:
     """How a cover mission's transits were made: straight lines, or searched by the optimiser."""
     made = [t[k]["algorithm"] for t in transits for k in ("to_field", "from_field")]
     links = sum(len(t["around_zones"]) for t in transits)
-    straight = made.count("straight line")
+    straight = made.count(STRAIGHT_LINE)
     searched = len(made) - straight + links
     lines = f"{straight} straight line{'s' * (straight != 1)}"
     if not searched:

@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import replace
+from typing import NamedTuple
 
 import numpy as np
 
@@ -186,6 +187,24 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
 SORTIE_ATTEMPTS = 3
 
 
+class _Sortie(NamedTuple):
+    """One sortie flown by :func:`_sorties`: its transit record, horizontal track ``xy`` ``(M, 2)`` with
+    phases, sprayable flags and ground, the derived path ``(M, 3)``, its end raises, feasibility report and
+    vertical rounding factor, the seconds its profile took, and whether a transit flies a straight line."""
+
+    record: dict
+    xy: np.ndarray
+    phase_i: np.ndarray
+    sprayable: np.ndarray
+    ground: np.ndarray
+    path: np.ndarray
+    raise_m: tuple
+    report: object
+    factor: float
+    profile_s: float
+    straight: bool
+
+
 def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
     """Stages 4-5 for the sorties ``groups``: each one's transits, track and vertical profile.
 
@@ -209,7 +228,7 @@ def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
                                         straight=straight)
         return planned[key]
 
-    def flown(k: int, group, straight: bool):
+    def flown(k: int, group, straight: bool) -> _Sortie:
         stop = end if k == len(groups) - 1 else home
         p_in, join_in, r_in = transit(group[0], home, seed + 2 * k, True, straight)
         p_out, join_out, r_out = transit(group[-1], stop, seed + 2 * k + 1, False, straight)
@@ -225,26 +244,23 @@ def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
         xy, phase_i, sprayable, target, ground = resampled(track, terrain, c.spray_agl_m)
         began = time.perf_counter()
         piece, up, rep, factor = sortie_profile(spec, xy, ground, target)
-        lines = STRAIGHT_LINE in (r_in.result.algorithm, r_out.result.algorithm)
-        return record, (piece, phase_i, sprayable, ground, xy), up, rep, factor, time.perf_counter() - began, lines
+        return _Sortie(record, xy, phase_i, sprayable, ground, piece, up, rep, factor, time.perf_counter() - began,
+                       STRAIGHT_LINE in (r_in.result.algorithm, r_out.result.algorithm))
 
     transits, reports, offsets, along, parts, raises, factors, profile_s = [], [], [], 0.0, [], [], [], 0.0
     for k, group in enumerate(groups):
-        got = flown(k, group, straight=True)
-        if not got[3].feasible and got[6]:
-            again = flown(k, group, straight=False)
-            profile_s += got[5]
-            if again[3].feasible:
-                got = again
-        record, (piece, phase_i, sprayable, ground, xy), up, rep, factor, seconds, _ = got
-        transits.append(record)
-        raises.append(up)
-        reports.append(rep)
-        factors.append(factor)
+        tried = [flown(k, group, straight=True)]
+        if not tried[0].report.feasible and tried[0].straight:
+            tried.append(flown(k, group, straight=False))
+        got = tried[-1] if tried[-1].report.feasible else tried[0]
+        profile_s += sum(t.profile_s for t in tried)  # every profile derived counts
+        transits.append(got.record)
+        raises.append(got.raise_m)
+        reports.append(got.report)
+        factors.append(got.factor)
         offsets.append(along)
-        profile_s += seconds
-        along += float(np.hypot(*np.diff(xy, axis=0).T).sum())
-        parts.append((piece, phase_i, sprayable, ground, np.full(len(xy), k, dtype=np.int32)))
+        along += float(np.hypot(*np.diff(got.xy, axis=0).T).sum())
+        parts.append((got.path, got.phase_i, got.sprayable, got.ground, np.full(len(got.xy), k, dtype=np.int32)))
     return transits, parts, raises, reports, offsets, factors, profile_s
 
 
