@@ -12,7 +12,7 @@ from agrifly.flight.aircraft import FixedWing
 from agrifly.flight.feasibility import check_path
 from agrifly.flight.geometry import without_repeats
 from agrifly.planning.encoding import CURVE_RADIUS_FACTOR
-from agrifly.planning.route import (HEADINGS, ROUTE_GRADIENT_MARGIN_DEG, ROUTE_SLACK_M, Route, RouteEncoding,
+from agrifly.planning.route import (HEADINGS, worst_of_neighbours, ROUTE_GRADIENT_MARGIN_DEG, ROUTE_SLACK_M, Route, RouteEncoding,
                                     find_route, search_route)
 from agrifly.terrain.base import GridTerrain
 
@@ -206,3 +206,15 @@ def test_a_route_asked_to_arrive_on_a_heading_is_searched_backwards_with_the_cli
     assert math.atan2(y[-1] - y[-2], x[-1] - x[-2]) == pytest.approx(north, abs=math.radians(0.1))
     with pytest.raises(ValueError, match="a start_heading or an end_heading, not both"):
         search_route(FLAT, start, end, aircraft, start_heading=0.0, end_heading=north)
+
+
+@pytest.mark.parametrize("shape", [(1, 1), (1, 5), (4, 1), (7, 9)])
+def test_the_corridors_worst_of_neighbours_is_scipys_3x3_filter_value_for_value(shape):
+    ndimage = pytest.importorskip("scipy.ndimage")
+    a = np.random.default_rng(3).normal(size=shape) * 50.0
+    a[0, 0] = np.inf  # a wall
+    assert np.array_equal(worst_of_neighbours(a, np.maximum), ndimage.maximum_filter(a, size=3, mode="nearest"))
+    assert np.array_equal(worst_of_neighbours(a, np.minimum), ndimage.minimum_filter(a, size=3, mode="nearest"))
+    tiny = np.array([[1.0, 5.0, 2.0], [0.0, 3.0, 9.0]])  # by hand: each node's 3 x 3 around it, edges repeated
+    assert worst_of_neighbours(tiny, np.maximum).tolist() == [[5.0, 9.0, 9.0], [5.0, 9.0, 9.0]]
+    assert worst_of_neighbours(tiny, np.minimum).tolist() == [[0.0, 0.0, 2.0], [0.0, 0.0, 2.0]]

@@ -104,6 +104,20 @@ MAX_RASTER_NODES = 400_000
 MAX_BINS = 60_000_000
 
 
+def worst_of_neighbours(a: np.ndarray, pick) -> np.ndarray:
+    """Each node's worst value within one step, ``pick`` (``np.maximum`` or ``np.minimum``) of the 3 x 3
+    nodes around it, the edges repeated: ``(ny, nx) -> (ny, nx)``.
+
+    SciPy's ``ndimage.maximum_filter(a, size=3, mode="nearest")`` (and ``minimum_filter``), the same
+    values (a maximum is exact; tested against it), without importing ``scipy.ndimage``, which cost a
+    route search in a fresh process 0.1 s of about 1 s (issue 26).
+    """
+    padded = np.pad(a, 1, mode="edge")
+    ny, nx = a.shape
+    rows = pick(pick(padded[:, :nx], padded[:, 1:nx + 1]), padded[:, 2:])  # along x, then along y
+    return pick(pick(rows[:ny], rows[1:ny + 1]), rows[2:])
+
+
 @dataclass(frozen=True)
 class Corridor:
     """The floor and ceiling a track's states must lie between, on a raster.
@@ -129,8 +143,6 @@ class Corridor:
     @classmethod
     def of(cls, terrain: Terrain, aircraft: FixedWing, hazards=None, step: float = 15.0) -> "Corridor":
         """The corridor over ``terrain`` for ``aircraft`` (its ``min_clearance_m`` the whole margin)."""
-        from scipy.ndimage import maximum_filter, minimum_filter  # lazy: only a route search needs it
-
         b = terrain.bounds
         area = (b.xmax - b.xmin) * (b.ymax - b.ymin)
         step = max(float(step), math.sqrt(area / MAX_RASTER_NODES))
@@ -142,8 +154,8 @@ class Corridor:
         ceiling = ground + aircraft.max_agl_m
         # each node's value the worst within one step: a state checked at its nearest node holds
         # wherever it lies in that node's cell (the ground is bilinear between far coarser DEM nodes)
-        floor = maximum_filter(floor, size=3, mode="nearest") + ROUTE_SLACK_M
-        ceiling = minimum_filter(ceiling, size=3, mode="nearest") - ROUTE_SLACK_M
+        floor = worst_of_neighbours(floor, np.maximum) + ROUTE_SLACK_M
+        ceiling = worst_of_neighbours(ceiling, np.minimum) - ROUTE_SLACK_M
         if hazards is not None and getattr(hazards, "zones", ()):
             wall = hazards.zone_signed_distance(gx, gy) < hazards.margin_m + step
             floor[wall], ceiling[wall] = np.inf, -np.inf
