@@ -25,6 +25,7 @@ _EXPORTS = {  # name -> the module that defines it, imported on first use (PEP 5
     "FeasibilityReport": ".flight.feasibility",
     "check_path": ".flight.feasibility",
     "Safety": ".flight.safety",
+    "cover_mission": ".flightplan.replan",
     "plan_mission": ".flightplan.replan",
     "plan_with_way_home": ".flightplan.replan",
     "read_for_mission": ".flightplan.ends",
@@ -90,7 +91,8 @@ __all__ = [
     "AgriflyInputError", "Bounds", "CoverResult", "CoverSettings", "DEFAULT_WEIGHTS", "FeasibilityReport", "Field",
     "FixedWing", "GaussianHills", "GeoPoint", "GridTerrain", "IrrigationSettings", "MissionSpec", "OutsideTerrainError",
     "PathEncoding", "PathProblem", "Penalty", "PlanResult", "Result", "Safety", "Search", "SearchSettings", "Site",
-    "Spectrum", "Terrain", "Weather", "Weights", "Wind", "algorithm_names", "check_path", "cover", "get_algorithm",
+    "Spectrum", "Terrain", "Weather", "Weights", "Wind", "algorithm_names", "check_path", "cover", "cover_mission",
+    "get_algorithm",
     "get_map", "make_problem", "map_names", "minimize", "mission_safety", "open_source", "plan", "plan_batch",
     "plan_mission", "plan_with_way_home", "read_field", "read_for_mission", "read_obstacles", "run_batch",
 ]

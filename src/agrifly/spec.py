@@ -283,6 +283,12 @@ class CoverSettings:
         in place of the evaluation's ``flow_lpm``.
     max_flow_lpm : float or None
         The pump's largest flow (L/min): a rate or flow beyond it is refused; None: not checked.
+    take_off_heading_deg, landing_heading_deg : float or None
+        The heading (degrees clockwise from north) every sortie leaves home on, and arrives at its
+        landing place on (home, or the end point after the last): the transit's first or last piece is
+        then a straight line on it (a take-off or landing strip's direction); None: free.  Set by
+        :func:`~agrifly.flightplan.replan.cover_mission` where the take-off or landing fails on the
+        heading the transits chose.
 
     The boom flow and the deposit profile are the evaluation's (:class:`IrrigationSettings`).
     """
@@ -299,6 +305,8 @@ class CoverSettings:
     reserve: float = DEFAULT_RESERVE
     rate_lpha: float | None = None
     max_flow_lpm: float | None = None
+    take_off_heading_deg: float | None = None
+    landing_heading_deg: float | None = None
 
     def __post_init__(self):
         for name, what in (("endurance_s", "endurance"), ("rate_lpha", "application rate"),
@@ -316,6 +324,9 @@ class CoverSettings:
             require_positive("tank volume", self.tank_l)
         if self.angle_deg is not None and not math.isfinite(self.angle_deg):
             raise AgriflyInputError("the lane angle must be a finite number of degrees or auto")
+        for name, what in (("take_off_heading_deg", "take-off heading"), ("landing_heading_deg", "landing heading")):
+            if getattr(self, name) is not None:
+                require_finite(what, getattr(self, name))
         if not 0 < float(require_finite("CV limit", self.cv_limit)) < 1:
             raise AgriflyInputError(f"the CV limit must lie in (0, 1), got {self.cv_limit:g}")
         if not 0 <= float(require_finite("minimum coverage", self.min_coverage)) <= 1:

@@ -338,3 +338,39 @@ def test_the_report_says_the_transits_flew_straight_and_the_optimiser_asked_for_
     assert "transits: 2 straight lines, none searched (the optimiser, pso, was not needed)" in stdout
     summary = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert [t["to_field"]["algorithm"] for t in summary["transit"]] == ["straight line"]
+
+
+def _edge_dem(tmp_path, bowl: bool = False) -> list[str]:
+    """A geographic DEM 300 m above the datum (1 arc second cells, about 4.97 x 6.18 km) and a 6 ha field
+    400 m east of a home 100 m from its west edge, 10 m up; with ``bowl``, home 20 m up at the bottom of a
+    bowl rising 15 m within 100 m of it on every side (the 31 m cells' highest nodes 6 m above it).  The DEM's accuracy is given as 3 m (the margin 8 m)."""
+    lat0, lon0, n = 36.45, -84.05, 201
+    step_x = 111_320.0 * np.cos(np.radians(lat0 + 100 / 3600)) / 3600  # m per cell east at the DEM's centre
+    west = -(n - 1) / 2 * step_x
+    home_x = west + 100.0
+    y, x = (np.mgrid[0:n, 0:n] - (n - 1) / 2) * np.array([[[111_000.0 / 3600]], [[step_x]]])
+    heights = 300.0 + (np.minimum(0.15 * np.hypot(x - home_x, y), 15.0) if bowl else 0.0 * x)
+    dem = tmp_path / ("bowl.npz" if bowl else "edge.npz")
+    np.savez(dem, heights=heights, cell=1 / 3600, origin=(lon0, lat0), crs="geographic")
+    f = home_x + 400.0
+    return ["--dem", str(dem), "--field", f"{f:.1f},-100;{f + 300:.1f},-100;{f + 300:.1f},100;{f:.1f},100",
+            "--home", f"{home_x:.1f},0,{320 if bowl else 310}", "--dem-accuracy", "3", "--export", "plan", "--no-figure"]
+
+
+def test_a_cover_whose_landing_would_leave_the_terrain_lands_on_a_heading_where_its_files_pass(tmp_path):
+    out = tmp_path / "edge"
+    code, stdout, stderr = run_cli("cover", *_edge_dem(tmp_path), "--out", str(out))
+    assert code == 0, stderr
+    e = json.loads((out / "summary.json").read_text())["end_headings"]
+    assert e["found"] and e["failed"] == ["landing"]
+    assert (f"take-off and landing: the landing failed on the heading the first transits flew; flown again landing on "
+            f"{e['landing_heading_deg']:.0f} deg, where the files pass") in stdout
+    assert f"heading {e['landing_heading_deg']:03.0f} deg, touching down at" in stdout  # the landing flies it
+    assert plan_problems(json.loads((out / "mission.plan").read_text())) == []
+
+
+def test_a_cover_from_a_bowl_no_landing_leaves_says_so_and_exits_3(tmp_path):
+    code, stdout, stderr = run_cli("cover", *_edge_dem(tmp_path, bowl=True), "--out", str(tmp_path / "bowl"))
+    assert code == 3
+    assert "the landing passes on 0 of 72 headings, so no cover was flown again" in stdout
+    assert "where the terrain allows no take-off or landing there, --finish rtl leaves it out" in stderr

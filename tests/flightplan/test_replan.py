@@ -197,3 +197,93 @@ def test_a_landing_that_passes_on_no_heading_is_not_planned_again():
     assert end_headings_line(e) == ("take-off and landing: the landing failed on the heading the first plan flew; the "
                                     "landing passes on 0 of 72 headings; no plan made again can pass its landing, so "
                                     "none was made")
+
+
+# ----- cover_mission: a whole-field mission flown again to land (or take off) on a heading that passes -----
+
+def edge_cover_spec(home=(100.0, 400.0, 10.0), **cover):
+    """Flat ground 1.2 x 0.8 km (10 m cells), a 6 ha field east of home, home 100 m from the west edge, 10 m up:
+    the transit home arrives heading about west, and the landing's 38 m glide and 108 m float then leave the
+    terrain; on a heading within about 43 deg of north or south they stay on it."""
+    from dataclasses import replace
+
+    from agrifly.mission import cover_spec
+
+    terrain = GridTerrain(np.zeros((81, 121)), origin=(0.0, 0.0), cell=10.0, name="flat")
+    spec = cover_spec(terrain, "500,300;800,300;800,500;500,500", home=home)
+    return replace(spec, cover=replace(spec.cover, **cover)) if cover else spec
+
+
+def last_bearing(path, first=False) -> float:
+    a, b = (path[0], path[1]) if first else (path[-2], path[-1])
+    return math.degrees(math.atan2(b[0] - a[0], b[1] - a[1])) % 360.0
+
+
+def test_a_cover_whose_landing_leaves_the_terrain_is_flown_again_landing_on_a_heading_where_it_passes():
+    from agrifly.flightplan import flight_plan_of
+    from agrifly.flightplan.replan import cover_mission
+    from agrifly.io.report import cover_end_headings_line
+    from agrifly.mission import cover
+
+    spec = edge_cover_spec()
+    first = cover(spec)
+    checks = {c.name: c for c in flight_plan_of(first).sorties[0].checks}
+    assert first.feasibility.feasible and checks["take-off"].ok and not checks["landing"].ok
+    assert "leave the terrain read" in checks["landing"].line
+    r = cover_mission(spec)
+    e = r.summary()["end_headings"]
+    assert e["found"] and e["failed"] == ["landing"] and not any(t["passes"] for t in e["tried"][:-1])
+    heading = e["landing_heading_deg"]
+    assert heading in e["landing_headings_deg"]  # one of the headings the landing passes on (every 5 deg)
+    assert abs(math.sin(math.radians(heading))) <= 100.0 / (108.0 + 38.0) + 0.02  # the float stays on the terrain
+    assert r.spec.cover.landing_heading_deg == heading  # the result's spec is what flew: it flies the same again
+    assert np.array_equal(cover(r.spec).path, r.path)
+    assert last_bearing(r.path) == pytest.approx(heading, abs=1e-6)  # the last chord lies on it
+    assert flight_plan_of(r).ok
+    # the lanes and their spray are the first cover's; only the way home changed
+    assert [(lg.entry.tolist(), lg.exit.tolist()) for lg in r.legs] == [(lg.entry.tolist(), lg.exit.tolist())
+                                                                         for lg in first.legs]
+    assert r.evaluation["coverage_rate"] == first.evaluation["coverage_rate"]
+    assert cover_end_headings_line(e) == ("take-off and landing: the landing failed on the heading the first "
+                                          f"transits flew; flown again landing on {heading:.0f} deg, where the files pass")
+    # a cover whose files pass is returned as it is
+    assert cover_mission(edge_cover_spec(landing_heading_deg=heading)).summary().get("end_headings") is None
+
+
+def test_a_cover_asked_to_leave_and_land_on_headings_flies_its_transits_straight_on_them():
+    from agrifly.mission import cover
+
+    r = cover(edge_cover_spec(take_off_heading_deg=10.0, landing_heading_deg=200.0))
+    assert last_bearing(r.path, first=True) == pytest.approx(10.0, abs=1e-6)
+    assert last_bearing(r.path) == pytest.approx(200.0, abs=1e-6)
+    assert [t["to_field"]["algorithm"] for t in r.transits] == [t["from_field"]["algorithm"] for t in r.transits] \
+        == ["straight line"]
+
+
+def test_a_heading_with_no_flyable_straight_transit_is_refused_and_a_heading_must_be_a_number():
+    from agrifly import AgriflyInputError
+    from agrifly.mission import cover
+    from agrifly.mission.transit import HeadingNotFlyable
+
+    # home 30 m from the west edge, landing heading east: the transit would meet the lanes two turn radii
+    # (79 m) or more behind home, off the terrain
+    with pytest.raises(HeadingNotFlyable, match="no straight transit that arrives at home on 90 deg is flyable"):
+        cover(edge_cover_spec(home=(30.0, 400.0, 10.0), landing_heading_deg=90.0))
+    with pytest.raises(HeadingNotFlyable, match="no straight transit that leaves home on 270 deg"):
+        cover(edge_cover_spec(home=(30.0, 400.0, 10.0), take_off_heading_deg=270.0))
+    with pytest.raises(AgriflyInputError, match="take-off heading"):
+        edge_cover_spec(take_off_heading_deg=float("nan"))
+
+
+@pytest.mark.parametrize("record, line", [
+    ({"failed": ["landing"], "headings": 72, "tried": [], "found": False, "landing_headings_deg": []},
+     "the landing passes on 0 of 72 headings, so no cover was flown again"),
+    ({"failed": ["landing", "take-off"], "headings": 72, "found": False, "landing_headings_deg": [0.0, 5.0],
+      "take_off_headings_deg": [90.0], "tried": [{"flyable": True, "passes": False}, {"flyable": False, "passes": False}]},
+     "the landing passes on 2 of 72 headings; the take-off passes on 1 of 72 headings; of the 2 covers flown again "
+     "on them (1 flyable), none has files that pass")])
+def test_the_report_says_why_no_cover_flown_again_was_kept(record, line):
+    from agrifly.io.report import cover_end_headings_line
+
+    first = "the " + " and the ".join(record["failed"]) + " failed on the heading the first transits flew; "
+    assert cover_end_headings_line(record) == "take-off and landing: " + first + line

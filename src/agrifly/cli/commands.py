@@ -9,7 +9,7 @@ import webbrowser
 from ..experiments import reproduce
 from ..flight.presets import get_aircraft
 from ..flightplan import flight_plan_of, planned_spray
-from ..flightplan.replan import plan_mission
+from ..flightplan.replan import cover_mission, plan_mission
 from ..io import report as text
 from ..io.figures import FigureWorker, render_cover_pngs, render_plan_pngs
 from ..io.jsonio import summary_json
@@ -17,7 +17,6 @@ from ..io.missionfiles import parse_formats
 from ..io.pathcsv import read_path_csv
 from ..io.progress import SearchProgress, progress_wanted
 from ..io.rundir import view_run, write_cover_outputs, write_export, write_plan_outputs, write_simulation_outputs
-from ..mission import cover
 from ..optimizers import algorithm_names, get_algorithm
 from ..optimizers.bench import run_bench, summary_table
 from ..simulation.files import flight_spec_of, mission_files_written, simulate_files
@@ -88,7 +87,7 @@ def cmd_plan(args) -> int:
 
 
 def cmd_cover(args) -> int:
-    return _mission(args, build.cover_spec, cover, "transits", write_cover_outputs, render_cover_pngs, text.cover_text,
+    return _mission(args, build.cover_spec, cover_mission, "transits", write_cover_outputs, render_cover_pngs, text.cover_text,
                     "the mission is not flyable")
 
 

@@ -17,7 +17,8 @@ The same holds for a take-off from the ground and a landing ahead of the end (:m
 straight line on the heading the path leaves or arrives on, and on a mountainside it may meet the
 ground on that heading and clear it on another.  :func:`plan_mission` then plans again to leave or
 arrive on a heading where it passes (:func:`~agrifly.planning.plan.plan_departing`,
-:func:`~agrifly.planning.plan.plan_arriving`).
+:func:`~agrifly.planning.plan.plan_arriving`); :func:`cover_mission` flies a whole-field mission again with
+its transits leaving home or arriving on such a heading.
 """
 
 from __future__ import annotations
@@ -27,6 +28,8 @@ import time
 from dataclasses import replace
 
 from ..flight.geometry import compass_deg
+from ..mission import cover
+from ..mission.transit import HeadingNotFlyable
 from ..planning.lattice import HEADINGS
 from ..planning.plan import plan, plan_arriving, plan_departing
 from . import flight_plan_of
@@ -56,6 +59,25 @@ def _counted(kept, first, began: float, evaluations: int, **fields):
     checks), and ``evaluations`` (the first plan's and every plan made again's)."""
     return replace(kept, **fields, result=replace(kept.result, evaluations=evaluations,
                                                   wall_time_s=first.result.wall_time_s + time.perf_counter() - began))
+
+
+def _ordered(headings: list, path, which: str, apart_deg: float = 0.0) -> list:
+    """The ``headings`` (rad) a take-off or landing passes on, in the order to try them: those whose
+    neighbours (``360 / END_HEADINGS`` deg either side) pass too first (a route may arrive or leave a few
+    degrees off the heading asked, on an arc half the angle its chord subtends), then the least change
+    from the heading ``path`` leaves on (``which="take-off"``) or arrives on; with ``apart_deg``, none
+    within that angle of one before it."""
+    at = path_heading(path, first=which == "take-off")
+    flown = math.atan2(at[1], at[0])
+    step = 2.0 * math.pi / END_HEADINGS
+    have = {round(h / step) for h in headings}
+    inside = lambda h: {(round(h / step) + d) % END_HEADINGS for d in (-1, 1)} <= have  # noqa: E731
+    turn = lambda a, b: abs((a - b + math.pi) % (2.0 * math.pi) - math.pi)  # noqa: E731
+    out = []
+    for h in sorted(headings, key=lambda h: (not inside(h), turn(h, flown))):
+        if all(turn(h, o) >= math.radians(apart_deg) - 1e-9 for o in out):
+            out.append(h)
+    return out
 
 
 def plan_with_way_home(spec, *, callback=None):
@@ -175,16 +197,7 @@ def plan_mission(spec, *, callback=None):
     if not all(passing.values()):  # an end that passes on no heading fails every plan made again
         return _counted(first, first, began, evaluations, end_headings=record)
     for which in failing:
-        at = path_heading(first.path, first=which == "take-off")
-        flown = math.atan2(at[1], at[0])
-        headings = passing[which]
-        step = 2.0 * math.pi / END_HEADINGS
-        have = {round(h / step) for h in headings}
-        # a route may arrive or leave a few degrees off the heading asked (on an arc: half the angle its chord
-        # subtends): the headings whose neighbours pass too first, then the least change of heading
-        inside = lambda h: {(round(h / step) + d) % END_HEADINGS for d in (-1, 1)} <= have  # noqa: E731
-        turned = lambda h: abs((h - flown + math.pi) % (2.0 * math.pi) - math.pi)  # noqa: E731
-        for heading in sorted(headings, key=lambda h: (not inside(h), turned(h)))[:MAX_REPLANS]:
+        for heading in _ordered(passing[which], first.path, which)[:MAX_REPLANS]:
             if limit is not None and first.result.wall_time_s + time.perf_counter() - began >= limit:
                 break
             make = plan_arriving if which == "landing" else plan_departing
@@ -199,3 +212,71 @@ def plan_mission(spec, *, callback=None):
                 return _counted(again, first, began, evaluations, attempts=again.attempts + first.attempts,
                                 end_headings=record, wider_read=first.wider_read)
     return _counted(first, first, began, evaluations, end_headings=record)
+
+
+#: Least angle between two headings :func:`cover_mission` flies again on: a cover's transit on a heading is a
+#: straight line, exactly on it, so the next heading tried should differ in what it meets, not by 5 deg.
+COVER_HEADINGS_APART_DEG = 30.0
+
+
+def cover_mission(spec, *, callback=None):
+    """:func:`~agrifly.mission.cover.cover` of ``spec``, with a take-off and a landing that pass where it asks
+    for them: :func:`plan_mission`'s rule for a whole-field mission.
+
+    Where the mission takes off from the ground (``launch="ground"``) or lands (``finish="land"``), the
+    cover is flyable, its settings leave that heading free, and the take-off or landing of a sortie fails on
+    the heading its transit leaves home or arrives on, the headings on which it passes are found
+    (:func:`~.ends.passing_headings`: a landing at home and at the end point, on the headings both pass on,
+    where the sorties land at both) and the mission is flown again with its transits leaving or arriving
+    on one (:class:`~agrifly.spec.CoverSettings`' ``take_off_heading_deg`` and ``landing_heading_deg``: the
+    transit's first or last piece a straight line on it), those of :func:`_ordered` first, at least
+    :data:`COVER_HEADINGS_APART_DEG` apart, at most :data:`MAX_REPLANS` (a take-off and a landing both
+    failing are tried together, the n-th heading of each).  The first cover flown again that is flyable and
+    whose files pass what the first one's failed is returned; otherwise the first, as it is.  Either way
+    ``end_headings`` records what was tried (``summary.json``'s ``end_headings``).
+
+    Returns
+    -------
+    CoverResult
+    """
+    first = cover(spec, callback=callback)
+    fp, c = spec.flight_plan, spec.cover
+    if not (fp.launch == "ground" or fp.finish == "land") or not first.feasibility.feasible:
+        return first
+    failed = {ch.name for s in flight_plan_of(first).sorties for ch in s.checks if not ch.ok}
+    free = {"take-off": c.take_off_heading_deg is None, "landing": c.landing_heading_deg is None}
+    failing = [w for w in ("landing", "take-off") if w in failed and free[w]]
+    if not failing:
+        return first
+    began, files = time.perf_counter(), spec.for_files()
+    stops = [spec.end] + ([spec.start] if int(first.sortie.max()) > 0 and tuple(spec.end) != tuple(spec.start) else [])
+    passing = {"take-off": lambda: passing_headings(files, "take-off", END_HEADINGS),
+               "landing": lambda: sorted(set.intersection(*(set(passing_headings(replace(files, end=tuple(p)), "landing",
+                                                                                  END_HEADINGS)) for p in stops)))}
+    passing = {w: passing[w]() for w in failing}
+    record = {"failed": failing, "headings": END_HEADINGS, "tried": [], "found": False,
+              **{f"{w.replace('-', '_')}_headings_deg": [compass_deg(h) for h in hs] for w, hs in passing.items()}}
+    if all(passing.values()):  # an end that passes on no heading fails every cover flown again
+        order = {w: _ordered(passing[w], first.path, w, COVER_HEADINGS_APART_DEG) for w in failing}
+        for k in range(min(MAX_REPLANS, max(len(o) for o in order.values()))):
+            asked = {f"{w.replace('-', '_')}_heading_deg": compass_deg(o[min(k, len(o) - 1)]) for w, o in order.items()}
+            tried = {**asked, "flyable": False, "passes": False}
+            record["tried"].append(tried)
+            try:
+                again = cover(replace(spec, cover=replace(c, **asked)), callback=callback)
+            except HeadingNotFlyable as why:
+                tried["why"] = str(why)
+                continue
+            left = {ch.name for s in flight_plan_of(again).sorties for ch in s.checks if not ch.ok}
+            tried.update(flyable=again.feasibility.feasible, passes=not (set(failing) & left) and left <= failed)
+            if tried["flyable"] and tried["passes"]:
+                record.update(found=True, **asked)
+                return _timed(again, first, began, record)
+    return _timed(first, first, began, record)
+
+
+def _timed(kept, first, began: float, record: dict):
+    """``kept`` (the first cover, or one flown again) with ``end_headings`` set and its total time counting
+    the first cover's and every check and cover since ``began``."""
+    total = first.timings_s["total"] + time.perf_counter() - began
+    return replace(kept, end_headings=record, timings_s={**kept.timings_s, "total": total})

@@ -106,6 +106,23 @@ def end_headings_line(e: dict) -> str:
     return f"take-off and landing: {first}; {found}" + (f"; {tried}" if e["headings_tried"] or none else "")
 
 
+def cover_end_headings_line(e: dict) -> str:
+    """What :func:`~agrifly.flightplan.replan.cover_mission` did about a take-off or landing, in one line."""
+    failed = " and the ".join(e["failed"])
+    first = f"the {failed} failed on the heading the first transits flew"
+    if e["found"]:
+        flown = " and ".join(f"{'leaving home' if w == 'take-off' else 'landing'} on "
+                             f"{e[w.replace('-', '_') + '_heading_deg']:.0f} deg" for w in e["failed"])
+        return f"take-off and landing: {first}; flown again {flown}, where the files pass"
+    found = "; ".join(f"the {w} passes on {len(e[w.replace('-', '_') + '_headings_deg'])} of {e['headings']} headings"
+                      for w in e["failed"])
+    if not e["tried"]:
+        return f"take-off and landing: {first}; {found}, so no cover was flown again"
+    flyable = sum(t["flyable"] for t in e["tried"])
+    return (f"take-off and landing: {first}; {found}; of the {len(e['tried'])} covers flown again on them "
+            f"({flyable} flyable), none has files that pass")
+
+
 def route_line(route: dict | None) -> str:
     """``flown along a searched route: 7.02 km, 1314 deg of turns (+0.15 turns net) ...`` ("" without one)."""
     if route is None:
@@ -234,6 +251,7 @@ def cover_text(result, written) -> str:
                             f"{x['treated_ha']:.2f} ha" for x in ev["sorties"]) if len(ev["sorties"]) > 1 else ""),
         sortie_limits_line(s["sprayer"], sorties, ev["sorties"]),
         transits_line(s["transit"], s["algorithm"]),
+        *([cover_end_headings_line(s["end_headings"])] if s.get("end_headings") else []),
         f"min clearance {f.min_clearance_m:.1f} m (limit {f.min_clearance_limit_m:g}), tightest turn "
         f"{f.min_turn_radius_m or float('inf'):.1f} m (R_min {f.r_min_m:.1f}), max climb {f.max_climb_deg:.1f} / "
         f"dive {f.max_dive_deg:.1f} deg",

@@ -45,7 +45,7 @@ from ..spray.deposit import flow_for_rate
 from ..spray.evaluate import IrrigationSettings
 from ..spray.target import Field
 from ..terrain.site import Site
-from .direction import choose_direction, field_widths, fitted_spacing, math_to_bearing, zone_penalty
+from .direction import bearing_to_math, choose_direction, field_widths, fitted_spacing, math_to_bearing, zone_penalty
 from .evaluate import evaluate_cover, unsprayed
 from .lanes import DepositEdge, count_reason, effective_swath, joins, layout, order_lanes
 from .result import CoverResult
@@ -219,19 +219,20 @@ def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
     """
     c, terrain, seed = spec.cover, spec.site.terrain, spec.search.seed
     home, end = np.asarray(spec.start, float), np.asarray(spec.end, float)
+    leave, land = (None if h is None else bearing_to_math(h) for h in (c.take_off_heading_deg, c.landing_heading_deg))
 
-    def transit(leg, other, k: int, arrive: bool, straight: bool):
+    def transit(leg, other, k: int, arrive: bool, straight: bool, heading):
         point = leg.entry if arrive else leg.exit
-        key = (arrive, *np.round(point, 9), round(leg.heading, 12), *np.round(other, 9), k, straight)
+        key = (arrive, *np.round(point, 9), round(leg.heading, 12), *np.round(other, 9), k, straight, heading)
         if key not in planned:
             planned[key] = best_transit(spec, leg, other, radius, k, arrive=arrive, callback=callback,
-                                        straight=straight)
+                                        straight=straight, heading=heading)
         return planned[key]
 
     def flown(k: int, group, straight: bool) -> _Sortie:
         stop = end if k == len(groups) - 1 else home
-        p_in, join_in, r_in = transit(group[0], home, seed + 2 * k, True, straight)
-        p_out, join_out, r_out = transit(group[-1], stop, seed + 2 * k + 1, False, straight)
+        p_in, join_in, r_in = transit(group[0], home, seed + 2 * k, True, straight, leave)
+        p_out, join_out, r_out = transit(group[-1], stop, seed + 2 * k + 1, False, straight, land)
         links = []
         track = Track()
         track.add(p_in[:, :2], "transit", z=p_in[:, 2])

@@ -46,6 +46,9 @@ class CoverResult:
         the climb and dive limits.
     vertical_radius_m : list of float
         Per sortie, the rounding radius of its pull-ups and push-overs.
+    end_headings : dict, optional
+        What :func:`~agrifly.flightplan.replan.cover_mission` tried where a take-off or landing failed on the
+        heading the first cover's transits flew (``summary.json``'s ``end_headings``).
     """
 
     spec: MissionSpec
@@ -70,6 +73,7 @@ class CoverResult:
     grids: tuple = None
     end_raises: list = None
     vertical_radius_m: list = None
+    end_headings: dict | None = None
 
     @property
     def terrain(self):
@@ -165,4 +169,5 @@ class CoverResult:
             "timings_s": self.timings_s,
             "safety": spec.safety.to_dict(spec.aircraft),
             "geo": geo_summary(site.geo),
+            **({"end_headings": self.end_headings} if self.end_headings is not None else {}),
         }

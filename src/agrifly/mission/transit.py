@@ -16,7 +16,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from ..flight.geometry import along_track
+from ..errors import AgriflyInputError
+from ..flight.geometry import along_track, compass_deg
 from ..flight.vertical import CLEARANCE_MARGIN_M, profile_raises, safe_floor
 from ..planning.plan import plan, straight_plan
 from ..terrain.base import height_clamped
@@ -26,6 +27,13 @@ from .track import SAMPLE_STEP_M, dubins_samples, heading
 
 #: Junction candidates of :func:`junctions` tried per lane end (besides the tangent points).
 JUNCTION_CANDIDATES = 3
+#: Distances from home (turn radii) of the meeting points tried on a heading asked (:func:`best_transit`'s
+#: ``heading``): from the nearest :func:`_meeting_point` allows to a long approach over rising ground.
+HEADING_JUNCTIONS_R = (2.0, 3.0, 4.0, 6.0, 9.0, 13.0)
+
+
+class HeadingNotFlyable(AgriflyInputError):
+    """No straight transit on the heading asked is flyable, on the terrain and out of the no-fly zones."""
 
 
 def transit_summary(res) -> dict:
@@ -202,7 +210,8 @@ def _meeting_point(spec, q, other, radius: float) -> bool:
     return bool(np.hypot(*(q - np.asarray(other, float)[:2])) >= 2.0 * radius)
 
 
-def best_transit(spec, leg: Leg, other, radius: float, seed: int, arrive: bool, callback=None, straight: bool = True):
+def best_transit(spec, leg: Leg, other, radius: float, seed: int, arrive: bool, callback=None, straight: bool = True,
+                 heading: float | None = None):
     """The transit and Dubins join between ``other`` and a lane end that are shortest and flyable.
 
     First the straight lines from ``other`` to the meeting points of :func:`tangent_junctions` and
@@ -215,11 +224,19 @@ def best_transit(spec, leg: Leg, other, radius: float, seed: int, arrive: bool, 
     ``straight=False``: the searches only (no straight line), as :func:`~agrifly.mission.cover.cover`
     asks for a sortie whose straight transits leave its whole profile not flyable.
 
+    ``heading`` (rad, counter-clockwise from +x): the transit leaves ``other`` on it (``arrive``) or
+    arrives there on it, a take-off's or landing's direction: its meeting points then lie on that line
+    through ``other`` (:data:`HEADING_JUNCTIONS_R` turn radii ahead of it or behind it), the transit is the
+    straight line and the Dubins join the whole turn; :class:`HeadingNotFlyable` where no such line is
+    flyable with its join on the terrain and out of the no-fly zones.
+
     Returns ``(transit path, join samples (K, 2), plan result)``; for ``arrive`` the join
     runs from the transit's end into the leg's entry, otherwise from the leg's exit to the
     transit's start.
     """
     point, other = (leg.entry if arrive else leg.exit), np.asarray(other, float)
+    if heading is not None:
+        return _on_heading(spec, leg, other, radius, seed, arrive, heading)
     found = junctions(spec, point, leg.heading, other, radius, arrive)
     best = None
     for q in (tangent_junctions(spec, point, leg.heading, other, radius, arrive) + found) if straight else []:
@@ -230,6 +247,23 @@ def best_transit(spec, leg: Leg, other, radius: float, seed: int, arrive: bool, 
         return best[1], best[2], best[3]
     for q in found:
         best = _judged(spec, leg, other, q, radius, seed, arrive, best, callback, straight=False)
+    return best[1], best[2], best[3]
+
+
+def _on_heading(spec, leg: Leg, other: np.ndarray, radius: float, seed: int, arrive: bool, heading: float):
+    """:func:`best_transit` on a heading asked (its docstring)."""
+    u = np.array([math.cos(heading), math.sin(heading)])
+    ahead = 1.0 if arrive else -1.0  # a departure meets the lanes ahead of home, a return comes from behind it
+    best = None
+    for f in HEADING_JUNCTIONS_R:
+        q = other[:2] + ahead * f * radius * u
+        if _meeting_point(spec, q, other, radius):
+            best = _judged(spec, leg, other, q, radius, seed, arrive, best, None, straight=True)
+    if best is None or best[0][:3] != (False, 0, False):
+        where = "leaves home" if arrive else "arrives at home" if np.array_equal(other, spec.start) else \
+            "arrives at the end point"
+        raise HeadingNotFlyable(f"no straight transit that {where} on {compass_deg(heading):.0f} deg is flyable with "
+                                "its turn to the lanes on the terrain and out of the no-fly zones")
     return best[1], best[2], best[3]
 
 
