@@ -580,3 +580,43 @@ def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs
     import agrifly.terrain.dem as dem_module
     monkeypatch.setattr(dem_module, "MAX_DEM_CELLS", first.terrain.heights.size + 1)
     assert room_for_ends(src, first, around, ac, settings, path[0], path[-1]) == (first, first, None)
+
+
+def test_a_tailwind_draws_the_take_off_and_the_landing_as_shallow_as_the_climb_and_sink_fly_them_over_the_ground():
+    """Flying east with 5 m/s from the west (behind): the climb at 14.5 deg to the air at 15 m/s rises
+    ``15 sin(14.5)`` m for every ``15 cos(14.5) + 5`` m over the ground; the glide, at the approach airspeed
+    0.9 x 15 m/s, ``13.5 sin(14.5)`` for ``13.5 cos(14.5) + 5``; the float strip 8 s at 13.5 + 5 m/s.  A
+    headwind changes nothing (not counted on), a crosswind neither."""
+    from dataclasses import replace
+
+    from agrifly.flightplan.ends import float_strip_m, over_ground_rad, tailwind_mps
+    from agrifly.spray.drift import Weather, Wind
+
+    g = math.radians(14.5)
+    up = lambda v, w: v * math.sin(g) / (v * math.cos(g) + w)  # noqa: E731
+    assert math.tan(over_ground_rad(g, 15.0, 5.0)) == pytest.approx(up(15.0, 5.0), rel=1e-12)
+    assert over_ground_rad(g, 15.0, 0.0) == over_ground_rad(g, 15.0, -4.0) == pytest.approx(g, rel=1e-15)
+    assert float_strip_m(15.0, 5.0) == pytest.approx(8.0 * 18.5) and float_strip_m(15.0, -3.0) == float_strip_m(15.0)
+    west = Wind(5.0, 270.0)
+    assert tailwind_mps(west, (1.0, 0.0)) == pytest.approx(5.0) and tailwind_mps(west, (-2.0, 0.0)) == pytest.approx(-5.0)
+    assert tailwind_mps(west, (0.0, 1.0)) == pytest.approx(0.0, abs=1e-12) and tailwind_mps(None, (1.0, 0.0)) == 0.0
+    site, path = flat_site(), straight()
+    calm = spec_of(site, path)
+    for wind, climb, glide, strip in ((west, up(15.0, 5.0), up(13.5, 5.0), 8.0 * 18.5),
+                                      (Wind(5.0, 90.0), TAN, TAN, 8.0 * 13.5),  # a headwind
+                                      (Wind(5.0, 0.0), TAN, TAN, 8.0 * 13.5)):  # from the north: across
+        fp = build_flight_plan(replace(calm, weather=Weather(wind=wind)), path, np.zeros(len(path), bool))
+        (s,) = fp.sorties
+        assert fp.ok, fp.problems()
+        take_off, land = s.items[0], s.items[-1]
+        assert s.home == pytest.approx((500.0 - 20.0 / climb, 0.0, 0.0), abs=0.05)
+        assert take_off.params[0] == pytest.approx(14.5)  # NAV_TAKEOFF's pitch: the climb to the air
+        assert land.xyz == pytest.approx((900.0 + 20.0 / glide, 0.0, 0.0), abs=0.05)
+        assert s.landing["strip_m"] == pytest.approx(strip)
+    # a return turns through every heading: it is checked climbing as a tailwind of the whole wind speed lets it
+    from agrifly.flightplan.returns import climb_over_ground
+
+    assert climb_over_ground(calm) == pytest.approx(TAN, rel=1e-12)
+    assert climb_over_ground(replace(calm, weather=Weather(wind=Wind(5.0, 0.0)))) == pytest.approx(up(15.0, 5.0))
+    assert "a 104 m climb at 10.9 deg over the ground, with 5.0 m/s from behind to the path's start" in \
+        build_flight_plan(replace(calm, weather=Weather(wind=west)), path, np.zeros(len(path), bool)).sorties[0].checks[0].line

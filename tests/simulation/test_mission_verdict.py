@@ -139,3 +139,25 @@ def test_a_take_off_below_the_margin_but_within_the_plans_rule_passes_and_below_
     cols["clearance_m"][2] = 4.0
     _, ok, reason = _score(cols, np.array([1.0, FLOOR, FLOOR]))
     assert reason == "came within 4.0 m of the ground or an obstacle (margin 5 m) at (100, 0), t = 2.0 s, auto phase"
+
+
+@pytest.mark.parametrize("wind, ok", [(None, False), ((5.0, 270.0), True), ((5.0, 90.0), False)])
+def test_a_touchdown_is_judged_by_the_strip_the_plan_checked_lengthened_by_a_tailwind(wind, ok):
+    """A landing east at 30 m/s cruise touching down 240 m past its land point: beyond the still-air strip
+    (8 s x 27 m/s = 216 m), within the one a 5 m/s tailwind gives (8 s x 32 m/s = 256 m); a headwind is not
+    counted on."""
+    from agrifly.spray.drift import Wind
+
+    n = 4
+    cols = {**_cols([0.0, 50.0, 100.0, 150.0], ["auto", "auto", "land", "land"], [50.0] * n, [3] * n),
+            "time_s": np.arange(n, dtype=float), "z": np.zeros(n), "cross_track_m": np.zeros(n),
+            "bank_deg": np.zeros(n), "pitch_deg": np.zeros(n), "airspeed_mps": np.full(n, 30.0),
+            "pump": np.zeros(n, int), "agl": np.full(n, 50.0), "outside": np.zeros(n, bool), "in_zone": np.zeros(n, bool)}
+    guide = SimpleNamespace(events=[], outcome="landed 240 m beyond the land point", notes=[], cruise=30.0, items=[],
+                            index=0, touchdown={"beyond_land_point_m": 240.0}, land_heading=(1.0, 0.0))
+    _, flown_ok, reason = score_mission(cols, guide, [], (0.0, 0.0, 0.0), SimpleNamespace(stall_mps=10.0), FLOOR,
+                                        10.0, 20.0, True, 100.0, None, need=np.full(n, FLOOR), tracking_m=TRACKING,
+                                        wind=None if wind is None else Wind(*wind))
+    assert flown_ok is ok, reason
+    if not ok:
+        assert reason == "floated 240 m past the land point, beyond the 216 m strip the plan checked"

@@ -51,11 +51,36 @@ FLOAT_S = 8.0
 STRIP_DIP_M = 0.1
 
 
-def float_strip_m(cruise_mps: float) -> float:
+def float_strip_m(cruise_mps: float, tailwind: float = 0.0) -> float:
     """The strip (m) beyond the land point a landing may touch down in: :data:`FLOAT_S` at the
-    approach airspeed, 0.9 of the cruise ``cruise_mps``.  The plan checks it and the simulated
-    flight is judged by it."""
-    return FLOAT_S * 0.9 * cruise_mps
+    approach ground speed, 0.9 of the cruise ``cruise_mps`` plus the ``tailwind`` (m/s along the
+    landing's heading, :func:`tailwind_mps`; a headwind is not counted on, a wind may drop).  The plan
+    checks it and the simulated flight is judged by it."""
+    return FLOAT_S * (0.9 * cruise_mps + max(0.0, tailwind))
+
+
+def tailwind_mps(wind, u) -> float:
+    """The component (m/s) of ``wind`` (:class:`~agrifly.spray.drift.Wind` or None) along the horizontal
+    heading ``u`` ``(east, north[, up])``: positive from behind, negative a headwind, 0 without a wind."""
+    if wind is None or not wind.speed_mps:
+        return 0.0
+    u = np.asarray(u, float)[:2]
+    return float(np.dot(wind.velocity, u)) / max(float(np.hypot(*u)), 1e-12)
+
+
+def over_ground_rad(gamma: float, airspeed_mps: float, tailwind: float) -> float:
+    """The slope over the ground (rad) of a climb or glide flown at ``gamma`` to the air at ``airspeed_mps``
+    with ``tailwind`` (m/s) from behind: ``atan(V sin(gamma) / (V cos(gamma) + w))``.
+
+    ArduPlane's TECS climbs and sinks relative to the air, within ``TECS_CLMB_MAX`` and ``TECS_SINK_MAX``
+    (``mission.param``: the climb and dive limits at the planned airspeed), while a tailwind carries the
+    aircraft faster over the ground: a take-off line or landing glide drawn at ``gamma`` over the ground
+    asks for more climb or sink than the limits give, and is not flown (JSBSim: a J-3 Cub landing at 4 deg
+    from 60 m with 4 m/s from behind touched down 245 m past the land point, beyond its 216 m strip,
+    ``docs/landing-float.md``).  A headwind, which steepens the line, is not counted on.
+    """
+    w = max(0.0, tailwind)
+    return math.atan2(airspeed_mps * math.sin(gamma), airspeed_mps * math.cos(gamma) + w)
 
 
 def strip_fall_limit(aircraft) -> float:
@@ -406,27 +431,35 @@ def passing_headings(spec, which: str, n: int = 72) -> list[float]:
     return out
 
 
+def _wind_note(tail: float) -> str:
+    """`` over the ground, with 3.0 m/s from behind`` where a tailwind made the line shallower ("" where none)."""
+    return f" over the ground, with {tail:.1f} m/s from behind" if tail > 0.05 else ""
+
+
 def build_take_off(spec, path) -> tuple[list, Check, dict]:
     """``NAV_TAKEOFF`` from the launch point behind the path's start: the straight climb on the
     path's first heading at the climb limit less :data:`SLOPE_MARGIN_DEG` that ends at the
-    path's first sample, so that the whole path is flown as planned."""
+    path's first sample, so that the whole path is flown as planned; under a tailwind the line is the
+    shallower one that climb makes over the ground (:func:`over_ground_rad`)."""
     ac = spec.flight_aircraft
-    gamma = take_off_slope_rad(ac)
     u = path_heading(path, first=True)
-    figures, problems = _to_ground(spec, path[0], -u, gamma, "take-off")
-    figures["heading_deg"] = bearing_deg(u)
+    pitch = math.degrees(take_off_slope_rad(ac))  # NAV_TAKEOFF's: the climb to the air
+    tail = tailwind_mps(spec.weather.wind, u)
+    figures, problems = _to_ground(spec, path[0], -u, over_ground_rad(take_off_slope_rad(ac), ac.airspeed_mps, tail),
+                                   "take-off")
+    figures.update(heading_deg=bearing_deg(u), tailwind_mps=tail)
     start = path[0]
     if problems:  # the file still holds the take-off when its launch point is known: it is what was asked for
         items = [] if "ground" not in figures else [
-            Item(it.NAV_TAKEOFF, (figures["slope_deg"], 0.0, 0.0, yaw_param(spec.flight_plan)),
+            Item(it.NAV_TAKEOFF, (pitch, 0.0, 0.0, yaw_param(spec.flight_plan)),
                  (figures["ground"][0], figures["ground"][1], float(start[2])), "take-off")]
         return items, Check("take-off", False, "take-off: " + "; ".join(problems),
                             {k: v for k, v in figures.items() if k != "ground"}), figures
     launch = figures["ground"]
     line = (f"take-off: launch at ({launch[0]:.0f}, {launch[1]:.0f}) heading {figures['heading_deg']:03.0f} deg, a "
-            f"{figures['run_m']:.0f} m climb at {figures['slope_deg']:.1f} deg to the path's start "
+            f"{figures['run_m']:.0f} m climb at {figures['slope_deg']:.1f} deg{_wind_note(tail)} to the path's start "
             f"{figures['height_m']:.1f} m up, at least {figures['least_clearance_m']:.1f} m clear once clear of the margin")
-    items = [Item(it.NAV_TAKEOFF, (figures["slope_deg"], 0.0, 0.0, yaw_param(spec.flight_plan)),
+    items = [Item(it.NAV_TAKEOFF, (pitch, 0.0, 0.0, yaw_param(spec.flight_plan)),
                   (launch[0], launch[1], float(start[2])), "take-off")]
     return items, Check("take-off", True, line, {k: v for k, v in figures.items() if k != "ground"}), figures
 
@@ -434,17 +467,20 @@ def build_take_off(spec, path) -> tuple[list, Check, dict]:
 def build_landing(spec, path) -> tuple[list, Check, dict]:
     """``DO_LAND_START`` and ``NAV_LAND`` straight ahead of the path's last sample, the glide at
     the dive limit less :data:`SLOPE_MARGIN_DEG` (on PX4 at most its ``FW_LND_ANG``, whose
-    feasibility check refuses a steeper approach)."""
+    feasibility check refuses a steeper approach); under a tailwind the shallower glide that makes over
+    the ground at the approach airspeed (:func:`over_ground_rad`), and a float strip as much longer as
+    the tailwind carries it in :data:`FLOAT_S` (:func:`float_strip_m`)."""
     ac = spec.flight_aircraft
-    gamma = landing_slope_rad(ac, spec.flight_plan.autopilot)
     u = path_heading(path, first=False)
+    tail = tailwind_mps(spec.weather.wind, u)
+    gamma = over_ground_rad(landing_slope_rad(ac, spec.flight_plan.autopilot), 0.9 * ac.airspeed_mps, tail)
     figures, problems = _to_ground(spec, path[-1], u, gamma, "landing")
-    figures["heading_deg"] = bearing_deg(u)
+    figures.update(heading_deg=bearing_deg(u), tailwind_mps=tail)
     if "ground" not in figures:
         return [], Check("landing", False, "landing: " + "; ".join(problems),
                          {"slope_deg": figures["slope_deg"]}), figures
     touch = figures["ground"]
-    strip = float_strip_m(ac.airspeed_mps)
+    strip = float_strip_m(ac.airspeed_mps, tail)
     s = np.arange(0.0, strip + CHECK_STEP_M, CHECK_STEP_M)
     xy = np.asarray(touch[:2])[None, :] + s[:, None] * u[None, :]
     ground, known = height_beyond(spec.site.terrain, xy[:, 0], xy[:, 1])
@@ -470,7 +506,7 @@ def build_landing(spec, path) -> tuple[list, Check, dict]:
     if problems:  # the file still holds the landing asked for; the check says why it fails
         return items, Check("landing", False, "landing: " + "; ".join(problems),
                             {k: v for k, v in figures.items() if k != "ground"}), figures
-    line = (f"landing: a {figures['run_m']:.0f} m glide at {figures['slope_deg']:.1f} deg heading "
+    line = (f"landing: a {figures['run_m']:.0f} m glide at {figures['slope_deg']:.1f} deg{_wind_note(tail)} heading "
             f"{figures['heading_deg']:03.0f} deg, touching down at ({touch[0]:.0f}, {touch[1]:.0f}), keeping "
             f"{figures['least_clearance_m']:.1f} m clear until its final descent into the margin; a {strip:.0f} m strip "
             f"beyond it to float and touch down on (rising {max(rise, 0.0):.1f} m)")

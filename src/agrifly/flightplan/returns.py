@@ -23,11 +23,21 @@ from ..planning.encoding import CURVE_RADIUS_FACTOR
 from ..planning.route import FIRST_EXPANSIONS, ROUTE_SLACK_M, RouteSearch, search_route
 from ..terrain.base import height_beyond
 from . import items as it
-from .ends import CHECK_STEP_M, path_heading, take_off_slope_rad
+from .ends import CHECK_STEP_M, over_ground_rad, path_heading, take_off_slope_rad
 from .items import Check, Item, yaw_param
 from .loiter import CAPTURE_RADII, CAPTURE_SWEEP, above_home, capture_disc, capture_refused, circle_refused, home_circle, rtl_radius, rtl_step
 from .params import roll_limit_deg
 from .waypoints import thin
+
+
+def climb_over_ground(spec) -> float:
+    """The gradient over the ground (rise per metre) a return is checked climbing at: the take-off's climb
+    (:func:`~.ends.take_off_slope_rad`) as shallow as a tailwind of the whole wind speed makes it
+    (:func:`~.ends.over_ground_rad`): a return turns through every heading on its circles and towards home,
+    any of them downwind."""
+    ac = spec.flight_aircraft
+    wind = spec.weather.wind
+    return math.tan(over_ground_rad(take_off_slope_rad(ac), ac.airspeed_mps, 0.0 if wind is None else wind.speed_mps))
 
 
 def turn_home(end, heading, home, radius: float, side: float) -> tuple[np.ndarray, np.ndarray]:
@@ -136,7 +146,7 @@ def build_return(spec, path, home, ref_z: float | None = None, at: str = "at hom
     # each way on its own: the hazards are required along a polyline, and the ways are separate ones
     grounds = np.split(ground_way, np.cumsum([len(w) for w, _ in ways])[:-1])
     need_way = np.concatenate([margin_floor(w[:, 0], w[:, 1], g, margin, hz) for (w, _), g in zip(ways, grounds)])
-    climb = math.tan(take_off_slope_rad(ac))
+    climb = climb_over_ground(spec)
     top = home[2] + ac.max_agl_m
     figures = {"rtl_radius_m": radius, "distance_m": d, "turn_radii_m": [tight, ac.r_min_m]}
     # a descent follows the slope of the straight leg from where the RTL began (ArduPlane's proportion)
@@ -246,7 +256,7 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
     terrain, hz, margin, ac = spec.site.terrain, spec.safety.hazards, spec.clearance_m, spec.flight_aircraft
     home, last = np.asarray(home, float), np.asarray(path[-1], float)
     heading = path_heading(path, first=False)
-    radius, climb, top = rtl_radius(ac), math.tan(take_off_slope_rad(ac)), home[2] + ac.max_agl_m
+    radius, climb, top = rtl_radius(ac), climb_over_ground(spec), home[2] + ac.max_agl_m
     need_home, top_home, known_c, zone_c = home_circle(spec, home, radius)
     disc = _capture_disc(spec, home, radius)  # the RTL begins over home, at its circle's centre
     top = min(top, top_home)  # the RTL circles home at A

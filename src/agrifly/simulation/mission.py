@@ -27,7 +27,7 @@ from ..errors import AgriflyInputError
 from ..flight.margin import first_clear
 from ..flight.presets import Preset, get_aircraft
 from ..flightplan import items as it
-from ..flightplan.ends import end_line, float_strip_m
+from ..flightplan.ends import end_line, float_strip_m, tailwind_mps
 from ..flightplan.params import rtl_loiter_radius
 from ..terrain.base import height_beyond
 from .ardupilot import NAV, PlaneParameters
@@ -186,7 +186,8 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
     if site.geo is not None and len(data) and hasattr(site.geo, "to_geo"):
         cols["lat"], cols["lon"] = (np.asarray(v, dtype=float) for v in site.geo.to_geo(cols["x"], cols["y"]))
     metrics, ok, reason = score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit_m, swath_m,
-                                        reached, t_limit, ground_local, ceiling_m, need=need, tracking_m=tracking_m)
+                                        reached, t_limit, ground_local, ceiling_m, need=need, tracking_m=tracking_m,
+                                        wind=wind)
     settings = {"airspeed_mps": v_air, "l1_period_s": guide.period, "l1_damping": guide.damping,
                 "roll_limit_deg": round(math.degrees(guide.roll_limit), 3),
                 "tecs_time_const_s": gains.tecs_time_const_s, "dt_s": dt,
@@ -276,9 +277,10 @@ def _switching(guide, items) -> list[dict]:
 
 
 def score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit, swath_m, reached, t_limit,
-                  ground_local, ceiling_m=None, *, need, tracking_m: float = 0.0) -> tuple[dict, bool, str]:
+                  ground_local, ceiling_m=None, *, need, tracking_m: float = 0.0, wind=None) -> tuple[dict, bool, str]:
     """``(metrics, flown_ok, reason)`` of a mission's flight (module docstring); ``need`` is each
-    sample's required clearance (:func:`required_clearance`)."""
+    sample's required clearance (:func:`required_clearance`); ``wind`` the flight's, whose tailwind
+    along the landing lengthens the strip as the plan's check does."""
     n = cols["x"].size
     reasons = []
     auto = cols["phase"] == "auto" if n else np.zeros(0, bool)
@@ -359,7 +361,8 @@ def score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit, swat
                        f"{preset.stall_mps:g} m/s")
     td = guide.touchdown
     if td is not None:
-        strip = float_strip_m(guide.cruise)  # the plan's strip, at the mission's cruise
+        tail = 0.0 if wind is None else tailwind_mps(wind, guide.land_heading)
+        strip = float_strip_m(guide.cruise, tail)  # the plan's strip, at the mission's cruise
         if td["beyond_land_point_m"] > strip:
             reasons.append(f"floated {td['beyond_land_point_m']:.0f} m past the land point, beyond the {strip:.0f} m "
                            "strip the plan checked")

@@ -155,6 +155,7 @@ class MissionGuide:
         self.takeoff = None
         self.land = None
         self.touchdown = None
+        self.land_heading = None
         self.flaring = False
         self.course_hold = None
         self._pos = (self.home[0], self.home[1], self.home[2])
@@ -512,6 +513,7 @@ class MissionGuide:
             ux, uy = lx - self.leg.a[0], ly - self.leg.a[1]
             n = math.hypot(ux, uy) or 1.0
             beyond = ((x - lx) * ux + (y - ly) * uy) / n
+            self.land_heading = (ux / n, uy / n)  # the landing's: its tailwind lengthens the strip judged
             self.touchdown = {"at": (round(x, 2), round(y, 2)), "beyond_land_point_m": round(beyond, 2),
                               "from_land_point_m": round(math.hypot(x - lx, y - ly), 2),
                               "sink_mps": round(-climb_mps, 3), "flared": self.flaring}
