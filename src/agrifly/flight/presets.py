@@ -141,7 +141,10 @@ def _build(name: str, description: str, model: str, own_model: bool, measured: d
 # cruise draw by agrifly.simulation.performance.cruise_draw (the aerosonde's at the motor file's 44.4 V);
 # strip_fall_pct by benchmarks/landing_float.py (docs/from-plan-to-aircraft.md): the steepest fall of the ground
 # beyond the land point, in steps of 0.25 %, over which every landing flown (ends 20-120 m up) touched down within
-# 90 % of the strip the landing check allows
+# 90 % of the strip the landing check allows, flown with the parameters agrifly writes into mission.param (since
+# 2026-12-24, night: the J-3 Cub's 1.25 % had been measured with the simulation's default parameters, under which
+# it floats less; with those it writes, it floated 221-308 m over 1-1.75 % falls, past its 216 m strip; the
+# aerosonde's 3 % holds, 5 % measured)
 PRESETS["aerosonde"] = _build(
     "aerosonde", "Aerosonde-class UAV (Beard & McLain, Appendix E), 13.5 kg, 25 m/s; agrifly's JSBSim model",
     "aerosonde", True, swath_m=20.0, roll_limit_deg=45.0, tank_l=2.5,
@@ -157,6 +160,6 @@ PRESETS["j3cub"] = _build(
     measured={"airspeed_mps": 30.0, "trim": {"throttle": 0.648, "pitch_deg": 0.22, "elevator": 0.071},
               "climb_full_throttle_mps": 1.834, "climb_angle_deg": 3.51, "sink_idle_mps": 2.387,
               "glide_angle_deg": 4.56, "bank_held_deg": 40.0, "stall_mps": 20.8, "tracking_m": 10.0,
-              "cross_track_m": 11.0, "strip_fall_pct": 1.25,
+              "cross_track_m": 11.0, "strip_fall_pct": 0.25,
               "fuel_kg_per_s": 0.0018248, "fuel_endurance_s": 16160.0},
 )
