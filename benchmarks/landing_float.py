@@ -73,6 +73,7 @@ def fly(preset_name: str, slope_pct: float, height_m: float, step_m: float = 0.0
     began = time.perf_counter()
     params = PlaneParameters.from_file_values(plan.parameters) if written_params else None
     sim = simulate_mission(sortie.items, sortie.home, site, params=params, aircraft=preset, margin_m=0.0, wind=wind,
+                           planned_wind=wind,
                            pump=("servo", 9, 1900, 1100), swath_m=ac.swath_m)
     td = sim.metrics.get("touchdown") or {}
     events = {e["what"]: e["time_s"] for e in sim.metrics["events"]}

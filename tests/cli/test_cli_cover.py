@@ -364,7 +364,7 @@ def test_a_cover_whose_landing_would_leave_the_terrain_lands_on_a_heading_where_
     e = json.loads((out / "summary.json").read_text())["end_headings"]
     assert e["found"] and e["failed"] == ["landing"]
     assert (f"take-off and landing: the landing failed on the heading the first transits flew; flown again landing on "
-            f"{e['landing_heading_deg']:.0f} deg, where the files pass") in stdout
+            f"{e['landing_heading_deg']:.0f} deg, where it passes") in stdout
     assert f"heading {e['landing_heading_deg']:03.0f} deg, touching down at" in stdout  # the landing flies it
     assert plan_problems(json.loads((out / "mission.plan").read_text())) == []
 

@@ -156,16 +156,18 @@ def test_the_cross_track_allowance_is_the_aircrafts_or_the_one_given(jacksboro, 
 
 
 def test_the_landing_strips_fall_is_the_aircrafts_at_its_own_cruise_only():
-    """The aerosonde's 3 % was measured at its 25 m/s cruise (docs/landing-float.md): flown faster it floats
-    farther, so --airspeed 30 leaves the flare's bound, 0.25 / (0.9 x 30) = 0.93 %."""
+    """The aerosonde's 3 % was measured at its 25 m/s cruise (docs/landing-float.md): at another airspeed no
+    fall is allowed (not measured there; the flare's-sink rule is not a bound); an aircraft that never carried
+    a measured fall keeps that rule."""
     from agrifly.cli.parser import build_parser
     from agrifly.cli.spec import aircraft
     from agrifly.flightplan.ends import strip_fall_limit
 
     got = lambda *extra: aircraft(build_parser().parse_args(["plan", "--aircraft", "aerosonde", *extra]))  # noqa: E731
     assert strip_fall_limit(got()) == 0.03 and strip_fall_limit(got("--airspeed", "25")) == 0.03
-    assert got("--airspeed", "30").strip_fall_pct is None
-    assert strip_fall_limit(got("--airspeed", "30")) == pytest.approx(0.25 / 27.0)
+    assert got("--airspeed", "30").strip_fall_pct == 0.0 and strip_fall_limit(got("--airspeed", "30")) == 0.0
+    bare = aircraft(build_parser().parse_args(["plan", "--airspeed", "20"]))
+    assert bare.strip_fall_pct is None and strip_fall_limit(bare) == pytest.approx(0.25 / 18.0)
 
 
 def test_a_plan_walled_in_by_the_default_read_is_searched_again_over_a_wider_one(tmp_path, capsys):

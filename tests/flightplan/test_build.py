@@ -613,6 +613,8 @@ def test_a_tailwind_draws_the_take_off_and_the_landing_as_shallow_as_the_climb_a
         assert take_off.params[0] == pytest.approx(14.5)  # NAV_TAKEOFF's pitch: the climb to the air
         assert land.xyz == pytest.approx((900.0 + 20.0 / glide, 0.0, 0.0), abs=0.05)
         assert s.landing["strip_m"] == pytest.approx(strip)
+        # the flare's sink per second, over the ground the float crosses in one: 0.25 m/s over 13.5 (+ 5) m/s
+        assert s.landing["strip_fall_limit_pct"] == pytest.approx(100.0 * 0.25 / (strip / 8.0))
     # a return turns through every heading: it is checked climbing as a tailwind of the whole wind speed lets it
     from agrifly.flightplan.returns import climb_over_ground
 

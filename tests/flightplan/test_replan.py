@@ -245,7 +245,7 @@ def test_a_cover_whose_landing_leaves_the_terrain_is_flown_again_landing_on_a_he
                                                                          for lg in first.legs]
     assert r.evaluation["coverage_rate"] == first.evaluation["coverage_rate"]
     assert cover_end_headings_line(e) == ("take-off and landing: the landing failed on the heading the first "
-                                          f"transits flew; flown again landing on {heading:.0f} deg, where the files pass")
+                                          f"transits flew; flown again landing on {heading:.0f} deg, where it passes")
     # a cover whose files pass is returned as it is
     assert cover_mission(edge_cover_spec(landing_heading_deg=heading)).summary().get("end_headings") is None
 
@@ -281,9 +281,26 @@ def test_a_heading_with_no_flyable_straight_transit_is_refused_and_a_heading_mus
     ({"failed": ["landing", "take-off"], "headings": 72, "found": False, "landing_headings_deg": [0.0, 5.0],
       "take_off_headings_deg": [90.0], "tried": [{"flyable": True, "passes": False}, {"flyable": False, "passes": False}]},
      "the landing passes on 2 of 72 headings; the take-off passes on 1 of 72 headings; of the 2 covers flown again "
-     "on them (1 flyable), none has files that pass")])
+     "on them (1 flyable), none has files whose landing and take-off pass")])
 def test_the_report_says_why_no_cover_flown_again_was_kept(record, line):
     from agrifly.io.report import cover_end_headings_line
 
     first = "the " + " and the ".join(record["failed"]) + " failed on the heading the first transits flew; "
     assert cover_end_headings_line(record) == "take-off and landing: " + first + line
+
+
+def test_a_cover_flown_again_may_split_its_sorties_otherwise_and_one_no_sortie_reaches_is_passed_over():
+    """With 130 s of endurance (104 s a sortie) the longer transits of every heading tried leave a lane no sortie
+    reaches: the first cover stays, each refusal recorded; with 134 s, 4 sorties become 8 where the landing passes,
+    and the report says so."""
+    from agrifly.flightplan.replan import cover_mission
+    from agrifly.io.report import cover_end_headings_line
+
+    r = cover_mission(edge_cover_spec(endurance_s=130.0))
+    e = r.summary()["end_headings"]
+    assert not e["found"] and len(e["tried"]) == 4 and r.spec.cover.landing_heading_deg is None
+    assert all(t["why"].startswith("the field is out of the aircraft's reach") for t in e["tried"])
+    r = cover_mission(edge_cover_spec(endurance_s=134.0))
+    e = r.summary()["end_headings"]
+    assert e["found"] and (e["first_sorties"], e["sorties"]) == (4, 8) == (4, int(r.sortie.max()) + 1)
+    assert cover_end_headings_line(e).endswith("where it passes (8 sorties instead of 4: the transits are longer)")

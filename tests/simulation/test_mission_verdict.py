@@ -144,8 +144,8 @@ def test_a_take_off_below_the_margin_but_within_the_plans_rule_passes_and_below_
 @pytest.mark.parametrize("wind, ok", [(None, False), ((5.0, 270.0), True), ((5.0, 90.0), False)])
 def test_a_touchdown_is_judged_by_the_strip_the_plan_checked_lengthened_by_a_tailwind(wind, ok):
     """A landing east at 30 m/s cruise touching down 240 m past its land point: beyond the still-air strip
-    (8 s x 27 m/s = 216 m), within the one a 5 m/s tailwind gives (8 s x 32 m/s = 256 m); a headwind is not
-    counted on."""
+    (8 s x 27 m/s = 216 m), within the one a 5 m/s tailwind planned for gives (8 s x 32 m/s = 256 m); a
+    headwind is not counted on."""
     from agrifly.spray.drift import Wind
 
     n = 4
@@ -157,7 +157,23 @@ def test_a_touchdown_is_judged_by_the_strip_the_plan_checked_lengthened_by_a_tai
                             index=0, touchdown={"beyond_land_point_m": 240.0}, land_heading=(1.0, 0.0))
     _, flown_ok, reason = score_mission(cols, guide, [], (0.0, 0.0, 0.0), SimpleNamespace(stall_mps=10.0), FLOOR,
                                         10.0, 20.0, True, 100.0, None, need=np.full(n, FLOOR), tracking_m=TRACKING,
-                                        wind=None if wind is None else Wind(*wind))
+                                        planned_wind=None if wind is None else Wind(*wind))
     assert flown_ok is ok, reason
     if not ok:
         assert reason == "floated 240 m past the land point, beyond the 216 m strip the plan checked"
+
+
+def test_simulate_judges_files_by_the_still_air_strip_and_simulate_by_the_plans_wind():
+    """``--simulate`` flies a plan's own files: their touchdown is judged by the strip checked in the plan's
+    wind.  ``agrifly simulate`` flies files whose wind it does not know (the files do not say): still air's."""
+    from dataclasses import replace
+
+    from agrifly.flight.presets import get_aircraft
+    from agrifly.simulation.files import FlightSpec, flight_spec_of
+    from agrifly.spray.drift import Weather, Wind
+
+    site, _ = _mission()
+    spec = replace(MissionSpec(site, start=(500.0, 0.0, 20.0), end=(900.0, 0.0, 20.0)),
+                   weather=Weather(wind=Wind(4.0, 270.0)))
+    assert flight_spec_of(spec, get_aircraft("aerosonde")).planned_wind == Wind(4.0, 270.0)
+    assert FlightSpec(site, None, None, None, Weather(wind=Wind(4.0, 270.0)), None).planned_wind is None

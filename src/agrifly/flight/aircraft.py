@@ -57,8 +57,8 @@ class FixedWing:
         falling away under the flare lengthens the float.  Default None: the flare's sink
         (ArduPlane's ``TECS_LAND_SINK``) over the approach speed
         (:func:`~agrifly.flightplan.ends.strip_fall_limit`); the presets' is measured in JSBSim
-        (``benchmarks/landing_float.py``) at their cruise: another airspeed floats farther, so an
-        aircraft flown faster than it was measured at should not carry it (``--airspeed`` drops it).
+        (``benchmarks/landing_float.py``) at their cruise: another airspeed is not measured, and
+        ``--airspeed`` (:meth:`overridden`) sets it to 0 (no fall beyond the land point allowed).
 
     Notes
     -----
@@ -104,10 +104,13 @@ class FixedWing:
 
     def overridden(self, **given) -> "FixedWing":
         """This aircraft with the fields ``given`` that are not None in place of its own.  A measured
-        :attr:`strip_fall_pct` holds at the airspeed it was measured at only: another airspeed drops it
-        (a faster approach floats farther)."""
+        :attr:`strip_fall_pct` holds at the airspeed it was measured at only: at another it becomes 0, no
+        fall allowed (a faster approach floats farther; the flare's-sink rule that stood in until 2026-12-24
+        is not a bound: the J-3 Cub floated past its strip over falls below it)."""
         out = replace(self, **{k: v for k, v in given.items() if v is not None})
-        return out if out.airspeed_mps == self.airspeed_mps else replace(out, strip_fall_pct=None)
+        if out.airspeed_mps == self.airspeed_mps or self.strip_fall_pct is None:
+            return out
+        return replace(out, strip_fall_pct=0.0)
 
     def in_spray_band(self, agl) -> np.ndarray:
         """Which heights above ground (m) lie in the spraying band (its edges included, to 1e-9 m):

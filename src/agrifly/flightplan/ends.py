@@ -85,11 +85,14 @@ def over_ground_rad(gamma: float, airspeed_mps: float, tailwind: float) -> float
 
 def strip_fall_limit(aircraft) -> float:
     """The steepest fall (a gradient, m per m) of the ground beyond the land point, a line from it,
-    over which ``aircraft`` touches down within its strip: the measured
+    over which ``aircraft`` touches down within its strip, in still air: the measured
     :attr:`~agrifly.flight.aircraft.FixedWing.strip_fall_pct` where it has one, else the flare's sink
-    (``TECS_LAND_SINK``) over the approach speed, 0.9 of the cruise: ground falling faster than the
-    flare sinks is never met.  ``benchmarks/landing_float.py`` measured the presets' (3 % and 1.25 %)
-    above this bound (1.1 % and 0.9 %)."""
+    (``TECS_LAND_SINK``) over the approach speed, 0.9 of the cruise (ground falling faster than the
+    flare sinks is never met).  That rule is necessary, not sufficient: it was called a bound until
+    2026-12-24, when the J-3 Cub, flown with the parameters agrifly writes, floated past its strip over
+    a 1 % fall, below its 0.93 % (``docs/landing-float.md``: measured 0.25 %; the aerosonde's 3 % lies
+    above its 1.1 %).  It stands for the aircraft no flight model checks; :func:`build_landing` scales it
+    for a tailwind."""
     if aircraft.strip_fall_pct is not None:
         return aircraft.strip_fall_pct / 100.0
     return ARDUPLANE["TECS_LAND_SINK"][0] / (0.9 * aircraft.airspeed_mps)
@@ -485,7 +488,8 @@ def build_landing(spec, path) -> tuple[list, Check, dict]:
     xy = np.asarray(touch[:2])[None, :] + s[:, None] * u[None, :]
     ground, known = height_beyond(spec.site.terrain, xy[:, 0], xy[:, 1])
     rise = float(np.max(ground - touch[2]))
-    fall_limit = strip_fall_limit(ac)
+    # the same sink per second over more ground a second: measured in still air only, scaled (not measured)
+    fall_limit = strip_fall_limit(ac) * 0.9 * ac.airspeed_mps / (0.9 * ac.airspeed_mps + max(0.0, tail))
     under = touch[2] - STRIP_DIP_M - fall_limit * s - ground  # below the steepest fall the float follows
     figures.update(strip_m=strip, strip_rise_m=rise, strip_fall_limit_pct=100.0 * fall_limit)
     if not known.all():

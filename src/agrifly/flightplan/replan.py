@@ -27,9 +27,9 @@ import math
 import time
 from dataclasses import replace
 
+from ..errors import AgriflyInputError
 from ..flight.geometry import compass_deg
 from ..mission import cover
-from ..mission.transit import HeadingNotFlyable
 from ..planning.lattice import HEADINGS
 from ..planning.plan import plan, plan_arriving, plan_departing
 from . import flight_plan_of
@@ -231,9 +231,13 @@ def cover_mission(spec, *, callback=None):
     on one (:class:`~agrifly.spec.CoverSettings`' ``take_off_heading_deg`` and ``landing_heading_deg``: the
     transit's first or last piece a straight line on it), those of :func:`_ordered` first, at least
     :data:`COVER_HEADINGS_APART_DEG` apart, at most :data:`MAX_REPLANS` (a take-off and a landing both
-    failing are tried together, the n-th heading of each).  The first cover flown again that is flyable and
-    whose files pass what the first one's failed is returned; otherwise the first, as it is.  Either way
-    ``end_headings`` records what was tried (``summary.json``'s ``end_headings``).
+    failing are tried together, the n-th heading of each; a search time limit, once spent, stops it).  A
+    cover flown again keeps the first one's lanes and order, but its longer transit may split the sorties
+    otherwise (or leave a field no sortie reaches, which is recorded and passed over): of those flyable whose
+    take-off and landing pass and whose files fail no check the first one's passed, the first with the first
+    one's number of sorties is returned at once, else the one with the fewest sorties, then the shortest
+    flight; otherwise the first, as it is.  Either way ``end_headings`` records what was tried
+    (``summary.json``'s ``end_headings``).
 
     Returns
     -------
@@ -256,22 +260,32 @@ def cover_mission(spec, *, callback=None):
     passing = {w: passing[w]() for w in failing}
     record = {"failed": failing, "headings": END_HEADINGS, "tried": [], "found": False,
               **{f"{w.replace('-', '_')}_headings_deg": [compass_deg(h) for h in hs] for w, hs in passing.items()}}
+    limit = spec.search.time_limit_s
+    kept = None  # (sorties, flight m, cover, asked) of the best cover flown again that passes
     if all(passing.values()):  # an end that passes on no heading fails every cover flown again
         order = {w: _ordered(passing[w], first.path, w, COVER_HEADINGS_APART_DEG) for w in failing}
         for k in range(min(MAX_REPLANS, max(len(o) for o in order.values()))):
+            if limit is not None and first.timings_s["total"] + time.perf_counter() - began >= limit:
+                break
             asked = {f"{w.replace('-', '_')}_heading_deg": compass_deg(o[min(k, len(o) - 1)]) for w, o in order.items()}
             tried = {**asked, "flyable": False, "passes": False}
             record["tried"].append(tried)
             try:
                 again = cover(replace(spec, cover=replace(c, **asked)), callback=callback)
-            except HeadingNotFlyable as why:
+            except AgriflyInputError as why:  # no straight transit on it; a longer one no sortie split reaches
                 tried["why"] = str(why)
                 continue
             left = {ch.name for s in flight_plan_of(again).sorties for ch in s.checks if not ch.ok}
-            tried.update(flyable=again.feasibility.feasible, passes=not (set(failing) & left) and left <= failed)
+            tried.update(flyable=again.feasibility.feasible, passes=not (set(failing) & left) and left <= failed,
+                         sorties=int(again.sortie.max()) + 1, flight_m=again.evaluation["flight_length_m"])
             if tried["flyable"] and tried["passes"]:
-                record.update(found=True, **asked)
-                return _timed(again, first, began, record)
+                best = (tried["sorties"], tried["flight_m"], again, asked)
+                kept = best if kept is None or best[:2] < kept[:2] else kept
+                if tried["sorties"] == int(first.sortie.max()) + 1:  # the first's split: no other need be tried
+                    break
+    if kept is not None:  # the fewest sorties, then the shortest flight
+        record.update(found=True, **kept[3], sorties=kept[0], first_sorties=int(first.sortie.max()) + 1)
+        return _timed(kept[2], first, began, record)
     return _timed(first, first, began, record)
 
 

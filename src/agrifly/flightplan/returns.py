@@ -111,7 +111,8 @@ def build_return(spec, path, home, ref_z: float | None = None, at: str = "at hom
 
     ArduPlane turns from the path's end towards home (:func:`turn_home`), flies straight to it and
     circles it at ``RTL_RADIUS``: below the RTL altitude it climbs at once (here at the climb limit
-    less :data:`SLOPE_MARGIN_DEG`), above it it descends on a straight slope to home.  The turn is
+    less :data:`SLOPE_MARGIN_DEG`, as shallow over the ground as a wind makes it: :func:`climb_over_ground`),
+    above it it descends on a straight slope to home.  The turn is
     checked at the two radii the autopilot may fly it at, the aircraft's turn radius at the mission's
     ``ROLL_LIMIT_DEG`` and its planning R_min, each to the side L1 turns (the side home is on; both
     when home is nearly behind).  The least altitude whose way home and circle keep the margin is
@@ -239,7 +240,8 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
     ArduPlane's return cannot climb on its way (an end deep in a valley).
 
     ``NAV_LOITER_TO_ALT`` on the circle of :func:`rtl_radius` tangent to the end (:func:`climb_lap`)
-    climbs at the climb limit less :data:`SLOPE_MARGIN_DEG` to an altitude ``A``; ArduPlane then
+    climbs at the climb limit less :data:`SLOPE_MARGIN_DEG` (over the ground: :func:`climb_over_ground`) to an
+    altitude ``A``; ArduPlane then
     circles on until its course points at the next waypoint, within :data:`LINED_UP_DEG`; a
     ``NAV_WAYPOINT`` over home at ``A`` takes it straight there, and ``NAV_RETURN_TO_LAUNCH`` circles
     home at ``RTL_ALTITUDE = A`` above home.  Checked, for each side: the helix and one more lap at

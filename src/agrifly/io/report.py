@@ -113,14 +113,17 @@ def cover_end_headings_line(e: dict) -> str:
     if e["found"]:
         flown = " and ".join(f"{'leaving home' if w == 'take-off' else 'landing'} on "
                              f"{e[w.replace('-', '_') + '_heading_deg']:.0f} deg" for w in e["failed"])
-        return f"take-off and landing: {first}; flown again {flown}, where the files pass"
+        split = ("" if e.get("sorties", 1) == e.get("first_sorties", 1) else
+                 f" ({e['sorties']} sorties instead of {e['first_sorties']}: the transits are longer)")
+        return (f"take-off and landing: {first}; flown again {flown}, where {'they pass' if len(e['failed']) > 1 else 'it passes'}"
+                + split)
     found = "; ".join(f"the {w} passes on {len(e[w.replace('-', '_') + '_headings_deg'])} of {e['headings']} headings"
                       for w in e["failed"])
     if not e["tried"]:
         return f"take-off and landing: {first}; {found}, so no cover was flown again"
     flyable = sum(t["flyable"] for t in e["tried"])
     return (f"take-off and landing: {first}; {found}; of the {len(e['tried'])} covers flown again on them "
-            f"({flyable} flyable), none has files that pass")
+            f"({flyable} flyable), none has files whose {' and '.join(e['failed'])} pass")
 
 
 def route_line(route: dict | None) -> str:

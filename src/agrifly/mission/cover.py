@@ -223,6 +223,7 @@ def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
 
     def transit(leg, other, k: int, arrive: bool, straight: bool, heading):
         point = leg.entry if arrive else leg.exit
+        straight = straight or heading is not None  # a transit on a heading is its straight line, searched or not
         key = (arrive, *np.round(point, 9), round(leg.heading, 12), *np.round(other, 9), k, straight, heading)
         if key not in planned:
             planned[key] = best_transit(spec, leg, other, radius, k, arrive=arrive, callback=callback,

@@ -92,6 +92,10 @@ class FlightSpec:
         Override the L1 guidance (a path's default 17 s and 0.75; a mission's its parameters').
     xtrack_limit_m : float
         The largest 95th-percentile cross-track error of a flight within tolerance.
+    planned_wind : Wind, optional
+        The wind the files were planned in (``--simulate``: the plan's), whose tailwind lengthened the
+        landing strip their check held the ground to: a touchdown is judged by that strip.  None: still
+        air, what ``agrifly simulate`` assumes of files whatever their wind (the files do not say).
     """
 
     site: object
@@ -107,6 +111,7 @@ class FlightSpec:
     l1_period_s: float | None = None
     l1_damping: float | None = None
     xtrack_limit_m: float = 10.0
+    planned_wind: object = None
 
     @property
     def margin(self):
@@ -151,7 +156,8 @@ def fly_mission_files(spec: FlightSpec, files) -> tuple[list, list[FlownMission]
     sims = fly_files(missions, spec.site, aircraft=spec.preset, margin_m=spec.margin.floor_m,
                      tracking_m=spec.margin.tracking_m,
                      pump=spec.pump_output(), swath_m=spec.aircraft.swath_m, hazards=spec.safety.hazards,
-                     wind=spec.weather.wind, xtrack_limit_m=spec.xtrack_limit_m, ceiling_m=spec.ceiling_m)
+                     wind=spec.weather.wind, xtrack_limit_m=spec.xtrack_limit_m, ceiling_m=spec.ceiling_m,
+                     planned_wind=spec.planned_wind)
     return sims, missions
 
 
@@ -176,7 +182,7 @@ def flight_spec_of(spec, preset, counted_width_m: float | None = None) -> Flight
     if counted_width_m is not None:
         evaluation = replace(evaluation or IrrigationSettings(), swath_m=float(counted_width_m))
     return FlightSpec(spec.site, preset, spec.aircraft, spec.safety, spec.weather, spec.flight_plan,
-                      evaluation, spec.cover.field if spec.cover is not None else None)
+                      evaluation, spec.cover.field if spec.cover is not None else None, planned_wind=spec.weather.wind)
 
 
 def simulate_files(spec: FlightSpec, files, planned=None) -> tuple[list, dict]:

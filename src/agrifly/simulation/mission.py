@@ -66,7 +66,7 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
                      margin_m: float, pump: tuple, swath_m: float, hazards=None, gains=None,
                      xtrack_limit_m: float = DEFAULT_XTRACK_LIMIT_M, lead_in_s: float = 10.0, dt: float = 0.01,
                      control_every: int = 2, max_time_s: float | None = None, source: str = "",
-                     ceiling_m: float | None = None, rally=(), tracking_m: float = 0.0) -> Simulation:
+                     ceiling_m: float | None = None, rally=(), tracking_m: float = 0.0, planned_wind=None) -> Simulation:
     """Fly one mission's items with ArduPlane's navigator in JSBSim and score it (module docstring).
 
     Parameters
@@ -81,6 +81,10 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
         ArduPlane's parameters (default: the firmware's defaults where the navigator needs them).
     aircraft : str or Preset
     wind : Wind, optional
+        The wind flown in.
+    planned_wind : Wind, optional
+        The wind the mission was planned in: a touchdown is judged by the strip its landing check held
+        (:func:`~agrifly.flightplan.ends.float_strip_m` with its tailwind); None: still air's.
     margin_m : float
         The least height (m) above the ground (and the obstacles) the flight may reach: the plan's
         margin less its tracking allowance.
@@ -187,7 +191,7 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
         cols["lat"], cols["lon"] = (np.asarray(v, dtype=float) for v in site.geo.to_geo(cols["x"], cols["y"]))
     metrics, ok, reason = score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit_m, swath_m,
                                         reached, t_limit, ground_local, ceiling_m, need=need, tracking_m=tracking_m,
-                                        wind=wind)
+                                        planned_wind=planned_wind)
     settings = {"airspeed_mps": v_air, "l1_period_s": guide.period, "l1_damping": guide.damping,
                 "roll_limit_deg": round(math.degrees(guide.roll_limit), 3),
                 "tecs_time_const_s": gains.tecs_time_const_s, "dt_s": dt,
@@ -277,10 +281,11 @@ def _switching(guide, items) -> list[dict]:
 
 
 def score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit, swath_m, reached, t_limit,
-                  ground_local, ceiling_m=None, *, need, tracking_m: float = 0.0, wind=None) -> tuple[dict, bool, str]:
+                  ground_local, ceiling_m=None, *, need, tracking_m: float = 0.0,
+                  planned_wind=None) -> tuple[dict, bool, str]:
     """``(metrics, flown_ok, reason)`` of a mission's flight (module docstring); ``need`` is each
-    sample's required clearance (:func:`required_clearance`); ``wind`` the flight's, whose tailwind
-    along the landing lengthens the strip as the plan's check does."""
+    sample's required clearance (:func:`required_clearance`); ``planned_wind`` the plan's, whose tailwind
+    along the landing lengthened the strip the plan's check held the ground to."""
     n = cols["x"].size
     reasons = []
     auto = cols["phase"] == "auto" if n else np.zeros(0, bool)
@@ -361,7 +366,7 @@ def score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit, swat
                        f"{preset.stall_mps:g} m/s")
     td = guide.touchdown
     if td is not None:
-        tail = 0.0 if wind is None else tailwind_mps(wind, guide.land_heading)
+        tail = 0.0 if planned_wind is None else tailwind_mps(planned_wind, guide.land_heading)
         strip = float_strip_m(guide.cruise, tail)  # the plan's strip, at the mission's cruise
         if td["beyond_land_point_m"] > strip:
             reasons.append(f"floated {td['beyond_land_point_m']:.0f} m past the land point, beyond the {strip:.0f} m "
