@@ -304,3 +304,20 @@ def test_a_cover_flown_again_may_split_its_sorties_otherwise_and_one_no_sortie_r
     e = r.summary()["end_headings"]
     assert e["found"] and (e["first_sorties"], e["sorties"]) == (4, 8) == (4, int(r.sortie.max()) + 1)
     assert cover_end_headings_line(e).endswith("where it passes (8 sorties instead of 4: the transits are longer)")
+
+
+def test_the_headings_tried_again_go_into_the_wind_before_the_least_turn():
+    """A landing arriving east (0 rad) passes on 55-65 and 295-305 deg (counter-clockwise from east) and on
+    175-185: still air tries the least turn first (300, then 60, each with both neighbours passing, then the
+    reverse); 5 m/s from the north-east (blowing towards the south-west) puts 60 deg (north-north-east, into
+    it) first, and 300 deg (south-south-east, 1.3 m/s of it from behind) after it."""
+    from agrifly.flightplan.replan import _ordered
+    from agrifly.spray.drift import Wind
+
+    path = np.array([[0.0, 0.0, 50.0], [100.0, 0.0, 50.0]])
+    step = 2.0 * math.pi / 72
+    headings = [k * step for k in (59, 60, 61, 11, 12, 13, 35, 36, 37)]
+    deg = lambda hs: [round(math.degrees(h)) for h in hs]  # noqa: E731
+    assert deg(_ordered(headings, path, "landing"))[:3] == [300, 60, 180]
+    assert deg(_ordered(headings, path, "landing", wind=Wind(5.0, 45.0)))[:3] == [60, 300, 180]
+    assert deg(_ordered(headings, path, "landing", apart_deg=30.0, wind=Wind(5.0, 45.0))) == [60, 300, 180]

@@ -33,7 +33,7 @@ from ..mission import cover
 from ..planning.lattice import HEADINGS
 from ..planning.plan import plan, plan_arriving, plan_departing
 from . import flight_plan_of
-from .ends import passing_headings, path_heading
+from .ends import passing_headings, path_heading, tailwind_mps
 from .rally import rally_sites
 from .loiter import rtl_radius
 from .returns import search_way_home, way_home_goal
@@ -43,6 +43,8 @@ from .returns import search_way_home, way_home_goal
 MAX_REPLANS = 4
 #: Headings a take-off and a landing are tried on (every 5 deg).
 END_HEADINGS = 72
+#: A tailwind (m/s) up to which :func:`_ordered` counts a heading as into the wind (a crosswind's share).
+CALM_TAILWIND_MPS = 0.5
 
 
 def _return_ok(result, rally: bool = False) -> tuple[bool, tuple]:
@@ -61,20 +63,23 @@ def _counted(kept, first, began: float, evaluations: int, **fields):
                                                   wall_time_s=first.result.wall_time_s + time.perf_counter() - began))
 
 
-def _ordered(headings: list, path, which: str, apart_deg: float = 0.0) -> list:
+def _ordered(headings: list, path, which: str, apart_deg: float = 0.0, wind=None) -> list:
     """The ``headings`` (rad) a take-off or landing passes on, in the order to try them: those whose
     neighbours (``360 / END_HEADINGS`` deg either side) pass too first (a route may arrive or leave a few
-    degrees off the heading asked, on an arc half the angle its chord subtends), then the least change
-    from the heading ``path`` leaves on (``which="take-off"``) or arrives on; with ``apart_deg``, none
-    within that angle of one before it."""
+    degrees off the heading asked, on an arc half the angle its chord subtends), then those with no more
+    than :data:`CALM_TAILWIND_MPS` of ``wind`` from behind (into the wind, as pilots take off and land and
+    as INAV's automatic fixed-wing landing chooses its direction), then the least change from the heading
+    ``path`` leaves on (``which="take-off"``) or arrives on; with ``apart_deg``, none within that angle of
+    one before it."""
     at = path_heading(path, first=which == "take-off")
     flown = math.atan2(at[1], at[0])
     step = 2.0 * math.pi / END_HEADINGS
     have = {round(h / step) for h in headings}
     inside = lambda h: {(round(h / step) + d) % END_HEADINGS for d in (-1, 1)} <= have  # noqa: E731
     turn = lambda a, b: abs((a - b + math.pi) % (2.0 * math.pi) - math.pi)  # noqa: E731
+    downwind = lambda h: tailwind_mps(wind, (math.cos(h), math.sin(h))) > CALM_TAILWIND_MPS  # noqa: E731
     out = []
-    for h in sorted(headings, key=lambda h: (not inside(h), turn(h, flown))):
+    for h in sorted(headings, key=lambda h: (not inside(h), downwind(h), turn(h, flown))):
         if all(turn(h, o) >= math.radians(apart_deg) - 1e-9 for o in out):
             out.append(h)
     return out
@@ -197,7 +202,7 @@ def plan_mission(spec, *, callback=None):
     if not all(passing.values()):  # an end that passes on no heading fails every plan made again
         return _counted(first, first, began, evaluations, end_headings=record)
     for which in failing:
-        for heading in _ordered(passing[which], first.path, which)[:MAX_REPLANS]:
+        for heading in _ordered(passing[which], first.path, which, wind=spec.weather.wind)[:MAX_REPLANS]:
             if limit is not None and first.result.wall_time_s + time.perf_counter() - began >= limit:
                 break
             make = plan_arriving if which == "landing" else plan_departing
@@ -263,7 +268,7 @@ def cover_mission(spec, *, callback=None):
     limit = spec.search.time_limit_s
     kept = None  # (sorties, flight m, cover, asked) of the best cover flown again that passes
     if all(passing.values()):  # an end that passes on no heading fails every cover flown again
-        order = {w: _ordered(passing[w], first.path, w, COVER_HEADINGS_APART_DEG) for w in failing}
+        order = {w: _ordered(passing[w], first.path, w, COVER_HEADINGS_APART_DEG, spec.weather.wind) for w in failing}
         for k in range(min(MAX_REPLANS, max(len(o) for o in order.values()))):
             if limit is not None and first.timings_s["total"] + time.perf_counter() - began >= limit:
                 break
