@@ -76,3 +76,25 @@ def test_a_geographic_end_on_a_dem_without_a_crs_is_refused(tmp_path):
     np.savez(tmp_path / "plain.npz", heights=np.zeros((50, 50)), cell=10.0, origin=(0.0, 0.0))
     with pytest.raises(AgriflyInputError, match="needs a georeferenced terrain"):
         read_for_mission(open_source(dem=tmp_path / "plain.npz"), START, (100.0, 100.0, 30.0), AC)
+
+
+def test_the_checks_read_holds_the_lines_a_tailwind_lengthens_and_the_search_keeps_still_airs(tmp_path):
+    """From 60 m over flat ground the generic aircraft's landing glides 60 / tan(14.5 deg) = 232 m in still air;
+    a 6 m/s tailwind draws it at atan(13.5 sin 14.5 / (13.5 cos 14.5 + 6)) and floats 8 s at 19.5 m/s: the
+    reach, times 1.5, grows from 510 m to 742 m (the take-off's, shorter, is not the largest)."""
+    import math
+
+    from agrifly.flightplan.ends import ground_reach_m
+
+    g = math.radians(14.5)
+    calm = 60.0 / math.tan(g) + 8.0 * 13.5
+    windy = 60.0 / (13.5 * math.sin(g) / (13.5 * math.cos(g) + 6.0)) + 8.0 * 19.5
+    assert ground_reach_m(AC, GROUND, 60.0, 60.0) == pytest.approx(1.5 * calm)
+    assert ground_reach_m(AC, GROUND, 60.0, 60.0, wind_mps=6.0) == pytest.approx(1.5 * windy)
+    src = open_source(dem=geo_npz(tmp_path))
+    high = GeoPoint(START.lat, START.lon, 400.0), GeoPoint(END.lat, END.lon, 400.0)  # lines longer than the read
+    still = read_for_mission(src, *high, AC, GROUND)[0]
+    windy_reads = read_for_mission(src, *high, AC, GROUND, wind_mps=6.0)[0]
+    assert windy_reads.search.bounds == still.search.bounds  # the plan does not depend on the wind through its read
+    area = lambda b: (b.xmax - b.xmin) * (b.ymax - b.ymin)  # noqa: E731
+    assert area(windy_reads.check.bounds) > area(still.check.bounds)

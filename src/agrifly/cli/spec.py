@@ -35,13 +35,13 @@ def source(args) -> SiteSource:
 
 
 def _read(args, src: SiteSource, start, end, ac: FixedWing | None = None, **more):
-    """:func:`~agrifly.flightplan.ends.read_for_mission` with --window, --window-geo and --margin."""
+    """:func:`~agrifly.flightplan.ends.read_for_mission` with --window, --window-geo, --margin and --wind."""
     return read_for_mission(src, *(None if p is None else p[1] for p in (start, end)), ac,
                             flight_plan(args) if ac is not None else None,
                             labels=tuple(p[0] if p else "" for p in (start, end)), margin_m=args.margin,
                             window=parse.numbers(args.window, 4, "--window") if args.window else None,
                             window_geo=parse.numbers(args.window_geo, 4, "--window-geo") if args.window_geo else None,
-                            **more)
+                            wind_mps=getattr(parse.wind(getattr(args, "wind", None)), "speed_mps", 0.0), **more)
 
 
 def _given(args, label: str, default=None, dem: str = ""):

@@ -119,17 +119,20 @@ def landing_slope_rad(aircraft, autopilot: str) -> float:
     return math.radians(max(deg, 0.5))
 
 
-def ground_reach_m(aircraft, settings, start_agl_m: float, end_agl_m: float) -> float:
+def ground_reach_m(aircraft, settings, start_agl_m: float, end_agl_m: float, wind_mps: float = 0.0) -> float:
     """How far (m) from the path's ends the mission's take-off and landing may reach: over flat
     ground, the start's height above it over the take-off slope and the end's over the landing
-    glide plus the float strip, times :data:`REACH_FACTOR` (0 for an airborne start and no landing).
-    The terrain read must hold that much around the ends for the files' checks to see the ground."""
+    glide plus the float strip, each as a tailwind of ``wind_mps`` (m/s) draws them
+    (:func:`over_ground_rad`, :func:`float_strip_m`; the heading is not known yet), times
+    :data:`REACH_FACTOR` (0 for an airborne start and no landing).  The terrain read must hold that
+    much around the ends for the files' checks to see the ground."""
+    v = aircraft.airspeed_mps
     runs = [0.0]
     if settings.launch == "ground":
-        runs.append(max(start_agl_m, 0.0) / math.tan(take_off_slope_rad(aircraft)))
+        runs.append(max(start_agl_m, 0.0) / math.tan(over_ground_rad(take_off_slope_rad(aircraft), v, wind_mps)))
     if settings.finish == "land":
-        runs.append(max(end_agl_m, 0.0) / math.tan(landing_slope_rad(aircraft, settings.autopilot))
-                    + float_strip_m(aircraft.airspeed_mps))
+        glide = over_ground_rad(landing_slope_rad(aircraft, settings.autopilot), 0.9 * v, wind_mps)
+        runs.append(max(end_agl_m, 0.0) / math.tan(glide) + float_strip_m(v, wind_mps))
     return REACH_FACTOR * max(runs)
 
 
@@ -167,7 +170,8 @@ class Reads(NamedTuple):
         return max((r for r in self if r is not None), key=area)
 
 
-def room_for_ends(source, site, around, aircraft, settings, start, end, wider: bool = True) -> Reads:
+def room_for_ends(source, site, around, aircraft, settings, start, end, wider: bool = True,
+                  wind_mps: float = 0.0) -> Reads:
     """The terrain a mission searches, the terrain its files' checks read, and the wider read the plan
     searches again where no path over the first is flyable: ``site`` read again farther while a take-off
     or landing line may reach beyond it.
@@ -180,7 +184,9 @@ def room_for_ends(source, site, around, aircraft, settings, start, end, wider: b
     ends.  The checks' read holds the reach down to the
     lowest ground read around the end, on whatever heading the path leaves or reaches it, read
     again while that is farther than the read, at most :data:`ROOM_READS` times and not past the
-    :data:`MAX_LANDING_RUN_M` (and float strip) the checks look along; a read larger than the DEM's
+    :data:`MAX_LANDING_RUN_M` (and float strip) the checks look along, and as a tailwind of the whole
+    ``wind_mps`` lengthens the lines (the search's read keeps still air's: the plan does not depend on the
+    wind through its read); a read larger than the DEM's
     cell limit is not made (the checks then say that the line leaves the terrain read).  The wider
     read is none where it is not asked for (``wider=False``: a cover's transits, an export), where
     the DEM's cell limit refuses it, or where it would hold no more than the search's (a DEM tile
@@ -200,12 +206,13 @@ def room_for_ends(source, site, around, aircraft, settings, start, end, wider: b
     Reads
         ``(search, check, wider)``: ``site`` itself where it holds the lines.
     """
-    cap = MAX_LANDING_RUN_M + float_strip_m(aircraft.airspeed_mps)
+    cap = MAX_LANDING_RUN_M + float_strip_m(aircraft.airspeed_mps, wind_mps)
     margin, search, searched_m = DEFAULT_READ_MARGIN_M, None, DEFAULT_READ_MARGIN_M
     for falling in (False,) + (True,) * ROOM_READS:
         below = [_lowest_near(site.terrain, p, margin) if falling else float(site.terrain.height(p[0], p[1]))
                  for p in (start, end)]
-        need = min(ground_reach_m(aircraft, settings, *(float(p[2]) - g for p, g in zip((start, end), below))), cap)
+        heights = (float(p[2]) - g for p, g in zip((start, end), below))
+        need = min(ground_reach_m(aircraft, settings, *heights, wind_mps=wind_mps if falling else 0.0), cap)
         need = need if falling else max(need, route_room_m(aircraft))
         if need > margin + 1e-6:
             try:
@@ -230,7 +237,7 @@ def room_for_ends(source, site, around, aircraft, settings, start, end, wider: b
 
 def read_for_mission(source, start, end, aircraft=None, settings=None, *, window=None, window_geo=None,
                      margin_m: float | None = None, around=None, more_around=(), wider: bool = False,
-                     labels=("the start", "the end")):
+                     labels=("the start", "the end"), wind_mps: float = 0.0):
     """The terrain a mission reads, and its end points on it: one call for the command line and the API.
 
     A preset map is read whole.  A DEM is read within ``window`` or ``window_geo`` when given, else
@@ -258,6 +265,9 @@ def read_for_mission(source, start, end, aircraft=None, settings=None, *, window
         Also make the wider read a plan searches again where it is not flyable (``Reads.wider``).
     labels : (str, str)
         The ends' names in messages.
+    wind_mps : float
+        The wind's speed (m/s): the checks' read holds the take-off and landing lines a tailwind of it
+        lengthens.
 
     Returns
     -------
@@ -276,7 +286,7 @@ def read_for_mission(source, start, end, aircraft=None, settings=None, *, window
     if fixed or not around or aircraft is None or start is None or end is None:
         return Reads.one(site), start, end
     settings = FlightPlanSettings() if settings is None else settings
-    return room_for_ends(source, site, around, aircraft, settings, start, end, wider), start, end
+    return room_for_ends(source, site, around, aircraft, settings, start, end, wider, wind_mps), start, end
 
 
 def path_heading(path: np.ndarray, first: bool) -> np.ndarray:
