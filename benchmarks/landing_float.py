@@ -45,7 +45,7 @@ def fly(preset_name: str, slope_pct: float, height_m: float, step_m: float = 0.0
     night)."""
     from agrifly.flight.presets import get_aircraft
     from agrifly.flightplan import build_flight_plan
-    from agrifly.flightplan.ends import float_strip_m, landing_slope_rad, over_ground_rad
+    from agrifly.flightplan.ends import float_strip_m, landing_slope_rad
     from agrifly.simulation.ardupilot import PlaneParameters
     from agrifly.simulation.mission import simulate_mission
     from agrifly.spec import FlightPlanSettings, MissionSpec
@@ -56,7 +56,7 @@ def fly(preset_name: str, slope_pct: float, height_m: float, step_m: float = 0.0
 
     preset = get_aircraft(preset_name)
     ac = preset.aircraft
-    gamma = over_ground_rad(landing_slope_rad(ac, "ardupilot"), 0.9 * ac.airspeed_mps, tailwind_mps)  # as planned
+    gamma = landing_slope_rad(ac, "ardupilot", tailwind_mps)  # over the ground, as planned
     x_end = 2000.0
     x_land = x_end + height_m / math.tan(gamma)
     x = np.arange(0.0, x_land + 3000.0, 2.0)

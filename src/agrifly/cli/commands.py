@@ -49,7 +49,7 @@ def _report(args, result, describe, what: str, flight: dict | None, plan=None) -
         lines = [describe()] + ([text.flight_plan_line(plan)] if plan else []) + ([text.flight_line(flight)] if flight else [])
         lines += [text.GENERIC_AIRCRAFT] if getattr(args, "aircraft", None) is None else []
         print("\n".join(lines))
-    failed = {c.name for s in plan.sorties for c in s.checks if not c.ok} if plan else set()
+    failed = plan.failed_checks if plan else set()
     leave = [f for name, f in (("take-off", "--launch air"), ("landing", "--finish rtl")) if name in failed]
     why = ([f"{what}: {result.why_not_flyable()}"] if not result.feasibility.feasible else []) + \
         (["the mission files fail their checks: " + "; ".join(plan.problems())] if plan and not plan.ok else []) + \

@@ -96,6 +96,11 @@ class FlightPlan:
     def ok(self) -> bool:
         return all(s.ok for s in self.sorties)
 
+    @property
+    def failed_checks(self) -> set[str]:
+        """The names of the checks that fail, in any sortie (``take-off``, ``landing``, ``return``, ...)."""
+        return {c.name for s in self.sorties for c in s.checks if not c.ok}
+
     def problems(self) -> list[str]:
         """One line per failed check (empty when every check passed)."""
         many = len(self.sorties) > 1

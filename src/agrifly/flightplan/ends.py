@@ -44,6 +44,9 @@ SLOPE_MARGIN_DEG = 0.5
 #: float 4-8 s; a J-3 Cub landing on a mountainside heading floated 9.6 s, docs/steep-flights.md: not a bound).
 FLARE_HEIGHT_M = ARDUPLANE["LAND_FLARE_ALT"][0]
 FLOAT_S = 8.0
+#: The landing's approach airspeed over the cruise (halfway from AIRSPEED_MIN, 0.8 of it, as
+#: TECS_LAND_ARSPD -1 flies).
+APPROACH_SHARE = 0.9
 #: How far (m) the ground past the land point may lie below the line of :func:`strip_fall_limit` from it:
 #: a step of this much at the land point, then the limit's fall, kept both presets' touchdowns within 90 % of
 #: their strips in JSBSim (``benchmarks/landing_float.py --steps``, docs/landing-float.md), so that a DEM's
@@ -56,7 +59,7 @@ def float_strip_m(cruise_mps: float, tailwind: float = 0.0) -> float:
     approach ground speed, 0.9 of the cruise ``cruise_mps`` plus the ``tailwind`` (m/s along the
     landing's heading, :func:`tailwind_mps`; a headwind is not counted on, a wind may drop).  The plan
     checks it and the simulated flight is judged by it."""
-    return FLOAT_S * (0.9 * cruise_mps + max(0.0, tailwind))
+    return FLOAT_S * (APPROACH_SHARE * cruise_mps + max(0.0, tailwind))
 
 
 def tailwind_mps(wind, u) -> float:
@@ -83,7 +86,7 @@ def over_ground_rad(gamma: float, airspeed_mps: float, tailwind: float) -> float
     return math.atan2(airspeed_mps * math.sin(gamma), airspeed_mps * math.cos(gamma) + w)
 
 
-def strip_fall_limit(aircraft) -> float:
+def strip_fall_limit(aircraft, tailwind: float = 0.0) -> float:
     """The steepest fall (a gradient, m per m) of the ground beyond the land point, a line from it,
     over which ``aircraft`` touches down within its strip, in still air: the measured
     :attr:`~agrifly.flight.aircraft.FixedWing.strip_fall_pct` where it has one, else the flare's sink
@@ -91,11 +94,12 @@ def strip_fall_limit(aircraft) -> float:
     flare sinks is never met).  That rule is necessary, not sufficient: it was called a bound until
     2026-12-24, when the J-3 Cub, flown with the parameters agrifly writes, floated past its strip over
     a 1 % fall, below its 0.93 % (``docs/landing-float.md``: measured 0.25 %; the aerosonde's 3 % lies
-    above its 1.1 %).  It stands for the aircraft no flight model checks; :func:`build_landing` scales it
-    for a tailwind."""
-    if aircraft.strip_fall_pct is not None:
-        return aircraft.strip_fall_pct / 100.0
-    return ARDUPLANE["TECS_LAND_SINK"][0] / (0.9 * aircraft.airspeed_mps)
+    above its 1.1 %).  It stands for the aircraft no flight model checks.  With a ``tailwind`` (m/s from
+    behind) the limit is scaled by the approach airspeed over the ground speed: the same sink a second
+    over more ground (not measured; a headwind is not counted on)."""
+    v = APPROACH_SHARE * aircraft.airspeed_mps
+    still = aircraft.strip_fall_pct / 100.0 if aircraft.strip_fall_pct is not None else ARDUPLANE["TECS_LAND_SINK"][0] / v
+    return still if tailwind <= 0.0 else still * v / (v + tailwind)
 
 #: PX4's default landing slope limit (FW_LND_ANG, deg): its FeasibilityChecker refuses a landing
 #: approach steeper than this plus 0.1 deg.
@@ -106,17 +110,21 @@ PX4_LAND_ANGLE_DEG = 5.0
 REACH_FACTOR = 1.5
 
 
-def take_off_slope_rad(aircraft) -> float:
-    """The take-off climb: the climb limit less :data:`SLOPE_MARGIN_DEG` (at least 0.5 deg)."""
-    return math.radians(max(aircraft.max_climb_deg - SLOPE_MARGIN_DEG, 0.5))
+def take_off_slope_rad(aircraft, tailwind: float = 0.0) -> float:
+    """The take-off climb: the climb limit less :data:`SLOPE_MARGIN_DEG` (at least 0.5 deg), to the air;
+    over the ground with a ``tailwind`` (m/s from behind) at the cruise (:func:`over_ground_rad`)."""
+    return over_ground_rad(math.radians(max(aircraft.max_climb_deg - SLOPE_MARGIN_DEG, 0.5)), aircraft.airspeed_mps,
+                           tailwind)
 
 
-def landing_slope_rad(aircraft, autopilot: str) -> float:
-    """The landing glide: the dive limit less :data:`SLOPE_MARGIN_DEG`, on PX4 at most its ``FW_LND_ANG``."""
+def landing_slope_rad(aircraft, autopilot: str, tailwind: float = 0.0) -> float:
+    """The landing glide: the dive limit less :data:`SLOPE_MARGIN_DEG`, on PX4 at most its ``FW_LND_ANG``, to
+    the air; over the ground with a ``tailwind`` (m/s from behind) at the approach airspeed
+    (:func:`over_ground_rad`)."""
     deg = aircraft.max_dive_deg - SLOPE_MARGIN_DEG
     if autopilot == "px4":
         deg = min(deg, PX4_LAND_ANGLE_DEG)
-    return math.radians(max(deg, 0.5))
+    return over_ground_rad(math.radians(max(deg, 0.5)), APPROACH_SHARE * aircraft.airspeed_mps, tailwind)
 
 
 def ground_reach_m(aircraft, settings, start_agl_m: float, end_agl_m: float, wind_mps: float = 0.0) -> float:
@@ -126,13 +134,12 @@ def ground_reach_m(aircraft, settings, start_agl_m: float, end_agl_m: float, win
     (:func:`over_ground_rad`, :func:`float_strip_m`; the heading is not known yet), times
     :data:`REACH_FACTOR` (0 for an airborne start and no landing).  The terrain read must hold that
     much around the ends for the files' checks to see the ground."""
-    v = aircraft.airspeed_mps
     runs = [0.0]
     if settings.launch == "ground":
-        runs.append(max(start_agl_m, 0.0) / math.tan(over_ground_rad(take_off_slope_rad(aircraft), v, wind_mps)))
+        runs.append(max(start_agl_m, 0.0) / math.tan(take_off_slope_rad(aircraft, wind_mps)))
     if settings.finish == "land":
-        glide = over_ground_rad(landing_slope_rad(aircraft, settings.autopilot), 0.9 * v, wind_mps)
-        runs.append(max(end_agl_m, 0.0) / math.tan(glide) + float_strip_m(v, wind_mps))
+        runs.append(max(end_agl_m, 0.0) / math.tan(landing_slope_rad(aircraft, settings.autopilot, wind_mps))
+                    + float_strip_m(aircraft.airspeed_mps, wind_mps))
     return REACH_FACTOR * max(runs)
 
 
@@ -458,8 +465,7 @@ def build_take_off(spec, path) -> tuple[list, Check, dict]:
     u = path_heading(path, first=True)
     pitch = math.degrees(take_off_slope_rad(ac))  # NAV_TAKEOFF's: the climb to the air
     tail = tailwind_mps(spec.weather.wind, u)
-    figures, problems = _to_ground(spec, path[0], -u, over_ground_rad(take_off_slope_rad(ac), ac.airspeed_mps, tail),
-                                   "take-off")
+    figures, problems = _to_ground(spec, path[0], -u, take_off_slope_rad(ac, tail), "take-off")
     figures.update(heading_deg=bearing_deg(u), tailwind_mps=tail)
     start = path[0]
     if problems:  # the file still holds the take-off when its launch point is known: it is what was asked for
@@ -486,8 +492,7 @@ def build_landing(spec, path) -> tuple[list, Check, dict]:
     ac = spec.flight_aircraft
     u = path_heading(path, first=False)
     tail = tailwind_mps(spec.weather.wind, u)
-    gamma = over_ground_rad(landing_slope_rad(ac, spec.flight_plan.autopilot), 0.9 * ac.airspeed_mps, tail)
-    figures, problems = _to_ground(spec, path[-1], u, gamma, "landing")
+    figures, problems = _to_ground(spec, path[-1], u, landing_slope_rad(ac, spec.flight_plan.autopilot, tail), "landing")
     figures.update(heading_deg=bearing_deg(u), tailwind_mps=tail)
     if "ground" not in figures:
         return [], Check("landing", False, "landing: " + "; ".join(problems),
@@ -498,8 +503,7 @@ def build_landing(spec, path) -> tuple[list, Check, dict]:
     xy = np.asarray(touch[:2])[None, :] + s[:, None] * u[None, :]
     ground, known = height_beyond(spec.site.terrain, xy[:, 0], xy[:, 1])
     rise = float(np.max(ground - touch[2]))
-    # the same sink per second over more ground a second: measured in still air only, scaled (not measured)
-    fall_limit = strip_fall_limit(ac) * 0.9 * ac.airspeed_mps / (0.9 * ac.airspeed_mps + max(0.0, tail))
+    fall_limit = strip_fall_limit(ac, tail)
     under = touch[2] - STRIP_DIP_M - fall_limit * s - ground  # below the steepest fall the float follows
     figures.update(strip_m=strip, strip_rise_m=rise, strip_fall_limit_pct=100.0 * fall_limit)
     if not known.all():

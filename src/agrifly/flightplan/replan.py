@@ -189,8 +189,8 @@ def plan_mission(spec, *, callback=None):
     if not (fp.launch == "ground" or fp.finish == "land") or not spec.search.searches_routes \
             or not first.feasibility.feasible:
         return first
-    checks = {c.name: c.ok for c in flight_plan_of(first).sorties[0].checks}
-    failing = [name for name in ("landing", "take-off") if checks.get(name) is False]
+    failed = flight_plan_of(first).failed_checks
+    failing = [name for name in ("landing", "take-off") if name in failed]
     if not failing:
         return first
     files, limit, began, evaluations = spec.for_files(), spec.search.time_limit_s, time.perf_counter(), \
@@ -252,21 +252,21 @@ def cover_mission(spec, *, callback=None):
     fp, c = spec.flight_plan, spec.cover
     if not (fp.launch == "ground" or fp.finish == "land") or not first.feasibility.feasible:
         return first
-    failed = {ch.name for s in flight_plan_of(first).sorties for ch in s.checks if not ch.ok}
+    failed = flight_plan_of(first).failed_checks
     free = {"take-off": c.take_off_heading_deg is None, "landing": c.landing_heading_deg is None}
     failing = [w for w in ("landing", "take-off") if w in failed and free[w]]
     if not failing:
         return first
-    began, files = time.perf_counter(), spec.for_files()
-    stops = [spec.end] + ([spec.start] if int(first.sortie.max()) > 0 and tuple(spec.end) != tuple(spec.start) else [])
-    passing = {"take-off": lambda: passing_headings(files, "take-off", END_HEADINGS),
-               "landing": lambda: sorted(set.intersection(*(set(passing_headings(replace(files, end=tuple(p)), "landing",
-                                                                                  END_HEADINGS)) for p in stops)))}
-    passing = {w: passing[w]() for w in failing}
+    began, files, sorties = time.perf_counter(), spec.for_files(), int(first.sortie.max()) + 1
+    stops = [spec.end] + ([spec.start] if sorties > 1 and tuple(spec.end) != tuple(spec.start) else [])
+    passing = {w: passing_headings(files, w, END_HEADINGS) if w == "take-off" else  # every landing place's
+               sorted(set.intersection(*(set(passing_headings(replace(files, end=tuple(p)), w, END_HEADINGS))
+                                         for p in stops)))
+               for w in failing}
     record = {"failed": failing, "headings": END_HEADINGS, "tried": [], "found": False,
               **{f"{w.replace('-', '_')}_headings_deg": [compass_deg(h) for h in hs] for w, hs in passing.items()}}
     limit = spec.search.time_limit_s
-    kept = None  # (sorties, flight m, cover, asked) of the best cover flown again that passes
+    kept = None  # ((sorties, flight m), cover, headings asked) of the best cover flown again that passes
     if all(passing.values()):  # an end that passes on no heading fails every cover flown again
         order = {w: _ordered(passing[w], first.path, w, COVER_HEADINGS_APART_DEG, spec.weather.wind) for w in failing}
         for k in range(min(MAX_REPLANS, max(len(o) for o in order.values()))):
@@ -280,17 +280,18 @@ def cover_mission(spec, *, callback=None):
             except AgriflyInputError as why:  # no straight transit on it; a longer one no sortie split reaches
                 tried["why"] = str(why)
                 continue
-            left = {ch.name for s in flight_plan_of(again).sorties for ch in s.checks if not ch.ok}
+            left = flight_plan_of(again).failed_checks
             tried.update(flyable=again.feasibility.feasible, passes=not (set(failing) & left) and left <= failed,
                          sorties=int(again.sortie.max()) + 1, flight_m=again.evaluation["flight_length_m"])
             if tried["flyable"] and tried["passes"]:
-                best = (tried["sorties"], tried["flight_m"], again, asked)
-                kept = best if kept is None or best[:2] < kept[:2] else kept
-                if tried["sorties"] == int(first.sortie.max()) + 1:  # the first's split: no other need be tried
+                cost = (tried["sorties"], tried["flight_m"])
+                if kept is None or cost < kept[0]:
+                    kept = (cost, again, asked)
+                if tried["sorties"] == sorties:  # the first's split: no other need be tried
                     break
     if kept is not None:  # the fewest sorties, then the shortest flight
-        record.update(found=True, **kept[3], sorties=kept[0], first_sorties=int(first.sortie.max()) + 1)
-        return _timed(kept[2], first, began, record)
+        record.update(found=True, **kept[2], sorties=kept[0][0], first_sorties=sorties)
+        return _timed(kept[1], first, began, record)
     return _timed(first, first, began, record)
 
 
