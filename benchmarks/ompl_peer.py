@@ -182,20 +182,25 @@ def run_agrifly(argv: list[str], out: Path) -> dict:
 def agrifly_warm_worker(argv: list[str]) -> dict:
     """agrifly's plan of ``argv`` timed as OMPL's solve is, in a process whose libraries and compiled kernels
     are loaded: the plan made twice in one process (the CLI's ``plan_mission``; seeded, the same plan
-    both times), the second timed."""
+    both times), the second timed; then the path alone (:func:`agrifly.planning.plan.plan`: OMPL's job,
+    start to end over the terrain, with no take-off or landing planned again and no way home), timed."""
     import warnings
 
     warnings.simplefilter("ignore")
     from agrifly.cli.parser import build_parser
     from agrifly.cli.spec import plan_spec
     from agrifly.flightplan.replan import plan_mission
+    from agrifly.planning.plan import plan
 
     spec = plan_spec(build_parser(["plan"]).parse_args(["plan", *argv, "--export", "none"]))
     first = plan_mission(spec)  # loads numba's kernels (the envelope's; the lattice's where a route is searched)
     began = time.perf_counter()
     again = plan_mission(spec)
-    return {"warm_s": time.perf_counter() - began, "search_s": again.result.wall_time_s,
-            "same": bool(np.array_equal(first.path, again.path))}
+    warm = time.perf_counter() - began
+    path = plan(spec)
+    return {"warm_s": warm, "search_s": again.result.wall_time_s, "same": bool(np.array_equal(first.path, again.path)),
+            "path_s": path.result.wall_time_s, "path_flyable": bool(path.feasibility.feasible),
+            "path_length_m": float(path.feasibility.length_m)}
 
 
 def run_agrifly_warm(argv: list[str]) -> dict:
@@ -473,7 +478,7 @@ def _ompl_time(r) -> float:
 
 
 HEADER = ("| mission | length km | height diff m | least horizontal / direct | agrifly exit | agrifly flyable | "
-          "agrifly length km | agrifly length km, length objective | agrifly wall s (search s) | OMPL solved | OMPL passes checks | OMPL passes but for "
+          "agrifly length km | agrifly length km, length objective | agrifly wall s (search s; path alone, warm s) | OMPL solved | OMPL passes checks | OMPL passes but for "
           "pitch changes | OMPL length km | OMPL first solution s | OMPL passing within agrifly's wall | "
           "flyable path exists | why OMPL's paths fail |")
 RULE = "|" + "|".join(["---"] * (HEADER.count("|") - 1)) + "|"
@@ -523,7 +528,7 @@ def row(c: dict, budget: float) -> str:
     return (f"| {c['label']} | {c['direct_m'] / 1000:.2f} | {c['dh_m']:.0f} | {_f(c.get('least_ratio'))} | "
             f"{a['exit']} | {'yes' if a['flyable'] else 'no'} | "
             f"{_f(a['length_m'] / 1000 if a['length_m'] else None)} | {_shortest(c)} | "
-            f"{a['wall_s']:.1f} ({_f(a['search_s'], '{:.1f}')}) | {len(solved)}/{n} | {len(passing)}/{n} | "
+            f"{a['wall_s']:.1f} ({_f(a['search_s'], '{:.1f}')}; {_f((a.get('warm') or {}).get('path_s'))}) | {len(solved)}/{n} | {len(passing)}/{n} | "
             f"{len(nearly)}/{n} | {length_text} | {t_text} | {len(within)}/{n} | {exists} | "
             f"{'; '.join(fails)[:200]} |")
 
@@ -541,7 +546,9 @@ def _compare(cases: list[dict], ok, which: str = "agrifly") -> tuple:
     search = _med([c[which]["search_s"] / o(c, _ompl_time) for c in both if c[which]["search_s"]])
     warm = _med([c[which]["warm"]["search_s"] / o(c, _ompl_time) for c in both
                  if (c[which].get("warm") or {}).get("search_s")])
-    return both, length, wall, search, warm
+    alone = _med([c[which]["warm"]["path_s"] / o(c, _ompl_time) for c in both
+                  if (c[which].get("warm") or {}).get("path_s") and c[which]["warm"].get("path_flyable")])
+    return both, length, wall, search, warm, alone
 
 
 def summary(name: str, cases: list[dict], budget: float) -> list[str]:
@@ -566,19 +573,20 @@ def summary(name: str, cases: list[dict], budget: float) -> list[str]:
            f"{pct(len(exists), n)}."]
     for what, ok, which in (("passes the checks", _passes, o_ok), ("passes but for pitch changes", _nearly, o_nearly)):
         missed = [c["label"] for c in which if not c["agrifly"]["flyable"]]
-        both, length, wall, search, warm = _compare(cases, ok)
+        both, length, wall, search, warm, alone = _compare(cases, ok)
         out.append(f"  * OMPL's path {what}: agrifly flyable on each of those missions: "
                    f"{'yes' if not missed else 'no (missions ' + ', '.join(missed) + ')'}; on the {len(both)} "
                    f"mission{'' if len(both) == 1 else 's'} both solve, median length agrifly / OMPL {_f(length, '{:.3f}')}, median time agrifly's "
                    f"whole-command wall / OMPL's first solution + simplification {_f(wall)}, agrifly's search alone / "
-                   f"the same {_f(search)}, agrifly's search in a warm process / the same {_f(warm)}.")
+                   f"the same {_f(search)}, agrifly's search in a warm process / the same {_f(warm)}, agrifly's "
+                   f"path alone (no take-off, landing or way home planned again) in a warm process / the same {_f(alone)}.")
     if all("agrifly_length" in c for c in cases):  # measurements saved before this row have none
         short = [c for c in cases if c["agrifly_length"]["flyable"]]
         out.append(f"  * agrifly with the length objective (`{' '.join(LENGTH_OBJECTIVE)}`, OMPL's): flyable on "
                    f"{pct(len(short), n)} missions.")
         for what, ok, which in (("passes the checks", _passes, o_ok), ("passes but for pitch changes", _nearly, o_nearly)):
             missed = [c["label"] for c in which if not c["agrifly_length"]["flyable"]]
-            both, length, wall, search, _ = _compare(cases, ok, "agrifly_length")
+            both, length, wall, search, *_ = _compare(cases, ok, "agrifly_length")
             out.append(f"    * OMPL's path {what}: flyable on each of those missions: "
                        f"{'yes' if not missed else 'no (missions ' + ', '.join(missed) + ')'}; on the {len(both)} "
                        f"mission{'' if len(both) == 1 else 's'} both solve, median length agrifly / OMPL "
@@ -648,7 +656,14 @@ at its default (seed 0), one process per plan. Its time is the wall time of that
 its first plan, to load numba's compiled kernels from their cache (about 0.26 s, `docs/speed.md`), which
 OMPL's solve time, taken after its library and state space are set up, does not; so each mission is
 also planned twice in one process (`plan_mission` of the same spec, what the command runs, seeded: the same plan) and
-the second plan's search time is reported as *agrifly's search in a warm process*. agrifly's default objective is the paper's Eq. 6 (length,
+the second plan's search time is reported as *agrifly's search in a warm process*. That plan is more
+than OMPL's job: where the take-off or landing fails on the heading the path leaves or arrives on,
+`plan_mission` plans the mission again on other headings (up to four times per end, `docs/routes.md`),
+and where it returns to launch it searches a way home. So the same process then plans the path
+alone (`agrifly.planning.plan.plan` of the spec: start to end over the terrain, the route search,
+the wider read where the first is not flyable, the checks; nothing planned again for the ends),
+timed by its summary's `wall_time_s`: *agrifly's path alone in a warm process*, the like-for-like
+time against OMPL's start-to-goal solve. agrifly's default objective is the paper's Eq. 6 (length,
 altitude, turning and pitch, weighted), OMPL's the length alone, so each mission is planned a
 second time with the length objective (`--weights 1,0,0,0`, every other setting the same): the
 like-for-like row for "shorter".
