@@ -1,5 +1,7 @@
 """Wind drift: closed forms of the model, mass balance, symmetry, and missions that compensate."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -149,3 +151,22 @@ def test_wind_compensation_is_never_worse_than_none_and_no_lane_sprays_wholly_of
                or r.field.geometry.intersects(LineString([ln.a + m * toward, ln.b + m * toward]))
                for ln, m in zip(r.lanes, drift))
     assert w["shift_m"] == pytest.approx(w["compensation"] * w["drift_m"])
+
+
+def test_a_sprayer_switched_off_under_wind_deposits_only_where_it_was_on():
+    """A path whose sprayer is off on its second half (the planned and flown spray of ``--simulate`` under
+    ``--wind``): the deposit is exactly that of the first half alone, the liquid released is the first
+    half's, and no zero-width puff divides by zero (the off segments once came out inf and NaN)."""
+    path, wind = _pass(n=41), Wind(4.0, 0.0)
+    spray = path[:, 0] <= 0.0
+    last_on = int(np.flatnonzero(spray)[-1]) + 1  # the segment from the last "on" sample ends there
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # a RuntimeWarning fails the test
+        masked, (_, _, dose, _) = evaluate_irrigation(path, FLAT, spray=spray, wind=wind, spectrum=ONE, grid=GRID,
+                                                      return_grids=True)
+    half, (_, _, alone, _) = evaluate_irrigation(path[:last_on + 1], FLAT, wind=wind, spectrum=ONE, grid=GRID,
+                                                 return_grids=True)
+    assert np.all(np.isfinite(dose)) and dose.sum() > 0
+    np.testing.assert_array_equal(dose, alone)
+    assert masked["drift"]["released_l"] == half["drift"]["released_l"]  # flow x the sprayed half's time
+    assert masked["drift"]["mean_drift_m"] == pytest.approx(half["drift"]["mean_drift_m"], rel=1e-12)

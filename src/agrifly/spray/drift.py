@@ -287,11 +287,12 @@ def drifted_deposition(path, grid, swath_m, flow_lpm: float, airspeed_mps: float
         # each segment's release lands as a Gaussian puff at its moved midpoint: the profile's sigma all
         # round, plus the turbulent spread along the wind; puffs closer than sigma add up to the pass's
         # cross profile, and each puff's mass is exact
-        keep = on & ~lost[k, :-1] & ~lost[k, 1:]
         seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
         mass = flow_lpm / 60.0 * frac * seg / airspeed_mps  # litres released over each segment
         mid = 0.5 * (moved[:-1] + moved[1:])
         base = 0.5 * (swath[:-1] + swath[1:]) / 2.3548200450309493
+        # a segment of no swath sprays nothing, as in :func:`~agrifly.spray.deposit.deposition`
+        keep = on & ~lost[k, :-1] & ~lost[k, 1:] & (base > 0)
         along = DISPERSION * 0.5 * (s[:-1] + s[1:])
         dose += _puffs(grid, mid[keep], base[keep], along[keep], wind.toward, mass[keep])
     carried = float(np.mean(lost)) if spray is None else float(np.mean(lost[:, np.asarray(spray, bool)]))

@@ -217,8 +217,10 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
     if path.ndim != 2 or path.shape[1] != 3 or path.shape[0] < 2:
         raise AgriflyInputError(f"a path needs at least two x,y,z samples, got shape {path.shape}")
     swath = swath_along(path, terrain, settings, aircraft)
+    sprayed = None  # the sprayer's state on the segment from each sample of ``path`` (None: on throughout)
     if spray is not None:
         path, swath = sprayed_samples(path, swath, spray)
+        sprayed = np.append((swath[:-1] > 0) & (swath[1:] > 0), False)
     if grid is not None:
         bounds, spans = grid.bounds, "given grid"
     elif mask is not None:
@@ -252,10 +254,11 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
         else:
             spectrum = spectrum or Spectrum()
             dose, fig = drifted_deposition(path, grid, swath, settings.flow_lpm, aircraft.airspeed_mps, terrain, wind,
-                                           spectrum, settings.profile)
-            seconds = float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1))) / aircraft.airspeed_mps
+                                           spectrum, settings.profile, spray=sprayed)
+            seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
+            seconds = float(np.sum(seg if sprayed is None else seg[sprayed[:-1]])) / aircraft.airspeed_mps  # spraying
             report["drift"] = {"wind": wind.to_dict(), "spectrum": spectrum.to_dict(),
-                               **drift_report(fig["distances"]),
+                               **drift_report(fig["distances"], sprayed),
                                **mass_balance(dose, grid, target, settings.flow_lpm / 60.0 * seconds,
                                               fig["carried_off_share"], nominal * settings.underdose_fraction)}
         report["deposition"] = {"profile": settings.profile, "flow_lpm": settings.flow_lpm, "nominal_lpha": nominal,
