@@ -76,6 +76,10 @@ class Gains:
     climb_max_mps, sink_min_mps, sink_max_mps : float
         Climb rate at full throttle and sink rate at idle at the planned airspeed (m/s),
         the energy-rate range of the throttle feed-forward; the largest sink demanded.
+    climb_limit_mps : float, optional
+        The largest climb demanded (m/s), ArduPilot's ``TECS_CLMB_MAX`` (``AP_TECS::_update_height_demand``
+        limits the height demand's rate to it, ``_update_pitch`` the energy balance's); None: ``climb_max_mps``,
+        a ``TECS_CLMB_MAX`` tuned to the full-throttle climb as ArduPilot's documentation asks.
     throttle_trim : float
         Throttle of level flight at the planned airspeed (0..1).
     pitch_trim_deg : float
@@ -108,6 +112,7 @@ class Gains:
     climb_max_mps: float = 3.0
     sink_min_mps: float = 2.0
     sink_max_mps: float = 5.0
+    climb_limit_mps: float | None = None
     throttle_trim: float = 0.5
     pitch_trim_deg: float = 0.0
     elevator_trim: float = 0.0
@@ -348,6 +353,7 @@ class Autopilot:
         self.vdot = 0.0
         self.underspeed = False
         self.throttle_prev = gains.throttle_trim
+        self.z_limited = None  # the height demand moved at the climb and sink limits (AP_TECS's _hgt_dem_rate_ltd)
 
     @property
     def s(self) -> float:
@@ -378,11 +384,21 @@ class Autopilot:
         T = g.tecs_time_const_s
         hdot = -st.vd
         if d.flare:  # ArduPlane's flare: idle, the pitch holds the sink rate
+            self.z_limited = st.z  # as AP_TECS sets its height filters to the height while flaring
             hdot_err = -d.sink_mps - hdot
             theta_dem = max(self.pitch_lo, min(self.pitch_hi, math.radians(g.pitch_trim_deg) + 0.5 * hdot_err / v))
             return (*self.inner.step(d.phi, theta_dem, st.phi, st.theta, st.p, st.q, st.beta), 0.0)
+        climb = g.climb_max_mps if g.climb_limit_mps is None else g.climb_limit_mps
+        # ArduPlane's TECS moves its height demand at most at TECS_CLMB_MAX up and TECS_SINK_MAX down
+        # (AP_TECS::_update_height_demand): a path climbing faster is followed late, not by pitching up
+        # after it; a take-off's climb is not limited (its pitch answers the airspeed)
+        if self.z_limited is None or d.throttle_max:
+            self.z_limited = z_dem
+        else:
+            self.z_limited += max(-g.sink_max_mps * self.dt, min(climb * self.dt, z_dem - self.z_limited))
+        z_dem = self.z_limited
         hdot_dem = slope_rate + (z_dem - st.z) / T
-        hdot_dem = max(-g.sink_max_mps, min(g.climb_max_mps, hdot_dem))
+        hdot_dem = max(-g.sink_max_mps, min(climb, hdot_dem))
         vdot_dem = (v_dem - v) / T
         vdot_dem = max(-0.1 * G, min(0.1 * G, vdot_dem))
         # specific energies (per unit mass) and rates

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import time
+from dataclasses import replace
 
 import numpy as np
 
@@ -60,6 +61,17 @@ def _ground_fn(terrain, frame):
         return float(height_beyond(terrain, np.array([x]), np.array([y]))[0][0]) + frame.alt0
 
     return ground
+
+
+def file_limits(gains, params: PlaneParameters):
+    """``gains`` with the climb and sink limits a mission's parameters give (``TECS_CLMB_MAX``,
+    ``TECS_SINK_MAX``, as ``mission.param`` writes them: the plan's climb and dive limits at its
+    airspeed), so that the flight demands no more than ArduPlane loaded with that file would; the
+    preset's own where the file gives none."""
+    limits = {"climb_limit_mps": params["TECS_CLMB_MAX"]} if "TECS_CLMB_MAX" in params.given else {}
+    if "TECS_SINK_MAX" in params.given:
+        limits["sink_max_mps"] = params["TECS_SINK_MAX"]
+    return replace(gains, **limits) if limits else gains
 
 
 def simulate_mission(items, home, site, *, params: PlaneParameters | None = None, aircraft="aerosonde", wind=None,
@@ -120,7 +132,7 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
     jsbsim = _jsbsim()
     preset = aircraft if isinstance(aircraft, Preset) else get_aircraft(aircraft)
     params = params or PlaneParameters.from_file_values({})
-    gains = gains or preset_gains(preset)
+    gains = file_limits(gains or preset_gains(preset), params)
     terrain = site.terrain
     frame = _frame(site.geo)
     ground_amsl = _ground_fn(terrain, frame)
