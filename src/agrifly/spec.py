@@ -559,10 +559,20 @@ class MissionSpec:
         return self.margin.total_m
 
     @property
-    def flight_aircraft(self) -> FixedWing:
-        """The aircraft the paths are built and checked for: its clearance the whole margin (the
-        tracking allowance is in it, so it is not kept beside it a second time)."""
+    def air_aircraft(self) -> FixedWing:
+        """The aircraft as its autopilot is set up: its limits to the air (what ``mission.param`` writes, and
+        what the take-off and landing lines and a return's climbs start from, each over the ground with the
+        tailwind on its own heading), its clearance the whole margin (the tracking allowance is in it, so it
+        is not kept beside it a second time)."""
         return replace(self.aircraft, min_clearance_m=self.clearance_m, tracking_m=0.0)
+
+    @property
+    def flight_aircraft(self) -> FixedWing:
+        """The aircraft the paths are built and checked for: :attr:`air_aircraft` with its climb and dive
+        limits over the ground in the spec's wind, from behind on every heading
+        (:meth:`~agrifly.flight.aircraft.FixedWing.in_tailwind`; in still air the same)."""
+        wind = self.weather.wind
+        return self.air_aircraft.in_tailwind(0.0 if wind is None else wind.speed_mps)
 
     @property
     def home(self) -> np.ndarray:

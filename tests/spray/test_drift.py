@@ -114,7 +114,9 @@ def test_cover_compensates_a_wind_along_its_lanes():
     from agrifly.mission import cover
     from agrifly.terrain.presets import hillside
 
-    ground = hillside()
+    # 12 deg at its steepest: in 3 m/s the default aircraft's climb and dive limits over the ground are 12.5 deg
+    # (FixedWing.in_tailwind), so the lanes follow the ground and what is tested is the drift's compensation
+    ground = hillside(max_slope_deg=12.0)
     home = (100.0, 100.0, float(ground.height(100, 100)) + 10.0)
     r = cover(ground, "350,350;666,350;666,666;350,666", home=home, wind=Wind(3.0, 90.0))
     ev, w = r.evaluation, r.direction["wind"]

@@ -13,6 +13,34 @@ from ..errors import AgriflyInputError, require_finite, require_positive
 G = 9.80665
 
 
+def over_ground_rad(gamma: float, airspeed_mps: float, tailwind: float) -> float:
+    """The slope over the ground (rad) of a climb or glide flown at ``gamma`` to the air at ``airspeed_mps``
+    with ``tailwind`` (m/s) from behind: ``atan(V sin(gamma) / (V cos(gamma) + w))``.
+
+    ArduPlane's TECS climbs and sinks relative to the air, within ``TECS_CLMB_MAX`` and ``TECS_SINK_MAX``
+    (``mission.param``: the climb and dive limits at the planned airspeed; ``AP_TECS::_update_height_demand``
+    moves its height demand no faster), while a tailwind carries the aircraft faster over the ground: a
+    line drawn at ``gamma`` over the ground asks for more climb or sink than the limits give, and is flown
+    late (JSBSim: a J-3 Cub landing at 4 deg from 60 m with 4 m/s from behind touched down 245 m past the
+    land point, beyond its 216 m strip, ``docs/landing-float.md``; an aerosonde climbing 1.5 km at 5.5 deg
+    with 6 m/s from behind fell 14 m under it, ``docs/from-plan-to-aircraft.md``).  A headwind, which
+    steepens the line, is not counted on.
+    """
+    w = max(0.0, tailwind)
+    return math.atan2(airspeed_mps * math.sin(gamma), airspeed_mps * math.cos(gamma) + w)
+
+
+def degrees_text(x: float) -> str:
+    """A limit in degrees as given (``4.5``), or to 0.01 deg where it was derived (``4.88``)."""
+    return f"{x:g}" if abs(x - round(x, 2)) < 1e-9 else f"{x:.2f}"
+
+
+def over_ground_text(tailwind_mps: float) -> str:
+    """`` over the ground (the 3 m/s wind taken from behind)`` for limits :meth:`FixedWing.in_tailwind` made,
+    "" in still air."""
+    return f" over the ground (the {tailwind_mps:g} m/s wind taken from behind)" if tailwind_mps else ""
+
+
 @dataclass(frozen=True)
 class FixedWing:
     """A small agricultural fixed-wing UAV.
@@ -51,6 +79,9 @@ class FixedWing:
         (:class:`~agrifly.flight.margin.CellMaxima`'s reach), since beside a cell edge a few
         metres of it can put the aircraft over a cell whose highest node is tens of metres
         higher.  Default 0; the presets' is measured in JSBSim with ``tracking_m``.
+    tailwind_mps : float
+        The wind (m/s) its climb and dive limits and its least turn radius are over the ground for, from
+        behind on every heading (:meth:`in_tailwind`); 0: in still air, the limits as flown to the air.
     strip_fall_pct : float, optional
         The steepest fall of the ground beyond a landing's land point (percent, a line from it) over
         which the aircraft still touches down within the strip its landing check allows: ground
@@ -78,6 +109,7 @@ class FixedWing:
     tracking_m: float = 0.0
     cross_track_m: float = 0.0
     strip_fall_pct: float | None = None
+    tailwind_mps: float = 0.0
 
     def __post_init__(self):
         require_positive("airspeed_mps", self.airspeed_mps)
@@ -86,7 +118,8 @@ class FixedWing:
             value = float(require_finite(name, getattr(self, name)))
             if not 0.0 < value < 90.0:
                 raise AgriflyInputError(f"{name} must lie in (0, 90) degrees, got {value:g}")
-        for name in ("min_clearance_m", "spray_agl_min_m", "spray_agl_max_m", "tracking_m", "cross_track_m"):
+        for name in ("min_clearance_m", "spray_agl_min_m", "spray_agl_max_m", "tracking_m", "cross_track_m",
+                     "tailwind_mps"):
             value = float(require_finite(name, getattr(self, name)))
             if value < 0:
                 raise AgriflyInputError(f"{name} must be >= 0, got {value:g}")
@@ -112,6 +145,32 @@ class FixedWing:
             return out
         return replace(out, strip_fall_pct=0.0)
 
+    def in_tailwind(self, wind_mps: float) -> "FixedWing":
+        """This aircraft's limits over the ground with ``wind_mps`` from behind, for the paths it flies in a
+        steady wind, the wind taken from behind on every heading (a path's headings are not known before it
+        is searched; a turn meets them all).  In still air, itself.
+
+        * The climb and dive limits: as shallow as its climb and sink rates at the cruise make them over the
+          ground (:func:`over_ground_rad`).
+        * The least turn radius (:attr:`r_min_m`): ``(V + w)^2 / (g tan(bank))``, the ground-track circle it
+          flies at its bank downwind, where a circle over the ground needs the most bank (there the ground
+          speed is ``V + w`` and the heading turns at ``(V + w) / R``)."""
+        w = float(require_finite("wind_mps", wind_mps))
+        if w < 0:
+            raise AgriflyInputError(f"wind_mps must be >= 0, got {w:g}")
+        if w == 0.0:
+            return self
+        if self.tailwind_mps:
+            raise ValueError("the limits are over the ground for a tailwind already")
+        v = self.airspeed_mps
+        return replace(self, max_climb_deg=math.degrees(over_ground_rad(self.max_climb_rad, v, w)),
+                       max_dive_deg=math.degrees(over_ground_rad(self.max_dive_rad, v, w)), tailwind_mps=w)
+
+    def climb_dive_text(self) -> str:
+        """``15/15 deg climb/dive limits``, and over the ground for which wind where :meth:`in_tailwind` made them."""
+        return (f"{degrees_text(self.max_climb_deg)}/{degrees_text(self.max_dive_deg)} deg climb/dive limits"
+                + over_ground_text(self.tailwind_mps))
+
     def in_spray_band(self, agl) -> np.ndarray:
         """Which heights above ground (m) lie in the spraying band (its edges included, to 1e-9 m):
         the one rule for where the sprayer may be open."""
@@ -120,8 +179,9 @@ class FixedWing:
 
     @property
     def r_min_m(self) -> float:
-        """Minimum turning radius ``V^2 / (g tan(bank_max))`` in metres."""
-        return self.airspeed_mps**2 / (G * math.tan(math.radians(self.max_bank_deg)))
+        """Minimum turning radius ``V^2 / (g tan(bank_max))`` in metres; over the ground in a tailwind
+        (:meth:`in_tailwind`) ``(V + w)^2 / (g tan(bank_max))``."""
+        return (self.airspeed_mps + self.tailwind_mps)**2 / (G * math.tan(math.radians(self.max_bank_deg)))
 
     @property
     def max_climb_rad(self) -> float:
@@ -139,13 +199,14 @@ class FixedWing:
                 "spray_agl_band_m": [self.spray_agl_min_m, self.spray_agl_max_m], "swath_m": self.swath_m,
                 "r_min_m": self.r_min_m, "max_agl_m": self.max_agl_m, "tracking_m": self.tracking_m,
                 "cross_track_m": self.cross_track_m,
-                **({} if self.strip_fall_pct is None else {"strip_fall_pct": self.strip_fall_pct})}
+                **({} if self.strip_fall_pct is None else {"strip_fall_pct": self.strip_fall_pct}),
+                **({"tailwind_mps": self.tailwind_mps} if self.tailwind_mps else {})}
 
     @classmethod
     def from_dict(cls, d: dict) -> "FixedWing":
         """The aircraft of a :meth:`to_dict` record (missing entries take the defaults)."""
         keys = ("airspeed_mps", "max_bank_deg", "max_climb_deg", "max_dive_deg", "min_clearance_m", "swath_m",
-                "max_agl_m", "tracking_m", "cross_track_m", "strip_fall_pct")
+                "max_agl_m", "tracking_m", "cross_track_m", "strip_fall_pct", "tailwind_mps")
         given = {k: float(d[k]) for k in keys if d.get(k) is not None}
         if d.get("spray_agl_band_m"):
             given["spray_agl_min_m"], given["spray_agl_max_m"] = (float(v) for v in d["spray_agl_band_m"])

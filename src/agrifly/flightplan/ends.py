@@ -15,6 +15,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import AgriflyInputError
+from ..flight.aircraft import over_ground_rad
 from ..flight.margin import first_clear
 from ..flight.vertical import margin_floor
 from ..planning.route import WIDER_READ_FACTOR, route_room_m
@@ -69,21 +70,6 @@ def tailwind_mps(wind, u) -> float:
         return 0.0
     u = np.asarray(u, float)[:2]
     return float(np.dot(wind.velocity, u)) / max(float(np.hypot(*u)), 1e-12)
-
-
-def over_ground_rad(gamma: float, airspeed_mps: float, tailwind: float) -> float:
-    """The slope over the ground (rad) of a climb or glide flown at ``gamma`` to the air at ``airspeed_mps``
-    with ``tailwind`` (m/s) from behind: ``atan(V sin(gamma) / (V cos(gamma) + w))``.
-
-    ArduPlane's TECS climbs and sinks relative to the air, within ``TECS_CLMB_MAX`` and ``TECS_SINK_MAX``
-    (``mission.param``: the climb and dive limits at the planned airspeed), while a tailwind carries the
-    aircraft faster over the ground: a take-off line or landing glide drawn at ``gamma`` over the ground
-    asks for more climb or sink than the limits give, and is not flown (JSBSim: a J-3 Cub landing at 4 deg
-    from 60 m with 4 m/s from behind touched down 245 m past the land point, beyond its 216 m strip,
-    ``docs/landing-float.md``).  A headwind, which steepens the line, is not counted on.
-    """
-    w = max(0.0, tailwind)
-    return math.atan2(airspeed_mps * math.sin(gamma), airspeed_mps * math.cos(gamma) + w)
 
 
 def strip_fall_limit(aircraft, tailwind: float = 0.0) -> float:
@@ -461,7 +447,7 @@ def build_take_off(spec, path) -> tuple[list, Check, dict]:
     path's first heading at the climb limit less :data:`SLOPE_MARGIN_DEG` that ends at the
     path's first sample, so that the whole path is flown as planned; under a tailwind the line is the
     shallower one that climb makes over the ground (:func:`over_ground_rad`)."""
-    ac = spec.flight_aircraft
+    ac = spec.air_aircraft  # its lines start from the limits to the air
     u = path_heading(path, first=True)
     pitch = math.degrees(take_off_slope_rad(ac))  # NAV_TAKEOFF's: the climb to the air
     tail = tailwind_mps(spec.weather.wind, u)
@@ -489,7 +475,7 @@ def build_landing(spec, path) -> tuple[list, Check, dict]:
     feasibility check refuses a steeper approach); under a tailwind the shallower glide that makes over
     the ground at the approach airspeed (:func:`over_ground_rad`), and a float strip as much longer as
     the tailwind carries it in :data:`FLOAT_S` (:func:`float_strip_m`)."""
-    ac = spec.flight_aircraft
+    ac = spec.air_aircraft  # its lines start from the limits to the air
     u = path_heading(path, first=False)
     tail = tailwind_mps(spec.weather.wind, u)
     figures, problems = _to_ground(spec, path[-1], u, landing_slope_rad(ac, spec.flight_plan.autopilot, tail), "landing")

@@ -94,7 +94,7 @@ def roll_limit_deg(aircraft) -> float:
 def ardupilot_params(spec, plan, rtl_altitude_m: float | None, rtl_radius_m: float,
                      rally: bool = False) -> list[tuple[str, float, str]]:
     """``[(name, value, why)]`` of ``mission.param`` for a flight plan (module docstring)."""
-    ac, fp = spec.flight_aircraft, spec.flight_plan
+    ac, fp = spec.air_aircraft, spec.flight_plan  # the autopilot's limits are to the air
     v = ac.airspeed_mps
     out = [
         ("AIRSPEED_CRUISE", round(v, 2), "the planned airspeed (m/s); DO_CHANGE_SPEED sets it too"),

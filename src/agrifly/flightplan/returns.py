@@ -35,7 +35,7 @@ def climb_over_ground(spec) -> float:
     (:func:`~.ends.take_off_slope_rad`) as shallow as a tailwind of the whole wind speed makes it: a return turns through every heading on its circles and towards home,
     any of them downwind."""
     wind = spec.weather.wind
-    return math.tan(take_off_slope_rad(spec.flight_aircraft, 0.0 if wind is None else wind.speed_mps))
+    return math.tan(take_off_slope_rad(spec.air_aircraft, 0.0 if wind is None else wind.speed_mps))
 
 
 def turn_home(end, heading, home, radius: float, side: float) -> tuple[np.ndarray, np.ndarray]:

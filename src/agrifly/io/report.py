@@ -3,7 +3,7 @@ line prints (``summary.json`` holds the same figures for programs)."""
 
 from __future__ import annotations
 
-from ..flight.aircraft import FixedWing
+from ..flight.aircraft import FixedWing, degrees_text, over_ground_text
 from ..flight.margin import Margin
 from ..flight.presets import aircraft_names
 from ..planning.plan import STRAIGHT_LINE
@@ -30,6 +30,11 @@ GENERIC_AIRCRAFT = (f"aircraft: agrifly's generic limits (the paper's {_PAPER.ai
                     "a flight model: --aircraft " + "|".join(aircraft_names()) + " plans for one JSBSim flies")
 
 
+def _over_ground(summary: dict) -> str:
+    """Where the climb and dive limits are over the ground for a wind, the words that say so."""
+    return over_ground_text((summary.get("aircraft") or {}).get("tailwind_mps") or 0.0)
+
+
 def plan_text(result, written) -> str:
     s = result.summary()
     f = result.feasibility
@@ -46,7 +51,7 @@ def plan_text(result, written) -> str:
         f"min clearance {f.min_clearance_m:.1f} m (limit {f.min_clearance_limit_m:g}), "
         f"tightest turn {radius} (R_min {f.r_min_m:.1f} m), "
         f"max climb {f.max_climb_deg:.1f} deg / dive {f.max_dive_deg:.1f} deg "
-        f"(limits {f.max_climb_limit_deg:g}/{f.max_dive_limit_deg:g})",
+        f"(limits {degrees_text(f.max_climb_limit_deg)}/{degrees_text(f.max_dive_limit_deg)}{_over_ground(s)})",
         f"outside the spraying band {f.spray_band_m[0]:g}-{f.spray_band_m[1]:g} m AGL: "
         f"{f.distance_outside_spray_band_m:.1f} m ({100 * f.fraction_outside_spray_band:.0f}% of the path)",
         "FEASIBLE" if f.feasible else "INFEASIBLE: " + result.why_not_flyable(),

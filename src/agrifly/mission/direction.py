@@ -239,8 +239,8 @@ def choose_direction(spec, field_: Field, spacing: float, radius: float, lead: f
     off = abs((best["bearing_deg"] - contour + 90.0) % 180.0 - 90.0)
     ac = spec.flight_aircraft
     why = (f"lowest score of {len(bearings)} directions: {best['flight_time_s']:.0f} s of flight, "
-           f"{best['unsprayable_lane_m']:.0f} m of lane the {ac.max_climb_deg:g}/{ac.max_dive_deg:g} deg climb/dive "
-           f"limits keep outside the spraying band (steepest lane {best['max_lane_gradient_deg']:.1f} deg, "
+           f"{best['unsprayable_lane_m']:.0f} m of lane the {ac.climb_dive_text()} "
+           f"keep outside the spraying band (steepest lane {best['max_lane_gradient_deg']:.1f} deg, "
            f"{best['lane_height_change_m']:.0f} m of climb and descent on lanes), "
            f"{best['outside_m2']:.0f} m^2 of footprint outside the field and {best['missed_m2']:.0f} m^2 of field "
            f"outside the footprints; the field slopes {slope:.1f} deg on average and the lanes run "

@@ -11,10 +11,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..flight.aircraft import degrees_text, over_ground_text
 from ..flight.vertical import CLEARANCE_MARGIN_M, GRADIENT_MARGIN_DEG, safe_floor
 from ..spray.deposit import CoverageGrid, nominal_rate_lpha, straight_passes
-from ..spray.indicators import deposition_stats, indicators
 from ..spray.drift import drift_report, drifted_passes, mass_balance, release_heights
+from ..spray.indicators import deposition_stats, indicators
 from ..spray.target import Field
 from ..terrain.base import Bounds, height_clamped
 
@@ -58,18 +59,21 @@ def _held_above(spec, x, y, ground, floor_agl) -> tuple[str, str]:
 def _held_by_profile(spec, seg, agl) -> tuple[str, str]:
     """Why a run of lane above its safe floor leaves the band: the climb and dive limits (or the
     rounding of pull-ups and push-overs), with the gradient the path flies there."""
-    ac = spec.aircraft
+    ac = spec.flight_aircraft  # the limits the path was built within (over the ground in a wind)
     ds = np.maximum(np.hypot(*np.diff(seg[:, :2], axis=0).T), 1e-9)
     grade = np.degrees(np.arctan(np.diff(seg[:, 2]) / ds))
     high = float(agl.max()) > ac.spray_agl_max_m
     near = GRADIENT_MARGIN_DEG + 0.25
+    wind = over_ground_text(ac.tailwind_mps)
     if high and np.mean(grade <= -(ac.max_dive_deg - near)) > 0.5:
-        what = f"descending at the {ac.max_dive_deg:g} deg dive limit, the aircraft cannot follow the ground down"
+        what = (f"descending at the {degrees_text(ac.max_dive_deg)} deg dive limit{wind}, the aircraft cannot follow the "
+                "ground down")
     elif np.mean(grade >= ac.max_climb_deg - near) > 0.5:
-        what = (f"climbing at the {ac.max_climb_deg:g} deg climb limit for the higher ground ahead" if high else
-                f"climbing at the {ac.max_climb_deg:g} deg climb limit, the aircraft cannot keep up with the ground")
+        limit = f"the {degrees_text(ac.max_climb_deg)} deg climb limit{wind}"
+        what = (f"climbing at {limit} for the higher ground ahead" if high else
+                f"climbing at {limit}, the aircraft cannot keep up with the ground")
     else:
-        what = (f"the profile within the {ac.max_climb_deg:g}/{ac.max_dive_deg:g} deg climb/dive limits and its "
+        what = (f"the profile within the {ac.climb_dive_text()} and its "
                 f"rounded pull-ups and push-overs (flying {grade.min():.1f} to {grade.max():.1f} deg here) cannot "
                 "follow the ground")
     return "climb/dive limits", what
