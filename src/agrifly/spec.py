@@ -569,7 +569,7 @@ class MissionSpec:
     @property
     def flight_aircraft(self) -> FixedWing:
         """The aircraft the paths are built and checked for: :attr:`air_aircraft` with its climb and dive
-        limits over the ground in the spec's wind, from behind on every heading
+        limits and its least turn radius over the ground in the spec's wind, from behind on every heading
         (:meth:`~agrifly.flight.aircraft.FixedWing.in_tailwind`; in still air the same)."""
         wind = self.weather.wind
         return self.air_aircraft.in_tailwind(0.0 if wind is None else wind.speed_mps)
