@@ -172,3 +172,14 @@ def test_a_sprayer_switched_off_under_wind_deposits_only_where_it_was_on():
     np.testing.assert_array_equal(dose, alone)
     assert masked["drift"]["released_l"] == half["drift"]["released_l"]  # flow x the sprayed half's time
     assert masked["drift"]["mean_drift_m"] == pytest.approx(half["drift"]["mean_drift_m"], rel=1e-12)
+
+
+def test_a_sprayer_never_on_under_wind_releases_and_carries_off_nothing():
+    path = _pass(n=41)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        report, (_, _, dose, _) = evaluate_irrigation(path, FLAT, spray=np.zeros(41, bool), wind=Wind(4.0, 0.0),
+                                                      spectrum=ONE, grid=GRID, return_grids=True)
+    assert not dose.any()
+    d = report["drift"]
+    assert (d["released_l"], d["carried_off_share"], d["carried_off_l"], d["mean_drift_m"]) == (0.0, 0.0, 0.0, None)

@@ -31,8 +31,8 @@ def over_ground_rad(gamma: float, airspeed_mps: float, tailwind: float) -> float
 
 
 def degrees_text(x: float) -> str:
-    """A limit in degrees as given (``4.5``), or to 0.01 deg where it was derived (``4.88``)."""
-    return f"{x:g}" if abs(x - round(x, 2)) < 1e-9 else f"{x:.2f}"
+    """A limit in degrees as given (``4.5``, ``12.345``), or to 0.01 deg where it was derived (``4.88``)."""
+    return f"{x:g}" if abs(x - round(x, 4)) < 1e-9 else f"{x:.2f}"
 
 
 def over_ground_text(tailwind_mps: float) -> str:

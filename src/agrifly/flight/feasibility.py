@@ -8,7 +8,7 @@ from dataclasses import asdict, dataclass, field, replace
 import numpy as np
 
 from ..terrain.base import Terrain, height_clamped
-from .aircraft import FixedWing
+from .aircraft import FixedWing, degrees_text, over_ground_text
 from .geometry import Segments
 from .hazards import problems, where_text
 
@@ -89,9 +89,11 @@ class FeasibilityReport:
         if not self.turn_ok:
             out.append(f"turn radius {self.min_turn_radius_m:.1f} m < R_min {self.r_min_m:.1f} m" + self._at("turn", geo))
         if not self.climb_ok:
-            out.append(f"climb {self.max_climb_deg:.1f} deg > {self.max_climb_limit_deg:g} deg" + self._at("climb", geo))
+            out.append(f"climb {self.max_climb_deg:.1f} deg > {degrees_text(self.max_climb_limit_deg)} deg"
+                       + self._at("climb", geo))
         if not self.dive_ok:
-            out.append(f"dive {self.max_dive_deg:.1f} deg > {self.max_dive_limit_deg:g} deg" + self._at("dive", geo))
+            out.append(f"dive {self.max_dive_deg:.1f} deg > {degrees_text(self.max_dive_limit_deg)} deg"
+                       + self._at("dive", geo))
         if not self.hazards_ok:
             out.extend(problems(self.hazards, geo))
         return out
@@ -108,8 +110,8 @@ def why_not(report: "FeasibilityReport", aircraft: FixedWing, up_start: float, u
     for up, limit, deg, point, verb in ((up_start, "climb", aircraft.max_climb_deg, start, "leaves"),
                                         (up_end, "dive", aircraft.max_dive_deg, end, "reaches")):
         if up > 0.01:
-            why = (f"no profile within the {deg:g} deg {limit} limit {verb} {point} over {route}: {point} would have "
-                   f"to be {up:.1f} m higher")
+            why = (f"no profile within the {degrees_text(deg)} deg {limit} limit{over_ground_text(aircraft.tailwind_mps)} "
+                   f"{verb} {point} over {route}: {point} would have to be {up:.1f} m higher")
             return f"{text}; and {why}" if not report.ceiling_ok else f"{why} ({text})"
     return text
 

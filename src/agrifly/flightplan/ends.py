@@ -178,8 +178,8 @@ def room_for_ends(source, site, around, aircraft, settings, start, end, wider: b
     lowest ground read around the end, on whatever heading the path leaves or reaches it, read
     again while that is farther than the read, at most :data:`ROOM_READS` times and not past the
     :data:`MAX_LANDING_RUN_M` (and float strip) the checks look along, and as a tailwind of the whole
-    ``wind_mps`` lengthens the lines (the search's read keeps still air's: the plan does not depend on the
-    wind through its read); a read larger than the DEM's
+    ``wind_mps`` lengthens the lines (the search's read keeps still air's lines, and the route search's goal
+    reach in that wind: its circles are wider, :meth:`~agrifly.flight.aircraft.FixedWing.in_tailwind`); a read larger than the DEM's
     cell limit is not made (the checks then say that the line leaves the terrain read).  The wider
     read is none where it is not asked for (``wider=False``: a cover's transits, an export), where
     the DEM's cell limit refuses it, or where it would hold no more than the search's (a DEM tile
@@ -206,7 +206,7 @@ def room_for_ends(source, site, around, aircraft, settings, start, end, wider: b
                  for p in (start, end)]
         heights = (float(p[2]) - g for p, g in zip((start, end), below))
         need = min(ground_reach_m(aircraft, settings, *heights, wind_mps=wind_mps if falling else 0.0), cap)
-        need = need if falling else max(need, route_room_m(aircraft))
+        need = need if falling else max(need, route_room_m(aircraft.in_tailwind(wind_mps)))
         if need > margin + 1e-6:
             try:
                 site, margin = source.load(around=around, margin_m=need), need
@@ -260,7 +260,7 @@ def read_for_mission(source, start, end, aircraft=None, settings=None, *, window
         The ends' names in messages.
     wind_mps : float
         The wind's speed (m/s): the checks' read holds the take-off and landing lines a tailwind of it
-        lengthens.
+        lengthens, and the search's read the wider circles a route winds on in it.
 
     Returns
     -------

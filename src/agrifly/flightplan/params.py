@@ -33,8 +33,8 @@ ARDUPLANE = {
     "NAVL1_DAMPING": (0.75, None, 1.0),
     "ROLL_LIMIT_DEG": (None, "LIM_ROLL_CD", 0.01),
     "LAND_FLARE_ALT": (3.0, None, 1.0),
-    "TECS_CLMB_MAX": (5.0, None, 1.0),
-    "TECS_SINK_MAX": (5.0, None, 1.0),
+    "TECS_CLMB_MAX": (None, None, 1.0),  # the firmware's 5 m/s; unset, the simulation flies the preset's own
+    "TECS_SINK_MAX": (None, None, 1.0),
     "TECS_LAND_SINK": (0.25, None, 1.0),
     "TECS_LAND_ARSPD": (-1.0, None, 1.0),
     "LEVEL_ROLL_LIMIT": (5.0, None, 1.0),

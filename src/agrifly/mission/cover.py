@@ -119,7 +119,7 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     direction["order"] = {k: order_info[k] for k in ("order", "turn_length_m", "racetrack_turn_length_m")}
     direction["lane_count"] = [count_reason(w, wanted, edge) for w in field_widths(lanes_field, angle, wanted)]
     t_lanes = time.perf_counter()
-    budget, capacity = c.usable_s * ac.airspeed_mps, tank_capacity_m(c.tank_l, spec.evaluation.flow_lpm, ac)
+    budget, capacity = c.usable_s * ac.airspeed_mps, tank_capacity_m(c.tank_l, spec.evaluation.flow_lpm, spec.air_aircraft)
     sprayed = sprayed_along(spec, legs, radius) if np.isfinite(capacity) else None
     planned = {}
 

@@ -160,7 +160,7 @@ def _scored(spec, laid: dict, radius: float) -> dict:
     lane_rise = float(np.sum(np.abs(np.diff(z))[(phase[1:] == PHASES.index("lane"))]))
     off_map = float(np.count_nonzero(~terrain.bounds.contains(xy[:, 0], xy[:, 1]))) * SAMPLE_STEP_M
     time_s = laid["time_s"]
-    climb_time = lane_rise / (ac.airspeed_mps * math.sin(ac.max_climb_rad))
+    climb_time = lane_rise / (ac.airspeed_mps * math.sin(spec.air_aircraft.max_climb_rad))  # its climb rate
     score = time_s + STEEP_WEIGHT * unsprayable / ac.airspeed_mps + LEVEL_WEIGHT * climb_time + laid["area_s"]
     if off_map > 0:  # turns that leave the terrain are not flyable: any other direction first
         score += 1e6 + off_map

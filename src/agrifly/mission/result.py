@@ -90,7 +90,7 @@ class CoverResult:
         for k, (up_start, up_end) in enumerate(self.end_raises or []):
             if max(up_start, up_end) > 0.01:
                 which = f"sortie {k + 1}: " if len(self.end_raises) > 1 else ""
-                return which + why_not(self.feasibility, self.spec.aircraft, up_start, up_end, start="home",
+                return which + why_not(self.feasibility, self.spec.flight_aircraft, up_start, up_end, start="home",
                                        end="the end point", route="this route", geo=self.geo)
         return "; ".join(self.feasibility.problems(self.geo))
 

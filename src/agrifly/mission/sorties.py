@@ -32,7 +32,7 @@ VERTICAL_RADIUS_FACTORS = (2.0, 3.0, 4.0, 1.5)
 
 def tank_capacity_m(tank_l: float | None, flow_lpm: float, aircraft) -> float:
     """Sprayed horizontal length (m) a tank lasts, even if every sprayed metre climbed or dived at
-    the limit (infinite without a tank)."""
+    the limit (infinite without a tank); ``aircraft``'s limits to the air (a wind may blow against it)."""
     if tank_l is None:
         return math.inf
     steepest = math.radians(max(aircraft.max_climb_deg, aircraft.max_dive_deg))

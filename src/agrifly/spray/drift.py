@@ -295,7 +295,8 @@ def drifted_deposition(path, grid, swath_m, flow_lpm: float, airspeed_mps: float
         keep = on & ~lost[k, :-1] & ~lost[k, 1:] & (base > 0)
         along = DISPERSION * 0.5 * (s[:-1] + s[1:])
         dose += _puffs(grid, mid[keep], base[keep], along[keep], wind.toward, mass[keep])
-    carried = float(np.mean(lost)) if spray is None else float(np.mean(lost[:, np.asarray(spray, bool)]))
+    sprayed = lost if spray is None else lost[:, np.asarray(spray, bool)]
+    carried = float(np.mean(sprayed)) if sprayed.size else 0.0  # a sprayer never on carries nothing off
     return dose, {"distances": dist, "carried_off_share": carried}
 
 
@@ -329,6 +330,8 @@ def drift_report(distances, spray=None) -> dict:
     d = np.asarray(distances, float)
     if spray is not None:
         d = d[:, np.asarray(spray, bool)]
+    if d.size == 0:  # nothing sprayed: nothing drifts
+        return {"mean_drift_m": None, "p90_drift_m": None, "carried_off_share": 0.0}
     finite = d[np.isfinite(d)]
     if finite.size == 0:
         return {"mean_drift_m": None, "p90_drift_m": None, "carried_off_share": 1.0}
