@@ -321,3 +321,33 @@ def test_the_headings_tried_again_go_into_the_wind_before_the_least_turn():
     assert deg(_ordered(headings, path, "landing"))[:3] == [300, 60, 180]
     assert deg(_ordered(headings, path, "landing", wind=Wind(5.0, 45.0)))[:3] == [60, 300, 180]
     assert deg(_ordered(headings, path, "landing", apart_deg=30.0, wind=Wind(5.0, 45.0))) == [60, 300, 180]
+
+
+def test_a_take_off_over_a_cliff_and_a_landing_into_a_wall_are_planned_again_together():
+    """The plateau ends 90 m west of the start in a cliff and 20 m east of the end in a wall: flown east, the
+    take-off would begin in the valley and the landing run into the wall.  A plan made again for one end
+    leaves the other on the heading its route happens to take (on this ground both fail again, every time);
+    one route that leaves where the take-off passes and arrives where the landing does passes both."""
+    from agrifly.flightplan import flight_plan_of
+    from agrifly.flightplan.replan import plan_mission
+    from agrifly.io.report import end_headings_line
+    from agrifly.planning.route import ON_HEADING_DEG
+
+    y, x = np.mgrid[-700:701:20.0, -600:1401:20.0]
+    terrain = GridTerrain(np.where(x < -90.0, 0.0, np.where(x <= 1000.0, 300.0, 600.0)), origin=(-600.0, -700.0),
+                          cell=20.0, name="cliff and wall")
+    spec = MissionSpec(Site.of(terrain), start=(0.0, 0.0, 330.0), end=(980.0, 0.0, 330.0),
+                       flight_plan=FlightPlanSettings(launch="ground", finish="land"))
+    first = plan(spec)
+    assert first.feasibility.feasible and flight_plan_of(first).failed_checks == {"take-off", "landing"}
+    r = plan_mission(spec)
+    e = r.end_headings
+    assert e["found"] and e["replanned"] == "both" and e["planned_again"] == 1, e
+    assert r.feasibility.feasible and flight_plan_of(r).ok, flight_plan_of(r).problems()
+    for which in ("take-off", "landing"):  # each end flown within ON_HEADING_DEG of a heading where it passes
+        flown, passing = e[f"{which.replace('-', '_')}_flown_deg"], e[f"{which.replace('-', '_')}_headings_deg"]
+        assert min(abs((flown - h + 180.0) % 360.0 - 180.0) for h in passing) <= ON_HEADING_DEG + 0.5
+    assert end_headings_line(e) == (
+        "take-off and landing: the landing and the take-off failed on the heading the first plan flew; planned again "
+        f"to leave on {e['take_off_flown_deg']:.0f} deg and arrive on {e['landing_flown_deg']:.0f} deg, where the "
+        "files pass")

@@ -218,3 +218,39 @@ def test_the_corridors_worst_of_neighbours_is_scipys_3x3_filter_value_for_value(
     tiny = np.array([[1.0, 5.0, 2.0], [0.0, 3.0, 9.0]])  # by hand: each node's 3 x 3 around it, edges repeated
     assert worst_of_neighbours(tiny, np.maximum).tolist() == [[5.0, 9.0, 9.0], [5.0, 9.0, 9.0]]
     assert worst_of_neighbours(tiny, np.minimum).tolist() == [[0.0, 0.0, 2.0], [0.0, 0.0, 2.0]]
+
+
+def _ends_deg(route) -> tuple[float, float]:
+    """The route's first and last headings as flown (deg, counter-clockwise from +x, in [0, 360)); a route
+    searched backwards samples as flown too."""
+    x, y = route.sample(4001)
+    first, last = math.atan2(y[1] - y[0], x[1] - x[0]), math.atan2(y[-1] - y[-2], x[-1] - x[-2])
+    return math.degrees(first) % 360.0, math.degrees(last) % 360.0
+
+
+@pytest.mark.parametrize("fixed", ["start", "end"])
+def test_a_route_with_one_ends_heading_fixed_keeps_the_other_within_the_headings_asked(fixed):
+    """From (0, 0) to (1000, 0) on flat ground, leaving east and arriving north (or, fixed at the end,
+    arriving north and leaving east): both ends on the headings asked, the bounded one within 2.5 deg."""
+    from agrifly.planning.route import ON_HEADING_DEG
+
+    east, north = 0.0, math.pi / 2
+    asked = ({"start_heading": east, "arrive_on": [north]} if fixed == "start" else
+             {"end_heading": north, "leave_on": [east], "arrive_straight": True})
+    found = search_route(FLAT, (0.0, 0.0, 60.0), (1000.0, 0.0, 60.0), AIRCRAFT, **asked)
+    assert found.route is not None, found.why
+    first, last = _ends_deg(found.route)
+    tol = 0.5 if fixed == "start" else ON_HEADING_DEG
+    assert min(first, 360.0 - first) <= tol + 0.1  # east
+    tol = ON_HEADING_DEG if fixed == "start" else 0.5
+    assert abs(last - 90.0) <= tol + 0.1  # north
+    # without the bound the shortest way arrives heading east: the bound changed the track
+    free = search_route(FLAT, (0.0, 0.0, 60.0), (1000.0, 0.0, 60.0), AIRCRAFT, start_heading=east).route
+    assert _ends_deg(free)[1] == pytest.approx(0.0, abs=0.5) and free.length_m < found.route.length_m
+
+
+def test_bounding_both_ends_of_the_same_search_is_refused():
+    with pytest.raises(ValueError):
+        search_route(FLAT, (0.0, 0.0, 60.0), (1000.0, 0.0, 60.0), AIRCRAFT, end_heading=0.0, arrive_on=[0.0])
+    with pytest.raises(ValueError):
+        search_route(FLAT, (0.0, 0.0, 60.0), (1000.0, 0.0, 60.0), AIRCRAFT, start_heading=0.0, leave_on=[0.0])

@@ -31,7 +31,7 @@ from ..errors import AgriflyInputError
 from ..flight.geometry import compass_deg
 from ..mission import cover
 from ..planning.lattice import HEADINGS
-from ..planning.plan import plan, plan_arriving, plan_departing
+from ..planning.plan import plan, plan_arriving, plan_between, plan_departing
 from . import flight_plan_of
 from .ends import passing_headings, path_heading, tailwind_mps
 from .rally import rally_sites
@@ -173,7 +173,10 @@ def plan_mission(spec, *, callback=None):
     (:func:`~agrifly.planning.plan.plan_arriving`) on each, those whose neighbours pass too first (a route
     may arrive a few degrees off the heading asked), then the least change of heading, at most
     :data:`MAX_REPLANS` plans for each end: the landing's first, then the take-off's (none where a failing
-    end passes on no heading: every plan made again would fail it).  The first plan
+    end passes on no heading: every plan made again would fail it).  Where both fail, first along routes
+    that leave on a heading where the take-off passes and arrive on one where the landing does
+    (:func:`~agrifly.planning.plan.plan_between`; the first two of each, at most :data:`MAX_REPLANS`
+    pairs): a plan made again for one end leaves the other's heading to chance.  The first plan
     made again that is flyable and whose mission files pass every check is returned; otherwise the
     first plan, as it is, its flight plan saying why its files fail.  Either way ``end_headings``
     records what was tried (``summary.json``'s ``end_headings``).  Not for the paper's formulation or
@@ -201,8 +204,22 @@ def plan_mission(spec, *, callback=None):
         record[f"{which.replace('-', '_')}_headings_deg"] = [compass_deg(h) for h in headings]
     if not all(passing.values()):  # an end that passes on no heading fails every plan made again
         return _counted(first, first, began, evaluations, end_headings=record)
+    wind = spec.weather.wind
+    order = {which: _ordered(passing[which], first.path, which, wind=wind) for which in failing}
+    if len(failing) == 2:  # both fail: a plan made again on one end's heading leaves the other's to chance
+        again = plan_between(spec, order["take-off"], order["landing"], callback=callback)
+        record["headings_tried"] += 1
+        if again is not None:
+            record["planned_again"] += 1
+            evaluations += again.result.evaluations
+            if again.feasibility.feasible and flight_plan_of(again).ok:
+                flown = {w: path_heading(again.path, first=w == "take-off") for w in ("take-off", "landing")}
+                record.update(found=True, replanned="both", **{f"{w.replace('-', '_')}_flown_deg": compass_deg(
+                    math.atan2(u[1], u[0])) for w, u in flown.items()})
+                return _counted(again, first, began, evaluations, attempts=again.attempts + first.attempts,
+                                end_headings=record, wider_read=first.wider_read)
     for which in failing:
-        for heading in _ordered(passing[which], first.path, which, wind=spec.weather.wind)[:MAX_REPLANS]:
+        for heading in order[which][:MAX_REPLANS]:
             if limit is not None and first.result.wall_time_s + time.perf_counter() - began >= limit:
                 break
             make = plan_arriving if which == "landing" else plan_departing

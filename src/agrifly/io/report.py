@@ -97,6 +97,9 @@ def way_home_line(w: dict) -> str:
 def end_headings_line(e: dict) -> str:
     """What :func:`~agrifly.flightplan.replan.plan_mission` did about a take-off or landing, in one line."""
     first = f"the {' and the '.join(e['failed'])} failed on the heading the first plan flew"
+    if e["found"] and e["replanned"] == "both":
+        return (f"take-off and landing: {first}; planned again to leave on {e['take_off_flown_deg']:.0f} deg and "
+                f"arrive on {e['landing_flown_deg']:.0f} deg, where the files pass")
     if e["found"]:
         verb = "arrive" if e["replanned"] == "landing" else "leave"
         return f"take-off and landing: {first}; planned again to {verb} on {e['heading_deg']:.0f} deg, where the files pass"

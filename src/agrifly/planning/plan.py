@@ -292,12 +292,34 @@ def plan_departing(spec: MissionSpec, heading: float, *, callback: Callback | No
     return _plan_on_heading(spec, heading, "start", callback)
 
 
-def _plan_on_heading(spec: MissionSpec, heading: float, at: str, callback) -> PlanResult | None:
+def plan_between(spec: MissionSpec, leave_on, arrive_on, *, callback: Callback | None = None) -> PlanResult | None:
+    """The plan of ``spec`` along a route that leaves the start on one of the headings ``leave_on`` and
+    arrives at the end on one of ``arrive_on`` (rad; each within
+    :data:`~agrifly.planning.route.ON_HEADING_DEG`): for a mission whose take-off and landing both pass only
+    on some headings.  The end with fewer headings is searched on each of its first two in turn
+    (:func:`plan_arriving`'s or :func:`plan_departing`'s search, ``arrive_on`` or ``leave_on`` bounding
+    the other end's), the first flyable plan returned, else the last made; None when no route is found."""
+    leave_on, arrive_on = [float(h) for h in leave_on], [float(h) for h in arrive_on]
+    out = None
+    if len(arrive_on) <= len(leave_on):
+        tries = [(h, "end", {"leave_on": leave_on}) for h in arrive_on[:2]]
+    else:
+        tries = [(h, "start", {"arrive_on": arrive_on}) for h in leave_on[:2]]
+    for heading, at, other in tries:
+        made = _plan_on_heading(spec, heading, at, callback, other)
+        out = made or out
+        if made is not None and made.feasibility.feasible:
+            break
+    return out
+
+
+def _plan_on_heading(spec: MissionSpec, heading: float, at: str, callback, other: dict | None = None):
     out, searched = None, 0.0
     for straight in (True, False):
         for slack in (0.0, ROUTE_SLACK_M):
             asked = ({"end_heading": heading, "arrive_straight": straight} if at == "end" else
                      {"start_heading": heading, "leave_straight": straight})
+            asked.update(other or {})
             found = search_route(spec.site.terrain, spec.start, spec.end, spec.flight_aircraft, spec.safety.hazards,
                                  max_expansions=MAX_EXPANSIONS, end_slack_m=slack, **asked)
             searched += found.seconds

@@ -393,10 +393,16 @@ def find_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None, 
     return search_route(terrain, start, end, aircraft, hazards, **options).route
 
 
+#: How far (deg) :func:`search_route` may arrive or leave off ``arrive_on`` or ``leave_on``: half the 5 deg the
+#: ends' headings are tried at (``flightplan.replan.END_HEADINGS``), so that together they cover the arcs between.
+ON_HEADING_DEG = 2.5
+
+
 def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None, *,
                  weight: float = WEIGHT, max_expansions: int = MAX_EXPANSIONS, end_slack_m: float = 0.0,
                  start_heading: float | None = None, end_heading: float | None = None,
-                 leave_straight: bool = False, arrive_straight: bool = False) -> RouteSearch:
+                 leave_straight: bool = False, arrive_straight: bool = False,
+                 arrive_on=None, leave_on=None) -> RouteSearch:
     """Search a track from ``start`` to ``end`` over which a profile within the aircraft's limits
     keeps the margin and the ceiling (module docstring).
 
@@ -428,6 +434,10 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
         searched backwards, from the end leaving on the reverse heading to the start, for an
         aircraft whose climb and dive limits are exchanged (a climb flown backwards is a dive), and
         returned as flown (:attr:`Route.backwards`).  Not with ``start_heading``.  Default: any.
+    arrive_on, leave_on : sequence of float, optional
+        Headings (rad): with ``start_heading``, the line into the end lies within :data:`ON_HEADING_DEG` of
+        one of ``arrive_on``; with ``end_heading``, the track leaves the start so near one of ``leave_on``
+        (:func:`~agrifly.planning.plan.plan_between`: one end's heading fixed, the other's bounded).
     leave_straight, arrive_straight : bool
         The first primitive out of the start (the last into the end, with ``end_heading``) is a
         straight one, so that the path's first (last) chord, from which the flight plan takes the
@@ -441,12 +451,14 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
     began = time.perf_counter()
     start, end = np.asarray(start, dtype=float).reshape(3), np.asarray(end, dtype=float).reshape(3)
     if end_heading is not None:
-        if start_heading is not None:
-            raise ValueError("search_route takes a start_heading or an end_heading, not both")
+        if start_heading is not None or arrive_on is not None:
+            raise ValueError("search_route takes a start_heading or an end_heading, not both (with arrive_on or "
+                             "leave_on to bound the other end)")
         back = search_route(terrain, end, start, replace(aircraft, max_climb_deg=aircraft.max_dive_deg,
                                                          max_dive_deg=aircraft.max_climb_deg), hazards,
                             weight=weight, max_expansions=max_expansions, end_slack_m=end_slack_m,
-                            start_heading=float(end_heading) + math.pi, leave_straight=arrive_straight)
+                            start_heading=float(end_heading) + math.pi, leave_straight=arrive_straight,
+                            arrive_on=None if leave_on is None else [float(h) + math.pi for h in leave_on])
         route = back.route and replace(back.route, backwards=True, seconds=time.perf_counter() - began)
         return replace(back, route=route, seconds=time.perf_counter() - began, end_heading=float(end_heading),
                        start_heading=None,
@@ -473,6 +485,11 @@ def search_route(terrain: Terrain, start, end, aircraft: FixedWing, hazards=None
                                   end_slack_m, phi0)
     if start_heading is not None:
         start_ok[1:] = False  # the lattice's heading 0 is the one given
+    if leave_on is not None:
+        raise ValueError("leave_on goes with an end_heading")
+    if arrive_on is not None:  # the arrival's whole degrees near one of the headings asked
+        off = (np.arange(end_ok.shape[1])[:, None] - np.degrees(np.asarray(arrive_on, float))[None, :] + 180.0) % 360.0
+        end_ok[:, ~np.any(np.abs(off - 180.0) <= ON_HEADING_DEG + 1e-9, axis=1)] = False
     if leave_straight:
         start_ok[:, [0, 2]] = False  # turn index: right, straight, left
     asked = {"start_heading": None if start_heading is None else float(start_heading)}
