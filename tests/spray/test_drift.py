@@ -183,3 +183,21 @@ def test_a_sprayer_never_on_under_wind_releases_and_carries_off_nothing():
     assert not dose.any()
     d = report["drift"]
     assert (d["released_l"], d["carried_off_share"], d["carried_off_l"], d["mean_drift_m"]) == (0.0, 0.0, 0.0, None)
+
+
+def test_passes_can_be_counted_where_their_spray_lands():
+    """One eastward pass 10 m up, a single droplet size, 4 m/s from the north: its spray lands
+    ``4 x 10 / v`` m south (the closed form above).  Counted where it lands (``count_landed``, as a cover
+    mission's evaluation counts its lanes), the covered cells are centred that far south; by default they
+    stay the footprint under the pass."""
+    wind = Wind(4.0, 0.0)
+    d = 4.0 * 10.0 / float(ONE.settling_mps[0])
+    centre = {}
+    for landed in (False, True):
+        _, (_, counts, _, _) = evaluate_irrigation(_pass(), FLAT, wind=wind, spectrum=ONE, grid=GRID,
+                                                   return_grids=True, count_landed=landed)
+        ys = GRID.bounds.ymin + (np.arange(GRID.ny) + 0.5) * GRID.cell_m
+        col = counts[:, GRID.nx // 2]
+        centre[landed] = float(np.sum(ys * col) / np.sum(col))
+    assert centre[False] == pytest.approx(0.0, abs=1e-9)
+    assert centre[True] == pytest.approx(-d, abs=GRID.cell_m)

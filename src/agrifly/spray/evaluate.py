@@ -16,7 +16,7 @@ from ..flight.aircraft import FixedWing
 from ..terrain.base import Bounds, GaussianHills, Terrain, height_clamped
 from .deposit import (COUNTING_MODES, PROFILES, SWATH_MODELS, CoverageGrid, coverage_counts, deposition,
                       nominal_rate_lpha, polygon_mask)
-from .drift import Spectrum, drift_report, drifted_deposition, mass_balance
+from .drift import Spectrum, drift_distances, drift_report, drifted_deposition, mass_balance
 from .indicators import deposition_stats, indicators
 
 
@@ -164,10 +164,24 @@ def sprayed_samples(path: np.ndarray, swath: np.ndarray, spray) -> tuple[np.ndar
     return path[idx], np.where(state, swath[idx], 0.0)
 
 
+def _landed(path: np.ndarray, terrain, wind, spectrum) -> np.ndarray:
+    """The samples moved downwind by the mean landing distance of their droplet classes (those not
+    carried off; none moved where all are), the shift :func:`~agrifly.spray.drift.drifted_passes` counts a
+    cover's lanes at: where each pass's spray lands, for counting."""
+    agl = path[:, 2] - height_clamped(terrain, path[:, 0], path[:, 1])
+    dist = drift_distances(path[:, :2], agl, terrain, wind, spectrum)  # (bins, M), inf where carried off
+    finite = np.isfinite(dist)
+    mean = np.where(finite, dist, 0.0).sum(axis=0) / np.maximum(finite.sum(axis=0), 1)
+    moved = path.copy()
+    moved[:, :2] += mean[:, None] * np.asarray(wind.toward, float)
+    return moved
+
+
 def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = None,
                         settings: IrrigationSettings | None = None, polygon=None, mask=None,
                         return_grids: bool = False, with_deposition: bool = True, extent: str = "auto",
-                        wind=None, spectrum=None, spray=None, grid: CoverageGrid | None = None):
+                        wind=None, spectrum=None, spray=None, grid: CoverageGrid | None = None,
+                        count_landed: bool = False):
     """The ``irrigation`` report of one sampled path.
 
     Parameters
@@ -192,7 +206,7 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
     wind : agrifly.drift.Wind, optional
         Drift the deposit (:mod:`agrifly.drift`); the report gains ``drift`` (mass
         balance, mean and 90th-percentile drift distance, liquid outside the target).
-        The counts (coverage, overlap, uniformity) stay the still-air footprint's.
+        The counts (coverage, overlap, uniformity) stay the still-air footprint's, unless ``count_landed``.
     spectrum : agrifly.drift.Spectrum, optional
         The droplet spectrum (default medium, VMD 275 um).
     spray : array_like of bool, shape (M,), optional
@@ -201,6 +215,11 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
     grid : CoverageGrid, optional
         The grid to score on (default chosen by ``polygon`` and ``extent``), so that two paths
         can be scored alike; ``mask`` then has this grid's shape.
+    count_landed : bool
+        Under ``wind``, count each pass where its spray lands: every sample moved downwind by the mean
+        drift of its droplet classes, as a cover mission's evaluation counts its lanes
+        (:func:`~agrifly.spray.drift.drifted_passes`), so that the flown and planned spray of a cover are
+        scored as its own evaluation scores them.
 
     Returns
     -------
@@ -229,7 +248,9 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
         bounds, spans = grid_bounds(path, terrain, swath, settings.cell_m, polygon, extent)
     grid = grid or CoverageGrid(bounds, settings.cell_m)
     target = target_mask(grid, polygon, mask)
-    counts = coverage_counts(path, grid, swath, settings.counting)
+    counted = _landed(path, terrain, wind, spectrum or Spectrum()) if count_landed and wind is not None \
+        and wind.speed_mps > 0 else path
+    counts = coverage_counts(counted, grid, swath, settings.counting)
     width = settings.swath_m if settings.swath_m is not None else aircraft.swath_m
     # the paper's CR and OR are shares of the target area: on a corridor grid, the terrain's
     # cells beyond it are target cells no pass reaches
