@@ -354,6 +354,7 @@ class Autopilot:
         self.underspeed = False
         self.throttle_prev = gains.throttle_trim
         self.z_limited = None  # the height demand moved at the climb and sink limits (AP_TECS's _hgt_dem_rate_ltd)
+        self.climb_limit = gains.climb_max_mps if gains.climb_limit_mps is None else gains.climb_limit_mps
 
     @property
     def s(self) -> float:
@@ -388,7 +389,7 @@ class Autopilot:
             hdot_err = -d.sink_mps - hdot
             theta_dem = max(self.pitch_lo, min(self.pitch_hi, math.radians(g.pitch_trim_deg) + 0.5 * hdot_err / v))
             return (*self.inner.step(d.phi, theta_dem, st.phi, st.theta, st.p, st.q, st.beta), 0.0)
-        climb = g.climb_max_mps if g.climb_limit_mps is None else g.climb_limit_mps
+        climb = self.climb_limit
         # ArduPlane's TECS moves its height demand at most at TECS_CLMB_MAX up and TECS_SINK_MAX down
         # (AP_TECS::_update_height_demand): a path climbing faster is followed late, not by pitching up
         # after it; a take-off's climb is not limited (its pitch answers the airspeed)

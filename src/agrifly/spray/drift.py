@@ -36,7 +36,6 @@ off.  With no wind the deposit is exactly :func:`agrifly.spray.deposition`'s.
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -246,8 +245,22 @@ def widened_swath(swath_m, distance_m, sin_cross=1.0) -> np.ndarray:
     return np.sqrt(np.asarray(swath_m, float) ** 2 + spread**2)
 
 
+def release_distances(path: np.ndarray, terrain, wind: Wind, spectrum: Spectrum) -> np.ndarray:
+    """:func:`drift_distances` of a sampled path's samples ``(M, 3)``, released at their height above the
+    ground: ``(bins, M)``."""
+    agl = path[:, 2] - height_clamped(terrain, path[:, 0], path[:, 1])
+    return drift_distances(path[:, :2], agl, terrain, wind, spectrum)
+
+
+def mean_landing_m(distances: np.ndarray) -> np.ndarray:
+    """The mean landing distance (m) of each release's droplet classes not carried off (0 where every class
+    is), ``distances`` ``(bins, ...)``: the shift a pass is counted at where its spray lands."""
+    finite = np.isfinite(distances)
+    return np.where(finite, distances, 0.0).sum(axis=0) / np.maximum(finite.sum(axis=0), 1)
+
+
 def drifted_deposition(path, grid, swath_m, flow_lpm: float, airspeed_mps: float, terrain, wind: Wind | None,
-                       spectrum: Spectrum | None = None, profile: str = "gaussian", spray=None):
+                       spectrum: Spectrum | None = None, profile: str = "gaussian", spray=None, distances=None):
     """Deposit (L/ha) of a sampled path under wind, and the drift figures.
 
     Parameters
@@ -263,6 +276,8 @@ def drifted_deposition(path, grid, swath_m, flow_lpm: float, airspeed_mps: float
     spectrum : Spectrum, optional
     spray : ndarray of bool (M,), optional
         Sprayer state per sample (default: always on).
+    distances : ndarray (bins, M), optional
+        The samples' :func:`drift_distances`, where the caller has them already.
 
     Returns
     -------
@@ -276,23 +291,22 @@ def drifted_deposition(path, grid, swath_m, flow_lpm: float, airspeed_mps: float
         return deposition(path, grid, swath, flow_lpm, airspeed_mps, profile), {"distances": None,
                                                                                 "carried_off_share": 0.0}
     spectrum = spectrum or Spectrum()
-    agl = path[:, 2] - height_clamped(terrain, path[:, 0], path[:, 1])
-    dist = drift_distances(path[:, :2], agl, terrain, wind, spectrum)
+    dist = release_distances(path, terrain, wind, spectrum) if distances is None else distances
     dose = np.zeros(grid.shape)
     lost = np.isinf(dist)
     on = np.ones(len(path) - 1, bool) if spray is None else np.asarray(spray, bool)[:-1]
+    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    base = 0.5 * (swath[:-1] + swath[1:]) / 2.3548200450309493
+    on = on & (base > 0)  # a segment of no swath sprays nothing, as in :func:`~agrifly.spray.deposit.deposition`
     for k, frac in enumerate(spectrum.fractions):
         s = np.where(lost[k], 0.0, dist[k])
         moved = path[:, :2] + s[:, None] * wind.toward
         # each segment's release lands as a Gaussian puff at its moved midpoint: the profile's sigma all
         # round, plus the turbulent spread along the wind; puffs closer than sigma add up to the pass's
         # cross profile, and each puff's mass is exact
-        seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
         mass = flow_lpm / 60.0 * frac * seg / airspeed_mps  # litres released over each segment
         mid = 0.5 * (moved[:-1] + moved[1:])
-        base = 0.5 * (swath[:-1] + swath[1:]) / 2.3548200450309493
-        # a segment of no swath sprays nothing, as in :func:`~agrifly.spray.deposit.deposition`
-        keep = on & ~lost[k, :-1] & ~lost[k, 1:] & (base > 0)
+        keep = on & ~lost[k, :-1] & ~lost[k, 1:]
         along = DISPERSION * 0.5 * (s[:-1] + s[1:])
         dose += _puffs(grid, mid[keep], base[keep], along[keep], wind.toward, mass[keep])
     sprayed = lost if spray is None else lost[:, np.asarray(spray, bool)]
@@ -390,11 +404,7 @@ def drifted_passes(grid: CoverageGrid, starts, ends, agl_start, agl_end, count_w
                                       width, flow_lpm=flow_lpm * frac, airspeed_mps=airspeed_mps, profile=profile)
             dose += part
     both = np.concatenate([da, db], axis=1)
-    ends = 0.5 * (da + db)  # (bins, K)
-    finite = np.isfinite(ends)
-    with warnings.catch_warnings():  # a run whose every class is carried off: no mean, shift 0
-        warnings.simplefilter("ignore", RuntimeWarning)
-        mean = np.nan_to_num(np.nanmean(np.where(finite, ends, np.nan), axis=0), nan=0.0)
+    mean = mean_landing_m(0.5 * (da + db))  # (K,): a run whose every class is carried off is not shifted
     counts, _ = straight_passes(grid, a + mean[:, None] * w, b + mean[:, None] * w, count_width_m, swath_m,
                                 flow_lpm=flow_lpm, airspeed_mps=airspeed_mps, profile=profile)
     total = float(np.sum(lengths))

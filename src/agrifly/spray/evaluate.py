@@ -16,7 +16,7 @@ from ..flight.aircraft import FixedWing
 from ..terrain.base import Bounds, GaussianHills, Terrain, height_clamped
 from .deposit import (COUNTING_MODES, PROFILES, SWATH_MODELS, CoverageGrid, coverage_counts, deposition,
                       nominal_rate_lpha, polygon_mask)
-from .drift import Spectrum, drift_distances, drift_report, drifted_deposition, mass_balance
+from .drift import Spectrum, drift_report, drifted_deposition, mass_balance, mean_landing_m, release_distances
 from .indicators import deposition_stats, indicators
 
 
@@ -164,19 +164,6 @@ def sprayed_samples(path: np.ndarray, swath: np.ndarray, spray) -> tuple[np.ndar
     return path[idx], np.where(state, swath[idx], 0.0)
 
 
-def _landed(path: np.ndarray, terrain, wind, spectrum) -> np.ndarray:
-    """The samples moved downwind by the mean landing distance of their droplet classes (those not
-    carried off; none moved where all are), the shift :func:`~agrifly.spray.drift.drifted_passes` counts a
-    cover's lanes at: where each pass's spray lands, for counting."""
-    agl = path[:, 2] - height_clamped(terrain, path[:, 0], path[:, 1])
-    dist = drift_distances(path[:, :2], agl, terrain, wind, spectrum)  # (bins, M), inf where carried off
-    finite = np.isfinite(dist)
-    mean = np.where(finite, dist, 0.0).sum(axis=0) / np.maximum(finite.sum(axis=0), 1)
-    moved = path.copy()
-    moved[:, :2] += mean[:, None] * np.asarray(wind.toward, float)
-    return moved
-
-
 def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = None,
                         settings: IrrigationSettings | None = None, polygon=None, mask=None,
                         return_grids: bool = False, with_deposition: bool = True, extent: str = "auto",
@@ -248,8 +235,13 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
         bounds, spans = grid_bounds(path, terrain, swath, settings.cell_m, polygon, extent)
     grid = grid or CoverageGrid(bounds, settings.cell_m)
     target = target_mask(grid, polygon, mask)
-    counted = _landed(path, terrain, wind, spectrum or Spectrum()) if count_landed and wind is not None \
-        and wind.speed_mps > 0 else path
+    windy = wind is not None and wind.speed_mps > 0
+    spectrum = spectrum or Spectrum()
+    dist = release_distances(path, terrain, wind, spectrum) if windy and (count_landed or with_deposition) else None
+    counted = path
+    if windy and count_landed:  # each sample where its spray lands, as drifted_passes counts a cover's lanes
+        counted = path.copy()
+        counted[:, :2] += mean_landing_m(dist)[:, None] * np.asarray(wind.toward, float)
     counts = coverage_counts(counted, grid, swath, settings.counting)
     width = settings.swath_m if settings.swath_m is not None else aircraft.swath_m
     # the paper's CR and OR are shares of the target area: on a corridor grid, the terrain's
@@ -273,9 +265,8 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
         if wind is None:
             dose = deposition(path, grid, swath, settings.flow_lpm, aircraft.airspeed_mps, settings.profile)
         else:
-            spectrum = spectrum or Spectrum()
             dose, fig = drifted_deposition(path, grid, swath, settings.flow_lpm, aircraft.airspeed_mps, terrain, wind,
-                                           spectrum, settings.profile, spray=sprayed)
+                                           spectrum, settings.profile, spray=sprayed, distances=dist)
             seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
             seconds = float(np.sum(seg if sprayed is None else seg[sprayed[:-1]])) / aircraft.airspeed_mps  # spraying
             report["drift"] = {"wind": wind.to_dict(), "spectrum": spectrum.to_dict(),
