@@ -137,6 +137,31 @@ def test_a_return_to_launch_that_cannot_leave_the_end_on_the_plans_heading_is_pl
     assert ret["ok"] and ret["line"].startswith("return to launch along the path flown back: ")  # from the new heading
 
 
+def test_a_way_home_between_the_lattices_headings_is_found_on_the_finer_ones(jacksboro, tmp_path, capsys):
+    """Aerosonde 207 m up over 2.1 km (mission 6 of benchmarks/ompl_peer.py), air-launched, returning to
+    launch: no loiter circle fits at its mountainside home, and the valley round the end passes an aircraft
+    through it both ways on about 90-108 and 270-288 deg only (a way to the rally place leaving, a route
+    arriving), between the route search's headings turned to the first arrival (244 deg: 266.6, 289.1).  On
+    the finer headings tried after those, planned again to arrive on one 5 deg step off them; the files pass."""
+    from agrifly.cli import main
+    from agrifly.planning.lattice import HEADINGS
+
+    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.474018,-84.307464,60",
+            "--end-geo", "36.490707,-84.319167,60", "--aircraft", "aerosonde", "--launch", "air", "--finish", "rtl",
+            "--export", "plan", "--no-figure"]
+    assert main([*argv, "--out", str(tmp_path)]) == 0
+    s = json.loads((tmp_path / "summary.json").read_text())
+    w = s["way_home"]
+    assert w["found"] and w["end_heading_deg"] in w["with_way_home_deg"] and w["headings_tried"] > HEADINGS - 1
+    lattice = 360.0 / HEADINGS
+    off = (w["end_heading_deg"] - w["arrived_deg"]) % lattice
+    assert min(off, lattice - off) > 2.5  # not one of the lattice's headings turned to the arrival
+    assert 262.0 <= w["end_heading_deg"] <= 290.0 and s["route"]["end_heading_deg"] == w["end_heading_deg"]
+    assert s["feasibility"]["feasible"] and s["flight_plan"]["ok"], s["flight_plan"]["problems"]
+    (ret,) = [c for c in s["flight_plan"]["sorties"][0]["checks"] if c["name"] == "return"]
+    assert ret["ok"] and "rally point" in ret["line"]
+
+
 def test_the_cross_track_allowance_is_the_aircrafts_or_the_one_given(jacksboro, capsys):
     """On the coarse Jacksboro cells the margin is kept over the cells within the allowance of the track:
     the aerosonde's measured 14 m, the one --cross-track-allowance gives, none without a preset."""

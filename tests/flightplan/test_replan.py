@@ -58,6 +58,18 @@ def test_an_end_before_a_wall_is_arrived_at_on_a_heading_a_way_home_leaves_on():
                                 "which one leaves the end")
 
 
+def test_the_ways_home_are_searched_on_the_lattices_headings_first_then_every_5_deg_between():
+    from agrifly.flightplan.replan import _way_home_headings
+
+    arrives = math.radians(30.0)
+    deg = [round((math.degrees(h - arrives)) % 360.0, 6) for h in _way_home_headings(arrives)]
+    assert deg[:15] == [22.5, 337.5, 45.0, 315.0, 67.5, 292.5, 90.0, 270.0, 112.5, 247.5, 135.0, 225.0, 157.5,
+                        202.5, 180.0]  # the lattice's, the least change first
+    between = sorted(deg[15:])
+    assert between == [5.0 * k for k in range(1, 72) if min((5.0 * k) % 22.5, 22.5 - (5.0 * k) % 22.5) > 2.5]
+    assert len(between) == 48 and deg[15:17] == [5.0, 355.0] and len(set(deg)) == len(deg)
+
+
 def test_a_mission_that_lands_is_planned_as_plan_plans_it():
     spec = wall_spec(finish="land")
     r, first = plan_with_way_home(spec), plan(spec)

@@ -63,6 +63,11 @@ def _counted(kept, first, began: float, evaluations: int, **fields):
                                                   wall_time_s=first.result.wall_time_s + time.perf_counter() - began))
 
 
+def _turn(a: float, b: float) -> float:
+    """The angle (rad, in [0, pi]) between headings ``a`` and ``b``."""
+    return abs((a - b + math.pi) % (2.0 * math.pi) - math.pi)
+
+
 def _ordered(headings: list, path, which: str, apart_deg: float = 0.0, wind=None) -> list:
     """The ``headings`` (rad) a take-off or landing passes on, in the order to try them: those whose
     neighbours (``360 / END_HEADINGS`` deg either side) pass too first (a route may arrive or leave a few
@@ -76,11 +81,10 @@ def _ordered(headings: list, path, which: str, apart_deg: float = 0.0, wind=None
     step = 2.0 * math.pi / END_HEADINGS
     have = {round(h / step) for h in headings}
     inside = lambda h: {(round(h / step) + d) % END_HEADINGS for d in (-1, 1)} <= have  # noqa: E731
-    turn = lambda a, b: abs((a - b + math.pi) % (2.0 * math.pi) - math.pi)  # noqa: E731
     downwind = lambda h: tailwind_mps(wind, (math.cos(h), math.sin(h))) > CALM_TAILWIND_MPS  # noqa: E731
     out = []
-    for h in sorted(headings, key=lambda h: (not inside(h), downwind(h), turn(h, flown))):
-        if all(turn(h, o) >= math.radians(apart_deg) - 1e-9 for o in out):
+    for h in sorted(headings, key=lambda h: (not inside(h), downwind(h), _turn(h, flown))):
+        if all(_turn(h, o) >= math.radians(apart_deg) - 1e-9 for o in out):
             out.append(h)
     return out
 
@@ -93,7 +97,8 @@ def plan_with_way_home(spec, *, callback=None):
     along a way home searched from the heading the path arrives on), a way home is searched from the
     end (:func:`~.returns.search_way_home`) leaving on each of the route search's
     :data:`~agrifly.planning.lattice.HEADINGS` headings turned to the one the path arrives on, the
-    least change of heading first; for each with a way home (at most :data:`MAX_REPLANS`), the
+    least change of heading first, then every 5 deg between them (:func:`_way_home_headings`); for each
+    with a way home (at most :data:`MAX_REPLANS`, half a lattice heading apart at least), the
     mission is planned again along a route arriving on that heading
     (:func:`~agrifly.planning.plan.plan_arriving`), and the first such plan that is flyable with a
     return home that passes is returned (a first plan whose only return that passes flies to a rally
@@ -140,19 +145,20 @@ def plan_with_way_home(spec, *, callback=None):
     arrives = math.atan2(arrives[1], arrives[0])
     record = {"arrived_deg": compass_deg(arrives), "headings_tried": 0, "with_way_home_deg": [], "planned_again": 0,
               "found": False}
-    for k in sorted(range(1, HEADINGS), key=lambda k: min(k, HEADINGS - k)):  # the least change of heading first
-        heading = arrives + 2.0 * math.pi * k / HEADINGS
+    planned: list[float] = []
+    for heading in _way_home_headings(arrives):
         way = search_way_home(files, spec.end, target[0], heading)
         record["headings_tried"] += 1
         if way.route is None:
             continue
         record["with_way_home_deg"].append(compass_deg(heading))
-        if tried == MAX_REPLANS:
-            continue  # the ways home are still counted
+        if tried == MAX_REPLANS or any(_turn(heading, h) < math.pi / HEADINGS - 1e-9 for h in planned):
+            continue  # the ways home are still counted; plans made again lie half a lattice heading apart at least
         again = plan_arriving(spec, heading, callback=callback)
         if again is None:  # no route arrives on it: a quick refusal, not counted
             continue
         tried += 1
+        planned.append(heading)
         record["planned_again"] = tried
         evaluations += again.result.evaluations
         if again.feasibility.feasible and _return_ok(again, rally)[0]:
@@ -160,6 +166,19 @@ def plan_with_way_home(spec, *, callback=None):
             return _counted(again, first, began, evaluations, attempts=again.attempts + first.attempts,
                             way_home=record, wider_read=first.wider_read)
     return _counted(first, first, began, evaluations, way_home=record)
+
+
+def _way_home_headings(arrives: float) -> list[float]:
+    """The headings (rad) :func:`plan_with_way_home` searches a way home on, in order: the route search's
+    :data:`~agrifly.planning.lattice.HEADINGS` turned to the one the path ``arrives`` on, the least change
+    first; then those every 360 / :data:`END_HEADINGS` deg between them (more than half that step from any
+    of the first), the least change first.  An end in a valley may pass an aircraft through it both ways on
+    a few degrees only: aerosonde mission 6 of ``benchmarks/ompl_peer.py`` has a way home and a route in on
+    90-108 and 270-288 deg, between the lattice's headings turned to its arrival (266.6 and 289.1 deg)."""
+    coarse = [arrives + 2.0 * math.pi * k / HEADINGS for k in sorted(range(1, HEADINGS), key=lambda k: min(k, HEADINGS - k))]
+    step = 2.0 * math.pi / END_HEADINGS
+    fine = [arrives + step * k for k in sorted(range(1, END_HEADINGS), key=lambda k: min(k, END_HEADINGS - k))]
+    return coarse + [h for h in fine if min(_turn(h, c) for c in [arrives, *coarse]) > 0.5 * step + 1e-9]
 
 
 def plan_mission(spec, *, callback=None):
