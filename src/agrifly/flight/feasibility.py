@@ -15,6 +15,15 @@ from .hazards import problems, where_text
 _TOL = 1e-9
 
 
+def _shown(value: float, limit: float) -> str:
+    """``value`` to 0.1, or to as many more decimals (up to 6) as show it beyond ``limit``: "dive 15.0053
+    deg > 15 deg", not "15.0 deg > 15 deg"."""
+    for decimals in range(1, 7):
+        if round(value, decimals) != round(limit, decimals):
+            return f"{value:.{decimals}f}"
+    return f"{value:.6f}"
+
+
 @dataclass(frozen=True)
 class FeasibilityReport:
     """Safety and flyability of one sampled path.
@@ -81,18 +90,18 @@ class FeasibilityReport:
         if not self.inside_map:
             out.append("leaves the map" + self._at("inside_map", geo))
         if not self.clearance_ok:
-            out.append(f"clearance {self.min_clearance_m:.1f} m < {self.min_clearance_limit_m:g} m"
+            out.append(f"clearance {_shown(self.min_clearance_m, self.min_clearance_limit_m)} m < {self.min_clearance_limit_m:g} m"
                        + self._at("clearance", geo))
         if not self.ceiling_ok:
-            out.append(f"height above ground {self.max_agl_m:.1f} m > ceiling {self.max_agl_limit_m:g} m"
+            out.append(f"height above ground {_shown(self.max_agl_m, self.max_agl_limit_m)} m > ceiling {self.max_agl_limit_m:g} m"
                        + self._at("ceiling", geo))
         if not self.turn_ok:
-            out.append(f"turn radius {self.min_turn_radius_m:.1f} m < R_min {self.r_min_m:.1f} m" + self._at("turn", geo))
+            out.append(f"turn radius {_shown(self.min_turn_radius_m, self.r_min_m)} m < R_min {self.r_min_m:.1f} m" + self._at("turn", geo))
         if not self.climb_ok:
-            out.append(f"climb {self.max_climb_deg:.1f} deg > {degrees_text(self.max_climb_limit_deg)} deg"
+            out.append(f"climb {_shown(self.max_climb_deg, self.max_climb_limit_deg)} deg > {degrees_text(self.max_climb_limit_deg)} deg"
                        + self._at("climb", geo))
         if not self.dive_ok:
-            out.append(f"dive {self.max_dive_deg:.1f} deg > {degrees_text(self.max_dive_limit_deg)} deg"
+            out.append(f"dive {_shown(self.max_dive_deg, self.max_dive_limit_deg)} deg > {degrees_text(self.max_dive_limit_deg)} deg"
                        + self._at("dive", geo))
         if not self.hazards_ok:
             out.extend(problems(self.hazards, geo))

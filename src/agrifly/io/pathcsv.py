@@ -98,12 +98,19 @@ def read_path_csv(filename, columns: dict | None = None):
                      for k in wanted}
 
 
+def _exact(values: np.ndarray) -> np.ndarray:
+    """Each float as the shortest text that reads back as the same float (Python's ``repr``)."""
+    return np.array([repr(v) for v in np.asarray(values, dtype=float).ravel().tolist()]).reshape(np.shape(values))
+
+
 def path_csv(path: np.ndarray, agl: np.ndarray, geo=None, extra: dict | None = None) -> str:
-    """CSV text, one row per sample: ``x,y,z,agl`` in metres (mm precision), plus
-    ``lat,lon,alt_amsl`` (degrees to 1e-8, metres) when a geographic reference is given,
-    plus the ``extra`` columns (name -> array of strings or integers, e.g. ``phase``, ``spray``)."""
+    """CSV text, one row per sample: ``x,y,z`` in metres, written so that they read back as the very
+    floats planned and checked (a path derived to a limit, rounded to 1 mm, had read back as a dive of
+    15.005 deg against the 15 deg it was checked within: the map3 plan, 2026-12-25), and ``agl``
+    (mm), plus ``lat,lon,alt_amsl`` (degrees to 1e-8, metres to 1 mm) when a geographic reference is
+    given, plus the ``extra`` columns (name -> array of strings or integers, e.g. ``phase``, ``spray``)."""
     columns = ["x", "y", "z", "agl"]
-    cells = [np.char.mod("%.3f", np.column_stack([path, agl]))]
+    cells = [_exact(path[:, :3]), np.char.mod("%.3f", np.asarray(agl, dtype=float))[:, None]]
     if geo is not None:
         lat, lon = geo.to_geo(path[:, 0], path[:, 1])
         columns += ["lat", "lon", "alt_amsl"]

@@ -1,0 +1,41 @@
+"""path.csv: the path written is the path planned and checked, to the last bit."""
+
+import numpy as np
+
+from agrifly.flight.aircraft import FixedWing
+from agrifly.flight.feasibility import check_path
+from agrifly.io.pathcsv import path_csv, read_path_csv
+from agrifly.planning.plan import plan
+from agrifly.spec import MissionSpec
+from agrifly.terrain.site import Site
+
+
+def test_x_y_z_read_back_as_the_floats_written(tmp_path):
+    rng = np.random.default_rng(3)
+    path = np.column_stack([rng.uniform(-5e3, 5e3, 200), rng.uniform(-1e-7, 1e-7, 200), rng.uniform(0, 3e3, 200)])
+    path[0] = [0.1 + 0.2, 1.0 / 3.0, -0.0]
+    (tmp_path / "p.csv").write_text(path_csv(path, path[:, 2]))
+    back = read_path_csv(tmp_path / "p.csv")
+    assert back.shape == path.shape and np.array_equal(back, path)
+    assert (tmp_path / "p.csv").read_text().splitlines()[1].startswith("0.30000000000000004,0.3333333333333333,-0.0,")
+
+
+def test_the_map3_plan_read_back_from_its_file_passes_the_checks_it_was_planned_within(tmp_path):
+    """Its path dives at 14.993 deg, by the 15 deg limit; written to 1 mm, one of its short segments read back
+    as a dive of 15.005 deg (2026-12-25)."""
+    r = plan(MissionSpec(Site.of("map3")))
+    assert r.feasibility.feasible and r.feasibility.max_dive_deg > 14.99  # by the limit
+    (tmp_path / "path.csv").write_text(path_csv(r.path, r.agl, r.geo))
+    back = read_path_csv(tmp_path / "path.csv")
+    assert np.array_equal(back, r.path)
+    again = check_path(back, Site.of("map3").terrain, FixedWing())
+    assert again.feasible and again.max_dive_deg == r.feasibility.max_dive_deg
+
+
+def test_a_limit_broken_by_a_hair_is_shown_beyond_it():
+    """A straight dive of 15.005 deg: the problem shows the excess ("15.01"), not "15.0 deg > 15 deg"."""
+    x = np.linspace(0.0, 100.0, 51)
+    z = 500.0 - x * np.tan(np.radians(15.005))
+    report = check_path(np.column_stack([x, 0.0 * x, z]), Site.of("map1").terrain, FixedWing(max_agl_m=1e4))
+    (dive,) = [p for p in report.problems() if p.startswith("dive")]
+    assert dive.startswith("dive 15.01 deg > 15 deg at ")
