@@ -270,6 +270,25 @@ def test_internal_errors_are_not_user_errors(monkeypatch, capsys):
     assert "Traceback" in capsys.readouterr().err
 
 
+def test_a_reader_that_leaves_the_pipe_ends_the_command_quietly(tmp_path):
+    """`agrifly plan ... | head -1`: once the reader has gone, writing stdout raises BrokenPipeError; the
+    command ends with 141 (128 + SIGPIPE, as a shell reports it) and says nothing, its files written
+    (it had said "internal error ... this is a bug")."""
+    import os
+    import subprocess
+    import sys
+
+    out = tmp_path / "run"
+    read, write = os.pipe()
+    os.close(read)  # the reader gone before the first line
+    proc = subprocess.run([sys.executable, "-m", "agrifly", "plan", "--map", "map1", "--pop", "10", "--iters", "3",
+                           "--no-figure", "--export", "none", "--allow-infeasible", "--out", str(out)],
+                          stdout=write, stderr=subprocess.PIPE, text=True)
+    os.close(write)
+    assert (proc.returncode, proc.stderr) == (141, "")
+    assert (out / "path.csv").is_file() and (out / "summary.json").is_file()
+
+
 def test_view_regenerates_mission_html(tmp_path, capsys):
     out = tmp_path / "run"
     assert main(["plan", "--map", "map2", "--pop", "10", "--iters", "3", "--no-figure", "--export", "none",

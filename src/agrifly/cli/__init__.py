@@ -6,11 +6,12 @@ this package sees the arguments.
 
 Exit status: 0 success; 2 a user mistake (one line on stderr); 3 the best plan found
 is infeasible (unless ``--allow-infeasible``) or a simulated flight left its tolerance;
-1 an internal error (a bug; the traceback only with ``--debug``).
+1 an internal error (a bug; the traceback only with ``--debug``); 141 the reader of stdout left (``| head``), the files written.
 """
 
 from __future__ import annotations
 
+import os
 import sys
 import traceback
 import warnings
@@ -45,6 +46,9 @@ def main(argv=None) -> int:
     except KeyboardInterrupt:
         print("agrifly: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader of stdout left (`agrifly plan ... | head`): the files are written
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # so that exit's flush does not fail again
+        return 141  # 128 + SIGPIPE, as a shell reports a pipe's writer stopped by it
     except Exception as exc:  # a bug, not a user mistake
         if debug:
             traceback.print_exc()
