@@ -118,6 +118,27 @@ def test_export_command_and_formats(tmp_path, capsys, planned):
     assert not (tmp_path / "y").exists()
 
 
+def test_a_path_exported_onto_other_ground_is_checked_and_refused(tmp_path, capsys):
+    """A path planned over map1, exported over map2, flies 72 m under one of map2's hills: the flight plan's
+    own checks (take-off, landing, waypoints) all pass, so export had written it with exit 0.  The path is
+    checked as plan checks its own: the report says where it fails, stderr says so in one line, exit 3;
+    the files are written, as plan writes a path that is not flyable."""
+    src = tmp_path / "plan"
+    assert main(["plan", "--map", "map1", "--no-figure", "--export", "none", "--out", str(src)]) == 0
+    capsys.readouterr()
+    assert main(["export", str(src / "path.csv"), "--map", "map1", "--out", str(tmp_path / "same")]) == 0
+    line = capsys.readouterr().out.splitlines()[0]
+    assert line.startswith(f"the path in {str(src / 'path.csv')!r}: min clearance ") and line.endswith(": FLYABLE")
+    out = tmp_path / "other"
+    assert main(["export", str(src / "path.csv"), "--map", "map2", "--out", str(out)]) == 3
+    captured = capsys.readouterr()
+    first = captured.out.splitlines()[0]
+    assert ": NOT FLYABLE: clearance -72.3 m < 5 m at 218 m along the path (x 75.9, y 186.7; lat " in first
+    err = captured.err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("agrifly: the path is not flyable: clearance -72.3 m < 5 m at 218 m")
+    assert (out / "mission.plan").is_file() and (out / "mission.waypoints").is_file()
+
+
 def test_plan_on_a_dem_with_geographic_endpoints(tmp_path, capsys):
     import rasterio
     from affine import Affine

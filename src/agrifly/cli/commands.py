@@ -106,11 +106,14 @@ def cmd_evaluate(args) -> int:
 
 def cmd_export(args) -> int:
     path = read_path_csv(args.path_csv)
-    written, fp = write_export(path, build.export_spec(args, path), parse_formats(args.export), args.out,
-                               source=str(args.path_csv))
-    print(text.flight_plan_line(fp) + "\n" + text.written_line(written))
-    if not fp.ok:
-        print("agrifly: the mission file fails its checks: " + "; ".join(fp.problems()), file=sys.stderr)
+    spec = build.export_spec(args, path)
+    written, fp, f = write_export(path, spec, parse_formats(args.export), args.out, source=str(args.path_csv))
+    print("\n".join([text.export_path_line(repr(str(args.path_csv)), f, spec.site.geo), text.flight_plan_line(fp),
+                     text.written_line(written)]))
+    why = (["the path is not flyable: " + "; ".join(f.problems(spec.site.geo))] if not f.feasible else []) + \
+        (["the mission file fails its checks: " + "; ".join(fp.problems())] if not fp.ok else [])
+    if why:
+        print("agrifly: " + "; ".join(why), file=sys.stderr)
         return EXIT_INFEASIBLE
     return 0
 

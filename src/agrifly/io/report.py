@@ -35,11 +35,26 @@ def _over_ground(summary: dict) -> str:
     return over_ground_text((summary.get("aircraft") or {}).get("tailwind_mps") or 0.0)
 
 
+def limits_line(f, over_ground: str = "") -> str:
+    """A path's clearance, tightest turn and steepest climb and dive against its limits (a
+    :class:`~agrifly.flight.feasibility.FeasibilityReport`); ``over_ground`` follows the limits."""
+    radius = "straight" if f.min_turn_radius_m is None else f"{f.min_turn_radius_m:.1f} m"
+    return (f"min clearance {f.min_clearance_m:.1f} m (limit {f.min_clearance_limit_m:g}), "
+            f"tightest turn {radius} (R_min {f.r_min_m:.1f} m), "
+            f"max climb {f.max_climb_deg:.1f} deg / dive {f.max_dive_deg:.1f} deg "
+            f"(limits {degrees_text(f.max_climb_limit_deg)}/{degrees_text(f.max_dive_limit_deg)}{over_ground})")
+
+
+def export_path_line(source: str, f, geo=None) -> str:
+    """``agrifly export``'s check of the path it was given, as ``plan`` checks the paths it plans."""
+    verdict = "FLYABLE" if f.feasible else "NOT FLYABLE: " + "; ".join(f.problems(geo))
+    return f"the path in {source}: {limits_line(f)}: {verdict}"
+
+
 def plan_text(result, written) -> str:
     s = result.summary()
     f = result.feasibility
     t = s["terms"]
-    radius = "straight" if f.min_turn_radius_m is None else f"{f.min_turn_radius_m:.1f} m"
     attempts = "" if s["attempts"] == 1 else f", {s['attempts']} attempts"
     early = f", stopped at iteration {s['iterations_run']} once flyable" if s["stopped_early"] else ""
     lines = [
@@ -48,10 +63,7 @@ def plan_text(result, written) -> str:
         f"objective F = {s['objective']:.3f}   (F1 length {t['F1']:.2f} m, F2 altitude {t['F2']:.2f} m, "
         f"F3 turning {t['F3']:.3f}, F4 pitch {t['F4']:.3f} rad)",
         f"path length {s['length_m']:.1f} m, flight time {f.flight_time_s:.1f} s",
-        f"min clearance {f.min_clearance_m:.1f} m (limit {f.min_clearance_limit_m:g}), "
-        f"tightest turn {radius} (R_min {f.r_min_m:.1f} m), "
-        f"max climb {f.max_climb_deg:.1f} deg / dive {f.max_dive_deg:.1f} deg "
-        f"(limits {degrees_text(f.max_climb_limit_deg)}/{degrees_text(f.max_dive_limit_deg)}{_over_ground(s)})",
+        limits_line(f, _over_ground(s)),
         f"outside the spraying band {f.spray_band_m[0]:g}-{f.spray_band_m[1]:g} m AGL: "
         f"{f.distance_outside_spray_band_m:.1f} m ({100 * f.fraction_outside_spray_band:.0f}% of the path)",
         "FEASIBLE" if f.feasible else "INFEASIBLE: " + result.why_not_flyable(),
@@ -263,9 +275,7 @@ def cover_text(result, written) -> str:
         sortie_limits_line(s["sprayer"], sorties, ev["sorties"]),
         transits_line(s["transit"], s["algorithm"]),
         *([cover_end_headings_line(s["end_headings"])] if s.get("end_headings") else []),
-        f"min clearance {f.min_clearance_m:.1f} m (limit {f.min_clearance_limit_m:g}), tightest turn "
-        f"{f.min_turn_radius_m or float('inf'):.1f} m (R_min {f.r_min_m:.1f}), max climb {f.max_climb_deg:.1f} / "
-        f"dive {f.max_dive_deg:.1f} deg",
+        limits_line(f, _over_ground(s)),
         ("FEASIBLE" if f.feasible else "INFEASIBLE: " + result.why_not_flyable()) + "; "
         + (f"COMPLETE: the deposit covers {100 * ev['coverage_rate']:.1f} % of the field (at least "
            f"{100 * s['job']['min_coverage']:g} % asked for)" if result.complete else "INCOMPLETE: " + result.why_incomplete()),

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..errors import AgriflyInputError
 from ..flight.aircraft import FixedWing
+from ..flight.feasibility import check_path
 from ..flightplan import build_flight_plan
 from ..flightplan.params import rtl_loiter_radius
 from ..flightplan.waypoints import thin
@@ -154,8 +155,11 @@ def write_simulation_outputs(sims: list, summary: dict, out_dir, *, figure: bool
 
 def write_export(path: np.ndarray, spec, formats, out_dir, *, source: str):
     """``agrifly export``: the mission and geometry files of a path file, written into ``out_dir``;
-    ``(written paths, flight plan)``.  ``spec`` is the path's mission (site, aircraft, flight plan
-    settings), its start and end the path's own."""
+    ``(written paths, flight plan, the path's feasibility)``.  ``spec`` is the path's mission (site,
+    aircraft, safety, flight plan settings), its start and end the path's own.  The path is checked as
+    ``plan`` checks its own (:func:`~agrifly.flight.feasibility.check_path` with the mission's margin
+    and hazards): the flight plan's checks see only its take-off, landing, waypoints and return, and a
+    path planned over other ground had been exported 72 m under a hill with every check passing."""
     if not list(formats):
         raise AgriflyInputError("nothing to export: no format asked for")
     site = spec.site
@@ -170,7 +174,8 @@ def write_export(path: np.ndarray, spec, formats, out_dir, *, source: str):
         contents[FILE_NAMES["geojson"]] = geojson(gp, props).encode()
     if "kml" in formats:
         contents[FILE_NAMES["kml"]] = kml(gp, f"agrifly path on {site.name}", json.dumps(props)).encode()
-    return write_files(_checked_dir(out_dir), contents), flight_plan
+    feasibility = check_path(path, site.terrain, spec.flight_aircraft, spec.safety.hazards)
+    return write_files(_checked_dir(out_dir), contents), flight_plan, feasibility
 
 
 def read_run(run_dir) -> tuple[dict, np.ndarray, dict, object, object]:
