@@ -55,16 +55,18 @@ def _report(args, result, describe, what: str, flight: dict | None, plan=None) -
         (["the mission files fail their checks: " + "; ".join(plan.problems())] if plan and not plan.ok else []) + \
         ([f"where the terrain allows no take-off or landing there, {' or '.join(leave)} leaves it out"] if leave else [])
     if why and not args.allow_infeasible:
-        print("agrifly: " + "; ".join(why) + " (--allow-infeasible accepts it)", file=sys.stderr)
-        return EXIT_INFEASIBLE
+        return _exit([f"{'; '.join(why)} (--allow-infeasible accepts it)"])
     incomplete = getattr(result, "why_incomplete", lambda: "")()
     if incomplete and not args.allow_incomplete:
-        print(f"agrifly: the job is not done: {incomplete} (--allow-incomplete accepts it)", file=sys.stderr)
-        return EXIT_INFEASIBLE
-    if flight is not None and not flight["flown_ok"]:
-        print(f"agrifly: not flown within tolerance in JSBSim: {flight['reason']}", file=sys.stderr)
-        return EXIT_INFEASIBLE
-    return 0
+        return _exit([f"the job is not done: {incomplete} (--allow-incomplete accepts it)"])
+    return _exit([f"not flown within tolerance in JSBSim: {flight['reason']}"] if flight and not flight["flown_ok"] else [])
+
+
+def _exit(why: list[str]) -> int:
+    """0 when ``why`` is empty; else 3, its reasons on one line of stderr."""
+    if why:
+        print("agrifly: " + "; ".join(why), file=sys.stderr)
+    return EXIT_INFEASIBLE if why else 0
 
 
 def _mission(args, build_spec, search, label: str, write, render, describe, what: str) -> int:
@@ -108,24 +110,16 @@ def cmd_export(args) -> int:
     path = read_path_csv(args.path_csv)
     spec = build.export_spec(args, path)
     written, fp, f = write_export(path, spec, parse_formats(args.export), args.out, source=str(args.path_csv))
-    print("\n".join([text.export_path_line(repr(str(args.path_csv)), f, spec.site.geo), text.flight_plan_line(fp),
-                     text.written_line(written)]))
-    why = (["the path is not flyable: " + "; ".join(f.problems(spec.site.geo))] if not f.feasible else []) + \
-        (["the mission file fails its checks: " + "; ".join(fp.problems())] if not fp.ok else [])
-    if why:
-        print("agrifly: " + "; ".join(why), file=sys.stderr)
-        return EXIT_INFEASIBLE
-    return 0
+    print(text.export_text(repr(str(args.path_csv)), f, fp, written, spec.site.geo))
+    return _exit(([f"the path is not flyable: {'; '.join(f.problems(spec.site.geo))}"] if not f.feasible else [])
+                 + ([f"the mission file fails its checks: {'; '.join(fp.problems())}"] if not fp.ok else []))
 
 
 def cmd_simulate(args) -> int:
     sims, flight = simulate_files(build.flight_spec(args), args.files)
     written = write_simulation_outputs(sims, flight, args.out, figure=not args.no_figure)
     sys.stdout.write(summary_json(flight) if args.json else f"{text.flight_line(flight)}\n{text.written_line(written)}\n")
-    if not flight["flown_ok"]:
-        print(f"agrifly: not flown within tolerance: {flight['reason']}", file=sys.stderr)
-        return EXIT_INFEASIBLE
-    return 0
+    return _exit([] if flight["flown_ok"] else [f"not flown within tolerance: {flight['reason']}"])
 
 
 def cmd_bench(args) -> int:

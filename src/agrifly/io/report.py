@@ -45,10 +45,11 @@ def limits_line(f, over_ground: str = "") -> str:
             f"(limits {degrees_text(f.max_climb_limit_deg)}/{degrees_text(f.max_dive_limit_deg)}{over_ground})")
 
 
-def export_path_line(source: str, f, geo=None) -> str:
-    """``agrifly export``'s check of the path it was given, as ``plan`` checks the paths it plans."""
+def export_text(source: str, f, plan, written: dict, geo=None) -> str:
+    """``agrifly export``'s report: its check of the path it was given (``f``, as ``plan`` checks the paths it
+    plans), the mission files' line, the files written."""
     verdict = "FLYABLE" if f.feasible else "NOT FLYABLE: " + "; ".join(f.problems(geo))
-    return f"the path in {source}: {limits_line(f)}: {verdict}"
+    return f"the path in {source}: {limits_line(f)}: {verdict}\n{flight_plan_line(plan)}\n{written_line(written)}"
 
 
 def plan_text(result, written) -> str:
