@@ -139,6 +139,40 @@ def test_a_path_exported_onto_other_ground_is_checked_and_refused(tmp_path, caps
     assert (out / "mission.plan").is_file() and (out / "mission.waypoints").is_file()
 
 
+def test_a_covers_path_exported_flies_its_sprayer_and_sorties_as_the_cover_did(tmp_path, capsys):
+    """The path.csv of a 2-sortie cover, exported: the pump switched where its spray column says (not in the
+    spraying band, which the transit from home crosses) and one mission per sortie, the very files the cover
+    wrote (they had come out as one mission, the pump on from the start)."""
+    small = ["--airspeed", "10", "--max-bank", "40", "--swath", "10", "--spray-band", "5,15", "--min-clearance", "3"]
+    cov = tmp_path / "cover"
+    assert main(["cover", "--map", "map1", "--field", "115,55;160,55;160,85;115,85", *small, "--spray-agl", "8",
+                 "--tank", "1.5", "--no-figure", "--allow-incomplete", "--out", str(cov)]) == 0
+    out = tmp_path / "export"
+    assert main(["export", str(cov / "path.csv"), *small, "--out", str(out)]) == 0
+    names = ["mission-1.plan", "mission-1.waypoints", "mission-2.plan", "mission-2.waypoints", "mission.param"]
+    assert sorted(p.name for p in out.glob("mission*")) == names
+    for name in names[1::2] + ["mission.param"]:
+        assert (out / name).read_bytes() == (cov / name).read_bytes(), name
+
+
+def test_a_path_placed_elsewhere_on_earth_is_refused_until_its_origin_is_given(tmp_path, capsys):
+    """A plan made with --origin 30,100,500 exported without it: the mission files would be written in
+    latitude and longitude round the default origin (25.0, 102.7), 617 km from where the path was planned."""
+    src = tmp_path / "plan"
+    assert main(["plan", "--map", "map1", "--origin", "30,100,500", "--no-figure", "--export", "none",
+                 "--out", str(src)]) == 0
+    capsys.readouterr()
+    assert main(["export", str(src / "path.csv"), "--out", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"agrifly: error: path file {str(src / 'path.csv')!r} places its path at 30.00000, 100.00000, 510.0 m "
+                   "above sea level (its lat, lon, alt_amsl columns), 617,299 m from where this terrain's georeference "
+                   "puts its x, y, z; if it was planned with --origin 30.000000,100.000000,500, give that"]
+    assert not (tmp_path / "x").exists()
+    assert main(["export", str(src / "path.csv"), "--origin", "30,100,400", "--out", str(tmp_path / "y")]) == 2
+    assert "100 m from where" in capsys.readouterr().err and not (tmp_path / "y").exists()  # the datum too
+    assert main(["export", str(src / "path.csv"), "--origin", "30,100,500", "--out", str(tmp_path / "z")]) == 0
+
+
 def test_plan_on_a_dem_with_geographic_endpoints(tmp_path, capsys):
     import rasterio
     from affine import Affine

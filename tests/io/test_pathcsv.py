@@ -39,3 +39,17 @@ def test_a_limit_broken_by_a_hair_is_shown_beyond_it():
     report = check_path(np.column_stack([x, 0.0 * x, z]), Site.of("map1").terrain, FixedWing(max_agl_m=1e4))
     (dive,) = [p for p in report.problems() if p.startswith("dive")]
     assert dive.startswith("dive 15.01 deg > 15 deg at ")
+
+
+def test_a_geographic_column_that_is_not_a_finite_number_is_refused_by_name(tmp_path):
+    import pytest
+
+    from agrifly.errors import AgriflyInputError
+    from agrifly.io.pathcsv import PATH_COLUMNS
+
+    (tmp_path / "p.csv").write_text("x,y,z,lat,lon\n0,0,10,25.0,102.7\n1,0,10,nan,102.7\n")
+    with pytest.raises(AgriflyInputError, match=r"line 3: expected a number in column lat$"):
+        read_path_csv(tmp_path / "p.csv", PATH_COLUMNS)
+    (tmp_path / "q.csv").write_text("x,y,z,spray\n0,0,10,1\n1,0,10,0\n")
+    path, cols = read_path_csv(tmp_path / "q.csv", PATH_COLUMNS)
+    assert cols["spray"].tolist() == [1, 0] and cols["lat"] is None and cols["sortie"] is None

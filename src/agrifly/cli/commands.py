@@ -14,7 +14,7 @@ from ..io import report as text
 from ..io.figures import FigureWorker, render_cover_pngs, render_plan_pngs
 from ..io.jsonio import summary_json
 from ..io.missionfiles import parse_formats
-from ..io.pathcsv import read_path_csv
+from ..io.pathcsv import PATH_COLUMNS, read_path_csv
 from ..io.progress import SearchProgress, progress_wanted
 from ..io.rundir import view_run, write_cover_outputs, write_export, write_plan_outputs, write_simulation_outputs
 from ..optimizers import algorithm_names, get_algorithm
@@ -107,9 +107,9 @@ def cmd_evaluate(args) -> int:
 
 
 def cmd_export(args) -> int:
-    path = read_path_csv(args.path_csv)
+    path, columns = read_path_csv(args.path_csv, PATH_COLUMNS)
     spec = build.export_spec(args, path)
-    written, fp, f = write_export(path, spec, parse_formats(args.export), args.out, source=str(args.path_csv))
+    written, fp, f = write_export(path, spec, parse_formats(args.export), args.out, source=str(args.path_csv), columns=columns)
     print(text.export_text(repr(str(args.path_csv)), f, fp, written, spec.site.geo))
     return _exit(([f"the path is not flyable: {'; '.join(f.problems(spec.site.geo))}"] if not f.feasible else [])
                  + ([f"the mission file fails its checks: {'; '.join(fp.problems())}"] if not fp.ok else []))

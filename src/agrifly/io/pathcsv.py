@@ -6,12 +6,14 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 import os
 
 import numpy as np
 
 from ..errors import AgriflyInputError
 from ..terrain.base import height_clamped
+from ..terrain.geo import GeoReference
 
 #: Largest path file accepted (bytes) and most samples; beyond these the file is refused.
 MAX_PATH_FILE_BYTES = 64 * 1024 * 1024
@@ -23,9 +25,9 @@ def read_path_csv(filename, columns: dict | None = None):
 
     The header must name ``x``, ``y`` and ``z`` (any order, other columns ignored, e.g.
     ``agl``); every value must be a finite number; at least two samples.  Files over
-    64 MiB or a million rows are refused.  With ``columns`` (name -> ``int`` or ``str``, e.g.
-    ``{"sortie": int}``), returns ``(samples, {name: values})``: those optional columns read
-    in the same pass, each ``None`` when the header does not name it.
+    64 MiB or a million rows are refused.  With ``columns`` (name -> ``int``, ``float`` (finite) or
+    ``str``, e.g. ``{"sortie": int}``), returns ``(samples, {name: values})``: those optional columns
+    read in the same pass, each ``None`` when the header does not name it.
     """
     name = os.fspath(filename)
     try:
@@ -83,10 +85,13 @@ def read_path_csv(filename, columns: dict | None = None):
             rows.append(values)
             for k, i in extra.items():
                 try:
-                    extras[k].append(int(float(row[i])) if wanted[k] is int else row[i].strip())
+                    value = row[i].strip() if wanted[k] is str else float(row[i])
+                    if wanted[k] is not str and not math.isfinite(value):
+                        raise ValueError(value)
+                    extras[k].append(int(value) if wanted[k] is int else value)
                 except (ValueError, IndexError, OverflowError):
                     raise AgriflyInputError(f"path file {name!r}, line {line_no}: expected "
-                                            f"{'a number' if wanted[k] is int else 'a value'} in column {k}") from None
+                                            f"{'a value' if wanted[k] is str else 'a number'} in column {k}") from None
     except csv.Error as exc:
         raise AgriflyInputError(f"path file {name!r} is not valid CSV: {exc}") from None
     if len(rows) < 2:
@@ -94,8 +99,41 @@ def read_path_csv(filename, columns: dict | None = None):
     samples = np.array(rows, dtype=float)
     if columns is None:
         return samples
-    return samples, {k: (np.array(extras[k], dtype=int if wanted[k] is int else str) if k in extra else None)
-                     for k in wanted}
+    return samples, {k: (np.array(extras[k], dtype=wanted[k]) if k in extra else None) for k in wanted}
+
+
+#: The columns of a path file that say more than its samples: the sprayer on the segment from each
+#: sample, its sortie, and where agrifly placed it on Earth (``path_csv``'s).
+PATH_COLUMNS = {"spray": int, "sortie": int, "lat": float, "lon": float, "alt_amsl": float}
+#: How far (m) a path file's ``lat,lon,alt_amsl`` may lie from where a georeference puts its ``x,y,z``:
+#: far more than their rounding (1e-8 deg, about 1 mm; 1 mm), far less than any other place.
+PLACED_TOLERANCE_M = 0.5
+
+
+def check_placed(path: np.ndarray, columns: dict, geo, name: str) -> None:
+    """Refuse a path file whose ``lat,lon`` (and ``alt_amsl``) columns put it elsewhere than ``geo`` puts
+    its ``x,y,z``: a path planned with another ``--origin`` (or over another DEM) would be flown there
+    (mission files are written in latitude and longitude), hundreds of kilometres from where it was planned.
+    Files without those columns (hand-made paths) are taken as given."""
+    lat, lon, alt = (columns.get(k) for k in ("lat", "lon", "alt_amsl"))
+    if geo is None or lat is None or lon is None:
+        return
+    x, y = geo.from_geo(lat, lon)
+    off = float(np.max(np.hypot(x - path[:, 0], y - path[:, 1])))
+    dz = float(np.max(np.abs(geo.amsl(path[:, 2]) - alt))) if alt is not None else 0.0
+    if off <= PLACED_TOLERANCE_M and dz <= PLACED_TOLERANCE_M:
+        return
+    where = f"at {lat[0]:.5f}, {lon[0]:.5f}" + (f", {alt[0]:.1f} m above sea level" if alt is not None else "")
+    hint = ""
+    if isinstance(geo, GeoReference):  # a preset map's local plane: the origin putting the first sample there
+        lat0, lon0 = float(lat[0]), float(lon[0])
+        for _ in range(3):
+            ex, ny = GeoReference(lat0, lon0).metres_per_degree
+            lat0, lon0 = float(lat[0]) - path[0, 1] / ny, float(lon[0]) - path[0, 0] / ex
+        alt0 = float(alt[0] - path[0, 2]) if alt is not None else geo.alt0
+        hint = f"; if it was planned with --origin {lat0:.6f},{lon0:.6f},{alt0:g}, give that"
+    raise AgriflyInputError(f"path file {name!r} places its path {where} (its lat, lon{', alt_amsl' * (alt is not None)} columns), "
+                            f"{max(off, dz):,.0f} m from where this terrain's georeference puts its x, y, z{hint}")
 
 
 def _exact(values: np.ndarray) -> np.ndarray:

@@ -30,7 +30,7 @@ from .figures import flight_png, render_cover_pngs, render_plan_pngs
 from .geofiles import GeoPath, cover_geojson, cover_kml, geojson, kml
 from .jsonio import summary_json
 from .missionfiles import FILE_NAMES, mission_files, read_mission, read_param_file, read_rally, rtl_of, sortie_number
-from .pathcsv import flown_csv, path_agl, path_csv, read_path_csv
+from .pathcsv import check_placed, flown_csv, path_agl, path_csv, read_path_csv
 from .viewer import cover_mission_html, cover_view, mission_figure, mission_html, plan_mission_html
 
 
@@ -153,20 +153,27 @@ def write_simulation_outputs(sims: list, summary: dict, out_dir, *, figure: bool
     return write_files(_checked_dir(out_dir), contents)
 
 
-def write_export(path: np.ndarray, spec, formats, out_dir, *, source: str):
+def write_export(path: np.ndarray, spec, formats, out_dir, *, source: str, columns: dict | None = None):
     """``agrifly export``: the mission and geometry files of a path file, written into ``out_dir``;
     ``(written paths, flight plan, the path's feasibility)``.  ``spec`` is the path's mission (site,
     aircraft, safety, flight plan settings), its start and end the path's own.  The path is checked as
     ``plan`` checks its own (:func:`~agrifly.flight.feasibility.check_path` with the mission's margin
     and hazards): the flight plan's checks see only its take-off, landing, waypoints and return, and a
-    path planned over other ground had been exported 72 m under a hill with every check passing."""
+    path planned over other ground had been exported 72 m under a hill with every check passing.
+    ``columns`` (:data:`~agrifly.io.pathcsv.PATH_COLUMNS` read from the path file): its sprayer and sorties
+    are flown as the file says (a cover's pump switched where its lanes are, its sorties one mission
+    each; by default the sprayer is on in the spraying band, one sortie), and a file whose ``lat, lon``
+    put it elsewhere than the site's georeference is refused (:func:`~agrifly.io.pathcsv.check_placed`)."""
     if not list(formats):
         raise AgriflyInputError("nothing to export: no format asked for")
     site = spec.site
     if site.geo is None:
         raise AgriflyInputError("exports need a georeferenced terrain; this DEM has no CRS")
+    columns = columns or {}
+    check_placed(path, columns, site.geo, source)
     agl = path_agl(path, site.terrain, repr(source))
-    flight_plan = build_flight_plan(spec, path)
+    spray = None if columns.get("spray") is None else columns["spray"] != 0
+    flight_plan = build_flight_plan(spec, path, spray, columns.get("sortie"))
     contents = mission_files(flight_plan, site.geo, site.terrain, formats)
     gp = GeoPath.of(path, agl, site.geo)
     props = {"source": source, "map": site.name, "waypoint_tolerance_m": spec.flight_plan.waypoint_tolerance_m}
