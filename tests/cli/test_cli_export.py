@@ -173,6 +173,34 @@ def test_a_path_placed_elsewhere_on_earth_is_refused_until_its_origin_is_given(t
     assert main(["export", str(src / "path.csv"), "--origin", "30,100,500", "--out", str(tmp_path / "z")]) == 0
 
 
+def test_terrain_frame_and_px4_files_are_read_back_by_view_as_written(tmp_path, capsys):
+    """A map1 plan's take-off is launched 38 m south of the map: its terrain-frame altitude was written over
+    the preset's ground there (a closed form, known everywhere) and read back refused as "outside the terrain
+    read" (view and simulate exited 2 on agrifly's own files); read as the writer took it, every item lies
+    where the AMSL file puts it.  A PX4 run's view reads its .plan, which names the firmware (the .waypoints,
+    which does not, had been read as ArduPilot's and refused for PX4's DO_SET_ACTUATOR)."""
+    from agrifly.io.missionfiles import read_mission
+    from agrifly.terrain.geo import GeoReference
+    from agrifly.terrain.site import Site
+
+    runs = {}
+    for frame in ("amsl", "terrain"):
+        runs[frame] = tmp_path / frame
+        assert main(["plan", "--map", "map1", "--altitude-frame", frame, "--no-figure", "--out", str(runs[frame])]) == 0
+    site = Site.of("map1", geo=GeoReference(25.0, 102.7, 1900.0))
+    (_, _, amsl), (_, _, terrain) = (read_mission(runs[f] / "mission.waypoints", site) for f in ("amsl", "terrain"))
+    assert [i.command for i in terrain] == [i.command for i in amsl]
+    assert min(i.xyz[1] for i in terrain if i.xyz is not None) < 0.0  # the launch point, off the map
+    for a, t in zip(amsl, terrain):
+        if a.xyz is not None:
+            assert t.xyz == pytest.approx(a.xyz, abs=0.01)
+    capsys.readouterr()
+    assert main(["view", str(runs["terrain"]), "--no-open"]) == 0
+    px4 = tmp_path / "px4"
+    assert main(["plan", "--map", "map1", "--autopilot", "px4", "--no-figure", "--out", str(px4)]) == 0
+    assert main(["view", str(px4), "--no-open"]) == 0
+
+
 def test_plan_on_a_dem_with_geographic_endpoints(tmp_path, capsys):
     import rasterio
     from affine import Affine

@@ -230,7 +230,7 @@ def test_an_end_behind_a_hill_over_the_ceiling_flies_the_path_back_and_is_flown_
     loader.load(str(files / "mission.waypoints"))
     cmds = [loader.wp(k).command for k in range(loader.count())]
     # the outbound semicircle's 33 waypoints, then the way back's (the turn round, the semicircle again), the return
-    assert out.startswith("mission files for ardupilot (1 sortie(s), 33 waypoints") and cmds[-1] == 20
+    assert out.splitlines()[1].startswith("mission files for ardupilot (1 sortie(s), 33 waypoints") and cmds[-1] == 20
     assert cmds.count(16) >= 33 + 30
     last = loader.wp(loader.count() - 2)  # the way back's last waypoint: over the path's start, west of the hill
     cell_lon, cell_lat = step / (111_320.0 * np.cos(np.radians(lat0))), step / 110_574.0  # local (-600, 0): node

@@ -43,6 +43,26 @@ def test_a_descent_no_offset_route_makes_is_flown_along_a_searched_route(jacksbo
     assert report.feasible, report.problems()
 
 
+def test_view_reads_the_dem_as_far_as_the_mission_files_reach(jacksboro, tmp_path):
+    """A DEM plan's take-off is launched outside the part of the DEM its search read (``terrain_bounds_m``),
+    where its files' checks read further; view read the DEM over the search's part only, and refused the
+    terrain-frame take-off's altitude as "outside the terrain read".  It reads as far as the files reach."""
+    from agrifly.cli import main
+    from agrifly.io.missionfiles import mission_points
+    from agrifly.terrain.geo import geo_from_summary
+
+    out = tmp_path / "run"
+    argv = ["plan", "--dem", str(jacksboro), "--start-geo", "36.479477,-84.267243,60", "--end-geo",
+            "36.472080,-84.289399,60", "--aircraft", "aerosonde", "--altitude-frame", "terrain", "--export",
+            "plan,waypoints", "--no-figure", "--allow-infeasible", "--out", str(out)]
+    assert main(argv) == 0
+    s = json.loads((out / "summary.json").read_text())
+    xmin, ymin, xmax, ymax = s["terrain_bounds_m"]
+    pts = np.array(mission_points(out / "mission.plan", geo_from_summary(s["geo"])))
+    assert not ((pts[:, 0] >= xmin) & (pts[:, 0] <= xmax) & (pts[:, 1] >= ymin) & (pts[:, 1] <= ymax)).all()
+    assert main(["view", str(out), "--no-open"]) == 0
+
+
 def test_a_long_detour_is_planned_along_a_route_too_and_the_shorter_path_kept(jacksboro, tmp_path):
     from agrifly.cli import main
 

@@ -319,9 +319,10 @@ def read_mission(filename, site) -> tuple[str, tuple, list]:
             elif frame in (it.FRAME_GLOBAL_RELATIVE_ALT, 6):
                 z = home_z + p[6]
             else:
-                if not bool(site.terrain.bounds.contains(x, y)):
+                ground, known = height_beyond(site.terrain, x, y)  # as the writer took it: a preset map's everywhere
+                if not bool(known):
                     _refuse(name, f"item {k + 1} is above the terrain but outside the terrain read")
-                z = float(site.terrain.height(x, y)) + p[6]
+                z = float(ground) + p[6]
             items.append(Item(command, tuple(p[:4]), (x, y, float(z)), it.NAMES[command], frame=frame))
         else:
             items.append(Item(command, tuple(p[:4]), None, it.NAMES[command], tail=tuple(p[4:7])))

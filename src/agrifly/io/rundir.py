@@ -29,7 +29,8 @@ from .atomic import write_files
 from .figures import flight_png, render_cover_pngs, render_plan_pngs
 from .geofiles import GeoPath, cover_geojson, cover_kml, geojson, kml
 from .jsonio import summary_json
-from .missionfiles import FILE_NAMES, mission_files, read_mission, read_param_file, read_rally, rtl_of, sortie_number
+from .missionfiles import (FILE_NAMES, mission_files, mission_points, read_mission, read_param_file, read_rally, rtl_of,
+                           sortie_number)
 from .pathcsv import check_placed, flown_csv, path_agl, path_csv, read_path_csv
 from .viewer import cover_mission_html, cover_view, mission_figure, mission_html, plan_mission_html
 
@@ -203,16 +204,31 @@ def read_run(run_dir) -> tuple[dict, np.ndarray, dict, object, object]:
     if summary.get("dem_file"):
         if not Path(summary["dem_file"]).exists():
             raise AgriflyInputError(f"the run's DEM {summary['dem_file']!r} is not there any more")
-        terrain = load_dem(summary["dem_file"], window=summary.get("terrain_bounds_m")).terrain
+        terrain = load_dem(summary["dem_file"], window=_run_window(run, summary)).terrain
     else:
         terrain = get_map(summary.get("map") or "map1")
     return summary, path, columns, terrain, geo_from_summary(summary.get("geo"))
 
 
+def _run_window(run: Path, summary: dict):
+    """The part of a run's DEM to read: the part its search read (``terrain_bounds_m``), and as far as its
+    mission files' home, items and rally points reach (a take-off's launch point, a terrain-frame item or a
+    rally point may lie beyond it, where the files' checks read further: :meth:`MissionSpec.for_files`)."""
+    window, geo = summary.get("terrain_bounds_m"), geo_from_summary(summary.get("geo"))
+    files = sorted(run.glob("mission*.plan")) or sorted(run.glob("mission*.waypoints"))
+    pts = np.array([xy for f in files for xy in mission_points(f, geo)]) if window and geo and files else None
+    if pts is None or not len(pts):
+        return window
+    # the whole cells round it are read (terrain.dem: a window's nodes), for the bilinear ground at each point
+    return (min(window[0], pts[:, 0].min()), min(window[1], pts[:, 1].min()),
+            max(window[2], pts[:, 0].max()), max(window[3], pts[:, 1].max()))
+
+
 def _mission_read(run: Path, terrain, geo) -> list | None:
-    """What a run's mission files fly (``mission.waypoints``, else ``mission.plan``; one per sortie),
+    """What a run's mission files fly (``mission.plan``, which names the firmware, else ``mission.waypoints``,
+    which does not; one per sortie),
     read back as a flight would read them, with ``mission.param``'s return; None without files."""
-    files = sorted(run.glob("mission*.waypoints")) or sorted(run.glob("mission*.plan"))
+    files = sorted(run.glob("mission*.plan")) or sorted(run.glob("mission*.waypoints"))  # a .plan names its firmware
     if not files or geo is None:
         return None
     files.sort(key=sortie_number)
