@@ -18,6 +18,7 @@ from ..flight.aircraft import FixedWing
 from ..flight.feasibility import check_path
 from ..flightplan import build_flight_plan
 from ..flightplan.params import rtl_loiter_radius
+from ..flightplan.items import NAV_WAYPOINT
 from ..flightplan.waypoints import thin
 from ..spray.evaluate import IrrigationSettings, evaluate_irrigation
 from ..terrain.base import height_clamped
@@ -200,7 +201,7 @@ def read_run(run_dir) -> tuple[dict, np.ndarray, dict, object, object]:
         summary = json.loads((run / "summary.json").read_text())
     except (OSError, ValueError) as exc:
         raise AgriflyInputError(f"cannot read {str(run / 'summary.json')!r}: {exc}") from None
-    path, columns = read_path_csv(run / "path.csv", columns={"phase": str, "spray": int})
+    path, columns = read_path_csv(run / "path.csv", columns={"phase": str, "spray": int, "sortie": int})
     if summary.get("dem_file"):
         if not Path(summary["dem_file"]).exists():
             raise AgriflyInputError(f"the run's DEM {summary['dem_file']!r} is not there any more")
@@ -242,6 +243,32 @@ def _mission_read(run: Path, terrain, geo) -> list | None:
     return out
 
 
+#: How far (m) a waypoint read back from a mission file may lie from the path sample it was written on: its
+#: rounding (1e-7 deg in a .waypoints, about 1 cm; an altitude to 1 mm) and no more.
+ON_SAMPLE_M = 0.05
+
+
+def _waypoints_read(mission: list | None, path: np.ndarray, sortie=None) -> np.ndarray | None:
+    """The path samples the waypoints of a mission read back stand on, in order (those a flight plan keeps,
+    :func:`_waypoints_shown`; take-off, landing and the ways home lie off the path and are not counted),
+    each sortie's file over its own samples (``sortie``: path.csv's column; consecutive sorties meet at
+    home); None without mission files."""
+    if mission is None:
+        return None
+    bounds = np.concatenate([[0], np.flatnonzero(np.diff(sortie)) + 1 if sortie is not None else [], [len(path)]])
+    out = []
+    for (_, items, _, _), start, stop in zip(mission, bounds[:-1].astype(int), bounds[1:].astype(int)):
+        for item in items:
+            if item.command != NAV_WAYPOINT or item.xyz is None:
+                continue
+            d = np.linalg.norm(path[start:stop] - np.asarray(item.xyz), axis=1)
+            k = int(np.argmin(d))
+            if d[k] <= ON_SAMPLE_M:  # in order along the path: the next is searched from here on
+                out.append(start + k)
+                start += k
+    return np.array(out, dtype=int)
+
+
 def view_run(run_dir) -> Path:
     """Regenerate ``RUN_DIR/mission.html`` from the run's ``path.csv``, ``summary.json`` and mission
     files (what they fly beside the path); its path."""
@@ -252,13 +279,15 @@ def view_run(run_dir) -> Path:
         if columns["phase"] is None or columns["spray"] is None:
             raise AgriflyInputError(f"{str(Path(run_dir) / 'path.csv')!r} has no phase and spray columns "
                                     "(not a cover run)")
-        fig = cover_view(path, agl, terrain, summary, geo, columns["phase"], columns["spray"].astype(bool), mission)
+        fig = cover_view(path, agl, terrain, summary, geo, columns["phase"], columns["spray"].astype(bool), mission,
+                         _waypoints_read(mission, path, columns["sortie"]))
     else:
         irr = summary.get("irrigation", {})
         settings = IrrigationSettings(cell_m=irr.get("cell_m", 1.0), counting=irr.get("counting", "passes"))
         aircraft = FixedWing.from_dict(summary.get("aircraft", {}))
         _, (grid, counts, _, _) = evaluate_irrigation(path, terrain, aircraft, settings, return_grids=True,
                                                       with_deposition=False)
-        fig = mission_figure(path, agl, terrain, summary, geo=geo, waypoints=thin(path, 1.0), coverage=(grid, counts),
-                             mission=mission)
+        shown = _waypoints_read(mission, path)
+        fig = mission_figure(path, agl, terrain, summary, geo=geo, waypoints=thin(path, 1.0) if shown is None else shown,
+                             coverage=(grid, counts), mission=mission)
     return write_files(Path(run_dir), {"mission.html": mission_html(fig).encode()})["mission.html"]

@@ -553,10 +553,11 @@ def cover_mission_html(result, waypoints=None, summary: dict | None = None, miss
     return mission_html(fig)
 
 
-def cover_view(path, agl, terrain, summary: dict, geo, phase, spray, mission=None) -> dict:
+def cover_view(path, agl, terrain, summary: dict, geo, phase, spray, mission=None, waypoints=None) -> dict:
     """The figure of a cover run from its files (:func:`agrifly.io.rundir.view_run`): phases and
     sprayer from ``path.csv``, the field and lanes from ``summary.json``, the coverage recounted
-    from the sprayed runs; ``mission``: what its mission files fly (:func:`~agrifly.io.missionlines.mission_file_lines`)."""
+    from the sprayed runs; ``mission``: what its mission files fly (:func:`~agrifly.io.missionlines.mission_file_lines`);
+    ``waypoints``: the samples their waypoints stand on (default every 1 m thinned sample)."""
     ev = summary.get("evaluation", {})
     g = ev.get("grid", {}).get("bounds_m")
     coverage = None
@@ -569,6 +570,7 @@ def cover_view(path, agl, terrain, summary: dict, geo, phase, spray, mission=Non
         coverage = (grid, counts)
     field = summary.get("field", {})
     lanes = summary.get("lanes", {}).get("ends_m")
-    return mission_figure(path, agl, terrain, summary, geo=geo, waypoints=thin(path, 1.0), coverage=coverage,
+    waypoints = thin(path, 1.0) if waypoints is None else waypoints
+    return mission_figure(path, agl, terrain, summary, geo=geo, waypoints=waypoints, coverage=coverage,
                           spray=spray, phase=phase, outlines=[np.asarray(r) for r in field.get("rings_m", [])],
                           lanes=lanes, mission=mission)
