@@ -605,3 +605,21 @@ def test_a_sortie_its_straight_transits_leave_unflyable_is_flown_with_searched_o
     assert asked == [True, True, False, False]  # the straight lines first, then the searches
     assert r.feasibility.feasible, r.why_not_flyable()
     assert [(t["to_field"]["algorithm"], t["from_field"]["algorithm"]) for t in r.transits] == [("dbo", "dbo")]
+
+
+def test_lanes_asked_for_wider_apart_than_the_effective_swath_count_only_what_their_deposit_reaches():
+    """A 200 x 100 m flat field, --lane-spacing 1000: one lane.  Each pass had been counted to treat its lane's
+    whole width, so the cover read coverage 1.000, COMPLETE, and its lanes line "deposit CV 2.375 <= 0.25".
+    A pass now counts no wider than the effective swath (28.7 m of the default 20 m Gaussian at CV 0.25): the
+    coverage is that strip's share of the 200 m width, the job incomplete, and the lanes line says why."""
+    from agrifly.terrain.base import GridTerrain
+
+    flat = GridTerrain(np.zeros((101, 101)), origin=(0.0, 0.0), cell=10.0, name="flat")
+    r = cover(cover_spec(flat, "300,300;500,300;500,400;300,400", home=(100.0, 100.0, 10.0), lane_spacing_m=1000.0))
+    eff = effective_swath(20.0)
+    assert len(r.lanes) == 1 and r.evaluation["counted_width_m"] == pytest.approx(eff)
+    assert r.evaluation["coverage_rate"] == pytest.approx(eff / 200.0, abs=0.01)  # the 1 m cells the strip covers
+    assert not r.complete and r.why_incomplete().endswith(
+        f"(the lanes lie 200.0 m apart, farther than the {eff:.1f} m effective swath)")
+    (why,) = r.direction["lane_count"]
+    assert why.endswith("deposit CV 2.375 > 0.25: the lanes asked for lie farther apart than the effective swath")

@@ -168,7 +168,10 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     spray[:-1] = spraying_segments(sprayable, agl, ac) & (sortie[:-1] == sortie[1:])
     t_profile = time.perf_counter()
     runs = unsprayed(spec, path, agl, ground, sprayable, in_band)
-    evaluation, grids = evaluate_cover(spec, field_, path, spray, phase, wanted, sortie)
+    # a pass counts as treating its lane's width only as far as its deposit reaches that far: lanes asked for
+    # wider apart than the effective swath (a 200 m field under one lane had read "coverage 1.0000, COMPLETE")
+    # count the effective swath's strip each
+    evaluation, grids = evaluate_cover(spec, field_, path, spray, phase, wanted, sortie, counted_m=min(wanted, eff))
     evaluation["unsprayed_lane_m"] = float(sum(u["length_m"] for u in runs))
     evaluation["excluded_by_zones_m2"] = excluded
     t_eval = time.perf_counter()

@@ -115,13 +115,16 @@ def unsprayed(spec, path, agl, ground, sprayable, in_band) -> list[dict]:
     return out
 
 
-def evaluate_cover(spec, field_: Field, path, spray, phase, spacing: float, sortie=None) -> tuple[dict, tuple]:
+def evaluate_cover(spec, field_: Field, path, spray, phase, spacing: float, sortie=None,
+                   counted_m: float | None = None) -> tuple[dict, tuple]:
     """The evaluation over the field (see ``summary.json``'s ``evaluation``).
 
-    ``spacing`` is the effective swath (or the given lane spacing): the width each pass is
-    counted to treat, and the width of the nominal rate ``Q / (V spacing)``.  Lanes flown
-    closer than that to fit the field count as overlap.
+    ``spacing`` is the effective swath (or the given lane spacing): the width of the nominal rate
+    ``Q / (V spacing)``, and the width each pass is counted to treat unless ``counted_m`` says
+    otherwise (:func:`~agrifly.mission.cover.cover` counts no pass wider than the effective swath).
+    Lanes flown closer than that to fit the field count as overlap.
     """
+    counted = spacing if counted_m is None else counted_m
     ac, ev_settings, terrain, weather = spec.aircraft, spec.evaluation, spec.site.terrain, spec.weather
     flow, profile = ev_settings.flow_lpm, ev_settings.profile
     grid = evaluation_grid(spec, field_)
@@ -132,13 +135,13 @@ def evaluate_cover(spec, field_: Field, path, spray, phase, spacing: float, sort
     drift = None
     if weather.windy:
         ha, hb = release_heights(path, terrain, ia, ib)
-        counts, dose, fig = drifted_passes(grid, a, b, ha, hb, spacing, ac.swath_m, terrain=terrain,
+        counts, dose, fig = drifted_passes(grid, a, b, ha, hb, counted, ac.swath_m, terrain=terrain,
                                            wind=weather.wind, spectrum=weather.spectrum, flow_lpm=flow,
                                            airspeed_mps=ac.airspeed_mps, profile=profile)
         drift = {"wind": weather.wind.to_dict(), "spectrum": weather.spectrum.to_dict(),
                  **drift_report(fig["distances"]), "carried_off_share": fig["carried_off_share"]}
     else:
-        counts, dose = straight_passes(grid, a, b, spacing, ac.swath_m, flow_lpm=flow, airspeed_mps=ac.airspeed_mps,
+        counts, dose = straight_passes(grid, a, b, counted, ac.swath_m, flow_lpm=flow, airspeed_mps=ac.airspeed_mps,
                                        profile=profile)
     rep = indicators(counts, inside)
     nominal = nominal_rate_lpha(flow, ac.airspeed_mps, spacing)
@@ -155,7 +158,7 @@ def evaluate_cover(spec, field_: Field, path, spray, phase, spacing: float, sort
         "coverage_rate": rep["coverage_rate"],
         "overlap_ratio": rep["overlap_ratio"],
         "uniformity": rep["uniformity"],
-        "counted_width_m": spacing,
+        "counted_width_m": counted,
         "field_cells": rep["target_cells"],
         "cell_m": grid.cell_m,
         "deposition": {"profile": profile, "flow_lpm": flow, "nominal_lpha": nominal, **dep},

@@ -188,6 +188,9 @@ def count_reason(width_m: float, spacing_m: float, edge: DepositEdge) -> str:
     head = (f"{n} lane(s) across {width_m:.0f} m, {step:.1f} m apart (at most {spacing_m:.1f} m), the outer ones "
             f"{inset:.1f} m inside the edges: ")
     if n == edge.fewest(width_m, spacing_m):
+        if cv > edge.cv_limit:  # the spacing was given, wider than the effective swath
+            return head + (f"the fewest whose strips cover {edge.coverage:.0%} of the width; deposit CV {cv:.3f} "
+                           f"> {edge.cv_limit:g}: the lanes asked for lie farther apart than the effective swath")
         return head + (f"the fewest whose strips cover {edge.coverage:.0%} of the width; deposit CV {cv:.3f} "
                        f"<= {edge.cv_limit:g}")
     m = n - 1

@@ -111,7 +111,10 @@ class CoverResult:
         if not by_cause:
             drift = self.evaluation.get("drift")
             carried = f"; the wind carries {100 * drift['carried_off_share']:.0f} % of the liquid off" if drift else ""
-            return f"{head}: every lane sprays along its length, but the passes do not reach the field's cells{carried}"
+            wide = (f" (the lanes lie {self.spacing_m:.1f} m apart, farther than the {self.effective_swath_m:.1f} m "
+                    "effective swath)" if self.spacing_m > self.effective_swath_m + 1e-9 else "")
+            return (f"{head}: every lane sprays along its length, but the passes do not reach the field's cells"
+                    f"{wide}{carried}")
         cause, runs = max(by_cause.items(), key=lambda kv: sum(u["length_m"] for u in kv[1]))
         length = sum(u["length_m"] for u in runs)
         help_ = {"margin": "a higher spraying band or a smaller margin (a stated DEM accuracy if it is better)",
