@@ -417,9 +417,10 @@ class FlightPlanSettings:
             v = getattr(self, name)
             if v is not None and not (isinstance(v, int) and lo <= v <= hi):
                 raise AgriflyInputError(f"the {name.replace('_', ' ')} must be an output number {lo}..{hi}, got {v!r}")
-        on, off = (int(v) for v in self.pump_pwm)
-        if not (800 <= off <= 2200 and 800 <= on <= 2200):
-            raise AgriflyInputError(f"pump PWM must lie in 800..2200 us, got on {on}, off {off}")
+        on, off = self.pump_pwm
+        if not all(isinstance(v, (int, float)) and 800 <= v <= 2200 and float(v).is_integer() for v in (on, off)):
+            raise AgriflyInputError(f"pump PWM must be whole microseconds in 800..2200, got on {on:g}, off {off:g}")
+        object.__setattr__(self, "pump_pwm", (int(on), int(off)))
 
     @property
     def pump(self) -> tuple[str, int]:

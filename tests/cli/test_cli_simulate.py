@@ -73,6 +73,49 @@ def test_cli_mistakes_exit_2(tmp_path, capsys, argv, fragment):
     assert not (tmp_path / "o").exists()
 
 
+@pytest.fixture(scope="module")
+def mission_file(tmp_path_factory):
+    out = tmp_path_factory.mktemp("mission")
+    assert main(["plan", "--map", "map1", "--aircraft", "aerosonde", "--start", "0,0,30", "--end", "200,200,50",
+                 "--pop", "10", "--iters", "3", "--no-figure", "--export", "waypoints", "--allow-infeasible",
+                 "--out", str(out)]) == 0
+    return out / "mission.waypoints"
+
+
+@pytest.mark.parametrize("extra, params, line", [
+    (["--l1-period", "-1"], None, "the L1 period must be a number > 0 s, got -1"),
+    (["--l1-period", "nan"], None, "the L1 period must be a number > 0 s, got nan"),
+    (["--l1-damping", "inf"], None, "the L1 damping must lie in [0.1, 2], got inf"),
+    (["--xtrack-limit", "nan"], None, "the cross-track limit must be a number > 0 m, got nan"),
+    (["--xtrack-limit", "-1"], None, "the cross-track limit must be a number > 0 m, got -1"),
+    ([], "NAVL1_PERIOD,nan", "parameter NAVL1_PERIOD is nan, not a number"),
+    ([], "NAVL1_PERIOD,-5", "the L1 period (NAVL1_PERIOD) must be a number > 0 s, got -5"),
+    ([], "NAVL1_DAMPING,0", "the L1 damping (NAVL1_DAMPING) must lie in [0.1, 2], got 0"),
+])
+def test_a_mission_flown_with_guidance_it_cannot_have_is_refused_before_flying(tmp_path, capsys, mission_file, extra,
+                                                                              params, line):
+    """A mission file's flight had taken a NaN cross-track limit (and been judged within it), a negative or
+    infinite L1 period or damping (and flown 400 s with it); a .param file's NaN had crashed it after
+    writing flown.csv.  Refused in one line, exit 2, nothing written, as a path CSV's are."""
+    if params is not None:
+        (tmp_path / "m.param").write_text(params + "\n")
+        extra = [*extra, "--params", str(tmp_path / "m.param")]
+    capsys.readouterr()
+    assert main(["simulate", str(mission_file), "--map", "map1", "--aircraft", "aerosonde", *extra, "--no-figure",
+                 "--out", str(tmp_path / "o")]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == [f"agrifly: error: {line}"]
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("pwm", ["nan,1100", "inf,1100", "1900.5,1100", "1900,700"])
+def test_a_pump_pwm_that_is_not_whole_microseconds_in_range_is_refused(tmp_path, capsys, pwm):
+    assert main(["plan", "--map", "map1", "--pump-pwm", pwm, "--pop", "10", "--iters", "3", "--no-figure",
+                 "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("agrifly: error: pump PWM must be whole microseconds in 800..2200, got on ")
+    assert not (tmp_path / "o").exists()
+
+
 def test_plan_with_a_preset_uses_its_limits_and_flies(tmp_path, capsys):
     code = main(["plan", "--aircraft", "aerosonde", "--map", "map1", "--start", "0,0,16", "--out", str(tmp_path / "p"),
                  "--json",

@@ -74,7 +74,7 @@ def _pump(args) -> dict:
     """The pump's output (--pump-servo, --pump-relay, --pump-actuator) and its PWM on and off."""
     on, off = parse.numbers(args.pump_pwm, 2, "--pump-pwm")
     return {"pump_servo": args.pump_servo, "pump_relay": args.pump_relay,
-            "pump_actuator": getattr(args, "pump_actuator", None), "pump_pwm": (int(on), int(off))}
+            "pump_actuator": getattr(args, "pump_actuator", None), "pump_pwm": (on, off)}
 
 
 def flight_plan(args) -> FlightPlanSettings:

@@ -12,6 +12,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -19,6 +20,7 @@ import numpy as np
 from ..errors import AgriflyInputError
 from ..flightplan import items as it
 from ..flightplan.params import ARDUPLANE
+from .autopilot import check_l1
 
 #: The navigation commands (the others are DO items, run between them).
 NAV = {it.NAV_WAYPOINT, it.NAV_TAKEOFF, it.NAV_LAND, it.NAV_RETURN_TO_LAUNCH, it.NAV_LOITER_TURNS,
@@ -60,6 +62,11 @@ class PlaneParameters:
             else:
                 values[name] = default
             used.update({name, old})
+        bad = [k for k, v in values.items() if v is not None and not math.isfinite(v)]
+        if bad:
+            raise AgriflyInputError(f"parameter {bad[0]} is {values[bad[0]]:g}, not a number")
+        check_l1(values["NAVL1_PERIOD"], source=" (NAVL1_PERIOD)")
+        check_l1(damping=values["NAVL1_DAMPING"], source=" (NAVL1_DAMPING)")
         return cls(values, tuple(given), tuple(sorted(k for k in raw if k not in used)))
 
     def __getitem__(self, name: str):

@@ -127,10 +127,23 @@ class Gains:
     underspeed_mps: float = 0.0
 
     def __post_init__(self):
-        if not self.l1_period_s > 0:
-            raise AgriflyInputError(f"the L1 period must be > 0 s, got {self.l1_period_s:g}")
-        if not 0.1 <= self.l1_damping <= 2.0:
-            raise AgriflyInputError(f"the L1 damping must lie in [0.1, 2], got {self.l1_damping:g}")
+        check_l1(self.l1_period_s, self.l1_damping)
+
+
+def check_l1(period_s: float | None = None, damping: float | None = None, source: str = "") -> None:
+    """Refuse an L1 period (s) that is not a finite number > 0, or a damping outside [0.1, 2] (the
+    guidance this simulation flies; ``None``: not given); ``source`` names where they came from."""
+    if period_s is not None and not (math.isfinite(period_s) and period_s > 0):
+        raise AgriflyInputError(f"the L1 period{source} must be a number > 0 s, got {period_s:g}")
+    if damping is not None and not 0.1 <= damping <= 2.0:
+        raise AgriflyInputError(f"the L1 damping{source} must lie in [0.1, 2], got {damping:g}")
+
+
+def check_xtrack_limit(limit_m: float) -> None:
+    """Refuse a cross-track limit (m) that is not a finite number > 0: a NaN had judged every flight
+    within it."""
+    if not (math.isfinite(limit_m) and limit_m > 0):
+        raise AgriflyInputError(f"the cross-track limit must be a number > 0 m, got {limit_m:g}")
 
 
 @dataclass

@@ -9,6 +9,7 @@ Only ArduPlane missions are flown: agrifly's navigator is ArduPlane's; a PX4 mis
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -20,6 +21,7 @@ from ..io.missionfiles import read_mission, read_param_file, read_rally, sortie_
 from ..io.pathcsv import read_path_csv
 from ..spray.evaluate import IrrigationSettings
 from .ardupilot import FlownMission, PlaneParameters, planned_track
+from .autopilot import check_l1, check_xtrack_limit
 from .flight import judged_ceiling_m, mission_summary, simulate_sorties
 from .mission import simulate_mission
 from .presets import gains as preset_gains
@@ -112,6 +114,12 @@ class FlightSpec:
     l1_damping: float | None = None
     xtrack_limit_m: float = 10.0
     planned_wind: object = None
+
+    def __post_init__(self):
+        check_l1(self.l1_period_s, self.l1_damping)
+        check_xtrack_limit(self.xtrack_limit_m)
+        if self.airspeed_mps is not None and not (math.isfinite(self.airspeed_mps) and self.airspeed_mps > 0):
+            raise AgriflyInputError(f"the airspeed must be a number > 0 m/s, got {self.airspeed_mps:g}")
 
     @property
     def margin(self):

@@ -29,7 +29,7 @@ from ..flight.presets import Preset, get_aircraft
 from ..flight.vertical import margin_floor
 from ..terrain.base import height_clamped
 from ..terrain.geo import DEFAULT_ORIGIN, GeoReference
-from .autopilot import Autopilot, Gains, State, Track
+from .autopilot import Autopilot, Gains, State, Track, check_xtrack_limit
 from .presets import gains as preset_gains
 from .presets import models_root
 
@@ -153,8 +153,7 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
         raise AgriflyInputError(f"the airspeed {v_air:g} m/s is not above the {preset.name}'s stall speed "
                                 f"{preset.stall_mps:g} m/s")
     clearance = preset.aircraft.min_clearance_m if min_clearance_m is None else float(min_clearance_m)
-    if not xtrack_limit_m > 0:
-        raise AgriflyInputError(f"the cross-track limit must be > 0 m, got {xtrack_limit_m:g}")
+    check_xtrack_limit(xtrack_limit_m)
     if control_every < 1 or not dt > 0 or lead_in_s < 0:
         raise AgriflyInputError("dt must be > 0, control_every >= 1 and lead_in_s >= 0")
     track = Track(path)
