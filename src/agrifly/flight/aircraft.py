@@ -30,6 +30,19 @@ def over_ground_rad(gamma: float, airspeed_mps: float, tailwind: float) -> float
     return math.atan2(airspeed_mps * math.sin(gamma), airspeed_mps * math.cos(gamma) + w)
 
 
+#: The widest swath (m) accepted: far wider than any aerial sprayer's (agricultural aircraft spray 15-40 m);
+#: the deposit of one a kilometre wide over 1 m cells outgrows memory (``--swath 1e12`` had crashed).
+MAX_SWATH_M = 500.0
+
+
+def require_swath(name: str, value: float) -> float:
+    """``value`` (m), refused unless a finite number in (0, :data:`MAX_SWATH_M`]."""
+    require_positive(name, value)
+    if value > MAX_SWATH_M:
+        raise AgriflyInputError(f"{name} must be at most {MAX_SWATH_M:g} m (no sprayer is wider), got {value:g}")
+    return float(value)
+
+
 def degrees_text(x: float) -> str:
     """A limit in degrees as given (``4.5``, ``12.345``), or to 0.01 deg where it was derived (``4.88``)."""
     return f"{x:g}" if abs(x - round(x, 4)) < 1e-9 else f"{x:.2f}"
@@ -113,7 +126,7 @@ class FixedWing:
 
     def __post_init__(self):
         require_positive("airspeed_mps", self.airspeed_mps)
-        require_positive("swath_m", self.swath_m)
+        require_swath("swath_m", self.swath_m)
         for name in ("max_bank_deg", "max_climb_deg", "max_dive_deg"):
             value = float(require_finite(name, getattr(self, name)))
             if not 0.0 < value < 90.0:

@@ -231,6 +231,9 @@ def _read_plan(name: str, text: str):
         params = item.get("params")
         if not (isinstance(params, list) and len(params) == 7):
             _refuse(name, f"item {k + 1} needs seven params")
+        numbers = (item.get("command", -1), item.get("frame", -1), *(v for v in params if v is not None))
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in numbers):
+            _refuse(name, f"item {k + 1}: its command, frame and params must be numbers (null for an unused param)")
         rows.append((int(item.get("command", -1)), int(item.get("frame", -1)),
                      [math.nan if v is None else float(v) for v in params]))
     firmware = {3: "ardupilot", 12: "px4"}.get(m.get("firmwareType"), "")

@@ -206,6 +206,10 @@ def simulate_files(spec: FlightSpec, files, planned=None) -> tuple[list, dict]:
             if value is not None:
                 raise AgriflyInputError(f"{name} applies to mission files, not to a path CSV")
         path, columns = read_path_csv(files[0], columns={"sortie": int})
+        sizes = np.diff(np.concatenate([[0], np.flatnonzero(np.diff(columns["sortie"])) + 1, [len(path)]])) \
+            if columns["sortie"] is not None else [len(path)]
+        if min(sizes) < 2:  # simulate_sorties flies each run of one sortie number
+            raise AgriflyInputError(f"path file {files[0]!r}: a sortie of {min(sizes)} sample; a flight needs at least 2")
         sims = fly_path_file(spec, path, columns["sortie"])
         summary = mission_summary(sims)
     else:

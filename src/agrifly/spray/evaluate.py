@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import AgriflyInputError, require_finite, require_positive
-from ..flight.aircraft import FixedWing
+from ..flight.aircraft import FixedWing, require_swath
 from ..terrain.base import Bounds, GaussianHills, Terrain, height_clamped
 from .deposit import (COUNTING_MODES, PROFILES, SWATH_MODELS, CoverageGrid, coverage_counts, deposition,
                       nominal_rate_lpha, polygon_mask)
@@ -60,7 +60,7 @@ class IrrigationSettings:
 
     def __post_init__(self):
         if self.swath_m is not None:
-            require_positive("swath", self.swath_m)
+            require_swath("swath", self.swath_m)
         require_positive("cell size", self.cell_m)
         require_positive("reference_agl_m", self.reference_agl_m)
         require_positive("flow_lpm", self.flow_lpm)

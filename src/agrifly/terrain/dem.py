@@ -264,7 +264,10 @@ def _open_npz(name: str, cell, origin, ext: str) -> _Raster:
     if cell is None or origin is None:
         raise AgriflyInputError(f"{name!r} does not say its cell size and origin; give them")
     geographic = str(data.get("crs", "")).lower() in ("geographic", "epsg:4326", "wgs84")
-    nodata = float(data["nodata"]) if "nodata" in data else None
+    try:
+        nodata = float(data["nodata"]) if "nodata" in data else None
+    except (TypeError, ValueError):
+        raise AgriflyInputError(f"the nodata value of {name!r} must be a number, got {str(data['nodata'])!r}") from None
     try:
         cells = np.atleast_1d(np.asarray(cell, dtype=float)).reshape(-1)
         org = np.asarray(origin, dtype=float).reshape(-1)

@@ -1,0 +1,53 @@
+"""Input no command can use, refused in one line with exit 2 and nothing written (each had ended in
+"internal error ... this is a bug": found by a review of 2026-12-25)."""
+
+import json
+
+import numpy as np
+import pytest
+
+from agrifly.cli import main
+
+
+def _plan_file(tmp_path):
+    out = tmp_path / "run"
+    assert main(["plan", "--map", "map1", "--pop", "10", "--iters", "3", "--no-figure", "--export", "plan",
+                 "--allow-infeasible", "--out", str(out)]) == 0
+    return out / "mission.plan"
+
+
+def _bad_plan(tmp_path):
+    doc = json.loads(_plan_file(tmp_path).read_text())
+    doc["mission"]["items"][1]["params"][0] = "a"
+    (tmp_path / "bad.plan").write_text(json.dumps(doc))
+    return ["simulate", str(tmp_path / "bad.plan"), "--map", "map1", "--no-figure"]
+
+
+def _npz_nodata(tmp_path):
+    np.savez(tmp_path / "nd.npz", heights=np.zeros((50, 50)), cell=10.0, origin=np.array([0.0, 0.0]), nodata="x")
+    return ["plan", "--dem", str(tmp_path / "nd.npz"), "--start", "10,10,30", "--end", "300,300,30", "--no-figure"]
+
+
+def _csv(tmp_path, text, *argv):
+    (tmp_path / "p.csv").write_text(text)
+    return [argv[0], str(tmp_path / "p.csv"), *argv[1:]]
+
+
+@pytest.mark.parametrize("make, line", [
+    (lambda t: _csv(t, "x,y,z,sortie\n10,10,80,1\n100,100,90,2\n", "simulate", "--map", "map1", "--no-figure"),
+     "path file '{t}/p.csv': a sortie of 1 sample; a flight needs at least 2"),
+    (lambda t: _csv(t, "x,y,z\n0,0,50\n1e300,0,50\n", "evaluate", "--map", "map1"),
+     "path file '{t}/p.csv', line 3: (1e+300, 0, 50) m lies beyond any place on Earth (|x|, |y| <= 2e+07 m, "
+     "|z| <= 100000 m)"),
+    (lambda t: _csv(t, "x,y,z\n10,10,50\n100,100,50\n", "evaluate", "--map", "map1", "--swath", "1e12"),
+     "swath must be at most 500 m (no sprayer is wider), got 1e+12"),
+    (_npz_nodata, "the nodata value of '{t}/nd.npz' must be a number, got 'x'"),
+    (_bad_plan, "mission file '{t}/bad.plan': item 2: its command, frame and params must be numbers (null for an "
+                "unused param)"),
+])
+def test_input_no_command_can_use_is_refused_in_one_line(tmp_path, capsys, make, line):
+    argv = make(tmp_path)
+    capsys.readouterr()
+    assert main([*argv, *([] if argv[0] == "evaluate" else ["--out", str(tmp_path / "o")])]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == ["agrifly: error: " + line.format(t=tmp_path)]
+    assert not (tmp_path / "o").exists()
