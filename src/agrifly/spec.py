@@ -15,6 +15,7 @@ stages that use it (planning, mission, simulation).
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 
@@ -212,6 +213,8 @@ class SearchSettings:
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 (frozen dataclass)
         if self.helices not in HELICES:
             raise AgriflyInputError(f"helices must be one of {', '.join(HELICES)}, got {self.helices!r}")
+        if self.formulation == "paper" and self.helices == "always":  # nothing the user gave is silently ignored
+            raise AgriflyInputError("helices apply to the terrain-following formulation; the paper's spline has none")
         if isinstance(self.algorithm, str):
             get_algorithm(self.algorithm)  # an unknown name is refused here
         set_("pop", require_int_at_least("pop (population size)", self.pop, 2))
@@ -342,6 +345,8 @@ class CoverSettings:
 
 
 AUTOPILOTS = ("ardupilot", "px4")
+#: A pump servo's PWM on and off (us).
+DEFAULT_PUMP_PWM = (1900, 1100)
 LAUNCHES = ("ground", "air")
 FINISHES = ("land", "rtl", "none")
 ALTITUDE_FRAMES = ("amsl", "relative", "terrain")
@@ -389,7 +394,7 @@ class FlightPlanSettings:
     pump_servo: int | None = None
     pump_relay: int | None = None
     pump_actuator: int | None = None
-    pump_pwm: tuple = (1900, 1100)
+    pump_pwm: tuple = DEFAULT_PUMP_PWM
 
     def __post_init__(self):
         for name, allowed in (("autopilot", AUTOPILOTS), ("launch", LAUNCHES), ("finish", FINISHES),
@@ -421,6 +426,9 @@ class FlightPlanSettings:
         if not all(isinstance(v, (int, float)) and 800 <= v <= 2200 and float(v).is_integer() for v in (on, off)):
             raise AgriflyInputError(f"pump PWM must be whole microseconds in 800..2200, got on {on:g}, off {off:g}")
         object.__setattr__(self, "pump_pwm", (int(on), int(off)))
+        if self.pump[0] != "servo" and self.pump_pwm != DEFAULT_PUMP_PWM:
+            warnings.warn(f"a pump on a {self.pump[0]} is switched on and off, not by PWM: the pump PWM "
+                          f"{on:g},{off:g} does nothing")
 
     @property
     def pump(self) -> tuple[str, int]:

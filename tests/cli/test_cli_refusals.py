@@ -51,3 +51,47 @@ def test_input_no_command_can_use_is_refused_in_one_line(tmp_path, capsys, make,
     assert main([*argv, *([] if argv[0] == "evaluate" else ["--out", str(tmp_path / "o")])]) == 2
     assert capsys.readouterr().err.strip().splitlines() == ["agrifly: error: " + line.format(t=tmp_path)]
     assert not (tmp_path / "o").exists()
+
+
+QUICK = ["plan", "--map", "map1", "--pop", "10", "--iters", "3", "--no-figure", "--allow-infeasible"]
+
+
+@pytest.mark.parametrize("extra, line", [
+    (["--droplet-vmd", "coarse"], "the droplet spectrum (VMD 365 um) does nothing in still air: droplets drift only "
+                                  "in a wind"),
+    (["--max-wind", "3"], "the wind limit of 3 m/s does nothing without a wind"),
+    (["--obstacle-margin", "7"], "an obstacle margin of 7 m without obstacles does nothing"),
+    (["--pump-relay", "2", "--pump-pwm", "1800,1000"], "a pump on a relay is switched on and off, not by PWM: the pump "
+                                                       "PWM 1800,1000 does nothing"),
+    (["--export", "none", "--finish", "rtl"], "the flight-plan settings (autopilot, launch, finish, altitude frame, "
+                                              "waypoints, pump) shape the mission files, and none is written: they do "
+                                              "nothing here"),
+    (["--export", "geojson,kml", "--autopilot", "px4", "--pump-actuator", "1"],
+     "the flight-plan settings (autopilot, launch, finish, altitude frame, waypoints, pump) shape the mission files, "
+     "and none is written: they do nothing here"),
+])
+def test_a_flag_that_does_nothing_in_its_company_is_said_to(tmp_path, capsys, extra, line):
+    """Nothing the user gave is silently ignored: each of these had run, exit 0, its outputs those without it."""
+    assert main([*QUICK, *extra, "--out", str(tmp_path / "o")]) == 0
+    assert f"agrifly: warning: {line}" in capsys.readouterr().err.splitlines()
+
+
+def test_no_warning_for_the_defaults_nor_where_the_flags_act(tmp_path, capsys):
+    assert main([*QUICK, "--out", str(tmp_path / "a")]) == 0
+    assert main([*QUICK, "--wind", "3,90", "--droplet-vmd", "coarse", "--max-wind", "5", "--finish", "rtl",
+                 "--out", str(tmp_path / "b")]) == 0
+    assert "does nothing" not in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("argv, line", [
+    ([*QUICK, "--formulation", "paper", "--helices", "always"],
+     "helices apply to the terrain-following formulation; the paper's spline has none"),
+    ([*QUICK, "--wind", "1,0", "--max-wind", "-1"], "the wind limit must be >= 0 m/s, got -1"),
+    (["reproduce", "--only", "table3", "--executor", "local", "--scheduler", "tcp://127.0.0.1:1", "--quick"],
+     "a scheduler is the dask executor's; the local one has none"),
+    ([*QUICK, "--wind", "3,inf"], "wind direction must be finite, got inf"),
+])
+def test_a_flag_that_cannot_act_in_its_company_is_refused(tmp_path, capsys, argv, line):
+    assert main([*argv, "--out", str(tmp_path / "o")]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == [f"agrifly: error: {line}"]
+    assert not (tmp_path / "o").exists()

@@ -12,8 +12,9 @@ from __future__ import annotations
 from ..flight.presets import aircraft_names
 from ..optimizers import algorithm_names
 from ..spec import (ALTITUDE_FRAMES, AUTOPILOTS, DEFAULT_ALGORITHM, DEFAULT_CV_LIMIT, DEFAULT_GIVE_UP, DEFAULT_ITERS,
-                    DEFAULT_MIN_COVERAGE, DEFAULT_PATIENCE, DEFAULT_POLISH, DEFAULT_POP, DEFAULT_RESERVE, DEFAULT_RESTARTS,
-                    DEFAULT_SPRAY_AGL_M, DEFAULT_TURN_RADIUS_FACTOR, DEFAULT_WEIGHTS, FINISHES, FORMULATIONS, HELICES, LAUNCHES)
+                    DEFAULT_MIN_COVERAGE, DEFAULT_PATIENCE, DEFAULT_POLISH, DEFAULT_POP, DEFAULT_PUMP_PWM,
+                    DEFAULT_RESERVE, DEFAULT_RESTARTS, DEFAULT_SPRAY_AGL_M, DEFAULT_TURN_RADIUS_FACTOR,
+                    DEFAULT_WEIGHTS, FINISHES, FORMULATIONS, HELICES, LAUNCHES)
 from ..spray.drift import DEFAULT_CLASS, DEFAULT_MAX_WIND, SPRAY_CLASSES
 from ..terrain.presets import map_names
 from ..terrain.site import DEFAULT_READ_MARGIN_M
@@ -109,7 +110,7 @@ def _pump(p, px4: bool) -> None:
         ("--pump-relay", int, "N", "ArduPilot: the pump on relay N instead"),
         *[("--pump-actuator", int, "N", "PX4: the pump on actuator set N (1-4), switched by DO_SET_ACTUATOR (default 1)")
           ] * px4,
-        ("--pump-pwm", "1900,1100", "ON,OFF", "the pump servo's PWM on and off (us)")])
+        ("--pump-pwm", ",".join(map(str, DEFAULT_PUMP_PWM)), "ON,OFF", "the pump servo's PWM on and off (us)")])
 
 
 def _report(p, figures: str, json_of: str = "the summary") -> None:

@@ -62,8 +62,5 @@ def wind(text: str | None) -> Wind | None:
     """``SPEED,FROM_DEG`` (m/s, degrees clockwise from north) -> :class:`~agrifly.spray.drift.Wind`."""
     if text is None:
         return None
-    try:
-        speed, direction = (float(v) for v in text.split(","))
-    except ValueError:
-        raise AgriflyInputError(f"--wind: expected SPEED,FROM_DEG (m/s, degrees from north), got {text!r}") from None
-    return Wind(speed, direction % 360.0)
+    speed, direction = numbers(text, 2, "--wind SPEED,FROM_DEG (m/s, degrees from north)")
+    return Wind(speed, direction % 360.0 if math.isfinite(direction) else direction)

@@ -58,6 +58,8 @@ def reproduce(out="agrifly-reproduce", *, runs: int | None = None, only: str | N
     jobs = default_jobs() if jobs is None else require_int_at_least("jobs", jobs, 1)
     if executor not in ("local", "dask"):
         raise AgriflyInputError(f"executor must be local or dask, got {executor!r}")
+    if scheduler is not None and executor != "dask":
+        raise AgriflyInputError("a scheduler is the dask executor's; the local one has none")
     budget = tables.Budget.quick() if quick else tables.Budget()
     out = Path(out)
     if out.exists() and not out.is_dir():

@@ -342,6 +342,8 @@ def mission_safety(reads, aircraft, *, obstacles=None, dem_accuracy_m: float | N
     not be left out."""
     reads = reads if isinstance(reads, Reads) else Reads.one(reads)
     site = reads.search
+    if obstacles is None and obstacle_margin_m is not None:
+        warnings.warn(f"an obstacle margin of {obstacle_margin_m:g} m without obstacles does nothing")
     hazards = None if obstacles is None else read_obstacles(
         obstacles, site.geo, reads.widest.terrain, Safety.obstacle_margin(aircraft, obstacle_margin_m), what=what)
     return Safety.for_site(site.terrain, aircraft, site.tags, dem_accuracy_m=dem_accuracy_m, canopy_m=canopy_m,

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +21,7 @@ from ..flightplan import build_flight_plan
 from ..flightplan.params import rtl_loiter_radius
 from ..flightplan.items import NAV_WAYPOINT
 from ..flightplan.waypoints import thin
+from ..spec import FlightPlanSettings
 from ..spray.evaluate import IrrigationSettings, evaluate_irrigation
 from ..terrain.base import height_clamped
 from ..terrain.dem import load_dem
@@ -57,6 +59,13 @@ def _summary(result, flight_plan) -> dict:
     return summary
 
 
+def _no_files_for(settings, exports) -> None:
+    """Say so where flight-plan settings other than the defaults shape no file: no mission file is asked for."""
+    if not {"plan", "waypoints"} & set(exports) and settings != FlightPlanSettings():
+        warnings.warn("the flight-plan settings (autopilot, launch, finish, altitude frame, waypoints, pump) shape "
+                      "the mission files, and none is written: they do nothing here")
+
+
 def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = True, exports=(), flight_plan=None,
                        figure_worker=None) -> dict[str, Path]:
     """Write a plan's ``path.csv``, ``summary.json``, mission files and (optionally) ``plan.png``,
@@ -68,6 +77,7 @@ def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = Tru
     out_dir = _checked_dir(out_dir)
     exports = list(exports)
     require_georeference(result.geo, exports)
+    _no_files_for(result.spec.flight_plan, exports)
     summary = _summary(result, flight_plan)
     contents: dict[str, bytes] = {
         "path.csv": path_csv(result.path, result.agl, result.geo).encode(),
@@ -119,6 +129,7 @@ def cover_files(result, *, figure: bool = True, exports=(), flight_plan=None, fi
     geo = result.geo
     exports = list(exports)
     require_georeference(geo, exports)
+    _no_files_for(result.spec.flight_plan, exports)
     if figure and figure_worker is not None:
         figure_worker.submit(result)  # first (its grids are computed): drawn there while the rest is made here
     summary = _summary(result, flight_plan)
@@ -171,6 +182,7 @@ def write_export(path: np.ndarray, spec, formats, out_dir, *, source: str, colum
     site = spec.site
     if site.geo is None:
         raise AgriflyInputError("exports need a georeferenced terrain; this DEM has no CRS")
+    _no_files_for(spec.flight_plan, formats)
     columns = columns or {}
     check_placed(path, columns, site.geo, source)
     agl = path_agl(path, site.terrain, repr(source))

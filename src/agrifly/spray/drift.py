@@ -35,6 +35,8 @@ off.  With no wind the deposit is exactly :func:`agrifly.spray.deposition`'s.
 
 from __future__ import annotations
 
+import warnings
+
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -203,8 +205,16 @@ class Weather:
     max_wind_mps: float | None = DEFAULT_MAX_WIND
 
     def __post_init__(self):
+        if self.wind is None:  # nothing the user gave is silently ignored: these act on a wind only
+            if self.spectrum != Spectrum():
+                warnings.warn(f"the droplet spectrum (VMD {self.spectrum.vmd_um:g} um) does nothing in still air: "
+                              "droplets drift only in a wind")
+            if self.max_wind_mps not in (None, DEFAULT_MAX_WIND):
+                warnings.warn(f"the wind limit of {self.max_wind_mps:g} m/s does nothing without a wind")
         if self.max_wind_mps is not None:
             limit = float(require_finite("the wind limit", self.max_wind_mps))
+            if limit < 0:
+                raise AgriflyInputError(f"the wind limit must be >= 0 m/s, got {limit:g}")
             if self.wind is not None and self.wind.speed_mps > limit:
                 raise AgriflyInputError(f"the wind {self.wind.speed_mps:g} m/s exceeds the spraying limit {limit:g} m/s; "
                                         "agrifly evaluate can still report what would happen")
