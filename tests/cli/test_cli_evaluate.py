@@ -90,3 +90,29 @@ def test_read_path_csv_extra_columns(tmp_path):
     f = tmp_path / "p.csv"
     f.write_text("\ufeffX, Y ,z,agl\n0,0,10,10\n\n1,2,3,4\n")
     assert read_path_csv(f).tolist() == [[0, 0, 10], [1, 2, 3]]
+
+
+def test_evaluate_reproduces_the_irrigation_of_the_plan_and_the_cover_that_wrote_the_path(tmp_path, capsys):
+    """A plan flown at 10 m/s: evaluate --airspeed 10 gives its summary's coverage and dose (it had assumed
+    15 m/s: nominal 10 L/ha, not 15).  A cover's path.csv: its spray column is read, so the lane pieces it
+    leaves unsprayed are not counted (evaluate had said coverage 1.000 against the cover's 0.739)."""
+    from agrifly.cli import main
+
+    plan = tmp_path / "plan"
+    assert main(["plan", "--map", "map1", "--airspeed", "10", "--no-figure", "--export", "none", "--out", str(plan)]) == 0
+    capsys.readouterr()
+    assert main(["evaluate", str(plan / "path.csv"), "--map", "map1", "--airspeed", "10", "--json"]) == 0
+    got, want = json.loads(capsys.readouterr().out), json.loads((plan / "summary.json").read_text())["irrigation"]
+    assert got["coverage_rate"] == want["coverage_rate"]
+    assert got["deposition"]["nominal_lpha"] == want["deposition"]["nominal_lpha"] == 15.0
+    assert got["deposition"]["mean_lpha"] == want["deposition"]["mean_lpha"]
+    cov, field = tmp_path / "cover", "115,55;160,55;160,85;115,85"
+    assert main(["cover", "--map", "map1", "--field", field, "--airspeed", "10", "--max-bank", "40", "--swath", "10",
+                 "--spray-band", "5,15", "--min-clearance", "3", "--spray-agl", "8", "--allow-incomplete", "--no-figure",
+                 "--export", "none", "--out", str(cov)]) == 0
+    ev = json.loads((cov / "summary.json").read_text())["evaluation"]
+    assert 0.5 < ev["coverage_rate"] < 0.9  # pieces of lane the band leaves unsprayed
+    capsys.readouterr()
+    assert main(["evaluate", str(cov / "path.csv"), "--map", "map1", "--swath", repr(ev["counted_width_m"]),
+                 "--airspeed", "10", "--polygon", field, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["coverage_rate"] == ev["coverage_rate"]

@@ -7,6 +7,7 @@ import sys
 import webbrowser
 
 from ..experiments import reproduce
+from ..flight.aircraft import FixedWing
 from ..flight.presets import get_aircraft
 from ..flightplan import flight_plan_of, planned_spray
 from ..flightplan.replan import cover_mission, plan_mission
@@ -94,13 +95,13 @@ def cmd_cover(args) -> int:
 
 
 def cmd_evaluate(args) -> int:
-    path = read_path_csv(args.path_csv)
-    site = build.path_site(args, path)
+    path, columns = read_path_csv(args.path_csv, PATH_COLUMNS)
+    site, weather, on = build.path_site(args, path), build.weather(args, limit=False), columns["spray"]
     settings = IrrigationSettings(swath_m=args.swath, cell_m=args.cell, counting=args.counting,
                                   c_ideal=args.c_ideal, swath_model=args.swath_model, profile=args.profile)
-    weather = build.weather(args, limit=False)
-    report = evaluate_irrigation(path, site.terrain, settings=settings, wind=weather.wind, spectrum=weather.spectrum,
-                                 polygon=parse_vertices(args.polygon, "--polygon") if args.polygon else None)
+    report = evaluate_irrigation(path, site.terrain, FixedWing().overridden(airspeed_mps=args.airspeed), settings,
+                                 parse_vertices(args.polygon, "--polygon") if args.polygon else None, wind=weather.wind,
+                                 spectrum=weather.spectrum, spray=None if on is None else on != 0)
     sys.stdout.write(summary_json(report) if args.json else
                      text.evaluate_text(args.path_csv, path.shape[0], site.name, report) + "\n")
     return 0

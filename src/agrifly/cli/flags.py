@@ -235,10 +235,11 @@ def bench(b) -> None:
 
 
 def evaluate(e) -> None:
-    e.add_argument("path_csv", metavar="PATH_CSV", help="CSV file with a header naming x, y and z (m)")
+    e.add_argument("path_csv", metavar="PATH_CSV", help="CSV naming x, y, z (m); a spray column (a cover's) is read")
     _terrain(e)
     _flags(e, [
         ("--swath", float, "M", "swath width in m (default: the aircraft's, 20)"),
+        ("--airspeed", float, "M/S", "the airspeed the path is flown at, for its dose (default 15 m/s)"),
         ("--cell", 1.0, "M", "grid cell size in m"),
         ("--counting", "passes", None, "counting mode", {"choices": ["passes", "samples"]}),
         ("--c-ideal", 1.0, "N", "ideal spray count of Eq. 8"),
