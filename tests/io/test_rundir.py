@@ -233,3 +233,16 @@ def test_view_shows_the_waypoints_the_mission_files_fly(tmp_path):
         shown = _waypoints_read(_mission_read(run, terrain, geo), path, columns["sortie"])
         assert shown.tolist() == _waypoints_shown(fp, result.path).tolist()
         assert shown.tolist() != thin(result.path, 1.0).tolist()
+
+
+def test_a_run_removes_every_output_of_an_earlier_run_it_does_not_write_again(tmp_path):
+    """A map1 plan, then a map2 plan with --export none and no figures into the same directory: the map1
+    mission files (and its figures, GeoJSON, KML, flight) had stayed beside the map2 path, there to be flown."""
+    from agrifly.cli import main
+
+    assert main(["plan", "--map", "map1", "--pop", "10", "--iters", "3", "--allow-infeasible", "--out", str(tmp_path)]) == 0
+    (tmp_path / "flown.csv").write_text("old flight")
+    (tmp_path / "notes.txt").write_text("mine")
+    assert main(["plan", "--map", "map2", "--pop", "10", "--iters", "3", "--allow-infeasible", "--export", "none",
+                 "--no-figure", "--out", str(tmp_path)]) == 0
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt", "path.csv", "summary.json"]

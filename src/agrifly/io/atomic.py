@@ -49,13 +49,19 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> None:
 #: that it does not write again are removed (a tank mission's ``mission-2.plan`` beside a later
 #: single ``mission.plan`` would be flown as part of it).
 MISSION_FILE = re.compile(r"^mission(-\d+)?\.(plan|waypoints|rally)$")
+#: Every output of a plan or cover run (its ``path.csv`` and ``summary.json`` aside): a run writing those
+#: removes the others an earlier run left that it does not write again (a run with ``--export none`` had
+#: left the mission files of the map1 run before it beside its own map2 path, there to be flown).
+RUN_FILE = re.compile(r"^(mission(-\d+)?\.(plan|waypoints|rally)|mission\.(param|html)|path\.(geojson|kml)"
+                      r"|(plan|coverage|cover|flight)\.png|flown\.csv|simulation\.json)$")
 
 
 def write_files(out_dir: str | os.PathLike, contents: dict[str, bytes]) -> dict[str, Path]:
     """Write prepared contents into ``out_dir`` (created if needed), each file atomically.
 
-    If ``out_dir`` did not exist and a write fails, it is removed again.  Mission files of an
-    earlier run that this one does not rewrite are removed (:data:`MISSION_FILE`).
+    If ``out_dir`` did not exist and a write fails, it is removed again.  The outputs of an earlier
+    run that this one does not rewrite are removed: all of them for a run's outputs (:data:`RUN_FILE`),
+    the mission files for mission files (:data:`MISSION_FILE`).
     """
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
@@ -63,10 +69,11 @@ def write_files(out_dir: str | os.PathLike, contents: dict[str, bytes]) -> dict[
     created = not out_dir.exists()
     try:
         out_dir.mkdir(parents=True, exist_ok=True)
-        if any(MISSION_FILE.match(name) for name in contents):
-            for stale in out_dir.iterdir():
-                if MISSION_FILE.match(stale.name) and stale.name not in contents:
-                    stale.unlink()
+        family = RUN_FILE if {"path.csv", "summary.json"} <= set(contents) else \
+            MISSION_FILE if any(MISSION_FILE.match(name) for name in contents) else None
+        for stale in out_dir.iterdir() if family else ():
+            if family.match(stale.name) and stale.name not in contents:
+                stale.unlink()
         written = {}
         for name, data in contents.items():
             atomic_write_bytes(out_dir / name, data)
