@@ -95,3 +95,23 @@ def test_a_flag_that_cannot_act_in_its_company_is_refused(tmp_path, capsys, argv
     assert main([*argv, "--out", str(tmp_path / "o")]) == 2
     assert capsys.readouterr().err.strip().splitlines() == [f"agrifly: error: {line}"]
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("argv, line", [
+    ([*QUICK, "--out", ""], "the output directory is empty; give one"),
+    (["reproduce", "--only", "terrain", "--quick", "--out", ""], "the output directory is empty; give one"),
+    (["plan", "--dem", "{t}/flat.asc", "--dem-cell", "2", "--start", "100,100,30", "--end", "500,500,30"],
+     "a cell size and origin are given for a .npy or .npz DEM that lacks them; '{t}/flat.asc' states its own"),
+    (["plan", "--dem", "{t}/flat.asc", "--start", "100,100,30", "--end", "500,500,30", "--window", "0,0,900,900",
+      "--margin", "50"], "a read margin applies without a window; a window fixes what is read"),
+])
+def test_flags_that_contradict_or_say_nothing_are_refused(tmp_path, capsys, argv, line):
+    """An empty --out had written into the working directory; an .asc's --dem-cell and a window's --margin
+    had been dropped for the file's header and the window."""
+    (tmp_path / "flat.asc").write_text("ncols 101\nnrows 101\nxllcorner 0\nyllcorner 0\ncellsize 10\n"
+                                       + "0 " * 101 * 101 + "\n")
+    argv = [a.format(t=tmp_path) for a in argv]
+    out = [] if "--out" in argv else ["--out", str(tmp_path / "o")]
+    assert main([*argv, *out]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == [f"agrifly: error: {line.format(t=tmp_path)}"]
+    assert not (tmp_path / "o").exists()

@@ -11,10 +11,9 @@ Runs are stored as they finish (``DIR/runs``) and reused on the next invocation.
 from __future__ import annotations
 
 import time
-from pathlib import Path
 
 from ..errors import AgriflyInputError, require_int_at_least
-from ..io.atomic import atomic_write_text
+from ..io.atomic import atomic_write_text, out_directory
 from . import tables
 from .configs import code_fingerprint
 from .figures import constraints_figure, convergence_figure, paths_figure, terrain_figure, weights_figure
@@ -61,9 +60,7 @@ def reproduce(out="agrifly-reproduce", *, runs: int | None = None, only: str | N
     if scheduler is not None and executor != "dask":
         raise AgriflyInputError("a scheduler is the dask executor's; the local one has none")
     budget = tables.Budget.quick() if quick else tables.Budget()
-    out = Path(out)
-    if out.exists() and not out.is_dir():
-        raise AgriflyInputError(f"output path {str(out)!r} exists and is not a directory")
+    out = out_directory(out)
     store = RunStore(out, code_fingerprint())
     seeds = list(range(runs))
     began = time.perf_counter()

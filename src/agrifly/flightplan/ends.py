@@ -267,6 +267,8 @@ def read_for_mission(source, start, end, aircraft=None, settings=None, *, window
     (Reads, start, end)
         The reads, and the ends in local ``(x, y, z)`` (None where not given).
     """
+    if margin_m is not None and (window is not None or window_geo is not None):
+        raise AgriflyInputError("a read margin applies without a window; a window fixes what is read")
     given = [(label, p) for label, p in zip(labels, (start, end)) if p is not None]
     if around is None:
         around = list(more_around) + [(label, source.xy(p, label)) for label, p in given]

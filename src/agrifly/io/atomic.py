@@ -56,6 +56,17 @@ RUN_FILE = re.compile(r"^(mission(-\d+)?\.(plan|waypoints|rally)|mission\.(param
                       r"|(plan|coverage|cover|flight)\.png|flown\.csv|simulation\.json)$")
 
 
+def out_directory(out_dir: str | os.PathLike) -> Path:
+    """``out_dir`` as a directory to write into, refused when it is a file or empty (``Path("")`` is ".":
+    the outputs would land in the working directory)."""
+    if not os.fspath(out_dir).strip():
+        raise AgriflyInputError("the output directory is empty; give one")
+    out_dir = Path(out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise AgriflyInputError(f"output path {str(out_dir)!r} exists and is not a directory")
+    return out_dir
+
+
 def write_files(out_dir: str | os.PathLike, contents: dict[str, bytes]) -> dict[str, Path]:
     """Write prepared contents into ``out_dir`` (created if needed), each file atomically.
 
@@ -63,9 +74,7 @@ def write_files(out_dir: str | os.PathLike, contents: dict[str, bytes]) -> dict[
     run that this one does not rewrite are removed: all of them for a run's outputs (:data:`RUN_FILE`),
     the mission files for mission files (:data:`MISSION_FILE`).
     """
-    out_dir = Path(out_dir)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise AgriflyInputError(f"output path {str(out_dir)!r} exists and is not a directory")
+    out_dir = out_directory(out_dir)
     created = not out_dir.exists()
     try:
         out_dir.mkdir(parents=True, exist_ok=True)

@@ -28,7 +28,7 @@ from ..terrain.dem import load_dem
 from ..terrain.geo import geo_from_summary
 from ..terrain.presets import get_map
 from ..terrain.site import Site
-from .atomic import write_files
+from .atomic import out_directory, write_files
 from .figures import flight_png, render_cover_pngs, render_plan_pngs
 from .geofiles import GeoPath, cover_geojson, cover_kml, geojson, kml
 from .jsonio import summary_json
@@ -42,13 +42,6 @@ def require_georeference(geo, exports, hint: str = "write no mission files") -> 
     """Refuse mission exports of a terrain with no geographic reference (one line, ending in ``hint``)."""
     if list(exports) and geo is None:
         raise AgriflyInputError(f"mission exports need a georeferenced DEM; this one has no CRS ({hint})")
-
-
-def _checked_dir(out_dir) -> Path:
-    out_dir = Path(out_dir)
-    if out_dir.exists() and not out_dir.is_dir():
-        raise AgriflyInputError(f"output path {str(out_dir)!r} exists and is not a directory")
-    return out_dir
 
 
 def _summary(result, flight_plan) -> dict:
@@ -74,7 +67,7 @@ def write_plan_outputs(result, out_dir: str | os.PathLike, *, figure: bool = Tru
     ``flight_plan`` (:func:`agrifly.flightplan.flight_plan_of`) is what the mission files hold;
     ``figure_worker`` (:class:`~agrifly.io.figures.FigureWorker`) draws the PNGs in its own process.
     """
-    out_dir = _checked_dir(out_dir)
+    out_dir = out_directory(out_dir)
     exports = list(exports)
     require_georeference(result.geo, exports)
     _no_files_for(result.spec.flight_plan, exports)
@@ -154,7 +147,7 @@ def cover_files(result, *, figure: bool = True, exports=(), flight_plan=None, fi
 
 def write_cover_outputs(result, out_dir: str | os.PathLike, **kwargs) -> dict[str, Path]:
     """Write :func:`cover_files` into ``out_dir``; returns the written paths by name."""
-    return write_files(_checked_dir(out_dir), cover_files(result, **kwargs))
+    return write_files(out_directory(out_dir), cover_files(result, **kwargs))
 
 
 def write_simulation_outputs(sims: list, summary: dict, out_dir, *, figure: bool = True) -> dict[str, Path]:
@@ -163,7 +156,7 @@ def write_simulation_outputs(sims: list, summary: dict, out_dir, *, figure: bool
     contents = {"flown.csv": flown_csv(sims).encode(), "simulation.json": summary_json(summary).encode()}
     if figure:
         contents["flight.png"] = flight_png(sims)
-    return write_files(_checked_dir(out_dir), contents)
+    return write_files(out_directory(out_dir), contents)
 
 
 def write_export(path: np.ndarray, spec, formats, out_dir, *, source: str, columns: dict | None = None):
@@ -196,7 +189,7 @@ def write_export(path: np.ndarray, spec, formats, out_dir, *, source: str, colum
     if "kml" in formats:
         contents[FILE_NAMES["kml"]] = kml(gp, f"agrifly path on {site.name}", json.dumps(props)).encode()
     feasibility = check_path(path, site.terrain, spec.flight_aircraft, spec.safety.hazards)
-    return write_files(_checked_dir(out_dir), contents), flight_plan, feasibility
+    return write_files(out_directory(out_dir), contents), flight_plan, feasibility
 
 
 def read_run(run_dir) -> tuple[dict, np.ndarray, dict, object, object]:

@@ -450,6 +450,9 @@ def open_dem(filename, *, cell=None, origin=None) -> DEMFile:
     if os.path.getsize(name) > MAX_DEM_FILE_BYTES:
         raise AgriflyInputError(f"DEM file {name!r} is larger than 1 GiB")
     ext = os.path.splitext(name)[1].lower()
+    if ext not in (".npy", ".npz") and (cell is not None or origin is not None):
+        raise AgriflyInputError(f"a cell size and origin are given for a .npy or .npz DEM that lacks them; {name!r} "
+                                "states its own")
     if ext in (".tif", ".tiff"):
         r = _open_geotiff(name)
     elif ext == ".asc":
