@@ -115,3 +115,12 @@ def test_flags_that_contradict_or_say_nothing_are_refused(tmp_path, capsys, argv
     assert main([*argv, *out]) == 2
     assert capsys.readouterr().err.strip().splitlines() == [f"agrifly: error: {line.format(t=tmp_path)}"]
     assert not (tmp_path / "o").exists()
+
+
+def test_pump_flags_for_a_path_csv_flight_are_said_to_do_nothing(tmp_path, capsys):
+    pytest.importorskip("jsbsim")
+    (tmp_path / "p.csv").write_text("x,y,z\n20,20,80\n150,150,80\n")
+    assert main(["simulate", str(tmp_path / "p.csv"), "--map", "map1", "--pump-relay", "2", "--no-figure",
+                 "--out", str(tmp_path / "o")]) in (0, 3)
+    assert ("agrifly: warning: a path CSV is flown without a pump or its spray scored: the pump settings and the "
+            "droplet spectrum do nothing here (they act on mission files)") in capsys.readouterr().err.splitlines()

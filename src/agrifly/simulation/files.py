@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -19,6 +20,8 @@ import numpy as np
 from ..errors import AgriflyInputError
 from ..io.missionfiles import read_mission, read_param_file, read_rally, sortie_number
 from ..io.pathcsv import read_path_csv
+from ..spec import FlightPlanSettings
+from ..spray.drift import Spectrum
 from ..spray.evaluate import IrrigationSettings
 from .ardupilot import FlownMission, PlaneParameters, planned_track
 from .autopilot import check_l1, check_xtrack_limit
@@ -205,6 +208,9 @@ def simulate_files(spec: FlightSpec, files, planned=None) -> tuple[list, dict]:
         for name, value in (("--params", spec.params_file), ("--field", spec.field)):
             if value is not None:
                 raise AgriflyInputError(f"{name} applies to mission files, not to a path CSV")
+        if spec.pump != FlightPlanSettings() or spec.weather.spectrum != Spectrum():
+            warnings.warn("a path CSV is flown without a pump or its spray scored: the pump settings and the droplet "
+                          "spectrum do nothing here (they act on mission files)")
         path, columns = read_path_csv(files[0], columns={"sortie": int})
         sizes = np.diff(np.concatenate([[0], np.flatnonzero(np.diff(columns["sortie"])) + 1, [len(path)]])) \
             if columns["sortie"] is not None else [len(path)]
