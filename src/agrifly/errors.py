@@ -69,3 +69,19 @@ def _show(value) -> str:
         return repr(value)
     text = np.array2string(arr, threshold=8, precision=4)
     return text
+
+
+#: Largest local coordinates (m) of a place agrifly flies: half the Earth's circumference across, 100 km up.
+#: Beyond, a number is a mistake (a sample at 1e300 m had overflowed the evaluation's grids).
+MAX_HORIZONTAL_M, MAX_ALTITUDE_M = 2.0e7, 1.0e5
+
+
+def require_on_earth(name: str, xyz) -> tuple[float, float, float]:
+    """``xyz`` (m, local) as three floats, refused unless finite and within :data:`MAX_HORIZONTAL_M`
+    across and :data:`MAX_ALTITUDE_M` up or down."""
+    x, y, z = (float(v) for v in require_finite(name, xyz).reshape(-1))
+    if max(abs(x), abs(y)) > MAX_HORIZONTAL_M or abs(z) > MAX_ALTITUDE_M:
+        raise AgriflyInputError(f"{name} ({x:g}, {y:g}, {z:g}) m lies beyond any place on Earth (|x|, |y| <= "
+                                f"{MAX_HORIZONTAL_M:g} m, |z| <= {MAX_ALTITUDE_M:g} m)")
+    return x, y, z
+

@@ -21,7 +21,7 @@ from functools import cached_property
 
 import numpy as np
 
-from .errors import AgriflyInputError, require_finite, require_int_at_least, require_positive
+from .errors import AgriflyInputError, require_finite, require_int_at_least, require_on_earth, require_positive
 from .flight.aircraft import FixedWing
 from .flight.margin import Margin
 from .flight.safety import Safety
@@ -506,8 +506,8 @@ class MissionSpec:
                 raise AgriflyInputError("give the end point on this terrain")
             else:
                 set_("end", PRESET_END)
-        set_("start", tuple(float(v) for v in require_finite("start", self.start).reshape(-1)))
-        set_("end", tuple(float(v) for v in require_finite("end", self.end).reshape(-1)))
+        set_("start", require_on_earth("the start", self.start))
+        set_("end", require_on_earth("the end", self.end))
         labels = ("home", "end point") if self.cover is not None else ("start", "end")
         for label, p in zip(labels, (self.start, self.end)):
             self.safety.check_endpoint(label, p, terrain, self.aircraft)

@@ -37,7 +37,7 @@ def _csv(tmp_path, text, *argv):
     (lambda t: _csv(t, "x,y,z,sortie\n10,10,80,1\n100,100,90,2\n", "simulate", "--map", "map1", "--no-figure"),
      "path file '{t}/p.csv': a sortie of 1 sample; a flight needs at least 2"),
     (lambda t: _csv(t, "x,y,z\n0,0,50\n1e300,0,50\n", "evaluate", "--map", "map1"),
-     "path file '{t}/p.csv', line 3: (1e+300, 0, 50) m lies beyond any place on Earth (|x|, |y| <= 2e+07 m, "
+     "path file '{t}/p.csv', line 3: the sample (1e+300, 0, 50) m lies beyond any place on Earth (|x|, |y| <= 2e+07 m, "
      "|z| <= 100000 m)"),
     (lambda t: _csv(t, "x,y,z\n10,10,50\n100,100,50\n", "evaluate", "--map", "map1", "--swath", "1e12"),
      "swath must be at most 500 m (no sprayer is wider), got 1e+12"),
@@ -124,3 +124,36 @@ def test_pump_flags_for_a_path_csv_flight_are_said_to_do_nothing(tmp_path, capsy
                  "--out", str(tmp_path / "o")]) in (0, 3)
     assert ("agrifly: warning: a path CSV is flown without a pump or its spray scored: the pump settings and the "
             "droplet spectrum do nothing here (they act on mission files)") in capsys.readouterr().err.splitlines()
+
+
+def _mast(tmp_path, height):
+    doc = {"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {"height_m": height, "radius_m": 2},
+                                                      "geometry": {"type": "Point", "coordinates": [102.7005, 25.0005]}}]}
+    (tmp_path / "mast.geojson").write_text(json.dumps(doc))
+    return [*QUICK, "--obstacles", str(tmp_path / "mast.geojson")]
+
+
+@pytest.mark.parametrize("make, line", [
+    (lambda t: [*QUICK, "--start", "0,0,1e300"], "the start (0, 0, 1e+300) m lies beyond any place on Earth (|x|, |y| "
+                                                 "<= 2e+07 m, |z| <= 100000 m)"),
+    (lambda t: [*QUICK, "--spray-band", "8,1e300"], "spray_agl_max_m must be at most 100000 m, got 1e+300"),
+    (lambda t: _mast(t, 1e300), "'point 1': height_m must be a number in 0..100000 m, got 1e+300"),
+])
+def test_numbers_beyond_any_place_on_earth_are_refused(tmp_path, capsys, make, line):
+    """A height of 1e300 m had been planned with (exit 3 or 0, numbers of 300 digits in the messages, NumPy's
+    overflow warnings on stderr)."""
+    assert main([*make(tmp_path), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("agrifly: error: ") and err[0].endswith(line), err
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_dem_height_beyond_any_on_earth_is_a_nodata_cell(tmp_path, capsys):
+    z = np.zeros((101, 101))
+    z[50, 50] = 1e308
+    (tmp_path / "h.asc").write_text("ncols 101\nnrows 101\nxllcorner 0\nyllcorner 0\ncellsize 10\n"
+                                    + "\n".join(" ".join(f"{v:g}" for v in row) for row in z) + "\n")
+    assert main(["plan", "--dem", str(tmp_path / "h.asc"), "--start", "100,100,30", "--end", "900,900,30", "--pop", "10",
+                 "--iters", "3", "--no-figure", "--export", "none", "--allow-infeasible", "--out", str(tmp_path / "o")]) == 0
+    assert f"agrifly: warning: DEM {str(tmp_path / 'h.asc')!r}: filled 1 nodata cell(s) from their neighbours" in \
+        capsys.readouterr().err.splitlines()

@@ -7,7 +7,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..errors import AgriflyInputError, require_finite, require_positive
+from ..errors import MAX_ALTITUDE_M, AgriflyInputError, require_finite, require_positive
 
 #: Standard gravity (m/s^2).
 G = 9.80665
@@ -136,6 +136,9 @@ class FixedWing:
             value = float(require_finite(name, getattr(self, name)))
             if value < 0:
                 raise AgriflyInputError(f"{name} must be >= 0, got {value:g}")
+        for name in ("min_clearance_m", "spray_agl_min_m", "spray_agl_max_m", "max_agl_m", "tracking_m", "cross_track_m"):
+            if getattr(self, name) > MAX_ALTITUDE_M:  # a height or distance no aircraft flies: a mistake
+                raise AgriflyInputError(f"{name} must be at most {MAX_ALTITUDE_M:g} m, got {getattr(self, name):g}")
         if self.strip_fall_pct is not None and not float(require_finite("strip_fall_pct", self.strip_fall_pct)) >= 0:
             raise AgriflyInputError(f"strip_fall_pct must be >= 0, got {self.strip_fall_pct:g}")
         if not float(require_finite("max_agl_m", self.max_agl_m)) > self.min_clearance_m:

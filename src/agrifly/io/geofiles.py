@@ -23,7 +23,7 @@ from xml.sax.saxutils import escape
 
 import numpy as np
 
-from ..errors import AgriflyInputError
+from ..errors import MAX_ALTITUDE_M, AgriflyInputError
 from ..flight.hazards import Hazards, Mast, Wire, Zone
 from ..flight.safety import Safety
 from ..flightplan.ends import Reads
@@ -219,8 +219,8 @@ def _number(props: dict, key: str, what: str) -> float:
         raise AgriflyInputError(f"{what} needs a {key} property") from None
     except (TypeError, ValueError):
         raise AgriflyInputError(f"{what}: {key} must be a number, got {props[key]!r}") from None
-    if not math.isfinite(v) or v < 0:
-        raise AgriflyInputError(f"{what}: {key} must be a finite number >= 0, got {v:g}")
+    if not math.isfinite(v) or not 0 <= v <= MAX_ALTITUDE_M:  # a mast 1e300 m high is a mistake, not a mast
+        raise AgriflyInputError(f"{what}: {key} must be a number in 0..{MAX_ALTITUDE_M:g} m, got {v:g}")
     return v
 
 

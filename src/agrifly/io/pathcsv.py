@@ -11,16 +11,13 @@ import os
 
 import numpy as np
 
-from ..errors import AgriflyInputError
+from ..errors import AgriflyInputError, require_on_earth
 from ..terrain.base import height_clamped
 from ..terrain.geo import GeoReference
 
 #: Largest path file accepted (bytes) and most samples; beyond these the file is refused.
 MAX_PATH_FILE_BYTES = 64 * 1024 * 1024
 MAX_PATH_SAMPLES = 1_000_000
-#: Largest local coordinates (m) of a path sample: half the Earth's circumference across, 100 km up
-#: (a sample at 1e300 m had crashed the evaluation's grids).
-MAX_HORIZONTAL_M, MAX_ALTITUDE_M = 2.0e7, 1.0e5
 
 
 def read_path_csv(filename, columns: dict | None = None):
@@ -85,10 +82,7 @@ def read_path_csv(filename, columns: dict | None = None):
                 ) from None
             if not all(np.isfinite(values)):
                 raise AgriflyInputError(f"path file {name!r}, line {line_no}: NaN or infinite coordinate")
-            if max(abs(values[0]), abs(values[1])) > MAX_HORIZONTAL_M or abs(values[2]) > MAX_ALTITUDE_M:
-                raise AgriflyInputError(f"path file {name!r}, line {line_no}: ({values[0]:g}, {values[1]:g}, "
-                                        f"{values[2]:g}) m lies beyond any place on Earth (|x|, |y| <= "
-                                        f"{MAX_HORIZONTAL_M:g} m, |z| <= {MAX_ALTITUDE_M:g} m)")
+            require_on_earth(f"path file {name!r}, line {line_no}: the sample", values)
             rows.append(values)
             for k, i in extra.items():
                 try:

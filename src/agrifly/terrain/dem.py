@@ -11,7 +11,7 @@
 Row 0 of the returned grid is the southern edge (files that store north first are
 flipped).  Heights are metres above mean sea level.
 
-Nodata cells (the file's nodata value, NaN or infinite) are filled from their
+Nodata cells (the file's nodata value, NaN, infinite, or beyond 100 km up or down) are filled from their
 neighbours when they are at most 1% of the grid (with a warning saying how many), and
 refused when more.  Grids whose axes are degrees (a geographic CRS) are converted to
 local metres on the tangent plane at the grid's centre, which also becomes the
@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import AgriflyInputError, require_finite, require_positive
+from ..errors import MAX_ALTITUDE_M, AgriflyInputError, require_finite, require_positive
 from .base import Bounds, GridTerrain
 from .geo import GeoReference, ProjectedReference
 
@@ -394,6 +394,8 @@ class DEMFile:
             j0, j1, i0, i1 = _window_nodes(self, window)
         _check_size(self.source, j1 - j0 + 1, i1 - i0 + 1)
         z, bad = r.read(j0, j1, i0, i1)
+        with np.errstate(invalid="ignore"):
+            bad = bad | (np.abs(z) > MAX_ALTITUDE_M)  # a height beyond any on Earth is a nodata cell, not ground
         if fill:
             z, filled = fill_nodata(z, bad, self.source)
         else:
