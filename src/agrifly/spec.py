@@ -66,6 +66,9 @@ DEFAULT_TURN_RADIUS_FACTOR = 1.2
 #: Share of the endurance kept in reserve: no sortie is planned to fly longer than the rest.  20 %
 #: is a common operator's rule for small UAVs (a fifth of the battery or fuel left on landing).
 DEFAULT_RESERVE = 0.2
+#: The largest population a search takes: its paths' samples are evaluated at once (100,000 paths of the
+#: default 100 samples took 1.6 GB and 14 s for one iteration of a map1 plan, 2026-12-25).
+MAX_POP = 100_000
 
 
 @dataclass(frozen=True)
@@ -218,6 +221,8 @@ class SearchSettings:
         if isinstance(self.algorithm, str):
             get_algorithm(self.algorithm)  # an unknown name is refused here
         set_("pop", require_int_at_least("pop (population size)", self.pop, 2))
+        if self.pop > MAX_POP:  # its paths are held in memory at once: 1e8 had asked for 75 GiB
+            raise AgriflyInputError(f"pop (population size) must be at most {MAX_POP:,}, got {self.pop:,}")
         set_("iters", require_int_at_least("iters (iterations)", self.iters, 1))
         set_("seed", require_int_at_least("seed", self.seed, 0))
         set_("restarts", require_int_at_least("restarts", self.restarts, 0))

@@ -90,6 +90,7 @@ def test_no_warning_for_the_defaults_nor_where_the_flags_act(tmp_path, capsys):
     (["reproduce", "--only", "table3", "--executor", "local", "--scheduler", "tcp://127.0.0.1:1", "--quick"],
      "a scheduler is the dask executor's; the local one has none"),
     ([*QUICK, "--wind", "3,inf"], "wind direction must be finite, got inf"),
+    ([*QUICK, "--pop", "100000000"], "pop (population size) must be at most 100,000, got 100,000,000"),
 ])
 def test_a_flag_that_cannot_act_in_its_company_is_refused(tmp_path, capsys, argv, line):
     assert main([*argv, "--out", str(tmp_path / "o")]) == 2
