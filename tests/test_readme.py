@@ -16,7 +16,7 @@ def test_readme_python_examples_run():
 def test_readme_has_the_two_fresh_machine_commands():
     text = README.read_text()
     assert "pip install . && agrifly plan --map map1" in text
-    assert 'pip install ".[test]" && python -m pytest' in text
+    assert 'pip install ".[test]" && lint-imports && python -m pytest' in text  # as .ci/run: the layers, the tests
 
 
 def test_docs_maps_table_matches_the_presets():

@@ -39,6 +39,7 @@ from ..spec import DEFAULT_CV_LIMIT as CV_LIMIT  # ASAE S386.2 practice
 from ..spray.deposit import profile_density
 from ..spray.target import Field
 from . import dubins
+from .order import join_costs, shortest_tour
 
 
 def overlapped_cv(spacing_m: float, swath_m: float, profile: str = "gaussian") -> float:
@@ -395,8 +396,6 @@ def order_lanes(lanes: list[Lane], spacing_m: float, radius: float, lead_m: floa
     cells: dict[int, list[int]] = {}
     for i, lane in enumerate(lanes):
         cells.setdefault(lane.cell, []).append(i)
-    from .order import join_costs, shortest_tour  # the joins of every directed pair, computed once
-
     nodes = [flown(lanes, i, forward, lead_m) for i in range(len(lanes)) for forward in (True, False)]
     costs = join_costs(nodes, radius)
     kmax = int(math.ceil(2 * radius / spacing_m)) + 1
