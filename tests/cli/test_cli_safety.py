@@ -63,3 +63,24 @@ def test_cover_takes_obstacles_from_the_command_line(tmp_path):
 @pytest.fixture(scope="module")
 def blocked_map1(tmp_path_factory):
     return blocked_map1_obstacles(tmp_path_factory.mktemp("obstacles"))
+
+
+def test_an_obstacle_beyond_a_preset_maps_edge_is_kept_for_the_take_off_and_landing(tmp_path, capsys):
+    """A 40 m mast 55 m east of map1's edge, under the default plan's landing glide: it had been ignored as
+    "wholly outside the terrain read" and the files passed with the glide through it.  A preset map's ground
+    is known beyond its edge, where take-off and landing lines run: the mast is used, the landing keeps it."""
+    import json
+
+    from agrifly.cli import main
+    from agrifly.terrain.geo import GeoReference
+
+    lat, lon = GeoReference(25.0, 102.7, 1900.0).to_geo(255.0, 218.0)
+    mast = {"type": "FeatureCollection", "features": [{"type": "Feature", "properties": {
+        "name": "mast", "height_m": 40, "radius_m": 2}, "geometry": {"type": "Point", "coordinates": [lon, lat]}}]}
+    (tmp_path / "mast.geojson").write_text(json.dumps(mast))
+    assert main(["plan", "--map", "map1", "--obstacles", str(tmp_path / "mast.geojson"), "--no-figure",
+                 "--out", str(tmp_path / "o")]) == 0
+    assert "ignored" not in capsys.readouterr().err
+    s = json.loads((tmp_path / "o" / "summary.json").read_text())
+    assert s["safety"]["obstacles"]["features"] == {"read": 1, "used": 1, "ignored": []}
+    assert s["flight_plan"]["ok"]

@@ -95,7 +95,7 @@ def test_the_summary_counts_obstacles_read_used_and_ignored(tmp_path):
     from agrifly.cli import main
 
     p, _ = obstacle_file(tmp_path, [("Point", (100, 100), {"name": "mast", "height_m": 10, "radius_m": 2}),
-                                    ("Point", (5000, 5000), {"name": "far mast", "height_m": 10, "radius_m": 2})])
+                                    ("Point", (9000, 9000), {"name": "far mast", "height_m": 10, "radius_m": 2})])  # > 5 km off
     out = tmp_path / "run"
     assert main(["plan", "--obstacles", str(p), "--pop", "6", "--iters", "2", "--no-figure", "--export", "none",
                  "--out", str(out), "--allow-infeasible"]) == 0

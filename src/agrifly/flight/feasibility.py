@@ -10,7 +10,7 @@ import numpy as np
 from ..terrain.base import Terrain, height_clamped
 from .aircraft import FixedWing, degrees_text, over_ground_text
 from .geometry import Segments
-from .hazards import problems, where_text
+from .hazards import Hazards, problems, where_text
 
 _TOL = 1e-9
 
@@ -229,4 +229,5 @@ def combine_reports(reports: list[FeasibilityReport], offsets: list[float]) -> F
         max_climb_deg=max(r.max_climb_deg for r in reports), max_dive_deg=max(r.max_dive_deg for r in reports),
         length_m=length, flight_time_s=sum(r.flight_time_s for r in reports),
         distance_outside_spray_band_m=dist, time_outside_spray_band_s=sum(r.time_outside_spray_band_s for r in reports),
-        fraction_outside_spray_band=dist / length if length > 0 else 0.0, where=worst)
+        fraction_outside_spray_band=dist / length if length > 0 else 0.0, where=worst,
+        hazards_ok=all(r.hazards_ok for r in reports), hazards=Hazards.worst([r.hazards for r in reports]))

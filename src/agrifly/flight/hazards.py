@@ -16,6 +16,8 @@ from are read by :mod:`agrifly.io.geofiles`.
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -323,6 +325,20 @@ class Hazards:
             out.append({"kind": "cell maxima", "name": "highest ground of the DEM's coarse cells",
                         "ok": bool(above[i] >= clearance_m - 1e-9), "above_m": float(above[i]),
                         "needed_m": clearance_m, "at": [float(x[i]), float(y[i])]})
+        return out
+
+    @staticmethod
+    def worst(reports: list[list[dict]]) -> list[dict]:
+        """One :meth:`report` of several paths (a cover's sorties) flown past the same hazards: for each,
+        the closest approach of any (the least height above it where one passed over it, else the least
+        distance from it), and ok only where every path kept it."""
+        def margin(e):
+            return (0 if e.get("above_m") is not None else 1,
+                    e["above_m"] if e.get("above_m") is not None else e.get("closest_m", math.inf))
+        out = []
+        for entries in zip(*reports):
+            worst = min(entries, key=margin)
+            out.append({**worst, "ok": all(e["ok"] for e in entries)})
         return out
 
     def to_dict(self) -> dict:

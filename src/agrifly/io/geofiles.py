@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import MAX_ALTITUDE_M, AgriflyInputError
 from ..flight.hazards import Hazards, Mast, Wire, Zone
 from ..flight.safety import Safety
-from ..flightplan.ends import Reads
+from ..flightplan.ends import MAX_LANDING_RUN_M, Reads
 from ..mission.evaluate import spray_runs
 from ..spray.target import Field
 from ..terrain.base import height_beyond, height_clamped
@@ -260,7 +260,9 @@ def read_obstacles(filename, geo, terrain, margin_m: float, *, what: str = "the 
 
     Every feature is used or reported: one that reaches the terrain read (a zone or a wire that
     crosses it whatever its vertices, a mast whose radius and margin reach it) is used; one
-    wholly outside is ignored with a warning and listed in ``Hazards.ignored``.  A pole or mast
+    wholly outside is ignored with a warning and listed in ``Hazards.ignored`` (on a preset map, whose
+    ground is known beyond its edge, "the terrain read" reaches :data:`~agrifly.flightplan.ends.MAX_LANDING_RUN_M`
+    beyond it, where take-off and landing lines may run).  A pole or mast
     standing off the terrain is taken to stand on the highest ground of its part on it.
 
     Parameters
@@ -286,7 +288,10 @@ def read_obstacles(filename, geo, terrain, margin_m: float, *, what: str = "the 
         raise AgriflyInputError(f"{what} holds no obstacle")
     zones, wires, masts, ignored = [], [], [], []
     b = terrain.bounds
-    area = box(b.xmin, b.ymin, b.xmax, b.ymax)
+    # a preset map's ground is known beyond its edge, where its take-off and landing lines run, as far as a
+    # landing may roll (a mast under a glide 55 m past map1's edge had been ignored, and the landing flew through it)
+    beyond = MAX_LANDING_RUN_M if getattr(terrain, "closed_form", False) else 0.0
+    area = box(b.xmin - beyond, b.ymin - beyond, b.xmax + beyond, b.ymax + beyond)
     for k, (kind, label, coords, props) in enumerate(features):
         label = str(label) if label else f"{kind.lower()} {k + 1}"
         item = f"{what}, {label!r}"

@@ -1,0 +1,30 @@
+"""A whole mission's feasibility over its sorties: the worst of each figure, the obstacles' too."""
+
+from dataclasses import replace
+
+import numpy as np
+
+from agrifly.flight.aircraft import FixedWing
+from agrifly.flight.feasibility import check_path, combine_reports
+from agrifly.flight.hazards import Hazards
+from agrifly.terrain.site import Site
+
+
+def test_the_closest_approach_to_each_obstacle_is_that_of_any_sortie():
+    """A cover's report had kept sortie 1's obstacle figures: a zone 15.85 m from it, while sortie 10 came
+    within 7.68 m (2026-12-25)."""
+    base = check_path(np.array([[20.0, 20.0, 80.0], [120.0, 20.0, 80.0]]), Site.of("map1").terrain, FixedWing())
+    zone = lambda d, ok=True: {"kind": "no-fly zone", "name": "z", "ok": ok, "closest_m": d, "needed_m": 5.0,  # noqa: E731
+                               "at": [0.0, d]}
+    wire = lambda a: {"kind": "wire", "name": "w", "ok": True, "above_m": a, "needed_m": 5.0, "at": [1.0, 1.0]}  # noqa: E731
+    far = {"kind": "wire", "name": "w", "ok": True, "above_m": None, "needed_m": 5.0, "at": None}
+    a = replace(base, hazards=[zone(15.85), far])
+    b = replace(base, hazards=[zone(7.68), wire(12.0)])
+    c = replace(base, hazards=[zone(9.0), wire(6.0)])
+    both = combine_reports([a, b, c], [0.0, 100.0, 200.0])
+    assert [e.get("closest_m", e.get("above_m")) for e in both.hazards] == [7.68, 6.0]
+    assert both.hazards_ok and all(e["ok"] for e in both.hazards)
+    broken = combine_reports([a, replace(base, hazards=[zone(3.0, ok=False), far], hazards_ok=False, feasible=False)],
+                             [0.0, 100.0])
+    assert not broken.hazards_ok and not broken.feasible and broken.hazards[0] == {**zone(3.0), "ok": False}
+    assert Hazards.worst([[far], [far]]) == [far]
