@@ -623,3 +623,28 @@ def test_lanes_asked_for_wider_apart_than_the_effective_swath_count_only_what_th
         f"(the lanes lie 200.0 m apart, farther than the {eff:.1f} m effective swath)")
     (why,) = r.direction["lane_count"]
     assert why.endswith("deposit CV 2.375 > 0.25: the lanes asked for lie farther apart than the effective swath")
+
+
+def test_a_no_fly_zone_in_the_field_counts_the_band_its_lanes_leave_as_not_covered():
+    """A 300 m square field on flat ground with a 60 m no-fly zone in its middle: the lanes keep out of the
+    zone, its margin, their lead and two turn radii round it.  That band had been cut from the field the job
+    was judged on ("field 3.64 ha ... COMPLETE" of a 9 ha field); the field judged is now the given one but
+    for the zone and its margin, the band counted as not covered, and the reason said."""
+    from agrifly.flight.hazards import Hazards, Zone
+    from agrifly.terrain.base import GridTerrain
+    from shapely.geometry import Polygon
+
+    flat = GridTerrain(np.zeros((121, 121)), origin=(-600.0, -600.0), cell=10.0, name="flat")
+    spec = cover_spec(flat, "-150,-150;150,-150;150,150;-150,150", home=(-400.0, -400.0, 25.0))
+    ring = np.array([[-30.0, -30.0], [30.0, -30.0], [30.0, 30.0], [-30.0, 30.0], [-30.0, -30.0]])
+    from dataclasses import replace
+
+    zones = Hazards(zones=(Zone("z", (ring,), Polygon(ring)),), margin_m=5.0)
+    spec = replace(spec, safety=replace(spec.safety, hazards=zones))
+    r = cover(spec)
+    margin_area = Polygon(ring).buffer(5.0).area
+    assert r.field.area_m2 == pytest.approx(300.0 ** 2 - margin_area, rel=1e-3)
+    assert r.evaluation["excluded_by_zones_m2"] == pytest.approx(margin_area, rel=1e-3)
+    band = r.evaluation["no_lanes_near_zones_m2"]
+    assert band > 3e4 and r.evaluation["coverage_rate"] < 0.7 and not r.complete
+    assert f"{band / 1e4:.2f} ha round the no-fly zones has no lanes" in r.why_incomplete()

@@ -88,7 +88,10 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     home, end = np.asarray(spec.start, float), np.asarray(spec.end, float)
     lead = max(0.5 * ac.swath_m, 5.0)
     radius = c.turn_radius_factor * ac.r_min_m
-    field_, excluded = cut_at_zones(c.field, spec.safety.hazards, radius, lead)
+    field_, _ = cut_at_zones(c.field, spec.safety.hazards, radius, lead)  # where lanes have room to turn
+    # the job: the field but for the zones and their margin, which no one may spray; the band round them that
+    # the lanes leave for their turns counts as not covered (it had been cut from the field judged COMPLETE)
+    target, excluded = cut_at_zones(c.field, spec.safety.hazards, 0.0, 0.0)
     eff = effective_swath(ac.swath_m, spec.evaluation.profile, c.cv_limit)
     wanted = c.lane_spacing_m if c.lane_spacing_m is not None else eff
     if c.rate_lpha is not None:  # the flow that gives the rate over the nominal spacing
@@ -171,11 +174,12 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     # a pass counts as treating its lane's width only as far as its deposit reaches that far: lanes asked for
     # wider apart than the effective swath (a 200 m field under one lane had read "coverage 1.0000, COMPLETE")
     # count the effective swath's strip each
-    evaluation, grids = evaluate_cover(spec, field_, path, spray, phase, wanted, sortie, counted_m=min(wanted, eff))
+    evaluation, grids = evaluate_cover(spec, target, path, spray, phase, wanted, sortie, counted_m=min(wanted, eff))
     evaluation["unsprayed_lane_m"] = float(sum(u["length_m"] for u in runs))
     evaluation["excluded_by_zones_m2"] = excluded
+    evaluation["no_lanes_near_zones_m2"] = target.area_m2 - field_.area_m2
     t_eval = time.perf_counter()
-    return CoverResult(spec=spec, field=field_, path=path, agl=agl, phase=phase, spray=spray, sortie=sortie,
+    return CoverResult(spec=spec, field=target, path=path, agl=agl, phase=phase, spray=spray, sortie=sortie,
                        lanes=lanes, legs=legs, spacing_m=spacing, effective_swath_m=eff, turn_radius_m=radius,
                        feasibility=combine_reports(reports, offsets), sortie_reports=reports, evaluation=evaluation,
                        direction=direction, transits=transits, unsprayed=runs, end_raises=raises,

@@ -105,6 +105,10 @@ class CoverResult:
             return ""
         cr, need = self.evaluation["coverage_rate"], self.spec.cover.min_coverage
         head = f"the deposit covers {100 * cr:.1f} % of the field, below the {100 * need:g} % asked for"
+        near = self.evaluation.get("no_lanes_near_zones_m2", 0.0)
+        if near > 0.01 * self.field.area_m2:  # the lanes' room to turn round the no-fly zones
+            head += (f": {near / 1e4:.2f} ha round the no-fly zones has no lanes, left for their ends and turns "
+                     f"({self.turn_radius_m:.1f} m radius)")
         by_cause = {}
         for u in self.unsprayed:
             by_cause.setdefault(u["cause"], []).append(u)
@@ -113,6 +117,8 @@ class CoverResult:
             carried = f"; the wind carries {100 * drift['carried_off_share']:.0f} % of the liquid off" if drift else ""
             wide = (f" (the lanes lie {self.spacing_m:.1f} m apart, farther than the {self.effective_swath_m:.1f} m "
                     "effective swath)" if self.spacing_m > self.effective_swath_m + 1e-9 else "")
+            if near > 0.01 * self.field.area_m2:
+                return f"{head}{carried}"
             return (f"{head}: every lane sprays along its length, but the passes do not reach the field's cells"
                     f"{wide}{carried}")
         cause, runs = max(by_cause.items(), key=lambda kv: sum(u["length_m"] for u in kv[1]))

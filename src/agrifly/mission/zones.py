@@ -12,7 +12,9 @@ def cut_at_zones(field_: Field, hazards, radius_m: float, lead_m: float) -> tupl
     Zones are grown by the obstacle margin, the lanes' lead and two turn radii (``radius_m``): a lane
     ending at the cut then has room for its lead and a turn outside the margin (a U-turn
     reaches one radius past the lane's end, a bulb turn between lanes closer than two radii
-    nearly two).  The band cut away next to a zone is not sprayed (``excluded_by_zones_m2``).
+    nearly two).  With ``radius_m`` and ``lead_m`` 0, the field but for the zones and their margin: what
+    may be sprayed at all (the area cut away: ``excluded_by_zones_m2``; the band between the two has no
+    lanes and counts as not covered: ``no_lanes_near_zones_m2``).
     """
     import shapely  # lazy: shapely, loaded by the field and zone geometry only
     from shapely.geometry import MultiPolygon, Polygon  # lazy: shapely
@@ -27,5 +29,6 @@ def cut_at_zones(field_: Field, hazards, radius_m: float, lead_m: float) -> tupl
     elif not isinstance(left, MultiPolygon):
         left = MultiPolygon([g for g in getattr(left, "geoms", []) if isinstance(g, Polygon)])
     if left.is_empty or left.area < 1.0:
-        raise AgriflyInputError("the no-fly zones (with their margin) cover the whole field")
+        room = f" and the {grow - hazards.margin_m:.0f} m the lanes' ends and turns need round them" if grow > hazards.margin_m else ""
+        raise AgriflyInputError(f"the no-fly zones (with their {hazards.margin_m:g} m margin{room}) cover the whole field")
     return Field(left, field_.source), field_.area_m2 - float(left.area)
