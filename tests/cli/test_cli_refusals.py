@@ -158,3 +158,12 @@ def test_a_dem_height_beyond_any_on_earth_is_a_nodata_cell(tmp_path, capsys):
                  "--iters", "3", "--no-figure", "--export", "none", "--allow-infeasible", "--out", str(tmp_path / "o")]) == 0
     assert f"agrifly: warning: DEM {str(tmp_path / 'h.asc')!r}: filled 1 nodata cell(s) from their neighbours" in \
         capsys.readouterr().err.splitlines()
+
+
+def test_a_damaged_run_store_is_refused_in_one_line(tmp_path, capsys):
+    """reproduce into a DIR whose runs/ is a file had ended in 'internal error: FileExistsError'."""
+    (tmp_path / "r").mkdir()
+    (tmp_path / "r" / "runs").write_text("x")
+    assert main(["reproduce", "--quick", "--only", "table3", "--out", str(tmp_path / "r")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith(f"agrifly: error: cannot keep the runs in {str(tmp_path / 'r' / 'runs')!r}")

@@ -15,6 +15,8 @@ import json
 import os
 from pathlib import Path
 
+from ..errors import AgriflyInputError
+
 from ..io.atomic import atomic_write_text
 from .configs import RunConfig
 
@@ -29,7 +31,10 @@ class RunStore:
     def __init__(self, root: str | os.PathLike, code: str):
         self.root = Path(root) / "runs"
         self.code = code
-        self.root.mkdir(parents=True, exist_ok=True)
+        try:
+            self.root.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:  # e.g. DIR/runs is a file
+            raise AgriflyInputError(f"cannot keep the runs in {str(self.root)!r}: {exc.strerror or exc}") from None
         self.broken_lines = 0
 
     def _paths(self, config: RunConfig) -> tuple[str, Path, Path]:
@@ -41,6 +46,8 @@ class RunStore:
         _, _, lines_path = self._paths(config)
         if not lines_path.exists():
             return {}
+        if not lines_path.is_file():
+            raise AgriflyInputError(f"the run store's {str(lines_path)!r} is not a file")
         records, broken = {}, 0
         with open(lines_path, "r", encoding="utf-8", errors="replace") as fh:
             for line in fh:
