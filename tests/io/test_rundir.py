@@ -246,3 +246,22 @@ def test_a_run_removes_every_output_of_an_earlier_run_it_does_not_write_again(tm
     assert main(["plan", "--map", "map2", "--pop", "10", "--iters", "3", "--allow-infeasible", "--export", "none",
                  "--no-figure", "--out", str(tmp_path)]) == 0
     assert sorted(p.name for p in tmp_path.iterdir()) == ["notes.txt", "path.csv", "summary.json"]
+
+
+def test_view_redraws_a_run_over_a_bare_npy_dem(tmp_path):
+    """A .npy DEM states no cell size or origin: view had refused every such run ("give them", with no flag
+    to give them by).  The run's summary keeps what it was given (dem_grid), and view reads the DEM with it."""
+    import json
+
+    import numpy as np
+
+    from agrifly.cli import main
+
+    y, x = np.mgrid[0:301, 0:301]
+    np.save(tmp_path / "hill.npy", 20.0 * np.exp(-((x - 150.0) ** 2 + (y - 150.0) ** 2) / 2000.0))
+    run = tmp_path / "run"
+    assert main(["plan", "--dem", str(tmp_path / "hill.npy"), "--dem-cell", "10", "--dem-origin", "5,7", "--start",
+                 "200,200,40", "--end", "2500,2500,40", "--export", "none", "--no-figure", "--pop", "10", "--iters",
+                 "3", "--allow-infeasible", "--out", str(run)]) == 0
+    assert json.loads((run / "summary.json").read_text())["dem_grid"] == [10.0, 10.0, 5.0, 7.0]
+    assert main(["view", str(run), "--no-open"]) == 0 and (run / "mission.html").is_file()

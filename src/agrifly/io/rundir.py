@@ -210,7 +210,9 @@ def read_run(run_dir) -> tuple[dict, np.ndarray, dict, object, object]:
     if summary.get("dem_file"):
         if not Path(summary["dem_file"]).exists():
             raise AgriflyInputError(f"the run's DEM {summary['dem_file']!r} is not there any more")
-        terrain = load_dem(summary["dem_file"], window=_run_window(run, summary)).terrain
+        grid = summary.get("dem_grid") or None  # a .npy's cell size and first node, as the run was given them
+        terrain = load_dem(summary["dem_file"], window=_run_window(run, summary), cell=grid and grid[:2],
+                           origin=grid and grid[2:]).terrain
     else:
         terrain = get_map(summary.get("map") or "map1")
     return summary, path, columns, terrain, geo_from_summary(summary.get("geo"))

@@ -144,6 +144,7 @@ class CoverResult:
             "command": "cover",
             "map": site.name,
             "dem_file": site.dem_file,
+            **({"dem_grid": list(site.dem_grid)} if site.dem_grid else {}),
             "terrain_bounds_m": [b.xmin, b.ymin, b.xmax, b.ymax],
             "field": {"source": self.field.source, "polygons": len(self.field.polygons),
                       "holes": sum(len(p.interiors) for p in self.field.polygons),

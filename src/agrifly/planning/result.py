@@ -140,6 +140,7 @@ class PlanResult:
         return {
             "map": site.name,
             "dem_file": site.dem_file,
+            **({"dem_grid": list(site.dem_grid)} if site.dem_grid else {}),
             "terrain_bounds_m": [b.xmin, b.ymin, b.xmax, b.ymax],
             "algorithm": self.result.algorithm,
             "seed": self.result.seed,

@@ -51,6 +51,9 @@ class Site:
         The DEM file's metadata (a vertical accuracy it states, :mod:`agrifly.flight.margin`).
     preset : bool
         A preset map (:mod:`agrifly.terrain.presets`): its default end points apply.
+    dem_grid : tuple
+        A ``.npy``/``.npz`` DEM's cell size and first node as read, ``(cx, cy, x0, y0)`` in its own units
+        (those a bare ``.npy`` was given): what reading it again needs (``agrifly view``); else ``()``.
     """
 
     terrain: Terrain
@@ -59,6 +62,7 @@ class Site:
     dem_file: str = ""
     tags: dict = field(default_factory=dict)
     preset: bool = False
+    dem_grid: tuple = ()
 
     @classmethod
     def of(cls, terrain, geo=None, name: str = "") -> "Site":
@@ -167,7 +171,10 @@ class SiteSource:
             window = dem.window_around([p for _, p in around],
                                        DEFAULT_READ_MARGIN_M if margin_m is None else margin_m)
         loaded = dem.load(window)
-        return Site(loaded.terrain, loaded.geo, loaded.terrain.name, os.path.abspath(dem.source), loaded.tags)
+        r = dem.raster
+        grid = (r.cx, r.cy, r.x0, r.y0) if dem.source.lower().endswith((".npy", ".npz")) else ()
+        return Site(loaded.terrain, loaded.geo, loaded.terrain.name, os.path.abspath(dem.source), loaded.tags,
+                    dem_grid=tuple(float(v) for v in grid))
 
 
 def open_source(map_name: str | None = None, dem: str | os.PathLike | None = None, *, dem_cell=None,
