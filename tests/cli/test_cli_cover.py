@@ -374,3 +374,25 @@ def test_a_cover_from_a_bowl_no_landing_leaves_says_so_and_exits_3(tmp_path):
     assert code == 3
     assert "the landing passes on 0 of 72 headings, so no cover was flown again" in stdout
     assert "where the terrain allows no take-off or landing there, --finish rtl leaves it out" in stderr
+
+
+def test_a_sortie_whose_take_off_and_landing_outlast_its_endurance_fails_its_files(tmp_path, capsys):
+    """The sorties are split on their paths alone ("take-off and landing not counted"): with a 2.35 min
+    endurance one had flown 143 s of the 141 s, FEASIBLE, files passing.  The files now check each sortie as
+    flown, take-off and landing included, against the endurance less its reserve."""
+    from agrifly.cli import main
+
+    np.savez(tmp_path / "g.npz", heights=np.zeros((301, 301)), cell=np.array([0.0001, 0.0001]),
+             origin=np.array([-84.3, 36.5]), crs="geographic")
+    argv = ["cover", "--dem", str(tmp_path / "g.npz"), "--home", "-400,-400,25", "--aircraft", "aerosonde",
+            "--spray-agl", "22", "--field", "-150,-150;150,-150;150,150;-150,150", "--no-figure", "--export", "plan"]
+    assert main([*argv, "--endurance", "2.35", "--out", str(tmp_path / "a")]) == 3
+    err = capsys.readouterr().err
+    assert "the mission files fail their checks: sortie" in err and "endurance: the sortie flies" in err
+    s = json.loads((tmp_path / "a" / "summary.json").read_text())
+    checks = [c for x in s["flight_plan"]["sorties"] for c in x["checks"] if c["name"] == "endurance"]
+    assert checks and any(not c["ok"] for c in checks)
+    assert all(c["ok"] == (c["flown_s"] <= c["usable_s"] + 1e-6) for c in checks)
+    assert main([*argv, "--endurance", "10", "--out", str(tmp_path / "b")]) in (0, 3)
+    s = json.loads((tmp_path / "b" / "summary.json").read_text())
+    assert all(c["ok"] for x in s["flight_plan"]["sorties"] for c in x["checks"] if c["name"] == "endurance")

@@ -217,12 +217,33 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
         if settings.autopilot == "ardupilot":  # ardupilot_params writes RTL_AUTOLAND 2 beside DO_LAND_START
             failsafe = ("RTL_AUTOLAND 2 flies the landing sequence at once; with RTL_AUTOLAND 1, the return home: "
                         + failsafe)
+    endurance = _endurance_check(spec, path, take_off, landing)
+    if endurance is not None:
+        checks.append(endurance)
     wp = np.array([item.sample for item in out], dtype=int)
     deviation = max_deviation(path, kept)
     checks.append(Check("waypoints", deviation <= tol + 1e-6,
                         f"waypoints: {len(samples)} within {deviation:.2f} m of the path (tolerance {tol:g} m)",
                         {"count": len(samples), "max_deviation_m": deviation}))
     return Sortie(out, checks, wp, home, take_off, landing, rally, failsafe), (None if rally else rtl_alt)
+
+
+def _endurance_check(spec, path, take_off: dict | None, landing: dict | None) -> Check | None:
+    """A tank mission's sortie as its file flies it, take-off climb and landing glide and float included,
+    against the time its endurance leaves it, ``(1 - reserve) endurance`` (None without an endurance).  The
+    sorties are split on their paths alone: a sortie within the split had flown 143 s of a 141 s endurance
+    with its take-off and landing (2026-12-25)."""
+    cover = spec.cover
+    if cover is None or cover.endurance_s is None:
+        return None
+    metres = float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+    ends = (take_off or {}).get("run_m", 0.0) + (landing or {}).get("run_m", 0.0) + (landing or {}).get("strip_m", 0.0)
+    flown = (metres + ends) / spec.air_aircraft.airspeed_mps
+    usable = (1.0 - cover.reserve) * cover.endurance_s
+    ok = flown <= usable + 1e-6
+    return Check("endurance", ok, f"endurance: the sortie flies {flown:.0f} s with its take-off and landing, "
+                 f"{'within' if ok else 'more than'} the {usable:.0f} s its {cover.endurance_s:.0f} s endurance "
+                 f"leaves past the {100 * cover.reserve:g} % reserve", {"flown_s": flown, "usable_s": usable})
 
 
 def _rally_if_needed(spec, path, home, items, check, alt, straight: bool = False):
