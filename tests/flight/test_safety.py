@@ -187,11 +187,18 @@ def test_cover_cuts_lanes_at_a_no_fly_zone():
               hazards=hz)
     assert r.feasibility.feasible, r.why_not_flyable()
     grow = 5.0 + 10.0 + 2 * 1.2 * FixedWing().r_min_m  # margin, lead, two turn radii
-    assert r.evaluation["excluded_by_zones_m2"] == pytest.approx(60 * 60 + 4 * 60 * grow + np.pi * grow**2, rel=1e-3)
+    grown = lambda d: 60 * 60 + 4 * 60 * d + np.pi * d**2  # noqa: E731 (the barn grown by d, m^2)
+    # no one may spray the barn and its margin; the band the lanes leave round it for their turns is the job's
+    # too, and not covered (since 2026-12-25: it had been cut from the field judged)
+    assert r.evaluation["excluded_by_zones_m2"] == pytest.approx(grown(5.0), rel=1e-3)
+    assert r.evaluation["no_lanes_near_zones_m2"] == pytest.approx(grown(grow) - grown(5.0), rel=1e-3)
+    assert r.field.area_m2 == pytest.approx(316 * 316 - grown(5.0), rel=1e-3)
     x, y = r.path[:, 0], r.path[:, 1]
     assert np.all(hz.zone_signed_distance(x, y) >= 5.0 - 1e-6)
-    # of the field left to spray: straight lanes cut at the keep-out's rounded corners leave gaps there
-    assert r.evaluation["coverage_rate"] >= 0.9
+    laid = (r.field.area_m2 - r.evaluation["no_lanes_near_zones_m2"]) / r.field.area_m2
+    # of the field laid with lanes nearly all is covered (straight lanes cut at the keep-out's rounded corners
+    # leave gaps there), the band not: the job is incomplete
+    assert 0.9 * laid <= r.evaluation["coverage_rate"] <= laid + 0.05 and not r.complete
 
 
 @pytest.fixture(scope="module")
