@@ -116,3 +116,25 @@ def test_evaluate_reproduces_the_irrigation_of_the_plan_and_the_cover_that_wrote
     assert main(["evaluate", str(cov / "path.csv"), "--map", "map1", "--swath", repr(ev["counted_width_m"]),
                  "--airspeed", "10", "--polygon", field, "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["coverage_rate"] == ev["coverage_rate"]
+
+
+def test_evaluate_over_a_field_in_a_wind_counts_the_spray_where_it_lands(tmp_path, capsys):
+    """A cover flown in 3 m/s from the east, its lanes moved upwind so that the spray lands on the field: its
+    evaluation counts each pass where its spray lands.  evaluate over the field had counted it under the
+    aircraft (coverage 0.840 against the cover's 0.983); over a --polygon it now counts it where it lands, as
+    the cover and simulate over a field do (their grids and release heights differ by a little)."""
+    import numpy as np
+
+    from agrifly.cli import main
+
+    np.savez(tmp_path / "g.npz", heights=np.zeros((301, 301)), cell=np.array([0.0001, 0.0001]),
+             origin=np.array([-84.3, 36.5]), crs="geographic")
+    field = "-150,-150;150,-150;150,150;-150,150"
+    cov = tmp_path / "cover"
+    assert main(["cover", "--dem", str(tmp_path / "g.npz"), "--home", "-400,-400,25", "--field", field, "--wind", "3,90",
+                 "--no-figure", "--export", "none", "--out", str(cov)]) == 0
+    ev = json.loads((cov / "summary.json").read_text())["evaluation"]
+    capsys.readouterr()
+    assert main(["evaluate", str(cov / "path.csv"), "--dem", str(tmp_path / "g.npz"), "--swath", repr(ev["counted_width_m"]),
+                 "--wind", "3,90", "--polygon", field, "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["coverage_rate"] == pytest.approx(ev["coverage_rate"], abs=0.01)

@@ -101,7 +101,7 @@ def cmd_evaluate(args) -> int:
                                   c_ideal=args.c_ideal, swath_model=args.swath_model, profile=args.profile)
     report = evaluate_irrigation(path, site.terrain, FixedWing().overridden(airspeed_mps=args.airspeed), settings,
                                  parse_vertices(args.polygon, "--polygon") if args.polygon else None, wind=weather.wind,
-                                 spectrum=weather.spectrum, spray=None if on is None else on != 0)
+                                 spectrum=weather.spectrum, spray=None if on is None else on != 0, count_landed=bool(args.polygon))
     sys.stdout.write(summary_json(report) if args.json else
                      text.evaluate_text(args.path_csv, path.shape[0], site.name, report) + "\n")
     return 0
