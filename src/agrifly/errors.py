@@ -76,11 +76,20 @@ def _show(value) -> str:
 MAX_HORIZONTAL_M, MAX_ALTITUDE_M = 2.0e7, 1.0e5
 
 
+def on_earth(xyz):
+    """Whether each local point ``(..., 3)`` (m) lies within :data:`MAX_HORIZONTAL_M` across and
+    :data:`MAX_ALTITUDE_M` up or down (False where not finite): ``(...)`` bool."""
+    import numpy as np  # here, not above: as require_finite's
+
+    p = np.asarray(xyz, dtype=float)
+    with np.errstate(invalid="ignore"):
+        return (np.maximum(np.abs(p[..., 0]), np.abs(p[..., 1])) <= MAX_HORIZONTAL_M) & (np.abs(p[..., 2]) <= MAX_ALTITUDE_M)
+
+
 def require_on_earth(name: str, xyz) -> tuple[float, float, float]:
-    """``xyz`` (m, local) as three floats, refused unless finite and within :data:`MAX_HORIZONTAL_M`
-    across and :data:`MAX_ALTITUDE_M` up or down."""
+    """``xyz`` (m, local) as three floats, refused unless finite and :func:`on_earth`."""
     x, y, z = (float(v) for v in require_finite(name, xyz).reshape(-1))
-    if max(abs(x), abs(y)) > MAX_HORIZONTAL_M or abs(z) > MAX_ALTITUDE_M:
+    if not on_earth((x, y, z)):
         raise AgriflyInputError(f"{name} ({x:g}, {y:g}, {z:g}) m lies beyond any place on Earth (|x|, |y| <= "
                                 f"{MAX_HORIZONTAL_M:g} m, |z| <= {MAX_ALTITUDE_M:g} m)")
     return x, y, z

@@ -136,12 +136,13 @@ class FixedWing:
             value = float(require_finite(name, getattr(self, name)))
             if value < 0:
                 raise AgriflyInputError(f"{name} must be >= 0, got {value:g}")
-        for name in ("min_clearance_m", "spray_agl_min_m", "spray_agl_max_m", "max_agl_m", "tracking_m", "cross_track_m"):
-            if getattr(self, name) > MAX_ALTITUDE_M:  # a height or distance no aircraft flies: a mistake
-                raise AgriflyInputError(f"{name} must be at most {MAX_ALTITUDE_M:g} m, got {getattr(self, name):g}")
+            if name.endswith("_m") and value > MAX_ALTITUDE_M:  # a height or distance no aircraft flies: a mistake
+                raise AgriflyInputError(f"{name} must be at most {MAX_ALTITUDE_M:g} m, got {value:g}")
         if self.strip_fall_pct is not None and not float(require_finite("strip_fall_pct", self.strip_fall_pct)) >= 0:
             raise AgriflyInputError(f"strip_fall_pct must be >= 0, got {self.strip_fall_pct:g}")
-        if not float(require_finite("max_agl_m", self.max_agl_m)) > self.min_clearance_m:
+        if float(require_finite("max_agl_m", self.max_agl_m)) > MAX_ALTITUDE_M:
+            raise AgriflyInputError(f"max_agl_m must be at most {MAX_ALTITUDE_M:g} m, got {self.max_agl_m:g}")
+        if not self.max_agl_m > self.min_clearance_m:
             raise AgriflyInputError(
                 f"max_agl_m ({self.max_agl_m:g}) must exceed min_clearance_m ({self.min_clearance_m:g})"
             )

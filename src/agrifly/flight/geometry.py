@@ -123,6 +123,12 @@ def without_repeats(path) -> np.ndarray:
     return path if keep.all() else path[keep]
 
 
+def sortie_cuts(sortie) -> np.ndarray:
+    """Where each sortie after the first begins in a per-sample ``sortie`` column (a run of equal numbers is
+    one sortie), for :func:`numpy.split`; none for ``None`` (one sortie)."""
+    return np.zeros(0, dtype=int) if sortie is None else np.flatnonzero(np.diff(np.asarray(sortie))) + 1
+
+
 def along_track(xy) -> np.ndarray:
     """Horizontal distance (m) of each vertex from the first along a polyline ``(..., M, 2+)``: ``(..., M)``."""
     xy = np.asarray(xy, dtype=float)

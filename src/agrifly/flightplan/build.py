@@ -54,6 +54,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..flight.geometry import sortie_cuts
 from ..terrain.base import height_beyond, height_clamped
 from . import items as it
 from .ends import build_landing, build_take_off
@@ -293,8 +294,7 @@ def build_flight_plan(spec, path: np.ndarray, spray: np.ndarray | None = None,
     ac = spec.flight_aircraft
     if spray is None:
         spray = band_spray(spec, path)
-    sortie = np.zeros(len(path), int) if sortie is None else np.asarray(sortie)
-    cuts = np.flatnonzero(np.diff(sortie)) + 1
+    cuts = sortie_cuts(sortie)
     sorties, rtl_alts = [], []
     tol = spec.flight_plan.waypoint_tolerance_m
     for part, sp in zip(np.split(path, cuts), np.split(np.asarray(spray, bool), cuts)):

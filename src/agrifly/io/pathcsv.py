@@ -11,7 +11,7 @@ import os
 
 import numpy as np
 
-from ..errors import AgriflyInputError, require_on_earth
+from ..errors import AgriflyInputError, on_earth, require_on_earth
 from ..terrain.base import height_clamped
 from ..terrain.geo import GeoReference
 
@@ -67,7 +67,7 @@ def read_path_csv(filename, columns: dict | None = None):
     idx = [header_names.index(c) for c in ("x", "y", "z")]
     wanted = {} if columns is None else {k.lower(): kind for k, kind in columns.items()}
     extra = {k: header_names.index(k) for k in wanted if k in header_names}
-    rows, extras = [], {k: [] for k in extra}
+    rows, lines, extras = [], [], {k: [] for k in extra}
     try:
         for line_no, row in enumerate(reader, start=2):
             if not row or all(not cell.strip() for cell in row):
@@ -80,10 +80,8 @@ def read_path_csv(filename, columns: dict | None = None):
                 raise AgriflyInputError(
                     f"path file {name!r}, line {line_no}: expected numbers in columns x,y,z, got {row[:4]!r}"
                 ) from None
-            if not all(np.isfinite(values)):
-                raise AgriflyInputError(f"path file {name!r}, line {line_no}: NaN or infinite coordinate")
-            require_on_earth(f"path file {name!r}, line {line_no}: the sample", values)
             rows.append(values)
+            lines.append(line_no)
             for k, i in extra.items():
                 try:
                     value = row[i].strip() if wanted[k] is str else float(row[i])
@@ -95,9 +93,15 @@ def read_path_csv(filename, columns: dict | None = None):
                                             f"{'a value' if wanted[k] is str else 'a number'} in column {k}") from None
     except csv.Error as exc:
         raise AgriflyInputError(f"path file {name!r} is not valid CSV: {exc}") from None
+    samples = np.array(rows, dtype=float).reshape(-1, 3)
+    placed = on_earth(samples)  # every sample at once, the first that is not named by its line
+    if not placed.all():
+        i = int(np.argmin(placed))
+        if not np.isfinite(samples[i]).all():
+            raise AgriflyInputError(f"path file {name!r}, line {lines[i]}: NaN or infinite coordinate")
+        require_on_earth(f"path file {name!r}, line {lines[i]}: the sample", samples[i])
     if len(rows) < 2:
         raise AgriflyInputError(f"path file {name!r} has {len(rows)} sample(s); a path needs at least 2")
-    samples = np.array(rows, dtype=float)
     if columns is None:
         return samples
     return samples, {k: (np.array(extras[k], dtype=wanted[k]) if k in extra else None) for k in wanted}

@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import AgriflyInputError
+from ..flight.geometry import sortie_cuts
 from ..flight.aircraft import FixedWing
 from ..flight.feasibility import check_path
 from ..flightplan import build_flight_plan
@@ -207,23 +208,30 @@ def read_run(run_dir) -> tuple[dict, np.ndarray, dict, object, object]:
     except (OSError, ValueError) as exc:
         raise AgriflyInputError(f"cannot read {str(run / 'summary.json')!r}: {exc}") from None
     path, columns = read_path_csv(run / "path.csv", columns={"phase": str, "spray": int, "sortie": int})
+    geo = geo_from_summary(summary.get("geo"))
     if summary.get("dem_file"):
         if not Path(summary["dem_file"]).exists():
             raise AgriflyInputError(f"the run's DEM {summary['dem_file']!r} is not there any more")
         grid = summary.get("dem_grid") or None  # a .npy's cell size and first node, as the run was given them
-        terrain = load_dem(summary["dem_file"], window=_run_window(run, summary), cell=grid and grid[:2],
-                           origin=grid and grid[2:]).terrain
+        terrain = load_dem(summary["dem_file"], window=_run_window(run, summary.get("terrain_bounds_m"), geo),
+                           cell=grid and grid[:2], origin=grid and grid[2:]).terrain
     else:
         terrain = get_map(summary.get("map") or "map1")
-    return summary, path, columns, terrain, geo_from_summary(summary.get("geo"))
+    return summary, path, columns, terrain, geo
 
 
-def _run_window(run: Path, summary: dict):
-    """The part of a run's DEM to read: the part its search read (``terrain_bounds_m``), and as far as its
-    mission files' home, items and rally points reach (a take-off's launch point, a terrain-frame item or a
-    rally point may lie beyond it, where the files' checks read further: :meth:`MissionSpec.for_files`)."""
-    window, geo = summary.get("terrain_bounds_m"), geo_from_summary(summary.get("geo"))
-    files = sorted(run.glob("mission*.plan")) or sorted(run.glob("mission*.waypoints"))
+def _mission_files(run: Path) -> list[Path]:
+    """A run's mission files, one per sortie in order: its ``.plan`` files, which name the firmware, else its
+    ``.waypoints``, which do not."""
+    return sorted(sorted(run.glob("mission*.plan")) or sorted(run.glob("mission*.waypoints")), key=sortie_number)
+
+
+def _run_window(run: Path, window, geo):
+    """The part of a run's DEM to read: the part its search read (``window``, its ``terrain_bounds_m``), and
+    as far as its mission files' home, items and rally points reach (a take-off's launch point, a
+    terrain-frame item or a rally point may lie beyond it, where the files' checks read further:
+    :meth:`MissionSpec.for_files`)."""
+    files = _mission_files(run)
     pts = np.array([xy for f in files for xy in mission_points(f, geo)]) if window and geo and files else None
     if pts is None or not len(pts):
         return window
@@ -236,10 +244,9 @@ def _mission_read(run: Path, terrain, geo) -> list | None:
     """What a run's mission files fly (``mission.plan``, which names the firmware, else ``mission.waypoints``,
     which does not; one per sortie),
     read back as a flight would read them, with ``mission.param``'s return; None without files."""
-    files = sorted(run.glob("mission*.plan")) or sorted(run.glob("mission*.waypoints"))  # a .plan names its firmware
+    files = _mission_files(run)
     if not files or geo is None:
         return None
-    files.sort(key=sortie_number)
     params = read_param_file(run / "mission.param") if (run / "mission.param").is_file() else {}
     rtl, radius, site = rtl_of(params), abs(rtl_loiter_radius(params)), Site(terrain, geo, str(run))
     out = []
@@ -262,9 +269,9 @@ def _waypoints_read(mission: list | None, path: np.ndarray, sortie=None) -> np.n
     home); None without mission files."""
     if mission is None:
         return None
-    bounds = np.concatenate([[0], np.flatnonzero(np.diff(sortie)) + 1 if sortie is not None else [], [len(path)]])
+    bounds = [0, *sortie_cuts(sortie).tolist(), len(path)]
     out = []
-    for (_, items, _, _), start, stop in zip(mission, bounds[:-1].astype(int), bounds[1:].astype(int)):
+    for (_, items, _, _), start, stop in zip(mission, bounds[:-1], bounds[1:]):
         for item in items:
             if item.command != NAV_WAYPOINT or item.xyz is None:
                 continue

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import AgriflyInputError
+from ..flight.geometry import sortie_cuts
 from ..io.missionfiles import read_mission, read_param_file, read_rally, sortie_number
 from ..io.pathcsv import read_path_csv
 from ..spec import FlightPlanSettings
@@ -212,10 +213,9 @@ def simulate_files(spec: FlightSpec, files, planned=None) -> tuple[list, dict]:
             warnings.warn("a path CSV is flown without a pump or its spray scored: the pump settings and the droplet "
                           "spectrum do nothing here (they act on mission files)")
         path, columns = read_path_csv(files[0], columns={"sortie": int})
-        sizes = np.diff(np.concatenate([[0], np.flatnonzero(np.diff(columns["sortie"])) + 1, [len(path)]])) \
-            if columns["sortie"] is not None else [len(path)]
-        if min(sizes) < 2:  # simulate_sorties flies each run of one sortie number
-            raise AgriflyInputError(f"path file {files[0]!r}: a sortie of {min(sizes)} sample; a flight needs at least 2")
+        least = min(len(p) for p in np.split(path, sortie_cuts(columns["sortie"])))  # each sortie is flown alone
+        if least < 2:
+            raise AgriflyInputError(f"path file {files[0]!r}: a sortie of {least} sample; a flight needs at least 2")
         sims = fly_path_file(spec, path, columns["sortie"])
         summary = mission_summary(sims)
     else:

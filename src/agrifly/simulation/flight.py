@@ -25,6 +25,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import AgriflyInputError, require_finite
+from ..flight.geometry import sortie_cuts
 from ..flight.presets import Preset, get_aircraft
 from ..flight.vertical import margin_floor
 from ..terrain.base import height_clamped
@@ -411,9 +412,7 @@ def simulate_sorties(path, sortie, terrain=None, **kwargs) -> list[Simulation]:
     Keyword arguments are those of :func:`simulate`.
     """
     path = np.asarray(path, dtype=float)
-    sortie = np.zeros(len(path), dtype=int) if sortie is None else np.asarray(sortie)
-    cuts = np.flatnonzero(np.diff(sortie)) + 1
-    return [simulate(part, terrain, **kwargs) for part in np.split(path, cuts) if len(part) >= 2]
+    return [simulate(part, terrain, **kwargs) for part in np.split(path, sortie_cuts(sortie)) if len(part) >= 2]
 
 
 def mission_summary(sims: list[Simulation]) -> dict:
