@@ -50,7 +50,7 @@ def test_an_end_before_a_wall_is_arrived_at_on_a_heading_a_way_home_leaves_on():
     # tangent by half the angle the chord subtends at the curve radius
     d = r.path[-1, :2] - r.path[-2, :2]
     off = math.degrees(math.asin(float(np.hypot(*d)) / (2.0 * CURVE_RADIUS_FACTOR * spec.flight_aircraft.r_min_m)))
-    assert math.degrees(math.atan2(d[0], d[1])) % 360.0 == pytest.approx(w["end_heading_deg"], abs=off + 0.1)
+    assert _apart(math.degrees(math.atan2(d[0], d[1])), w["end_heading_deg"]) <= off + 0.1
     assert r.summary()["way_home"] == w and r.summary()["route"]["end_heading_deg"] == w["end_heading_deg"]
     assert r.result.evaluations > first.result.evaluations  # both plans count
     assert way_home_line(w) == (f"way home: no return to launch passed from the {w['arrived_deg']:.0f} deg the first "
@@ -118,8 +118,8 @@ def test_a_landing_into_a_wall_is_planned_again_to_arrive_on_a_heading_it_passes
     assert e["found"] and e["replanned"] == "landing" and e["failed"] == ["landing"]
     assert e["heading_deg"] in e["landing_headings_deg"] and 1 <= e["planned_again"] <= e["headings_tried"]
     assert r.feasibility.feasible and flight_plan_of(r).ok, flight_plan_of(r).problems()
-    assert math.degrees(math.atan2(*_chord(r, spec, -1)[0])) % 360.0 == pytest.approx(e["heading_deg"],
-                                                                                    abs=_chord(r, spec, -1)[1])
+    chord, off = _chord(r, spec, -1)
+    assert _apart(math.degrees(math.atan2(*chord)), e["heading_deg"]) <= off
     assert r.summary()["end_headings"] == e and r.summary()["route"]["end_heading_deg"] == e["heading_deg"]
     assert r.result.evaluations > first.result.evaluations
     assert end_headings_line(e) == ("take-off and landing: the landing failed on the heading the first plan flew; "
@@ -144,8 +144,13 @@ def test_a_take_off_over_a_cliff_is_planned_again_to_leave_on_a_heading_it_passe
     e = r.end_headings
     assert e["found"] and e["replanned"] == "take-off", e
     assert flight_plan_of(r).ok and r.summary()["route"]["start_heading_deg"] == e["heading_deg"]
-    assert math.degrees(math.atan2(*_chord(r, spec, 0)[0])) % 360.0 == pytest.approx(e["heading_deg"],
-                                                                                   abs=_chord(r, spec, 0)[1])
+    chord, off = _chord(r, spec, 0)
+    assert _apart(math.degrees(math.atan2(*chord)), e["heading_deg"]) <= off
+
+
+def _apart(a: float, b: float) -> float:
+    """How far apart two headings (deg) are, the short way round: 0.7 and 355 are 5.7 apart."""
+    return abs((a - b + 180.0) % 360.0 - 180.0)
 
 
 def _chord(r, spec, at: int):
