@@ -167,3 +167,13 @@ def test_a_damaged_run_store_is_refused_in_one_line(tmp_path, capsys):
     assert main(["reproduce", "--quick", "--only", "table3", "--out", str(tmp_path / "r")]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"agrifly: error: cannot keep the runs in {str(tmp_path / 'r' / 'runs')!r}")
+
+
+@pytest.mark.parametrize("command", ["evaluate", "export", "simulate"])
+def test_a_path_wholly_off_the_map_is_refused_alike_by_every_command_that_reads_one(tmp_path, capsys, command):
+    (tmp_path / "off.csv").write_text("x,y,z\n5000,5000,30\n5100,5000,30\n")  # map1 is 200 m square
+    out = ["--out", str(tmp_path / "o")] if command != "evaluate" else []
+    assert main([command, str(tmp_path / "off.csv"), "--map", "map1", *out]) == 2
+    assert capsys.readouterr().err == (f"agrifly: error: the path in {str(tmp_path / 'off.csv')!r} lies entirely "
+                                       "outside the map (x in [0, 200], y in [0, 200])\n")
+    assert not (tmp_path / "o").exists()

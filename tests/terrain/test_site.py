@@ -56,7 +56,8 @@ def test_a_paths_read_window_holds_its_samples_on_the_dem(tmp_path):
     path = np.array([[100.0, 100.0, 5.0], [400.0, 150.0, 5.0], [5000.0, 5000.0, 5.0]])
     corners = samples_inside(src, path, "p.csv")
     assert corners == [("p.csv", (100.0, 100.0)), ("p.csv", (400.0, 150.0))]
-    assert samples_inside(src, path[2:], "p.csv") is None
+    with pytest.raises(AgriflyInputError, match=r"the path in 'p.csv' lies entirely outside the map \(x in \[0, "):
+        samples_inside(src, path[2:], "p.csv")
 
 
 def test_a_point_in_degrees_off_the_terrain_is_told_in_degrees_with_the_swap_hint():

@@ -153,12 +153,8 @@ def path_site(args, path, ac: FixedWing | None = None):
     """The site of a path file's commands (evaluate, export): the terrain around its samples (for
     export, with the aircraft ``ac``, farther where its take-off or landing line needs it)."""
     src = source(args)
-    around = samples_inside(src, path, os.fspath(args.path_csv))
-    if around is None:
-        b = src.bounds
-        raise AgriflyInputError(f"the path in {args.path_csv!r} lies entirely outside the map "
-                                f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])")
-    return _read(args, src, ("the path's start", path[0]), ("the path's end", path[-1]), ac, around=around)[0].check
+    return _read(args, src, ("the path's start", path[0]), ("the path's end", path[-1]), ac,
+                 around=samples_inside(src, path, os.fspath(args.path_csv)))[0].check
 
 
 def flight_spec(args) -> FlightSpec:

@@ -192,11 +192,14 @@ def open_source(map_name: str | None = None, dem: str | os.PathLike | None = Non
     return SiteSource(dem=open_dem(dem, cell=dem_cell, origin=dem_origin))
 
 
-def samples_inside(source: SiteSource, path: np.ndarray, label: str) -> list | None:
-    """``around`` for :meth:`SiteSource.load` of a path: the corners of its samples on the DEM (None
-    when none is; the samples off it are refused or reported by whoever flies the path)."""
+def samples_inside(source: SiteSource, path: np.ndarray, label: str) -> list:
+    """``around`` for :meth:`SiteSource.load` of a path: the corners of its samples on the DEM (the
+    samples off it are refused or reported by whoever flies the path); a path with no sample on it is
+    refused, naming the terrain's extent."""
     inside = source.bounds.contains(path[:, 0], path[:, 1])
     if not inside.any():
-        return None
+        b = source.bounds
+        raise AgriflyInputError(f"the path in {label!r} lies entirely outside the map "
+                                f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])")
     xy = path[inside, :2]
     return [(label, tuple(float(v) for v in xy.min(axis=0))), (label, tuple(float(v) for v in xy.max(axis=0)))]
