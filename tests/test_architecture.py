@@ -67,8 +67,9 @@ def test_no_source_file_is_overgrown_and_the_command_line_is_thin():
     # --max-agl (its ceiling judged, issue 25) paid for by a one-use helper folded into its caller; - the DEM
     # read and the obstacles' placement moved into the library (read_for_mission, mission_safety); + the refusal
     # naming --launch air / --finish rtl where the terrain allows no take-off or landing; - the aircraft's
-    # overrides moved into FixedWing.overridden
-    assert sum(sizes[p] for p in cli) < 834
+    # overrides moved into FixedWing.overridden; - a path wholly off the map refused by terrain.site.samples_inside,
+    # --simulate's flight by simulation.files.simulate_result
+    assert sum(sizes[p] for p in cli) < 829
     handlers = [n for p in cli for n in ast.parse(p.read_text()).body
                 if isinstance(n, ast.FunctionDef) and n.name.startswith("cmd_")]
     assert handlers and max(n.end_lineno - n.lineno + 1 for n in handlers) <= 30

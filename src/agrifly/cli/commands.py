@@ -9,7 +9,7 @@ import webbrowser
 from ..experiments import reproduce
 from ..flight.aircraft import FixedWing
 from ..flight.presets import get_aircraft
-from ..flightplan import flight_plan_of, planned_spray
+from ..flightplan import flight_plan_of
 from ..flightplan.replan import cover_mission, plan_mission
 from ..io import report as text
 from ..io.figures import FigureWorker, render_cover_pngs, render_plan_pngs
@@ -20,7 +20,7 @@ from ..io.progress import SearchProgress, progress_wanted
 from ..io.rundir import view_run, write_cover_outputs, write_export, write_plan_outputs, write_simulation_outputs
 from ..optimizers import algorithm_names, get_algorithm
 from ..optimizers.bench import run_bench, summary_table
-from ..simulation.files import flight_spec_of, mission_files_written, simulate_files
+from ..simulation.files import simulate_files, simulate_result
 from ..spray.evaluate import IrrigationSettings, evaluate_irrigation
 from ..spray.target import parse_vertices
 from ..terrain.presets import MAP_BOUNDS, PRESETS
@@ -33,9 +33,7 @@ def _fly(args, result, written: dict) -> dict | None:
     plan's; flown.csv, simulation.json, flight.png."""
     if not args.simulate:
         return None
-    counted = (getattr(result, "evaluation", None) or {}).get("counted_width_m")  # a cover mission's lane spacing
-    flown = flight_spec_of(result.spec, get_aircraft(args.aircraft), counted)  # the result's: a --rate's flow
-    sims, flight = simulate_files(flown, mission_files_written(written), planned=(result.path, planned_spray(result)))
+    sims, flight = simulate_result(result, get_aircraft(args.aircraft), written)
     written.update(write_simulation_outputs(sims, flight, args.out, figure=not args.no_figure))
     return flight
 

@@ -19,6 +19,7 @@ import numpy as np
 
 from ..errors import AgriflyInputError
 from ..flight.geometry import sortie_cuts
+from ..flightplan import planned_spray
 from ..io.missionfiles import read_mission, read_param_file, read_rally, sortie_number
 from ..io.pathcsv import read_path_csv
 from ..spec import FlightPlanSettings
@@ -233,6 +234,26 @@ def simulate_files(spec: FlightSpec, files, planned=None) -> tuple[list, dict]:
     summary["margin"] = margin.describe() + (f"; the flight may use the {margin.tracking_m:g} m tracking allowance"
                                              if margin.tracking_m else "")
     return sims, summary
+
+
+def simulate_result(result, preset, written: dict) -> tuple[list, dict]:
+    """Fly the mission files written for ``result`` (``--simulate``): ``(flights, simulation.json's summary)``.
+
+    Parameters
+    ----------
+    result : PlanResult or CoverResult
+        The mission planned: its spec (terrain, aircraft, margin, weather, pump, field), its path and
+        sprayer as the planned spray the flown one is scored beside; a cover mission's passes are counted
+        as wide as its own evaluation counts them (its lane spacing, ``evaluation.counted_width_m``).
+    preset : AircraftPreset
+        The JSBSim model flown (:func:`agrifly.flight.presets.get_aircraft`).
+    written : dict
+        The run's files, name -> path (what the run's writer returns); its mission files are flown,
+        one per sortie (:func:`mission_files_written`).
+    """
+    counted = (getattr(result, "evaluation", None) or {}).get("counted_width_m")
+    return simulate_files(flight_spec_of(result.spec, preset, counted), mission_files_written(written),
+                          planned=(result.path, planned_spray(result)))
 
 
 def mission_files_written(written: dict) -> list:
