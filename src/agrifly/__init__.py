@@ -41,6 +41,7 @@ _EXPORTS = {  # name -> the module that defines it, imported on first use (PEP 5
     "minimize": ".optimizers",
     "run_batch": ".optimizers",
     "PathEncoding": ".planning.encoding",
+    "TerrainFollowingEncoding": ".planning.encoding",
     "make_problem": ".planning.plan",
     "plan": ".planning.plan",
     "plan_batch": ".planning.plan",
@@ -48,6 +49,7 @@ _EXPORTS = {  # name -> the module that defines it, imported on first use (PEP 5
     "PlanResult": ".planning.result",
     "DEFAULT_WEIGHTS": ".spec",
     "CoverSettings": ".spec",
+    "FlightPlanSettings": ".spec",
     "MissionSpec": ".spec",
     "Penalty": ".spec",
     "SearchSettings": ".spec",
@@ -89,9 +91,9 @@ __version__ = "0.1.0"
 
 __all__ = [
     "AgriflyInputError", "Bounds", "CoverResult", "CoverSettings", "DEFAULT_WEIGHTS", "FeasibilityReport", "Field",
-    "FixedWing", "GaussianHills", "GeoPoint", "GridTerrain", "IrrigationSettings", "MissionSpec", "OutsideTerrainError",
+    "FixedWing", "FlightPlanSettings", "GaussianHills", "GeoPoint", "GridTerrain", "IrrigationSettings", "MissionSpec", "OutsideTerrainError",
     "PathEncoding", "PathProblem", "Penalty", "PlanResult", "Result", "Safety", "Search", "SearchSettings", "Site",
-    "Spectrum", "Terrain", "Weather", "Weights", "Wind", "algorithm_names", "check_path", "cover", "cover_mission",
+    "Spectrum", "Terrain", "TerrainFollowingEncoding", "Weather", "Weights", "Wind", "algorithm_names", "check_path", "cover", "cover_mission",
     "get_algorithm",
     "get_map", "make_problem", "map_names", "minimize", "mission_safety", "open_source", "plan", "plan_batch",
     "plan_mission", "plan_with_way_home", "read_field", "read_for_mission", "read_obstacles", "run_batch",

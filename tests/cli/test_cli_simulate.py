@@ -150,3 +150,30 @@ def test_simulate_an_unflyable_plan_that_crashes_reports_it_and_exits_3(tmp_path
         assert "NOT FLOWN WITHIN TOLERANCE: flew into the ground" in cap.out
     # unflyable and not flown: the plan's verdict speaks first; with --allow-infeasible the flight's
     assert ("not flown within tolerance in JSBSim" in errors[0]) == ("--allow-infeasible" in extra)
+
+
+def test_a_run_directory_is_flown_as_its_mission_files(tmp_path, capsys, mission_file):
+    """``agrifly simulate RUN_DIR`` flies the run's mission files with its mission.param, as naming them does
+    (the README's cover example names the directory: a tank mission's files are mission-1, mission-2, ...)."""
+    flights = []
+    for name, target in (("dir", mission_file.parent), ("file", mission_file)):
+        assert main(["simulate", str(target), "--map", "map1", "--json", "--no-figure", "--out", str(tmp_path / name)]) in (0, 3)
+        flights.append(json.loads(capsys.readouterr().out))
+    for f in flights:
+        f.pop("wall_time_s")
+    assert flights[0]["files"] == [str(mission_file)] and flights[0] == flights[1]
+    (tmp_path / "empty").mkdir()
+    assert main(["simulate", str(tmp_path / "empty"), "--map", "map1", "--out", str(tmp_path / "o")]) == 2
+    assert capsys.readouterr().err == (f"agrifly: error: {str(tmp_path / 'empty')!r} is a directory with no mission "
+                                       "files (mission*.waypoints or mission*.plan) in it\n")
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_runs_sorties_are_flown_in_their_order_not_a_globs(tmp_path):
+    from agrifly.simulation.files import with_runs
+
+    for n in (1, 2, 10):
+        (tmp_path / f"mission-{n}.waypoints").write_text("")
+        (tmp_path / f"mission-{n}.plan").write_text("")
+    assert with_runs([tmp_path]) == [str(tmp_path / f"mission-{n}.waypoints") for n in (1, 2, 10)]
+    assert with_runs(["a.plan", "b.plan"]) == ["a.plan", "b.plan"]  # files as given

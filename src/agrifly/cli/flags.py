@@ -198,8 +198,9 @@ def cover(c) -> None:
 
 def simulate(m) -> None:
     m.add_argument("files", nargs="+", metavar="FILE",
-                   help="mission files, one per sortie, flown as ArduPlane's AUTO mode; or one CSV naming x, y, z "
-                        "(m), flown as a path (a sortie column splits it into flights)")
+                   help="mission files, one per sortie, flown as ArduPlane's AUTO mode, or a run's directory (its "
+                        "mission files in sortie order); or one CSV naming x, y, z (m), flown as a path (a sortie "
+                        "column splits it into flights)")
     _terrain(m)
     _flags(m, [
         ("--aircraft", "aerosonde", "NAME", "the model to fly: " + ", ".join(aircraft_names())),

@@ -16,7 +16,7 @@ from ..io.geofiles import mission_safety, read_field
 from ..io.missionfiles import mission_points, parse_formats
 from ..io.pathcsv import read_path_csv
 from ..io.rundir import require_georeference
-from ..simulation.files import FlightSpec
+from ..simulation.files import FlightSpec, with_runs
 from ..spec import DEFAULT_RESERVE, CoverSettings, FlightPlanSettings, MissionSpec, SearchSettings
 from ..spray.drift import Spectrum, Weather, droplet_vmd
 from ..spray.evaluate import IrrigationSettings
@@ -161,7 +161,7 @@ def flight_spec(args) -> FlightSpec:
     """The flight of ``agrifly simulate``: the terrain under its files, the aircraft flown, its margin
     (clearance, DEM accuracy, canopy, obstacles) and ceiling, the wind, the pump's output, the field."""
     src = source(args)
-    files = [os.fspath(f) for f in args.files]
+    files = with_runs(args.files)
     if len(files) == 1 and files[0].lower().endswith(".csv"):
         around = samples_inside(src, read_path_csv(files[0]), files[0])
     else:

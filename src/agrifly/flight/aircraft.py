@@ -107,7 +107,7 @@ class FixedWing:
     Notes
     -----
     The minimum turning radius of a coordinated level turn is
-    ``R_min = V^2 / (g tan(bank_max))``; with the defaults about 32.7 m.
+    ``R_min = V^2 / (g tan(bank_max))``; with the defaults 32.77 m.
     """
 
     airspeed_mps: float = 15.0

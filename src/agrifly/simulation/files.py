@@ -203,9 +203,10 @@ def simulate_files(spec: FlightSpec, files, planned=None) -> tuple[list, dict]:
 
     One ``.csv`` is a path, flown by the path guide; ``.plan``/``.waypoints`` files are missions
     (one per sortie), flown by ArduPlane's navigator, their spray scored beside ``planned``
-    (``(path (M, 3), sprayer on (M,))``; default the missions' legs as written).
+    (``(path (M, 3), sprayer on (M,))``; default the missions' legs as written).  A directory
+    stands for the mission files of the run written there (:func:`with_runs`).
     """
-    files = [os.fspath(f) for f in files]
+    files = with_runs(files)
     if len(files) == 1 and files[0].lower().endswith(".csv"):
         for name, value in (("--params", spec.params_file), ("--field", spec.field)):
             if value is not None:
@@ -256,11 +257,26 @@ def simulate_result(result, preset, written: dict) -> tuple[list, dict]:
                           planned=(result.path, planned_spray(result)))
 
 
-def mission_files_written(written: dict) -> list:
-    """The mission files among a run's written files, one per sortie in order: the ``.waypoints``
-    (ArduPilot's own format), else the ``.plan`` files."""
+def mission_files_written(written: dict, refusal: str = "--simulate flies the mission files: include plan or "
+                                                            "waypoints in --export") -> list:
+    """The mission files among a run's written files (name -> path), one per sortie in order: the
+    ``.waypoints`` (ArduPilot's own format), else the ``.plan`` files; ``refusal`` where there are none."""
     for ext in (".waypoints", ".plan"):
         names = sorted((n for n in written if str(n).endswith(ext)), key=sortie_number)
         if names:
             return [written[n] for n in names]
-    raise AgriflyInputError("--simulate flies the mission files: include plan or waypoints in --export")
+    raise AgriflyInputError(refusal)
+
+
+def with_runs(files) -> list[str]:
+    """``files`` with each directory among them replaced by the mission files a run wrote there, one per
+    sortie in the order flown (``mission-1``, ``mission-2``, ..., ``mission-10``: not a shell glob's order)."""
+    out = []
+    for f in map(os.fspath, files):
+        if not os.path.isdir(f):
+            out.append(f)
+            continue
+        names = {n: os.path.join(f, n) for n in os.listdir(f) if n.startswith("mission")}
+        out += mission_files_written(names, f"{f!r} is a directory with no mission files (mission*.waypoints "
+                                            "or mission*.plan) in it")
+    return out
