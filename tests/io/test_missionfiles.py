@@ -166,3 +166,24 @@ def test_the_param_file_says_why_for_every_value(site):
     names = [ln.split(",")[0] for ln in lines]
     assert {"NAVL1_PERIOD", "WP_RADIUS", "AIRSPEED_CRUISE", "TECS_CLMB_MAX", "TECS_SINK_MAX", "ROLL_LIMIT_DEG",
             "SERVO9_FUNCTION", "RTL_AUTOLAND", "ALT_SLOPE_MIN"} <= set(names)
+
+
+def test_a_terrain_frame_mission_takes_off_to_a_height_above_home(site, tmp_path):
+    """ArduPlane's do_takeoff climbs to ``next_WP_loc.alt - home.alt``, and set_next_WP keeps a terrain-frame
+    altitude above the terrain (ArduPlane/commands.cpp, commands_logic.cpp): a take-off written 20 m above the
+    terrain would end at once, on the ground.  Its item is written above home; every other one above terrain."""
+    fp, _ = plan_for(site, altitude_frame="terrain")
+    for name, data in mission_files(fp, GEO, site.terrain, ["plan", "waypoints"]).items():
+        (tmp_path / name).write_bytes(data)
+    sortie = fp.sorties[0]
+    take_off = next(i for i in sortie.items if i.command == it.NAV_TAKEOFF)
+    doc = json.loads((tmp_path / "mission.plan").read_text())
+    located = [e for e in doc["mission"]["items"] if e.get("AltitudeMode") is not None]
+    assert [(e["frame"], e["AltitudeMode"]) for e in located if e["command"] == it.NAV_TAKEOFF] == [(3, 1)]
+    assert {(e["frame"], e["AltitudeMode"]) for e in located if e["command"] != it.NAV_TAKEOFF} == {(10, 4)}
+    assert [e["Altitude"] for e in located if e["command"] == it.NAV_TAKEOFF] == [
+        pytest.approx(take_off.xyz[2] - sortie.home[2], abs=1e-3)]
+    for name in ("mission.plan", "mission.waypoints"):  # read back where it was written
+        _, _, items = read_mission(tmp_path / name, site)
+        back = next(i for i in items if i.command == it.NAV_TAKEOFF)
+        assert back.frame == it.FRAME_GLOBAL_RELATIVE_ALT and back.xyz == pytest.approx(take_off.xyz, abs=5e-3)

@@ -74,19 +74,27 @@ def _altitude(item: Item, frame_name: str, geo, terrain, home_ground: float) -> 
     return float(z - height_beyond(terrain, x, y)[0])
 
 
+def item_frame(item: Item, frame_name: str) -> str:
+    """The altitude frame a located item is written in: the chosen one, but a take-off above home where the
+    terrain frame is chosen.  ArduPlane's ``do_takeoff`` takes ``next_WP_loc.alt - home.alt`` as the height to
+    climb to, and ``set_next_WP`` keeps a terrain-frame altitude above the terrain (ArduPlane/commands.cpp,
+    commands_logic.cpp): a take-off to 10 m above the terrain would be "complete" on the ground."""
+    return "relative" if frame_name == "terrain" and item.command == it.NAV_TAKEOFF else frame_name
+
+
 def _rows(sortie, plan, geo, terrain) -> list[tuple]:
-    """``(command, frame, params[7])`` of each item of a sortie, in order."""
-    frame_name = plan.settings.altitude_frame
+    """``(command, frame, params[7], item, frame name)`` of each item of a sortie, in order."""
     home_ground = sortie.home[2]
     rows = []
     for item in sortie.items:
         p = [float(v) for v in item.params]
         if item.xyz is not None:
             lat, lon = (float(v) for v in geo.to_geo(item.xyz[0], item.xyz[1]))
+            frame_name = item_frame(item, plan.settings.altitude_frame)
             rows.append((item.command, FRAME_OF[frame_name], p + [lat, lon, _altitude(item, frame_name, geo, terrain,
-                                                                                  home_ground)], item))
+                                                                                  home_ground)], item, frame_name))
         else:
-            rows.append((item.command, it.FRAME_MISSION, p + [float(v) for v in item.tail], item))
+            rows.append((item.command, it.FRAME_MISSION, p + [float(v) for v in item.tail], item, None))
     return rows
 
 
@@ -107,13 +115,13 @@ def qgc_plan(sortie, plan, geo, terrain) -> str:
     frame_name = plan.settings.altitude_frame
     home_lat, home_lon = (float(v) for v in geo.to_geo(sortie.home[0], sortie.home[1]))
     items = []
-    for command, frame, params, item in _rows(sortie, plan, geo, terrain):
+    for command, frame, params, item, item_frame_name in _rows(sortie, plan, geo, terrain):
         values = [_json_number(v) for v in params]
         entry = {"autoContinue": True, "command": command, "doJumpId": len(items) + 1, "frame": frame,
                  "params": values, "type": "SimpleItem"}
         if item.xyz is not None:  # QGroundControl reads Altitude for params[6]: the two are one number, to the mm
             values[6] = round(params[6], 3)
-            entry.update(AltitudeMode=QGC_ALT_MODE[frame_name], Altitude=values[6],
+            entry.update(AltitudeMode=QGC_ALT_MODE[item_frame_name], Altitude=values[6],
                          AMSLAltAboveTerrain=round(float(geo.amsl(item.xyz[2])), 3))
         items.append(entry)
     doc = {"fileType": "Plan", "geoFence": {"circles": [], "polygons": [], "version": 2}, "groundStation": "agrifly",
@@ -134,7 +142,7 @@ def qgc_wpl(sortie, plan, geo, terrain) -> str:
     """``QGC WPL 110`` of one sortie: line 0 home (AMSL), then the items (module docstring)."""
     home_lat, home_lon = (float(v) for v in geo.to_geo(sortie.home[0], sortie.home[1]))
     rows = [(it.NAV_WAYPOINT, it.FRAME_GLOBAL, [0.0, 0.0, 0.0, 0.0, home_lat, home_lon, float(geo.amsl(sortie.home[2]))])]
-    rows += [(c, f, p) for c, f, p, _ in _rows(sortie, plan, geo, terrain)]
+    rows += [(c, f, p) for c, f, p, *_ in _rows(sortie, plan, geo, terrain)]
     lines = ["QGC WPL 110"]
     for index, (command, frame, p) in enumerate(rows):
         fields = [str(index), "1" if index == 0 else "0", str(frame), str(command)]
