@@ -201,7 +201,9 @@ def test_an_end_behind_a_ridge_climbs_on_a_circle_before_it_returns_and_is_flown
     cmds = [loader.wp(k).command for k in range(loader.count())]
     assert cmds[-3:] == [31, 16, 20]  # NAV_LOITER_TO_ALT, NAV_WAYPOINT over home, NAV_RETURN_TO_LAUNCH
     climb = loader.wp(loader.count() - 3)
-    assert (climb.param1, climb.param2, climb.z) == (1.0, -140.0, pytest.approx(420.0))
+    # param4 1: the leg home runs from where the circle is left, as checked (MAVLink's xtrack location; AP_Mission
+    # reads it as loiter_xtrack), not from the circle's centre 140 m beside that line
+    assert (climb.param1, climb.param2, climb.param4, climb.z) == (1.0, -140.0, 1.0, pytest.approx(420.0))
     assert main(["simulate", str(files / "mission.plan"), *common, "--no-figure", "--json", "--out", str(sim)]) == 0
     flight = json.loads(capsys.readouterr().out)
     assert flight["flown_ok"], flight["reason"]

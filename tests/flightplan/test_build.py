@@ -393,6 +393,7 @@ def test_an_end_below_a_ridge_climbs_on_the_circle_to_the_height_the_way_home_ne
     assert fp.ok, fp.problems()
     loiter = s.items[-3]
     assert loiter.command == it.NAV_LOITER_TO_ALT and loiter.xyz == pytest.approx((900.0, 60.0, 105.0))
+    assert loiter.params[0] == 1.0 and loiter.params[3] == 1.0  # leave headed for home, the leg from the exit point
     assert dict((n, v) for n, v, _ in fp.params)["RTL_ALTITUDE"] == 105.0
     (back,) = [c for c in s.checks if c.name == "return"]
     assert back.figures["climb_circle"]["laps"] == pytest.approx(85.0 / TAN / (2 * math.pi * 60.0), abs=0.01)

@@ -337,8 +337,10 @@ def build_climb_return(spec, path, home) -> tuple[list, Check, float]:
            f"a {radius:g} m circle to the {figures['climb_circle']['side']} of the end at {alt:g} m above home")
     line = (f"return to launch after {how}, keeping the margin on the circle, on the way home and on the loiter "
             f"circle there")
-    # ArduPlane: a negative loiter radius circles counter-clockwise (to the left)
-    items = [Item(it.NAV_LOITER_TO_ALT, (1.0, -radius if side > 0 else radius, 0.0, 0.0), (float(centre[0]),
+    # ArduPlane: a negative loiter radius circles counter-clockwise (to the left); param1 1: leave once headed for
+    # the next item; param4 1: the next leg runs from where the circle is left (MAVLink's "xtrack location", read by
+    # AP_Mission as loiter_xtrack), as checked and flown here, not from the circle's centre (0), a radius beside it
+    items = [Item(it.NAV_LOITER_TO_ALT, (1.0, -radius if side > 0 else radius, 0.0, 1.0), (float(centre[0]),
                   float(centre[1]), z), "climb on a circle"),
              Item(it.NAV_WAYPOINT, (0.0, float(spec.flight_plan.acceptance_m), 0.0, yaw_param(spec.flight_plan)),
                   (float(home[0]), float(home[1]), z), "over home"),
