@@ -1,4 +1,5 @@
 import json
+import re
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -147,8 +148,12 @@ def test_a_covers_path_exported_flies_its_sprayer_and_sorties_as_the_cover_did(t
     cov = tmp_path / "cover"
     assert main(["cover", "--map", "map1", "--field", "115,55;160,55;160,85;115,85", *small, "--spray-agl", "8",
                  "--tank", "1.5", "--no-figure", "--allow-incomplete", "--out", str(cov)]) == 0
+    turn = re.search(r"tightest turn [0-9.]+ m", capsys.readouterr().out).group(0)
     out = tmp_path / "export"
     assert main(["export", str(cov / "path.csv"), *small, "--out", str(out)]) == 0
+    # checked sortie by sortie, as the cover was: the sample at home that ends one and begins the next is no
+    # reversal (a repeated sample, skipped by the turn check, had hidden it)
+    assert turn in capsys.readouterr().out
     names = ["mission-1.plan", "mission-1.waypoints", "mission-2.plan", "mission-2.waypoints", "mission.param"]
     assert sorted(p.name for p in out.glob("mission*")) == names
     for name in names[1::2] + ["mission.param"]:

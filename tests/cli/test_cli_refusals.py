@@ -36,6 +36,8 @@ def _csv(tmp_path, text, *argv):
 @pytest.mark.parametrize("make, line", [
     (lambda t: _csv(t, "x,y,z,sortie\n10,10,80,1\n100,100,90,2\n", "simulate", "--map", "map1", "--no-figure"),
      "path file '{t}/p.csv': a sortie of 1 sample; a flight needs at least 2"),
+    (lambda t: _csv(t, "x,y,z,sortie\n10,10,80,0\n100,100,90,0\n150,150,30,1\n", "export", "--map", "map1"),
+     "path file '{t}/p.csv': a sortie of 1 sample; a flight needs at least 2"),  # had been an internal error
     (lambda t: _csv(t, "x,y,z\n0,0,50\n1e300,0,50\n", "evaluate", "--map", "map1"),
      "path file '{t}/p.csv', line 3: the sample (1e+300, 0, 50) m lies beyond any place on Earth (|x|, |y| <= 2e+07 m, "
      "|z| <= 100000 m)"),

@@ -28,3 +28,16 @@ def test_the_closest_approach_to_each_obstacle_is_that_of_any_sortie():
                              [0.0, 100.0])
     assert not broken.hazards_ok and not broken.feasible and broken.hazards[0] == {**zone(3.0), "ok": False}
     assert Hazards.worst([[far], [far]]) == [far]
+
+
+def test_a_hairpin_is_a_hairpin_though_its_apex_is_sampled_twice():
+    """A repeated sample had made both vertices at a hairpin's apex look straight (a zero-length segment), and
+    the path pass its turn check (``agrifly export`` wrote its files, exit 0)."""
+    from agrifly.terrain.base import GridTerrain
+
+    flat = GridTerrain(np.zeros((3, 3)), cell=500.0)
+    hairpin = np.array([[100.0, 100.0, 20.0], [300.0, 100.0, 20.0], [100.0, 100.5, 20.0]])
+    twice = np.insert(hairpin, 2, hairpin[1], axis=0)
+    once, r = check_path(hairpin, flat, FixedWing()), check_path(twice, flat, FixedWing())
+    assert not r.turn_ok and not r.feasible and r.min_turn_radius_m == once.min_turn_radius_m < 1.0
+    assert r.to_dict()["where"]["turn"]["sample"] in (1, 2)  # the apex, either of its two samples

@@ -141,8 +141,8 @@ def test_a_path_files_extra_columns_are_read_in_the_same_pass(tmp_path):
     from agrifly.io.pathcsv import read_path_csv
 
     f = tmp_path / "p.csv"
-    f.write_text("x,y,z,phase,spray,sortie\n0,0,10,transit,0,0\n5,0,11,lane,1,0\n9,1,12,lane,0,1\n")
+    f.write_text("x,y,z,phase,spray,sortie\n0,0,10,transit,0,0\n5,0,11,lane,1,0\n9,1,12,lane,0,1\n9,5,12,transit,0,1\n")
     path, cols = read_path_csv(f, columns={"phase": str, "spray": int, "sortie": int, "absent": int})
-    assert path.tolist() == [[0, 0, 10], [5, 0, 11], [9, 1, 12]]
-    assert cols["phase"].tolist() == ["transit", "lane", "lane"] and cols["spray"].tolist() == [0, 1, 0]
-    assert cols["sortie"].tolist() == [0, 0, 1] and cols["absent"] is None
+    assert path.tolist() == [[0, 0, 10], [5, 0, 11], [9, 1, 12], [9, 5, 12]]
+    assert cols["phase"].tolist() == ["transit", "lane", "lane", "transit"] and cols["spray"].tolist() == [0, 1, 0, 0]
+    assert cols["sortie"].tolist() == [0, 0, 1, 1] and cols["absent"] is None

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..terrain.base import Terrain, height_clamped
 from .aircraft import FixedWing, degrees_text, over_ground_text
-from .geometry import Segments
+from .geometry import Segments, distinct, sortie_cuts
 from .hazards import Hazards, problems, where_text
 
 _TOL = 1e-9
@@ -145,7 +145,10 @@ def check_path(path, terrain: Terrain, aircraft: FixedWing, hazards=None) -> Fea
     inside = bool(np.all(terrain.bounds.contains(x, y)))
     agl = z - height_clamped(terrain, x, y)
     segs = Segments.of(path)
-    radii = segs.turn_radii()
+    # the turns between distinct samples: a sample repeated at a hairpin's apex makes each of its two vertices
+    # look straight (a zero-length segment), and so would hide the hairpin
+    kept = distinct(path)
+    radii = Segments.of(path[kept]).turn_radii()
     min_radius = float(np.min(radii)) if radii.size else math.inf
     gamma = segs.climb_angles()
     max_climb = float(np.degrees(max(np.max(gamma), 0.0)))
@@ -166,7 +169,7 @@ def check_path(path, terrain: Terrain, aircraft: FixedWing, hazards=None) -> Fea
         "inside_map": (not inside, lambda: int(np.argmax(terrain.bounds.distance_outside(x, y)))),
         "clearance": (not clearance_ok, lambda: int(np.argmin(agl))),
         "ceiling": (not ceiling_ok, lambda: int(np.argmax(agl))),
-        "turn": (not turn_ok, lambda: int(np.argmin(radii)) + 1),  # vertex i joins segments i, i+1
+        "turn": (not turn_ok, lambda: int(kept[np.argmin(radii) + 1])),  # vertex i joins segments i, i+1
         "climb": (not climb_ok, lambda: int(np.argmax(gamma))),  # a segment: its first sample
         "dive": (not dive_ok, lambda: int(np.argmin(gamma))),
     }
@@ -231,3 +234,13 @@ def combine_reports(reports: list[FeasibilityReport], offsets: list[float]) -> F
         distance_outside_spray_band_m=dist, time_outside_spray_band_s=sum(r.time_outside_spray_band_s for r in reports),
         fraction_outside_spray_band=dist / length if length > 0 else 0.0, where=worst,
         hazards_ok=all(r.hazards_ok for r in reports), hazards=Hazards.worst([r.hazards for r in reports]))
+
+
+def check_sorties(path, sortie, terrain: Terrain, aircraft: FixedWing, hazards=None) -> FeasibilityReport:
+    """:func:`check_path` of each sortie of a path (``sortie``: a per-sample column, a run of equal numbers one
+    sortie; None: one), combined by :func:`combine_reports`: a sortie ends at home and the next leaves it, so the
+    reversal between them is no turn."""
+    path = np.asarray(path, dtype=float)
+    parts = np.split(path, sortie_cuts(sortie))
+    offsets = np.concatenate([[0.0], np.cumsum([float(Segments.of(p).horizontal.sum()) for p in parts[:-1]])])
+    return combine_reports([check_path(p, terrain, aircraft, hazards) for p in parts], list(offsets))

@@ -115,12 +115,19 @@ def climb_angles(path) -> np.ndarray:
     return Segments.of(path).climb_angles()
 
 
-def without_repeats(path) -> np.ndarray:
-    """A polyline ``(M, K)`` without the vertices that exactly repeat the one before them."""
+def distinct(path) -> np.ndarray:
+    """Indices of the vertices of a polyline ``(M, K)`` that do not exactly repeat the one before them."""
     path = np.asarray(path, dtype=float)
     keep = np.ones(len(path), dtype=bool)
     keep[1:] = np.any(path[1:] != path[:-1], axis=1)
-    return path if keep.all() else path[keep]
+    return np.flatnonzero(keep)
+
+
+def without_repeats(path) -> np.ndarray:
+    """A polyline ``(M, K)`` without the vertices that exactly repeat the one before them."""
+    path = np.asarray(path, dtype=float)
+    kept = distinct(path)
+    return path if len(kept) == len(path) else path[kept]
 
 
 def sortie_cuts(sortie) -> np.ndarray:

@@ -12,6 +12,7 @@ import os
 import numpy as np
 
 from ..errors import AgriflyInputError, on_earth, require_on_earth
+from ..flight.geometry import sortie_cuts
 from ..terrain.base import height_clamped
 from ..terrain.geo import GeoReference
 
@@ -104,7 +105,12 @@ def read_path_csv(filename, columns: dict | None = None):
         raise AgriflyInputError(f"path file {name!r} has {len(rows)} sample(s); a path needs at least 2")
     if columns is None:
         return samples
-    return samples, {k: (np.array(extras[k], dtype=wanted[k]) if k in extra else None) for k in wanted}
+    read = {k: (np.array(extras[k], dtype=wanted[k]) if k in extra else None) for k in wanted}
+    if read.get("sortie") is not None:  # each sortie is flown, and checked, alone
+        least = min(len(p) for p in np.split(samples, sortie_cuts(read["sortie"])))
+        if least < 2:
+            raise AgriflyInputError(f"path file {name!r}: a sortie of {least} sample; a flight needs at least 2")
+    return samples, read
 
 
 #: The columns of a path file that say more than its samples: the sprayer on the segment from each

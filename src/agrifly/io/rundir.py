@@ -17,7 +17,7 @@ import numpy as np
 from ..errors import AgriflyInputError
 from ..flight.geometry import sortie_cuts
 from ..flight.aircraft import FixedWing
-from ..flight.feasibility import check_path
+from ..flight.feasibility import check_sorties
 from ..flightplan import build_flight_plan
 from ..flightplan.params import rtl_loiter_radius
 from ..flightplan.items import NAV_WAYPOINT
@@ -164,7 +164,7 @@ def write_export(path: np.ndarray, spec, formats, out_dir, *, source: str, colum
     """``agrifly export``: the mission and geometry files of a path file, written into ``out_dir``;
     ``(written paths, flight plan, the path's feasibility)``.  ``spec`` is the path's mission (site,
     aircraft, safety, flight plan settings), its start and end the path's own.  The path is checked as
-    ``plan`` checks its own (:func:`~agrifly.flight.feasibility.check_path` with the mission's margin
+    ``plan`` checks its own (:func:`~agrifly.flight.feasibility.check_sorties`, sortie by sortie, with the mission's margin
     and hazards): the flight plan's checks see only its take-off, landing, waypoints and return, and a
     path planned over other ground had been exported 72 m under a hill with every check passing.
     ``columns`` (:data:`~agrifly.io.pathcsv.PATH_COLUMNS` read from the path file): its sprayer and sorties
@@ -189,7 +189,7 @@ def write_export(path: np.ndarray, spec, formats, out_dir, *, source: str, colum
         contents[FILE_NAMES["geojson"]] = geojson(gp, props).encode()
     if "kml" in formats:
         contents[FILE_NAMES["kml"]] = kml(gp, f"agrifly path on {site.name}", json.dumps(props)).encode()
-    feasibility = check_path(path, site.terrain, spec.flight_aircraft, spec.safety.hazards)
+    feasibility = check_sorties(path, columns.get("sortie"), site.terrain, spec.flight_aircraft, spec.safety.hazards)
     return write_files(out_directory(out_dir), contents), flight_plan, feasibility
 
 

@@ -18,7 +18,6 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import AgriflyInputError
-from ..flight.geometry import sortie_cuts
 from ..flightplan import planned_spray
 from ..io.missionfiles import read_mission, read_param_file, read_rally, sortie_number
 from ..io.pathcsv import read_path_csv
@@ -214,10 +213,7 @@ def simulate_files(spec: FlightSpec, files, planned=None) -> tuple[list, dict]:
         if spec.pump != FlightPlanSettings() or spec.weather.spectrum != Spectrum():
             warnings.warn("a path CSV is flown without a pump or its spray scored: the pump settings and the droplet "
                           "spectrum do nothing here (they act on mission files)")
-        path, columns = read_path_csv(files[0], columns={"sortie": int})
-        least = min(len(p) for p in np.split(path, sortie_cuts(columns["sortie"])))  # each sortie is flown alone
-        if least < 2:
-            raise AgriflyInputError(f"path file {files[0]!r}: a sortie of {least} sample; a flight needs at least 2")
+        path, columns = read_path_csv(files[0], columns={"sortie": int})  # each sortie of 2 samples or more
         sims = fly_path_file(spec, path, columns["sortie"])
         summary = mission_summary(sims)
     else:
