@@ -63,7 +63,7 @@ def test_waypoints_read_by_pymavlink(planned):
         assert np.min(np.hypot(table[:, 4] - w.x, table[:, 5] - w.y)) <= 1e-7
     # the take-off climbs to the path's first altitude; home is the launch point on the ground, behind the start
     take_off, home = items[0], loader.wp(0)
-    assert take_off.z == pytest.approx(table[0, 6], abs=1e-3) and take_off.param1 == pytest.approx(14.5)
+    assert take_off.z == pytest.approx(table[0, 6], abs=1e-3) and take_off.param1 == 14.0  # whole degrees
     geo = GeoReference(46.5, 7.5, 600)
     hx, hy = geo.from_geo(home.x, home.y)
     assert float(np.hypot(hx - table[0, 0], hy - table[0, 1])) == pytest.approx(table[0, 3] / np.tan(np.radians(14.5)),
@@ -311,8 +311,9 @@ def _slope_dem(path):
 
 
 def test_export_reads_the_dem_as_far_as_its_take_off_over_falling_ground_needs(tmp_path, capsys):
-    """The aerosonde's 5.5 deg take-off climbs at tan 0.0963, less steeply than the ground falls: the
-    take-off line from 60 m up meets the plain 210 / 0.0963 = 2,181 m behind the start, beyond the 1 km
+    """The aerosonde's 5 deg take-off (its 6 deg limit less half a degree, in the whole degrees ArduPlane reads)
+    climbs at tan 0.0875, less steeply than the ground falls: the
+    take-off line from 60 m up meets the plain 210 / 0.0875 = 2,400 m behind the start, beyond the 1 km
     read the path's samples alone ask for: the read grows."""
     import math
 
@@ -323,8 +324,8 @@ def test_export_reads_the_dem_as_far_as_its_take_off_over_falling_ground_needs(t
     out = tmp_path / "x"
     assert main(["export", str(csv), "--dem", str(tmp_path / "slope.tif"), "--aircraft", "aerosonde",
                  "--finish", "none", "--out", str(out)]) == 0, capsys.readouterr()
-    run = 210.0 / math.tan(math.radians(5.5))
-    assert f"a {run:.0f} m climb at 5.5 deg" in capsys.readouterr().out
+    run = 210.0 / math.tan(math.radians(5.0))
+    assert f"a {run:.0f} m climb at 5.0 deg" in capsys.readouterr().out
     home = json.loads((out / "mission.plan").read_text())["mission"]["plannedHomePosition"]
     assert home[2] == pytest.approx(850.0)
 
@@ -332,7 +333,7 @@ def test_export_reads_the_dem_as_far_as_its_take_off_over_falling_ground_needs(t
 def test_a_plan_searches_its_own_read_and_its_files_are_checked_as_far_as_the_take_off_reaches(tmp_path, capsys):
     """The same slope planned: the search reads round its ends as far as its route search's goal reaches,
     8 x 1.5 R_min = 1,325 m for the aerosonde (a wider read would change the plan), the mission files'
-    checks read the DEM down to the plain 2,181 m behind the start."""
+    checks read the DEM down to the plain 2,400 m behind the start."""
     import math
 
     from agrifly.flight.presets import get_aircraft
@@ -354,5 +355,5 @@ def test_a_plan_searches_its_own_read_and_its_files_are_checked_as_far_as_the_ta
     take_off = next(c for c in sortie["checks"] if c["name"] == "take-off")
     assert take_off["ok"], take_off["line"]
     # the line back along the path's first heading meets the plain at 850 m, 210 m below the start
-    assert take_off["run_m"] == pytest.approx(210.0 / math.tan(math.radians(5.5)), abs=1.0)
+    assert take_off["run_m"] == pytest.approx(210.0 / math.tan(math.radians(5.0)), abs=1.0)
     assert sortie["home"]["z"] == pytest.approx(850.0)

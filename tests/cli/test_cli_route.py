@@ -277,7 +277,7 @@ def test_files_whose_take_off_and_landing_the_terrain_refuses_name_the_options_t
             "36.667464,-84.198246,60", "--aircraft", "aerosonde", "--export", "plan", "--no-figure"]
     assert main([*argv, "--out", str(tmp_path / "land")]) == 3
     err = capsys.readouterr().err
-    assert "the mission files fail their checks: take-off: the take-off at 5.5 deg comes back within" in err
+    assert "the mission files fail their checks: take-off: the take-off at 5.0 deg comes back within" in err
     assert "landing: the landing at 4.0 deg" in err
     assert "where the terrain allows no take-off or landing there, --launch air or --finish rtl leaves it out" in err
     assert main([*argv, "--launch", "air", "--finish", "rtl", "--out", str(tmp_path / "rtl")]) == 0

@@ -22,6 +22,8 @@ from agrifly.terrain.geo import GeoReference
 from agrifly.terrain.site import Site
 
 TAN = math.tan(math.radians(14.5))  # the default aircraft's climb and dive limits (15 deg) less half a degree
+# its take-off's: 14.5 deg rounded down to the whole degrees ArduPlane reads NAV_TAKEOFF's pitch in
+TAKE_OFF_TAN = math.tan(math.radians(14.0))
 
 
 def flat_site(heights=None):
@@ -49,14 +51,14 @@ def test_a_straight_mission_climbs_from_behind_the_start_and_lands_ahead_of_the_
     assert fp.ok, fp.problems()
     assert commands(s) == [it.NAV_TAKEOFF, it.DO_CHANGE_SPEED, it.NAV_WAYPOINT, it.NAV_WAYPOINT, it.DO_LAND_START,
                            it.NAV_LAND]
-    run = 20.0 / TAN  # 77.35 m: the climb at 14.5 deg that ends at the path's first sample
+    run = 20.0 / TAKE_OFF_TAN  # 80.2 m: the climb at 14 deg that ends at the path's first sample
     assert s.home == pytest.approx((500.0 - run, 0.0, 0.0), abs=0.05)
     take_off, speed, first, last, _, land = s.items
-    assert take_off.params[0] == pytest.approx(14.5) and take_off.xyz[2] == 20.0
+    assert take_off.params[0] == 14.0 and take_off.xyz[2] == 20.0
     assert speed.params[:3] == (0.0, 15.0, -1.0)  # airspeed, 15 m/s, throttle unchanged
     assert first.xyz == (500.0, 0.0, 20.0) and last.xyz == (900.0, 0.0, 20.0)
     assert first.params[1] == 2.0  # acceptance radius: ArduPlane switches at the finish line
-    assert land.xyz == pytest.approx((900.0 + run, 0.0, 0.0), abs=0.05)
+    assert land.xyz == pytest.approx((900.0 + 20.0 / TAN, 0.0, 0.0), abs=0.05)  # the glide at 14.5 deg
     assert s.landing["strip_m"] == pytest.approx(FLOAT_S * 0.9 * 15.0)
     assert s.take_off["heading_deg"] == pytest.approx(90.0) and s.landing["heading_deg"] == pytest.approx(90.0)
 
@@ -90,8 +92,8 @@ def test_px4_refuses_what_it_cannot_fly():
 def test_a_hedge_the_climb_comes_back_down_to_is_found():
     z = np.zeros((201, 2001))
     # the climb is 6 m up 23.3 m from the launch point, 54 m before the start: a 3 m hedge there
-    launch = 500.0 - 20.0 / TAN
-    hedge = int(round(launch + 6.0 / TAN))
+    launch = 500.0 - 20.0 / TAKE_OFF_TAN
+    hedge = int(round(launch + 6.0 / TAKE_OFF_TAN))
     z[:, hedge - 1:hedge + 2] = 3.0
     site, path = flat_site(z), straight()
     fp = build_flight_plan(spec_of(site, path), path, np.zeros(len(path), bool))
@@ -101,21 +103,21 @@ def test_a_hedge_the_climb_comes_back_down_to_is_found():
 
 def test_a_hill_under_the_climb_out_fails_the_take_off_before_the_line_ever_clears_the_margin():
     """Ground rising under the climb at 0.9 of its slope for 50 m from the launch, then falling away:
-    the line is 0.1 TAN s over it (at most 1.3 m, under the 5 m margin), so it never clears the margin
+    the line is 0.1 TAKE_OFF_TAN s over it (at most 1.3 m, under the 5 m margin), so it never clears the margin
     before the hill's edge, where it has climbed 12.9 m; it must keep min(margin, 0.8 / 3.3 of the
     height climbed), PANS-OPS' obstacle clearance on departure."""
-    launch = 500.0 - 20.0 / TAN
+    launch = 500.0 - 20.0 / TAKE_OFF_TAN
     x = np.arange(2001.0)
-    hill = np.where((x >= launch) & (x <= launch + 50.0), 0.9 * TAN * (x - launch), 0.0)
+    hill = np.where((x >= launch) & (x <= launch + 50.0), 0.9 * TAKE_OFF_TAN * (x - launch), 0.0)
     site, path = flat_site(np.tile(hill, (201, 1))), straight()
     (problem,) = build_flight_plan(spec_of(site, path), path).problems()
-    got = re.match(r"take-off: the take-off at 14.5 deg passes ([\d.]+) m over the ground or an obstacle ([\d.]+) m "
+    got = re.match(r"take-off: the take-off at 14.0 deg passes ([\d.]+) m over the ground or an obstacle ([\d.]+) m "
                    r"from its ground end, ([\d.]+) m above that end", problem)
     clear, away, climbed = (float(v) for v in got.groups())
-    # the shortfall min(5, k TAN s) - 0.1 TAN s, k = 0.8 / 3.3, grows over the whole hill (k TAN s reaches
+    # the shortfall min(5, k TAKE_OFF_TAN s) - 0.1 TAKE_OFF_TAN s, k = 0.8 / 3.3, grows over the whole hill (k TAKE_OFF_TAN s reaches
     # 5 m only at 80 m): the worst point is the hill's edge, 50 m out, 12.9 m up, 1.3 m over it
     assert abs(away - 50.0) <= CHECK_STEP_M and clear == pytest.approx(0.1 * climbed, abs=0.1)
-    assert climbed == pytest.approx(50.0 * TAN, abs=CHECK_STEP_M * TAN) and clear < CLIMB_OUT_SHARE * climbed
+    assert climbed == pytest.approx(50.0 * TAKE_OFF_TAN, abs=CHECK_STEP_M * TAKE_OFF_TAN) and clear < CLIMB_OUT_SHARE * climbed
     assert "(5 m), or where lower 24% of its height above that end" in problem
     fine = flat_site()  # the same line over flat ground keeps exactly its height climbed: it passes
     assert build_flight_plan(spec_of(fine, path), path).ok
@@ -140,8 +142,8 @@ def test_a_launch_in_a_coarse_cell_whose_highest_node_stands_above_it_counts_the
     fp = build_flight_plan(spec, path)
     assert fp.ok, fp.problems()
     launch = fp.sorties[0].home
-    assert launch == pytest.approx((500.0 - 20.0 / TAN, 0.0, 0.0), abs=0.05)  # 422.6 m east: in those cells
-    assert fp.sorties[0].take_off["least_clearance_m"] == pytest.approx(5.0, abs=CHECK_STEP_M * TAN)
+    assert launch == pytest.approx((500.0 - 20.0 / TAKE_OFF_TAN, 0.0, 0.0), abs=0.05)  # 419.8 m east: in those cells
+    assert fp.sorties[0].take_off["least_clearance_m"] == pytest.approx(5.0, abs=CHECK_STEP_M * TAKE_OFF_TAN)
 
 
 def test_a_take_off_off_the_terrain_read_fails_and_a_closed_form_terrain_is_read_beyond_its_square():
@@ -265,7 +267,7 @@ def test_a_loiter_circle_at_home_over_a_pit_deeper_than_the_ceiling_refuses_ever
 
 
 def test_a_take_off_line_over_a_valley_deeper_than_the_ceiling_is_refused():
-    # the take-off climbs at 14.5 deg to the path's start 20 m up, 77 m back; a pit 130 m deep under its last
+    # the take-off climbs at 14 deg to the path's start 20 m up, 80 m back; a pit 130 m deep under its last
     # 20 m (x 480-495) puts the line 130 m and more above the pit's floor, over the 120 m ceiling
     pit = np.zeros((201, 2001))
     pit[95:106, 480:496] = -130.0
@@ -542,9 +544,9 @@ def test_an_end_behind_a_hill_higher_than_the_ceiling_flies_the_path_back_round_
 
 
 def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs(tmp_path, monkeypatch):
-    """Ground falling at 10 % west of the start (the 14.5 deg climb is steeper, tan 0.259; the 5.5 deg
-    climb of the aerosonde-like aircraft below is not, tan 0.0963) down to a plain 150 m lower, 1.5 km west:
-    the take-off line from 60 m up meets the plain (1060 - 850) / 0.0963 = 2,181 m behind the start,
+    """Ground falling at 10 % west of the start (the 14 deg climb is steeper, tan 0.249; the 6 deg
+    climb of the aerosonde-like aircraft below is not, tan 0.105) down to a plain 150 m lower, 1.5 km west:
+    the take-off line from 60 m up meets the plain (1060 - 850) / 0.105 = 1,998 m behind the start,
     beyond the default 1 km read.  The site is read again, farther, until it holds the line."""
     from agrifly.flightplan.ends import room_for_ends, take_off_slope_rad
     from agrifly.terrain.site import open_source
@@ -553,7 +555,7 @@ def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs
     z = 1000.0 + 0.1 * np.maximum(x, -1500.0)
     dem = tmp_path / "slope.npz"
     np.savez(dem, heights=np.tile(z, (101, 1)), cell=20.0, origin=(-6000.0, -1000.0))
-    ac = FixedWing(airspeed_mps=20.0, max_climb_deg=6.0, max_dive_deg=6.0)
+    ac = FixedWing(airspeed_mps=20.0, max_climb_deg=6.6, max_dive_deg=6.0)  # a 6 deg take-off (whole degrees)
     path = np.column_stack([np.linspace(0.0, 800.0, 41), np.zeros(41), 1000.0 + 0.1 * np.linspace(0.0, 800.0, 41) + 60.0])
     src = open_source(dem=dem)
     around = [("path", (0.0, 0.0)), ("path", (800.0, 0.0))]
@@ -563,10 +565,10 @@ def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs
     spec = MissionSpec(first, start=tuple(path[0]), end=tuple(path[-1]), aircraft=ac, flight_plan=settings)
     assert "the take-off line leaves the terrain read" in build_flight_plan(spec, path).problems()[0]
     search, wide, wider = room_for_ends(src, first, around, ac, settings, path[0], path[-1])
-    # the search keeps the 1 km read (flat ground's reach, 60 / 0.0963 x 1.5 = 935 m): a wider one would change
+    # the search keeps the 1 km read (flat ground's reach, 60 / 0.105 x 1.5 = 856 m): a wider one would change
     # the plan; the checks read as far as the take-off needs
     run = 210.0 / math.tan(take_off_slope_rad(ac))
-    assert search is first and run == pytest.approx(2181.0, abs=1.0) and wide.terrain.bounds.xmin < -run
+    assert search is first and run == pytest.approx(1998.1, abs=1.0) and wide.terrain.bounds.xmin < -run
     fp = build_flight_plan(MissionSpec(first, start=tuple(path[0]), end=tuple(path[-1]), aircraft=ac,
                                        flight_plan=settings, check_site=wide), path)
     assert fp.ok, fp.problems()
@@ -584,8 +586,8 @@ def test_the_terrain_is_read_as_far_as_a_take_off_over_ground_falling_away_needs
 
 
 def test_a_tailwind_draws_the_take_off_and_the_landing_as_shallow_as_the_climb_and_sink_fly_them_over_the_ground():
-    """Flying east with 5 m/s from the west (behind): the climb at 14.5 deg to the air at 15 m/s rises
-    ``15 sin(14.5)`` m for every ``15 cos(14.5) + 5`` m over the ground; the glide, at the approach airspeed
+    """Flying east with 5 m/s from the west (behind): the take-off's climb at 14 deg to the air at 15 m/s rises
+    ``15 sin(14)`` m for every ``15 cos(14) + 5`` m over the ground (a return's, at 14.5 deg, likewise); the glide, at the approach airspeed
     0.9 x 15 m/s, ``13.5 sin(14.5)`` for ``13.5 cos(14.5) + 5``; the float strip 8 s at 13.5 + 5 m/s.  A
     headwind changes nothing (not counted on), a crosswind neither."""
     from dataclasses import replace
@@ -593,8 +595,8 @@ def test_a_tailwind_draws_the_take_off_and_the_landing_as_shallow_as_the_climb_a
     from agrifly.flightplan.ends import float_strip_m, over_ground_rad, tailwind_mps
     from agrifly.spray.drift import Weather, Wind
 
-    g = math.radians(14.5)
-    up = lambda v, w: v * math.sin(g) / (v * math.cos(g) + w)  # noqa: E731
+    g, t = math.radians(14.5), math.radians(14.0)
+    up = lambda v, w, g=g: v * math.sin(g) / (v * math.cos(g) + w)  # noqa: E731
     assert math.tan(over_ground_rad(g, 15.0, 5.0)) == pytest.approx(up(15.0, 5.0), rel=1e-12)
     assert over_ground_rad(g, 15.0, 0.0) == over_ground_rad(g, 15.0, -4.0) == pytest.approx(g, rel=1e-15)
     assert float_strip_m(15.0, 5.0) == pytest.approx(8.0 * 18.5) and float_strip_m(15.0, -3.0) == float_strip_m(15.0)
@@ -603,15 +605,15 @@ def test_a_tailwind_draws_the_take_off_and_the_landing_as_shallow_as_the_climb_a
     assert tailwind_mps(west, (0.0, 1.0)) == pytest.approx(0.0, abs=1e-12) and tailwind_mps(None, (1.0, 0.0)) == 0.0
     site, path = flat_site(), straight()
     calm = spec_of(site, path)
-    for wind, climb, glide, strip in ((west, up(15.0, 5.0), up(13.5, 5.0), 8.0 * 18.5),
-                                      (Wind(5.0, 90.0), TAN, TAN, 8.0 * 13.5),  # a headwind
-                                      (Wind(5.0, 0.0), TAN, TAN, 8.0 * 13.5)):  # from the north: across
+    for wind, climb, glide, strip in ((west, up(15.0, 5.0, t), up(13.5, 5.0), 8.0 * 18.5),
+                                      (Wind(5.0, 90.0), TAKE_OFF_TAN, TAN, 8.0 * 13.5),  # a headwind
+                                      (Wind(5.0, 0.0), TAKE_OFF_TAN, TAN, 8.0 * 13.5)):  # from the north: across
         fp = build_flight_plan(replace(calm, weather=Weather(wind=wind)), path, np.zeros(len(path), bool))
         (s,) = fp.sorties
         assert fp.ok, fp.problems()
         take_off, land = s.items[0], s.items[-1]
         assert s.home == pytest.approx((500.0 - 20.0 / climb, 0.0, 0.0), abs=0.05)
-        assert take_off.params[0] == pytest.approx(14.5)  # NAV_TAKEOFF's pitch: the climb to the air
+        assert take_off.params[0] == 14.0  # NAV_TAKEOFF's pitch: the climb to the air, in whole degrees
         assert land.xyz == pytest.approx((900.0 + 20.0 / glide, 0.0, 0.0), abs=0.05)
         assert s.landing["strip_m"] == pytest.approx(strip)
         # the flare's sink per second, over the ground the float crosses in one: 0.25 m/s over 13.5 (+ 5) m/s
@@ -621,5 +623,5 @@ def test_a_tailwind_draws_the_take_off_and_the_landing_as_shallow_as_the_climb_a
 
     assert climb_over_ground(calm) == pytest.approx(TAN, rel=1e-12)
     assert climb_over_ground(replace(calm, weather=Weather(wind=Wind(5.0, 0.0)))) == pytest.approx(up(15.0, 5.0))
-    assert "a 104 m climb at 10.9 deg over the ground, with 5.0 m/s from behind to the path's start" in \
+    assert "a 108 m climb at 10.5 deg over the ground, with 5.0 m/s from behind to the path's start" in \
         build_flight_plan(replace(calm, weather=Weather(wind=west)), path, np.zeros(len(path), bool)).sorties[0].checks[0].line

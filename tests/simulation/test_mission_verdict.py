@@ -23,6 +23,7 @@ from agrifly.terrain.geo import GeoReference
 from agrifly.terrain.site import Site
 
 TAN = math.tan(math.radians(14.5))  # the default aircraft's climb and dive limits (15 deg) less half a degree
+TAKE_OFF_TAN = math.tan(math.radians(14.0))  # its take-off's, in the whole degrees ArduPlane reads
 FLOOR, TRACKING = 5.0, 3.0  # the flight's margin and the plan's tracking allowance above it (m)
 PLAN = FLOOR + TRACKING
 
@@ -81,11 +82,11 @@ def test_the_flight_keeps_what_the_planned_line_keeps_on_its_ends_less_the_track
     # waypoint flown, still over the planned climb
     cols = _cols(x, ["takeoff", "takeoff", "auto", "land", "flare", "auto"], np.zeros(6), [1, 1, 4, 6, 6, 3])
     need = required_clearance(cols, sortie.items, sortie.home, site.terrain, None, FLOOR, TRACKING)
-    # d m from either ground end over flat ground the planned line keeps d tan(14.5 deg) (more than the 24 %
-    # the check asks), and the flight that less the 3 m allowance (the samples round it, 2 m apart, give the
-    # lesser): 10 m out -0.41 m, 25 m out 3.46 m
-    for j, d in ((0, 10.0), (4, 10.0), (5, 25.0)):
-        assert need[j] == pytest.approx(TAN * d - TRACKING, abs=TAN * CHECK_STEP_M)
+    # d m from either ground end over flat ground the planned line keeps d tan(14 deg) on the take-off and
+    # d tan(14.5 deg) on the glide (more than the 24 % the check asks), and the flight that less the 3 m allowance
+    # (the samples round it, 2 m apart, give the lesser): 10 m out -0.51 m and -0.41 m, 25 m out 3.23 m
+    for j, d, tan in ((0, 10.0, TAKE_OFF_TAN), (4, 10.0, TAN), (5, 25.0, TAKE_OFF_TAN)):
+        assert need[j] == pytest.approx(tan * d - TRACKING, abs=tan * CHECK_STEP_M)
     assert need[1:4].tolist() == [FLOOR, FLOOR, FLOOR]
     # a flight that climbed clear and sank back to 0.2 m over the climb fails there
     metrics, ok, reason = _score(_cols(x[5:], ["auto"], [0.2], [3]), need[5:])

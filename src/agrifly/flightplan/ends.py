@@ -96,11 +96,25 @@ PX4_LAND_ANGLE_DEG = 5.0
 REACH_FACTOR = 1.5
 
 
-def take_off_slope_rad(aircraft, tailwind: float = 0.0) -> float:
-    """The take-off climb: the climb limit less :data:`SLOPE_MARGIN_DEG` (at least 0.5 deg), to the air;
-    over the ground with a ``tailwind`` (m/s from behind) at the cruise (:func:`over_ground_rad`)."""
+def climb_slope_rad(aircraft, tailwind: float = 0.0) -> float:
+    """A climb at the climb limit less :data:`SLOPE_MARGIN_DEG` (at least 0.5 deg), to the air; over the
+    ground with a ``tailwind`` (m/s from behind) at the cruise (:func:`over_ground_rad`)."""
     return over_ground_rad(math.radians(max(aircraft.max_climb_deg - SLOPE_MARGIN_DEG, 0.5)), aircraft.airspeed_mps,
                            tailwind)
+
+
+def take_off_pitch_deg(aircraft) -> float:
+    """``NAV_TAKEOFF``'s least pitch (param1, deg): the climb limit less :data:`SLOPE_MARGIN_DEG` rounded down
+    to whole degrees, at least 1.  ArduPlane reads whole degrees: AP_Mission keeps param1 in a ``uint16_t``
+    and ``do_takeoff`` takes ``(int16_t)cmd.p1 * 100`` centidegrees, 4 deg for 0 (ArduPlane/commands_logic.cpp),
+    so a 14.5 written is a 14 deg climb."""
+    return float(max(math.floor(aircraft.max_climb_deg - SLOPE_MARGIN_DEG), 1))
+
+
+def take_off_slope_rad(aircraft, tailwind: float = 0.0) -> float:
+    """The take-off climb: :func:`take_off_pitch_deg`, to the air; over the ground with a ``tailwind`` (m/s
+    from behind) at the cruise (:func:`over_ground_rad`)."""
+    return over_ground_rad(math.radians(take_off_pitch_deg(aircraft)), aircraft.airspeed_mps, tailwind)
 
 
 def landing_slope_rad(aircraft, autopilot: str, tailwind: float = 0.0) -> float:
@@ -446,12 +460,12 @@ def _wind_note(tail: float) -> str:
 
 def build_take_off(spec, path) -> tuple[list, Check, dict]:
     """``NAV_TAKEOFF`` from the launch point behind the path's start: the straight climb on the
-    path's first heading at the climb limit less :data:`SLOPE_MARGIN_DEG` that ends at the
+    path's first heading at the take-off pitch (:func:`take_off_pitch_deg`) that ends at the
     path's first sample, so that the whole path is flown as planned; under a tailwind the line is the
     shallower one that climb makes over the ground (:func:`over_ground_rad`)."""
     ac = spec.air_aircraft  # its lines start from the limits to the air
     u = path_heading(path, first=True)
-    pitch = math.degrees(take_off_slope_rad(ac))  # NAV_TAKEOFF's: the climb to the air
+    pitch = take_off_pitch_deg(ac)  # NAV_TAKEOFF's: the climb to the air
     tail = tailwind_mps(spec.weather.wind, u)
     figures, problems = _to_ground(spec, path[0], -u, take_off_slope_rad(ac, tail), "take-off")
     figures.update(heading_deg=bearing_deg(u), tailwind_mps=tail)

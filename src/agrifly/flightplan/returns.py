@@ -23,7 +23,7 @@ from ..planning.encoding import CURVE_RADIUS_FACTOR
 from ..planning.route import FIRST_EXPANSIONS, ROUTE_SLACK_M, RouteSearch, search_route
 from ..terrain.base import height_beyond
 from . import items as it
-from .ends import CHECK_STEP_M, path_heading, take_off_slope_rad
+from .ends import CHECK_STEP_M, climb_slope_rad, path_heading
 from .items import Check, Item, yaw_param
 from .loiter import CAPTURE_RADII, CAPTURE_SWEEP, above_home, capture_disc, capture_refused, circle_refused, home_circle, rtl_radius, rtl_step
 from .params import roll_limit_deg
@@ -31,11 +31,11 @@ from .waypoints import thin
 
 
 def climb_over_ground(spec) -> float:
-    """The gradient over the ground (rise per metre) a return is checked climbing at: the take-off's climb
-    (:func:`~.ends.take_off_slope_rad`) as shallow as a tailwind of the whole wind speed makes it: a return turns through every heading on its circles and towards home,
+    """The gradient over the ground (rise per metre) a return is checked climbing at: the climb limit
+    less the margin the take-off keeps (:func:`~.ends.climb_slope_rad`) as shallow as a tailwind of the whole wind speed makes it: a return turns through every heading on its circles and towards home,
     any of them downwind."""
     wind = spec.weather.wind
-    return math.tan(take_off_slope_rad(spec.air_aircraft, 0.0 if wind is None else wind.speed_mps))
+    return math.tan(climb_slope_rad(spec.air_aircraft, 0.0 if wind is None else wind.speed_mps))
 
 
 def turn_home(end, heading, home, radius: float, side: float) -> tuple[np.ndarray, np.ndarray]:

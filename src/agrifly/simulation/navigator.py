@@ -9,7 +9,7 @@ each control step.  What it reproduces, with the source it follows (ArduPilot ma
   completes, all before the next NAV item starts; DO items before the first NAV item run at
   the start.
 * **Take-off** (``Plane::do_takeoff``, ``verify_takeoff``, ``takeoff.cpp``): full throttle, the
-  item's param1 as the least pitch (4 deg when 0), the launch course held
+  item's param1 as the least pitch, in whole degrees (4 deg when 0), the launch course held
   (``update_heading_hold``), bank held within ``LEVEL_ROLL_LIMIT`` (5 deg) below
   ``TKOFF_LVL_ALT`` (10 m) and opened up to the roll limit at 30 m; complete when the height
   above home exceeds the item's; the next leg then starts where the aircraft is.  The launch
@@ -216,7 +216,8 @@ class MissionGuide:
         x, y, z = self._pos
         self._log(k + 1, f"{item.name} started")
         if c == it.NAV_TAKEOFF:
-            pitch = item.params[0] if item.params[0] > 0 else 4.0
+            # whole degrees, 4 for none: AP_Mission keeps param1 in a uint16_t, do_takeoff takes (int16_t)cmd.p1 * 100
+            pitch = float(int(item.params[0])) if int(item.params[0]) > 0 else 4.0
             self.mode = "takeoff"
             self.takeoff = {"pitch": math.radians(pitch), "height": item.xyz[2] - self.home[2]}
             self.course_hold = None
