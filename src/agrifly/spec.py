@@ -243,9 +243,8 @@ class SearchSettings:
 
     @property
     def searches_routes(self) -> bool:
-        """Whether a path not flyable along the offset routes may be searched further (a route that winds
-        and circles, helices, a wider read, a way home): not under the paper's formulation, nor with
-        ``helices="never"``."""
+        """Whether a path not flyable along the offset routes may be searched further (a route that winds and
+        circles, helices, a wider read, a way home): not under the paper's formulation, nor ``helices="never"``."""
         return self.formulation != "paper" and self.helices != "never"
 
     @property
@@ -381,7 +380,7 @@ class FlightPlanSettings:
         Waypoints thinned from the path stay within this distance of it (m).
     acceptance_m : float
         The acceptance radius written on every waypoint (m): small, so that ArduPlane switches
-        legs at each waypoint's finish line, as the plan assumes.
+        legs at each waypoint's finish line, as the plan assumes; whole metres for ArduPilot.
     pump_servo, pump_relay, pump_actuator : int or None
         The pump's output: an ArduPilot servo output (``DO_SET_SERVO``, ``SERVOn_FUNCTION`` 0),
         an ArduPilot relay (``DO_SET_RELAY``, ``RELAYn``), or a PX4 actuator set
@@ -408,8 +407,10 @@ class FlightPlanSettings:
                 raise AgriflyInputError(f"{name.replace('_', ' ')} must be one of {', '.join(allowed)}, "
                                         f"got {getattr(self, name)!r}")
         require_positive("waypoint tolerance", self.waypoint_tolerance_m)
-        if not 0 < float(require_finite("acceptance radius", self.acceptance_m)) <= 255:
-            raise AgriflyInputError(f"the acceptance radius must lie in (0, 255] m, got {self.acceptance_m:g}")
+        whole = self.autopilot != "ardupilot" or float(self.acceptance_m) == int(self.acceptance_m)  # AP_Mission: uint16
+        if not 0 < float(require_finite("acceptance radius", self.acceptance_m)) <= 255 or not whole:
+            raise AgriflyInputError(f"the acceptance radius must lie in (0, 255] m{', whole metres for ArduPilot' * (not whole)}"
+                                    f", got {self.acceptance_m:g}")
         outputs = [k for k in ("pump_servo", "pump_relay", "pump_actuator") if getattr(self, k) is not None]
         if len(outputs) > 1:
             raise AgriflyInputError("give one pump output: a servo, a relay or an actuator, not several")

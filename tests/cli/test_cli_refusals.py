@@ -102,6 +102,9 @@ def test_a_flag_that_cannot_act_in_its_company_is_refused(tmp_path, capsys, argv
 
 @pytest.mark.parametrize("argv, line", [
     ([*QUICK, "--out", ""], "the output directory is empty; give one"),
+    # AP_Mission keeps a waypoint's acceptance radius in a uint16_t: 0.5 had been written and flown as 0 (WP_RADIUS)
+    ([*QUICK, "--acceptance-radius", "0.5"], "the acceptance radius must lie in (0, 255] m, whole metres for ArduPilot, "
+                                             "got 0.5"),
     (["reproduce", "--only", "terrain", "--quick", "--out", ""], "the output directory is empty; give one"),
     (["plan", "--dem", "{t}/flat.asc", "--dem-cell", "2", "--start", "100,100,30", "--end", "500,500,30"],
      "a cell size and origin are given for a .npy or .npz DEM that lacks them; '{t}/flat.asc' states its own"),

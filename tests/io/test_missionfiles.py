@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from agrifly.errors import AgriflyInputError
+from agrifly.flight.aircraft import FixedWing
 from agrifly.flightplan import build_flight_plan, items as it
 from agrifly.io.missionfiles import mission_files, param_file, qgc_plan, qgc_wpl, read_mission, read_param_file
 from agrifly.spec import FlightPlanSettings, MissionSpec
@@ -166,6 +167,18 @@ def test_the_param_file_says_why_for_every_value(site):
     names = [ln.split(",")[0] for ln in lines]
     assert {"NAVL1_PERIOD", "WP_RADIUS", "AIRSPEED_CRUISE", "TECS_CLMB_MAX", "TECS_SINK_MAX", "ROLL_LIMIT_DEG",
             "SERVO9_FUNCTION", "RTL_AUTOLAND", "ALT_SLOPE_MIN"} <= set(names)
+
+
+@pytest.mark.parametrize("airspeed, low, high", [(15.0, 12.0, 20.0), (6.0, 5.0, 8.0), (23.7, 18.0, 31.0)])
+def test_the_params_are_what_arduplane_stores_and_arms_with(site, airspeed, low, high):
+    """AIRSPEED_MIN and AIRSPEED_MAX are AP_Int16 (AP_FixedWing.h): whole m/s, 0.8 v rounded down and 1.3 v up (a
+    19.5 would load as 19), and AIRSPEED_MIN at least the 5 m/s AP_Arming_Plane arms with (4.8 had loaded as 4 and
+    refused to arm).  The altitude slope goes under both its names, for firmware before and after its 2025 rename."""
+    _, path = plan_for(site)
+    spec = MissionSpec(site, start=tuple(path[0]), end=tuple(path[-1]), aircraft=FixedWing(airspeed_mps=airspeed))
+    values = {n: v for n, v, _ in build_flight_plan(spec, path, np.zeros(len(path), bool)).params}
+    assert (values["AIRSPEED_MIN"], values["AIRSPEED_MAX"]) == (low, high)
+    assert values["ALT_SLOPE_MIN"] == values["GLIDE_SLOPE_MIN"] == 1.0
 
 
 def test_a_terrain_frame_mission_takes_off_to_a_height_above_home(site, tmp_path):

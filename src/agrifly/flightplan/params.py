@@ -2,7 +2,8 @@
 
 Names are ArduPlane 4.5's and later (``ROLL_LIMIT_DEG``, ``AIRSPEED_CRUISE``, ``RTL_ALTITUDE``
 in metres; earlier firmware calls them ``LIM_ROLL_CD``, ``TRIM_ARSPD_CM``, ``ALT_HOLD_RTL`` in
-centi-units) and, for the altitude slope, ``ALT_SLOPE_MIN`` (``GLIDE_SLOPE_MIN`` before 2025):
+centi-units), and the least altitude change sloped under both its names, ``ALT_SLOPE_MIN`` and
+``GLIDE_SLOPE_MIN`` (renamed in 2025, after 4.5: each firmware takes the one it knows):
 ``docs/from-plan-to-aircraft.md`` says which values a user must keep and which are the
 airframe's to tune.
 """
@@ -53,6 +54,9 @@ def rtl_loiter_radius(params) -> float:
     return float(value("RTL_RADIUS") or value("WP_LOITER_RAD") or ARDUPLANE["WP_LOITER_RAD"][0])
 
 
+#: The least AIRSPEED_MIN ArduPlane arms with (m/s; AP_Arming_Plane.cpp, MIN_AIRSPEED_MIN).
+MIN_AIRSPEED_MIN = 5
+
 #: ArduPlane's L1 navigation defaults (NAVL1_PERIOD, NAVL1_DAMPING).
 L1_PERIOD_S = ARDUPLANE["NAVL1_PERIOD"][0]
 L1_DAMPING = ARDUPLANE["NAVL1_DAMPING"][0]
@@ -98,8 +102,13 @@ def ardupilot_params(spec, plan, rtl_altitude_m: float | None, rtl_radius_m: flo
     v = ac.airspeed_mps
     out = [
         ("AIRSPEED_CRUISE", round(v, 2), "the planned airspeed (m/s); DO_CHANGE_SPEED sets it too"),
-        ("AIRSPEED_MIN", round(0.8 * v, 1), "below the planned airspeed, so that DO_CHANGE_SPEED is obeyed"),
-        ("AIRSPEED_MAX", round(1.3 * v, 1), "above the planned airspeed, so that DO_CHANGE_SPEED is obeyed"),
+        # whole m/s: both are AP_Int16 (AP_FixedWing.h), 19.5 would load as 19; and at least the 5 m/s
+        # AP_Arming_Plane refuses to arm below (MIN_AIRSPEED_MIN)
+        ("AIRSPEED_MIN", float(max(math.floor(0.8 * v), MIN_AIRSPEED_MIN)),
+         "below the planned airspeed, so that DO_CHANGE_SPEED is obeyed (whole m/s, at least 5: ArduPlane's arming "
+         "check)"),
+        ("AIRSPEED_MAX", float(math.ceil(1.3 * v)), "above the planned airspeed, so that DO_CHANGE_SPEED is obeyed "
+                                                    "(whole m/s)"),
         ("ROLL_LIMIT_DEG", roll_limit_deg(ac),
          f"the plan turns at up to {ac.max_bank_deg:g} deg of bank; 15 deg more for corrections"),
         ("NAVL1_PERIOD", l1_period(ac), f"keep it: a {ac.r_min_m:.0f} m turn flown as waypoint legs settles "
@@ -111,8 +120,9 @@ def ardupilot_params(spec, plan, rtl_altitude_m: float | None, rtl_radius_m: flo
          f"the plan climbs at up to {ac.max_climb_deg:g} deg at {v:g} m/s"),
         ("TECS_SINK_MAX", _up(v * math.sin(ac.max_dive_rad)),
          f"the plan descends at up to {ac.max_dive_deg:g} deg at {v:g} m/s"),
-        ("ALT_SLOPE_MIN", 1.0, "altitude slopes on every leg that changes by 1 m or more, as planned "
-                               "(GLIDE_SLOPE_MIN on firmware before 2025)"),
+        ("ALT_SLOPE_MIN", 1.0, "altitude slopes on every leg that changes by 1 m or more, as planned"),
+        ("GLIDE_SLOPE_MIN", 1.0, "the same under its name before 2025 (ArduPilot cf68e52a99): firmware of either "
+                                 "age takes the one it has and leaves the other unknown"),
         ("ALT_SLOPE_MAXHGT", 5.0, "ArduPlane's default"),
     ]
     kind, number = fp.pump

@@ -164,7 +164,8 @@ def rally_file(sortie, geo) -> str:
 
 def param_file(plan) -> str:
     """``mission.param`` (ArduPilot): ``NAME,VALUE`` per line, each after a comment saying why."""
-    out = ["# agrifly: the ArduPlane parameters this mission assumes (ArduPlane 4.5+ names)",
+    out = ["# agrifly: the ArduPlane parameters this mission assumes (ArduPlane 4.5+ names; the altitude slope "
+           "under both its names, ALT_SLOPE_MIN and GLIDE_SLOPE_MIN)",
            "# load in the ground station before flying; docs/from-plan-to-aircraft.md says which to keep"]
     for name, value, why in plan.params:
         out.append(f"# {why}")
