@@ -146,3 +146,32 @@ def test_a_path_files_extra_columns_are_read_in_the_same_pass(tmp_path):
     assert path.tolist() == [[0, 0, 10], [5, 0, 11], [9, 1, 12], [9, 5, 12]]
     assert cols["phase"].tolist() == ["transit", "lane", "lane", "transit"] and cols["spray"].tolist() == [0, 1, 0, 0]
     assert cols["sortie"].tolist() == [0, 0, 1, 1] and cols["absent"] is None
+
+
+_JSON = st.recursive(st.none() | st.booleans() | st.integers(-200, 200) | st.floats(-200, 200) | st.text(max_size=4),
+                     lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=4), inner, max_size=3),
+                     max_leaves=12)
+_GEOJSON = st.recursive(
+    _JSON,
+    lambda inner: st.fixed_dictionaries(
+        {"type": st.sampled_from(["FeatureCollection", "Feature", "Polygon", "MultiPolygon", "LineString", "Point",
+                                  "MultiPoint", "GeometryCollection"])},
+        optional={k: inner for k in ("features", "geometry", "geometries", "coordinates", "properties")}),
+    max_leaves=10)
+
+
+@FUZZ
+@given(_GEOJSON)
+def test_malformed_geojson_is_refused_by_name_for_fields_and_obstacles(tmp_path_factory, doc):
+    """A GeoJSON of any shape (a list where an object belongs, a number for coordinates, ...) gives one clear
+    line for --field and --obstacles; ``{"type": "Polygon", "coordinates": 5}`` had been an internal error."""
+    import json
+
+    from agrifly.io.geofiles import read_field, read_obstacles
+    from agrifly.terrain.site import Site
+
+    f = tmp_path_factory.mktemp("gj") / "f.geojson"
+    f.write_text(json.dumps(doc))
+    site = Site.of("map1")
+    _only_clear_errors(lambda: read_field(f, site.geo))
+    _only_clear_errors(lambda: read_obstacles(f, site.geo, site.terrain, 5.0))

@@ -68,23 +68,46 @@ def _check_crs(doc, what: str) -> None:
 def _geojson_features(doc, what: str) -> list[tuple]:
     out = []
 
+    def listed(obj, key: str) -> list:
+        """``obj[key]``, a list (none: empty), else refused: a file of another shape is named, not crashed on."""
+        value = obj.get(key)
+        if value is not None and not isinstance(value, list):
+            raise AgriflyInputError(f"{what}: {obj.get('type')} {key!r} must be a list, got {json.dumps(value)[:40]}")
+        return value or []
+
+    def nested(value, depth: int) -> bool:
+        """Whether ``value`` is ``depth`` lists round positions, each a list of two or more numbers."""
+        if depth == 0:
+            return (isinstance(value, list) and len(value) >= 2
+                    and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value))
+        return isinstance(value, list) and all(nested(v, depth - 1) for v in value)
+
+    def geometry(t, name, coords, props):
+        if not nested(coords, {"Point": 0, "LineString": 1, "Polygon": 2}[t]):
+            raise AgriflyInputError(f"{what}: a {t}'s coordinates must be " + {
+                "Point": "a position [longitude, latitude]", "LineString": "a list of positions",
+                "Polygon": "a list of rings, each a list of positions"}[t])
+        out.append((t, name, coords, props))
+
     def walk(obj, props, name):
         if not isinstance(obj, dict):
             raise AgriflyInputError(f"{what}: not a GeoJSON object")
         t = obj.get("type")
         if t == "FeatureCollection":
-            for f in obj.get("features") or []:
+            for f in listed(obj, "features"):
                 walk(f, {}, None)
         elif t == "Feature":
             p = obj.get("properties") or {}
+            if not isinstance(p, dict):
+                raise AgriflyInputError(f"{what}: a Feature's properties must be an object, got {json.dumps(p)[:40]}")
             walk(obj.get("geometry") or {}, p, p.get("name"))
         elif t in ("Polygon", "LineString", "Point"):
-            out.append((t, name, obj.get("coordinates"), props))
+            geometry(t, name, obj.get("coordinates"), props)
         elif t in ("MultiPolygon", "MultiLineString", "MultiPoint"):
-            for c in obj.get("coordinates") or []:
-                out.append((t[5:], name, c, props))
+            for c in listed(obj, "coordinates"):
+                geometry(t[5:], name, c, props)
         elif t == "GeometryCollection":
-            for g in obj.get("geometries") or []:
+            for g in listed(obj, "geometries"):
                 walk(g, props, name)
         else:
             raise AgriflyInputError(f"{what}: unknown GeoJSON type {t!r}")
