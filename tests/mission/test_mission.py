@@ -648,3 +648,21 @@ def test_a_no_fly_zone_in_the_field_counts_the_band_its_lanes_leave_as_not_cover
     band = r.evaluation["no_lanes_near_zones_m2"]
     assert band > 3e4 and r.evaluation["coverage_rate"] < 0.7 and not r.complete
     assert f"{band / 1e4:.2f} ha round the no-fly zones has no lanes" in r.why_incomplete()
+
+
+def test_more_lanes_than_agrifly_lays_are_refused_and_left_out_of_the_direction_search():
+    """A 0.001 m spacing had asked for 89,100 lanes and a 59 GiB table of joins (MemoryError: "internal error").
+    A direction across which lanes would be too many is left out of the search; where every one is, refused."""
+    from agrifly.mission.lanes import MAX_LANES, extent_across, too_many_lanes
+
+    strip = Field.from_vertices([(0.0, 0.0), (2000.0, 0.0), (2000.0, 10.0), (0.0, 10.0)])
+    assert extent_across(strip, 0.0) == pytest.approx(10.0) and extent_across(strip, math.pi / 2) == pytest.approx(2000.0)
+    assert too_many_lanes(10.0, 0.01) == "" and too_many_lanes(10.0 * MAX_LANES + 1, 10.0) != ""
+    with pytest.raises(AgriflyInputError, match="lanes 1 m apart across the field's 2000 m would be more than the 1000"):
+        layout(strip, math.pi / 2, 1.0, 0.5)
+    flat = "map1"
+    sq = [(115.0, 55.0), (160.0, 55.0), (160.0, 85.0), (115.0, 85.0)]
+    with pytest.raises(AgriflyInputError, match=r"lanes 0.001 m apart across the field's 30 m would be more than"):
+        cover(flat, sq, aircraft=FixedWing(airspeed_mps=10.0, max_bank_deg=40.0, swath_m=10.0, spray_agl_min_m=5.0,
+                                           spray_agl_max_m=15.0, min_clearance_m=3.0),
+              lane_spacing_m=0.001, spray_agl_m=8.0)

@@ -17,11 +17,12 @@ import math
 
 import numpy as np
 
+from ..errors import AgriflyInputError
 from ..flight.geometry import along_track, densify_linear
 from ..flight.vertical import flyable_profile, safe_floor
 from ..spray.target import Field
 from ..terrain.base import height_clamped
-from .lanes import DepositEdge, Lane, lane_count, layout, order_lanes, slabs
+from .lanes import DepositEdge, Lane, extent_across, lane_count, layout, order_lanes, slabs, too_many_lanes
 from .sorties import VERTICAL_RADIUS_FACTORS
 from .track import PHASES, SAMPLE_STEP_M, Track, add_legs, dubins_samples, resampled, turn_samples
 
@@ -119,6 +120,9 @@ def _laid(spec, field_: Field, angle_rad: float, spacing: float, radius: float, 
     :func:`_scored`'s: every other term is a non-negative addition)."""
     ac = spec.flight_aircraft
     edge = DepositEdge.of(spec)
+    across = extent_across(field_, angle_rad)
+    if too_many_lanes(across, spacing):  # this direction is left out; refused where every one is
+        return {"angle_rad": angle_rad, "bound_s": math.inf, "across_m": across}
     s = fitted_spacing(field_, angle_rad, spacing, edge)
     lanes = layout(field_, angle_rad, spacing, edge)
     if not lanes:
@@ -193,6 +197,8 @@ def best_scores(spec, field_: Field, angles, spacing: float, radius: float, lead
     result is that of scoring every one.
     """
     laid = [_laid(spec, field_, a, spacing, radius, lead) for a in angles]
+    if all("across_m" in d for d in laid):
+        raise AgriflyInputError(too_many_lanes(min(d["across_m"] for d in laid), spacing))
     found: list[tuple[float, int, dict]] = []
     for i in sorted(range(len(laid)), key=lambda k: (laid[k]["bound_s"], k)):
         if len(found) >= keep and laid[i]["bound_s"] > found[keep - 1][0]:

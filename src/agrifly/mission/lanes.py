@@ -200,13 +200,35 @@ def count_reason(width_m: float, spacing_m: float, edge: DepositEdge) -> str:
                    f"(the edges' fall-off); with {n} it is {cv:.3f}")
 
 
+#: The most lanes agrifly lays across a field: their order is chosen over a (2n, 2n) table of Dubins joins.
+MAX_LANES = 1000
+
+
+def extent_across(field: Field, angle_rad: float) -> float:
+    """The field's extent (m) across lanes at this direction, as :func:`_sweep` turns the field."""
+    xy = np.concatenate([np.asarray(p.exterior.coords) for p in field.polygons] or [np.zeros((0, 2))])
+    return float(np.ptp(xy[:, 1] * math.cos(angle_rad) - xy[:, 0] * math.sin(angle_rad))) if len(xy) else 0.0
+
+
+def too_many_lanes(across_m: float, spacing_m: float) -> str:
+    """Why lanes ``spacing_m`` apart over ``across_m`` (:func:`extent_across`) are more than :data:`MAX_LANES`
+    ("" when they are not)."""
+    if across_m <= MAX_LANES * spacing_m:
+        return ""
+    return (f"lanes {spacing_m:g} m apart across the field's {across_m:.0f} m would be more than the {MAX_LANES} "
+            "agrifly lays; give a wider lane spacing or split the field")
+
+
 def layout(field: Field, angle_rad: float, spacing_m: float, edge, min_length_m: float = 1.0) -> list[Lane]:
     """The lanes of a field at one direction (see the module docstring); ``edge``: see :func:`lane_count`.
 
     Each polygon of the field (a field cut in two by a no-fly zone is two) is cut into slabs at its
     inner corners (:func:`slabs`), and each slab gets its own sweep, its lanes placed across its own
-    extent.
+    extent.  More than :data:`MAX_LANES` across the field are refused before any is laid.
     """
+    why = too_many_lanes(extent_across(field, angle_rad), spacing_m)
+    if why:
+        raise AgriflyInputError(why)
     lanes: list[Lane] = []
     for poly in field.polygons:
         rows, slab = 0, None
