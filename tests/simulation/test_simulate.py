@@ -170,3 +170,16 @@ def test_a_path_flight_is_judged_against_obstacles_and_no_fly_zones_too():
     assert not sim.flown_ok
     assert "above the ground or an obstacle" in sim.reason and "entered a no-fly zone" in sim.reason
     assert sim.columns["clearance_m"].min() < 0 < sim.columns["agl"].min()  # under the wire, high above the ground
+
+
+@pytest.mark.parametrize("kw, fragment", [
+    ({"min_clearance_m": float("nan")}, "clearance must be a number >= 0"), ({"min_clearance_m": -5.0}, "clearance"),
+    ({"lead_in_s": float("nan")}, "lead_in_s >= 0"), ({"max_time_s": -1.0}, "max_time_s > 0"),
+    ({"control_every": 1.5}, "control_every a whole number"),
+])
+def test_a_flight_asked_with_limits_it_cannot_judge_by_is_refused(kw, fragment):
+    """A NaN or negative clearance had turned the clearance verdict off (flown_ok with 3 m over the ground)."""
+    from agrifly.errors import AgriflyInputError
+
+    with pytest.raises(AgriflyInputError, match=fragment):
+        simulate(line(length=100.0, z=120.0), **kw)

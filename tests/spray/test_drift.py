@@ -201,3 +201,22 @@ def test_passes_can_be_counted_where_their_spray_lands():
         centre[landed] = float(np.sum(ys * col) / np.sum(col))
     assert centre[False] == pytest.approx(0.0, abs=1e-9)
     assert centre[True] == pytest.approx(-d, abs=GRID.cell_m)
+
+
+@pytest.mark.parametrize("kw, fragment", [
+    ({"vmd_um": float("nan")}, "between 10 and 2000 um, got nan"), ({"vmd_um": 0.001}, "between 10 and 2000 um"),
+    ({"bins": 2.5}, "whole number of classes"), ({"bins": float("nan")}, "whole number of classes"),
+    ({"gsd": "2"}, "gsd must be a number"), ({"gsd": 0.5}, ">= 1"),
+])
+def test_a_spectrum_is_checked_for_every_caller_as_the_command_line_checks_it(kw, fragment):
+    """A library caller's NaN or 0.001 um VMD had scored 0 L/ha with no drift; 2.5 classes a bare TypeError."""
+    with pytest.raises(AgriflyInputError, match=fragment):
+        Spectrum(**kw)
+
+
+def test_a_spectrums_settling_velocities_cannot_be_changed_under_it():
+    """``v = sp.settling_mps; v *= 100`` had changed every later evaluation with ``sp`` (mean drift 75 -> 0.5 m)."""
+    sp = Spectrum()
+    with pytest.raises(ValueError, match="read-only"):
+        sp.settling_mps[0] = 1.0
+    assert Spectrum(bins=3.0).bins == 3 and len(Spectrum(bins=3.0).fractions) == 3

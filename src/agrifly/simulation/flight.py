@@ -154,9 +154,14 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
         raise AgriflyInputError(f"the airspeed {v_air:g} m/s is not above the {preset.name}'s stall speed "
                                 f"{preset.stall_mps:g} m/s")
     clearance = preset.aircraft.min_clearance_m if min_clearance_m is None else float(min_clearance_m)
+    if not (math.isfinite(clearance) and clearance >= 0):  # a NaN or negative one had judged nothing
+        raise AgriflyInputError(f"the clearance must be a number >= 0 m, got {min_clearance_m!r}")
     check_xtrack_limit(xtrack_limit_m)
-    if control_every < 1 or not dt > 0 or lead_in_s < 0:
-        raise AgriflyInputError("dt must be > 0, control_every >= 1 and lead_in_s >= 0")
+    if (isinstance(control_every, bool) or not isinstance(control_every, (int, np.integer)) or control_every < 1
+            or not (math.isfinite(dt) and dt > 0) or not (math.isfinite(lead_in_s) and lead_in_s >= 0)
+            or (max_time_s is not None and not max_time_s > 0)):
+        raise AgriflyInputError("dt must be > 0 s, control_every a whole number >= 1, lead_in_s >= 0 s and "
+                                "max_time_s > 0 s")
     track = Track(path)
     if terrain is not None and not terrain.bounds.contains(track.path[:, 0], track.path[:, 1]).any():
         raise AgriflyInputError("the path lies entirely outside the terrain")

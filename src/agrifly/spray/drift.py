@@ -155,10 +155,17 @@ class Spectrum:
     bins: int = DEFAULT_BINS
 
     def __post_init__(self):
+        # the command line's rule (droplet_vmd), for every caller: a NaN or 0.001 um VMD had scored 0 L/ha
+        for name, value in (("vmd_um", self.vmd_um), ("gsd", self.gsd), ("bins", self.bins)):
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+                raise AgriflyInputError(f"the spectrum's {name} must be a number, got {value!r}")
+        if not 10.0 <= self.vmd_um <= 2000.0:
+            raise AgriflyInputError(f"the droplet VMD must lie between 10 and 2000 um, got {self.vmd_um:g}")
         if not self.gsd >= 1.0:
             raise AgriflyInputError(f"the spectrum's geometric standard deviation must be >= 1, got {self.gsd:g}")
-        if int(self.bins) < 1:
-            raise AgriflyInputError("the spectrum needs at least one class")
+        if not (float(self.bins).is_integer() and self.bins >= 1):
+            raise AgriflyInputError(f"the spectrum needs a whole number of classes, at least one, got {self.bins!r}")
+        object.__setattr__(self, "bins", int(self.bins))
 
     @property
     def diameters_m(self) -> np.ndarray:
@@ -171,8 +178,10 @@ class Spectrum:
 
     @cached_property
     def settling_mps(self) -> np.ndarray:
-        """Settling velocity (m/s) of each class (computed once)."""
-        return settling_velocity(self.diameters_m)
+        """Settling velocity (m/s) of each class (computed once; read-only, as the spectrum is frozen)."""
+        v = settling_velocity(self.diameters_m)
+        v.flags.writeable = False
+        return v
 
     @property
     def fractions(self) -> np.ndarray:
