@@ -194,3 +194,25 @@ def test_the_straight_plan_is_the_line_between_the_ends_derived_and_checked_as_a
     assert straight_plan(plan_spec(flat, (50.0, 60.0, 10.0), (350.0, 260.0, 15.0), formulation="paper")) is None
     # nor with circles at every node asked for: a cover mission then searches its transits, as before
     assert straight_plan(plan_spec(flat, (50.0, 60.0, 10.0), (350.0, 260.0, 15.0), helices="always")) is None
+
+
+def test_a_callbacks_true_stops_the_whole_plan():
+    """A True from the callback had ended only the attempt running: on map3 the restarts, the route, helical and
+    wider stages and the polish ran on (10 attempts, 1,578 evaluations).  Now the plan stops: one attempt, one
+    iteration's evaluations, no polish, no later stage; a plan_mission's plans made again neither."""
+    from agrifly.flightplan.replan import plan_mission
+
+    calls = []
+
+    def stop(search):
+        calls.append(search.t)
+        return True
+
+    r = plan("map3", pop=20, iters=10, callback=stop)
+    assert calls == [1] and r.attempts == 1 and r.result.evaluations <= 2 * 20  # initial population + one step
+    calls.clear()
+    m = plan_mission(r.spec, callback=stop)
+    assert calls == [1] and m.attempts == 1
+    calls.clear()
+    assert plan("map3", pop=20, iters=10, callback=lambda s: calls.append(s.t)).attempts >= 1
+    assert len(calls) > 1  # a callback returning None stops nothing

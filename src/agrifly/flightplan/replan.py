@@ -30,6 +30,7 @@ from dataclasses import replace
 from ..errors import AgriflyInputError
 from ..flight.geometry import compass_deg
 from ..mission import cover
+from ..optimizers.base import Stopping, stopped
 from ..planning.lattice import HEADINGS
 from ..planning.plan import plan, plan_arriving, plan_between, plan_departing
 from . import flight_plan_of
@@ -121,10 +122,11 @@ def plan_with_way_home(spec, *, callback=None):
         The replanned one says so: its ``route_search`` holds the heading asked (``end_heading``,
         ``summary.json``'s ``route.end_heading_deg``).
     """
+    callback = Stopping.of(callback)  # a caller's stop stops the plans made again too
     first = plan(spec, callback=callback)
     spec = first.spec  # over the wider read, where the first read's plan was not flyable
     s = spec.search
-    if spec.flight_plan.finish != "rtl" or not s.searches_routes or not first.feasibility.feasible:
+    if spec.flight_plan.finish != "rtl" or not s.searches_routes or not first.feasibility.feasible or stopped(callback):
         return first
     ok, home = _return_ok(first)
     if ok:
@@ -154,6 +156,8 @@ def plan_with_way_home(spec, *, callback=None):
         record["with_way_home_deg"].append(compass_deg(heading))
         if tried == MAX_REPLANS or any(_turn(heading, h) < math.pi / HEADINGS - 1e-9 for h in planned):
             continue  # the ways home are still counted; plans made again lie half a lattice heading apart at least
+        if stopped(callback):
+            break
         again = plan_arriving(spec, heading, callback=callback)
         if again is None:  # no route arrives on it: a quick refusal, not counted
             continue
@@ -205,11 +209,12 @@ def plan_mission(spec, *, callback=None):
     -------
     PlanResult
     """
+    callback = Stopping.of(callback)
     first = plan_with_way_home(spec, callback=callback)
     spec = first.spec
     fp = spec.flight_plan
     if not (fp.launch == "ground" or fp.finish == "land") or not spec.search.searches_routes \
-            or not first.feasibility.feasible:
+            or not first.feasibility.feasible or stopped(callback):
         return first
     failed = flight_plan_of(first).failed_checks
     failing = [name for name in ("landing", "take-off") if name in failed]
@@ -239,7 +244,7 @@ def plan_mission(spec, *, callback=None):
                                 end_headings=record, wider_read=first.wider_read)
     for which in failing:
         for heading in order[which][:MAX_REPLANS]:
-            if limit is not None and first.result.wall_time_s + time.perf_counter() - began >= limit:
+            if stopped(callback) or limit is not None and first.result.wall_time_s + time.perf_counter() - began >= limit:
                 break
             make = plan_arriving if which == "landing" else plan_departing
             again = make(spec, heading, callback=callback)
@@ -284,9 +289,10 @@ def cover_mission(spec, *, callback=None):
     -------
     CoverResult
     """
+    callback = Stopping.of(callback)
     first = cover(spec, callback=callback)
     fp, c = spec.flight_plan, spec.cover
-    if not (fp.launch == "ground" or fp.finish == "land") or not first.feasibility.feasible:
+    if not (fp.launch == "ground" or fp.finish == "land") or not first.feasibility.feasible or stopped(callback):
         return first
     failed = flight_plan_of(first).failed_checks
     free = {"take-off": c.take_off_heading_deg is None, "landing": c.landing_heading_deg is None}
@@ -306,7 +312,7 @@ def cover_mission(spec, *, callback=None):
     if all(passing.values()):  # an end that passes on no heading fails every cover flown again
         order = {w: _ordered(passing[w], first.path, w, COVER_HEADINGS_APART_DEG, spec.weather.wind) for w in failing}
         for k in range(min(MAX_REPLANS, max(len(o) for o in order.values()))):
-            if limit is not None and first.timings_s["total"] + time.perf_counter() - began >= limit:
+            if stopped(callback) or limit is not None and first.timings_s["total"] + time.perf_counter() - began >= limit:
                 break
             asked = {f"{w.replace('-', '_')}_heading_deg": compass_deg(o[min(k, len(o) - 1)]) for w, o in order.items()}
             tried = {**asked, "flyable": False, "passes": False}

@@ -128,6 +128,29 @@ def round_half_up(value: float) -> int:
 Callback = Callable[["Search"], "bool | None"]
 
 
+class Stopping:
+    """A callback that, once it has returned True, keeps returning True and says so (``stopped``): a plan's
+    later stages (restarts, the polish, route searches, plans made again) check it and do not start, so that
+    a caller's True stops the whole plan, not only the search running then."""
+
+    def __init__(self, callback: Callback):
+        self.callback, self.stopped = callback, False
+
+    def __call__(self, search) -> bool:
+        self.stopped = self.stopped or bool(self.callback(search))
+        return self.stopped
+
+    @classmethod
+    def of(cls, callback: Callback | None) -> "Stopping | None":
+        """``callback`` wrapped (once: a Stopping is kept as it is), None for None."""
+        return callback if callback is None or isinstance(callback, cls) else cls(callback)
+
+
+def stopped(callback) -> bool:
+    """Whether ``callback`` is a :class:`Stopping` that has stopped."""
+    return bool(getattr(callback, "stopped", False))
+
+
 class Search:
     """One batch of independent runs of an algorithm on a problem.
 

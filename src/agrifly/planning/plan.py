@@ -21,7 +21,7 @@ from ..flight.feasibility import check_path
 from ..flight.geometry import without_repeats
 from ..flight.safety import Safety
 from ..optimizers import Result, get_algorithm
-from ..optimizers.base import Algorithm, Callback
+from ..optimizers.base import Algorithm, Callback, Stopping, stopped
 from ..spec import (DEFAULT_ALGORITHM, DEFAULT_GIVE_UP, DEFAULT_ITERS, DEFAULT_NODES, DEFAULT_PATIENCE, DEFAULT_POLISH,
                     DEFAULT_POP, DEFAULT_RESTARTS, DEFAULT_SAMPLES, MissionSpec, Penalty, SearchSettings, Weights)
 from ..terrain.base import height_clamped
@@ -157,7 +157,7 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
     evaluations, time and attempts.
     """
     spec = _as_spec(spec, start, end, keywords, "plan_batch")
-    s = spec.search
+    s, callback = spec.search, Stopping.of(callback)
     seeds = list(seeds)
 
     began = time.perf_counter()
@@ -169,8 +169,8 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
     def left():
         return None if s.time_limit_s is None else s.time_limit_s - (time.perf_counter() - began)
 
-    def more():
-        return left() is None or left() > 0
+    def more():  # time left, and not stopped by the caller
+        return not stopped(callback) and (left() is None or left() > 0)
 
     def todo(which) -> list[int]:
         return [k for k, r in enumerate(results) if which(r)]
@@ -221,7 +221,7 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
                 results[k] = counted(old, r) if on_route and not r.feasibility.feasible else r
 
     results = run(s, seeds, s.time_limit_s)
-    if not s.searches_routes:
+    if not s.searches_routes or stopped(callback):
         return results
     least = least_length_m(spec.start, spec.end, spec.flight_aircraft)
     circle = 2.0 * math.pi * CURVE_RADIUS_FACTOR * spec.flight_aircraft.r_min_m
@@ -253,13 +253,13 @@ def _run(spec: MissionSpec, search: SearchSettings, seeds: list[int], time_limit
     """One stage of :func:`plan_batch`: ``spec`` searched with ``search`` for ``seeds`` (along
     ``found``'s route, if given), each best vector polished; ``earlier`` results' evaluations,
     time and attempts counted in."""
-    s = spec.search
+    s, callback = spec.search, Stopping.of(callback)
     problem = make_problem(replace(spec, search=search), route=found and found.route)
     solved = solve(problem, _algorithm(s.algorithm), s.pop, s.iters, seeds, restarts=s.restarts,
                    patience=s.patience, time_limit=time_limit, callback=callback, give_up=s.give_up)
     out = []
     for k, (r, attempts) in enumerate(solved):
-        r = polish(problem, r, s.polish)
+        r = r if stopped(callback) else polish(problem, r, s.polish)  # a caller's stop stops the polish too
         if earlier:  # the earlier stages count too
             e = earlier[k]
             r = replace(r, evaluations=r.evaluations + e.result.evaluations,
@@ -348,7 +348,7 @@ def plan(spec="map1", start=DEFAULT_START, end=DEFAULT_END, *, callback: Callbac
         and the keywords of :func:`plan_spec` (the keyword form).
     callback : callable, optional
         Called with the :class:`~agrifly.optimizers.Search` after every iteration;
-        returning True stops the run.
+        returning True stops the plan: the search running then, and no later stage starts.
 
     Returns
     -------
@@ -361,11 +361,11 @@ def plan(spec="map1", start=DEFAULT_START, end=DEFAULT_END, *, callback: Callbac
     >>> result.path.shape
     (100, 3)
     """
-    spec = _as_spec(spec, start, end, keywords, "plan")
+    spec, callback = _as_spec(spec, start, end, keywords, "plan"), Stopping.of(callback)
     began = time.perf_counter()
     first = plan_batch(spec, seeds=[spec.search.seed], callback=callback)[0]
     s = spec.search
-    if first.feasibility.feasible or spec.wider_site is None or not s.searches_routes:
+    if first.feasibility.feasible or spec.wider_site is None or not s.searches_routes or stopped(callback):
         return first
     wider = spec.widened()
     b = wider.site.bounds

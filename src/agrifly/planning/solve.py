@@ -14,7 +14,7 @@ from typing import Sequence
 import numpy as np
 
 from ..optimizers import Result, Search
-from ..optimizers.base import Algorithm, Callback
+from ..optimizers.base import Algorithm, Callback, Stopping, stopped
 from .problem import PathProblem
 
 
@@ -93,6 +93,7 @@ def solve(problem: PathProblem, algorithm: Algorithm, pop: int, iters: int, seed
         One per seed, in order.
     """
     deadline = None if time_limit is None else time.perf_counter() + float(time_limit)
+    callback = Stopping.of(callback)
     seeds = list(seeds)
     best: list[Result | None] = [None] * len(seeds)
     flyable = [False] * len(seeds)
@@ -100,7 +101,7 @@ def solve(problem: PathProblem, algorithm: Algorithm, pop: int, iters: int, seed
     attempts = [0] * len(seeds)
     todo = list(range(len(seeds)))
     for k in range(int(restarts) + 1):
-        if not todo or (k > 0 and deadline is not None and time.perf_counter() > deadline):
+        if not todo or stopped(callback) or (k > 0 and deadline is not None and time.perf_counter() > deadline):
             break
         watch = Anytime(problem, patience, deadline, callback, give_up if k < int(restarts) else None)
         search = Search(algorithm, problem, pop, iters, [seeds[i] for i in todo], watch, restart=k)
