@@ -216,8 +216,9 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
             failsafe = (f"not checked safe ({failsafe}); mission.param sets no RTL_ALTITUDE: the autopilot's own "
                         "applies")
         if settings.autopilot == "ardupilot":  # ardupilot_params writes RTL_AUTOLAND 2 beside DO_LAND_START
-            failsafe = ("RTL_AUTOLAND 2 flies the landing sequence at once; with RTL_AUTOLAND 1, the return home: "
-                        + failsafe)
+            # a jump to DO_LAND_START, just before NAV_LAND: ArduPlane glides from where it is to the touchdown
+            failsafe = ("RTL_AUTOLAND 2 flies the landing sequence at once, gliding from wherever the aircraft is "
+                        "straight to the touchdown (not checked); with RTL_AUTOLAND 1, the return home: " + failsafe)
     endurance = _endurance_check(spec, path, take_off, landing)
     if endurance is not None:
         checks.append(endurance)
