@@ -240,6 +240,10 @@ class SearchSettings:
             raise AgriflyInputError(f"band_weight must be >= 0, got {w:g}")
         set_("n_nodes", require_int_at_least("n_nodes", self.n_nodes, 1))
         set_("n_samples", require_int_at_least("n_samples", self.n_samples, 3))
+        if self.height_bounds is not None:  # a copy: a list changed after the spec was built had changed later plans
+            set_("height_bounds", tuple(float(v) for v in require_finite("height bounds", self.height_bounds).ravel()))
+        if not isinstance(self.kinematic_penalty, (bool, np.bool_)):  # "no" had been taken as True
+            raise AgriflyInputError(f"kinematic_penalty must be True or False, got {self.kinematic_penalty!r}")
 
     @property
     def searches_routes(self) -> bool:
@@ -316,8 +320,8 @@ class CoverSettings:
     landing_heading_deg: float | None = None
 
     def __post_init__(self):
-        for name, what in (("endurance_s", "endurance"), ("rate_lpha", "application rate"),
-                           ("max_flow_lpm", "largest pump flow")):
+        for name, what in (("endurance_s", "endurance"), ("rate_lpha", "application rate"), ("max_flow_lpm",
+                           "largest pump flow"), ("lane_spacing_m", "lane spacing"), ("tank_l", "tank volume")):
             if getattr(self, name) is not None:
                 require_positive(what, getattr(self, name))
         if not 0 <= float(require_finite("reserve", self.reserve)) < 1:
@@ -325,10 +329,6 @@ class CoverSettings:
         if not isinstance(self.field, Field):
             raise AgriflyInputError("a cover mission needs a Field (agrifly.io.geofiles.read_field reads one)")
         require_finite("spray height", self.spray_agl_m)
-        if self.lane_spacing_m is not None:
-            require_positive("lane spacing", self.lane_spacing_m)
-        if self.tank_l is not None:
-            require_positive("tank volume", self.tank_l)
         if self.angle_deg is not None and not math.isfinite(self.angle_deg):
             raise AgriflyInputError("the lane angle must be a finite number of degrees or auto")
         for name, what in (("take_off_heading_deg", "take-off heading"), ("landing_heading_deg", "landing heading")):

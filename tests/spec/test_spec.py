@@ -90,3 +90,16 @@ def test_a_transit_spec_keeps_the_mission_and_changes_the_route():
     t = spec.with_route((20, 20, 25), (100, 30, 25), seed=9)
     assert (t.start, t.end, t.search.seed, t.cover) == ((20.0, 20.0, 25.0), (100.0, 30.0, 25.0), 9, None)
     assert t.site is spec.site and t.safety is spec.safety and math.isclose(t.clearance_m, spec.clearance_m)
+
+
+def test_search_settings_keep_their_own_copy_and_refuse_a_switch_that_is_no_boolean():
+    """``height_bounds`` had been kept by reference: a list changed after the spec was built changed the next plan;
+    ``kinematic_penalty="no"`` had been taken as True (found by a review of 2026-12-25)."""
+    from agrifly.spec import SearchSettings
+
+    hb = [10.0, 20.0]
+    s = SearchSettings(height_bounds=hb)
+    hb[1] = 11.0
+    assert s.height_bounds == (10.0, 20.0)
+    with pytest.raises(AgriflyInputError, match="kinematic_penalty must be True or False, got 'no'"):
+        SearchSettings(kinematic_penalty="no")
