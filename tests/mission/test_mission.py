@@ -456,7 +456,7 @@ def test_unusable_field_files_are_refused(tmp_path, doc, message):
 
 @pytest.mark.parametrize("text,message", [
     ("0,0;100,100;100,0;0,50", "not a simple polygon"),
-    ("0,0;100,100;100,0;0,100", "degenerate"),
+    ("0,0;100,100;100,0;0,100", "not a simple polygon"),  # a bow-tie, whose halves cancel to zero area
     ("0,0;100,0;200,0", "degenerate"),
     ("0,0;100,0", "at least three"),
     ("missing.geojson", "no such file"),

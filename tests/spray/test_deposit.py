@@ -216,3 +216,13 @@ def test_on_a_dem_cr_and_or_are_shares_of_the_terrain_not_of_the_swath_corridor(
     poly = evaluate_irrigation(one, flat, polygon=[(0, 80), (200, 80), (200, 120), (0, 120)])
     assert poly["target"]["area"] == "the target polygon" and poly["coverage_rate"] == 0.5
     assert evaluate_irrigation(one, get_map("map1"))["target"]["area"] == "the map"
+
+
+def test_a_path_wholly_off_the_terrain_is_refused_not_scored_zero():
+    """The library had scored it coverage 0.0, where ``agrifly evaluate`` refuses it (found by a review helper)."""
+    from agrifly.spray.evaluate import evaluate_irrigation
+    from agrifly.terrain.presets import get_map
+
+    path = np.array([[300.0, 10.0, 20.0], [400.0, 10.0, 20.0]])  # map1 is 200 m square
+    with pytest.raises(AgriflyInputError, match="the path lies entirely outside the terrain"):
+        evaluate_irrigation(path, get_map("map1"))

@@ -84,7 +84,8 @@ class Field:
             which = label if len(shapes) == 1 else f"{label} polygon {k + 1}"
             if poly.is_empty or not np.all(np.isfinite(np.asarray(poly.exterior.coords))):
                 raise AgriflyInputError(f"{which} is empty or has non-finite vertices")
-            if not poly.area > 1e-6:
+            # a crossing first: a symmetric bow-tie's two halves cancel to zero area, and is no line
+            if not poly.area > 1e-6 and (poly.is_valid or not poly.convex_hull.area > 1e-6):
                 raise AgriflyInputError(f"{which} is degenerate (zero area)")
             if not poly.is_valid:
                 reason = shapely.is_valid_reason(poly)
