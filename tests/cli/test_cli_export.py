@@ -52,8 +52,9 @@ def test_waypoints_read_by_pymavlink(planned):
     n = loader.load(str(out / "mission.waypoints"))
     items = [loader.wp(i) for i in range(1, n)]
     commands = [w.command for w in items]
-    # take-off, airspeed, the path's waypoints (pump switches between), the landing sequence
-    assert commands[:2] == [22, 178] and commands[-2:] == [189, 21]
+    # take-off, airspeed, the path's waypoints (pump switches between), the landing sequence from the last one on
+    assert commands[:2] == [22, 178] and commands[-1] == 21
+    assert commands[commands.index(189) + 1] == 16 and 16 not in commands[commands.index(189) + 2:]
     wps = [w for w in items if w.command == 16]
     assert all(w.frame == 0 for w in wps) and all(w.frame == 2 for w in items if w.command in (178, 183, 189))
     assert (wps[0].x, wps[0].y, wps[0].z) == pytest.approx(tuple(table[0, 4:7]), abs=1e-6)

@@ -49,11 +49,12 @@ def test_a_straight_mission_climbs_from_behind_the_start_and_lands_ahead_of_the_
     fp = build_flight_plan(spec_of(site, path), path, np.zeros(len(path), bool))
     (s,) = fp.sorties
     assert fp.ok, fp.problems()
-    assert commands(s) == [it.NAV_TAKEOFF, it.DO_CHANGE_SPEED, it.NAV_WAYPOINT, it.NAV_WAYPOINT, it.DO_LAND_START,
+    # the landing sequence from the path's last waypoint, the glide's top: an RTL_AUTOLAND 2 jump flies it first
+    assert commands(s) == [it.NAV_TAKEOFF, it.DO_CHANGE_SPEED, it.NAV_WAYPOINT, it.DO_LAND_START, it.NAV_WAYPOINT,
                            it.NAV_LAND]
     run = 20.0 / TAKE_OFF_TAN  # 80.2 m: the climb at 14 deg that ends at the path's first sample
     assert s.home == pytest.approx((500.0 - run, 0.0, 0.0), abs=0.05)
-    take_off, speed, first, last, _, land = s.items
+    take_off, speed, first, _, last, land = s.items
     assert take_off.params[0] == 14.0 and take_off.xyz[2] == 20.0
     assert speed.params[:3] == (0.0, 15.0, -1.0)  # airspeed, 15 m/s, throttle unchanged
     assert first.xyz == (500.0, 0.0, 20.0) and last.xyz == (900.0, 0.0, 20.0)
@@ -162,7 +163,8 @@ def test_rising_ground_in_the_landing_strip_fails_the_landing_but_the_file_keeps
     site, path = flat_site(z), straight()
     fp = build_flight_plan(spec_of(site, path), path)
     assert any("the ground rises 10.0 m" in p for p in fp.problems())
-    assert commands(fp.sorties[0])[-2:] == [it.DO_LAND_START, it.NAV_LAND]
+    # the sequence from the path's last waypoint, its pump switched off there, then the landing
+    assert commands(fp.sorties[0])[-4:] == [it.DO_LAND_START, it.NAV_WAYPOINT, it.DO_SET_SERVO, it.NAV_LAND]
 
 
 def _falling_beyond(slope: float):

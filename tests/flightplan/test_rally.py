@@ -298,19 +298,19 @@ def test_a_landing_missions_failsafe_rtl_is_said_checked_or_not():
 
     path = east()
     fp = build_flight_plan(spec_of(flat_site(), path, finish="land"), path, np.zeros(81, bool))
-    # the jump to DO_LAND_START, just before NAV_LAND, glides from anywhere to the touchdown: said unchecked
-    assert fp.sorties[0].failsafe == ("RTL_AUTOLAND 2 flies the landing sequence at once, gliding from wherever the "
-                                      "aircraft is straight to the touchdown (not checked); with RTL_AUTOLAND 1, the "
-                                      "return home: at 5 m above home, keeping the margin on the way (400 m) and on the "
+    # the jump to DO_LAND_START, before the path's last waypoint: the line to it from anywhere is said unchecked
+    assert fp.sorties[0].failsafe == ("RTL_AUTOLAND 2 flies the landing sequence at once: from wherever the aircraft is "
+                                      "to the path's end (that line is not checked), then the glide; with RTL_AUTOLAND "
+                                      "1, the return home: at 5 m above home, keeping the margin on the way (400 m) and on the "
                                       "60 m loiter circle")
     assert fp.parameters["RTL_AUTOLAND"] == 2.0
     assert fp.parameters["RTL_ALTITUDE"] == 5.0 and flight_plan_line(fp).endswith("; failsafe RTL: " + fp.sorties[0].failsafe)
     site = a_pit_under_home()
     fp = build_flight_plan(spec_of(site, path, finish="land"), path, np.zeros(81, bool))
     assert fp.ok and fp.sorties[0].rally is None and "RTL_ALTITUDE" not in fp.parameters
-    assert fp.sorties[0].failsafe.startswith("RTL_AUTOLAND 2 flies the landing sequence at once, gliding from wherever "
-                                             "the aircraft is straight to the touchdown (not checked); with RTL_AUTOLAND 1, "
-                                             "the return home: not checked safe (the 60 m loiter circle at home needs 5 m")
+    assert fp.sorties[0].failsafe.startswith("RTL_AUTOLAND 2 flies the landing sequence at once: from wherever the "
+                                             "aircraft is to the path's end (that line is not checked), then the glide; "
+                                             "with RTL_AUTOLAND 1, the return home: not checked safe (the 60 m loiter circle at home needs 5 m")
     assert fp.sorties[0].failsafe.endswith("mission.param sets no RTL_ALTITUDE: the autopilot's own applies")
     assert fp.to_dict(site.geo)["sorties"][0]["failsafe_rtl"] == fp.sorties[0].failsafe
 

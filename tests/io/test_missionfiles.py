@@ -200,3 +200,17 @@ def test_a_terrain_frame_mission_takes_off_to_a_height_above_home(site, tmp_path
         _, _, items = read_mission(tmp_path / name, site)
         back = next(i for i in items if i.command == it.NAV_TAKEOFF)
         assert back.frame == it.FRAME_GLOBAL_RELATIVE_ALT and back.xyz == pytest.approx(take_off.xyz, abs=5e-3)
+
+
+@pytest.mark.parametrize("autopilot", ["ardupilot", "px4"])
+def test_the_landing_sequence_begins_at_the_glides_top(site, autopilot):
+    """DO_LAND_START before the path's last waypoint: ArduPlane's RTL_AUTOLAND 2 jump flies to that waypoint, then
+    the glide checked (from just before NAV_LAND it had glided from anywhere straight to the touchdown, up to 93 m
+    under map3's hills), and PX4 checks the glide from the item before NAV_LAND only where that one has a position
+    (FeasibilityChecker::checkFixedWindLandApproach; it had been DO_LAND_START, so the check never ran)."""
+    fp, path = plan_for(site, autopilot=autopilot)
+    items = fp.sorties[0].items
+    k = [i.command for i in items].index(it.DO_LAND_START)
+    assert [i.command for i in items[k:]] == [it.DO_LAND_START, it.NAV_WAYPOINT, it.NAV_LAND]
+    assert items[k + 1].xyz == tuple(float(v) for v in path[-1])  # the path's end, the glide's top
+    assert all(i.command != it.NAV_WAYPOINT for i in items[k + 2:])

@@ -99,7 +99,7 @@ def test_a_return_to_launch_before_the_landing_is_not_measured_along_the_glide()
     by the flight's own last sample at the margin."""
     site, sortie = _mission()
     items = list(sortie.items)
-    items.insert(len(items) - 2, it.Item(it.NAV_RETURN_TO_LAUNCH, (0.0, 0.0, 0.0, 0.0), None, "return"))
+    items.insert(len(items) - 1, it.Item(it.NAV_RETURN_TO_LAUNCH, (0.0, 0.0, 0.0, 0.0), None, "return"))
     touch = items[-1].xyz[0]
     cols = _cols([touch - 60.0, touch - 40.0, touch - 20.0], ["land"] * 3, [9.0, 4.0, 1.0], [7, 7, 7])
     need = required_clearance(cols, items, sortie.home, site.terrain, None, FLOOR, TRACKING)

@@ -18,9 +18,12 @@ per sortie (:class:`Sortie`), each a list of :class:`~agrifly.flightplan.items.I
    waypoints where the sprayer changes (``DO_SET_SERVO``/``DO_SET_RELAY`` on ArduPilot,
    ``DO_SET_ACTUATOR`` on PX4).
 4. **Return** (``finish``):
-   ``land``: ``DO_LAND_START`` and ``NAV_LAND`` straight ahead of the last sample on its
-   heading, the glide at the dive limit less half a degree down to the ground; checked like
-   the take-off.
+   ``land``: ``NAV_LAND`` straight ahead of the last sample on its heading, the glide at the
+   dive limit less half a degree down to the ground; checked like the take-off.  ``DO_LAND_START``
+   stands before the path's last waypoint, the glide's top: ArduPlane's jump to it
+   (``RTL_AUTOLAND`` 2) then flies to that waypoint and the glide checked, not straight from
+   wherever it is down to the touchdown, and PX4 checks the glide from the waypoint before
+   ``NAV_LAND`` (``FeasibilityChecker::checkFixedWindLandApproach``: only from an item with a position).
    ``rtl``: ``NAV_RETURN_TO_LAUNCH``, with ``RTL_ALTITUDE`` (above home) the least that keeps
    the margin on the way home (the turn from the path's end towards home, then the straight
    line; climbing at the climb limit, or descending on a slope) and on the loiter circle there.
@@ -185,7 +188,10 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
     rtl_items, rtl_check, rtl_alt = build_return(spec, path, home)
     if settings.finish == "land":
         items, check, landing = build_landing(spec, path)
-        out += items
+        if items:  # DO_LAND_START before the path's last waypoint, the glide's top (module docstring)
+            last = max(k for k, item in enumerate(out) if item.command == it.NAV_WAYPOINT)
+            out[last:last] = items[:1]
+        out += items[1:]
         checks.append(check)
     elif settings.finish == "rtl":
         # an end the return cannot climb away from: climb on a circle first, where one fits; else fly the path back
@@ -216,9 +222,9 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
             failsafe = (f"not checked safe ({failsafe}); mission.param sets no RTL_ALTITUDE: the autopilot's own "
                         "applies")
         if settings.autopilot == "ardupilot":  # ardupilot_params writes RTL_AUTOLAND 2 beside DO_LAND_START
-            # a jump to DO_LAND_START, just before NAV_LAND: ArduPlane glides from where it is to the touchdown
-            failsafe = ("RTL_AUTOLAND 2 flies the landing sequence at once, gliding from wherever the aircraft is "
-                        "straight to the touchdown (not checked); with RTL_AUTOLAND 1, the return home: " + failsafe)
+            failsafe = ("RTL_AUTOLAND 2 flies the landing sequence at once: from wherever the aircraft is to the path's "
+                        "end (that line is not checked), then the glide; with RTL_AUTOLAND 1, the return home: "
+                        + failsafe)
     endurance = _endurance_check(spec, path, take_off, landing)
     if endurance is not None:
         checks.append(endurance)
