@@ -627,3 +627,21 @@ def test_a_tailwind_draws_the_take_off_and_the_landing_as_shallow_as_the_climb_a
     assert climb_over_ground(replace(calm, weather=Weather(wind=Wind(5.0, 0.0)))) == pytest.approx(up(15.0, 5.0))
     assert "a 108 m climb at 10.5 deg over the ground, with 5.0 m/s from behind to the path's start" in \
         build_flight_plan(replace(calm, weather=Weather(wind=west)), path, np.zeros(len(path), bool)).sorties[0].checks[0].line
+
+
+def test_every_sorties_return_is_checked_at_the_one_rtl_altitude_written():
+    """mission.param holds one RTL_ALTITUDE, the highest any sortie needs; a tank mission's sorties had been checked
+    and reported at their own (10 m) and flown at the 15 m written (found by a review helper)."""
+    from dataclasses import replace
+
+    from agrifly.mission import cover
+
+    small = FixedWing(airspeed_mps=10.0, max_bank_deg=40.0, swath_m=10.0, spray_agl_min_m=5.0, spray_agl_max_m=15.0,
+                      min_clearance_m=3.0)
+    r = cover("map1", "115,55;160,55;160,85;115,85", aircraft=small, spray_agl_m=8.0, tank_l=0.3)
+    spec = replace(r.spec, flight_plan=FlightPlanSettings(finish="rtl"))
+    fp = build_flight_plan(spec, r.path, r.spray, r.sortie)
+    assert len(fp.sorties) > 2
+    written = fp.parameters["RTL_ALTITUDE"]
+    lines = [c.line for s in fp.sorties for c in s.checks if c.name == "return"]
+    assert all(f"{written:g} m above home" in line for line in lines), lines

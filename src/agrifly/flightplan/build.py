@@ -53,6 +53,7 @@ every check passed; :meth:`FlightPlan.problems` says what did not, one line each
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -159,7 +160,7 @@ def pump_item(settings, on: bool) -> Item:
     return Item(it.DO_SET_ACTUATOR, tuple(values), None, what, tail=(0.0, 0.0, 0.0))
 
 
-def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
+def _sortie(spec, path, spray, tol: float, rtl_at_least_m: float = -math.inf) -> tuple[Sortie, float | None]:
     settings, ac = spec.flight_plan, spec.flight_aircraft
     kept, cmd = sprayer_waypoints(path, spray, tol)
     checks, out, take_off, landing, rtl_alt, rally = [], [], None, None, None, None
@@ -185,7 +186,7 @@ def _sortie(spec, path, spray, tol: float) -> tuple[Sortie, float | None]:
     if pumping:
         out.append(pump_item(settings, False))
     # every mission gets a checked RTL_ALTITUDE: a failsafe, or the end of a mission without a landing, is an RTL
-    rtl_items, rtl_check, rtl_alt = build_return(spec, path, home)
+    rtl_items, rtl_check, rtl_alt = build_return(spec, path, home, at_least_m=rtl_at_least_m)
     if settings.finish == "land":
         items, check, landing = build_landing(spec, path)
         if items:  # DO_LAND_START before the path's last waypoint, the glide's top (module docstring)
@@ -302,13 +303,19 @@ def build_flight_plan(spec, path: np.ndarray, spray: np.ndarray | None = None,
     if spray is None:
         spray = band_spray(spec, path)
     cuts = sortie_cuts(sortie)
-    sorties, rtl_alts = [], []
     tol = spec.flight_plan.waypoint_tolerance_m
-    for part, sp in zip(np.split(path, cuts), np.split(np.asarray(spray, bool), cuts)):
-        if len(part) >= 2:
-            s, alt = _sortie(spec, part, sp, tol)
-            sorties.append(s)
-            rtl_alts.append(alt)
+    parts = [(p, sp) for p, sp in zip(np.split(path, cuts), np.split(np.asarray(spray, bool), cuts)) if len(p) >= 2]
+    built = [_sortie(spec, p, sp, tol) for p, sp in parts]
+    # one mission.param holds one RTL_ALTITUDE, the highest a sortie needs: every sortie's return is checked at it
+    # (a tank mission's had been checked at its own, 5 m lower, and flown at the one written); a higher altitude may
+    # need more of another, so until none does
+    while len({a for _, a in built if a is not None}) > 1:
+        top = max(a for _, a in built if a is not None)
+        again = [b if b[1] is None or b[1] >= top else _sortie(spec, p, sp, tol, top) for b, (p, sp) in zip(built, parts)]
+        if [a for _, a in again] == [a for _, a in built]:  # a return that sets its own altitude (a climb on a circle)
+            break
+        built = again
+    sorties, rtl_alts = [s for s, _ in built], [a for _, a in built]
     plan = FlightPlan(spec.flight_plan, sorties, [], float(ac.airspeed_mps))
     if spec.flight_plan.autopilot == "ardupilot":
         plan.params = ardupilot_params(spec, plan, max((a for a in rtl_alts if a is not None), default=None),

@@ -104,7 +104,8 @@ def _capture_disc(spec, centre, radius: float) -> tuple[float, float, bool]:
     return memo[key]
 
 
-def build_return(spec, path, home, ref_z: float | None = None, at: str = "at home") -> tuple[list, Check, float]:
+def build_return(spec, path, home, ref_z: float | None = None, at: str = "at home",
+                 at_least_m: float = -math.inf) -> tuple[list, Check, float]:
     """The return to launch, and the RTL altitude (m above home, a multiple of 5 m) that keeps the margin.
 
     ArduPlane turns from the path's end towards home (:func:`turn_home`), flies straight to it and
@@ -114,7 +115,8 @@ def build_return(spec, path, home, ref_z: float | None = None, at: str = "at hom
     checked at the two radii the autopilot may fly it at, the aircraft's turn radius at the mission's
     ``ROLL_LIMIT_DEG`` and its planning R_min, each to the side L1 turns (the side home is on; both
     when home is nearly behind).  The least altitude whose way home and circle keep the margin is
-    chosen; the check fails when none up to the ceiling above home does, when the way at that
+    chosen (``at_least_m`` or more: the altitude another sortie's return needs, which one mission.param
+    holds for all); the check fails when none up to the ceiling above home does, when the way at that
     altitude rises over the ceiling above the ground under it (a valley between the end and home:
     a higher altitude would only rise further), when the way or the circle reaches a no-fly zone's
     margin, or when the way leaves the terrain read.
@@ -168,12 +170,12 @@ def build_return(spec, path, home, ref_z: float | None = None, at: str = "at hom
         return False, alt, z, k
 
     rally = at != "at home"
-    ok, alt, z, k = least_from(rtl_step(need_c, ref, rally=rally))
+    ok, alt, z, k = least_from(max(rtl_step(need_c, ref, rally=rally), at_least_m))
     # a return begun near its circle's centre, or to a rally point, may sweep the disc capturing it (loiter.py):
     # computed once the way passes, and its need raises the altitude
     disc = _capture_disc(spec, home, radius) if ok and (rally or d < CAPTURE_RADII * radius) else None
     if disc and disc[2] and ref + alt < disc[0] - 1e-9:
-        ok, alt, z, k = least_from(rtl_step(max(need_c, disc[0]), ref, rally=rally))
+        ok, alt, z, k = least_from(max(rtl_step(max(need_c, disc[0]), ref, rally=rally), at_least_m))
     figures["rtl_altitude_m"] = alt
     # the ceiling along the way: ArduPlane holds RTL_ALTITUDE above home over whatever lies below (a valley),
     # over the lowest ground within the cross-track allowance (the turn it flies lies between the radii checked)
