@@ -163,8 +163,8 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
         raise AgriflyInputError("dt must be > 0 s, control_every a whole number >= 1, lead_in_s >= 0 s and "
                                 "max_time_s > 0 s")
     track = Track(path)
-    if terrain is not None and not terrain.bounds.contains(track.path[:, 0], track.path[:, 1]).any():
-        raise AgriflyInputError("the path lies entirely outside the terrain")
+    if terrain is not None:
+        terrain.bounds.reached(track.path[:, 0], track.path[:, 1], "the path")
     frame = _frame(geo)
     t_limit = max_time_s if max_time_s is not None else lead_in_s + 2.0 * track.length / v_air + 60.0
 

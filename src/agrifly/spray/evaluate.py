@@ -222,8 +222,7 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
     path = require_finite("path", path)
     if path.ndim != 2 or path.shape[1] != 3 or path.shape[0] < 2:
         raise AgriflyInputError(f"a path needs at least two x,y,z samples, got shape {path.shape}")
-    if not terrain.bounds.contains(path[:, 0], path[:, 1]).any():  # had scored coverage 0.0, as if it were a result
-        raise AgriflyInputError("the path lies entirely outside the terrain")
+    terrain.bounds.reached(path[:, 0], path[:, 1], "the path")  # had scored coverage 0.0, as if it were a result
     swath = swath_along(path, terrain, settings, aircraft)
     sprayed = None  # the sprayer's state on the segment from each sample of ``path`` (None: on throughout)
     if spray is not None:

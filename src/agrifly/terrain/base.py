@@ -41,6 +41,15 @@ class Bounds:
             & (y >= self.ymin - tol) & (y <= self.ymax + tol)
         )
 
+    def reached(self, x, y, what: str, place: str = "terrain") -> np.ndarray:
+        """:meth:`contains`, refusing points of which none is inside: ``what`` (``"the path"``) "lies entirely
+        outside the ``place``", with its extent (a path scored or flown there would say nothing of it)."""
+        inside = self.contains(x, y)
+        if not inside.any():
+            raise AgriflyInputError(f"{what} lies entirely outside the {place} (x in [{self.xmin:g}, {self.xmax:g}], "
+                                    f"y in [{self.ymin:g}, {self.ymax:g}])")
+        return inside
+
     def distance_outside(self, x, y) -> np.ndarray:
         """Horizontal distance (m) from each point to the rectangle; 0 inside."""
         x = np.asarray(x, dtype=float)

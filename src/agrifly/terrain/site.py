@@ -196,10 +196,6 @@ def samples_inside(source: SiteSource, path: np.ndarray, label: str) -> list:
     """``around`` for :meth:`SiteSource.load` of a path: the corners of its samples on the DEM (the
     samples off it are refused or reported by whoever flies the path); a path with no sample on it is
     refused, naming the terrain's extent."""
-    inside = source.bounds.contains(path[:, 0], path[:, 1])
-    if not inside.any():
-        b = source.bounds
-        raise AgriflyInputError(f"the path in {label!r} lies entirely outside the map "
-                                f"(x in [{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])")
+    inside = source.bounds.reached(path[:, 0], path[:, 1], f"the path in {label!r}", "map")
     xy = path[inside, :2]
     return [(label, tuple(float(v) for v in xy.min(axis=0))), (label, tuple(float(v) for v in xy.max(axis=0)))]
