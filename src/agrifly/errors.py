@@ -35,6 +35,8 @@ def require_finite(name: str, value) -> np.ndarray:
     """
     import numpy as np  # here, not above: the command line imports this module, and `agrifly --help` needs no NumPy
 
+    if np.asarray(value).dtype.kind in "USO":  # NumPy reads "15" as 15.0: the string would be kept, then fail in use
+        raise AgriflyInputError(f"{name} must be {'a number' if np.ndim(value) == 0 else 'numbers'}, got {_show(value)}")
     arr = np.asarray(value, dtype=float)
     if not np.all(np.isfinite(arr)):
         raise AgriflyInputError(f"{name} must be finite, got {_show(value)}")
@@ -47,6 +49,14 @@ def require_positive(name: str, value: float) -> float:
     if not v > 0:
         raise AgriflyInputError(f"{name} must be > 0, got {_show(value)}")
     return v
+
+
+def require_type(name: str, value, kind) -> None:
+    """Refuse ``value`` unless an instance of ``kind`` (a class or a tuple of them): a spec's part given as
+    None or a dict would otherwise be kept and fail far from where it was given."""
+    if not isinstance(value, kind):
+        names = " or ".join(k.__name__ for k in (kind if isinstance(kind, tuple) else (kind,)))
+        raise AgriflyInputError(f"{name} must be a {names}, got {type(value).__name__}")
 
 
 def require_int_at_least(name: str, value, minimum: int) -> int:
@@ -88,7 +98,10 @@ def on_earth(xyz):
 
 def require_on_earth(name: str, xyz) -> tuple[float, float, float]:
     """``xyz`` (m, local) as three floats, refused unless finite and :func:`on_earth`."""
-    x, y, z = (float(v) for v in require_finite(name, xyz).reshape(-1))
+    p = require_finite(name, xyz).reshape(-1)
+    if p.size != 3:
+        raise AgriflyInputError(f"{name} must be three numbers x, y, z (m), got {_show(xyz)}")
+    x, y, z = (float(v) for v in p)
     if not on_earth((x, y, z)):
         raise AgriflyInputError(f"{name} ({x:g}, {y:g}, {z:g}) m lies beyond any place on Earth (|x|, |y| <= "
                                 f"{MAX_HORIZONTAL_M:g} m, |z| <= {MAX_ALTITUDE_M:g} m)")

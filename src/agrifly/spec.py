@@ -6,10 +6,8 @@ search settings, the evaluation settings and, for ``cover``, the field and the s
 settings.  :func:`agrifly.plan` and :func:`agrifly.cover` take it; their results hold it; the
 command line builds it from its arguments (``agrifly.cli.spec``) and a library caller builds
 it directly.  Everything is validated when it is built, in ``__post_init__``: a spec that
-exists can be planned.
-
-It sits above the models it is made of (terrain, flight, spray, optimizers) and below the
-stages that use it (planning, mission, simulation).
+exists can be planned.  It sits above the models it is made of (terrain, flight, spray,
+optimizers) and below the stages that use it (planning, mission, simulation).
 """
 
 from __future__ import annotations
@@ -21,7 +19,8 @@ from functools import cached_property
 
 import numpy as np
 
-from .errors import AgriflyInputError, require_finite, require_int_at_least, require_on_earth, require_positive
+from .errors import (AgriflyInputError, require_finite, require_int_at_least, require_on_earth, require_positive,
+                     require_type)
 from .flight.aircraft import FixedWing
 from .flight.margin import Margin
 from .flight.safety import Safety
@@ -500,6 +499,10 @@ class MissionSpec:
     def __post_init__(self):
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731 (frozen dataclass)
         set_("site", Site.of(self.site))
+        for name, kind in {"aircraft": FixedWing, "safety": Safety, "weather": Weather, "search": SearchSettings,
+                           "evaluation": IrrigationSettings, "flight_plan": FlightPlanSettings,
+                           "cover": (CoverSettings, type(None))}.items():
+            require_type(name, getattr(self, name), kind)
         terrain = self.site.terrain
         if self.start is None:
             if not self.site.preset:
@@ -530,9 +533,8 @@ class MissionSpec:
 
     @classmethod
     def over_reads(cls, reads, **fields) -> "MissionSpec":
-        """A spec over a mission's reads of its terrain, ``(search, check, wider)``
-        (:func:`~agrifly.flightplan.ends.read_for_mission`): ``site``, ``check_site`` where it differs,
-        ``wider_site``."""
+        """A spec over the reads ``(search, check, wider)`` of :func:`~agrifly.flightplan.ends.read_for_mission`:
+        ``site``, ``check_site`` where it differs, ``wider_site``."""
         search, check, wider = reads
         return cls(site=search, check_site=None if check is search else check, wider_site=wider, **fields)
 
@@ -543,9 +545,7 @@ class MissionSpec:
 
     @cached_property
     def _for_files(self) -> "MissionSpec":  # the wider read's cell maxima are computed once per spec
-        if self.check_site is None:
-            return self
-        return self._over(self.check_site, check_site=None)
+        return self if self.check_site is None else self._over(self.check_site, check_site=None)
 
     def widened(self) -> "MissionSpec":
         """The spec over ``wider_site`` (with the safety over it): the checks read ``check_site`` still where

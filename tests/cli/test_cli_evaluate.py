@@ -81,7 +81,8 @@ def test_evaluate_binary_and_missing(tmp_path, capsys):
 def test_evaluate_bad_numbers(tmp_path, capsys):
     f = write_line(tmp_path, [(10, 100, 20), (110, 100, 20)])
     for args, fragment in ((["--swath", "-1"], "swath must be > 0"), (["--cell", "0"], "cell size must be > 0"),
-                           (["--c-ideal", "-2"], "c_ideal must be >= 0"), (["--polygon", "1,2;3"], "--polygon")):
+                           (["--c-ideal", "-2"], "c_ideal must be >= 0"), (["--polygon", "1,2;3"], "--polygon"),
+                           (["--polygon", "0,0;200,200;200,0;0,200"], "the target polygon is not a simple polygon")):
         assert main(["evaluate", str(f), *args]) == 2
         assert fragment in capsys.readouterr().err
 

@@ -103,3 +103,30 @@ def test_search_settings_keep_their_own_copy_and_refuse_a_switch_that_is_no_bool
     assert s.height_bounds == (10.0, 20.0)
     with pytest.raises(AgriflyInputError, match="kinematic_penalty must be True or False, got 'no'"):
         SearchSettings(kinematic_penalty="no")
+
+
+@pytest.mark.parametrize("given, message", [
+    ({"search": None}, "search must be a SearchSettings, got NoneType"),
+    ({"weather": None}, "weather must be a Weather, got NoneType"),
+    ({"aircraft": {"airspeed_mps": 15}}, "aircraft must be a FixedWing, got dict"),
+    ({"cover": "field.geojson"}, "cover must be a CoverSettings or NoneType, got str"),
+    ({"start": (0, 0)}, r"the start must be three numbers x, y, z \(m\), got \[0 0\]"),
+    ({"end": (0, 0, "10")}, "the end must be numbers, got"),
+])
+def test_a_spec_refuses_a_part_of_the_wrong_kind_when_built(given, message):
+    """A spec built with ``search=None`` or ``weather=None`` had been accepted and failed inside ``plan()`` with an
+    AttributeError; ``start=(0, 0)`` with a ValueError about unpacking (found by a review of 2026-12-25)."""
+    with pytest.raises(AgriflyInputError, match=message):
+        MissionSpec("map1", **given)
+
+
+@pytest.mark.parametrize("make, message", [
+    (lambda: FixedWing(airspeed_mps="15"), "airspeed_mps must be a number, got '15'"),
+    (lambda: Safety(dem_accuracy_m="3"), "dem_accuracy_m must be a number, got '3'"),
+    (lambda: FixedWing(max_bank_deg="35"), "max_bank_deg must be a number"),
+])
+def test_a_number_given_as_text_is_refused_not_kept(make, message):
+    """NumPy reads ``"15"`` as 15.0, so the check passed and the string was kept: ``FixedWing(airspeed_mps="15")``
+    then failed in the first sum with a TypeError."""
+    with pytest.raises(AgriflyInputError, match=message):
+        make()

@@ -226,3 +226,18 @@ def test_a_path_wholly_off_the_terrain_is_refused_not_scored_zero():
     path = np.array([[300.0, 10.0, 20.0], [400.0, 10.0, 20.0]])  # map1 is 200 m square
     with pytest.raises(AgriflyInputError, match="the path lies entirely outside the terrain"):
         evaluate_irrigation(path, get_map("map1"))
+
+
+def test_a_target_polygon_is_taken_in_the_command_lines_form_and_a_self_crossing_one_refused():
+    """``evaluate_irrigation`` had scored a bow-tie by the even-odd rule (two triangles, the user's field
+    nowhere) and refused the ``"X1,Y1;X2,Y2;..."`` text that ``agrifly evaluate --polygon`` takes."""
+    from agrifly import GridTerrain
+
+    flat = GridTerrain(np.zeros((21, 21)), cell=10.0)
+    one = np.column_stack([np.linspace(0, 200, 101), np.full(101, 100.0), np.full(101, 15.0)])
+    as_text = evaluate_irrigation(one, flat, polygon="0,80;200,80;200,120;0,120")
+    assert as_text["coverage_rate"] == 0.5 and as_text["target"]["area"] == "the target polygon"
+    with pytest.raises(AgriflyInputError, match=r"the target polygon is not a simple polygon \(Self-intersection"):
+        evaluate_irrigation(one, flat, polygon=[(0, 0), (200, 200), (200, 0), (0, 200)])
+    with pytest.raises(AgriflyInputError, match="the target polygon needs at least three X,Y vertices"):
+        evaluate_irrigation(one, flat, polygon="0,0;1,1")

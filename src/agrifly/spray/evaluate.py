@@ -18,6 +18,7 @@ from .deposit import (COUNTING_MODES, PROFILES, SWATH_MODELS, CoverageGrid, cove
                       nominal_rate_lpha, polygon_mask)
 from .drift import Spectrum, drift_report, drifted_deposition, mass_balance, mean_landing_m, release_distances
 from .indicators import deposition_stats, indicators
+from .target import Field, parse_vertices
 
 
 @dataclass(frozen=True)
@@ -78,11 +79,14 @@ class IrrigationSettings:
 
 
 def target_mask(grid: CoverageGrid, polygon=None, mask=None) -> np.ndarray | None:
-    """The target cells: a polygon (vertices in m), a boolean ``(ny, nx)`` mask, or None (all)."""
+    """The target cells: a simple polygon (vertices ``(K, 2)`` in m), a boolean ``(ny, nx)`` mask, or None (all)."""
     if polygon is not None and mask is not None:
         raise AgriflyInputError("give a target polygon or a target mask, not both")
     if polygon is not None:
-        m = polygon_mask(grid, polygon)
+        from shapely.geometry import Polygon  # lazy: shapely, as the field's geometry
+
+        m = polygon_mask(grid, polygon)  # refuses what is not (K >= 3, 2) finite numbers
+        Field.from_polygons([Polygon(np.asarray(polygon, float))], "the target polygon")  # and a self-crossing one
     elif mask is not None:
         m = np.asarray(mask, dtype=bool)
         if m.shape != grid.shape:
@@ -181,7 +185,8 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
         Airspeed and default swath.
     settings : IrrigationSettings, optional
     polygon, mask : optional
-        Target crop area (see :func:`target_mask`); default every cell of the grid.
+        Target crop area (see :func:`target_mask`): a simple polygon, ``(K, 2)`` vertices in m or
+        ``"X1,Y1;X2,Y2;..."``, or a mask; default every cell of the grid.
         A mask must have the shape of the grid over the whole terrain.
     return_grids : bool
         Also return ``(grid, counts, dose, target)`` for plotting.
@@ -223,6 +228,8 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
     if path.ndim != 2 or path.shape[1] != 3 or path.shape[0] < 2:
         raise AgriflyInputError(f"a path needs at least two x,y,z samples, got shape {path.shape}")
     terrain.bounds.reached(path[:, 0], path[:, 1], "the path")  # had scored coverage 0.0, as if it were a result
+    if isinstance(polygon, str):  # the command line's form
+        polygon = parse_vertices(polygon, "the target polygon")
     swath = swath_along(path, terrain, settings, aircraft)
     sprayed = None  # the sprayer's state on the segment from each sample of ``path`` (None: on throughout)
     if spray is not None:

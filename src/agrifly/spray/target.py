@@ -89,7 +89,7 @@ class Field:
                 raise AgriflyInputError(f"{which} is degenerate (zero area)")
             if not poly.is_valid:
                 reason = shapely.is_valid_reason(poly)
-                raise AgriflyInputError(f"{which} is not a simple polygon ({reason}); a field must not cross itself")
+                raise AgriflyInputError(f"{which} is not a simple polygon ({reason}); its edges must not cross")
         geom = shapely.union_all(shapes) if shapes else MultiPolygon()
         if isinstance(geom, Polygon):
             geom = MultiPolygon([geom])
