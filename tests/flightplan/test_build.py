@@ -645,3 +645,19 @@ def test_every_sorties_return_is_checked_at_the_one_rtl_altitude_written():
     written = fp.parameters["RTL_ALTITUDE"]
     lines = [c.line for s in fp.sorties for c in s.checks if c.name == "return"]
     assert all(f"{written:g} m above home" in line for line in lines), lines
+
+
+def test_a_px4_landing_follows_a_waypoint_even_where_the_pump_is_switched_off_at_the_last_one():
+    """PX4's FeasibilityChecker::checkFixedWindLandApproach checks the glide only when the item before NAV_LAND has
+    a position; the pump-off item after the last waypoint had stood there, so PX4 never checked the glide."""
+    site, path = flat_site(), straight(n=81)
+    spray = np.ones(81, bool)  # sprayed to the path's end: the pump goes off at the last waypoint
+    items = build_flight_plan(spec_of(site, path, autopilot="px4", pump_actuator=3), path, spray).sorties[0].items
+    land = next(k for k, i in enumerate(items) if i.command == it.NAV_LAND)
+    before, pump_off, last = items[land - 1], items[land - 2], items[land - 3]
+    assert before.command == it.NAV_WAYPOINT and before.xyz == last.xyz == (900.0, 0.0, 20.0)
+    assert pump_off.command == it.DO_SET_ACTUATOR and pump_off.params[2] == -1.0  # off, then the repeat
+    assert [i.command for i in items].count(it.DO_LAND_START) == 1 and items[land - 4].command == it.DO_LAND_START
+    ardupilot = build_flight_plan(spec_of(site, path), path, spray).sorties[0].items  # ArduPlane: from prev_WP
+    land = next(k for k, i in enumerate(ardupilot) if i.command == it.NAV_LAND)
+    assert ardupilot[land - 1].command == it.DO_SET_SERVO and ardupilot[land - 2].xyz == (900.0, 0.0, 20.0)

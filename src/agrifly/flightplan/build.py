@@ -23,7 +23,8 @@ per sortie (:class:`Sortie`), each a list of :class:`~agrifly.flightplan.items.I
    stands before the path's last waypoint, the glide's top: ArduPlane's jump to it
    (``RTL_AUTOLAND`` 2) then flies to that waypoint and the glide checked, not straight from
    wherever it is down to the touchdown, and PX4 checks the glide from the waypoint before
-   ``NAV_LAND`` (``FeasibilityChecker::checkFixedWindLandApproach``: only from an item with a position).
+   ``NAV_LAND`` (``FeasibilityChecker::checkFixedWindLandApproach``: only from an item with a position;
+   where the pump is switched off at the last waypoint, a PX4 mission repeats that waypoint after it).
    ``rtl``: ``NAV_RETURN_TO_LAUNCH``, with ``RTL_ALTITUDE`` (above home) the least that keeps
    the margin on the way home (the turn from the path's end towards home, then the straight
    line; climbing at the climb limit, or descending on a slope) and on the loiter circle there.
@@ -192,6 +193,8 @@ def _sortie(spec, path, spray, tol: float, rtl_at_least_m: float = -math.inf) ->
         if items:  # DO_LAND_START before the path's last waypoint, the glide's top (module docstring)
             last = max(k for k, item in enumerate(out) if item.command == it.NAV_WAYPOINT)
             out[last:last] = items[:1]
+            if settings.autopilot == "px4" and out[-1].command != it.NAV_WAYPOINT:  # the pump-off after the last
+                out.append(replace(out[last + 1], what="waypoint (again: PX4 checks the glide from it)"))
         out += items[1:]
         checks.append(check)
     elif settings.finish == "rtl":
