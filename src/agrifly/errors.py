@@ -59,6 +59,45 @@ def require_type(name: str, value, kind) -> None:
         raise AgriflyInputError(f"{name} must be a {names}, got {type(value).__name__}")
 
 
+def require_bool(name: str, value) -> None:
+    """Refuse anything but True or False (``"no"`` had been taken as True)."""
+    import numpy as np  # as in require_finite
+
+    if not isinstance(value, (bool, np.bool_)):
+        raise AgriflyInputError(f"{name} must be True or False, got {value!r}")
+
+
+def as_floats(obj, *names: str) -> None:
+    """Store the fields ``names`` of the frozen dataclass ``obj``, validated already, as Python floats (None kept): a
+    NumPy scalar kept had made a result's summary unwritable as JSON, and a float32 computed in single precision."""
+    for name in names:
+        if getattr(obj, name) is not None:
+            object.__setattr__(obj, name, float(getattr(obj, name)))
+
+
+def require_range(name: str, value, minimum: float = -math.inf) -> tuple[float, float]:
+    """``(low, high)`` as two floats, refused unless finite, ``minimum <= low < high``."""
+    v = require_finite(name, value).reshape(-1)
+    if v.size != 2 or not minimum <= v[0] < v[1]:
+        at_least = f", low >= {minimum:g}" if minimum > -math.inf else ""
+        raise AgriflyInputError(f"{name} must be (low, high) with high > low{at_least}, got {_show(value)}")
+    return float(v[0]), float(v[1])
+
+
+def require_keywords(name: str, given, function) -> None:
+    """Refuse a keyword ``function`` does not take with one line naming the nearest it does (Python's own
+    TypeError would name none, and say nothing of what a mistyped ``popsize=`` should have been)."""
+    import difflib
+    import inspect
+
+    taken = [k for k, p in inspect.signature(function).parameters.items() if p.kind is p.KEYWORD_ONLY
+             or p.kind is p.POSITIONAL_OR_KEYWORD]
+    for key in given:
+        if key not in taken:
+            near = difflib.get_close_matches(key, taken, 1, 0.6)
+            raise AgriflyInputError(f"{name}() takes no keyword {key!r}" + (f"; did you mean {near[0]!r}?" if near else ""))
+
+
 def require_int_at_least(name: str, value, minimum: int) -> int:
     """Return ``value`` as an int, refusing non-integers and values below ``minimum``."""
     if isinstance(value, bool) or not isinstance(value, numbers.Integral):  # NumPy's integers are Integral
@@ -77,8 +116,7 @@ def _show(value) -> str:
     arr = np.asarray(value)
     if arr.ndim == 0:
         return repr(value)
-    text = np.array2string(arr, threshold=8, precision=4)
-    return text
+    return " ".join(np.array2string(arr, threshold=8, precision=4).split())  # one line: a 2-D array's rows had broken it
 
 
 #: Largest local coordinates (m) of a place agrifly flies: half the Earth's circumference across, 100 km up.

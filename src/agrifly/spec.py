@@ -19,13 +19,13 @@ from functools import cached_property
 
 import numpy as np
 
-from .errors import (AgriflyInputError, require_finite, require_int_at_least, require_on_earth, require_positive,
-                     require_type)
+from .errors import (AgriflyInputError, as_floats, require_bool, require_finite, require_int_at_least, require_on_earth,
+                     require_positive, require_range, require_type)
 from .flight.aircraft import FixedWing
 from .flight.margin import Margin
 from .flight.safety import Safety
 from .flight.vertical import CLEARANCE_MARGIN_M
-from .optimizers import get_algorithm
+from .optimizers import Algorithm, get_algorithm
 from .spray.drift import Weather
 from .spray.evaluate import IrrigationSettings
 from .spray.target import Field
@@ -80,13 +80,13 @@ class Weights:
     w4: float = DEFAULT_WEIGHTS[3]
 
     def __post_init__(self):
-        values = self.as_tuple()
-        for i, w in enumerate(values, start=1):
-            if isinstance(w, bool) or not np.isfinite(w):
+        for i, w in enumerate(self.as_tuple(), start=1):
+            if isinstance(w, bool) or np.asarray(w).dtype.kind not in "iuf" or not np.isfinite(w):  # "1", None too
                 raise AgriflyInputError(f"weight w{i} must be a finite number, got {w!r}")
             if w < 0:
                 raise AgriflyInputError(f"weight w{i} must be >= 0, got {w:g}")
-        if not any(w > 0 for w in values):
+        as_floats(self, "w1", "w2", "w3", "w4")
+        if not any(w > 0 for w in self.as_tuple()):
             raise AgriflyInputError("at least one weight must be > 0")
 
     @classmethod
@@ -94,16 +94,14 @@ class Weights:
         """From a sequence of four numbers or a ``"w1,w2,w3,w4"`` string."""
         if isinstance(values, Weights):
             return values
-        if isinstance(values, str):
-            parts = [p.strip() for p in values.split(",")]
-            try:
-                values = [float(p) for p in parts]
-            except ValueError:
-                raise AgriflyInputError(f"weights must be four numbers W1,W2,W3,W4, got {values!r}") from None
-        values = list(values)
-        if len(values) != 4:
-            raise AgriflyInputError(f"weights must be four numbers W1,W2,W3,W4, got {len(values)}")
-        return cls(*(float(v) for v in values))
+        parts = values.split(",") if isinstance(values, str) else values
+        try:
+            parts = [float(p) for p in parts]
+        except (TypeError, ValueError):  # not numbers, or not a sequence (weights=5)
+            raise AgriflyInputError(f"weights must be four numbers W1,W2,W3,W4, got {values!r}") from None
+        if len(parts) != 4:
+            raise AgriflyInputError(f"weights must be four numbers W1,W2,W3,W4, got {len(parts)}")
+        return cls(*parts)
 
     def as_tuple(self) -> tuple[float, float, float, float]:
         return (self.w1, self.w2, self.w3, self.w4)
@@ -119,10 +117,10 @@ class Penalty:
     * safety: the clearance deficit ``sum_i max(0, min_clearance - agl_i)`` (m) over
       samples, the excess over the ceiling ``sum_i max(0, agl_i - max_agl)`` (m), plus
       ``sum_i`` of the horizontal distance of samples outside the map (m), plus
-      :meth:`agrifly.safety.Hazards.violation` (no-fly zones, wires, masts) when given;
+      :meth:`agrifly.flight.hazards.Hazards.violation` (no-fly zones, wires, masts) when given;
     * the formulation's own violation (m): for the terrain-following formulation, how
       far its end points would have to rise for the climb and dive limits to hold
-      (:class:`agrifly.path.TerrainFollowingEncoding`);
+      (:class:`agrifly.planning.encoding.TerrainFollowingEncoding`);
     * kinematic (if enabled): ``sum_v max(0, R_min - r_v) / R_min`` over vertices
       (turn radius shortfall as a fraction of R_min) and the excess of each segment's
       climb or dive angle over its limit (rad).
@@ -148,6 +146,7 @@ class Penalty:
             v = float(require_finite(name, getattr(self, name)))
             if v < 0:
                 raise AgriflyInputError(f"penalty {name} must be >= 0, got {v:g}")
+        require_bool("feasibility_first", self.feasibility_first)
 
 
 @dataclass(frozen=True)
@@ -217,8 +216,8 @@ class SearchSettings:
             raise AgriflyInputError(f"helices must be one of {', '.join(HELICES)}, got {self.helices!r}")
         if self.formulation == "paper" and self.helices == "always":  # nothing the user gave is silently ignored
             raise AgriflyInputError("helices apply to the terrain-following formulation; the paper's spline has none")
-        if isinstance(self.algorithm, str):
-            get_algorithm(self.algorithm)  # an unknown name is refused here
+        if not isinstance(self.algorithm, Algorithm):  # an Algorithm, or a name: an unknown one (or none) refused here
+            get_algorithm(self.algorithm)
         set_("pop", require_int_at_least("pop (population size)", self.pop, 2))
         if self.pop > MAX_POP:  # its paths are held in memory at once: 1e8 had asked for 75 GiB
             raise AgriflyInputError(f"pop (population size) must be at most {MAX_POP:,}, got {self.pop:,}")
@@ -240,9 +239,9 @@ class SearchSettings:
         set_("n_nodes", require_int_at_least("n_nodes", self.n_nodes, 1))
         set_("n_samples", require_int_at_least("n_samples", self.n_samples, 3))
         if self.height_bounds is not None:  # a copy: a list changed after the spec was built had changed later plans
-            set_("height_bounds", tuple(float(v) for v in require_finite("height bounds", self.height_bounds).ravel()))
-        if not isinstance(self.kinematic_penalty, (bool, np.bool_)):  # "no" had been taken as True
-            raise AgriflyInputError(f"kinematic_penalty must be True or False, got {self.kinematic_penalty!r}")
+            set_("height_bounds", require_range("height_bounds (m above ground)", self.height_bounds, 0.0))
+        require_bool("kinematic_penalty", self.kinematic_penalty)
+        require_type("penalty", self.penalty, (Penalty, type(None)))
 
     @property
     def searches_routes(self) -> bool:
@@ -406,8 +405,9 @@ class FlightPlanSettings:
                 raise AgriflyInputError(f"{name.replace('_', ' ')} must be one of {', '.join(allowed)}, "
                                         f"got {getattr(self, name)!r}")
         require_positive("waypoint tolerance", self.waypoint_tolerance_m)
-        whole = self.autopilot != "ardupilot" or float(self.acceptance_m) == int(self.acceptance_m)  # AP_Mission: uint16
-        if not 0 < float(require_finite("acceptance radius", self.acceptance_m)) <= 255 or not whole:
+        a = float(require_finite("acceptance radius", self.acceptance_m))
+        whole = self.autopilot != "ardupilot" or a == int(a)  # AP_Mission: uint16
+        if not 0 < a <= 255 or not whole:
             raise AgriflyInputError(f"the acceptance radius must lie in (0, 255] m{', whole metres for ArduPilot' * (not whole)}"
                                     f", got {self.acceptance_m:g}")
         outputs = [k for k in ("pump_servo", "pump_relay", "pump_actuator") if getattr(self, k) is not None]
@@ -425,11 +425,13 @@ class FlightPlanSettings:
         limits = {"pump_servo": (1, 32), "pump_relay": (1, 16), "pump_actuator": (1, 4)}
         for name, (lo, hi) in limits.items():
             v = getattr(self, name)
-            if v is not None and not (isinstance(v, int) and lo <= v <= hi):
+            if v is not None and not (isinstance(v, int) and not isinstance(v, bool) and lo <= v <= hi):
                 raise AgriflyInputError(f"the {name.replace('_', ' ')} must be an output number {lo}..{hi}, got {v!r}")
-        on, off = self.pump_pwm
-        if not all(isinstance(v, (int, float)) and 800 <= v <= 2200 and float(v).is_integer() for v in (on, off)):
-            raise AgriflyInputError(f"pump PWM must be whole microseconds in 800..2200, got on {on:g}, off {off:g}")
+        pwm = tuple(self.pump_pwm) if isinstance(self.pump_pwm, (tuple, list)) else (self.pump_pwm,)
+        if len(pwm) != 2 or not all(isinstance(v, (int, float)) and 800 <= v <= 2200 and float(v).is_integer() for v in pwm):
+            shown = f"on {pwm[0]!r}, off {pwm[1]!r}" if len(pwm) == 2 else f"{self.pump_pwm!r}, not (on, off)"
+            raise AgriflyInputError(f"pump PWM must be whole microseconds in 800..2200, got {shown}")
+        on, off = pwm
         object.__setattr__(self, "pump_pwm", (int(on), int(off)))
         if self.pump[0] != "servo" and self.pump_pwm != DEFAULT_PUMP_PWM:
             warnings.warn(f"a pump on a {self.pump[0]} is switched on and off, not by PWM: the pump PWM "
@@ -517,6 +519,7 @@ class MissionSpec:
                 set_("end", PRESET_END)
         set_("start", require_on_earth("the start", self.start))
         set_("end", require_on_earth("the end", self.end))
+        self.evaluation.check_resolves(self.aircraft.swath_m)
         labels = ("home", "end point") if self.cover is not None else ("start", "end")
         for label, p in zip(labels, (self.start, self.end)):
             self.safety.check_endpoint(label, p, terrain, self.aircraft)
@@ -539,8 +542,7 @@ class MissionSpec:
         return cls(site=search, check_site=None if check is search else check, wider_site=wider, **fields)
 
     def for_files(self) -> "MissionSpec":
-        """The spec the mission files are built, checked and flown with: over ``check_site`` (with the
-        safety over it, :meth:`~agrifly.flight.safety.Safety.over`) when there is one; made once."""
+        """The spec the files are built, checked and flown with: over ``check_site`` (:meth:`_over`) if any; made once."""
         return self._for_files
 
     @cached_property
@@ -589,9 +591,7 @@ class MissionSpec:
         wind = self.weather.wind
         return self.air_aircraft.in_tailwind(0.0 if wind is None else wind.speed_mps)
 
-    @property
-    def home(self) -> np.ndarray:
-        return np.asarray(self.start, dtype=float)
+    home = property(lambda self: np.asarray(self.start, dtype=float))
 
     def with_route(self, start, end, *, seed: int | None = None, aircraft: FixedWing | None = None) -> "MissionSpec":
         """The spec of one point-to-point plan of this mission (a cover mission's transit)."""

@@ -53,3 +53,17 @@ def test_a_geographic_column_that_is_not_a_finite_number_is_refused_by_name(tmp_
     (tmp_path / "q.csv").write_text("x,y,z,spray\n0,0,10,1\n1,0,10,0\n")
     path, cols = read_path_csv(tmp_path / "q.csv", PATH_COLUMNS)
     assert cols["spray"].tolist() == [1, 0] and cols["lat"] is None and cols["sortie"] is None
+
+
+def test_a_sprayer_state_or_sortie_that_is_no_whole_number_is_refused_not_truncated(tmp_path):
+    """A spray of 0.6 had been read as 0 (off) and a sortie of 1.9 as 1; a spray of 2 or -1 had been taken."""
+    import pytest
+
+    from agrifly.errors import AgriflyInputError
+    from agrifly.io.pathcsv import PATH_COLUMNS
+
+    for column, value, what in (("spray", "0.6", "0 or 1"), ("spray", "2", "0 or 1"), ("spray", "-1", "0 or 1"),
+                                ("sortie", "1.9", "a whole number >= 0"), ("sortie", "1e30", "a whole number >= 0")):
+        (tmp_path / "p.csv").write_text(f"x,y,z,{column}\n0,0,10,1\n1,0,10,{value}\n")
+        with pytest.raises(AgriflyInputError, match=rf"line 3: expected {what} in column {column}$"):
+            read_path_csv(tmp_path / "p.csv", PATH_COLUMNS)

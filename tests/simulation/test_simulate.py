@@ -174,7 +174,7 @@ def test_a_path_flight_is_judged_against_obstacles_and_no_fly_zones_too():
 
 @pytest.mark.parametrize("kw, fragment", [
     ({"min_clearance_m": float("nan")}, "clearance must be a number >= 0"), ({"min_clearance_m": -5.0}, "clearance"),
-    ({"lead_in_s": float("nan")}, "lead_in_s >= 0"), ({"max_time_s": -1.0}, "max_time_s > 0"),
+    ({"lead_in_s": float("nan")}, "lead_in_s must be finite"), ({"lead_in_s": -1.0}, "lead_in_s >= 0"), ({"max_time_s": -1.0}, "max_time_s > 0"),
     ({"control_every": 1.5}, "control_every a whole number"),
 ])
 def test_a_flight_asked_with_limits_it_cannot_judge_by_is_refused(kw, fragment):

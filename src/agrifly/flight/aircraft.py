@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, fields, replace
 
 import numpy as np
 
-from ..errors import MAX_ALTITUDE_M, AgriflyInputError, require_finite, require_positive
+from ..errors import MAX_ALTITUDE_M, AgriflyInputError, as_floats, require_finite, require_positive
 
 #: Standard gravity (m/s^2).
 G = 9.80665
@@ -151,6 +151,7 @@ class FixedWing:
                 f"spray_agl_max_m ({self.spray_agl_max_m:g}) must exceed "
                 f"spray_agl_min_m ({self.spray_agl_min_m:g})"
             )
+        as_floats(self, *(f.name for f in fields(self)))
 
     def overridden(self, **given) -> "FixedWing":
         """This aircraft with the fields ``given`` that are not None in place of its own.  A measured

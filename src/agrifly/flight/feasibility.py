@@ -7,7 +7,8 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
-from ..terrain.base import Terrain, height_clamped
+from ..errors import AgriflyInputError, require_finite, require_type
+from ..terrain.base import Terrain, height_clamped, require_terrain
 from .aircraft import FixedWing, degrees_text, over_ground_text
 from .geometry import Segments, distinct, sortie_cuts
 from .hazards import Hazards, problems, where_text
@@ -38,7 +39,7 @@ class FeasibilityReport:
     ----------
     min_turn_radius_m : float or None
         Radius of the tightest turn the path needs (fillet model of
-        :func:`agrifly.geometry.turn_radii`); None for a straight path.
+        :func:`agrifly.flight.geometry.turn_radii`); None for a straight path.
     where : dict
         For each failed check (``inside_map``, ``clearance``, ``ceiling``, ``turn``,
         ``climb``, ``dive``): where along the path it fails worst,
@@ -134,20 +135,24 @@ def check_path(path, terrain: Terrain, aircraft: FixedWing, hazards=None) -> Fea
         Samples ``(x, y, z)`` in metres, z above the terrain datum.
     terrain : Terrain
     aircraft : FixedWing
-    hazards : agrifly.safety.Hazards, optional
+    hazards : agrifly.flight.hazards.Hazards, optional
         No-fly zones, wires, masts and coarse cells' maxima to keep clear of; each is
         reported in ``hazards`` (which, how close) and any failure makes the path infeasible.
     """
-    path = np.asarray(path, dtype=float)
+    require_terrain(terrain)
+    require_type("aircraft", aircraft, FixedWing)
+    path = require_finite("the path", path)  # NaN had given a report of NaN climbs and lengths
     if path.ndim != 2 or path.shape[1] != 3 or path.shape[0] < 2:
-        raise ValueError(f"a path is an (M >= 2, 3) array, got shape {path.shape}")
+        raise AgriflyInputError(f"a path is an (M >= 2, 3) array of x, y, z (m), got shape {path.shape}")
+    kept = distinct(path)
+    if len(kept) < 2:  # one point repeated had been reported feasible, 0 m long
+        raise AgriflyInputError("a path needs at least two distinct samples")
     x, y, z = path.T
     inside = bool(np.all(terrain.bounds.contains(x, y)))
     agl = z - height_clamped(terrain, x, y)
     segs = Segments.of(path)
     # the turns between distinct samples: a sample repeated at a hairpin's apex makes each of its two vertices
     # look straight (a zero-length segment), and so would hide the hairpin
-    kept = distinct(path)
     radii = Segments.of(path[kept]).turn_radii()
     min_radius = float(np.min(radii)) if radii.size else math.inf
     gamma = segs.climb_angles()

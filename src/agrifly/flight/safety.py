@@ -16,7 +16,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..errors import AgriflyInputError, require_finite
+from ..errors import AgriflyInputError, as_floats, require_finite, require_type
 from ..terrain.base import height_clamped
 from .aircraft import FixedWing
 from .hazards import Hazards
@@ -49,6 +49,8 @@ class Safety:
             v = float(require_finite(name, getattr(self, name)))
             if v < 0:
                 raise AgriflyInputError(f"{name.replace('_m', '').replace('_', ' ')} must be >= 0 m, got {v:g}")
+        as_floats(self, "dem_accuracy_m", "canopy_m")
+        require_type("hazards", self.hazards, Hazards)
 
     @staticmethod
     def obstacle_margin(aircraft: FixedWing, obstacle_margin_m: float | None = None) -> float:

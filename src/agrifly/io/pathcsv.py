@@ -88,10 +88,12 @@ def read_path_csv(filename, columns: dict | None = None):
                     value = row[i].strip() if wanted[k] is str else float(row[i])
                     if wanted[k] is not str and not math.isfinite(value):
                         raise ValueError(value)
+                    if wanted[k] is int and not (value == int(value) and 0 <= value <= (1 if k == "spray" else 2**31)):
+                        raise ValueError(value)  # a spray of 0.6 had been read as 0 (off), a sortie 1.9 as 1
                     extras[k].append(int(value) if wanted[k] is int else value)
                 except (ValueError, IndexError, OverflowError):
-                    raise AgriflyInputError(f"path file {name!r}, line {line_no}: expected "
-                                            f"{'a value' if wanted[k] is str else 'a number'} in column {k}") from None
+                    what = {str: "a value", float: "a number"}.get(wanted[k], "0 or 1" if k == "spray" else "a whole number >= 0")
+                    raise AgriflyInputError(f"path file {name!r}, line {line_no}: expected {what} in column {k}") from None
     except csv.Error as exc:
         raise AgriflyInputError(f"path file {name!r} is not valid CSV: {exc}") from None
     samples = np.array(rows, dtype=float).reshape(-1, 3)

@@ -34,7 +34,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..errors import AgriflyInputError
+from ..errors import AgriflyInputError, require_keywords
 from ..flight.aircraft import FixedWing
 from ..flight.feasibility import combine_reports
 from ..flight.safety import Safety
@@ -78,9 +78,10 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     1.0
     """
     if not isinstance(spec, MissionSpec):
+        require_keywords("cover", options, cover_spec)
         spec = cover_spec(spec, field, **options)
     elif field is not None or options:
-        raise TypeError("cover(spec) takes no further arguments when given a MissionSpec")
+        raise AgriflyInputError("cover(spec) takes no further arguments when given a MissionSpec: set them in the spec")
     if spec.cover is None:
         raise AgriflyInputError("cover needs a field: the spec has no cover settings")
     t0 = time.perf_counter()
@@ -95,8 +96,10 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     eff = effective_swath(ac.swath_m, spec.evaluation.profile, c.cv_limit)
     wanted = c.lane_spacing_m if c.lane_spacing_m is not None else eff
     if c.rate_lpha is not None:  # the flow that gives the rate over the nominal spacing
-        spec = replace(spec, evaluation=replace(spec.evaluation, flow_lpm=flow_for_rate(c.rate_lpha, ac.airspeed_mps,
-                                                                                         wanted)))
+        flow = flow_for_rate(c.rate_lpha, ac.airspeed_mps, wanted)
+        if spec.evaluation.flow_lpm not in (IrrigationSettings.flow_lpm, flow):  # a flow given beside it had been dropped
+            raise AgriflyInputError("give a flow or an application rate, not both: the rate sets the flow")
+        spec = replace(spec, evaluation=replace(spec.evaluation, flow_lpm=flow))
     if c.max_flow_lpm is not None and spec.evaluation.flow_lpm > c.max_flow_lpm:
         asked = (f"{c.rate_lpha:g} L/ha over {wanted:.1f} m lanes at {ac.airspeed_mps:g} m/s needs"
                  if c.rate_lpha is not None else "the flow asked for is")
@@ -298,7 +301,7 @@ def _unreachable(c: CoverSettings, ac: FixedWing, far: Unreachable) -> str:
 
 
 def cover_spec(terrain, field, *, home=None, end=None, aircraft: FixedWing | None = None, spray_agl_m=None,
-               lane_spacing_m=None, angle_deg=None, tank_l=None, flow_lpm=18.0, profile="gaussian", cv_limit=None,
+               lane_spacing_m=None, angle_deg=None, tank_l=None, flow_lpm=None, profile="gaussian", cv_limit=None,
                min_coverage=None, turn_radius_factor=None, endurance_s=None, reserve=None, rate_lpha=None,
                max_flow_lpm=None, cell_m=1.0, algorithm="dbo", seed=0, geo=None, hazards=None, wind=None, spectrum=None,
                max_wind_mps=6.0) -> MissionSpec:
@@ -313,6 +316,8 @@ def cover_spec(terrain, field, *, home=None, end=None, aircraft: FixedWing | Non
     and the weather (``wind``, ``spectrum``, ``max_wind_mps``).
     """
     site = Site.of(terrain, geo)
+    if flow_lpm is not None and rate_lpha is not None:
+        raise AgriflyInputError("give flow_lpm or rate_lpha, not both: the rate sets the flow")
     if field is None:
         raise AgriflyInputError("cover needs a field")
     if not isinstance(field, Field):
@@ -326,7 +331,7 @@ def cover_spec(terrain, field, *, home=None, end=None, aircraft: FixedWing | Non
         safety=Safety() if hazards is None else Safety(hazards=hazards),
         weather=Weather(wind=wind, spectrum=spectrum or Spectrum(), max_wind_mps=max_wind_mps),
         search=SearchSettings(algorithm=algorithm, seed=seed),
-        evaluation=IrrigationSettings(cell_m=cell_m, flow_lpm=flow_lpm, profile=profile),
+        evaluation=IrrigationSettings(cell_m=cell_m, profile=profile, **({} if flow_lpm is None else {"flow_lpm": flow_lpm})),
         cover=CoverSettings(field=field, lane_spacing_m=lane_spacing_m, angle_deg=angle_deg, tank_l=tank_l,
                             **settings))
 

@@ -25,7 +25,7 @@ def get_algorithm(name: str) -> Algorithm:
     """The registered algorithm called ``name``."""
     try:
         return _REGISTRY[name]
-    except KeyError:
+    except (KeyError, TypeError):  # TypeError: a name that is no string (a list)
         raise AgriflyInputError(
             f"unknown algorithm {name!r}; choose one of {', '.join(algorithm_names())}"
         ) from None

@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import AgriflyInputError, require_finite, require_int_at_least
+from ..errors import AgriflyInputError, require_finite, require_int_at_least, require_range
 from ..flight.aircraft import FixedWing
 from ..flight.geometry import along_track
 from ..flight.vertical import flyable_profile, pin_ends, safe_floor, smooth_track
@@ -131,7 +131,7 @@ class PathEncoding:
     n_nodes: int = DEFAULT_NODES
     n_samples: int = DEFAULT_SAMPLES
     height_bounds: tuple[float, float] = (8.0, 30.0)
-    hazards: object = None  # agrifly.safety.Hazards: obstacles, no-fly zones, coarse-cell maxima
+    hazards: object = None  # agrifly.flight.hazards.Hazards: obstacles, no-fly zones, coarse-cell maxima
     lower: np.ndarray = field(init=False, repr=False)
     upper: np.ndarray = field(init=False, repr=False)
     stations: np.ndarray = field(init=False, repr=False)
@@ -147,9 +147,7 @@ class PathEncoding:
             raise AgriflyInputError("start and end must be three numbers x,y,z")
         n_nodes = require_int_at_least("n_nodes", self.n_nodes, 1)
         n_samples = require_int_at_least("n_samples", self.n_samples, 3)
-        lo_h, hi_h = (float(v) for v in require_finite("height_bounds", self.height_bounds))
-        if not hi_h > lo_h:
-            raise AgriflyInputError(f"height_bounds must be (low, high) with high > low, got {self.height_bounds}")
+        lo_h, hi_h = require_range("height_bounds (m above ground)", self.height_bounds, 0.0)
         b = self.terrain.bounds
         for label, p in (("start", start), ("end", end)):
             if not bool(b.contains(p[0], p[1])):
@@ -304,7 +302,7 @@ class TerrainFollowingEncoding(PathEncoding):
        ``CURVE_RADIUS_FACTOR * R_min`` (:func:`~agrifly.profile.smooth_track`),
        and its end points kept on the mission's;
     2. the floor is ``max(z(s), ground + min_clearance + CLEARANCE_MARGIN_M)``, and
-       above wires, masts and coarse cells' maxima (:class:`agrifly.safety.Hazards`),
+       above wires, masts and coarse cells' maxima (:class:`agrifly.flight.hazards.Hazards`),
        ``z(s)`` the paper's altitude spline through the nodes (ground at a node plus
        its height) and the end points, pinned to the start and end altitudes;
     3. the lowest profile over the floor within the climb and dive limits, less

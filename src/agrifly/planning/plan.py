@@ -16,6 +16,7 @@ from typing import Sequence
 
 import numpy as np
 
+from ..errors import AgriflyInputError, require_int_at_least, require_keywords
 from ..flight.aircraft import FixedWing
 from ..flight.feasibility import check_path
 from ..flight.geometry import without_repeats
@@ -120,8 +121,13 @@ def _as_spec(spec, start, end, keywords: dict, name: str) -> MissionSpec:
         spec = keywords.pop("terrain")
     if isinstance(spec, MissionSpec):
         if keywords:
-            raise TypeError(f"{name}(spec) takes no further arguments when given a MissionSpec")
+            raise AgriflyInputError(f"{name}(spec) takes no further arguments when given a MissionSpec, got "
+                                    f"{', '.join(keywords)}: set them in the spec")
+        if spec.cover is not None:  # its field would be dropped without a word
+            raise AgriflyInputError(f"this spec is a cover mission (it holds a field): agrifly.cover(spec) flies it, "
+                                    f"not {name}()")
         return spec
+    require_keywords(name, keywords, plan_spec)
     return plan_spec(spec, start, end, **keywords)
 
 
@@ -129,13 +135,13 @@ def _algorithm(algorithm) -> Algorithm:
     return algorithm if isinstance(algorithm, Algorithm) else get_algorithm(str(algorithm))
 
 
-def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[int] = (0,),
+def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[int] | None = None,
                callback: Callback | None = None, **keywords) -> list[PlanResult]:
     """:func:`plan` for several seeds, advanced together as one ``(runs, pop, dim)`` batch.
 
     Each seed's plan is identical to ``plan(spec with that seed)`` (unless the time limit
     cuts a search, or :func:`plan` searches its wider read, which this does not).  ``spec`` may be a
-    terrain with :func:`plan_spec`'s keywords.
+    terrain with :func:`plan_spec`'s keywords.  ``seeds`` (default: the spec's own seed) replace the spec's.
 
     A seed whose path is not flyable is planned again along a track found by the route search
     (:mod:`~agrifly.planning.route`), which may wind and circle anywhere, first with at most
@@ -156,9 +162,13 @@ def plan_batch(spec, start=DEFAULT_START, end=DEFAULT_END, *, seeds: Sequence[in
     (and the paper's formulation) does none of this.  Each result counts every stage's
     evaluations, time and attempts.
     """
+    if seeds is not None and "seed" in keywords:
+        raise AgriflyInputError("give seed or seeds, not both")
     spec = _as_spec(spec, start, end, keywords, "plan_batch")
     s, callback = spec.search, Stopping.of(callback)
-    seeds = list(seeds)
+    seeds = [s.seed] if seeds is None else [require_int_at_least("a seed", k, 0) for k in seeds]  # had been (0,)
+    if not seeds:
+        raise AgriflyInputError("give at least one seed")
 
     began = time.perf_counter()
 

@@ -28,7 +28,7 @@ from ..errors import AgriflyInputError, require_finite
 from ..flight.geometry import sortie_cuts
 from ..flight.presets import Preset, get_aircraft
 from ..flight.vertical import margin_floor
-from ..terrain.base import height_clamped
+from ..terrain.base import height_clamped, require_terrain
 from ..terrain.geo import DEFAULT_ORIGIN, GeoReference
 from .autopilot import Autopilot, Gains, State, Track, check_xtrack_limit
 from .presets import gains as preset_gains
@@ -112,7 +112,7 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
         The ground the plan used; without it heights above ground are not scored.
     aircraft : str or Preset
         ``"aerosonde"`` (default) or ``"j3cub"``, or a :class:`Preset`.
-    wind : agrifly.drift.Wind, optional
+    wind : agrifly.spray.drift.Wind, optional
         Steady wind (speed, direction it blows from).
     geo : GeoReference or ProjectedReference, optional
         Where the local frame is on Earth (JSBSim's air density follows the altitude).
@@ -149,7 +149,7 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
     if path.ndim != 2 or path.shape[1] != 3:
         raise AgriflyInputError(f"the path must be an (M, 3) array of x, y, z, got shape {path.shape}")
     gains = gains or preset_gains(preset)
-    v_air = float(airspeed_mps if airspeed_mps is not None else preset.aircraft.airspeed_mps)
+    v_air = float(require_finite("the airspeed", airspeed_mps if airspeed_mps is not None else preset.aircraft.airspeed_mps))
     if not v_air > preset.stall_mps:
         raise AgriflyInputError(f"the airspeed {v_air:g} m/s is not above the {preset.name}'s stall speed "
                                 f"{preset.stall_mps:g} m/s")
@@ -157,13 +157,18 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
     if not (math.isfinite(clearance) and clearance >= 0):  # a NaN or negative one had judged nothing
         raise AgriflyInputError(f"the clearance must be a number >= 0 m, got {min_clearance_m!r}")
     check_xtrack_limit(xtrack_limit_m)
+    if ceiling_m is not None and not float(require_finite("the ceiling", ceiling_m)) > clearance:
+        raise AgriflyInputError(f"the ceiling must be a height above ground over the clearance {clearance:g} m, "
+                                f"got {ceiling_m:g}")
+    for name, v in (("dt", dt), ("lead_in_s", lead_in_s), ("max_time_s", 1.0 if max_time_s is None else max_time_s)):
+        require_finite(name, v)  # a number: "0.01" had failed in the comparison below with a TypeError
     if (isinstance(control_every, bool) or not isinstance(control_every, (int, np.integer)) or control_every < 1
-            or not (math.isfinite(dt) and dt > 0) or not (math.isfinite(lead_in_s) and lead_in_s >= 0)
-            or (max_time_s is not None and not max_time_s > 0)):
+            or not dt > 0 or not lead_in_s >= 0 or (max_time_s is not None and not max_time_s > 0)):
         raise AgriflyInputError("dt must be > 0 s, control_every a whole number >= 1, lead_in_s >= 0 s and "
                                 "max_time_s > 0 s")
     track = Track(path)
     if terrain is not None:
+        require_terrain(terrain)
         terrain.bounds.reached(track.path[:, 0], track.path[:, 1], "the path")
     frame = _frame(geo)
     t_limit = max_time_s if max_time_s is not None else lead_in_s + 2.0 * track.length / v_air + 60.0

@@ -43,7 +43,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..errors import AgriflyInputError, require_finite
+from ..errors import AgriflyInputError, as_floats, require_finite, require_type
 from ..flight.aircraft import G
 from ..terrain.base import height_clamped
 from .deposit import CoverageGrid, deposition, straight_passes
@@ -87,6 +87,7 @@ class Wind:
         if s < 0:
             raise AgriflyInputError(f"the wind speed must be >= 0 m/s, got {s:g}")
         require_finite("wind direction", self.from_deg)
+        as_floats(self, "speed_mps", "from_deg")
 
     @property
     def toward(self) -> np.ndarray:
@@ -214,6 +215,8 @@ class Weather:
     max_wind_mps: float | None = DEFAULT_MAX_WIND
 
     def __post_init__(self):
+        require_type("wind", self.wind, (Wind, type(None)))
+        require_type("spectrum", self.spectrum, Spectrum)
         if self.wind is None:  # nothing the user gave is silently ignored: these act on a wind only
             if self.spectrum != Spectrum():
                 warnings.warn(f"the droplet spectrum (VMD {self.spectrum.vmd_um:g} um) does nothing in still air: "

@@ -7,13 +7,14 @@
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import AgriflyInputError, require_finite, require_positive
+from ..errors import AgriflyInputError, as_floats, require_finite, require_positive, require_type
 from ..flight.aircraft import FixedWing, require_swath
-from ..terrain.base import Bounds, GaussianHills, Terrain, height_clamped
+from ..terrain.base import Bounds, GaussianHills, Terrain, height_clamped, require_terrain
 from .deposit import (COUNTING_MODES, PROFILES, SWATH_MODELS, CoverageGrid, coverage_counts, deposition,
                       nominal_rate_lpha, polygon_mask)
 from .drift import Spectrum, drift_report, drifted_deposition, mass_balance, mean_landing_m, release_distances
@@ -71,11 +72,21 @@ class IrrigationSettings:
         u = float(require_finite("underdose_fraction", self.underdose_fraction))
         if not 0 <= u <= 1:
             raise AgriflyInputError(f"underdose_fraction must lie in [0, 1], got {u:g}")
+        if self.swath_m is not None:
+            self.check_resolves(self.swath_m)
         for name, value, allowed in (("counting", self.counting, COUNTING_MODES),
                                      ("swath_model", self.swath_model, SWATH_MODELS),
                                      ("profile", self.profile, PROFILES)):
             if value not in allowed:
                 raise AgriflyInputError(f"{name} must be one of {', '.join(allowed)}, got {value!r}")
+        as_floats(self, "swath_m", "cell_m", "c_ideal", "reference_agl_m", "flow_lpm", "underdose_fraction")
+
+    def check_resolves(self, swath_m: float) -> None:
+        """Refuse a cell wider than half the swath ``swath_m`` (m): coarser, a pass may cover no cell's centre and
+        count nothing (a 150 m cell had scored a 20 m swath's coverage 0.0 on map1, its true share 0.08)."""
+        if self.cell_m > 0.5 * swath_m:
+            raise AgriflyInputError(f"the grid cell {self.cell_m:g} m is wider than half the {swath_m:g} m swath: a "
+                                    "pass could cover no cell's centre; use a cell of at most half the swath")
 
 
 def target_mask(grid: CoverageGrid, polygon=None, mask=None) -> np.ndarray | None:
@@ -128,11 +139,9 @@ def grid_bounds(path: np.ndarray, terrain: Terrain, swath: np.ndarray, cell_m: f
         lo, hi, what = v.min(axis=0), v.max(axis=0), "target polygon"
     elif extent == "map" or (extent == "auto" and isinstance(terrain, GaussianHills)):
         return b, "map"
-    elif extent in ("auto", "corridor"):
+    else:  # "auto" on a DEM, or "corridor" (evaluate_irrigation refused any other)
         grow = 0.5 * float(np.max(swath)) + cell_m
         lo, hi, what = path[:, :2].min(axis=0) - grow, path[:, :2].max(axis=0) + grow, "swath corridor"
-    else:
-        raise AgriflyInputError(f"extent must be one of {', '.join(GRID_EXTENTS)}, got {extent!r}")
     lo = np.maximum(lo, (b.xmin, b.ymin))
     hi = np.minimum(hi, (b.xmax, b.ymax))
     if not (hi[0] - lo[0] > 0 and hi[1] - lo[1] > 0):
@@ -156,7 +165,10 @@ def sprayed_samples(path: np.ndarray, swath: np.ndarray, spray) -> tuple[np.ndar
     spray : array_like of bool, shape (M,)
         The sprayer's state on the segment from each sample (the last is ignored).
     """
-    on = np.asarray(spray, bool).copy()
+    given = np.asarray(spray)
+    if given.dtype.kind not in "biuf" or not np.isin(given, (0, 1)).all():  # ["no", "no"] had been read as on
+        raise AgriflyInputError(f"the sprayer states must be True/False or 1/0, got {given.dtype.name} values")
+    on = given.astype(bool)
     if on.shape != (len(path),):
         raise AgriflyInputError(f"the sprayer states must be one per sample ({len(path)}), got shape {on.shape}")
     on[-1] = on[-2] if len(on) > 1 else on[-1]
@@ -195,11 +207,11 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
         has no ``deposition`` entry and ``dose`` is None.
     extent : {"auto", "map", "corridor"}
         What the grid spans without a polygon (:func:`grid_bounds`).
-    wind : agrifly.drift.Wind, optional
-        Drift the deposit (:mod:`agrifly.drift`); the report gains ``drift`` (mass
+    wind : agrifly.spray.drift.Wind, optional
+        Drift the deposit (:mod:`agrifly.spray.drift`); the report gains ``drift`` (mass
         balance, mean and 90th-percentile drift distance, liquid outside the target).
         The counts (coverage, overlap, uniformity) stay the still-air footprint's, unless ``count_landed``.
-    spectrum : agrifly.drift.Spectrum, optional
+    spectrum : agrifly.spray.drift.Spectrum, optional
         The droplet spectrum (default medium, VMD 275 um).
     spray : array_like of bool, shape (M,), optional
         The sprayer's state on the segment from each sample (default on everywhere): a flown
@@ -224,10 +236,16 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
     """
     aircraft = aircraft or FixedWing()
     settings = settings or IrrigationSettings()
+    require_terrain(terrain)
+    require_type("aircraft", aircraft, FixedWing)
+    require_type("settings", settings, IrrigationSettings)
+    settings.check_resolves(settings.swath_m if settings.swath_m is not None else aircraft.swath_m)
     path = require_finite("path", path)
     if path.ndim != 2 or path.shape[1] != 3 or path.shape[0] < 2:
         raise AgriflyInputError(f"a path needs at least two x,y,z samples, got shape {path.shape}")
     terrain.bounds.reached(path[:, 0], path[:, 1], "the path")  # had scored coverage 0.0, as if it were a result
+    if extent not in GRID_EXTENTS:
+        raise AgriflyInputError(f"extent must be one of {', '.join(GRID_EXTENTS)}, got {extent!r}")
     if isinstance(polygon, str):  # the command line's form
         polygon = parse_vertices(polygon, "the target polygon")
     swath = swath_along(path, terrain, settings, aircraft)
@@ -244,6 +262,9 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
     grid = grid or CoverageGrid(bounds, settings.cell_m)
     target = target_mask(grid, polygon, mask)
     windy = wind is not None and wind.speed_mps > 0
+    if spectrum is not None and spectrum != Spectrum() and not windy:  # as Weather says it: nothing given is ignored
+        warnings.warn(f"the droplet spectrum (VMD {spectrum.vmd_um:g} um) does nothing in still air: droplets drift "
+                      "only in a wind")
     spectrum = spectrum or Spectrum()
     dist = release_distances(path, terrain, wind, spectrum) if windy and (count_landed or with_deposition) else None
     counted = path

@@ -80,6 +80,14 @@ class Terrain(Protocol):
         ...
 
 
+def require_terrain(terrain) -> None:
+    """Refuse what is not a :class:`Terrain` (a preset's name, a height array) with one line, not an
+    AttributeError from the first height read."""
+    if not isinstance(getattr(terrain, "bounds", None), Bounds) or not callable(getattr(terrain, "height", None)):
+        raise AgriflyInputError(f"terrain must be a Terrain (GaussianHills, GridTerrain, a DEM's; "
+                                f"agrifly.terrain.presets.get_map names a preset), got {type(terrain).__name__}")
+
+
 def _check_inside(terrain, x, y) -> None:
     inside = terrain.bounds.contains(x, y)
     if not np.all(inside):
