@@ -35,7 +35,9 @@ def require_finite(name: str, value) -> np.ndarray:
     """
     import numpy as np  # here, not above: the command line imports this module, and `agrifly --help` needs no NumPy
 
-    if np.asarray(value).dtype.kind in "USO":  # NumPy reads "15" as 15.0: the string would be kept, then fail in use
+    kind = np.asarray(value).dtype.kind  # NumPy reads "15" as 15.0: the string would be kept, then fail in use
+    real = isinstance(value, numbers.Real) or (isinstance(value, numbers.Number) and not isinstance(value, numbers.Complex))
+    if kind in "US" or (kind == "O" and not real):  # a Fraction or a Decimal is a number
         raise AgriflyInputError(f"{name} must be {'a number' if np.ndim(value) == 0 else 'numbers'}, got {_show(value)}")
     arr = np.asarray(value, dtype=float)
     if not np.all(np.isfinite(arr)):

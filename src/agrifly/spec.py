@@ -327,9 +327,8 @@ class CoverSettings:
         if not isinstance(self.field, Field):
             raise AgriflyInputError("a cover mission needs a Field (agrifly.io.geofiles.read_field reads one)")
         require_finite("spray height", self.spray_agl_m)
-        if self.angle_deg is not None and not math.isfinite(self.angle_deg):
-            raise AgriflyInputError("the lane angle must be a finite number of degrees or auto")
-        for name, what in (("take_off_heading_deg", "take-off heading"), ("landing_heading_deg", "landing heading")):
+        for name, what in (("angle_deg", "the lane angle (deg, or None: auto)"), ("take_off_heading_deg",
+                           "take-off heading"), ("landing_heading_deg", "landing heading")):
             if getattr(self, name) is not None:
                 require_finite(what, getattr(self, name))
         if not 0 < float(require_finite("CV limit", self.cv_limit)) < 1:

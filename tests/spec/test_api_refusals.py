@@ -139,3 +139,21 @@ def test_simulate_refuses_settings_that_are_no_numbers_before_flying(given, mess
     path = np.column_stack([np.linspace(20, 180, 50), np.full(50, 100.0), np.full(50, 60.0)])
     with pytest.raises(AgriflyInputError, match=message):
         simulate(path, MAP1, **given)
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: a.cover(hillside(), [[0, 0], [1, 1]], home=(100, 100, 10.5)), r"at least 3 \(x, y\) vertices, got shape \(2, 2\)"),
+    (lambda: a.cover(hillside(), 5, home=(100, 100, 10.5)), r"at least 3 \(x, y\) vertices"),
+    (lambda: a.cover(hillside(), SQUARE, home=(100, 100, 10.5), angle_deg="45"), "the lane angle .* must be a number"),
+    (lambda: a.read_field(None), "polygon vertices must be a number, got None"),
+    (lambda: evaluate_irrigation(LINE, MAP1, polygon=[[0, 0, 0], [100, 0, 0], [0, 100, 0]]),
+     r"at least 3 \(x, y\) vertices, got shape \(3, 3\)"),
+    (lambda: a.plan("map1", pop=10, iters=2, callback=lambda search: np.array([True])),
+     "a callback returns True to stop the search, else False or None; got ndarray"),
+    (lambda: a.plan("map1", pop=10, iters=2, callback=5), "the callback must be a function of the search, got int"),
+])
+def test_fields_polygons_and_callbacks_of_the_wrong_kind_are_refused_by_name(call, message):
+    """Each had failed with shapely's "linearring requires at least 4 coordinates", a TypeError, a reshape
+    ValueError or NumPy's "truth value of an array is ambiguous"."""
+    with pytest.raises(AgriflyInputError, match=message):
+        call()

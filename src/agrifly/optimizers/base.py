@@ -137,12 +137,18 @@ class Stopping:
         self.callback, self.stopped = callback, False
 
     def __call__(self, search) -> bool:
-        self.stopped = self.stopped or bool(self.callback(search))
+        said = self.callback(search)
+        if said is not None and not isinstance(said, (bool, np.bool_)):  # an array had raised "truth value ambiguous"
+            raise AgriflyInputError(f"a callback returns True to stop the search, else False or None; got "
+                                    f"{type(said).__name__}")
+        self.stopped = self.stopped or bool(said)
         return self.stopped
 
     @classmethod
     def of(cls, callback: Callback | None) -> "Stopping | None":
         """``callback`` wrapped (once: a Stopping is kept as it is), None for None."""
+        if callback is not None and not callable(callback):
+            raise AgriflyInputError(f"the callback must be a function of the search, got {type(callback).__name__}")
         return callback if callback is None or isinstance(callback, cls) else cls(callback)
 
 

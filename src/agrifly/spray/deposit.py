@@ -103,6 +103,14 @@ class CoverageGrid:
         return (np.asarray(xy, dtype=float) - origin) / self.cell_m
 
 
+def polygon_vertices(vertices) -> np.ndarray:
+    """A polygon's corners as a ``(K >= 3, 2)`` float array (m), refused with one line otherwise."""
+    v = require_finite("polygon vertices", vertices)
+    if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3:
+        raise AgriflyInputError(f"a polygon needs at least 3 (x, y) vertices, got shape {v.shape}")
+    return v
+
+
 def polygon_mask(grid: CoverageGrid, vertices) -> np.ndarray:
     """Boolean ``(ny, nx)`` mask of the cells whose centre lies inside a polygon.
 
@@ -111,9 +119,7 @@ def polygon_mask(grid: CoverageGrid, vertices) -> np.ndarray:
     vertices : array_like, shape (K, 2)
         Polygon corners in metres, K >= 3, in order (either orientation); even-odd rule.
     """
-    v = require_finite("polygon vertices", vertices)
-    if v.ndim != 2 or v.shape[1] != 2 or v.shape[0] < 3:
-        raise AgriflyInputError(f"a polygon needs at least 3 (x, y) vertices, got shape {v.shape}")
+    v = polygon_vertices(vertices)
     X, Y = grid.centres()
     inside = np.zeros(X.shape, dtype=bool)
     x0, y0 = v[:, 0], v[:, 1]

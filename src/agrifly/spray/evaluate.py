@@ -15,7 +15,7 @@ import numpy as np
 from ..errors import AgriflyInputError, as_floats, require_finite, require_positive, require_type
 from ..flight.aircraft import FixedWing, require_swath
 from ..terrain.base import Bounds, GaussianHills, Terrain, height_clamped, require_terrain
-from .deposit import (COUNTING_MODES, PROFILES, SWATH_MODELS, CoverageGrid, coverage_counts, deposition,
+from .deposit import (COUNTING_MODES, PROFILES, SWATH_MODELS, CoverageGrid, coverage_counts, deposition, polygon_vertices,
                       nominal_rate_lpha, polygon_mask)
 from .drift import Spectrum, drift_report, drifted_deposition, mass_balance, mean_landing_m, release_distances
 from .indicators import deposition_stats, indicators
@@ -135,7 +135,7 @@ def grid_bounds(path: np.ndarray, terrain: Terrain, swath: np.ndarray, cell_m: f
     """
     b = terrain.bounds
     if polygon is not None:
-        v = require_finite("polygon", polygon).reshape(-1, 2)
+        v = polygon_vertices(polygon)
         lo, hi, what = v.min(axis=0), v.max(axis=0), "target polygon"
     elif extent == "map" or (extent == "auto" and isinstance(terrain, GaussianHills)):
         return b, "map"

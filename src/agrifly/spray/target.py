@@ -12,6 +12,7 @@ import numpy as np
 
 from ..errors import AgriflyInputError
 from ..terrain.geo import latlon_text, outside_hint
+from .deposit import polygon_vertices
 
 
 @dataclass(frozen=True)
@@ -104,8 +105,8 @@ class Field:
 
         if isinstance(vertices, str):
             vertices = parse_vertices(vertices, what)
-        else:
-            vertices = [tuple(map(float, v)) for v in vertices]
+        else:  # shapely's own error had named a linear ring; a number had raised a TypeError
+            vertices = [tuple(v) for v in polygon_vertices(vertices).tolist()]
         return cls.from_polygons([Polygon(vertices)], what)
 
     def moved(self, vector) -> "Field":
