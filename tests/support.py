@@ -20,6 +20,22 @@ def run_cli(*args, cwd=None, timeout=120):
     return proc.returncode, proc.stdout, proc.stderr
 
 
+def with_flags(base: list, extra: list) -> list:
+    """``base + extra`` with each ``--flag VALUE`` of ``base`` that ``extra`` gives again left out (the command line
+    refuses a flag given twice)."""
+    given = {a for a in extra if a.startswith("--")}
+    out, skip = [], False
+    for k, a in enumerate(base):
+        if skip:
+            skip = False
+            continue
+        if a in given:
+            skip = k + 1 < len(base) and not base[k + 1].startswith("--")
+            continue
+        out.append(a)
+    return out + list(extra)
+
+
 def obstacle_file(tmp_path, features, name="obstacles.geojson", geo=None):
     """An obstacle GeoJSON of ``(kind, local points, properties)`` features placed by ``geo`` (default a preset
     map's origin)."""

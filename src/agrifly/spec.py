@@ -26,6 +26,7 @@ from .flight.margin import Margin
 from .flight.safety import Safety
 from .flight.vertical import CLEARANCE_MARGIN_M
 from .optimizers import Algorithm, get_algorithm
+from .optimizers.base import require_pop
 from .spray.drift import Weather
 from .spray.evaluate import IrrigationSettings
 from .spray.target import Field
@@ -65,9 +66,6 @@ DEFAULT_TURN_RADIUS_FACTOR = 1.2
 #: Share of the endurance kept in reserve: no sortie is planned to fly longer than the rest.  20 %
 #: is a common operator's rule for small UAVs (a fifth of the battery or fuel left on landing).
 DEFAULT_RESERVE = 0.2
-#: The largest population a search takes: its paths' samples are evaluated at once (100,000 paths of the
-#: default 100 samples took 1.6 GB and 14 s for one iteration of a map1 plan, 2026-12-25).
-MAX_POP = 100_000
 
 
 @dataclass(frozen=True)
@@ -83,8 +81,8 @@ class Weights:
         for i, w in enumerate(self.as_tuple(), start=1):
             if isinstance(w, bool) or np.asarray(w).dtype.kind not in "iuf" or not np.isfinite(w):  # "1", None too
                 raise AgriflyInputError(f"weight w{i} must be a finite number, got {w!r}")
-            if w < 0:
-                raise AgriflyInputError(f"weight w{i} must be >= 0, got {w:g}")
+            if not 0 <= w <= 1e6:  # only the ratios matter; 1e308 had made F infinite
+                raise AgriflyInputError(f"weight w{i} must lie in [0, 1e6], got {w:g}")
         as_floats(self, "w1", "w2", "w3", "w4")
         if not any(w > 0 for w in self.as_tuple()):
             raise AgriflyInputError("at least one weight must be > 0")
@@ -218,9 +216,7 @@ class SearchSettings:
             raise AgriflyInputError("helices apply to the terrain-following formulation; the paper's spline has none")
         if not isinstance(self.algorithm, Algorithm):  # an Algorithm, or a name: an unknown one (or none) refused here
             get_algorithm(self.algorithm)
-        set_("pop", require_int_at_least("pop (population size)", self.pop, 2))
-        if self.pop > MAX_POP:  # its paths are held in memory at once: 1e8 had asked for 75 GiB
-            raise AgriflyInputError(f"pop (population size) must be at most {MAX_POP:,}, got {self.pop:,}")
+        set_("pop", require_pop(self.pop))  # at most MAX_POP: its paths are held in memory at once
         set_("iters", require_int_at_least("iters (iterations)", self.iters, 1))
         set_("seed", require_int_at_least("seed", self.seed, 0))
         set_("restarts", require_int_at_least("restarts", self.restarts, 0))
@@ -234,8 +230,8 @@ class SearchSettings:
             raise AgriflyInputError(f"formulation must be one of {', '.join(FORMULATIONS)}, got {self.formulation!r}")
         set_("weights", Weights.parse(self.weights))
         w = float(require_finite("band_weight", self.band_weight))
-        if w < 0:
-            raise AgriflyInputError(f"band_weight must be >= 0, got {w:g}")
+        if not 0 <= w <= 1e6:
+            raise AgriflyInputError(f"band_weight must lie in [0, 1e6] per second, got {w:g}")
         set_("n_nodes", require_int_at_least("n_nodes", self.n_nodes, 1))
         set_("n_samples", require_int_at_least("n_samples", self.n_samples, 3))
         if self.height_bounds is not None:  # a copy: a list changed after the spec was built had changed later plans
@@ -335,8 +331,8 @@ class CoverSettings:
             raise AgriflyInputError(f"the CV limit must lie in (0, 1), got {self.cv_limit:g}")
         if not 0 <= float(require_finite("minimum coverage", self.min_coverage)) <= 1:
             raise AgriflyInputError(f"the minimum coverage must lie in [0, 1], got {self.min_coverage:g}")
-        if not float(require_finite("turn radius factor", self.turn_radius_factor)) >= 1:
-            raise AgriflyInputError(f"the turn radius factor must be at least 1 (turns no tighter than R_min), "
+        if not 1 <= float(require_finite("turn radius factor", self.turn_radius_factor)) <= 10:  # 1e308 had overflowed
+            raise AgriflyInputError(f"the turn radius factor must lie in [1, 10] (turns no tighter than R_min), "
                                     f"got {self.turn_radius_factor:g}")
 
     @property
@@ -431,6 +427,8 @@ class FlightPlanSettings:
             shown = f"on {pwm[0]!r}, off {pwm[1]!r}" if len(pwm) == 2 else f"{self.pump_pwm!r}, not (on, off)"
             raise AgriflyInputError(f"pump PWM must be whole microseconds in 800..2200, got {shown}")
         on, off = pwm
+        if on == off:  # the pump would never switch
+            raise AgriflyInputError(f"pump PWM on and off must differ, got {on:g} for both")
         object.__setattr__(self, "pump_pwm", (int(on), int(off)))
         if self.pump[0] != "servo" and self.pump_pwm != DEFAULT_PUMP_PWM:
             warnings.warn(f"a pump on a {self.pump[0]} is switched on and off, not by PWM: the pump PWM "

@@ -4,6 +4,7 @@ import pytest
 
 from agrifly.cli import main
 from agrifly.optimizers.bench import derive_seed, run_bench
+from support import with_flags
 
 
 def test_bench_json_records(capsys):
@@ -46,6 +47,6 @@ def test_derived_seeds_do_not_overlap_between_bases():
     ],
 )
 def test_bench_bad_input(capsys, args, fragment):
-    assert main(["bench", "--runs", "1", "--iters", "1", *args]) == 2
+    assert main(["bench", *with_flags(["--runs", "1", "--iters", "1"], args)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and fragment in err[0]

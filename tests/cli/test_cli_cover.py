@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from qgc_rules import plan_problems
-from support import run_cli
+from support import run_cli, with_flags
 
 SMALL = ["--airspeed", "10", "--max-bank", "40", "--swath", "10", "--spray-band", "5,15", "--min-clearance", "3",
          "--spray-agl", "8"]
@@ -194,7 +194,7 @@ def _geo_field(tmp_path, rings):
     (MAP_FIELD, ["--spray-agl", "40"], "outside the spraying band"),
     (MAP_FIELD, ["--lane", "20"], "unknown option --lane; did you mean --lane-spacing?"),
     (MAP_FIELD, ["--min-coverage", "1.5"], "the minimum coverage must lie in [0, 1], got 1.5"),
-    (MAP_FIELD, ["--turn-radius-factor", "0.9"], "the turn radius factor must be at least 1"),
+    (MAP_FIELD, ["--turn-radius-factor", "0.9"], "the turn radius factor must lie in [1, 10]"),
     (MAP_FIELD, ["--endurance", "0.3"], "the field is out of the aircraft's reach: a sortie that sprays the lane at"),
     (MAP_FIELD, ["--tank", "lots"], "--tank: expected none or a number, got 'lots'"),
     (MAP_FIELD, ["--reserve", "1"], "the reserve is a share of the endurance in [0, 1), got 1"),
@@ -205,7 +205,7 @@ def _geo_field(tmp_path, rings):
 ])
 def test_bad_input_is_one_line_and_writes_nothing(tmp_path, field, extra, message):
     out = tmp_path / "never"
-    code, stdout, stderr = run_cli("cover", "--map", "map1", "--field", field, *SMALL, *extra, "--out", str(out))
+    code, stdout, stderr = run_cli("cover", "--map", "map1", "--field", field, *with_flags(SMALL, extra), "--out", str(out))
     assert code == 2, stderr
     assert message in stderr and len(stderr.strip().splitlines()) == 1 and "Traceback" not in stderr
     assert not out.exists()

@@ -103,7 +103,7 @@ def test_a_descent_too_steep_for_any_route_is_flown_in_circles(tmp_path, capsys)
     (["--time-limit", "0"], "the time limit must be > 0 seconds"),
     (["--restarts", "-1"], "restarts must be >= 0"),
     (["--formulation", "spline"], "invalid choice: 'spline'"),
-    (["--band-weight", "-2"], "band_weight must be >= 0"),
+    (["--band-weight", "-2"], "band_weight must lie in [0, 1e6]"),
     (["--max-agl", "3"], "max_agl_m (3) must exceed min_clearance_m"),
 ])
 def test_search_options_refused_clearly(args, fragment, tmp_path, capsys):
@@ -192,12 +192,12 @@ BAD = [
     (["plan", "--start", "-5,0,10"], "start (-5, 0) is outside the map"),
     (["plan", "--start", "100,100,20"], "is under the terrain"),
     (["plan", "--start", "0,0,2"], "only 2.00 m above the terrain"),
-    (["plan", "--weights", "-1,0.3,0.65,1"], "weight w1 must be >= 0, got -1"),
+    (["plan", "--weights", "-1,0.3,0.65,1"], "weight w1 must lie in [0, 1e6], got -1"),
     (["plan", "--weights", "0.3,0.3"], "weights must be four numbers"),
     (["plan", "--weights", "nan,0.3,0.65,1"], "w1 must be a finite number"),
     (["plan", "--start", "1,2"], "expected three numbers X,Y,Z"),
     (["plan", "--pop", "ten"], "invalid int value: 'ten'"),
-    (["frobnicate"], "invalid choice: 'frobnicate'"),
+    (["frobnicate"], "unknown command 'frobnicate'"),
     (["plan", "--end", "100,100,30"], "end (100, 100, 30) is under the terrain (ground at 60.06 m there)"),
     (["plan", "--start", "0,0,4.9"], "start (0, 0, 4.9) is only 4.90 m above the terrain; the aircraft needs at least 5 m"),
     (["plan", "--start", "0,0,10", "--end", "0,0,30"], "start and end must differ horizontally"),

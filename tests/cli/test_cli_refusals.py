@@ -92,7 +92,7 @@ def test_no_warning_for_the_defaults_nor_where_the_flags_act(tmp_path, capsys):
     (["reproduce", "--only", "table3", "--executor", "local", "--scheduler", "tcp://127.0.0.1:1", "--quick"],
      "a scheduler is the dask executor's; the local one has none"),
     ([*QUICK, "--wind", "3,inf"], "wind direction must be finite, got inf"),
-    ([*QUICK, "--pop", "100000000"], "pop (population size) must be at most 100,000, got 100,000,000"),
+    ([q if q != "10" else "100000000" for q in QUICK], "pop (population size) must be at most 100,000, got 100,000,000"),
 ])
 def test_a_flag_that_cannot_act_in_its_company_is_refused(tmp_path, capsys, argv, line):
     assert main([*argv, "--out", str(tmp_path / "o")]) == 2
@@ -181,4 +181,97 @@ def test_a_path_wholly_off_the_map_is_refused_alike_by_every_command_that_reads_
     assert main([command, str(tmp_path / "off.csv"), "--map", "map1", *out]) == 2
     assert capsys.readouterr().err == (f"agrifly: error: the path in {str(tmp_path / 'off.csv')!r} lies entirely "
                                        "outside the map (x in [0, 200], y in [0, 200])\n")
+    assert not (tmp_path / "o").exists()
+
+
+def _npz_with_cell(tmp_path):
+    np.savez(tmp_path / "c.npz", heights=np.zeros((50, 50)), cell=10.0, origin=np.array([0.0, 0.0]))
+    return ["plan", "--dem", str(tmp_path / "c.npz"), "--dem-cell", "5", "--start", "10,10,30", "--end", "300,300,30",
+            "--no-figure"]
+
+
+def _nested_json(tmp_path):
+    (tmp_path / "deep.geojson").write_text("[" * 100_000)
+    return ["cover", "--map", "map1", "--field", str(tmp_path / "deep.geojson"), "--no-figure"]
+
+
+@pytest.mark.parametrize("make, line", [
+    (lambda t: QUICK + ["--airspeed", "1e5"], "airspeed_mps must be at most 150 m/s (no sprayer flies faster), got 100000"),
+    (lambda t: QUICK + ["--max-bank", "0.001"], "the least turn radius 1.31e+06 m (airspeed 15 m/s, bank 0.001 deg) "
+                                                 "exceeds 5000 m: raise the bank limit"),
+    (lambda t: QUICK + ["--origin", "0,0,1e308"], "origin altitude must lie within 100000 m of sea level, got 1e+308"),
+    (lambda t: QUICK + ["--acceptance-radius", "nan"], "acceptance radius must be finite, got nan"),
+    (lambda t: QUICK + ["--weights", "1e308,1e308,1,1"], "weight w1 must lie in [0, 1e6], got 1e+308"),
+    (lambda t: QUICK + ["--pump-pwm", "1000,1000"], "pump PWM on and off must differ, got 1000 for both"),
+    (lambda t: QUICK + ["--seed", "3", "--seed", "4"], "--seed given twice"),
+    (lambda t: QUICK + ["--export", "all,none"], "export format all stands alone, not in a list: 'all,none'"),
+    (lambda t: ["pla", "--map", "map1"], "unknown command 'pla'; choose one of plan, cover, bench, evaluate, export, "
+                                         "reproduce, simulate, view, algorithms, maps"),
+    (lambda t: [], "give a command: plan, cover, bench, evaluate, export, reproduce, simulate, view, algorithms, maps "
+                   "(agrifly --help says what each does)"),
+    (lambda t: ["cover", "--map", "map1", "--field", "50,50;150,50;150,150;50,150", "--turn-radius-factor", "1e308"],
+     "the turn radius factor must lie in [1, 10] (turns no tighter than R_min), got 1e+308"),
+    (lambda t: ["cover", "--map", "map1", "--field", "50,50;150,50;nan,150"],
+     "--field: every vertex must be finite, got '50,50;150,50;nan,150'"),
+    (_nested_json, "--field '{t}/deep.geojson': JSON nested too deeply to be a field or obstacles"),
+    (_npz_with_cell, "'{t}/c.npz' states its cell (10.0); --dem-cell (dem_cell) is for a file that does not"),
+    (lambda t: ["bench", "--function", "F1,F1", "--runs", "1", "--iters", "1"], "function F1 given twice"),
+    (lambda t: ["bench", "--function", "F1", "--runs", "1", "--iters", "1", "--pop", "99999999999999999999"],
+     "pop (population size) must be at most 100,000, got 99,999,999,999,999,999,999"),
+    (lambda t: ["reproduce", "--jobs", "99999999999999999999"],
+     "runs must be at most 10,000 and jobs at most 256, got 30 and 99,999,999,999,999,999,999"),
+    (lambda t: ["reproduce", "--only", ","], "only: name the experiments to run, from table3, table5, table7, "
+                                             "table8, weights, constraints, terrain, evaluations, flyable"),
+    (lambda t: _csv(t, "x,y,z\n20,100,-50\n180,100,-50\n", "simulate", "--map", "map1", "--no-figure"),
+     "the path's start (20, 100, -50) is under the terrain (ground at 0.47 m there)"),
+    (lambda t: _csv(t, "x,y,z\n10,10,50\n10,10,50\n", "export", "--map", "map1"), "a path needs at least two distinct samples"),
+    (lambda t: _csv(t, "x,y,z,x\n10,10,50,1\n100,10,50,2\n", "evaluate", "--map", "map1"),
+     "path file '{t}/p.csv': column x appears twice in the header"),
+    (lambda t: _csv(t, "x,y,z\n10,10,50,5\n100,10,50\n", "evaluate", "--map", "map1"),
+     "path file '{t}/p.csv', line 2: 4 values under a header of 3 columns"),
+])
+def test_absurd_numbers_repeats_and_ignored_input_are_refused_in_one_line(tmp_path, capsys, make, line):
+    """Each had run out of memory, ended in an internal error, written 1e308 m altitudes, or been ignored without a
+    word (a review of the command line, 2026-12-25)."""
+    argv = make(tmp_path)
+    capsys.readouterr()
+    out = [] if not argv or argv[0] in ("evaluate", "bench", "pla") else ["--out", str(tmp_path / "o")]
+    assert main([*argv, *out]) == 2
+    assert capsys.readouterr().err.strip().splitlines() == ["agrifly: error: " + line.format(t=tmp_path)]
+    assert not (tmp_path / "o").exists()
+
+
+def test_one_mission_given_twice_or_in_two_formats_is_refused_not_flown_twice(tmp_path, capsys):
+    """``simulate mission.plan mission.waypoints`` had flown one mission as two sorties, their cross-track errors
+    merged (a mean of 194.9 m)."""
+    plan = _plan_file(tmp_path)
+    wp = tmp_path / "run2"
+    assert main(["export", "--map", "map1", str(tmp_path / "run" / "path.csv"), "--export", "waypoints",
+                 "--out", str(wp)]) in (0, 3)
+    (tmp_path / "run" / "mission.waypoints").write_bytes((wp / "mission.waypoints").read_bytes())
+    capsys.readouterr()
+    for files, line in (([plan, plan], f"'{plan}' given twice"),
+                        ([plan, tmp_path / "run" / "mission.waypoints"],
+                         f"'{tmp_path / 'run' / 'mission.waypoints'}' and '{plan}' are one mission in two formats: give one")):
+        assert main(["simulate", *map(str, files), "--map", "map1", "--no-figure", "--out", str(tmp_path / "o")]) == 2
+        assert capsys.readouterr().err.strip().splitlines() == ["agrifly: error: " + line]
+    assert not (tmp_path / "o").exists()
+
+
+def test_the_cross_track_allowance_on_terrain_without_coarse_cells_is_said_to_do_nothing(tmp_path, capsys):
+    assert main([*QUICK, "--cross-track-allowance", "30", "--export", "none", "--out", str(tmp_path / "o")]) == 0
+    assert ("agrifly: warning: --cross-track-allowance keeps a coarse DEM's cell maxima round the track: this terrain "
+            "has none") in capsys.readouterr().err
+
+
+def test_a_field_far_from_the_terrain_of_a_simulated_flight_is_refused_by_what_it_is(tmp_path, capsys):
+    """It had failed as "bounds must have xmax > xmin ... got (16729501.07, ...)" (a review of 2026-12-25)."""
+    plan = _plan_file(tmp_path)
+    ring = [[10.0, 40.0], [10.01, 40.0], [10.01, 40.01], [10.0, 40.01], [10.0, 40.0]]
+    (tmp_path / "far.geojson").write_text(json.dumps({"type": "Polygon", "coordinates": [ring]}))
+    capsys.readouterr()
+    assert main(["simulate", str(plan), "--map", "map1", "--field", str(tmp_path / "far.geojson"), "--no-figure",
+                 "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("agrifly: error: the field lies entirely outside the terrain read")
     assert not (tmp_path / "o").exists()

@@ -138,7 +138,7 @@ def test_no_kinematic_penalty_gives_tighter_turns_or_steeper_climbs():
         ({"start": (250, 0, 10)}, "start \\(250, 0\\) is outside the map"),
         ({"start": (100, 100, 20)}, "start .* is under the terrain"),
         ({"end": (200, 200, 3)}, "end .* only 2.46 m above the terrain"),
-        ({"weights": (0.3, -1, 0.65, 1)}, "w2 must be >= 0"),
+        ({"weights": (0.3, -1, 0.65, 1)}, "w2 must lie in \\[0, 1e6\\]"),
         ({"pop": 1}, "pop .* must be >= 2"),
         ({"iters": 0}, "iters .* must be >= 1"),
         ({"algorithm": "nope"}, "unknown algorithm 'nope'"),

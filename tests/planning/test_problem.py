@@ -110,7 +110,7 @@ def test_kinematic_penalty_switch():
 
 def test_weights_validation():
     assert Weights.parse("0.3,0.3,0.65,1").as_tuple() == (0.3, 0.3, 0.65, 1.0)
-    with pytest.raises(AgriflyInputError, match="w2 must be >= 0"):
+    with pytest.raises(AgriflyInputError, match="w2 must lie in \\[0, 1e6\\]"):
         Weights(0.3, -0.1, 0.65, 1.0)
     with pytest.raises(AgriflyInputError, match="w4 must be a finite number"):
         Weights(0.3, 0.3, 0.65, float("nan"))
@@ -146,5 +146,5 @@ def test_band_time_by_hand_and_its_weight():
     plain = make_problem(flat, (0, 0, 20), (200, 0, 40))
     weighted = make_problem(flat, (0, 0, 20), (200, 0, 40), band_weight=3.0)
     assert weighted.objective_of_paths(path) == pytest.approx(plain.objective_of_paths(path) + 3.0 * 50 / 15)
-    with pytest.raises(AgriflyInputError, match="band_weight must be >= 0"):
+    with pytest.raises(AgriflyInputError, match="band_weight must lie in \\[0, 1e6\\]"):
         make_problem(flat, (0, 0, 20), (200, 0, 40), band_weight=-1)

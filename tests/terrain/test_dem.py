@@ -185,3 +185,18 @@ def test_the_cell_limit_applies_to_what_is_read_not_to_the_file(tmp_path, monkey
     with pytest.raises(AgriflyInputError, match="the limit is 500"):
         dem.load_dem(path)  # 2000 nodes
     assert dem.load_dem(path, window=(1000, 2000, 1100, 2100)).terrain.heights.shape == (11, 11)
+
+
+def test_a_npz_dem_whose_crs_or_heights_cannot_be_read_as_stated_is_refused(tmp_path):
+    """A projected CRS had been dropped (the georeference then said the file had none); complex heights had been
+    taken with NumPy's "discards the imaginary part" warning (a review of the command line, 2026-12-25)."""
+    import pytest
+
+    from agrifly.errors import AgriflyInputError
+
+    np.savez(tmp_path / "utm.npz", heights=np.zeros((20, 20)), cell=30.0, origin=(500000.0, 4000000.0), crs="EPSG:32617")
+    with pytest.raises(AgriflyInputError, match="states the CRS 'EPSG:32617': a .npz DEM is read in degrees"):
+        load_dem(tmp_path / "utm.npz")
+    np.savez(tmp_path / "c.npz", heights=np.zeros((20, 20), complex), cell=30.0, origin=(0.0, 0.0))
+    with pytest.raises(AgriflyInputError, match="are not numbers"):
+        load_dem(tmp_path / "c.npz")

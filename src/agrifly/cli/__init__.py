@@ -17,7 +17,7 @@ import traceback
 import warnings
 
 from ..errors import AgriflyInputError
-from .parser import EXIT_INFEASIBLE, EXIT_USAGE, build_parser
+from .parser import COMMANDS as COMMAND_HELP, EXIT_INFEASIBLE, EXIT_USAGE, build_parser
 
 __all__ = ["EXIT_INFEASIBLE", "EXIT_USAGE", "build_parser", "main"]
 
@@ -35,9 +35,8 @@ def main(argv=None) -> int:
         command = next((a for a in argv if not a.startswith("-")), None)  # the only option before it is --debug
         parser = build_parser([command])
         args = parser.parse_args(argv)
-        if args.command is None:
-            parser.print_help()
-            return EXIT_USAGE
+        if args.command is None:  # a mistake: one line, as every other (the help had gone to stdout)
+            raise AgriflyInputError(f"give a command: {', '.join(COMMAND_HELP)} (agrifly --help says what each does)")
         from .commands import COMMANDS  # lazy: the domain modules load after the arguments parse
         return COMMANDS[args.command](args)
     except AgriflyInputError as exc:

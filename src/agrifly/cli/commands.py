@@ -15,7 +15,7 @@ from ..io import report as text
 from ..io.figures import FigureWorker, render_cover_pngs, render_plan_pngs
 from ..io.jsonio import summary_json
 from ..io.missionfiles import parse_formats
-from ..io.pathcsv import PATH_COLUMNS, read_path_csv
+from ..io.pathcsv import PATH_COLUMNS, check_placed, read_path_csv
 from ..io.progress import SearchProgress, progress_wanted
 from ..io.rundir import view_run, write_cover_outputs, write_export, write_plan_outputs, write_simulation_outputs
 from ..optimizers import algorithm_names, get_algorithm
@@ -95,6 +95,7 @@ def cmd_cover(args) -> int:
 def cmd_evaluate(args) -> int:
     path, columns = read_path_csv(args.path_csv, PATH_COLUMNS)
     site, weather, on = build.path_site(args, path), build.weather(args, limit=False), columns["spray"]
+    check_placed(path, columns, site.geo, args.path_csv)  # as export does: else --origin did nothing here
     settings = IrrigationSettings(swath_m=args.swath, cell_m=args.cell, counting=args.counting,
                                   c_ideal=args.c_ideal, swath_model=args.swath_model, profile=args.profile)
     report = evaluate_irrigation(path, site.terrain, FixedWing().overridden(airspeed_mps=args.airspeed), settings,

@@ -44,11 +44,16 @@ class Parser(argparse.ArgumentParser):
         args, options = list(args or []), dict(self._option_string_actions)
         for sub in (a for a in self._actions if isinstance(a, argparse._SubParsersAction)):
             command = next((a for a in args if not a.startswith("-")), None)
+            if command is not None and command not in sub.choices:  # not "unknown option" for its first flag
+                raise AgriflyInputError(f"unknown command {command!r}; choose one of {', '.join(sub.choices)}")
             options.update(sub.choices[command]._option_string_actions if command in sub.choices else {})
-        for flag in (t.split("=", 1)[0] for t in args if t.startswith("--") and len(t) > 2):
+        flags = [t.split("=", 1)[0] for t in args if t.startswith("--") and len(t) > 2]
+        for flag in flags:
             if flag not in options:
                 near = sorted(o for o in options if o.startswith(flag))[:4] or difflib.get_close_matches(flag, sorted(options), 1, 0.6)
                 raise AgriflyInputError(f"unknown option {flag}" + (f"; did you mean {' or '.join(near)}?" if near else ""))
+            if flags.count(flag) > 1:  # argparse keeps the last silently
+                raise AgriflyInputError(f"{flag} given twice")
         joined = []
         for token in args:
             takes_value = joined and joined[-1] in options and options[joined[-1]].nargs is None

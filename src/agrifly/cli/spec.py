@@ -104,7 +104,10 @@ def _common(args, reads: Reads, ac: FixedWing, with_weather: bool = True) -> dic
         raise AgriflyInputError("--simulate flies the mission files: include plan or waypoints in --export")
     if getattr(args, "simulate", False) and args.autopilot == "px4":
         raise AgriflyInputError("--simulate flies ArduPlane's mission logic; PX4 missions are not simulated")
-    return {"aircraft": ac, "safety": safety(args, reads, ac), "flight_plan": flight_plan(args),
+    safe = safety(args, reads, ac)
+    if args.cross_track_allowance is not None and safe.hazards.high_ground is None:  # nothing given is ignored
+        warnings.warn("--cross-track-allowance keeps a coarse DEM's cell maxima round the track: this terrain has none")
+    return {"aircraft": ac, "safety": safe, "flight_plan": flight_plan(args),
             "weather": weather(args, limit=True) if with_weather else Weather()}
 
 

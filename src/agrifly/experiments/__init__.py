@@ -10,15 +10,17 @@ Runs are stored as they finish (``DIR/runs``) and reused on the next invocation.
 
 from __future__ import annotations
 
+import shutil
 import time
 
 from ..errors import AgriflyInputError, require_int_at_least
 from ..io.atomic import atomic_write_text, out_directory
+from ..optimizers.bench import MAX_RUNS
 from . import tables
 from .configs import code_fingerprint
 from .figures import constraints_figure, convergence_figure, paths_figure, terrain_figure, weights_figure
 from .report import Section, to_html, to_markdown
-from .runner import default_jobs, run_all
+from .runner import MAX_JOBS, default_jobs, run_all
 from .store import RunStore
 
 EXPERIMENTS = ("table3", "table5", "table7", "table8", "weights", "constraints", "terrain", "evaluations", "flyable")
@@ -36,9 +38,12 @@ TITLES = {
 
 
 def parse_only(text: str | None) -> list[str]:
-    if not text:
+    """The experiments named in ``text`` (comma-separated; None: all), each once."""
+    if text is None:
         return list(EXPERIMENTS)
     names = [t.strip() for t in text.split(",") if t.strip()]
+    if not names:  # "" had run everything, "," nothing
+        raise AgriflyInputError(f"only: name the experiments to run, from {', '.join(EXPERIMENTS)}")
     bad = [n for n in names if n not in EXPERIMENTS]
     if bad:
         raise AgriflyInputError(f"unknown experiment {bad[0]!r}; choose from {', '.join(EXPERIMENTS)}")
@@ -55,12 +60,24 @@ def reproduce(out="agrifly-reproduce", *, runs: int | None = None, only: str | N
     names = parse_only(only)
     runs = require_int_at_least("runs", 3 if (quick and runs is None) else (30 if runs is None else runs), 2)
     jobs = default_jobs() if jobs is None else require_int_at_least("jobs", jobs, 1)
+    if runs > MAX_RUNS or jobs > MAX_JOBS:  # 1e20 had overflowed in the pool and left a store behind
+        raise AgriflyInputError(f"runs must be at most {MAX_RUNS:,} and jobs at most {MAX_JOBS}, got {runs:,} and {jobs:,}")
     if executor not in ("local", "dask"):
         raise AgriflyInputError(f"executor must be local or dask, got {executor!r}")
     if scheduler is not None and executor != "dask":
         raise AgriflyInputError("a scheduler is the dask executor's; the local one has none")
-    budget = tables.Budget.quick() if quick else tables.Budget()
     out = out_directory(out)
+    fresh = not out.exists()
+    try:
+        return _reproduce(out, names, runs, jobs, executor, scheduler, quick, progress)
+    except AgriflyInputError:  # refused before any run was stored (a scheduler not reached): nothing left behind
+        if fresh and out.exists() and not any(p.stat().st_size for p in (out / "runs").glob("*.jsonl")):
+            shutil.rmtree(out)
+        raise
+
+
+def _reproduce(out, names, runs, jobs, executor, scheduler, quick, progress) -> dict:
+    budget = tables.Budget.quick() if quick else tables.Budget()
     store = RunStore(out, code_fingerprint())
     seeds = list(range(runs))
     began = time.perf_counter()

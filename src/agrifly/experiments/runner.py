@@ -20,6 +20,8 @@ from .store import RunStore
 
 #: Seeds per task: small enough to balance two workers, large enough to batch.
 CHUNK = 10
+#: The most worker processes a reproduction starts.
+MAX_JOBS = 256
 
 
 class Progress:
@@ -120,7 +122,10 @@ def _run_dask(tasks, record, scheduler: str | None, jobs: int) -> None:
         raise AgriflyInputError("the Dask executor needs Dask distributed: pip install 'agrifly[dask]'") from None
     cluster = None
     if scheduler:
-        client = Client(scheduler)
+        try:
+            client = Client(scheduler, timeout=10)
+        except (ValueError, OSError, TimeoutError) as exc:  # a bad address, or no scheduler there
+            raise AgriflyInputError(f"cannot reach the Dask scheduler {scheduler!r}: {exc}") from None
     else:
         cluster = LocalCluster(n_workers=max(1, jobs), threads_per_worker=1, processes=True,
                                dashboard_address=None, silence_logs=40)

@@ -35,6 +35,11 @@ def over_ground_rad(gamma: float, airspeed_mps: float, tailwind: float) -> float
 MAX_SWATH_M = 500.0
 
 
+#: The fastest airspeed (m/s) and the widest least turn radius (m) accepted: beyond any spraying aircraft's (an
+#: agricultural aeroplane sprays at 50-70 m/s); ``--airspeed 1e5`` had asked for 20 GB before it was killed.
+MAX_AIRSPEED_MPS, MAX_TURN_RADIUS_M = 150.0, 5000.0
+
+
 def require_swath(name: str, value: float) -> float:
     """``value`` (m), refused unless a finite number in (0, :data:`MAX_SWATH_M`]."""
     require_positive(name, value)
@@ -125,7 +130,9 @@ class FixedWing:
     tailwind_mps: float = 0.0
 
     def __post_init__(self):
-        require_positive("airspeed_mps", self.airspeed_mps)
+        if require_positive("airspeed_mps", self.airspeed_mps) > MAX_AIRSPEED_MPS:
+            raise AgriflyInputError(f"airspeed_mps must be at most {MAX_AIRSPEED_MPS:g} m/s (no sprayer flies faster), "
+                                    f"got {self.airspeed_mps:g}")
         require_swath("swath_m", self.swath_m)
         for name in ("max_bank_deg", "max_climb_deg", "max_dive_deg"):
             value = float(require_finite(name, getattr(self, name)))
@@ -152,6 +159,9 @@ class FixedWing:
                 f"spray_agl_min_m ({self.spray_agl_min_m:g})"
             )
         as_floats(self, *(f.name for f in fields(self)))
+        if self.r_min_m > MAX_TURN_RADIUS_M:  # a bank of a hundredth of a degree: no mission can turn
+            raise AgriflyInputError(f"the least turn radius {self.r_min_m:.3g} m (airspeed {self.airspeed_mps:g} m/s, "
+                                    f"bank {self.max_bank_deg:g} deg) exceeds {MAX_TURN_RADIUS_M:g} m: raise the bank limit")
 
     def overridden(self, **given) -> "FixedWing":
         """This aircraft with the fields ``given`` that are not None in place of its own.  A measured

@@ -48,6 +48,8 @@ def load_geo_file(name: str, label: str) -> tuple[str, object]:
             doc = json.loads(data)
         except (ValueError, UnicodeDecodeError) as exc:
             raise AgriflyInputError(f"{label}: not valid JSON ({exc})") from None
+        except RecursionError:  # '[' * 100000 had failed with a traceback
+            raise AgriflyInputError(f"{label}: JSON nested too deeply to be a field or obstacles") from None
         _check_crs(doc, label)
         return "geojson", doc
     if ext == ".kml":

@@ -57,6 +57,8 @@ def parse_formats(text: str) -> list[str]:
     out = []
     for part in text.split(","):
         part = part.strip().lower()
+        if part in ("all", "none"):  # had been called an unknown format
+            raise AgriflyInputError(f"export format {part} stands alone, not in a list: {text!r}")
         if part not in EXPORT_FORMATS:
             raise AgriflyInputError(f"unknown export format {part!r}; choose from {', '.join(EXPORT_FORMATS)}, all or none")
         if part not in out:

@@ -65,6 +65,9 @@ def read_path_csv(filename, columns: dict | None = None):
             f"path file {name!r} needs a header with columns x,y,z; missing {','.join(missing)} "
             f"(header: {','.join(header)[:80]!r})"
         )
+    twice = next((h for h in header_names if h and header_names.count(h) > 1), None)
+    if twice:  # the second had been ignored
+        raise AgriflyInputError(f"path file {name!r}: column {twice} appears twice in the header")
     idx = [header_names.index(c) for c in ("x", "y", "z")]
     wanted = {} if columns is None else {k.lower(): kind for k, kind in columns.items()}
     extra = {k: header_names.index(k) for k in wanted if k in header_names}
@@ -73,6 +76,9 @@ def read_path_csv(filename, columns: dict | None = None):
         for line_no, row in enumerate(reader, start=2):
             if not row or all(not cell.strip() for cell in row):
                 continue
+            if len(row) > len(header) and any(cell.strip() for cell in row[len(header):]):  # had been dropped
+                raise AgriflyInputError(f"path file {name!r}, line {line_no}: {len(row)} values under a header of "
+                                        f"{len(header)} columns")
             if len(rows) >= MAX_PATH_SAMPLES:
                 raise AgriflyInputError(f"path file {name!r} has more than {MAX_PATH_SAMPLES} samples")
             try:

@@ -215,10 +215,10 @@ def flight_line(flight: dict) -> str:
              if flight.get("files") else "the path")
     p95 = "-" if xt["p95"] is None else f"{xt['mean']:.1f} / 95th percentile {xt['p95']:.1f} / max {xt['max']:.1f}"
     outcome = f"; {flight['outcome']}" if flight.get("outcome") else ""
+    bank = "" if flight.get("max_bank_deg") is None else f", bank up to {flight['max_bank_deg']:.0f} deg"  # none flown
     return (f"flown in JSBSim ({flight['aircraft']}, {flown}, L1 period {settings['l1_period_s']:g} s, damping "
             f"{settings['l1_damping']:g}): {flight['flight_time_s']:.0f} s, cross-track mean {p95} m{agl} "
-            f"(margin {flight.get('margin_m', 0):g} m), bank up to {flight['max_bank_deg']:.0f} deg{outcome}; "
-            + verdict + _spray_line(flight.get("spray")))
+            f"(margin {flight.get('margin_m', 0):g} m){bank}{outcome}; " + verdict + _spray_line(flight.get("spray")))
 
 
 

@@ -128,6 +128,19 @@ def round_half_up(value: float) -> int:
 Callback = Callable[["Search"], "bool | None"]
 
 
+#: The largest population a search takes: its members are evaluated at once (100,000 paths of the default 100
+#: samples took 1.6 GB and 14 s for one iteration of a map1 plan, 2026-12-25; 1e20 had failed in NumPy).
+MAX_POP = 100_000
+
+
+def require_pop(pop, minimum: int = 2) -> int:
+    """A population size: a whole number in [``minimum``, :data:`MAX_POP`]."""
+    pop = require_int_at_least("pop (population size)", pop, minimum)
+    if pop > MAX_POP:
+        raise AgriflyInputError(f"pop (population size) must be at most {MAX_POP:,}, got {pop:,}")
+    return pop
+
+
 class Stopping:
     """A callback that, once it has returned True, keeps returning True and says so (``stopped``): a plan's
     later stages (restarts, the polish, route searches, plans made again) check it and do not start, so that
@@ -202,7 +215,7 @@ class Search:
             raise AgriflyInputError(f"not an algorithm: {algorithm!r}")
         self.algorithm = algorithm
         self.problem = problem
-        self.pop = require_int_at_least("pop (population size)", pop, max(2, algorithm.min_pop))
+        self.pop = require_pop(pop, max(2, algorithm.min_pop))
         self.iters = require_int_at_least("iters (iterations)", iters, 1)
         seed_list = [seeds] if np.ndim(seeds) == 0 else list(seeds)
         if not seed_list:

@@ -35,6 +35,10 @@ class BenchRecord:
                 "best": self.best, "curve": self.curve}
 
 
+#: The most runs per configuration a benchmark or a reproduction takes (their seeds are batched in memory).
+MAX_RUNS = 10_000
+
+
 def _names(value: str, universe: list[str], kind: str, lookup) -> list[str]:
     if value == "all":
         return list(universe)
@@ -43,6 +47,8 @@ def _names(value: str, universe: list[str], kind: str, lookup) -> list[str]:
         part = part.strip()
         lookup(part)  # raises a clear error for unknown names
         out.append(part.upper() if kind == "function" else part)
+        if out[-1] in out[:-1]:  # "F1,F1" had counted each run twice
+            raise AgriflyInputError(f"{kind} {part} given twice")
     return out
 
 
@@ -63,6 +69,8 @@ def run_bench(function="all", algorithm="all", runs=30, pop=30, iters=500, seed=
     functions = _names(function, list(FUNCTIONS), "function", get_function)
     algorithms = _names(algorithm, algorithm_names(), "algorithm", get_algorithm)
     runs = require_int_at_least("runs", runs, 1)
+    if runs > MAX_RUNS:
+        raise AgriflyInputError(f"runs must be at most {MAX_RUNS:,}, got {runs:,}")
     seed = require_int_at_least("seed", seed, 0)
     seeds = [derive_seed(seed, k) for k in range(runs)]
     records = []

@@ -24,6 +24,7 @@ from ..io.pathcsv import read_path_csv
 from ..spec import FlightPlanSettings
 from ..spray.drift import Spectrum
 from ..spray.evaluate import IrrigationSettings
+from ..terrain.base import height_beyond
 from .ardupilot import FlownMission, PlaneParameters, planned_track
 from .autopilot import check_l1, check_xtrack_limit
 from .flight import judged_ceiling_m, mission_summary, simulate_sorties
@@ -124,6 +125,13 @@ class FlightSpec:
         check_xtrack_limit(self.xtrack_limit_m)
         if self.airspeed_mps is not None and not (math.isfinite(self.airspeed_mps) and self.airspeed_mps > 0):
             raise AgriflyInputError(f"the airspeed must be a number > 0 m/s, got {self.airspeed_mps:g}")
+        if self.field is not None:  # one off the terrain had failed later as "bounds must have xmax > xmin"
+            from shapely.geometry import box  # lazy: shapely, as the field's geometry
+
+            b = self.site.terrain.bounds
+            if not self.field.geometry.intersects(box(b.xmin, b.ymin, b.xmax, b.ymax)):
+                raise AgriflyInputError(f"the field lies entirely outside the terrain read (x in [{b.xmin:g}, "
+                                        f"{b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])")
 
     @property
     def margin(self):
@@ -214,6 +222,11 @@ def simulate_files(spec: FlightSpec, files, planned=None) -> tuple[list, dict]:
             warnings.warn("a path CSV is flown without a pump or its spray scored: the pump settings and the droplet "
                           "spectrum do nothing here (they act on mission files)")
         path, columns = read_path_csv(files[0], columns={"sortie": int})  # each sortie of 2 samples or more
+        x, y, z = path[0]
+        ground = float(height_beyond(spec.site.terrain, x, y)[0][()])
+        if z < ground:  # as export refuses it: nothing can take off from under the ground
+            raise AgriflyInputError(f"the path's start ({x:g}, {y:g}, {z:g}) is under the terrain (ground at "
+                                    f"{ground:.2f} m there)")
         sims = fly_path_file(spec, path, columns["sortie"])
         summary = mission_summary(sims)
     else:
@@ -275,4 +288,12 @@ def with_runs(files) -> list[str]:
         names = {n: os.path.join(f, n) for n in os.listdir(f) if n.startswith("mission")}
         out += mission_files_written(names, f"{f!r} is a directory with no mission files (mission*.waypoints "
                                             "or mission*.plan) in it")
+    seen = {}
+    for f in out:  # one mission given twice had been flown as two sorties, their tracking errors merged
+        key = os.path.splitext(os.path.realpath(f))[0] if f.lower().endswith((".plan", ".waypoints")) else os.path.realpath(f)
+        if key in seen:
+            same = "given twice" if os.path.realpath(f) == os.path.realpath(seen[key]) else \
+                f"and {seen[key]!r} are one mission in two formats: give one"
+            raise AgriflyInputError(f"{f!r} {same}")
+        seen[key] = f
     return out

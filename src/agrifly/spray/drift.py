@@ -67,6 +67,10 @@ DEFAULT_BINS = 12
 DEFAULT_MAX_WIND = 6.0
 
 
+#: The strongest wind (m/s) accepted: a hurricane's; no one sprays in it, and far beyond, the drift overflows.
+MAX_WIND_MPS = 70.0
+
+
 @dataclass(frozen=True)
 class Wind:
     """A uniform wind.
@@ -84,8 +88,8 @@ class Wind:
 
     def __post_init__(self):
         s = float(require_finite("wind speed", self.speed_mps))
-        if s < 0:
-            raise AgriflyInputError(f"the wind speed must be >= 0 m/s, got {s:g}")
+        if not 0 <= s <= MAX_WIND_MPS:  # 1e308 had overflowed the drift and failed with an IndexError
+            raise AgriflyInputError(f"the wind speed must lie in [0, {MAX_WIND_MPS:g}] m/s, got {s:g}")
         require_finite("wind direction", self.from_deg)
         as_floats(self, "speed_mps", "from_deg")
 

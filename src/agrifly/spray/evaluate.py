@@ -65,7 +65,8 @@ class IrrigationSettings:
             require_swath("swath", self.swath_m)
         require_positive("cell size", self.cell_m)
         require_positive("reference_agl_m", self.reference_agl_m)
-        require_positive("flow_lpm", self.flow_lpm)
+        if require_positive("flow_lpm", self.flow_lpm) > 2000:  # an agricultural aeroplane's pump gives ~1000 L/min
+            raise AgriflyInputError(f"flow_lpm must be at most 2000 L/min, got {self.flow_lpm:g}")
         c = float(require_finite("c_ideal", self.c_ideal))
         if c < 0:
             raise AgriflyInputError(f"c_ideal must be >= 0, got {c:g}")

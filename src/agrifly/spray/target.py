@@ -6,6 +6,7 @@ coverage over.  Files in longitude/latitude are read into it by :mod:`agrifly.io
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -124,4 +125,6 @@ def parse_vertices(text: str, what: str) -> list[tuple[float, float]]:
         raise AgriflyInputError(f"{what}: expected X1,Y1;X2,Y2;... in metres, got {text!r}") from None
     if len(vertices) < 3 or any(len(v) != 2 for v in vertices):
         raise AgriflyInputError(f"{what} needs at least three X,Y vertices, got {text!r}")
+    if not all(math.isfinite(c) for v in vertices for c in v):  # nan had reached shapely, and its warning the user
+        raise AgriflyInputError(f"{what}: every vertex must be finite, got {text!r}")
     return vertices

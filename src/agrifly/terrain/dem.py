@@ -255,15 +255,28 @@ def _open_npz(name: str, cell, origin, ext: str) -> _Raster:
         raise AgriflyInputError(f"{name!r} is not a readable NumPy file ({type(exc).__name__})") from None
     if z.ndim != 2:
         raise AgriflyInputError(f"the heights in {name!r} must be a 2-D array, got shape {z.shape}")
-    if not np.issubdtype(z.dtype, np.number):
+    if not (np.issubdtype(z.dtype, np.integer) or np.issubdtype(z.dtype, np.floating)):  # complex: NumPy's warning
         raise AgriflyInputError(f"the heights in {name!r} are not numbers (dtype {z.dtype})")
+    for given, keys, flag in ((cell, ("cell", "cellsize"), "--dem-cell"), (origin, ("origin",), "--dem-origin")):
+        own = next((data[k] for k in keys if k in data), None)
+        try:
+            differs = given is not None and own is not None and not np.allclose(np.asarray(given, float), np.asarray(own, float))
+        except (TypeError, ValueError):  # not numbers, or of other shapes: differ
+            differs = given is not None and own is not None
+        if differs:  # the file's own had been overridden silently
+            raise AgriflyInputError(f"{name!r} states its {keys[0]} ({np.asarray(own).tolist()}); {flag} (dem_{keys[0]}) is "
+                                    "for a file that does not")
     if cell is None:
         cell = data.get("cell", data.get("cellsize"))
     if origin is None:
         origin = data.get("origin")
     if cell is None or origin is None:
         raise AgriflyInputError(f"{name!r} does not say its cell size and origin; give them")
-    geographic = str(data.get("crs", "")).lower() in ("geographic", "epsg:4326", "wgs84")
+    crs = str(data["crs"]) if "crs" in data else ""
+    geographic = crs.lower() in ("geographic", "epsg:4326", "wgs84")
+    if crs and not geographic:  # it had been dropped, and the georeference then said the file had none
+        raise AgriflyInputError(f"{name!r} states the CRS {crs!r}: a .npz DEM is read in degrees (crs 'geographic') "
+                                "or in local metres (no crs); a projected one is read from a GeoTIFF (extra geo)")
     try:
         nodata = float(data["nodata"]) if "nodata" in data else None
     except (TypeError, ValueError):

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import AgriflyInputError, require_finite
+from ..errors import MAX_ALTITUDE_M, AgriflyInputError, require_finite
 
 WGS84_A = 6378137.0
 WGS84_F = 1.0 / 298.257223563
@@ -64,6 +64,8 @@ class GeoReference:
             raise AgriflyInputError(f"origin latitude must lie in [-85, 85] degrees, got {lat:g}")
         if not -180.0 <= lon <= 180.0:
             raise AgriflyInputError(f"origin longitude must lie in [-180, 180] degrees, got {lon:g}")
+        if not abs(alt) <= MAX_ALTITUDE_M:  # 1e308 m had been written into the mission files
+            raise AgriflyInputError(f"origin altitude must lie within {MAX_ALTITUDE_M:g} m of sea level, got {alt:g}")
         object.__setattr__(self, "lat0", lat)
         object.__setattr__(self, "lon0", lon)
         object.__setattr__(self, "alt0", alt)
