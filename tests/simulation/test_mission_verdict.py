@@ -155,13 +155,41 @@ def test_a_touchdown_is_judged_by_the_strip_the_plan_checked_lengthened_by_a_tai
             "bank_deg": np.zeros(n), "pitch_deg": np.zeros(n), "airspeed_mps": np.full(n, 30.0),
             "pump": np.zeros(n, int), "agl": np.full(n, 50.0), "outside": np.zeros(n, bool), "in_zone": np.zeros(n, bool)}
     guide = SimpleNamespace(events=[], outcome="landed 240 m beyond the land point", notes=[], cruise=30.0, items=[],
-                            index=0, touchdown={"beyond_land_point_m": 240.0}, land_heading=(1.0, 0.0))
+                            index=0, touchdown={"beyond_land_point_m": 240.0, "beside_line_m": 0.0, "flared": True},
+                            land_heading=(1.0, 0.0))
     _, flown_ok, reason = score_mission(cols, guide, [], (0.0, 0.0, 0.0), SimpleNamespace(stall_mps=10.0), FLOOR,
                                         10.0, 20.0, True, 100.0, None, need=np.full(n, FLOOR), tracking_m=TRACKING,
                                         planned_wind=None if wind is None else Wind(*wind))
     assert flown_ok is ok, reason
     if not ok:
         assert reason == "floated 240 m past the land point, beyond the 216 m strip the plan checked"
+
+
+@pytest.mark.parametrize("touchdown, items, reason", [
+    ({"beyond_land_point_m": 73.0, "beside_line_m": 210.0, "flared": True}, [],
+     "touched down 210 m beside the landing line, more than the 10 m cross-track limit"),
+    ({"beyond_land_point_m": -72.0, "beside_line_m": 1.0, "flared": False}, [],
+     "touched the ground before its flare, 72 m short of the land point: the ground rose into the glide"),
+    ({"beyond_land_point_m": -20.0, "beside_line_m": 1.0, "flared": True},
+     [it.Item(it.NAV_WAYPOINT, (0.0,) * 4, (0.0, 0.0, 0.0)), it.Item(it.NAV_LAND, (0.0,) * 4, (100.0, 0.0, 0.0))],
+     "its landing's approach waypoint (0, 0) is not above the ground at the land point: no glide to fly or judge"),
+])
+def test_a_touchdown_beside_the_line_before_the_flare_or_without_a_glide_is_not_a_landing_within_tolerance(
+        touchdown, items, reason):
+    """Each had been judged FLOWN WITHIN TOLERANCE (a review of 2026-12-25): a touchdown 210 m beside the landing line
+    (judged along it only), a hillside struck 72 m short of the land point while climbing (within half the strip),
+    a landing whose approach waypoint lay on the ground (no glide line, the old rule let the whole glide off)."""
+    n = 4
+    cols = {**_cols([0.0, 50.0, 100.0, 150.0], ["auto", "auto", "land", "land"], [50.0] * n, [3] * n),
+            "time_s": np.arange(n, dtype=float), "z": np.zeros(n), "cross_track_m": np.zeros(n),
+            "bank_deg": np.zeros(n), "pitch_deg": np.zeros(n), "airspeed_mps": np.full(n, 30.0),
+            "pump": np.zeros(n, int), "agl": np.full(n, 50.0), "outside": np.zeros(n, bool), "in_zone": np.zeros(n, bool)}
+    guide = SimpleNamespace(events=[], outcome="", notes=[], cruise=30.0, items=items, index=0, touchdown=touchdown,
+                            land_heading=(1.0, 0.0))
+    _, flown_ok, got = score_mission(cols, guide, items, (0.0, 0.0, 0.0), SimpleNamespace(stall_mps=10.0), FLOOR,
+                                     10.0, 20.0, True, 100.0, lambda x, y: 0.0, need=np.full(n, FLOOR),
+                                     tracking_m=TRACKING)
+    assert not flown_ok and got == reason
 
 
 def test_simulate_judges_files_by_the_still_air_strip_and_simulate_by_the_plans_wind():

@@ -144,12 +144,17 @@ def test_unknown_aircraft_and_slow_airspeed_are_refused():
 
 
 
-def test_a_path_leaving_the_map_is_flown_and_reported():
+def test_a_path_leaving_the_terrain_read_is_flown_and_reported_and_a_preset_maps_ground_is_known_beyond_it():
+    """A path's flight reads the ground as a mission's does (height_beyond): a preset map's closed form beyond its
+    200 m square (a plan starting at its corner had failed as a path and passed as a mission), a grid's edge not."""
+    from agrifly import GridTerrain
     from agrifly.terrain.presets import get_map
 
     path = np.column_stack([np.linspace(100.0, 400.0, 61), np.full(61, 100.0), np.full(61, 150.0)])
-    sim = simulate(path, get_map("map1"), aircraft="aerosonde")
-    assert not sim.flown_ok and "left the map 100 m along the path" in sim.reason
+    grid = GridTerrain(np.zeros((21, 21)), cell=10.0)  # flat, 200 m square
+    sim = simulate(path, grid, aircraft="aerosonde")
+    assert not sim.flown_ok and "left the terrain read 100 m along the path" in sim.reason
+    assert "left the terrain read" not in simulate(path, get_map("map1"), aircraft="aerosonde").reason
 
 
 def test_a_path_flight_is_judged_against_obstacles_and_no_fly_zones_too():

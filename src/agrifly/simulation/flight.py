@@ -28,7 +28,7 @@ from ..errors import AgriflyInputError, require_finite
 from ..flight.geometry import sortie_cuts
 from ..flight.presets import Preset, get_aircraft
 from ..flight.vertical import margin_floor
-from ..terrain.base import height_clamped, require_terrain
+from ..terrain.base import height_beyond, require_terrain
 from ..terrain.geo import DEFAULT_ORIGIN, GeoReference
 from .autopilot import Autopilot, Gains, State, Track, check_xtrack_limit
 from .presets import gains as preset_gains
@@ -191,9 +191,10 @@ def simulate(path, terrain=None, *, aircraft="aerosonde", wind=None, geo=None, a
         cols["time_s"] = cols["time_s"] - cols["time_s"][0]
     cols["bank_deg"] = np.degrees(cols.pop("bank_rad"))
     cols["pitch_deg"] = np.degrees(cols.pop("pitch_rad"))
-    if terrain is not None and len(data):
-        _judged_columns(cols, height_clamped(terrain, cols["x"], cols["y"]), clearance, hazards)
-        cols["outside"] = ~terrain.bounds.contains(cols["x"], cols["y"])
+    if terrain is not None and len(data):  # the ground beyond the map where it is known, as a mission's flight reads it
+        ground, known = height_beyond(terrain, cols["x"], cols["y"])
+        _judged_columns(cols, ground, clearance, hazards)
+        cols["outside"] = ~known
     if geo is not None and len(data) and hasattr(geo, "to_geo"):
         cols["lat"], cols["lon"] = (np.asarray(v, dtype=float) for v in geo.to_geo(cols["x"], cols["y"]))
     metrics, ok, reason = _score(cols, track, preset, v_air, clearance, xtrack_limit_m, reached, t_limit, ceiling_m)
@@ -306,11 +307,12 @@ def _fly(fdm, pilot, guide, frame, ground, t_limit, dt, control_every, extra=Non
 
 
 def _ground(terrain, frame):
-    """``ground(x, y)`` -> terrain height above sea level (m), clamped to the map; far below without terrain."""
+    """``ground(x, y)`` -> terrain height above sea level (m), beyond the map where it is known (a preset's closed
+    form; a grid's edge beyond it), as a mission's flight reads it; far below without terrain."""
     if terrain is None:
         return lambda x, y: frame.alt0 - 10000.0  # far below: no contact, no ground effect
     def ground(x, y):
-        return float(height_clamped(terrain, np.array([x]), np.array([y]))[0]) + frame.alt0
+        return float(height_beyond(terrain, np.array([x]), np.array([y]))[0][0]) + frame.alt0
 
     return ground
 
@@ -401,8 +403,8 @@ def _score(cols, track, preset, v_air, clearance, xtrack_limit, reached, t_limit
             reasons.append(f"entered a no-fly zone {cols['along_m'][i]:.0f} m along the path")
         if cols["outside"].any():
             i = int(np.argmax(cols["outside"]))
-            reasons.append(f"left the map {cols['along_m'][i]:.0f} m along the path (the ground beyond it is "
-                           "taken from the map's edge)")
+            reasons.append(f"left the terrain read {cols['along_m'][i]:.0f} m along the path (the ground beyond it is "
+                           "not known)")
     p95 = m["cross_track_m"]["p95"]
     if p95 > xtrack_limit:
         reasons.append(f"95th-percentile cross-track error {p95:.1f} m exceeds {xtrack_limit:g} m "
@@ -410,7 +412,8 @@ def _score(cols, track, preset, v_air, clearance, xtrack_limit, reached, t_limit
     if cols["airspeed_mps"].min() < preset.stall_mps:
         reasons.append(f"airspeed fell to {cols['airspeed_mps'].min():.1f} m/s, below the stall speed "
                        f"{preset.stall_mps:g} m/s")
-    if not reached:
+    crashed = "agl" in cols and cols["agl"].min() < 0  # the flight ended there: no time-out to report beside it
+    if not reached and not crashed:
         reasons.append(f"did not reach the end of the path within {t_limit:.0f} s")
     return m, not reasons, "; ".join(reasons)
 
@@ -425,13 +428,19 @@ def simulate_sorties(path, sortie, terrain=None, **kwargs) -> list[Simulation]:
     return [simulate(part, terrain, **kwargs) for part in np.split(path, sortie_cuts(sortie)) if len(part) >= 2]
 
 
+def _legs(cols) -> np.ndarray:
+    """The samples a flight's cross-track figures are taken over: a mission's waypoint legs (its ``auto`` phase; the
+    take-off's samples, logged at 0, had lowered a tank mission's pooled figures), a path's every sample."""
+    return cols["phase"] == "auto" if "phase" in cols else np.ones(len(cols["cross_track_m"]), bool)
+
+
 def mission_summary(sims: list[Simulation]) -> dict:
     """One ``simulation.json`` for one or several sorties: the verdict of all, each sortie's figures."""
     first = sims[0].summary()
     if len(sims) == 1:
         return first
     reasons = [f"sortie {i + 1}: {s.reason}" for i, s in enumerate(sims) if not s.flown_ok]
-    xt = np.concatenate([np.abs(s.columns["cross_track_m"]) for s in sims])
+    xt = np.concatenate([np.abs(s.columns["cross_track_m"][_legs(s.columns)]) for s in sims])
     agl = [s.metrics["min_agl_m"] for s in sims if s.metrics["min_agl_m"] is not None]
     top = [s.metrics["max_agl_m"] for s in sims if s.metrics.get("max_agl_m") is not None]
     clear = [s.metrics["min_clearance_en_route_m"] for s in sims if s.metrics.get("min_clearance_en_route_m") is not None]

@@ -39,6 +39,7 @@ from .flight import (
     _aircraft_at,
     _fly,
     _frame,
+    _ground,
     _heading_compass_deg,
     _jsbsim,
     _judged_columns,
@@ -54,13 +55,6 @@ PHASES = ("takeoff", "auto", "loiter", "land", "flare", "rtl")
 
 def _located(items) -> list:
     return [item for item in items if item.command in NAV and item.xyz is not None]
-
-
-def _ground_fn(terrain, frame):
-    def ground(x, y):
-        return float(height_beyond(terrain, np.array([x]), np.array([y]))[0][0]) + frame.alt0
-
-    return ground
 
 
 def file_limits(gains, params: PlaneParameters):
@@ -135,7 +129,7 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
     gains = file_limits(gains or preset_gains(preset), params)
     terrain = site.terrain
     frame = _frame(site.geo)
-    ground_amsl = _ground_fn(terrain, frame)
+    ground_amsl = _ground(terrain, frame)  # a path's flight reads the same ground
     ground_local = lambda x, y: ground_amsl(x, y) - frame.alt0  # noqa: E731
     home = (float(home[0]), float(home[1]), max(float(home[2]), ground_local(home[0], home[1])))
     nav = [item for item in items if item.command in NAV]
@@ -193,6 +187,7 @@ def simulate_mission(items, home, site, *, params: PlaneParameters | None = None
     if len(data):
         t0 = cols["time_s"][0]
         cols["time_s"] = cols["time_s"] - t0
+        guide.events = [replace(e, time_s=round(e.time_s - t0, 3)) for e in guide.events]  # on flown.csv's clock too
         ground, known = height_beyond(terrain, cols["x"], cols["y"])
         _judged_columns(cols, ground, margin_m, hazards)
         cols["outside"] = ~known
@@ -276,6 +271,20 @@ def required_clearance(cols, items, home, terrain, hazards, margin_m: float, tra
     return need
 
 
+def _approach_not_above(items, ground) -> str:
+    """The reason a landing cannot be flown as planned where the waypoint before ``NAV_LAND`` is not above the ground
+    at the land point (``ground(x, y)``, local m): there is no glide to fly down, nor one to judge the flight by
+    (a file agrifly writes always has one); "" otherwise."""
+    nav = [item for item in items if item.command in NAV]
+    for k, item in enumerate(nav[1:], start=1):
+        before = nav[k - 1]
+        if item.command == it.NAV_LAND and item.xyz is not None and before.command == it.NAV_WAYPOINT and before.xyz:
+            if not before.xyz[2] > float(ground(item.xyz[0], item.xyz[1])):
+                return (f"its landing's approach waypoint ({before.xyz[0]:.0f}, {before.xyz[1]:.0f}) is not above the "
+                        "ground at the land point: no glide to fly or judge")
+    return ""
+
+
 def _switching(guide, items) -> list[dict]:
     """Each pump switch: where it fired, the waypoint it follows, the distance between."""
     out = []
@@ -347,7 +356,8 @@ def score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit, swat
     m["max_agl_m"] = None if top is None else round(top, 3)
     reasons += [over] if over else []
     clear = cols["clearance_m"]
-    en_route = airborne & (need >= margin_m - 1e-9)  # held to the whole margin
+    # held to the whole margin between take-off and landing (the glide's taper had been counted as en route)
+    en_route = airborne & (need >= margin_m - 1e-9) & ~np.isin(cols["phase"], ("takeoff", "land", "flare"))
     if en_route.any():
         m["min_clearance_en_route_m"] = round(float(clear[en_route].min()), 3)
     short = np.where(airborne, need - clear, -np.inf)
@@ -385,10 +395,20 @@ def score_mission(cols, guide, items, home, preset, margin_m, xtrack_limit, swat
                            "strip the plan checked")
         elif td["beyond_land_point_m"] < -0.5 * strip:
             reasons.append(f"touched down {-td['beyond_land_point_m']:.0f} m short of the land point")
+        if td["beside_line_m"] > xtrack_limit:  # judged along the line only, one 210 m beside it had passed
+            reasons.append(f"touched down {td['beside_line_m']:.0f} m beside the landing line, more than the "
+                           f"{xtrack_limit:g} m cross-track limit")
+        if not td["flared"]:  # a hillside struck on the glide had been called a landing
+            reasons.append(f"touched the ground before its flare, {abs(td['beyond_land_point_m']):.0f} m "
+                           f"{'short of' if td['beyond_land_point_m'] < 0 else 'beyond'} the land point: the ground "
+                           "rose into the glide")
+    flat = _approach_not_above(items, ground_local)
+    if flat:
+        reasons.append(flat)
     worst = m["pump_switch_error_max_m"]
     if worst is not None and worst > swath_m:
         reasons.append(f"a pump switch fired {worst:.1f} m from its waypoint, more than a swath ({swath_m:g} m)")
-    if not reached:
+    if not reached and not (contact or below.any()):  # a crash ends the flight: no time-out to report beside it
         where = guide.items[guide.index].name if guide.index >= 0 else "the start"
         reasons.append(f"did not finish the mission within {t_limit:.0f} s (flying item {guide.index + 1}, {where})")
     return m, not reasons, "; ".join(reasons)

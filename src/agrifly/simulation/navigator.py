@@ -514,9 +514,10 @@ class MissionGuide:
             ux, uy = lx - self.leg.a[0], ly - self.leg.a[1]
             n = math.hypot(ux, uy) or 1.0
             beyond = ((x - lx) * ux + (y - ly) * uy) / n
+            beside = abs((x - lx) * uy - (y - ly) * ux) / n  # from the landing line, across it
             self.land_heading = (ux / n, uy / n)  # the landing's: its tailwind lengthens the strip judged
             self.touchdown = {"at": (round(x, 2), round(y, 2)), "beyond_land_point_m": round(beyond, 2),
-                              "from_land_point_m": round(math.hypot(x - lx, y - ly), 2),
+                              "beside_line_m": round(beside, 2), "from_land_point_m": round(math.hypot(x - lx, y - ly), 2),
                               "sink_mps": round(-climb_mps, 3), "flared": self.flaring}
             self.outcome = (f"landed {abs(beyond):.0f} m {'beyond' if beyond >= 0 else 'short of'} the land point at "
                             f"{-climb_mps:.1f} m/s down")
