@@ -241,3 +241,16 @@ def test_a_target_polygon_is_taken_in_the_command_lines_form_and_a_self_crossing
         evaluate_irrigation(one, flat, polygon=[(0, 0), (200, 200), (200, 0), (0, 200)])
     with pytest.raises(AgriflyInputError, match="the target polygon needs at least three X,Y vertices"):
         evaluate_irrigation(one, flat, polygon="0,0;1,1")
+
+
+def test_a_segment_whose_end_lies_on_the_half_cell_grid_deposits_what_its_neighbour_in_exact_numbers_does():
+    """In float32 a cell centre on the end two slices share had fallen outside both: the segment from
+    (-137.5, -95.99999999999999) to (-137.5, -93.99999999999999) deposited nothing, typed as -96 and -94 it covered
+    142 cells, and a cover's lane evaluated from its path.csv lost its deposit over 124 m (a review, 2026-12-25)."""
+    from agrifly.terrain.base import Bounds
+
+    grid = CoverageGrid(Bounds(-200, 100, -100, 100), 1.0)
+    exact = deposition(np.array([[[-137.5, -96.0], [-137.5, -94.0]]]), grid, 20.0, 18.0, 15.0)
+    rounded = deposition(np.array([[[-137.5, -95.99999999999999], [-137.5, -93.99999999999999]]]), grid, 20.0, 18.0, 15.0)
+    assert (exact > 0).sum() == (rounded > 0).sum() == 142
+    assert math.isclose(rounded.sum(), exact.sum(), rel_tol=1e-12)

@@ -52,6 +52,9 @@ COUNTING_MODES = ("passes", "samples")
 #: (few numpy calls); above it, only the cells near each segment's rectangle (few cells).
 SMALL_BATCH = 8
 PROFILES = ("gaussian", "trapezoid")
+#: How far (grid cells) the along-track ends of a deposit's slices are moved back: off the half-cell grid the
+#: slices are cut on, far above float64's rounding (:func:`_dose_block`).
+SLICE_SHIFT = 1e-6
 #: Candidate cells per block of segments deposited at once (memory against numpy calls).
 DOSE_BLOCK_CELLS = 2**20
 SWATH_MODELS = ("fixed", "cone")
@@ -443,8 +446,11 @@ def _dose_block(dose, xy, r_seg, reach: float, scale: float, kernel) -> None:
     reach, scale : float
         Cross-track distance (grid units) past which nothing is deposited; L/ha per unit of profile.
 
-    Each cell whose centre lies in a segment's along-track slice ``[0, L)`` and within ``reach``
-    across it receives ``scale p(q)``.  The (path, segment) pairs are one batch, path-major with the
+    Each cell whose centre lies in a segment's along-track slice ``[-e, L - e)`` (``e`` =
+    :data:`SLICE_SHIFT` cells) and within ``reach`` across it receives ``scale p(q)``: computed in
+    float64 and the slices' ends moved off the half-cell grid, so that a centre on the end shared by
+    two slices lies in exactly one (in float32 a centre at 4.5 had fallen at ``s = L`` of one slice and
+    ``s < 0`` of the next, and a lane's deposit had lost 124 m, 2026-12-25).  The (path, segment) pairs are one batch, path-major with the
     segments in order, so that every cell receives its segments' deposits in the path's order (the sum
     does not depend on the block size).
     """
@@ -459,10 +465,12 @@ def _dose_block(dose, xy, r_seg, reach: float, scale: float, kernel) -> None:
     if n == 0:
         return
     ix, iy, valid = _rectangle_candidates(a, d, np.full(n, reach), np.zeros(n), nx, ny)
-    _, _, s, q = _in_frame(a, d, length, ix, iy)
-    q = np.abs(q)
-    L = length.astype(np.float32)[:, None]
-    ok = valid & (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny) & (s >= 0.0) & (s < L) & (q <= reach)
+    ux, uy = (d[:, 0] / length)[:, None], (d[:, 1] / length)[:, None]
+    cx, cy = ix + 0.5 - a[:, 0:1], iy + 0.5 - a[:, 1:2]
+    s, q = cx * ux + cy * uy, np.abs(cy * ux - cx * uy)
+    L = length[:, None]
+    ok = (valid & (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny) & (s >= -SLICE_SHIFT) & (s < L - SLICE_SHIFT)
+          & (q <= reach))
     row, k = np.nonzero(ok)
     flat = path_of[row] * (ny * nx) + iy[row, k] * nx + ix[row, k]
     np.add.at(dose.reshape(-1), flat, kernel(q[row, k].astype(float), r[row]) * scale)
