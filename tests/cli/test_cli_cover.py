@@ -396,3 +396,20 @@ def test_a_sortie_whose_take_off_and_landing_outlast_its_endurance_fails_its_fil
     assert main([*argv, "--endurance", "10", "--out", str(tmp_path / "b")]) in (0, 3)
     s = json.loads((tmp_path / "b" / "summary.json").read_text())
     assert all(c["ok"] for x in s["flight_plan"]["sorties"] for c in x["checks"] if c["name"] == "endurance")
+
+
+def test_a_rate_is_applied_over_the_lanes_as_laid_not_over_the_nominal_spacing(tmp_path):
+    """Eight lanes fitted 25 m apart across a 200 m wide field had been given the flow for the 28.7 m effective
+    swath: 11.5 L/ha applied for the 10 asked (a review of 2026-12-25)."""
+    np.savez(tmp_path / "flat.npz", heights=np.zeros((101, 101)), cell=10.0, origin=np.array([0.0, 0.0]))
+    out = tmp_path / "rate"
+    code, stdout, stderr = run_cli("cover", "--dem", str(tmp_path / "flat.npz"), "--home", "450,300,20", "--field",
+                                   "300,400;600,400;600,600;300,600", "--angle", "90", "--rate", "10", "--tank", "none",
+                                   "--out", str(out), "--no-figure", "--export", "none", "--allow-incomplete")
+    assert code == 0, stderr
+    s = json.loads((out / "summary.json").read_text())
+    spacing, v = s["lanes"]["spacing_m"], s["aircraft"]["airspeed_mps"]
+    assert spacing < 28.0  # fitted to the field, closer than the effective swath
+    assert s["sprayer"]["flow_lpm"] == pytest.approx(10 * spacing * v * 60 / 1e4)  # L/ha x m x m/s -> L/min
+    assert s["evaluation"]["deposition"]["nominal_lpha"] == pytest.approx(10.0)
+    assert s["evaluation"]["deposition"]["mean_lpha"] == pytest.approx(10.0, rel=0.03)

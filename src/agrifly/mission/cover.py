@@ -95,16 +95,6 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     target, excluded = cut_at_zones(c.field, spec.safety.hazards, 0.0, 0.0)
     eff = effective_swath(ac.swath_m, spec.evaluation.profile, c.cv_limit)
     wanted = c.lane_spacing_m if c.lane_spacing_m is not None else eff
-    if c.rate_lpha is not None:  # the flow that gives the rate over the nominal spacing
-        flow = flow_for_rate(c.rate_lpha, ac.airspeed_mps, wanted)
-        if spec.evaluation.flow_lpm not in (IrrigationSettings.flow_lpm, flow):  # a flow given beside it had been dropped
-            raise AgriflyInputError("give a flow or an application rate, not both: the rate sets the flow")
-        spec = replace(spec, evaluation=replace(spec.evaluation, flow_lpm=flow))
-    if c.max_flow_lpm is not None and spec.evaluation.flow_lpm > c.max_flow_lpm:
-        asked = (f"{c.rate_lpha:g} L/ha over {wanted:.1f} m lanes at {ac.airspeed_mps:g} m/s needs"
-                 if c.rate_lpha is not None else "the flow asked for is")
-        raise AgriflyInputError(f"{asked} {spec.evaluation.flow_lpm:.1f} L/min, more than the pump's "
-                                f"{c.max_flow_lpm:g} L/min; a lower rate, narrower lanes or a slower aircraft would help")
     edge = DepositEdge.of(spec)
     angle, direction = choose_direction(spec, field_, wanted, radius, lead)
     if spec.weather.windy:  # lanes turned and moved upwind only where the drifted deposit says so
@@ -119,6 +109,7 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     else:
         lanes_field, lanes = field_, layout(field_, angle, wanted, edge)
     spacing = fitted_spacing(lanes_field, angle, wanted, edge)
+    spec = _flow_for(spec, spacing)
     legs, order_info = order_lanes(lanes, spacing, radius, lead, start_xy=home[:2], end_xy=end[:2],
                                    turn_penalty=zone_penalty(spec, radius), optimise=True)
     direction["skip"] = order_info["skip"]
@@ -177,7 +168,7 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     # a pass counts as treating its lane's width only as far as its deposit reaches that far: lanes asked for
     # wider apart than the effective swath (a 200 m field under one lane had read "coverage 1.0000, COMPLETE")
     # count the effective swath's strip each
-    evaluation, grids = evaluate_cover(spec, target, path, spray, phase, wanted, sortie, counted_m=min(wanted, eff))
+    evaluation, grids = evaluate_cover(spec, target, path, spray, phase, spacing, sortie, counted_m=min(wanted, eff))
     evaluation["unsprayed_lane_m"] = float(sum(u["length_m"] for u in runs))
     evaluation["excluded_by_zones_m2"] = excluded
     evaluation["no_lanes_near_zones_m2"] = target.area_m2 - field_.area_m2
@@ -191,6 +182,24 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
                                   "profile": t_profile_s + t_profile - t_sorties, "evaluation": t_eval - t_profile,
                                   "total": t_eval - t0},
                        grids=grids)
+
+
+def _flow_for(spec, spacing: float):
+    """``spec`` with the flow an application rate asks for over the lanes as laid, ``spacing`` m apart (it had been
+    sized for the nominal spacing: lanes fitted 25 m apart to a field sprayed 11.5 L/ha for the 10 asked, a review of
+    2026-12-25), refused beyond the pump's largest flow."""
+    c, ac = spec.cover, spec.flight_aircraft
+    if c.rate_lpha is not None:
+        flow = flow_for_rate(c.rate_lpha, ac.airspeed_mps, spacing)
+        if spec.evaluation.flow_lpm not in (IrrigationSettings.flow_lpm, flow):  # a flow given beside it had been dropped
+            raise AgriflyInputError("give a flow or an application rate, not both: the rate sets the flow")
+        spec = replace(spec, evaluation=replace(spec.evaluation, flow_lpm=flow))
+    if c.max_flow_lpm is not None and spec.evaluation.flow_lpm > c.max_flow_lpm:
+        asked = (f"{c.rate_lpha:g} L/ha over {spacing:.1f} m lanes at {ac.airspeed_mps:g} m/s needs"
+                 if c.rate_lpha is not None else "the flow asked for is")
+        raise AgriflyInputError(f"{asked} {spec.evaluation.flow_lpm:.1f} L/min, more than the pump's "
+                                f"{c.max_flow_lpm:g} L/min; a lower rate, narrower lanes or a slower aircraft would help")
+    return spec
 
 
 #: Splits tried before a mission whose planned transits keep a sortie over its usable endurance is refused.

@@ -119,7 +119,8 @@ def evaluate_cover(spec, field_: Field, path, spray, phase, spacing: float, sort
                    counted_m: float | None = None) -> tuple[dict, tuple]:
     """The evaluation over the field (see ``summary.json``'s ``evaluation``).
 
-    ``spacing`` is the effective swath (or the given lane spacing): the width of the nominal rate
+    ``spacing`` is the lanes' spacing as laid (at most the effective swath or the given lane spacing): the width of
+    the nominal rate
     ``Q / (V spacing)``, and the width each pass is counted to treat unless ``counted_m`` says
     otherwise (:func:`~agrifly.mission.cover.cover` counts no pass wider than the effective swath).
     Lanes flown closer than that to fit the field count as overlap.
