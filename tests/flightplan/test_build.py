@@ -661,3 +661,17 @@ def test_a_px4_landing_follows_a_waypoint_even_where_the_pump_is_switched_off_at
     ardupilot = build_flight_plan(spec_of(site, path), path, spray).sorties[0].items  # ArduPlane: from prev_WP
     land = next(k for k, i in enumerate(ardupilot) if i.command == it.NAV_LAND)
     assert ardupilot[land - 1].command == it.DO_SET_SERVO and ardupilot[land - 2].xyz == (900.0, 0.0, 20.0)
+
+
+def test_the_mission_files_line_of_several_sorties_says_whose_figures_it_shows():
+    """With several sorties the line showed the first sortie's checks ("49 within 1.00 m") as if they were the
+    mission's 248 waypoints' (a review of 2026-12-25)."""
+    from agrifly.io.report import flight_plan_line
+
+    site, path = flat_site(), straight(n=81)
+    sortie = np.repeat([1, 2], [40, 41])
+    fp = build_flight_plan(spec_of(site, path, launch="air", finish="none"), path, np.zeros(81, bool), sortie=sortie)
+    assert len(fp.sorties) == 2 and fp.ok, fp.problems()
+    line = flight_plan_line(fp)
+    assert "(2 sortie(s), " in line and ": every sortie's checks passed; sortie 1 of 2: " in line
+    assert line.endswith("; summary.json's flight_plan.sorties has each")

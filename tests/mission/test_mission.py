@@ -666,3 +666,20 @@ def test_more_lanes_than_agrifly_lays_are_refused_and_left_out_of_the_direction_
         cover(flat, sq, aircraft=FixedWing(airspeed_mps=10.0, max_bank_deg=40.0, swath_m=10.0, spray_agl_min_m=5.0,
                                            spray_agl_max_m=15.0, min_clearance_m=3.0),
               lane_spacing_m=0.001, spray_agl_m=8.0)
+
+
+def test_an_unsprayable_run_counts_every_lane_segment_the_sprayer_is_off_on():
+    """A segment sprays only with both its ends in the band: a run of samples out of it turns off the segments into
+    and out of it too. They had been left out (about 2 m a run), and a run of one sample altogether (a review of
+    2026-12-25): on this straight 1 m-spaced lane, samples 3-5 and 8 out of the band turn off 4 + 2 segments."""
+    from agrifly.mission.evaluate import unsprayed
+    from agrifly.spec import MissionSpec
+
+    spec = MissionSpec("map1")
+    n = 12
+    path = np.column_stack([50.0 + np.arange(n), np.full(n, 100.0), np.full(n, 60.0)])
+    ground = np.zeros(n)
+    in_band = np.ones(n, bool)
+    in_band[[3, 4, 5, 8]] = False
+    runs = unsprayed(spec, path, path[:, 2] - ground, ground, np.ones(n, bool), in_band)
+    assert [r["length_m"] for r in runs] == [4.0, 2.0]

@@ -344,5 +344,7 @@ def flight_plan_line(plan) -> str:
             f"finish {s.finish}, {s.altitude_frame} altitudes, pump on {kind} {number})")
     checks = [c.line for x in plan.sorties[:1] for c in x.checks]
     failsafe = [f"failsafe RTL: {x.failsafe}" for x in plan.sorties[:1] if x.failsafe]
-    return head + ": " + ("; ".join(checks) if plan.ok else "FAILED: " + "; ".join(plan.problems())) + \
-        "".join(f"; {f}" for f in failsafe)
+    n = len(plan.sorties)  # the first sortie's figures, said to be its own (they had read as the mission's)
+    first = f"every sortie's checks passed; sortie 1 of {n}: " if n > 1 else ""
+    return head + ": " + (first + "; ".join(checks) if plan.ok else "FAILED: " + "; ".join(plan.problems())) + \
+        "".join(f"; {f}" for f in failsafe) + ("; summary.json's flight_plan.sorties has each" if n > 1 else "")

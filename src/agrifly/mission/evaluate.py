@@ -92,9 +92,14 @@ def unsprayed(spec, path, agl, ground, sprayable, in_band) -> list[dict]:
     edges = np.diff(np.concatenate([[0], bad.astype(np.int8), [0]]))
     out = []
     for a, b in zip(np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]):
-        seg = path[a:b]
-        if len(seg) < 2:
+        # the lane's segments the sprayer is off on (spraying_segments): those into and out of the run too, where the
+        # samples beside it are lane (they had been left out, about 2 m a run, and a run of one sample altogether)
+        lo, hi = a - int(a > 0 and sprayable[a - 1]), b + int(b < len(path) and sprayable[b])
+        if hi - lo < 2:
             continue
+        length = float(np.hypot(*np.diff(path[lo:hi, :2], axis=0).T).sum())
+        a, b = (a, b) if b - a >= 2 else (lo, hi)  # the samples described: the run's own, or with its neighbours
+        seg = path[a:b]
         ds = np.hypot(*np.diff(seg[:, :2], axis=0).T)
         g = np.abs(np.diff(ground[a:b])) / np.maximum(ds, 1e-9)
         floor_agl = safe_floor(seg[:, 0], seg[:, 1], ground[a:b], spec.clearance_m, hz) - ground[a:b]
@@ -104,7 +109,7 @@ def unsprayed(spec, path, agl, ground, sprayable, in_band) -> list[dict]:
         else:
             cause, why = _held_by_profile(spec, seg, agl[a:b])
         band = f"{ac.spray_agl_min_m:g}-{ac.spray_agl_max_m:g} m band"
-        out.append({"from_xy": seg[0, :2].tolist(), "to_xy": seg[-1, :2].tolist(), "length_m": float(ds.sum()),
+        out.append({"from_xy": seg[0, :2].tolist(), "to_xy": seg[-1, :2].tolist(), "length_m": length,
                     "agl_range_m": [float(agl[a:b].min()), float(agl[a:b].max())],
                     "steepest_ground_deg": float(np.degrees(np.arctan(g.max()))) if g.size else 0.0,
                     **({"from_latlon": [float(v) for v in geo.to_geo(*seg[0, :2])],
