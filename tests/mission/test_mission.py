@@ -683,3 +683,16 @@ def test_an_unsprayable_run_counts_every_lane_segment_the_sprayer_is_off_on():
     in_band[[3, 4, 5, 8]] = False
     runs = unsprayed(spec, path, path[:, 2] - ground, ground, np.ones(n, bool), in_band)
     assert [r["length_m"] for r in runs] == [4.0, 2.0]
+
+
+def test_the_turns_joining_the_transits_to_the_lanes_ferry_and_those_between_lanes_do_not():
+    """The joins had been counted as turns only: an 11-sortie mission reported 154 s of ferrying for the 859 s its
+    transits and their joins fly (a review of 2026-12-25)."""
+    from agrifly.mission.evaluate import ferrying
+
+    one = np.array(["transit", "transit", "turn", "turn", "lane", "lane", "turn", "lane", "turn", "turn", "transit",
+                    "transit"])
+    assert ferrying(one).astype(int).tolist() == [1, 1, 1, 1, 0, 0, 0, 0, 1, 1, 1]
+    two = np.array(["transit", "turn", "lane", "lane", "turn", "turn", "turn", "lane", "lane", "turn", "transit",
+                    "transit"])  # two sorties, samples 0-5 and 6-11: each joins its transits to its lanes
+    assert ferrying(two, np.repeat([1, 2], 6)).astype(int).tolist() == [1, 1, 0, 0, 1, 1, 1, 0, 0, 1, 1]

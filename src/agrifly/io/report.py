@@ -267,7 +267,7 @@ def cover_text(result, written) -> str:
         f"deposit mean {dep['mean_lpha']:.2f} L/ha (nominal {dep['nominal_lpha']:.2f}), CV {dep['cv']:.3f}, "
         f"CU {dep['cu']:.3f}",
         f"sprayed outside the field {ev['sprayed_outside_m2']:.0f} m^2 ({100 * ev['mass_outside_share']:.1f}% of the "
-        f"liquid); unsprayable lane {ev['unsprayed_lane_m']:.0f} m",
+        f"deposit on the grid); unsprayable lane {ev['unsprayed_lane_m']:.0f} m",
         f"flight {ev['flight_length_m']:.0f} m, {ev['flight_time_s']:.0f} s ({sorties['count']} sortie(s), ferrying "
         f"{sorties['ferry_time_s']:.0f} s); spraying {ev['spray_time_s']:.0f} s, {ev['liquid_l']:.1f} L; "
         f"{ev['work_rate_ha_per_h']:.1f} ha/h"

@@ -79,6 +79,27 @@ def _held_by_profile(spec, seg, agl) -> tuple[str, str]:
     return "climb/dive limits", what
 
 
+def ferrying(phase, sortie=None) -> np.ndarray:
+    """Which segments ferry, shape (M - 1,): the transits, and the turns that join them to the lanes (a run of turn
+    segments beside a transit, or at a sortie's start or end; those between two lanes are the headland's). The joins
+    had been counted as turns only: an 11-sortie mission reported 154 s of ferrying for 859 s (a review, 2026-12-25)."""
+    ph = np.asarray(phase)[:-1]
+    cut = np.zeros(len(ph), bool) if sortie is None else np.asarray(sortie)[:-1] != np.asarray(sortie)[1:]
+    ferry = ph == "transit"
+    k = 0
+    while k < len(ph):
+        j = k
+        while j < len(ph) and ph[j] == ph[k] and not cut[j]:
+            j += 1
+        end = j if j > k else k + 1  # a segment joining two sorties is a run of its own
+        if ph[k] == "turn":
+            before = "transit" if k == 0 or cut[k - 1] else ph[k - 1]
+            after = "transit" if end >= len(ph) or cut[end - 1] or cut[end] else ph[end]
+            ferry[k:end] |= "transit" in (before, after)
+        k = end
+    return ferry
+
+
 def unsprayed(spec, path, agl, ground, sprayable, in_band) -> list[dict]:
     """Runs of lane that should spray but cannot, each with the quantity that held it out of the band.
 
@@ -159,7 +180,7 @@ def evaluate_cover(spec, field_: Field, path, spray, phase, spacing: float, sort
         seg3 = seg3 * (sortie[:-1] == sortie[1:])
     sprayed = spray[:-1]
     spray_time = float(seg3[sprayed].sum()) / ac.airspeed_mps
-    transit = (phase[:-1] == "transit")
+    transit = ferrying(phase, sortie)
     ev = {
         "coverage_rate": rep["coverage_rate"],
         "overlap_ratio": rep["overlap_ratio"],
