@@ -17,7 +17,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import AgriflyInputError, as_floats, require_finite, require_type
-from ..terrain.base import height_clamped
+from ..terrain.base import height_clamped, require_above_ground
 from .aircraft import FixedWing
 from .hazards import Hazards
 from .margin import Margin, cell_maximum_surface, default_accuracy, is_coarse
@@ -117,9 +117,7 @@ class Safety:
         ground = float(terrain.height(p[0], p[1]))
         agl = p[2] - ground
         margin = self.margin(aircraft)
-        if agl < 0:
-            raise AgriflyInputError(f"the {label} ({p[0]:g}, {p[1]:g}, {p[2]:g}) is under the terrain "
-                                    f"(ground at {ground:.2f} m there)")
+        require_above_ground(label, p, ground)
         if agl < margin.total_m:
             if margin.total_m > margin.min_clearance_m:  # more than the aircraft's own clearance
                 raise AgriflyInputError(

@@ -84,20 +84,20 @@ def ferrying(phase, sortie=None) -> np.ndarray:
     segments beside a transit, or at a sortie's start or end; those between two lanes are the headland's). The joins
     had been counted as turns only: an 11-sortie mission reported 154 s of ferrying for 859 s (a review, 2026-12-25)."""
     ph = np.asarray(phase)[:-1]
-    cut = np.zeros(len(ph), bool) if sortie is None else np.asarray(sortie)[:-1] != np.asarray(sortie)[1:]
-    ferry = ph == "transit"
-    k = 0
-    while k < len(ph):
-        j = k
-        while j < len(ph) and ph[j] == ph[k] and not cut[j]:
-            j += 1
-        end = j if j > k else k + 1  # a segment joining two sorties is a run of its own
-        if ph[k] == "turn":
-            before = "transit" if k == 0 or cut[k - 1] else ph[k - 1]
-            after = "transit" if end >= len(ph) or cut[end - 1] or cut[end] else ph[end]
-            ferry[k:end] |= "transit" in (before, after)
-        k = end
-    return ferry
+    n = len(ph)
+    cut = np.zeros(n, bool) if sortie is None else np.asarray(sortie)[:-1] != np.asarray(sortie)[1:]
+    if n == 0:
+        return np.zeros(0, bool)
+    start = np.ones(n, bool)  # runs of one phase within a sortie (a segment joining two sorties is one of its own)
+    start[1:] = (ph[1:] != ph[:-1]) | cut[1:] | cut[:-1]
+    first = np.flatnonzero(start)
+    last = np.append(first[1:] - 1, n - 1)
+    edge_before = (first == 0) | cut[np.maximum(first - 1, 0)]
+    edge_after = (last == n - 1) | cut[last] | cut[np.minimum(last + 1, n - 1)]
+    before = np.where(edge_before, "transit", ph[np.maximum(first - 1, 0)])
+    after = np.where(edge_after, "transit", ph[np.minimum(last + 1, n - 1)])
+    joins = (ph[first] == "turn") & ((before == "transit") | (after == "transit"))
+    return (ph == "transit") | np.repeat(joins, last - first + 1)
 
 
 def unsprayed(spec, path, agl, ground, sprayable, in_band) -> list[dict]:

@@ -24,7 +24,7 @@ from ..io.pathcsv import read_path_csv
 from ..spec import FlightPlanSettings
 from ..spray.drift import Spectrum
 from ..spray.evaluate import IrrigationSettings
-from ..terrain.base import height_beyond
+from ..terrain.base import height_beyond, require_above_ground
 from .ardupilot import FlownMission, PlaneParameters, planned_track
 from .autopilot import check_l1, check_xtrack_limit
 from .flight import judged_ceiling_m, mission_summary, simulate_sorties
@@ -130,8 +130,7 @@ class FlightSpec:
 
             b = self.site.terrain.bounds
             if not self.field.geometry.intersects(box(b.xmin, b.ymin, b.xmax, b.ymax)):
-                raise AgriflyInputError(f"the field lies entirely outside the terrain read (x in [{b.xmin:g}, "
-                                        f"{b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}])")
+                raise b.wholly_outside("the field", "terrain read")
 
     @property
     def margin(self):
@@ -222,11 +221,8 @@ def simulate_files(spec: FlightSpec, files, planned=None) -> tuple[list, dict]:
             warnings.warn("a path CSV is flown without a pump or its spray scored: the pump settings and the droplet "
                           "spectrum do nothing here (they act on mission files)")
         path, columns = read_path_csv(files[0], columns={"sortie": int})  # each sortie of 2 samples or more
-        x, y, z = path[0]
-        ground = float(height_beyond(spec.site.terrain, x, y)[0][()])
-        if z < ground:  # as export refuses it: nothing can take off from under the ground
-            raise AgriflyInputError(f"the path's start ({x:g}, {y:g}, {z:g}) is under the terrain (ground at "
-                                    f"{ground:.2f} m there)")
+        # as export refuses it (Safety.check_endpoint): nothing can take off from under the ground
+        require_above_ground("path's start", path[0], float(height_beyond(spec.site.terrain, *path[0, :2])[0][()]))
         sims = fly_path_file(spec, path, columns["sortie"])
         summary = mission_summary(sims)
     else:

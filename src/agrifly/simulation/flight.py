@@ -384,13 +384,14 @@ def _score(cols, track, preset, v_air, clearance, xtrack_limit, reached, t_limit
     }
     if not xt.size:
         return m, False, "the aircraft never reached the path's first sample"
+    crashed = "agl" in cols and cols["agl"].min() < 0  # the flight ended there: no time-out to report beside it
     if "agl" in cols:
         agl = cols["agl"]
         m["min_agl_m"] = round(float(agl.min()), 3)
         top, over = over_ceiling(cols, np.ones(agl.size, bool), ceiling_m)
         m["max_agl_m"] = round(top, 3)
         reasons += [over] if over else []
-        if agl.min() < 0:
+        if crashed:
             i = int(np.argmax(agl < 0))
             reasons.append(f"flew into the ground {cols['along_m'][i]:.0f} m along the path "
                            f"(t = {cols['time_s'][i]:.1f} s)")
@@ -412,7 +413,6 @@ def _score(cols, track, preset, v_air, clearance, xtrack_limit, reached, t_limit
     if cols["airspeed_mps"].min() < preset.stall_mps:
         reasons.append(f"airspeed fell to {cols['airspeed_mps'].min():.1f} m/s, below the stall speed "
                        f"{preset.stall_mps:g} m/s")
-    crashed = "agl" in cols and cols["agl"].min() < 0  # the flight ended there: no time-out to report beside it
     if not reached and not crashed:
         reasons.append(f"did not reach the end of the path within {t_limit:.0f} s")
     return m, not reasons, "; ".join(reasons)

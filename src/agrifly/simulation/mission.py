@@ -219,10 +219,10 @@ def _end_line(items, home, terrain, hazards, plan_margin_m: float, landing: bool
     return to launch, is not flown along it)."""
     nav = [k for k, item in enumerate(items) if item.command in NAV]
     if landing:
-        land = [j for j, k in enumerate(nav) if items[k].command == it.NAV_LAND]
-        if not land or not land[-1] or items[nav[land[-1]]].xyz is None:
+        found = _landing_items(items)
+        if found is None:
             return None
-        last, end = nav[land[-1]], nav[land[-1] - 1]
+        end, last = found
         ground_end, path_end, flown = items[last].xyz, items[end].xyz, (end + 1, last)
     else:
         if len(nav) < 2 or items[nav[0]].command != it.NAV_TAKEOFF:
@@ -271,18 +271,28 @@ def required_clearance(cols, items, home, terrain, hazards, margin_m: float, tra
     return need
 
 
+def _landing_items(items) -> tuple[int, int] | None:
+    """``(approach, land)``: the indices of the mission's last located ``NAV_LAND`` and of the NAV item before it,
+    the glide's top; None without one."""
+    nav = [k for k, item in enumerate(items) if item.command in NAV]
+    land = [j for j, k in enumerate(nav) if items[k].command == it.NAV_LAND]
+    if not land or not land[-1] or items[nav[land[-1]]].xyz is None:
+        return None
+    return nav[land[-1] - 1], nav[land[-1]]
+
+
 def _approach_not_above(items, ground) -> str:
-    """The reason a landing cannot be flown as planned where the waypoint before ``NAV_LAND`` is not above the ground
-    at the land point (``ground(x, y)``, local m): there is no glide to fly down, nor one to judge the flight by
-    (a file agrifly writes always has one); "" otherwise."""
-    nav = [item for item in items if item.command in NAV]
-    for k, item in enumerate(nav[1:], start=1):
-        before = nav[k - 1]
-        if item.command == it.NAV_LAND and item.xyz is not None and before.command == it.NAV_WAYPOINT and before.xyz:
-            if not before.xyz[2] > float(ground(item.xyz[0], item.xyz[1])):
-                return (f"its landing's approach waypoint ({before.xyz[0]:.0f}, {before.xyz[1]:.0f}) is not above the "
-                        "ground at the land point: no glide to fly or judge")
-    return ""
+    """The reason a landing cannot be flown as planned where the waypoint before ``NAV_LAND`` (:func:`_landing_items`)
+    is not above the ground at the land point (``ground(x, y)``, local m): there is no glide to fly down, nor one to
+    judge the flight by (a file agrifly writes always has one); "" otherwise."""
+    found = _landing_items(items)
+    if found is None:
+        return ""
+    before, land = (items[k] for k in found)
+    if before.command != it.NAV_WAYPOINT or before.xyz is None or before.xyz[2] > float(ground(*land.xyz[:2])):
+        return ""
+    return (f"its landing's approach waypoint ({before.xyz[0]:.0f}, {before.xyz[1]:.0f}) is not above the ground at "
+            "the land point: no glide to fly or judge")
 
 
 def _switching(guide, items) -> list[dict]:

@@ -46,9 +46,13 @@ class Bounds:
         outside the ``place``", with its extent (a path scored or flown there would say nothing of it)."""
         inside = self.contains(x, y)
         if not inside.any():
-            raise AgriflyInputError(f"{what} lies entirely outside the {place} (x in [{self.xmin:g}, {self.xmax:g}], "
-                                    f"y in [{self.ymin:g}, {self.ymax:g}])")
+            raise self.wholly_outside(what, place)
         return inside
+
+    def wholly_outside(self, what: str, place: str = "terrain") -> AgriflyInputError:
+        """The refusal of something (``what``) that lies entirely outside these bounds, with their extent."""
+        return AgriflyInputError(f"{what} lies entirely outside the {place} (x in [{self.xmin:g}, {self.xmax:g}], "
+                                 f"y in [{self.ymin:g}, {self.ymax:g}])")
 
     def distance_outside(self, x, y) -> np.ndarray:
         """Horizontal distance (m) from each point to the rectangle; 0 inside."""
@@ -78,6 +82,13 @@ class Terrain(Protocol):
     def height(self, x, y) -> np.ndarray:  # pragma: no cover - protocol
         """Terrain height (m) at points ``(x, y)``; arrays broadcast, result has their shape."""
         ...
+
+
+def require_above_ground(label: str, point, ground: float) -> None:
+    """Refuse a point ``(x, y, z)`` (m) under the ground there (``ground``, m): nothing can fly from or to it."""
+    x, y, z = (float(v) for v in point[:3])
+    if z < ground:
+        raise AgriflyInputError(f"the {label} ({x:g}, {y:g}, {z:g}) is under the terrain (ground at {ground:.2f} m there)")
 
 
 def require_terrain(terrain) -> None:
