@@ -70,8 +70,10 @@ def test_no_source_file_is_overgrown_and_the_command_line_is_thin():
     # overrides moved into FixedWing.overridden; - a path wholly off the map refused by terrain.site.samples_inside,
     # --simulate's flight by simulation.files.simulate_result; + an option given twice refused (argparse kept the
     # last), an unknown command named as one, --cross-track-allowance on terrain without cell maxima warned,
-    # evaluate's path file placed by --origin as export's is
-    assert sum(sizes[p] for p in cli) < 837
+    # evaluate's path file placed by --origin as export's is; - the text forms of numbers, places and the wind
+    # moved beside their types (errors.comma_numbers, terrain.geo.lat_lon_text, Wind.parse), choices declared in
+    # the flag tables' metavar place, simulate's terrain read round its files by simulation.files.files_around
+    assert sum(sizes[p] for p in cli) < 771
     handlers = [n for p in cli for n in ast.parse(p.read_text()).body
                 if isinstance(n, ast.FunctionDef) and n.name.startswith("cmd_")]
     assert handlers and max(n.end_lineno - n.lineno + 1 for n in handlers) <= 30

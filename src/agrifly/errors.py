@@ -112,6 +112,30 @@ def require_int_at_least(name: str, value, minimum: int) -> int:
     return int(value)
 
 
+def comma_numbers(text: str, n: int | None = None, what: str = "the value") -> tuple[float, ...]:
+    """The comma-separated numbers of ``text`` (``n`` of them when given), refused naming ``what`` (a flag)."""
+    try:
+        values = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        values = ()
+    if n is not None and len(values) != n:
+        raise AgriflyInputError(f"{what}: expected {n} comma-separated numbers, got {text!r}")
+    return values
+
+
+def auto_or_number(text: str, what: str, word: str = "auto") -> float | None:
+    """``word`` (``auto``) -> None, else the finite number ``text`` says, refused naming ``what``."""
+    if text == word:
+        return None
+    try:
+        value = float(text)
+    except ValueError:
+        raise AgriflyInputError(f"{what}: expected {word} or a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise AgriflyInputError(f"{what}: expected {word} or a finite number, got {text!r}")
+    return value
+
+
 def _show(value) -> str:
     import numpy as np  # as in require_finite
 

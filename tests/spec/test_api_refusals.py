@@ -157,3 +157,23 @@ def test_fields_polygons_and_callbacks_of_the_wrong_kind_are_refused_by_name(cal
     ValueError or NumPy's "truth value of an array is ambiguous"."""
     with pytest.raises(AgriflyInputError, match=message):
         call()
+
+
+def test_the_text_forms_of_numbers_and_places_are_read_and_refused_naming_what():
+    from agrifly.errors import auto_or_number, comma_numbers
+    from agrifly.terrain.geo import lat_lon_text
+
+    assert comma_numbers("1,-2.5,3e2") == (1.0, -2.5, 300.0) and comma_numbers("a,1") == ()
+    with pytest.raises(AgriflyInputError, match=r"^--x: expected 2 comma-separated numbers, got '1,2,3'$"):
+        comma_numbers("1,2,3", 2, "--x")
+    assert auto_or_number("auto", "--a") is None and auto_or_number("none", "--t", "none") is None
+    assert auto_or_number("25", "--a") == 25.0
+    for bad, why in (("inf", "a finite number"), ("wide", "a number")):
+        with pytest.raises(AgriflyInputError, match=f"^--a: expected auto or {why}, got '{bad}'$"):
+            auto_or_number(bad, "--a")
+    assert lat_lon_text("36.3,-84.2", "--o", with_height=False) == (36.3, -84.2)
+    assert lat_lon_text("36.3,-84.2,60", "--s", with_height=True) == (36.3, -84.2, 60.0)
+    with pytest.raises(AgriflyInputError, match="swapped"):
+        lat_lon_text("102.7,25.0", "--o", with_height=False)  # a longitude first
+    with pytest.raises(AgriflyInputError, match=r"^--s: expected LAT,LON,AGL"):
+        lat_lon_text("36.3,-84.2", "--s", with_height=True)  # no height

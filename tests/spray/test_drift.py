@@ -5,7 +5,6 @@ import warnings
 import numpy as np
 import pytest
 
-from agrifly.cli.parse import wind as parse_wind
 from agrifly.errors import AgriflyInputError
 from agrifly.spray.deposit import CoverageGrid, deposition
 from agrifly.spray.drift import (MAX_DRIFT_M, Spectrum, Wind, drift_distances, drifted_deposition, droplet_vmd,
@@ -98,12 +97,12 @@ def test_droplets_too_fine_for_the_fall_are_carried_off():
 
 
 def test_wind_and_droplet_arguments_are_parsed_and_refused():
-    w = parse_wind("3,270")
+    w = Wind.parse("3,270")
     assert w.speed_mps == 3.0 and np.allclose(w.toward, [1.0, 0.0])  # from the west, toward the east
     assert droplet_vmd("medium")[0] == 275.0 and droplet_vmd("180")[0] == 180.0
     for bad in ("3", "a,b", "-1,90"):
         with pytest.raises(AgriflyInputError):
-            parse_wind(bad)
+            Wind.parse(bad)
     with pytest.raises(AgriflyInputError, match="droplet VMD"):
         droplet_vmd("drizzle")
 

@@ -1,8 +1,7 @@
-"""The ``agrifly`` command line: :mod:`.parser` and :mod:`.flags` declare the commands and their
-flags, :mod:`.parse` turns their text into values, :mod:`.spec` builds the
-:class:`~agrifly.spec.MissionSpec` from them (the only code that knows flag names),
-:mod:`.commands` calls the public API, the writers and :mod:`agrifly.io.report`.  Nothing below
-this package sees the arguments.
+"""The ``agrifly`` command line: :mod:`.parser` and :mod:`.flags` declare the commands and their flags,
+:mod:`.spec` builds the :class:`~agrifly.spec.MissionSpec` from them (the only code that knows flag names),
+:mod:`.commands` calls the public API, the writers and :mod:`agrifly.io.report`.  Nothing below this
+package sees the arguments.
 
 Exit status: 0 success; 2 a user mistake (one line on stderr); 3 the best plan found
 is infeasible (unless ``--allow-infeasible``) or a simulated flight left its tolerance;

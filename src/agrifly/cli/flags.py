@@ -1,14 +1,15 @@
-"""Every command's flags, their defaults and their help, declared in tables of rows ``(flag, default or
-type, metavar, help[, argparse keywords])`` (:func:`_flags`): a type (``float``, ``int``, ``str``,
-:func:`~agrifly.cli.parse.triple`) means no default, ``False`` a switch, any other value the default,
-its type the flag's.  The help shows each default from that value (:class:`~agrifly.cli.parser.Formatter`),
-so the text cannot drift from it; a help that says "default ..." itself describes a default that depends
-on other input.  One function per command (named as it), called by :func:`~agrifly.cli.parser.build_parser`
-for the command run only: these tables read the defaults of the stages, which load NumPy.
-"""
+"""Every command's flags in tables of rows ``(flag, default or type, metavar or choices, help)`` (:func:`_flags`).
+A type (``float``, ``int``, ``str``, :func:`triple`) means no default, ``False`` a switch, any other value the
+default, its type the flag's; a list in the third place is the flag's choices.  The help shows the default from
+that value (:class:`~agrifly.cli.parser.Formatter`); a help saying "default ..." describes one that depends on
+other input.  One function per command, named as it, called for the command run only (these tables read the
+stages' defaults, which load NumPy)."""
 
 from __future__ import annotations
 
+import argparse
+
+from ..errors import comma_numbers
 from ..flight.presets import aircraft_names
 from ..optimizers import algorithm_names
 from ..spec import (ALTITUDE_FRAMES, AUTOPILOTS, DEFAULT_ALGORITHM, DEFAULT_CV_LIMIT, DEFAULT_GIVE_UP, DEFAULT_ITERS,
@@ -18,56 +19,63 @@ from ..spec import (ALTITUDE_FRAMES, AUTOPILOTS, DEFAULT_ALGORITHM, DEFAULT_CV_L
 from ..spray.drift import DEFAULT_CLASS, DEFAULT_MAX_WIND, SPRAY_CLASSES
 from ..terrain.presets import map_names
 from ..terrain.site import DEFAULT_READ_MARGIN_M
-from .parse import triple
+
+PROFILES = ["gaussian", "trapezoid"]
+
+
+def triple(text: str) -> tuple[float, float, float]:
+    """``X,Y,Z`` for argparse's ``type=`` (its own error on a mistake)."""
+    values = comma_numbers(text)
+    if len(values) != 3:
+        raise argparse.ArgumentTypeError(f"expected three numbers X,Y,Z, got {text!r}")
+    return values
 
 
 def _flags(p, rows) -> None:
-    """Declare each row ``(flag, default or type, metavar, help[, keywords])`` (module docstring)."""
+    """Declare each row ``(flag, default or type, metavar or choices, help[, argparse keywords])``."""
     for flag, value, metavar, help_, *more in rows:
-        kw = dict(more[0]) if more else {}
+        kw = {**(more[0] if more else {}), **({"choices": metavar} if isinstance(metavar, list) else {"metavar": metavar})}
         if value is False:
-            p.add_argument(flag, action="store_true", help=help_, **kw)
+            p.add_argument(flag, action="store_true", help=help_, **{k: v for k, v in kw.items() if k != "metavar"})
             continue
         if isinstance(value, type) or callable(value):
             default, kind = None, (None if value is str else value)
         else:
             default, kind = value, (type(value) if isinstance(value, (int, float)) else None)
-        p.add_argument(flag, default=default, metavar=metavar, help=help_, **({"type": kind} if kind else {}), **kw)
+        p.add_argument(flag, default=default, help=help_, **({"type": kind} if kind else {}), **kw)
 
 
 def _terrain(p) -> None:
     _flags(p, [
-        ("--map", str, None, "preset map (default map1 unless --dem)", {"choices": map_names()}),
+        ("--map", str, map_names(), "preset map (default map1 unless --dem)"),
         ("--dem", str, "FILE", "elevation model: .tif (extra geo), .asc, .npy, .npz"),
         ("--dem-cell", float, "M", "cell size of a .npy/.npz DEM that does not say it"),
         ("--dem-origin", str, "X,Y", "x,y of the first node of a .npy/.npz DEM that does not say it"),
         ("--window", str, "XMIN,YMIN,XMAX,YMAX", "read only this part of the DEM: metres east/north of a geographic "
-                                                 "DEM's centre, or the CRS's own coordinates of a projected one"),
+         "DEM's centre, or a projected one's own coordinates"),
         ("--window-geo", str, "LAT1,LON1,LAT2,LON2", "read only this part of the DEM, two opposite corners in degrees"),
-        ("--margin", float, "M", f"without a window, read the DEM this far around the route (default "
-                                 f"{DEFAULT_READ_MARGIN_M:g} m, farther where the take-off, landing or route search needs, "
-                                 "and 1.5 times as far for a plan not flyable over that)"),
-        ("--origin", str, "LAT,LON[,ALT]", "place a preset map on Earth: its (0,0) and datum altitude (default "
-                                           "25.0,102.7,1900)")])
+        ("--margin", float, "M", f"read the DEM this far round the route, without a window (default {DEFAULT_READ_MARGIN_M:g}"
+         " m, farther where take-off, landing or search need, 1.5 times for a plan not flyable in it)"),
+        ("--origin", str, "LAT,LON[,ALT]", "place a preset map on Earth: its (0,0), datum altitude (default 25.0,102.7,1900)")])
 
 
 def _aircraft(p, simulate: bool = True) -> None:
     _flags(p, [
         ("--aircraft", str, "NAME", "a simulated aircraft whose limits to plan with (and --simulate flies): "
-                                    + ", ".join(aircraft_names()) + "; the flags below override its values"),
+         + ", ".join(aircraft_names()) + "; the flags below override its values"),
         *((flag, float, metavar, f"{what}, or the --aircraft's)") for flag, metavar, what in (
-            ("--airspeed", "M/S", "cruise airspeed (default 15 m/s"), ("--max-bank", "DEG", "largest bank angle (default 35 deg"),
-            ("--max-climb", "DEG", "largest climb angle (default 15 deg"),
-            ("--max-dive", "DEG", "largest dive angle (default 15 deg"), ("--swath", "M", "spray swath width (default 20 m"))),
+            ("--airspeed", "M/S", "cruise airspeed (default 15 m/s"), ("--max-bank", "DEG", "largest bank (default 35 deg"),
+            ("--max-climb", "DEG", "largest climb angle (default 15 deg"), ("--swath", "M", "spray swath (default 20 m"),
+            ("--max-dive", "DEG", "largest dive angle (default 15 deg"))),
         ("--min-clearance", float, "M", "safety height above ground (default 5 m)"),
         ("--spray-band", str, "MIN,MAX", "spraying height band above ground (default 8,30 m)"),
         ("--max-agl", float, "M", "ceiling above ground the path may rise to where the terrain demands (default 120 m)"),
         ("--tracking-allowance", float, "M", "height the autopilot may lose against the path, kept on top of the margin "
-                                             "(default the --aircraft's, measured in JSBSim, else 0)"),
+         "(default the --aircraft's, measured in JSBSim, else 0)"),
         ("--cross-track-allowance", float, "M", "how far beside its track the aircraft may fly: a coarse DEM's cell "
-                                                "maxima are kept that far round it (default the --aircraft's, else 0)"),
-        *[("--simulate", False, None, "fly the result in JSBSim with --aircraft's model (extra sim): flown.csv, "
-                                      "simulation.json, flight.png; exit 3 when not flown within tolerance")] * simulate])
+         "maxima are kept that far round it (default the --aircraft's, else 0)"),
+        *[("--simulate", False, None, "fly the mission files in JSBSim with --aircraft's model (extra sim): flown.csv, "
+           "simulation.json, flight.png; exit 3 when not flown within tolerance")] * simulate])
 
 
 def _safety(p) -> None:
@@ -75,16 +83,15 @@ def _safety(p) -> None:
         ("--dem-accuracy", float, "M", "vertical error of the DEM at 90%% (default: what the file says, else by cell size)"),
         ("--canopy", 0.0, "M", "height of the crop or trees on the ground, added to the clearance"),
         ("--obstacles", str, "FILE", "GeoJSON or KML (longitude/latitude): polygons are no-fly zones, LineStrings with "
-                                     "height_m wires, Points with height_m and radius_m masts"),
-        ("--obstacle-margin", float, "M", "distance kept outside no-fly zones and above wires and masts (default: "
-                                          "--min-clearance)")])
+         "height_m wires, Points with height_m and radius_m masts"),
+        ("--obstacle-margin", float, "M", "kept outside no-fly zones and above wires and masts (default --min-clearance)")])
 
 
 def _wind(p, limit: bool) -> None:
     _flags(p, [
         ("--wind", str, "SPEED,FROM_DEG", "wind speed (m/s) and the direction it blows from (degrees clockwise from north)"),
-        ("--droplet-vmd", DEFAULT_CLASS, "MICRONS|CLASS", "droplet volume median diameter in um, or a spray class: "
-                                                           + ", ".join(SPRAY_CLASSES)),
+        ("--droplet-vmd", DEFAULT_CLASS, "MICRONS|CLASS", "droplet volume median diameter (um) or a spray class: "
+         + ", ".join(SPRAY_CLASSES)),
         *[("--max-wind", DEFAULT_MAX_WIND, "M/S", "refuse to plan spraying above this wind")] * limit])
 
 
@@ -93,29 +100,26 @@ def _exports(p, out: str) -> None:
         ("--export", "all", "FORMATS", "mission files: comma list of plan,waypoints,geojson,kml, or all or none"),
         ("--waypoint-tolerance", 1.0, "M", "waypoints thinned from the path stay within this distance of it"),
         ("--out", out, "DIR", "output directory"),
-        ("--autopilot", AUTOPILOTS[0], None, "the firmware the mission files are for", {"choices": AUTOPILOTS}),
-        ("--launch", LAUNCHES[0], None, "take off from home (ground) or begin airborne (air)", {"choices": LAUNCHES}),
-        ("--finish", FINISHES[0], None, "land straight ahead of the end, return to launch, or none", {"choices": FINISHES}),
-        ("--altitude-frame", ALTITUDE_FRAMES[0], None, "altitudes written above sea level (those checked), above home, "
-                                                       "or above terrain (the autopilot's terrain data decides)",
-         {"choices": ALTITUDE_FRAMES})])
+        ("--autopilot", AUTOPILOTS[0], list(AUTOPILOTS), "the firmware the mission files are for"),
+        ("--launch", LAUNCHES[0], list(LAUNCHES), "take off from home (ground) or begin airborne (air)"),
+        ("--finish", FINISHES[0], list(FINISHES), "land straight ahead of the end, return to launch, or none"),
+        ("--altitude-frame", ALTITUDE_FRAMES[0], list(ALTITUDE_FRAMES), "altitudes written above sea level (those "
+         "checked), above home, or above terrain (the autopilot's terrain data decides)")])
     _pump(p, px4=True)
-    _flags(p, [("--acceptance-radius", 2.0, "M", "each waypoint's acceptance radius: ArduPlane then switches legs at "
-                                                 "its finish line")])
+    _flags(p, [("--acceptance-radius", 2.0, "M", "each waypoint's acceptance radius; ArduPlane switches legs at its "
+                "finish line")])
 
 
 def _pump(p, px4: bool) -> None:
     _flags(p, [
         ("--pump-servo", int, "N", "ArduPilot: the pump on servo output N, switched by DO_SET_SERVO (default 9)"),
         ("--pump-relay", int, "N", "ArduPilot: the pump on relay N instead"),
-        *[("--pump-actuator", int, "N", "PX4: the pump on actuator set N (1-4), switched by DO_SET_ACTUATOR (default 1)")
-          ] * px4,
+        *[("--pump-actuator", int, "N", "PX4: the pump on actuator set N (1-4), by DO_SET_ACTUATOR (default 1)")] * px4,
         ("--pump-pwm", ",".join(map(str, DEFAULT_PUMP_PWM)), "ON,OFF", "the pump servo's PWM on and off (us)")])
 
 
 def _report(p, figures: str, json_of: str = "the summary") -> None:
-    _flags(p, [("--no-figure", False, None, f"skip {figures}"),
-               ("--json", False, None, f"print {json_of} as JSON instead of text")])
+    _flags(p, [("--no-figure", False, None, f"skip {figures}"), ("--json", False, None, f"print {json_of} as JSON")])
 
 
 def _outputs(p, out: str, figures: str, unflyable: str) -> None:
@@ -141,10 +145,10 @@ def plan(p) -> None:
     _flags(p, [
         ("--pop", DEFAULT_POP, None, "population size"),
         ("--iters", DEFAULT_ITERS, None, "iterations per attempt"),
-        ("--formulation", "terrain-following", None, "terrain-following: a path derived to be flyable; paper: the "
-                                                     "paper's spline", {"choices": FORMULATIONS}),
-        ("--helices", "auto", None, "circle, then wind, to climb or descend: only when no flyable path is found "
-                                    "without (auto), never, or always", {"choices": HELICES}),
+        ("--formulation", "terrain-following", list(FORMULATIONS), "terrain-following: a path derived to be flyable; "
+         "paper: the paper's spline"),
+        ("--helices", "auto", list(HELICES), "circle to climb or descend: only when no flyable path is found without "
+         "(auto), never, or always"),
         ("--restarts", DEFAULT_RESTARTS, None, "further attempts while no flyable path is found"),
         ("--patience", DEFAULT_PATIENCE, None, "stop once flyable and not improving for this many iterations, 0 never"),
         ("--give-up", DEFAULT_GIVE_UP, "N", "restart an attempt that has found nothing flyable by iteration N, 0 never"),
@@ -163,11 +167,11 @@ def plan(p) -> None:
 
 def cover(c) -> None:
     _flags(c, [("--field", str, "FIELD", "the field: a GeoJSON or KML file (longitude/latitude; polygons, holes) or "
-                                         "X1,Y1;X2,Y2;... in m", {"required": True})])
+                "X1,Y1;X2,Y2;... in m", {"required": True})])
     _terrain(c)
     _flags(c, [
         ("--home", triple, "X,Y,Z", "take-off and refill point in local metres, z above the datum (preset maps: "
-                                    "default 0,0,10)"),
+         "default 0,0,10)"),
         ("--home-geo", str, "LAT,LON,AGL", "home in degrees, height above ground in m"),
         ("--end", triple, "X,Y,Z", "where the mission ends (default home)"),
         ("--end-geo", str, "LAT,LON,AGL", "end point in degrees, height above ground"),
@@ -177,46 +181,45 @@ def cover(c) -> None:
         ("--angle", "auto", "auto|DEG", "lane direction: auto (chosen for the terrain) or degrees clockwise from north"),
         ("--turn-radius-factor", DEFAULT_TURN_RADIUS_FACTOR, "F", "headland turns on circles of F x R_min, F >= 1"),
         ("--tank", str, "LITRES|none", "tank volume: sorties return home to refill; none: one sortie (default the "
-                                       "--aircraft's, else none)"),
-        ("--endurance", float, "MINUTES", "flight time on a full battery or tank of fuel (default the --aircraft's, "
-                                          "else not checked)"),
+         "--aircraft's, else none)"),
+        ("--endurance", float, "MINUTES", "flight time on a full battery or tank (default the --aircraft's, else not "
+         "checked)"),
         ("--reserve", float, "SHARE", f"share of the endurance no sortie may use (default {DEFAULT_RESERVE:g})"),
         ("--flow", float, "L/MIN", "boom flow (default 18 L/min)"),
         ("--rate", float, "L/HA", "application rate: sets the flow instead"),
         ("--max-flow", float, "L/MIN", "the pump's largest flow (default: not checked)"),
-        ("--profile", "gaussian", None, "cross-track deposit profile, FWHM = --swath", {"choices": ["gaussian", "trapezoid"]})])
+        ("--profile", "gaussian", PROFILES, "cross-track deposit profile, FWHM = --swath")])
     _search(c, transits=True)
     _aircraft(c)
     _safety(c)
     _wind(c, limit=True)
     _flags(c, [
         ("--cell", 1.0, "M", "cell of the evaluation grid"),
-        ("--min-coverage", DEFAULT_MIN_COVERAGE, "SHARE", "share of the field the deposit must cover for the job to be done"),
-        ("--allow-incomplete", False, None, "exit 0 even when the deposit covers less than --min-coverage (default: exit 3)")])
+        ("--min-coverage", DEFAULT_MIN_COVERAGE, "SHARE", "share of the field the deposit must cover for the job done"),
+        ("--allow-incomplete", False, None, "exit 0 even when the deposit covers less than --min-coverage (default: "
+         "exit 3)")])
     _outputs(c, "agrifly-cover", "cover.png and mission.html", "the mission is not flyable")
 
 
 def simulate(m) -> None:
-    m.add_argument("files", nargs="+", metavar="FILE",
-                   help="mission files, one per sortie, flown as ArduPlane's AUTO mode, or a run's directory (its "
-                        "mission files in sortie order); or one CSV naming x, y, z (m), flown as a path (a sortie "
-                        "column splits it into flights)")
+    m.add_argument("files", nargs="+", metavar="FILE", help="mission files, one per sortie, flown as ArduPlane's AUTO "
+                   "mode, or a run's directory (its mission files in sortie order); or one CSV naming x, y, z (m), "
+                   "flown as a path (a sortie column splits it into flights)")
     _terrain(m)
     _flags(m, [
         ("--aircraft", "aerosonde", "NAME", "the model to fly: " + ", ".join(aircraft_names())),
         ("--airspeed", float, "M/S", "a path CSV's airspeed (default the aircraft's); a mission's is its own")])
     _wind(m, limit=False)
-    _flags(m, [("--min-clearance", float, "M", "the aircraft's clearance, the first part of the margin (default the "
-                                                "aircraft's)"),
+    _flags(m, [("--min-clearance", float, "M", "the aircraft's clearance, the margin's first part (default its own)"),
                ("--max-agl", float, "M", "the plan's ceiling above ground, judged with the tracking allowance (default "
-                                         "the aircraft's)")])
+                "the aircraft's)")])
     _safety(m)
     _flags(m, [("--params", str, "FILE", "ArduPlane parameters of the mission (default mission.param beside the first "
-                                         "file, if any)")])
+                "file, if any)")])
     _pump(m, px4=False)
     _flags(m, [
-        ("--field", str, "FIELD", "score the flown spray over this field (GeoJSON, KML or X1,Y1;X2,Y2;...), beside the "
-                                  "planned"),
+        ("--field", str, "FIELD", "score the flown spray over this field (GeoJSON, KML or X1,Y1;X2,Y2;...) beside the "
+         "planned"),
         ("--xtrack-limit", 10.0, "M", "largest 95th-percentile cross-track error within tolerance"),
         ("--l1-period", float, "S", "L1 guidance period (default: a mission's NAVL1_PERIOD, else 17 s, ArduPilot's)"),
         ("--l1-damping", float, "ZETA", "L1 guidance damping (default: a mission's NAVL1_DAMPING, else 0.75, ArduPilot's)"),
@@ -242,10 +245,10 @@ def evaluate(e) -> None:
         ("--swath", float, "M", "swath width in m (default: the aircraft's, 20)"),
         ("--airspeed", float, "M/S", "the airspeed the path is flown at, for its dose (default 15 m/s)"),
         ("--cell", 1.0, "M", "grid cell size in m"),
-        ("--counting", "passes", None, "counting mode", {"choices": ["passes", "samples"]}),
+        ("--counting", "passes", ["passes", "samples"], "counting mode"),
         ("--c-ideal", 1.0, "N", "ideal spray count of Eq. 8"),
-        ("--swath-model", "fixed", None, "fixed swath, or one growing with height above ground", {"choices": ["fixed", "cone"]}),
-        ("--profile", "gaussian", None, "cross-track deposit profile", {"choices": ["gaussian", "trapezoid"]}),
+        ("--swath-model", "fixed", ["fixed", "cone"], "fixed swath, or one growing with height above ground"),
+        ("--profile", "gaussian", PROFILES, "cross-track deposit profile"),
         ("--polygon", str, "X1,Y1;X2,Y2;...", "target crop area as polygon vertices in m (default: the whole map)")])
     _wind(e, limit=False)
     _flags(e, [("--json", False, None, "print the irrigation object as JSON")])
@@ -264,9 +267,9 @@ def reproduce(r) -> None:
         ("--out", "agrifly-reproduce", "DIR", "output directory"),
         ("--runs", int, None, "runs per configuration (default 30; 3 with --quick)"),
         ("--only", str, "NAMES", "comma list of table3,table5,table7,table8,weights,constraints,terrain,evaluations,"
-                                 "flyable (default all)"),
+         "flyable (default all)"),
         ("--jobs", int, None, "local worker processes (default: the machine's cores)"),
-        ("--executor", "local", None, "local process pool or Dask", {"choices": ["local", "dask"]}),
+        ("--executor", "local", ["local", "dask"], "local process pool or Dask"),
         ("--scheduler", str, "ADDRESS", "a running Dask scheduler (default: a local cluster)"),
         ("--quick", False, None, "few runs and a small budget (for tests)")])
 

@@ -7,21 +7,20 @@ from __future__ import annotations
 import os
 import warnings
 
-from ..errors import AgriflyInputError
+from ..errors import AgriflyInputError, auto_or_number, comma_numbers
 from ..flight.aircraft import FixedWing
 from ..flight.presets import get_aircraft
 from ..flight.safety import Safety
 from ..flightplan.ends import Reads, read_for_mission
 from ..io.geofiles import mission_safety, read_field
-from ..io.missionfiles import mission_points, parse_formats
-from ..io.pathcsv import read_path_csv
+from ..io.missionfiles import parse_formats
 from ..io.rundir import require_georeference
-from ..simulation.files import FlightSpec, with_runs
+from ..simulation.files import FlightSpec, files_around, with_runs
 from ..spec import DEFAULT_RESERVE, CoverSettings, FlightPlanSettings, MissionSpec, SearchSettings
-from ..spray.drift import Spectrum, Weather, droplet_vmd
+from ..spray.drift import Spectrum, Weather, Wind, droplet_vmd
 from ..spray.evaluate import IrrigationSettings
+from ..terrain.geo import lat_lon_text
 from ..terrain.site import GeoPoint, SiteSource, open_source, samples_inside
-from . import parse
 
 
 def source(args) -> SiteSource:
@@ -30,8 +29,8 @@ def source(args) -> SiteSource:
     if not args.dem and any(getattr(args, k) is not None for k in dem_only):
         raise AgriflyInputError("--window, --window-geo, --margin, --dem-origin and --dem-cell apply to --dem only")
     return open_source(args.map, args.dem, dem_cell=args.dem_cell,
-                       dem_origin=parse.numbers(args.dem_origin, 2, "--dem-origin") if args.dem_origin else None,
-                       origin=parse.lat_lon(args.origin, "--origin", with_height=False) if args.origin else None)
+                       dem_origin=comma_numbers(args.dem_origin, 2, "--dem-origin") if args.dem_origin else None,
+                       origin=lat_lon_text(args.origin, "--origin", with_height=False) if args.origin else None)
 
 
 def _read(args, src: SiteSource, start, end, ac: FixedWing | None = None, **more):
@@ -39,9 +38,9 @@ def _read(args, src: SiteSource, start, end, ac: FixedWing | None = None, **more
     return read_for_mission(src, *(None if p is None else p[1] for p in (start, end)), ac,
                             flight_plan(args) if ac is not None else None,
                             labels=tuple(p[0] if p else "" for p in (start, end)), margin_m=args.margin,
-                            window=parse.numbers(args.window, 4, "--window") if args.window else None,
-                            window_geo=parse.numbers(args.window_geo, 4, "--window-geo") if args.window_geo else None,
-                            wind_mps=getattr(parse.wind(getattr(args, "wind", None)), "speed_mps", 0.0), **more)
+                            window=comma_numbers(args.window, 4, "--window") if args.window else None,
+                            window_geo=comma_numbers(args.window_geo, 4, "--window-geo") if args.window_geo else None,
+                            wind_mps=getattr(_wind(getattr(args, "wind", None)), "speed_mps", 0.0), **more)
 
 
 def _given(args, label: str, default=None, dem: str = ""):
@@ -51,7 +50,7 @@ def _given(args, label: str, default=None, dem: str = ""):
     if local is not None and text is not None:
         raise AgriflyInputError(f"give --{label} or --{label}-geo, not both")
     if text is not None:
-        return f"--{label}-geo", GeoPoint(*parse.lat_lon(text, f"--{label}-geo", with_height=True))
+        return f"--{label}-geo", GeoPoint(*lat_lon_text(text, f"--{label}-geo", with_height=True))
     if local is None and default is None and dem:
         raise AgriflyInputError(f"with --dem, give --{label} X,Y,Z or --{label}-geo LAT,LON,AGL")
     return (f"--{label}", local) if local is not None else default
@@ -64,7 +63,7 @@ def aircraft(args) -> FixedWing:
              "max_dive_deg": args.max_dive, "min_clearance_m": args.min_clearance, "swath_m": args.swath,
              "max_agl_m": args.max_agl, "tracking_m": args.tracking_allowance, "cross_track_m": args.cross_track_allowance}
     if args.spray_band is not None:
-        given["spray_agl_min_m"], given["spray_agl_max_m"] = parse.numbers(args.spray_band, 2, "--spray-band")
+        given["spray_agl_min_m"], given["spray_agl_max_m"] = comma_numbers(args.spray_band, 2, "--spray-band")
     if getattr(args, "simulate", False) and not args.aircraft:
         raise AgriflyInputError("--simulate needs --aircraft NAME, the model to fly")
     return base.overridden(**given)
@@ -72,7 +71,7 @@ def aircraft(args) -> FixedWing:
 
 def _pump(args) -> dict:
     """The pump's output (--pump-servo, --pump-relay, --pump-actuator) and its PWM on and off."""
-    on, off = parse.numbers(args.pump_pwm, 2, "--pump-pwm")
+    on, off = comma_numbers(args.pump_pwm, 2, "--pump-pwm")
     return {"pump_servo": args.pump_servo, "pump_relay": args.pump_relay,
             "pump_actuator": getattr(args, "pump_actuator", None), "pump_pwm": (on, off)}
 
@@ -90,10 +89,14 @@ def safety(args, reads, ac: FixedWing, band_warning: bool = True) -> Safety:
                           obstacle_margin_m=args.obstacle_margin, band_warning=band_warning, what="--obstacles")
 
 
+def _wind(text):
+    return Wind.parse(text, "--wind SPEED,FROM_DEG (m/s, degrees from north)")
+
+
 def weather(args, limit: bool) -> Weather:
     """--wind, --droplet-vmd and (for plan and cover) --max-wind."""
     vmd, _ = droplet_vmd(args.droplet_vmd)
-    return Weather(parse.wind(args.wind), Spectrum(vmd_um=vmd), args.max_wind if limit else None)
+    return Weather(_wind(args.wind), Spectrum(vmd_um=vmd), args.max_wind if limit else None)
 
 
 def _common(args, reads: Reads, ac: FixedWing, with_weather: bool = True) -> dict:
@@ -137,11 +140,11 @@ def cover_spec(args) -> MissionSpec:
     preset = get_aircraft(args.aircraft) if args.aircraft else None
     endurance = 60.0 * args.endurance if args.endurance is not None else preset and preset.endurance_s
     cover = CoverSettings(field=field, spray_agl_m=args.spray_agl,
-                          lane_spacing_m=parse.auto_or_number(args.lane_spacing, "--lane-spacing"),
-                          angle_deg=parse.auto_or_number(args.angle, "--angle"), cv_limit=args.cv_limit,
+                          lane_spacing_m=auto_or_number(args.lane_spacing, "--lane-spacing"),
+                          angle_deg=auto_or_number(args.angle, "--angle"), cv_limit=args.cv_limit,
                           min_coverage=args.min_coverage, turn_radius_factor=args.turn_radius_factor,
                           tank_l=preset.tank_l if args.tank is None and preset else
-                          parse.auto_or_number(args.tank or "none", "--tank", "none"),
+                          auto_or_number(args.tank or "none", "--tank", "none"),
                           endurance_s=endurance, reserve=DEFAULT_RESERVE if args.reserve is None else args.reserve,
                           rate_lpha=args.rate, max_flow_lpm=args.max_flow)
     if args.reserve is not None and endurance is None:  # after the settings refused a wrong value
@@ -164,12 +167,7 @@ def flight_spec(args) -> FlightSpec:
     """The flight of ``agrifly simulate``: the terrain under its files, the aircraft flown, its margin
     (clearance, DEM accuracy, canopy, obstacles) and ceiling, the wind, the pump's output, the field."""
     src = source(args)
-    files = with_runs(args.files)
-    if len(files) == 1 and files[0].lower().endswith(".csv"):
-        around = samples_inside(src, read_path_csv(files[0]), files[0])
-    else:
-        around = [(f, xy) for f in files if not f.lower().endswith(".csv") for xy in mission_points(f, src.geo)]
-    site_ = _read(args, src, None, None, around=around)[0].search
+    site_ = _read(args, src, None, None, around=files_around(src, with_runs(args.files)))[0].search
     preset = get_aircraft(args.aircraft)
     ac = preset.aircraft.overridden(min_clearance_m=args.min_clearance, max_agl_m=args.max_agl)
     field = read_field(args.field, site_.geo, what="--field") if args.field else None

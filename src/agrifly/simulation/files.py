@@ -19,12 +19,13 @@ import numpy as np
 
 from ..errors import AgriflyInputError
 from ..flightplan import planned_spray
-from ..io.missionfiles import read_mission, read_param_file, read_rally, sortie_number
+from ..io.missionfiles import mission_points, read_mission, read_param_file, read_rally, sortie_number
 from ..io.pathcsv import read_path_csv
 from ..spec import FlightPlanSettings
 from ..spray.drift import Spectrum
 from ..spray.evaluate import IrrigationSettings
 from ..terrain.base import height_beyond, require_above_ground
+from ..terrain.site import samples_inside
 from .ardupilot import FlownMission, PlaneParameters, planned_track
 from .autopilot import check_l1, check_xtrack_limit
 from .flight import judged_ceiling_m, mission_summary, simulate_sorties
@@ -293,3 +294,11 @@ def with_runs(files) -> list[str]:
             raise AgriflyInputError(f"{f!r} {same}")
         seen[key] = f
     return out
+
+
+def files_around(src, files: list[str]) -> list:
+    """``(file, (x, y))`` of every point ``files`` fly to (a path CSV's samples, a mission's positions), for the
+    terrain read round them; ``src`` a :class:`~agrifly.terrain.site.SiteSource` (its georeference places them)."""
+    if len(files) == 1 and files[0].lower().endswith(".csv"):
+        return samples_inside(src, read_path_csv(files[0]), files[0])
+    return [(f, xy) for f in files if not f.lower().endswith(".csv") for xy in mission_points(f, src.geo)]

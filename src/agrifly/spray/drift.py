@@ -43,7 +43,7 @@ from functools import cached_property
 
 import numpy as np
 
-from ..errors import AgriflyInputError, as_floats, require_finite, require_type
+from ..errors import AgriflyInputError, as_floats, comma_numbers, require_finite, require_type
 from ..flight.aircraft import G
 from ..terrain.base import height_clamped
 from .deposit import CoverageGrid, deposition, straight_passes
@@ -92,6 +92,14 @@ class Wind:
             raise AgriflyInputError(f"the wind speed must lie in [0, {MAX_WIND_MPS:g}] m/s, got {s:g}")
         require_finite("wind direction", self.from_deg)
         as_floats(self, "speed_mps", "from_deg")
+
+    @classmethod
+    def parse(cls, text: str | None, what: str = "the wind SPEED,FROM_DEG (m/s, degrees from north)") -> Wind | None:
+        """``SPEED,FROM_DEG`` (m/s, degrees clockwise from north, taken modulo 360) -> a wind; None -> None."""
+        if text is None:
+            return None
+        speed, direction = comma_numbers(text, 2, what)
+        return cls(speed, direction % 360.0 if math.isfinite(direction) else direction)
 
     @property
     def toward(self) -> np.ndarray:

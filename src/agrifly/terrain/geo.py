@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import MAX_ALTITUDE_M, AgriflyInputError, require_finite
+from ..errors import MAX_ALTITUDE_M, AgriflyInputError, comma_numbers, require_finite
 
 WGS84_A = 6378137.0
 WGS84_F = 1.0 / 298.257223563
@@ -41,6 +41,19 @@ def swap_fits(lat, lon) -> bool:
     """Whether latitudes out of range would be in range with longitude: the two read swapped."""
     lat, lon = np.asarray(lat, float), np.asarray(lon, float)
     return bool(np.any(np.abs(lat) > 90) and np.all(np.abs(lon) <= 90) and np.all(np.abs(lat) <= 180))
+
+
+def lat_lon_text(text: str, what: str, with_height: bool) -> tuple[float, ...]:
+    """``LAT,LON`` (optionally ``,ALT``) or, ``with_height``, ``LAT,LON,AGL`` in degrees and metres, refused
+    naming ``what`` (a flag)."""
+    values = comma_numbers(text)
+    if len(values) == 3 or (len(values) == 2 and not with_height):
+        if abs(values[0]) > 90:
+            raise AgriflyInputError(f"{what}: latitude {values[0]:g} is outside [-90, 90] degrees"
+                                    + "; latitude and longitude swapped?" * swap_fits(values[0], values[1]))
+        return values
+    form = "LAT,LON,AGL" if with_height else "LAT,LON[,ALT]"
+    raise AgriflyInputError(f"{what}: expected {form} in degrees (and metres), got {text!r}")
 
 
 def radii_of_curvature(lat_deg: float) -> tuple[float, float]:
