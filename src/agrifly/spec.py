@@ -1,13 +1,11 @@
 """The mission spec: everything a plan or a cover mission is made from, built once and checked there.
 
-A :class:`MissionSpec` holds the site (terrain, georeference, the file it came from), the
-aircraft as given, the safety (margin parts and hazards), the weather, the end points, the
-search settings, the evaluation settings and, for ``cover``, the field and the spraying
-settings.  :func:`agrifly.plan` and :func:`agrifly.cover` take it; their results hold it; the
-command line builds it from its arguments (``agrifly.cli.spec``) and a library caller builds
-it directly.  Everything is validated when it is built, in ``__post_init__``: a spec that
-exists can be planned.  It sits above the models it is made of (terrain, flight, spray,
-optimizers) and below the stages that use it (planning, mission, simulation).
+A :class:`MissionSpec` holds the site (terrain, georeference, source file), the aircraft as given, the safety
+(margin parts and hazards), the weather, the end points, the search and evaluation settings and, for ``cover``,
+the field and the spraying settings.  :func:`agrifly.plan` and :func:`agrifly.cover` take it and their results
+hold it; the command line builds it from its arguments (``agrifly.cli.spec``), a library caller directly.  It is
+validated when built (``__post_init__``): a spec that exists can be planned.  It sits above the models it is made
+of (terrain, flight, spray, optimizers) and below the stages that use it (planning, mission, simulation).
 """
 
 from __future__ import annotations
@@ -280,8 +278,11 @@ class CoverSettings:
         Flight time at cruise on a full battery or tank of fuel (s); None: not checked.
     reserve : float
         Share of ``endurance_s`` kept in reserve, in [0, 1) (default :data:`DEFAULT_RESERVE`): each
-        sortie, home to home, flies at most ``(1 - reserve) endurance_s``; a field no sortie can
-        reach and return from is refused.
+        sortie flies at most ``(1 - reserve) endurance_s``; a field no sortie can reach and return from is refused.
+    ends_s : float or None
+        Of that, the seconds a sortie's take-off climb and landing glide and float fly, outside its path (home to
+        home), >= 0; None: :func:`~agrifly.flightplan.replan.cover_mission` measures them on the terrain, 0 for
+        :func:`~agrifly.mission.cover.cover` alone.
     rate_lpha : float or None
         Application rate (L/ha): sets the boom flow ``Q = rate x spacing x V x 60 / 10^4``
         (L/min) over the lane spacing (given, else the effective swath) at the airspeed V,
@@ -308,6 +309,7 @@ class CoverSettings:
     turn_radius_factor: float = DEFAULT_TURN_RADIUS_FACTOR
     endurance_s: float | None = None
     reserve: float = DEFAULT_RESERVE
+    ends_s: float | None = None
     rate_lpha: float | None = None
     max_flow_lpm: float | None = None
     take_off_heading_deg: float | None = None
@@ -320,6 +322,8 @@ class CoverSettings:
                 require_positive(what, getattr(self, name))
         if not 0 <= float(require_finite("reserve", self.reserve)) < 1:
             raise AgriflyInputError(f"the reserve is a share of the endurance in [0, 1), got {self.reserve:g}")
+        if self.ends_s is not None and not float(require_finite("take-off and landing time", self.ends_s)) >= 0:
+            raise AgriflyInputError(f"the take-off and landing time must be >= 0 s, got {self.ends_s:g}")
         if not isinstance(self.field, Field):
             raise AgriflyInputError("a cover mission needs a Field (agrifly.io.geofiles.read_field reads one)")
         require_finite("spray height", self.spray_agl_m)
@@ -417,8 +421,7 @@ class FlightPlanSettings:
                                         "DO_SET_RELAY are refused by PX4): give a pump actuator")
         elif self.pump_actuator is not None:
             raise AgriflyInputError("ArduPilot missions drive a pump by a servo output or a relay, not a PX4 actuator")
-        limits = {"pump_servo": (1, 32), "pump_relay": (1, 16), "pump_actuator": (1, 4)}
-        for name, (lo, hi) in limits.items():
+        for name, (lo, hi) in {"pump_servo": (1, 32), "pump_relay": (1, 16), "pump_actuator": (1, 4)}.items():
             v = getattr(self, name)
             if v is not None and not (isinstance(v, int) and not isinstance(v, bool) and lo <= v <= hi):
                 raise AgriflyInputError(f"the {name.replace('_', ' ')} must be an output number {lo}..{hi}, got {v!r}")

@@ -1,6 +1,7 @@
 """``agrifly cover`` from the command line: files, mission commands, refusals."""
 
 import csv
+from dataclasses import replace
 import json
 
 import numpy as np
@@ -195,7 +196,8 @@ def _geo_field(tmp_path, rings):
     (MAP_FIELD, ["--lane", "20"], "unknown option --lane; did you mean --lane-spacing?"),
     (MAP_FIELD, ["--min-coverage", "1.5"], "the minimum coverage must lie in [0, 1], got 1.5"),
     (MAP_FIELD, ["--turn-radius-factor", "0.9"], "the turn radius factor must lie in [1, 10]"),
-    (MAP_FIELD, ["--endurance", "0.3"], "the field is out of the aircraft's reach: a sortie that sprays the lane at"),
+    (MAP_FIELD, ["--endurance", "0.5"], "the field is out of the aircraft's reach: a sortie that sprays the lane at"),
+    (MAP_FIELD, ["--endurance", "0.3"], "a sortie's take-off and landing alone fly 15 s of the 14 s its endurance leaves"),
     (MAP_FIELD, ["--tank", "lots"], "--tank: expected none or a number, got 'lots'"),
     (MAP_FIELD, ["--reserve", "1"], "the reserve is a share of the endurance in [0, 1), got 1"),
     (MAP_FIELD, ["--endurance", "0"], "endurance must be"),
@@ -376,26 +378,42 @@ def test_a_cover_from_a_bowl_no_landing_leaves_says_so_and_exits_3(tmp_path):
     assert "where the terrain allows no take-off or landing there, --finish rtl leaves it out" in stderr
 
 
-def test_a_sortie_whose_take_off_and_landing_outlast_its_endurance_fails_its_files(tmp_path, capsys):
-    """The sorties are split on their paths alone ("take-off and landing not counted"): with a 2.35 min
-    endurance one had flown 143 s of the 141 s, FEASIBLE, files passing.  The files now check each sortie as
-    flown, take-off and landing included, against the endurance less its reserve."""
+def test_the_sorties_leave_room_for_their_take_off_and_landing_within_the_endurance(tmp_path, capsys):
+    """The sorties had been split on their paths alone ("take-off and landing not counted"): with a 2.35 min
+    endurance one had flown 143 s of the 141 s with its take-off and landing, FEASIBLE, files passing, and then
+    its files failed their endurance check.  Each sortie's budget now keeps the longest take-off and landing
+    off it (flat ground: ``h / tan(slope)`` of each line and the float strip, at the airspeed); the files' check
+    still holds a sortie split without that room (``ends_s=0``)."""
+    import math
+
     from agrifly.cli import main
+    from agrifly.cli.parser import build_parser
+    from agrifly.cli.spec import cover_spec
+    from agrifly.flightplan import flight_plan_of
+    from agrifly.flightplan.ends import float_strip_m, landing_slope_rad, take_off_slope_rad
+    from agrifly.flightplan.replan import cover_mission
 
     np.savez(tmp_path / "g.npz", heights=np.zeros((301, 301)), cell=np.array([0.0001, 0.0001]),
              origin=np.array([-84.3, 36.5]), crs="geographic")
     argv = ["cover", "--dem", str(tmp_path / "g.npz"), "--home", "-400,-400,25", "--aircraft", "aerosonde",
             "--spray-agl", "22", "--field", "-150,-150;150,-150;150,150;-150,150", "--no-figure", "--export", "plan"]
-    assert main([*argv, "--endurance", "2.35", "--out", str(tmp_path / "a")]) == 3
-    err = capsys.readouterr().err
-    assert "the mission files fail their checks: sortie" in err and "endurance: the sortie flies" in err
-    s = json.loads((tmp_path / "a" / "summary.json").read_text())
-    checks = [c for x in s["flight_plan"]["sorties"] for c in x["checks"] if c["name"] == "endurance"]
-    assert checks and any(not c["ok"] for c in checks)
-    assert all(c["ok"] == (c["flown_s"] <= c["usable_s"] + 1e-6) for c in checks)
-    assert main([*argv, "--endurance", "10", "--out", str(tmp_path / "b")]) in (0, 3)
+    assert main([*argv, "--endurance", "2.35", "--out", str(tmp_path / "a")]) == 2
+    assert "and 33 s of take-off and landing); a home nearer the field" in capsys.readouterr().err
+    assert not (tmp_path / "a").exists()
+    assert main([*argv, "--endurance", "3", "--out", str(tmp_path / "b")]) == 0
+    assert "2.4 min a sortie, 33 s of it kept for the take-off and landing" in capsys.readouterr().out
     s = json.loads((tmp_path / "b" / "summary.json").read_text())
-    assert all(c["ok"] for x in s["flight_plan"]["sorties"] for c in x["checks"] if c["name"] == "endurance")
+    spec = cover_spec(build_parser().parse_args([*argv, "--endurance", "3"]))
+    v = spec.air_aircraft.airspeed_mps  # 25 m/s; the path's start and end 25 m above the flat ground
+    ends = (25.0 / math.tan(take_off_slope_rad(spec.air_aircraft)) + float_strip_m(v)
+            + 25.0 / math.tan(landing_slope_rad(spec.air_aircraft, "ardupilot"))) / v
+    assert s["sorties"]["ends_s"] == pytest.approx(ends, rel=1e-3) and s["sorties"]["count"] > 1
+    assert all(x["flight_time_s"] <= 144.0 - ends + 1e-6 for x in s["evaluation"]["sorties"])
+    checks = [c for x in s["flight_plan"]["sorties"] for c in x["checks"] if c["name"] == "endurance"]
+    assert len(checks) == s["sorties"]["count"] and all(c["ok"] and c["flown_s"] <= 144.0 for c in checks)
+    tight = cover_mission(replace(spec, cover=replace(spec.cover, ends_s=0.0)))  # split on the paths alone
+    failed = [c for x in flight_plan_of(tight).sorties for c in x.checks if c.name == "endurance" and not c.ok]
+    assert failed and all(c.figures["flown_s"] > 144.0 for c in failed)
 
 
 def test_a_rate_is_applied_over_the_lanes_as_laid_not_over_the_nominal_spacing(tmp_path):

@@ -2,6 +2,7 @@
 margin is planned again to arrive on a heading a way home leaves the end on."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -307,17 +308,17 @@ def test_the_report_says_why_no_cover_flown_again_was_kept(record, line):
 
 
 def test_a_cover_flown_again_may_split_its_sorties_otherwise_and_one_no_sortie_reaches_is_passed_over():
-    """With 130 s of endurance (104 s a sortie) the longer transits of every heading tried leave a lane no sortie
-    reaches: the first cover stays, each refusal recorded; with 134 s, 4 sorties become 8 where the landing passes,
-    and the report says so."""
+    """With 146 s of endurance (117 s a sortie, 12 s of it kept for the take-off and landing) the longer transits
+    of every heading tried leave a lane no sortie reaches: the first cover stays, each refusal recorded; with
+    149 s, 4 sorties become 8 where the landing passes, and the report says so."""
     from agrifly.flightplan.replan import cover_mission
     from agrifly.io.report import cover_end_headings_line
 
-    r = cover_mission(edge_cover_spec(endurance_s=130.0))
+    r = cover_mission(edge_cover_spec(endurance_s=146.0))
     e = r.summary()["end_headings"]
     assert not e["found"] and len(e["tried"]) == 4 and r.spec.cover.landing_heading_deg is None
     assert all(t["why"].startswith("the field is out of the aircraft's reach") for t in e["tried"])
-    r = cover_mission(edge_cover_spec(endurance_s=134.0))
+    r = cover_mission(edge_cover_spec(endurance_s=149.0))
     e = r.summary()["end_headings"]
     assert e["found"] and (e["first_sorties"], e["sorties"]) == (4, 8) == (4, int(r.sortie.max()) + 1)
     assert cover_end_headings_line(e).endswith("where it passes (8 sorties instead of 4: the transits are longer)")
@@ -368,3 +369,20 @@ def test_a_take_off_over_a_cliff_and_a_landing_into_a_wall_are_planned_again_tog
         "take-off and landing: the landing and the take-off failed on the heading the first plan flew; planned again "
         f"to leave on {e['take_off_flown_deg']:.0f} deg and arrive on {e['landing_flown_deg']:.0f} deg, where the "
         "files pass")
+
+
+def test_the_flight_a_sortie_s_ends_add_is_the_longest_take_off_and_landing_that_pass():
+    """On the plateau the landing glides 30 / tan(14.5 deg) m and floats 8 s at 0.9 x 15 m/s on every heading
+    that passes (the wall refuses the rest); an airborne start adds no take-off, a mission without a landing
+    no landing, and a ground launch the climb to the start, 30 m up, at the take-off slope."""
+    from agrifly.flightplan.ends import ends_flight_s, take_off_slope_rad
+
+    spec = wall_spec(finish="land")
+    glide = 30.0 / math.tan(math.radians(14.5)) + 8.0 * 0.9 * 15.0
+    assert ends_flight_s(spec, [spec.end]) == pytest.approx(glide / 15.0, rel=1e-3)
+    assert ends_flight_s(wall_spec(finish="none"), [spec.end]) == 0.0
+    ground = replace(spec, flight_plan=FlightPlanSettings(launch="ground", finish="none"))
+    climb = 30.0 / math.tan(take_off_slope_rad(spec.air_aircraft))
+    assert ends_flight_s(ground, [spec.end]) == pytest.approx(climb / 15.0, rel=1e-3)
+    both = replace(spec, flight_plan=FlightPlanSettings(launch="ground", finish="land"))
+    assert ends_flight_s(both, [spec.end, spec.start], 8) == pytest.approx((climb + glide) / 15.0, rel=1e-3)

@@ -75,6 +75,9 @@ def test_cover_settings_and_the_spray_height_are_checked_against_the_band_and_ma
                     cover=CoverSettings(SQUARE, spray_agl_m=11.5))
     with pytest.raises(AgriflyInputError, match="CV limit"):
         CoverSettings(SQUARE, cv_limit=1.0)
+    for bad in (-1.0, float("nan")):
+        with pytest.raises(AgriflyInputError, match="take-off and landing time"):
+            CoverSettings(SQUARE, ends_s=bad)
     with pytest.raises(AgriflyInputError, match="not inside the terrain"):
         MissionSpec(site=FLAT, start=(10, 10, 20), cover=CoverSettings(Field.from_vertices("150,150;300,150;300,300")))
 

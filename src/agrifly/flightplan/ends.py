@@ -10,6 +10,7 @@ Each is built and checked against the terrain read, the margin and the no-fly zo
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import NamedTuple
 
 import numpy as np
@@ -435,24 +436,40 @@ def _to_ground(spec, p, u, gamma: float, what: str):
     return figures, problems
 
 
-def passing_headings(spec, which: str, n: int = 72) -> list[float]:
-    """The headings (rad, counter-clockwise from +x; every ``360 / n`` deg) on which ``spec``'s take-off
-    (``which="take-off"``, a climb out of the start flying that heading) or landing (``"landing"``, a glide
-    from the end) passes its check: :func:`build_take_off` and :func:`build_landing` of a path leaving or
-    arriving on it, which is all they read of a path (its first or last chord and sample)."""
-    out = []
+def _on_headings(spec, which: str, n: int):
+    """``(heading, check, figures)`` of ``spec``'s take-off (``which="take-off"``, a climb out of the start flying
+    that heading) or landing (``"landing"``, a glide from the end) on every ``360 / n`` deg (rad, counter-clockwise
+    from +x): :func:`build_take_off` and :func:`build_landing` of a path leaving or arriving on it, which is all
+    they read of a path (its first or last chord and sample)."""
     for k in range(n):
         h = 2.0 * math.pi * k / n
         u = 50.0 * np.array([math.cos(h), math.sin(h), 0.0])
         if which == "take-off":
-            ok = build_take_off(spec, np.stack([spec.start, np.asarray(spec.start) + u]))[1].ok
+            _, check, figures = build_take_off(spec, np.stack([spec.start, np.asarray(spec.start) + u]))
         else:
-            ok = build_landing(spec, np.stack([np.asarray(spec.end) - u, spec.end]))[1].ok
-        if ok:
-            out.append(h)
-    return out
+            _, check, figures = build_landing(spec, np.stack([np.asarray(spec.end) - u, spec.end]))
+        yield h, check, figures
 
 
+def passing_headings(spec, which: str, n: int = 72) -> list[float]:
+    """The headings (rad, counter-clockwise from +x) on which ``spec``'s take-off or landing passes its check
+    (:func:`_on_headings`)."""
+    return [h for h, check, _ in _on_headings(spec, which, n) if check.ok]
+
+
+def ends_flight_s(spec, stops, n: int = 72) -> float:
+    """The longest a sortie of ``spec`` flies outside its path (s, at the airspeed): the take-off's climb out of
+    home (``launch="ground"``) and the landing's glide and float at any of ``stops`` (``finish="land"``; a cover's
+    sorties land at home, its last at the end point), each on the heading of ``n`` where it is longest among those
+    it passes on (a sortie on another fails its files and is flown again on one, :func:`~.replan.cover_mission`).
+    What a mission file's endurance check adds to the sortie's path (:func:`agrifly.flightplan.build`)."""
+    fp, runs = spec.flight_plan, []
+    if fp.launch == "ground":
+        runs.append(max((f["run_m"] for _, check, f in _on_headings(spec, "take-off", n) if check.ok), default=0.0))
+    if fp.finish == "land":
+        runs.append(max((f["run_m"] + f["strip_m"] for p in stops for _, check, f in
+                         _on_headings(replace(spec, end=tuple(p)), "landing", n) if check.ok), default=0.0))
+    return sum(runs) / spec.air_aircraft.airspeed_mps
 def _wind_note(tail: float) -> str:
     """`` over the ground, with 3.0 m/s from behind`` where a tailwind made the line shallower ("" where none)."""
     return f" over the ground, with {tail:.1f} m/s from behind" if tail > 0.05 else ""

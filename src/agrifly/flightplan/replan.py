@@ -34,7 +34,7 @@ from ..optimizers.base import Stopping, stopped
 from ..planning.lattice import HEADINGS
 from ..planning.plan import plan, plan_arriving, plan_between, plan_departing
 from . import flight_plan_of
-from .ends import passing_headings, path_heading, tailwind_mps
+from .ends import ends_flight_s, passing_headings, path_heading, tailwind_mps
 from .rally import rally_sites
 from .loiter import rtl_radius
 from .returns import search_way_home, way_home_goal
@@ -283,15 +283,20 @@ def cover_mission(spec, *, callback=None):
     take-off and landing pass and whose files fail no check the first one's passed, the first with the first
     one's number of sorties is returned at once, else the one with the fewest sorties, then the shortest
     flight; otherwise the first, as it is.  Either way ``end_headings`` records what was tried
-    (``summary.json``'s ``end_headings``).
+    (``summary.json``'s ``end_headings``).  With an endurance, the sorties are split with room for their
+    take-off and landing: ``ends_s`` of :func:`~.ends.ends_flight_s` unless the settings give it.
 
     Returns
     -------
     CoverResult
     """
     callback = Stopping.of(callback)
-    first = cover(spec, callback=callback)
     fp, c = spec.flight_plan, spec.cover
+    if c.ends_s is None and c.endurance_s is not None:  # the sorties split with room for their ends
+        stops = {tuple(spec.start), tuple(spec.end)}
+        spec = replace(spec, cover=replace(c, ends_s=ends_flight_s(spec.for_files(), stops, END_HEADINGS)))
+        c = spec.cover
+    first = cover(spec, callback=callback)
     if not (fp.launch == "ground" or fp.finish == "land") or not first.feasibility.feasible or stopped(callback):
         return first
     failed = flight_plan_of(first).failed_checks

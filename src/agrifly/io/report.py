@@ -244,9 +244,11 @@ def sortie_limits_line(sprayer: dict, sorties: dict, flown: list) -> str:
     if sorties["endurance_s"] is None:
         endurance = "endurance not checked (no --endurance; the aircraft states none)"
     else:
+        ends = sorties.get("ends_s") or 0.0
         endurance = (f"endurance {sorties['endurance_s'] / 60:.1f} min less {100 * sorties['reserve']:g} % reserve: "
-                     f"{sorties['usable_s'] / 60:.1f} min a sortie (longest {max(x['flight_time_s'] for x in flown) / 60:.1f} "
-                     "min; take-off and landing not counted)")
+                     f"{sorties['usable_s'] / 60:.1f} min a sortie" + (f", {ends:.0f} s of it kept for the take-off and "
+                     "landing" if ends else "") + f" (longest {max(x['flight_time_s'] for x in flown) / 60:.1f} min "
+                     "home to home)")
     return f"sorties: {rate}flow {sprayer['flow_lpm']:.2f} L/min; {tank}; {endurance}"
 
 

@@ -116,7 +116,12 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     direction["order"] = {k: order_info[k] for k in ("order", "turn_length_m", "racetrack_turn_length_m")}
     direction["lane_count"] = [count_reason(w, wanted, edge) for w in field_widths(lanes_field, angle, wanted)]
     t_lanes = time.perf_counter()
-    budget, capacity = c.usable_s * ac.airspeed_mps, tank_capacity_m(c.tank_l, spec.evaluation.flow_lpm, spec.air_aircraft)
+    ends_s = c.ends_s or 0.0  # the take-off and landing fly part of the endurance outside the path
+    if ends_s >= c.usable_s:
+        raise AgriflyInputError(f"a sortie's take-off and landing alone fly {ends_s:.0f} s of the {c.usable_s:.0f} s its "
+                                f"endurance leaves past the {100 * c.reserve:g} % reserve; a longer endurance would help")
+    budget = (c.usable_s - ends_s) * ac.airspeed_mps
+    capacity = tank_capacity_m(c.tank_l, spec.evaluation.flow_lpm, spec.air_aircraft)
     sprayed = sprayed_along(spec, legs, radius) if np.isfinite(capacity) else None
     planned = {}
 
@@ -305,8 +310,9 @@ def _unreachable(c: CoverSettings, ac: FixedWing, far: Unreachable) -> str:
             if far.lane_xy is not None else "a planned sortie flies")
     return (f"the field is out of the aircraft's reach: {what} {far.needed_m:.0f} m of flight "
             f"({span(far.needed_m / ac.airspeed_mps)} at {ac.airspeed_mps:g} m/s), more than the "
-            f"{span(c.usable_s)} a sortie may fly ({span(c.endurance_s)} endurance less the {100 * c.reserve:g} % "
-            "reserve); a home nearer the field, a longer endurance or a smaller reserve would help")
+            f"{span(c.usable_s - (c.ends_s or 0.0))} a sortie may fly ({span(c.endurance_s)} endurance less the "
+            f"{100 * c.reserve:g} % reserve" + (f" and {span(c.ends_s)} of take-off and landing" if c.ends_s else "")
+            + "); a home nearer the field, a longer endurance or a smaller reserve would help")
 
 
 def cover_spec(terrain, field, *, home=None, end=None, aircraft: FixedWing | None = None, spray_agl_m=None,

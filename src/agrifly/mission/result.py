@@ -164,6 +164,7 @@ class CoverResult:
                       "cells": len({lane.cell for lane in self.lanes})},
             "sorties": {"count": int(self.sortie.max()) + 1, "tank_l": c.tank_l, "endurance_s": c.endurance_s,
                         "reserve": c.reserve, "usable_s": None if c.endurance_s is None else c.usable_s,
+                        "ends_s": c.ends_s,
                         "rate_lpha": c.rate_lpha, "max_flow_lpm": c.max_flow_lpm, "ferry_time_s": ev["ferry_time_s"]},
             "transit": self.transits,
             "evaluation": ev,
