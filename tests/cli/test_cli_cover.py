@@ -1,8 +1,8 @@
 """``agrifly cover`` from the command line: files, mission commands, refusals."""
 
 import csv
-from dataclasses import replace
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -197,7 +197,7 @@ def _geo_field(tmp_path, rings):
     (MAP_FIELD, ["--min-coverage", "1.5"], "the minimum coverage must lie in [0, 1], got 1.5"),
     (MAP_FIELD, ["--turn-radius-factor", "0.9"], "the turn radius factor must lie in [1, 10]"),
     (MAP_FIELD, ["--endurance", "0.5"], "the field is out of the aircraft's reach: a sortie that sprays the lane at"),
-    (MAP_FIELD, ["--endurance", "0.3"], "a sortie's take-off and landing alone fly 15 s of the 14 s its endurance leaves"),
+    (MAP_FIELD, ["--endurance", "0.3"], "a sortie's take-off and landing alone fly 15.1 s of the 14.4 s its endurance leaves"),
     (MAP_FIELD, ["--tank", "lots"], "--tank: expected none or a number, got 'lots'"),
     (MAP_FIELD, ["--reserve", "1"], "the reserve is a share of the endurance in [0, 1), got 1"),
     (MAP_FIELD, ["--endurance", "0"], "endurance must be"),
@@ -383,7 +383,8 @@ def test_the_sorties_leave_room_for_their_take_off_and_landing_within_the_endura
     endurance one had flown 143 s of the 141 s with its take-off and landing, FEASIBLE, files passing, and then
     its files failed their endurance check.  Each sortie's budget now keeps the longest take-off and landing
     off it (flat ground: ``h / tan(slope)`` of each line and the float strip, at the airspeed); the files' check
-    still holds a sortie split without that room (``ends_s=0``)."""
+    still holds a sortie split without that room (``ends_s=0``), which ``cover_mission`` then splits again with the
+    ends measured.  A return to launch after the sortie is not counted, and the check's line says so."""
     import math
 
     from agrifly.cli import main
@@ -392,13 +393,14 @@ def test_the_sorties_leave_room_for_their_take_off_and_landing_within_the_endura
     from agrifly.flightplan import flight_plan_of
     from agrifly.flightplan.ends import float_strip_m, landing_slope_rad, take_off_slope_rad
     from agrifly.flightplan.replan import cover_mission
+    from agrifly.mission import cover
 
     np.savez(tmp_path / "g.npz", heights=np.zeros((301, 301)), cell=np.array([0.0001, 0.0001]),
              origin=np.array([-84.3, 36.5]), crs="geographic")
     argv = ["cover", "--dem", str(tmp_path / "g.npz"), "--home", "-400,-400,25", "--aircraft", "aerosonde",
             "--spray-agl", "22", "--field", "-150,-150;150,-150;150,150;-150,150", "--no-figure", "--export", "plan"]
     assert main([*argv, "--endurance", "2.35", "--out", str(tmp_path / "a")]) == 2
-    assert "and 33 s of take-off and landing); a home nearer the field" in capsys.readouterr().err
+    assert "and 32.9 s of take-off and landing); a home nearer the field" in capsys.readouterr().err
     assert not (tmp_path / "a").exists()
     assert main([*argv, "--endurance", "3", "--out", str(tmp_path / "b")]) == 0
     assert "2.4 min a sortie, 33 s of it kept for the take-off and landing" in capsys.readouterr().out
@@ -411,9 +413,16 @@ def test_the_sorties_leave_room_for_their_take_off_and_landing_within_the_endura
     assert all(x["flight_time_s"] <= 144.0 - ends + 1e-6 for x in s["evaluation"]["sorties"])
     checks = [c for x in s["flight_plan"]["sorties"] for c in x["checks"] if c["name"] == "endurance"]
     assert len(checks) == s["sorties"]["count"] and all(c["ok"] and c["flown_s"] <= 144.0 for c in checks)
-    tight = cover_mission(replace(spec, cover=replace(spec.cover, ends_s=0.0)))  # split on the paths alone
-    failed = [c for x in flight_plan_of(tight).sorties for c in x.checks if c.name == "endurance" and not c.ok]
-    assert failed and all(c.figures["flown_s"] > 144.0 for c in failed)
+    tight = replace(spec, cover=replace(spec.cover, ends_s=0.0))  # split on the paths alone: the check catches it
+    failed = [c for x in flight_plan_of(cover(tight)).sorties for c in x.checks if c.name == "endurance" and not c.ok]
+    assert failed and all(c.figures["flown_s"] > 144.0 and c.figures["ends_s"] == pytest.approx(ends) for c in failed)
+    again = cover_mission(tight)  # split again with the ends its files measured
+    assert again.spec.cover.ends_s == pytest.approx(ends, rel=1e-6)
+    assert all(c.ok for x in flight_plan_of(again).sorties for c in x.checks if c.name == "endurance")
+    from agrifly.flightplan.build import _endurance_check
+
+    rtl = replace(again.spec, flight_plan=replace(again.spec.flight_plan, finish="rtl"))
+    assert "landing (the return to launch after it not counted), " in _endurance_check(rtl, again.path, None, None).line
 
 
 def test_a_rate_is_applied_over_the_lanes_as_laid_not_over_the_nominal_spacing(tmp_path):

@@ -243,19 +243,22 @@ def _sortie(spec, path, spray, tol: float, rtl_at_least_m: float = -math.inf) ->
 def _endurance_check(spec, path, take_off: dict | None, landing: dict | None) -> Check | None:
     """A tank mission's sortie as its file flies it, take-off climb and landing glide and float included,
     against the time its endurance leaves it, ``(1 - reserve) endurance`` (None without an endurance).  The
-    sorties are split on their paths alone: a sortie within the split had flown 143 s of a 141 s endurance
-    with its take-off and landing (2026-12-25)."""
+    split keeps room for the ends (:func:`~.ends.ends_flight_s`); a return to launch after the last waypoint,
+    or whatever the autopilot flies after a mission that ends in the air, is not counted, and the line says so."""
     cover = spec.cover
     if cover is None or cover.endurance_s is None:
         return None
     metres = float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
     ends = (take_off or {}).get("run_m", 0.0) + (landing or {}).get("run_m", 0.0) + (landing or {}).get("strip_m", 0.0)
-    flown = (metres + ends) / spec.air_aircraft.airspeed_mps
-    usable = (1.0 - cover.reserve) * cover.endurance_s
+    v = spec.air_aircraft.airspeed_mps
+    flown, usable = (metres + ends) / v, (1.0 - cover.reserve) * cover.endurance_s
     ok = flown <= usable + 1e-6
-    return Check("endurance", ok, f"endurance: the sortie flies {flown:.0f} s with its take-off and landing, "
+    after = {"rtl": " (the return to launch after it not counted)",
+             "none": " (what the autopilot flies after its last waypoint not counted)"}.get(spec.flight_plan.finish, "")
+    return Check("endurance", ok, f"endurance: the sortie flies {flown:.0f} s with its take-off and landing{after}, "
                  f"{'within' if ok else 'more than'} the {usable:.0f} s its {cover.endurance_s:.0f} s endurance "
-                 f"leaves past the {100 * cover.reserve:g} % reserve", {"flown_s": flown, "usable_s": usable})
+                 f"leaves past the {100 * cover.reserve:g} % reserve", {"flown_s": flown, "usable_s": usable,
+                                                                       "ends_s": ends / v})
 
 
 def _rally_if_needed(spec, path, home, items, check, alt, straight: bool = False):

@@ -461,8 +461,9 @@ def ends_flight_s(spec, stops, n: int = 72) -> float:
     """The longest a sortie of ``spec`` flies outside its path (s, at the airspeed): the take-off's climb out of
     home (``launch="ground"``) and the landing's glide and float at any of ``stops`` (``finish="land"``; a cover's
     sorties land at home, its last at the end point), each on the heading of ``n`` where it is longest among those
-    it passes on (a sortie on another fails its files and is flown again on one, :func:`~.replan.cover_mission`).
-    What a mission file's endurance check adds to the sortie's path (:func:`agrifly.flightplan.build`)."""
+    it passes on (0 where none does), an estimate made before the sorties' headings are known: a sortie's own
+    heading lies between these, and :func:`~.replan.cover_mission` splits again with the ends its files measured
+    where one fails its endurance check.  What that check adds to the sortie's path (:mod:`agrifly.flightplan.build`)."""
     fp, runs = spec.flight_plan, []
     if fp.launch == "ground":
         runs.append(max((f["run_m"] for _, check, f in _on_headings(spec, "take-off", n) if check.ok), default=0.0))
@@ -470,6 +471,8 @@ def ends_flight_s(spec, stops, n: int = 72) -> float:
         runs.append(max((f["run_m"] + f["strip_m"] for p in stops for _, check, f in
                          _on_headings(replace(spec, end=tuple(p)), "landing", n) if check.ok), default=0.0))
     return sum(runs) / spec.air_aircraft.airspeed_mps
+
+
 def _wind_note(tail: float) -> str:
     """`` over the ground, with 3.0 m/s from behind`` where a tailwind made the line shallower ("" where none)."""
     return f" over the ground, with {tail:.1f} m/s from behind" if tail > 0.05 else ""

@@ -265,6 +265,32 @@ def plan_mission(spec, *, callback=None):
 COVER_HEADINGS_APART_DEG = 30.0
 
 
+#: Splits made again with the take-off and landing a cover's files measured, where a sortie outlasts its endurance.
+ENDS_RESPLITS = 2
+
+
+def _room_for_ends(spec, result, callback):
+    """``(result, its spec, its flight plan or None)``: where a sortie's files fail their endurance check and its
+    take-off and landing flew longer than the ``ends_s`` kept for them (its heading lies between those
+    :func:`~.ends.ends_flight_s` sampled), the cover split again keeping the longest its files measured, at most
+    :data:`ENDS_RESPLITS` times (a split no sortie reaches keeps the one before)."""
+    plan = None
+    for _ in range(ENDS_RESPLITS):
+        if spec.cover.endurance_s is None or stopped(callback):
+            break
+        plan = flight_plan_of(result)
+        checks = [ch for sortie in plan.sorties for ch in sortie.checks if ch.name == "endurance"]
+        measured = max((ch.figures["ends_s"] for ch in checks), default=0.0)
+        if all(ch.ok for ch in checks) or measured <= (spec.cover.ends_s or 0.0) + 1e-9:
+            break
+        again = replace(spec, cover=replace(spec.cover, ends_s=measured))
+        try:
+            result, spec, plan = cover(again, callback=callback), again, None
+        except AgriflyInputError:  # no sortie reaches a lane with that much kept
+            break
+    return result, spec, plan
+
+
 def cover_mission(spec, *, callback=None):
     """:func:`~agrifly.mission.cover.cover` of ``spec``, with a take-off and a landing that pass where it asks
     for them: :func:`plan_mission`'s rule for a whole-field mission.
@@ -284,7 +310,8 @@ def cover_mission(spec, *, callback=None):
     one's number of sorties is returned at once, else the one with the fewest sorties, then the shortest
     flight; otherwise the first, as it is.  Either way ``end_headings`` records what was tried
     (``summary.json``'s ``end_headings``).  With an endurance, the sorties are split with room for their
-    take-off and landing: ``ends_s`` of :func:`~.ends.ends_flight_s` unless the settings give it.
+    take-off and landing: ``ends_s`` of :func:`~.ends.ends_flight_s` unless the settings give it, and split
+    again with the ends measured where a sortie's files still fail their endurance check (:func:`_room_for_ends`).
 
     Returns
     -------
@@ -296,10 +323,11 @@ def cover_mission(spec, *, callback=None):
         stops = {tuple(spec.start), tuple(spec.end)}
         spec = replace(spec, cover=replace(c, ends_s=ends_flight_s(spec.for_files(), stops, END_HEADINGS)))
         c = spec.cover
-    first = cover(spec, callback=callback)
+    first, spec, files_plan = _room_for_ends(spec, cover(spec, callback=callback), callback)
+    c = spec.cover
     if not (fp.launch == "ground" or fp.finish == "land") or not first.feasibility.feasible or stopped(callback):
         return first
-    failed = flight_plan_of(first).failed_checks
+    failed = (files_plan or flight_plan_of(first)).failed_checks
     free = {"take-off": c.take_off_heading_deg is None, "landing": c.landing_heading_deg is None}
     failing = [w for w in ("landing", "take-off") if w in failed and free[w]]
     if not failing:

@@ -247,8 +247,8 @@ def sortie_limits_line(sprayer: dict, sorties: dict, flown: list) -> str:
         ends = sorties.get("ends_s") or 0.0
         endurance = (f"endurance {sorties['endurance_s'] / 60:.1f} min less {100 * sorties['reserve']:g} % reserve: "
                      f"{sorties['usable_s'] / 60:.1f} min a sortie" + (f", {ends:.0f} s of it kept for the take-off and "
-                     "landing" if ends else "") + f" (longest {max(x['flight_time_s'] for x in flown) / 60:.1f} min "
-                     "home to home)")
+                     "landing" if ends else "") + f" (the longest sortie's path {max(x['flight_time_s'] for x in flown) / 60:.1f} "
+                     "min)")
     return f"sorties: {rate}flow {sprayer['flow_lpm']:.2f} L/min; {tank}; {endurance}"
 
 

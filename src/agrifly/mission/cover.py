@@ -117,9 +117,10 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     direction["lane_count"] = [count_reason(w, wanted, edge) for w in field_widths(lanes_field, angle, wanted)]
     t_lanes = time.perf_counter()
     ends_s = c.ends_s or 0.0  # the take-off and landing fly part of the endurance outside the path
-    if ends_s >= c.usable_s:
-        raise AgriflyInputError(f"a sortie's take-off and landing alone fly {ends_s:.0f} s of the {c.usable_s:.0f} s its "
-                                f"endurance leaves past the {100 * c.reserve:g} % reserve; a longer endurance would help")
+    if ends_s >= c.usable_s - 1e-6:
+        raise AgriflyInputError(f"a sortie's take-off and landing alone fly {ends_s:.1f} s of the {c.usable_s:.1f} s its "
+                                f"endurance leaves past the {100 * c.reserve:g} % reserve; a longer endurance, a smaller "
+                                "reserve or a lower home would help")
     budget = (c.usable_s - ends_s) * ac.airspeed_mps
     capacity = tank_capacity_m(c.tank_l, spec.evaluation.flow_lpm, spec.air_aircraft)
     sprayed = sprayed_along(spec, legs, radius) if np.isfinite(capacity) else None
@@ -303,8 +304,8 @@ def _liquid(parts, ac: FixedWing, flow_lpm: float) -> list[float]:
 
 def _unreachable(c: CoverSettings, ac: FixedWing, far: Unreachable) -> str:
     """The one line refusing a field no sortie can reach and return from."""
-    def span(seconds: float) -> str:
-        return f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.1f} min"
+    def span(seconds: float) -> str:  # tenths where whole seconds could show the need and the budget equal
+        return f"{seconds:.1f} s" if seconds < 120 else f"{seconds / 60:.2f} min"
 
     what = (f"a sortie that sprays the lane at ({far.lane_xy[0]:.0f}, {far.lane_xy[1]:.0f}) m needs at least"
             if far.lane_xy is not None else "a planned sortie flies")
