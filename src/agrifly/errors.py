@@ -140,8 +140,8 @@ def _show(value) -> str:
     import numpy as np  # as in require_finite
 
     arr = np.asarray(value)
-    if arr.ndim == 0:
-        return repr(value)
+    if arr.ndim == 0:  # a NumPy scalar as the number it is: "0.0", not "np.float64(0.0)"
+        return repr(value.item() if isinstance(value, np.generic) else value)
     return " ".join(np.array2string(arr, threshold=8, precision=4).split())  # one line: a 2-D array's rows had broken it
 
 

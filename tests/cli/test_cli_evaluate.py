@@ -57,6 +57,7 @@ def test_evaluate_human_output(tmp_path, capsys):
         ("x,y,z\n1,2,3\n4,nan,6\n", "line 3: NaN or infinite"),
         ("", "is empty"),
         ("x,y,z\n500,500,3\n600,600,3\n", "entirely outside the map"),
+        ("x,y,z\n50,50,20\n50,50,20\n", "a path needs at least two distinct samples, got one point repeated"),
     ],
 )
 def test_evaluate_bad_files(tmp_path, capsys, content, fragment):
@@ -139,3 +140,16 @@ def test_evaluate_over_a_field_in_a_wind_counts_the_spray_where_it_lands(tmp_pat
     assert main(["evaluate", str(cov / "path.csv"), "--dem", str(tmp_path / "g.npz"), "--swath", repr(ev["counted_width_m"]),
                  "--wind", "3,90", "--polygon", field, "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["coverage_rate"] == pytest.approx(ev["coverage_rate"], abs=0.01)
+
+
+def test_a_path_spraying_off_the_terrain_is_said_to_lose_that_spray(tmp_path, capsys):
+    """Half of this pass lies beyond map1's east edge (x 200): the grid ends with the terrain, so its spray there
+    is not counted, and evaluate had said nothing of it (a review, 2026-12-25).  With the sprayer off beyond the
+    edge nothing is lost, and nothing is said."""
+    f = write_line(tmp_path, [(100, 100, 20), (200, 100, 20), (300, 100, 20)])
+    assert main(["evaluate", str(f), "--json"]) == 0
+    err = capsys.readouterr().err
+    assert "1 of 3 samples of the path spray off the terrain (x in [0, 200], y in [0, 200])" in err
+    f.write_text("x,y,z,spray\n100,100,20,1\n200,100,20,0\n300,100,20,0\n")
+    assert main(["evaluate", str(f), "--json"]) == 0
+    assert "off the terrain" not in capsys.readouterr().err

@@ -115,6 +115,10 @@ def test_export_command_and_formats(tmp_path, capsys, planned):
                  "--waypoint-tolerance", "0.5", "--out", str(out)]) == 0
     assert sorted(p.name for p in out.iterdir()) == ["mission.param", "mission.waypoints", "path.kml"]
     assert "within" in capsys.readouterr().out
+    (out / "notes.txt").write_text("mine")  # an export again, of the geometry only: the mission files of the
+    assert main(["export", str(src / "path.csv"), "--origin", "46.5,7.5,600", "--export", "geojson",  # one before
+                 "--out", str(out)]) == 0  # had stayed beside it, there to be flown by `agrifly simulate DIR`
+    assert sorted(p.name for p in out.iterdir()) == ["notes.txt", "path.geojson"]
     assert main(["export", str(src / "path.csv"), "--export", "gpx", "--out", str(tmp_path / "y")]) == 2
     assert "unknown export format 'gpx'" in capsys.readouterr().err
     assert not (tmp_path / "y").exists()

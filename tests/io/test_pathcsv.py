@@ -67,3 +67,20 @@ def test_a_sprayer_state_or_sortie_that_is_no_whole_number_is_refused_not_trunca
         (tmp_path / "p.csv").write_text(f"x,y,z,{column}\n0,0,10,1\n1,0,10,{value}\n")
         with pytest.raises(AgriflyInputError, match=rf"line 3: expected {what} in column {column}$"):
             read_path_csv(tmp_path / "p.csv", PATH_COLUMNS)
+
+
+def test_python_s_own_number_literals_and_a_lat_without_its_lon_are_refused(tmp_path):
+    """``float("1_0")`` is 10 in Python, not in a CSV; a lat column without lon had been passed over (a review)."""
+    import pytest
+
+    from agrifly.errors import AgriflyInputError
+    from agrifly.io.pathcsv import PATH_COLUMNS, check_placed
+    from agrifly.terrain.geo import GeoReference
+
+    (tmp_path / "p.csv").write_text("x,y,z\n0,0,10\n1_0,0,10\n")
+    with pytest.raises(AgriflyInputError, match="line 3: expected numbers in columns x,y,z"):
+        read_path_csv(tmp_path / "p.csv")
+    (tmp_path / "q.csv").write_text("x,y,z,lat\n0,0,10,25.0\n10,0,10,25.0\n")
+    path, cols = read_path_csv(tmp_path / "q.csv", PATH_COLUMNS)
+    with pytest.raises(AgriflyInputError, match="has a lat column without its lon: give both or neither"):
+        check_placed(path, cols, GeoReference(25.0, 102.7, 0.0), "q.csv")

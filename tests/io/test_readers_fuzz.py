@@ -63,10 +63,28 @@ def _asc(tmp_path, header, body):
     ("ncols 200000\nnrows 200000\nxllcorner 0\nyllcorner 0\ncellsize 1\n", "1", "the limit is"),
     ("ncols 1\nnrows 1\nxllcorner 0\nyllcorner 0\ncellsize 1\n", "1", "at least 2 x 2"),
     ("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\nNODATA_value -9999\n", "-9999 -9999\n-9999 1", "nodata cells"),
+    # a review's (2026-12-25): a row past nrows, which had been dropped unsaid (placing the grid a cell off
+    # where nrows undercounts), a key given twice or two that contradict (the last or one had won), a key not
+    # of the format (it had been reported as a value not a number), a cell size missing (reported as dx)
+    ("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\n", "1 2\n3 4\n5 6\n", "holds 3 lines of data for the 2 rows"),
+    ("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\ncellsize 2\n", "1 2\n3 4\n", "cellsize twice"),
+    ("ncols 2\nnrows 2\nxllcorner 0\nxllcenter 5\nyllcorner 0\ncellsize 1\n", "1 2\n3 4\n", "both xllcorner and xllcenter"),
+    ("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\nbyteorder LSBFIRST\n", "1 2\n3 4\n", "'byteorder', which"),
+    ("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\n", "1 2\n3 4\n", "lacks the header field cellsize"),
 ])
 def test_malformed_asc(tmp_path, header, body, fragment):
     with pytest.raises(AgriflyInputError, match=fragment):
         load_dem(_asc(tmp_path, header, body))
+
+
+def test_an_asc_with_blank_lines_round_its_header_or_rows_wrapped_is_read_as_given(tmp_path):
+    """A blank line before or inside the header had been taken for data ("a value that is not a number")."""
+    z = np.array([[1.0, 2.0, 3.0], [4.0, 5.0, 6.0]])  # south row first
+    for text in ("\nncols 3\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 10\n4 5 6\n1 2 3\n",
+                 "ncols 3\nnrows 2\n\nxllcorner 0\nyllcorner 0\ncellsize 10\n\n4 5\n6 1\n2 3\n"):
+        (tmp_path / "b.asc").write_text(text)
+        dem = load_dem(tmp_path / "b.asc")
+        assert np.array_equal(dem.terrain.heights, z) and (dem.terrain.bounds.xmin, dem.terrain.bounds.xmax) == (5.0, 25.0)
 
 
 def _npy_bytes(shape, dtype="<f8", payload=b""):

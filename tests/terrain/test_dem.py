@@ -34,6 +34,49 @@ def test_geotiff_geo_reference_round_trip(tmp_path):
     assert la == pytest.approx(lat, abs=2e-7) and lo == pytest.approx(lon, abs=2e-7)
 
 
+def test_a_geotiff_s_scale_offset_units_bands_and_datum_are_read_or_said(tmp_path):
+    """Heights packed in integers with a scale and offset (GDAL's) are unpacked; a CRS in feet is refused (every
+    distance would be 3.28 times too long); a second band and a datum other than WGS84 are said (a review found
+    the heights 10 times too steep, and the distances in feet, silently)."""
+    import warnings
+
+    import rasterio
+    from affine import Affine
+
+    packed = tmp_path / "packed.tif"
+    with rasterio.open(packed, "w", driver="GTiff", height=5, width=5, count=1, dtype="int16", crs="EPSG:32648",
+                       transform=Affine(10, 0, 995, 0, -10, 2045)) as dst:
+        dst.write(np.round((Z[::-1] - 100.0) * 10).astype("int16"), 1)
+        dst.scales, dst.offsets = (0.1,), (100.0,)
+    assert load_dem(packed).terrain.height(*POINTS) == pytest.approx(expected(*POINTS))
+    with pytest.raises(AgriflyInputError, match=r"is in US survey foot \(0.3048\d* m\), not metres: reproject"):
+        load_dem(write_tif(tmp_path / "feet.tif", crs="EPSG:2229"))
+    with rasterio.open(tmp_path / "two.tif", "w", driver="GTiff", height=5, width=5, count=2, dtype="float64",
+                       crs="EPSG:32648", transform=Affine(10, 0, 995, 0, -10, 2045)) as dst:
+        dst.write(np.stack([Z[::-1], Z[::-1] + 1000.0]))
+    with pytest.warns(UserWarning, match="has 2 bands: the heights are read from band 1 only"):
+        assert load_dem(tmp_path / "two.tif").terrain.height(*POINTS) == pytest.approx(expected(*POINTS))
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        with rasterio.open(tmp_path / "nad27.tif", "w", driver="GTiff", height=5, width=5, count=1, dtype="float64",
+                           crs="EPSG:4267", transform=Affine(1e-4, 0, 102.7, 0, -1e-4, 25.0005)) as dst:
+            dst.write(Z[::-1], 1)
+        load_dem(tmp_path / "nad27.tif")
+    assert any("not WGS84: its degrees are taken as WGS84's" in str(w.message) for w in seen)
+
+
+@pytest.mark.parametrize("arrays, fragment", [
+    ({"CRS": "geographic"}, "holds the keys CRS, which a DEM .npz does not have"),  # its degrees had been metres
+    ({"nodata_value": 120.0}, "holds the keys nodata_value, which"),
+    ({"z": Z}, "two arrays of one meaning"),
+    ({"cellsize": 10.0}, "two arrays of one meaning"),
+])
+def test_an_npz_key_agrifly_would_not_read_is_refused_not_dropped(tmp_path, arrays, fragment):
+    np.savez(tmp_path / "d.npz", heights=Z, cell=10.0, origin=(1000.0, 2000.0), **arrays)
+    with pytest.raises(AgriflyInputError, match=fragment):
+        load_dem(tmp_path / "d.npz")
+
+
 def test_geographic_grid_is_converted_to_metres(tmp_path):
     # 0.01 degree nodes around 45 N: north spacing = M(45) * pi/180 * 0.01
     z = np.arange(25.0).reshape(5, 5)

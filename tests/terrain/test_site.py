@@ -80,3 +80,16 @@ def test_a_latitude_out_of_range_that_fits_as_a_longitude_is_called_swapped():
     with pytest.raises(AgriflyInputError) as e:
         geo.from_geo(100.0, 200.0)
     assert "swapped" not in str(e.value)
+
+
+def test_a_window_in_degrees_is_refused_in_the_degrees_it_was_given(tmp_path):
+    """A window of no height, or reaching past the DEM, had been refused in local metres the user never gave."""
+    np.savez(tmp_path / "geo.npz", heights=np.zeros((41, 41)), cell=1e-4, origin=(102.7, 25.0), crs="geographic")
+    src = open_source(dem=str(tmp_path / "geo.npz"))
+    with pytest.raises(AgriflyInputError, match=r"with LAT1 != LAT2 and LON1 != LON2, got 25.0005,102.7005,25.0005,"):
+        src.load(window_geo=(25.0005, 102.7005, 25.0005, 102.7035))
+    with pytest.raises(AgriflyInputError, match=r"the window 24.9,102.7005 to 25.0035,102.7035 reaches beyond the DEM, "
+                                                 r"which spans latitude 25.00000 to 25.00400 and longitude 102.70000"):
+        src.load(window_geo=(24.9, 102.7005, 25.0035, 102.7035))
+    inside = src.load(window_geo=(25.001, 102.701, 25.003, 102.703)).terrain.bounds
+    assert inside.xmax - inside.xmin >= 0.002 * 111_320 * np.cos(np.radians(25.002)) - 11.0

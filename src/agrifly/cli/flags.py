@@ -49,7 +49,7 @@ def _terrain(p) -> None:
     _flags(p, [
         ("--map", str, map_names(), "preset map (default map1 unless --dem)"),
         ("--dem", str, "FILE", "elevation model: .tif (extra geo), .asc, .npy, .npz"),
-        ("--dem-cell", float, "M", "cell size of a .npy/.npz DEM that does not say it"),
+        ("--dem-cell", float, "M", "cell size of a .npy/.npz DEM that does not say it (degrees for crs 'geographic')"),
         ("--dem-origin", str, "X,Y", "x,y of the first node of a .npy/.npz DEM that does not say it"),
         ("--window", str, "XMIN,YMIN,XMAX,YMAX", "read only this part of the DEM: metres east/north of a geographic "
          "DEM's centre, or a projected one's own coordinates"),

@@ -45,10 +45,11 @@ def atomic_write_text(path: str | os.PathLike, text: str) -> None:
     atomic_write_bytes(path, text.encode("utf-8"))
 
 
-#: A run's mission files: when a run writes any, those of an earlier run into the same directory
-#: that it does not write again are removed (a tank mission's ``mission-2.plan`` beside a later
-#: single ``mission.plan`` would be flown as part of it).
-MISSION_FILE = re.compile(r"^mission(-\d+)?\.(plan|waypoints|rally)$")
+#: An export's files (mission files, their parameters, the path's geometry): when an export writes any, those
+#: of an earlier one into the same directory that it does not write again are removed (a tank mission's
+#: ``mission-2.plan`` beside a later single ``mission.plan`` would be flown as part of it, and an export of
+#: the geometry alone had left the mission files of another path beside it).
+MISSION_FILE = re.compile(r"^(mission(-\d+)?\.(plan|waypoints|rally)|mission\.param|path\.(geojson|kml))$")
 #: Every output of a plan or cover run (its ``path.csv`` and ``summary.json`` aside): a run writing those
 #: removes the others an earlier run left that it does not write again (a run with ``--export none`` had
 #: left the mission files of the map1 run before it beside its own map2 path, there to be flown).
@@ -72,7 +73,7 @@ def write_files(out_dir: str | os.PathLike, contents: dict[str, bytes]) -> dict[
 
     If ``out_dir`` did not exist and a write fails, it is removed again.  The outputs of an earlier
     run that this one does not rewrite are removed: all of them for a run's outputs (:data:`RUN_FILE`),
-    the mission files for mission files (:data:`MISSION_FILE`).
+    an export's for an export's files (:data:`MISSION_FILE`).
     """
     out_dir = out_directory(out_dir)
     created = not out_dir.exists()

@@ -102,7 +102,10 @@ def _geojson_features(doc, what: str) -> list[tuple]:
             p = obj.get("properties") or {}
             if not isinstance(p, dict):
                 raise AgriflyInputError(f"{what}: a Feature's properties must be an object, got {json.dumps(p)[:40]}")
-            walk(obj.get("geometry") or {}, p, p.get("name"))
+            if obj.get("geometry") is None:  # RFC 7946 3.2: an unlocated feature
+                warnings.warn(f"{what}: a Feature without a geometry ({p.get('name') or 'unnamed'}) is passed over")
+                return
+            walk(obj["geometry"], p, p.get("name"))
         elif t in ("Polygon", "LineString", "Point"):
             geometry(t, name, obj.get("coordinates"), props)
         elif t in ("MultiPolygon", "MultiLineString", "MultiPoint"):
@@ -125,10 +128,12 @@ def _tag(tag: str) -> str:
 
 def _kml_coordinates(el) -> list[list[str]]:
     """The first ``coordinates`` below ``el`` as ``[lon, lat(, alt)]`` string lists ([] if none)."""
-    for c in el.iter():
-        if _tag(c.tag) == "coordinates":
-            return [t.split(",") for t in (c.text or "").split()]
-    return []
+    return next(iter(_kml_all_coordinates(el)), [])
+
+
+def _kml_all_coordinates(el) -> list[list[list[str]]]:
+    """Every ``coordinates`` below ``el``, each as :func:`_kml_coordinates` gives it."""
+    return [[t.split(",") for t in (c.text or "").split()] for c in el.iter() if _tag(c.tag) == "coordinates"]
 
 
 def _kml_features(data: bytes, what: str) -> list[tuple]:
@@ -156,13 +161,13 @@ def _kml_features(data: bytes, what: str) -> list[tuple]:
             outer, inner = None, []
             for child in geom:
                 if _tag(child.tag) in ("outerBoundaryIs", "innerBoundaryIs"):
-                    ring = _kml_coordinates(child)
-                    if not ring:
+                    rings = _kml_all_coordinates(child)  # an innerBoundaryIs may hold several LinearRings
+                    if not rings or not all(rings):
                         raise AgriflyInputError(f"{what}: a LinearRing without coordinates")
                     if _tag(child.tag) == "outerBoundaryIs":
-                        outer = ring
+                        outer = rings[0]
                     else:
-                        inner.append(ring)
+                        inner += rings
             if outer is None:
                 raise AgriflyInputError(f"{what}: a Polygon without an outerBoundaryIs")
             out.append(("Polygon", name, [outer, *inner], props))
@@ -188,6 +193,8 @@ def _lonlat(items, what: str, at_least: int = 0) -> np.ndarray:
         raise AgriflyInputError(f"{what}: coordinates must be [longitude, latitude] pairs") from None
     if len(a) < at_least:
         raise AgriflyInputError(f"{what}: a ring needs at least three vertices, got {len(a)}")
+    if not np.isfinite(a).all():
+        raise AgriflyInputError(f"{what}: a coordinate is not a finite number (NaN or infinite)")
     if not (np.all(np.abs(a[:, 0]) <= 180) and np.all(np.abs(a[:, 1]) <= 90)):
         if swap_fits(a[:, 1], a[:, 0]):
             raise AgriflyInputError(f"{what}: latitudes outside [-90, 90] (first point {a[0, 0]:g},{a[0, 1]:g}); "
@@ -226,9 +233,13 @@ def read_field(source, geo=None, *, what: str = "the field") -> Field:
         return Field.from_vertices(source, what)
     name = os.fspath(source)
     label = f"{what} {name!r}"
-    polys = [coords for kind, _, coords, _ in read_features(name, label) if kind == "Polygon"]
+    features = read_features(name, label)
+    polys = [coords for kind, _, coords, _ in features if kind == "Polygon"]
     if not polys:
         raise AgriflyInputError(f"{label} holds no polygon")
+    others = sorted({kind for kind, *_ in features if kind != "Polygon"})
+    if others:  # nothing in the file is dropped unsaid
+        warnings.warn(f"{label}: its {' and '.join(k + 's' for k in others)} are not part of the field (its polygons are)")
     rings = [[_lonlat(r, label, at_least=3) for r in (rs or [])] for rs in polys]
     if geo is None:
         raise AgriflyInputError(f"{label} is in longitude/latitude and this terrain has no geographic "
@@ -238,6 +249,8 @@ def read_field(source, geo=None, *, what: str = "the field") -> Field:
 
 
 def _number(props: dict, key: str, what: str) -> float:
+    if isinstance(props.get(key), bool):  # float(True) is 1.0: a mast 1 m high nobody meant
+        raise AgriflyInputError(f"{what}: {key} must be a number, got {json.dumps(props[key])}")
     try:
         v = float(props[key])
     except KeyError:
@@ -322,8 +335,8 @@ def read_obstacles(filename, geo, terrain, margin_m: float, *, what: str = "the 
         item = f"{what}, {label!r}"
         if kind == "Polygon":
             rings = [_local(_lonlat(r, item), geo) for r in (coords or [])]
-            if not rings or len(rings[0]) < 3:
-                raise AgriflyInputError(f"{item}: a no-fly zone needs a ring of at least three vertices")
+            if not rings or any(len(r) < 3 for r in rings):  # its holes too: shapely raises on fewer
+                raise AgriflyInputError(f"{item}: a no-fly zone needs rings (and holes) of at least three vertices")
             rings = [np.vstack([r, r[:1]]) if not np.allclose(r[0], r[-1]) else r for r in rings]
             poly = Polygon(rings[0], rings[1:])
             if not poly.is_valid or poly.area <= 0:

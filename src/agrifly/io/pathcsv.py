@@ -82,7 +82,7 @@ def read_path_csv(filename, columns: dict | None = None):
             if len(rows) >= MAX_PATH_SAMPLES:
                 raise AgriflyInputError(f"path file {name!r} has more than {MAX_PATH_SAMPLES} samples")
             try:
-                values = [float(row[i]) for i in idx]
+                values = [_number(row[i]) for i in idx]
             except (ValueError, IndexError):
                 raise AgriflyInputError(
                     f"path file {name!r}, line {line_no}: expected numbers in columns x,y,z, got {row[:4]!r}"
@@ -91,7 +91,7 @@ def read_path_csv(filename, columns: dict | None = None):
             lines.append(line_no)
             for k, i in extra.items():
                 try:
-                    value = row[i].strip() if wanted[k] is str else float(row[i])
+                    value = row[i].strip() if wanted[k] is str else _number(row[i])
                     if wanted[k] is not str and not math.isfinite(value):
                         raise ValueError(value)
                     if wanted[k] is int and not (value == int(value) and 0 <= value <= (1 if k == "spray" else 2**31)):
@@ -129,12 +129,22 @@ PATH_COLUMNS = {"spray": int, "sortie": int, "lat": float, "lon": float, "alt_am
 PLACED_TOLERANCE_M = 0.5
 
 
+def _number(text: str) -> float:
+    """A CSV cell's number; not Python's own literals beyond a number's (``float("1_0")`` is 10)."""
+    if "_" in text:
+        raise ValueError(text)
+    return float(text)
+
+
 def check_placed(path: np.ndarray, columns: dict, geo, name: str) -> None:
     """Refuse a path file whose ``lat,lon`` (and ``alt_amsl``) columns put it elsewhere than ``geo`` puts
     its ``x,y,z``: a path planned with another ``--origin`` (or over another DEM) would be flown there
     (mission files are written in latitude and longitude), hundreds of kilometres from where it was planned.
     Files without those columns (hand-made paths) are taken as given."""
     lat, lon, alt = (columns.get(k) for k in ("lat", "lon", "alt_amsl"))
+    if (lat is None) != (lon is None):  # one of the two places nothing: it had been passed over unsaid
+        raise AgriflyInputError(f"path file {name!r} has a {'lat' if lon is None else 'lon'} column without its "
+                                f"{'lon' if lon is None else 'lat'}: give both or neither")
     if geo is None or lat is None or lon is None:
         return
     x, y = geo.from_geo(lat, lon)

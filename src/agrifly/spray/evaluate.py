@@ -244,7 +244,16 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
     path = require_finite("path", path)
     if path.ndim != 2 or path.shape[1] != 3 or path.shape[0] < 2:
         raise AgriflyInputError(f"a path needs at least two x,y,z samples, got shape {path.shape}")
-    terrain.bounds.reached(path[:, 0], path[:, 1], "the path")  # had scored coverage 0.0, as if it were a result
+    if np.all(path == path[0]):  # one point repeated: every figure 0, as if it were a result (export refuses it)
+        raise AgriflyInputError("a path needs at least two distinct samples, got one point repeated")
+    inside = terrain.bounds.reached(path[:, 0], path[:, 1], "the path")  # had scored coverage 0.0, as if a result
+    given = None if spray is None else np.asarray(spray)
+    usable = given is not None and given.shape == inside.shape and given.dtype.kind in "biuf"  # else refused below
+    off = ~inside & (given != 0) if usable else ~inside
+    if off.any():  # the grid ends with the terrain: the spray released beyond it is not counted
+        b = terrain.bounds
+        warnings.warn(f"{int(off.sum())} of {len(path)} samples of the path spray off the terrain (x in "
+                      f"[{b.xmin:g}, {b.xmax:g}], y in [{b.ymin:g}, {b.ymax:g}]): their spray is not counted")
     if extent not in GRID_EXTENTS:
         raise AgriflyInputError(f"extent must be one of {', '.join(GRID_EXTENTS)}, got {extent!r}")
     if isinstance(polygon, str):  # the command line's form

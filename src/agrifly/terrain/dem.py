@@ -119,7 +119,7 @@ def _open_asc(name: str) -> _Raster:
         if b"\x00" in head:
             raise AgriflyInputError(f"{name!r} is binary, not an ESRI ASCII grid")
         fh.seek(0)
-        n_header = 0
+        start = 0  # the offset of the data: after the header and any blank lines round it
         while True:
             line = fh.readline()
             if not line:
@@ -128,15 +128,30 @@ def _open_asc(name: str) -> _Raster:
                 parts = line.decode("ascii").split()
             except UnicodeDecodeError:
                 raise AgriflyInputError(f"{name!r} is not an ESRI ASCII grid (non-ASCII bytes)") from None
-            if len(parts) == 2 and parts[0].lower() in keys:
-                header[parts[0].lower()] = parts[1]
-                n_header += 1
-            elif parts or n_header:
+            if not parts:
+                start = fh.tell()
+                continue
+            if len(parts) != 2 or not parts[0][:1].isalpha():
                 break
+            key = parts[0].lower()
+            if key not in keys:  # it had been taken for a value: "holds a value that is not a number"
+                raise AgriflyInputError(f"ESRI ASCII grid {name!r} has the header field {parts[0]!r}, which it does "
+                                        f"not know (it reads {', '.join(sorted(keys))})")
+            if key in header:
+                raise AgriflyInputError(f"ESRI ASCII grid {name!r} gives the header field {key} twice")
+            header[key], start = parts[1], fh.tell()
+        # the data's lines, counted once without parsing them: rows beyond nrows had been dropped unsaid
+        fh.seek(start)
+        lines = (line for line in fh if line.strip())
+        first_values = len(next(lines, b"").split())
+        data_lines = (first_values > 0) + sum(1 for _ in lines)
+    for a, b in (("xllcorner", "xllcenter"), ("yllcorner", "yllcenter"), ("cellsize", "dx"), ("cellsize", "dy")):
+        if a in header and b in header:
+            raise AgriflyInputError(f"ESRI ASCII grid {name!r} gives both {a} and {b}: give one")
     try:
         nx = int(header["ncols"])
         ny = int(header["nrows"])
-        if "cellsize" in header:
+        if "cellsize" in header or not ("dx" in header or "dy" in header):
             cx = cy = float(header["cellsize"])
         else:
             cx, cy = float(header["dx"]), float(header["dy"])
@@ -151,6 +166,9 @@ def _open_asc(name: str) -> _Raster:
         raise AgriflyInputError(f"DEM {name!r} must be at least 2 x 2 cells, got {ny} x {nx}")
     require_positive("cellsize", cx)
     require_positive("cellsize", cy)
+    if first_values == nx and data_lines > ny:  # one row per line: no more lines than rows (wrapped rows take more)
+        raise AgriflyInputError(f"ESRI ASCII grid {name!r} holds {data_lines} lines of data for the {ny} rows its "
+                                "header declares (nrows)")
 
     def read(j0, j1, i0, i1):
         # the file lists the northern row first: file rows ny-1-j1 .. ny-1-j0.  With one
@@ -158,8 +176,7 @@ def _open_asc(name: str) -> _Raster:
         first, last = ny - 1 - j1, ny - 1 - j0
         rows = []
         with open(name, "rb") as fh:
-            for _ in range(n_header):
-                fh.readline()
+            fh.seek(start)
             data_lines = 0
             for line in fh:
                 if not line.strip():
@@ -175,8 +192,7 @@ def _open_asc(name: str) -> _Raster:
             raise AgriflyInputError(f"ESRI ASCII grid {name!r} holds a value that is not a number") from None
         if block.size != (last - first + 1) * nx:  # not one row per line: parse it all
             with open(name, "rb") as fh:
-                for _ in range(n_header):
-                    fh.readline()
+                fh.seek(start)
                 try:
                     values = np.array(fh.read().split(), dtype=float)
                 except ValueError:
@@ -241,9 +257,15 @@ def _open_npz(name: str, cell, origin, ext: str) -> _Raster:
                     with zf.open(info) as fh:
                         _safe_npy_header(fh, name)
             members = {i.filename[:-4] if i.filename.endswith(".npy") else i.filename: i for i in infos}
-            key = next((k for k in ("heights", "z", "elevation", "dem") if k in members), None)
-            if key is None:
+            names = [k for k in _NPZ_HEIGHTS if k in members]
+            if not names:
                 raise AgriflyInputError(f"{name!r} has no 'heights' array (keys: {', '.join(sorted(members)) or 'none'})")
+            unknown = sorted(set(members) - set(_NPZ_HEIGHTS) - set(_NPZ_KEYS))
+            if len(names) > 1 or "cell" in members and "cellsize" in members or unknown:  # none is dropped unsaid
+                raise AgriflyInputError(f"{name!r} holds " + (f"the keys {', '.join(unknown)}, which a DEM .npz does not "
+                                        f"have (it has {', '.join([*_NPZ_HEIGHTS[:1], *_NPZ_KEYS])}: names are "
+                                        "case-sensitive)" if unknown else "two arrays of one meaning: give one"))
+            key = names[0]
             with np.load(name, allow_pickle=False) as f:  # the small members; the heights lazily where stored
                 data = {k: f[k] for k in f.files if k != key}
                 z = _stored_member(name, members[key])
@@ -305,6 +327,11 @@ def _open_npz(name: str, cell, origin, ext: str) -> _Raster:
     return _Raster(z.shape[0], z.shape[1], ox, oy, cx, cy, geographic, "", read)
 
 
+#: The keys of a DEM .npz: the heights under one of these names, and the optional others.
+_NPZ_HEIGHTS = ("heights", "z", "elevation", "dem")
+_NPZ_KEYS = ["cell", "cellsize", "origin", "crs", "nodata"]
+
+
 def _open_geotiff(name: str) -> _Raster:
     try:
         import rasterio  # lazy: the extra geo, needed for GeoTIFF only
@@ -314,9 +341,19 @@ def _open_geotiff(name: str) -> _Raster:
     try:
         with rasterio.open(name) as src:
             height, width, nodata, t, crs = src.height, src.width, src.nodata, src.transform, src.crs
-            tags = {**src.tags(), **src.tags(1)}
+            tags, bands, scale, offset = {**src.tags(), **src.tags(1)}, src.count, src.scales[0], src.offsets[0]
     except Exception as exc:  # rasterio raises its own error types for corrupt files
         raise AgriflyInputError(f"{name!r} is not a readable GeoTIFF ({str(exc).splitlines()[0][:120]})") from None
+    if crs is not None and crs.is_projected:  # the local frame is in metres: feet would scale every distance
+        unit, factor = crs.linear_units_factor
+        if abs(factor - 1.0) > 1e-9:
+            raise AgriflyInputError(f"GeoTIFF {name!r} is in {unit} ({factor:g} m), not metres: reproject it to a "
+                                    "metric CRS (e.g. gdalwarp -t_srs EPSG:<its UTM zone>)")
+    if crs is not None and crs.is_geographic and crs.to_epsg() != 4326:
+        warnings.warn(f"GeoTIFF {name!r} is on {crs.to_string()}, not WGS84: its degrees are taken as WGS84's, "
+                      "without a datum shift (tens of metres for some datums)")
+    if bands > 1:
+        warnings.warn(f"GeoTIFF {name!r} has {bands} bands: the heights are read from band 1 only")
     if abs(t.b) > 1e-12 or abs(t.d) > 1e-12:
         raise AgriflyInputError(f"GeoTIFF {name!r} is rotated; only north-up grids are supported")
     if height < 2 or width < 2:
@@ -342,8 +379,8 @@ def _open_geotiff(name: str) -> _Raster:
             block = block[:, ::-1]
         bad = ~np.isfinite(block)
         if nodata is not None and np.isfinite(nodata):
-            bad |= block == nodata
-        return block, bad
+            bad |= block == nodata  # on the values stored, before their scale and offset
+        return block * scale + offset, bad  # the band's scale and offset (GDAL's): heights packed in integers
 
     geographic = bool(crs is not None and crs.is_geographic)
     return _Raster(height, width, x0, y0, cx, cy, geographic, crs.to_string() if crs is not None else "", read, tags)

@@ -155,10 +155,18 @@ class SiteSource:
             lat1, lon1, lat2, lon2 = window_geo
             if dem.geo is None:
                 raise AgriflyInputError("a window in degrees needs a georeferenced DEM (this one has no CRS)")
+            if lat1 == lat2 or lon1 == lon2:  # refused below in metres the user never gave
+                raise AgriflyInputError(f"a window in degrees is two opposite corners LAT1,LON1,LAT2,LON2 with "
+                                        f"LAT1 != LAT2 and LON1 != LON2, got {lat1},{lon1},{lat2},{lon2}")
             x1, y1 = dem.geo.from_geo(lat1, lon1)
             x2, y2 = dem.geo.from_geo(lat2, lon2)
             window = (min(float(x1), float(x2)), min(float(y1), float(y2)),
                       max(float(x1), float(x2)), max(float(y1), float(y2)))
+            b = dem.bounds
+            if not (b.contains(window[0], window[1]) and b.contains(window[2], window[3])):
+                (s_, w_), (n_, e_) = dem.geo.to_geo(b.xmin, b.ymin), dem.geo.to_geo(b.xmax, b.ymax)
+                raise AgriflyInputError(f"the window {lat1},{lon1} to {lat2},{lon2} reaches beyond the DEM, "
+                                        f"which spans latitude {s_:.5f} to {n_:.5f} and longitude {w_:.5f} to {e_:.5f}")
         elif window is None and around:
             b = dem.bounds
             for label, p in around:
