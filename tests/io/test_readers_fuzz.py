@@ -71,6 +71,9 @@ def _asc(tmp_path, header, body):
     ("ncols 2\nnrows 2\nxllcorner 0\nxllcenter 5\nyllcorner 0\ncellsize 1\n", "1 2\n3 4\n", "both xllcorner and xllcenter"),
     ("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1\nbyteorder LSBFIRST\n", "1 2\n3 4\n", "'byteorder', which"),
     ("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\n", "1 2\n3 4\n", "lacks the header field cellsize"),
+    ("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1e-300\n", "1 2\n3 4\n", "cell size 1e-300 m over 2 x 2"),
+    ("ncols 2\nnrows 2\nxllcorner 0\nyllcorner 0\ncellsize 1e300\n", "1 2\n3 4\n", "is no place on Earth"),
+    ("ncols 2\nnrows 2\nxllcorner inf\nyllcorner 0\ncellsize 1\n", "1 2\n3 4\n", "grid origin must be finite"),
 ])
 def test_malformed_asc(tmp_path, header, body, fragment):
     with pytest.raises(AgriflyInputError, match=fragment):

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import MAX_ALTITUDE_M, AgriflyInputError, require_finite, require_positive
+from ..errors import MAX_ALTITUDE_M, MAX_HORIZONTAL_M, AgriflyInputError, require_finite, require_positive
 from .base import Bounds, GridTerrain
 from .geo import GeoReference, ProjectedReference
 
@@ -106,6 +106,12 @@ class _Raster:
     """
 
     def __init__(self, ny, nx, x0, y0, cx, cy, geographic, crs, read, tags=None):
+        x0, y0 = (float(v) for v in require_finite("the DEM's grid origin", (x0, y0)))
+        unit, least, most = ("degrees", 1e-9, 180.0) if geographic else ("m", 1e-3, MAX_HORIZONTAL_M)
+        for c in (cx, cy):  # 1e-300 had left bounds with xmax = xmin, 1e300 a grid wider than the Earth
+            if not least <= c <= most or max(nx, ny) * c > (360.0 if geographic else 2 * MAX_HORIZONTAL_M):
+                raise AgriflyInputError(f"the DEM's cell size {c:g} {unit} over {nx} x {ny} nodes is no place on Earth "
+                                        f"(cells of {least:g} to {most:g} {unit}, the grid within the Earth)")
         self.ny, self.nx, self.x0, self.y0, self.cx, self.cy = ny, nx, x0, y0, cx, cy
         self.geographic, self.crs, self.read = geographic, crs, read
         self.tags = dict(tags or {})
