@@ -675,3 +675,28 @@ def test_the_mission_files_line_of_several_sorties_says_whose_figures_it_shows()
     line = flight_plan_line(fp)
     assert "(2 sortie(s), " in line and ": every sortie's checks passed; sortie 1 of 2: " in line
     assert line.endswith("; summary.json's flight_plan.sorties has each")
+
+
+def test_a_px4_mission_s_end_is_not_checked_as_ardupilot_s_and_a_flight_output_taken_for_the_pump_is_said():
+    """A PX4 mission ending in the air loiters round its last waypoint (PX4's mission mode), not ArduPlane's
+    return to launch, which had been checked and passed for it; a PX4 return is flown at its RTL_RETURN_ALT, which
+    no file agrifly writes sets; a pump on servo 3 takes ArduPlane's throttle (a review, 2026-12-25)."""
+    import warnings
+
+    site, path = flat_site(), straight()
+    none = build_flight_plan(spec_of(site, path, autopilot="px4", finish="none", launch="air"), path,
+                             np.zeros(len(path), bool))
+    end = next(c for c in none.sorties[0].checks if c.name == "end")
+    assert not end.ok and "PX4 loiters round its last waypoint" in end.line and not none.ok
+    rtl = build_flight_plan(spec_of(site, path, autopilot="px4", finish="rtl", launch="air"), path,
+                            np.zeros(len(path), bool))
+    ret = next(c for c in rtl.sorties[0].checks if c.name == "return")
+    assert ret.line.endswith("PX4 returns at its RTL_RETURN_ALT, which agrifly does not write: set it to that altitude")
+    ardu = build_flight_plan(spec_of(site, path, finish="none", launch="air"), path, np.zeros(len(path), bool))
+    assert next(c for c in ardu.sorties[0].checks if c.name == "return").line.startswith("end of the mission, then "
+                                                                                           "ArduPlane's return")
+    with pytest.warns(UserWarning, match=r"servo output 3: ArduPlane's default for it is the throttle"):
+        build_flight_plan(spec_of(site, path, pump_servo=3), path, np.zeros(len(path), bool))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # servo 9, the default: nothing to say
+        build_flight_plan(spec_of(site, path), path, np.zeros(len(path), bool))

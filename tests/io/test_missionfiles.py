@@ -214,3 +214,37 @@ def test_the_landing_sequence_begins_at_the_glides_top(site, autopilot):
     assert [i.command for i in items[k:]] == [it.DO_LAND_START, it.NAV_WAYPOINT, it.NAV_LAND]
     assert items[k + 1].xyz == tuple(float(v) for v in path[-1])  # the path's end, the glide's top
     assert all(i.command != it.NAV_WAYPOINT for i in items[k + 2:])
+
+
+def test_a_mission_across_the_antimeridian_is_written_in_longitudes_ap_mission_accepts(tmp_path):
+    """Local frames near 180 degrees east had been written with longitudes of 180.0003 (a review): AP_Mission's
+    ``check_lng`` refuses |lon| > 180, and agrifly's own reader then refused its own file.  The longitudes are now
+    wrapped into [-180, 180] and read back onto the same local frame."""
+    from pymavlink import mavwp
+    from qgc_rules import plan_problems
+
+    from agrifly.cli import main
+
+    geo = GeoReference(-17.0, 179.999, 100.0)
+    lat, lon = geo.to_geo(np.array([-200.0, 0.0, 200.0]), np.array([0.0, 0.0, 50.0]))
+    assert lon.tolist() == pytest.approx([179.99712181584565, 179.999, -179.99912181584565], abs=1e-9)
+    x, y = geo.from_geo(lat, lon)
+    assert np.allclose(x, [-200.0, 0.0, 200.0], atol=1e-6) and np.allclose(y, [0.0, 0.0, 50.0], atol=1e-6)
+    out = tmp_path / "am"
+    assert main(["plan", "--map", "map1", "--origin", "-17.0,179.999,100", "--pop", "10", "--iters", "3",
+                 "--restarts", "0", "--polish", "0", "--no-figure", "--allow-infeasible", "--out", str(out)]) == 0
+    wp = mavwp.MAVWPLoader()
+    wp.load(str(out / "mission.waypoints"))
+    lons = [wp.wp(i).y for i in range(wp.count())]
+    assert all(-180.0 <= v <= 180.0 for v in lons) and min(lons) < 0 < max(lons)  # both sides of the line
+    assert plan_problems(json.loads((out / "mission.plan").read_text())) == []
+    _, home, items = read_mission(str(out / "mission.plan"), _site(geo))
+    xy = [item.xyz[:2] for item in items if getattr(item, "xyz", None) is not None]
+    assert xy and max(max(abs(float(v)) for v in p) for p in xy) < 2000.0  # on the map's frame, not 40,000 km away
+
+
+def _site(geo):
+    from agrifly.terrain.presets import get_map
+    from agrifly.terrain.site import Site
+
+    return Site(get_map("map1"), geo, "map1", preset=True)

@@ -30,6 +30,30 @@ def over_ground_rad(gamma: float, airspeed_mps: float, tailwind: float) -> float
     return math.atan2(airspeed_mps * math.sin(gamma), airspeed_mps * math.cos(gamma) + w)
 
 
+def segment_times_s(path, airspeed_mps: float, wind_velocity=None) -> np.ndarray:
+    """Time (s) to fly each segment of ``path`` ``(N, 3)`` (m) at ``airspeed_mps`` to the air in a uniform wind
+    ``wind_velocity`` ``(2,)`` (m/s, east and north; None: still air): ``(N - 1,)``.
+
+    The wind triangle along the track: a segment of horizontal length ``h`` and length ``l`` is flown at the
+    horizontal airspeed ``Vh = V h / l`` its slope leaves, its ground speed ``g = w.u + sqrt(Vh^2 - (w x u)^2)``
+    (``u`` its unit direction), so its time is ``h / g``; in still air ``l / V``.  Infinite where the wind
+    across the track outruns ``Vh`` or the ground speed is not positive (no such flight exists).
+    """
+    d = np.diff(np.asarray(path, dtype=float), axis=0)
+    length = np.linalg.norm(d, axis=1)
+    if wind_velocity is None or not np.any(wind_velocity):
+        return length / airspeed_mps
+    h = np.hypot(d[:, 0], d[:, 1])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = d[:, :2] / h[:, None]
+        vh = airspeed_mps * h / length
+        w = np.asarray(wind_velocity, dtype=float)
+        along, across = u @ w, u[:, 0] * w[1] - u[:, 1] * w[0]
+        g = along + np.sqrt(vh * vh - across * across)
+        t = np.where(g > 0, h / g, np.inf)
+    return np.where(h > 1e-12, t, length / airspeed_mps)  # a vertical segment (or none) at the airspeed
+
+
 #: The widest swath (m) accepted: far wider than any aerial sprayer's (agricultural aircraft spray 15-40 m);
 #: the deposit of one a kilometre wide over 1 m cells outgrows memory (``--swath 1e12`` had crashed).
 MAX_SWATH_M = 500.0

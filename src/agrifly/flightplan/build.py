@@ -59,6 +59,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ..flight.aircraft import segment_times_s
 from ..flight.geometry import sortie_cuts
 from ..terrain.base import height_beyond, height_clamped
 from . import items as it
@@ -145,6 +146,9 @@ class FlightPlan:
         return {name: value for name, value, _ in self.params}
 
 
+#: Said of a return checked for a PX4 mission: the altitude is ArduPlane's model of it, which no PX4 file sets.
+_PX4_RTL = "; PX4 returns at its RTL_RETURN_ALT, which agrifly does not write: set it to that altitude"
+
 def pump_item(settings, on: bool) -> Item:
     """The firmware's pump command, on or off: ``DO_SET_SERVO`` (output, PWM), ``DO_SET_RELAY``
     (ArduPilot's 0-based relay instance, 1/0) or ``DO_SET_ACTUATOR`` (actuator set ``k`` of 1-4 to
@@ -214,7 +218,11 @@ def _sortie(spec, path, spray, tol: float, rtl_at_least_m: float = -math.inf) ->
                                         "return to launch along a way home searched: "))
         rtl_items, rtl_check, rtl_alt, rally = _rally_if_needed(spec, path, home, rtl_items, rtl_check, rtl_alt)
         out += rtl_items
-        checks.append(rtl_check)
+        px4 = settings.autopilot == "px4" and rtl_check.ok  # the altitude it passed at is for the user to set
+        checks.append(replace(rtl_check, line=rtl_check.line + _PX4_RTL) if px4 else rtl_check)
+    elif settings.autopilot == "px4":  # PX4 loiters round the last waypoint: not the return checked for ArduPlane
+        checks.append(Check("end", False, "end of the mission: PX4 loiters round its last waypoint (NAV_LOITER_RAD), "
+                            "a circle agrifly does not check; --finish land or rtl gives a checked end"))
     else:  # ArduPlane switches to RTL when the mission ends: the same return, without the item
         _, rtl_check, rtl_alt, rally = _rally_if_needed(spec, path, home, rtl_items, rtl_check, rtl_alt, straight=True)
         checks.append(replace(rtl_check, line="end of the mission, then ArduPlane's " + rtl_check.line))
@@ -237,7 +245,26 @@ def _sortie(spec, path, spray, tol: float, rtl_at_least_m: float = -math.inf) ->
     checks.append(Check("waypoints", deviation <= tol + 1e-6,
                         f"waypoints: {len(samples)} within {deviation:.2f} m of the path (tolerance {tol:g} m)",
                         {"count": len(samples), "max_deviation_m": deviation}))
+    accept = _acceptance_check(spec, path[kept], bool(np.any(cmd >= 0)))
+    if accept is not None:
+        checks.append(accept)
     return Sortie(out, checks, wp, home, take_off, landing, rally, failsafe), (None if rally else rtl_alt)
+
+
+def _acceptance_check(spec, waypoints: np.ndarray, pumped: bool) -> Check | None:
+    """ArduPlane completes a waypoint within its acceptance radius (``verify_nav_wp``: ``wp_distance <= param2``):
+    a radius beyond half the shortest leg reaches two waypoints at once and cuts the turn between, and one beyond
+    half the swath switches the pump that far early.  None where the radius is within both (the default 2 m)."""
+    r = spec.flight_plan.acceptance_m
+    legs = np.hypot(*np.diff(waypoints[:, :2], axis=0).T)
+    shortest, half_swath = (float(legs.min()) if legs.size else math.inf), 0.5 * spec.aircraft.swath_m
+    why = ([f"beyond half the shortest leg ({shortest:.1f} m): two waypoints are reached at once"]
+           if r > 0.5 * shortest else []) + ([f"beyond half the swath ({half_swath:g} m): the pump switches that far "
+                                               "from where it was planned"] if pumped and r > half_swath else [])
+    if not why:
+        return None
+    return Check("acceptance", False, f"acceptance radius: {r:g} m is " + "; and ".join(why),
+                 {"acceptance_m": r, "shortest_leg_m": shortest})
 
 
 def _endurance_check(spec, path, take_off: dict | None, landing: dict | None) -> Check | None:
@@ -248,10 +275,10 @@ def _endurance_check(spec, path, take_off: dict | None, landing: dict | None) ->
     cover = spec.cover
     if cover is None or cover.endurance_s is None:
         return None
-    metres = float(np.sum(np.linalg.norm(np.diff(path, axis=0), axis=1)))
+    v, wind = spec.air_aircraft.airspeed_mps, spec.weather.wind
+    path_s = float(segment_times_s(path, v, wind.velocity if spec.weather.windy else None).sum())  # over the ground
     ends = (take_off or {}).get("run_m", 0.0) + (landing or {}).get("run_m", 0.0) + (landing or {}).get("strip_m", 0.0)
-    v = spec.air_aircraft.airspeed_mps
-    flown, usable = (metres + ends) / v, (1.0 - cover.reserve) * cover.endurance_s
+    flown, usable = path_s + ends / v, (1.0 - cover.reserve) * cover.endurance_s
     ok = flown <= usable + 1e-6
     after = {"rtl": " (the return to launch after it not counted)",
              "none": " (what the autopilot flies after its last waypoint not counted)"}.get(spec.flight_plan.finish, "")

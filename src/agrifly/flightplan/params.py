@@ -11,6 +11,7 @@ airframe's to tune.
 from __future__ import annotations
 
 import math
+import warnings
 
 from . import items as it
 
@@ -41,6 +42,9 @@ ARDUPLANE = {
     "LEVEL_ROLL_LIMIT": (5.0, None, 1.0),
     "TKOFF_LVL_ALT": (10.0, None, 1.0),
 }
+
+#: ArduPlane's default functions of its first four servo outputs (``set_default_function`` in ArduPlane/Parameters.cpp).
+_FLIGHT_OUTPUTS = {1: "aileron", 2: "elevator", 3: "throttle", 4: "rudder"}
 
 def rtl_loiter_radius(params) -> float:
     """The radius (m, signed: negative circles counter-clockwise) ArduPlane's RTL circles home or a rally point
@@ -126,6 +130,10 @@ def ardupilot_params(spec, plan, rtl_altitude_m: float | None, rtl_radius_m: flo
         ("ALT_SLOPE_MAXHGT", 5.0, "ArduPlane's default"),
     ]
     kind, number = fp.pump
+    if kind == "servo" and number in _FLIGHT_OUTPUTS:  # SERVOn_FUNCTION 0 would take it from the autopilot
+        warnings.warn(f"the pump on servo output {number}: ArduPlane's default for it is the {_FLIGHT_OUTPUTS[number]} "
+                      f"(ArduPlane/Parameters.cpp), and mission.param sets SERVO{number}_FUNCTION 0; check the "
+                      "aircraft's outputs before loading it")
     if kind == "servo":
         on, off = fp.pump_pwm
         out += [(f"SERVO{number}_FUNCTION", 0.0, "the pump's output, driven by DO_SET_SERVO in the mission"),

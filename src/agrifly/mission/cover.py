@@ -28,6 +28,7 @@ evaluation over the field.  The stages, one module each:
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import replace
 from typing import NamedTuple
@@ -35,7 +36,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..errors import AgriflyInputError, require_keywords
-from ..flight.aircraft import FixedWing
+from ..flight.aircraft import FixedWing, segment_times_s
 from ..flight.feasibility import combine_reports
 from ..flight.safety import Safety
 from ..planning.plan import STRAIGHT_LINE
@@ -122,7 +123,12 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
                                 f"endurance leaves past the {100 * c.reserve:g} % reserve; a longer endurance, a smaller "
                                 "reserve or a lower home would help")
     budget = (c.usable_s - ends_s) * ac.airspeed_mps
-    capacity = tank_capacity_m(c.tank_l, spec.evaluation.flow_lpm, spec.air_aircraft)
+    wind_v = spec.weather.wind.velocity if spec.weather.windy else None
+    slowest = None  # the lanes' slower ground speed: a tank lasts fewer metres of lane flown into the wind
+    if wind_v is not None:
+        there_and_back = np.array([[0.0, 0.0, 0.0], [math.cos(angle), math.sin(angle), 0.0], [0.0, 0.0, 0.0]])
+        slowest = 1.0 / float(segment_times_s(there_and_back, ac.airspeed_mps, wind_v).max())
+    capacity = tank_capacity_m(c.tank_l, spec.evaluation.flow_lpm, spec.air_aircraft, slowest)
     sprayed = sprayed_along(spec, legs, radius) if np.isfinite(capacity) else None
     planned = {}
 
@@ -134,8 +140,8 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
         except Unreachable as far:  # in the planned transits' terms
             raise Unreachable(far.needed_m / b_shrink, far.lane_xy) from None
         done = _sorties(spec, groups, lanes, radius, callback, planned)
-        flown = [float(np.linalg.norm(np.diff(p[0], axis=0), axis=1).sum()) for p in done[1]]
-        liquid = max(_liquid(done[1], ac, spec.evaluation.flow_lpm))
+        flown = [float(segment_times_s(p[0], ac.airspeed_mps, wind_v).sum()) * ac.airspeed_mps for p in done[1]]
+        liquid = max(_liquid(done[1], ac, spec.evaluation.flow_lpm, wind_v))  # flown in the air: metres at V
         return done, estimates, flown, max(flown) > budget + 1e-6, c.tank_l is not None and liquid > c.tank_l + 1e-9, liquid
 
     try:  # the estimates (straight transits, the lanes' own profile) checked against the planned sorties
@@ -291,14 +297,13 @@ def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
     return transits, parts, raises, reports, offsets, factors, profile_s
 
 
-def _liquid(parts, ac: FixedWing, flow_lpm: float) -> list[float]:
+def _liquid(parts, ac: FixedWing, flow_lpm: float, wind_velocity=None) -> list[float]:
     """Litres each sortie of :func:`_sorties` sprays: a segment sprays when both its ends are sprayable
-    and in the band."""
+    and in the band, for as long as it is flown over the ground (a headwind's lane takes longer)."""
     out = []
     for path, _, sprayable, ground, _ in parts:
-        seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
-        out.append(flow_lpm / 60.0 * float(seg[spraying_segments(sprayable, path[:, 2] - ground, ac)].sum())
-                   / ac.airspeed_mps)
+        t = segment_times_s(path, ac.airspeed_mps, wind_velocity)
+        out.append(flow_lpm / 60.0 * float(t[spraying_segments(sprayable, path[:, 2] - ground, ac)].sum()))
     return out
 
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..flight.aircraft import degrees_text, over_ground_text
+from ..flight.aircraft import degrees_text, over_ground_text, segment_times_s
 from ..flight.vertical import CLEARANCE_MARGIN_M, GRADIENT_MARGIN_DEG, safe_floor
 from ..spray.deposit import CoverageGrid, nominal_rate_lpha, straight_passes
 from ..spray.drift import drift_report, drifted_passes, mass_balance, release_heights
@@ -176,10 +176,13 @@ def evaluate_cover(spec, field_: Field, path, spray, phase, spacing: float, sort
     cell_area = grid.cell_m ** 2
     total = float(dose.sum())
     seg3 = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    wind_v = weather.wind.velocity if weather.windy else None
+    times = segment_times_s(path, ac.airspeed_mps, wind_v)  # over the ground: a headwind takes longer
     if sortie is not None:  # no flight between one sortie's end and the next one's start
-        seg3 = seg3 * (sortie[:-1] == sortie[1:])
+        same = sortie[:-1] == sortie[1:]
+        seg3, times = seg3 * same, np.where(same, times, 0.0)
     sprayed = spray[:-1]
-    spray_time = float(seg3[sprayed].sum()) / ac.airspeed_mps
+    spray_time = float(times[sprayed].sum())
     transit = ferrying(phase, sortie)
     ev = {
         "coverage_rate": rep["coverage_rate"],
@@ -192,16 +195,16 @@ def evaluate_cover(spec, field_: Field, path, spray, phase, spacing: float, sort
         "sprayed_outside_m2": float(np.count_nonzero((counts >= 1) & ~inside)) * cell_area,
         "mass_outside_share": float(dose[~inside].sum()) / total if total > 0 else 0.0,
         "flight_length_m": float(seg3.sum()),
-        "flight_time_s": float(seg3.sum()) / ac.airspeed_mps,
+        "flight_time_s": float(times.sum()),
         "spray_time_s": spray_time,
         "liquid_l": flow / 60.0 * spray_time,
-        "ferry_time_s": float(seg3[transit].sum()) / ac.airspeed_mps,
+        "ferry_time_s": float(times[transit].sum()),
         "lane_length_m": float(seg3[phase[:-1] == "lane"].sum()),
         "turn_length_m": float(seg3[phase[:-1] == "turn"].sum()),
         "grid": {"bounds_m": [grid.bounds.xmin, grid.bounds.ymin, grid.bounds.xmax, grid.bounds.ymax],
                  "cells": [grid.nx, grid.ny]},
     }
-    ev["sorties"] = sortie_figures(path, spray, sortie, flow, ac.airspeed_mps, spacing)
+    ev["sorties"] = sortie_figures(path, spray, sortie, flow, ac.airspeed_mps, spacing, wind_v)
     hours = ev["flight_time_s"] / 3600.0
     ev["work_rate_ha_per_h"] = field_.area_m2 / 1e4 / hours if hours > 0 else 0.0
     if drift is not None:
@@ -210,18 +213,20 @@ def evaluate_cover(spec, field_: Field, path, spray, phase, spacing: float, sort
     return ev, (grid, counts, dose, inside)
 
 
-def sortie_figures(path, spray, sortie, flow_lpm: float, airspeed_mps: float, spacing_m: float) -> list[dict]:
-    """Per sortie (home to home): flight time (s), spraying time (s), liquid (L, flow x spraying
+def sortie_figures(path, spray, sortie, flow_lpm: float, airspeed_mps: float, spacing_m: float,
+                   wind_velocity=None) -> list[dict]:
+    """Per sortie (home to home): flight time (s, over the ground in ``wind_velocity``:
+    :func:`~agrifly.flight.aircraft.segment_times_s`), spraying time (s), liquid (L, flow x spraying
     time) and the area its sprayed runs treat (ha: their horizontal length x the lane spacing)."""
     sortie = np.zeros(len(path), dtype=int) if sortie is None else np.asarray(sortie)
     same = sortie[:-1] == sortie[1:]  # no flight between one sortie's end and the next one's start
-    seg3 = np.linalg.norm(np.diff(path, axis=0), axis=1) * same
+    times = np.where(same, segment_times_s(path, airspeed_mps, wind_velocity), 0.0)
     seg2 = np.hypot(*np.diff(path[:, :2], axis=0).T) * same
     on = np.asarray(spray, bool)[:-1]
     out = []
     for k in range(int(sortie.max()) + 1):
         mine = sortie[:-1] == k
-        spray_s = float(seg3[mine & on].sum()) / airspeed_mps
-        out.append({"sortie": k + 1, "flight_time_s": float(seg3[mine].sum()) / airspeed_mps, "spray_time_s": spray_s,
+        spray_s = float(times[mine & on].sum())
+        out.append({"sortie": k + 1, "flight_time_s": float(times[mine].sum()), "spray_time_s": spray_s,
                     "liquid_l": flow_lpm / 60.0 * spray_s, "treated_ha": float(seg2[mine & on].sum()) * spacing_m / 1e4})
     return out

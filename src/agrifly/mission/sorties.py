@@ -30,13 +30,15 @@ from .track import Track, add_legs, resampled
 VERTICAL_RADIUS_FACTORS = (2.0, 3.0, 4.0, 1.5)
 
 
-def tank_capacity_m(tank_l: float | None, flow_lpm: float, aircraft) -> float:
+def tank_capacity_m(tank_l: float | None, flow_lpm: float, aircraft, ground_mps: float | None = None) -> float:
     """Sprayed horizontal length (m) a tank lasts, even if every sprayed metre climbed or dived at
-    the limit (infinite without a tank); ``aircraft``'s limits to the air (a wind may blow against it)."""
+    the limit (infinite without a tank); ``aircraft``'s limits to the air (a wind may blow against it),
+    flown at ``ground_mps`` over the ground (default the airspeed: still air)."""
     if tank_l is None:
         return math.inf
     steepest = math.radians(max(aircraft.max_climb_deg, aircraft.max_dive_deg))
-    return tank_l / (flow_lpm / 60.0) * aircraft.airspeed_mps * math.cos(steepest)
+    speed = aircraft.airspeed_mps if ground_mps is None else min(ground_mps, aircraft.airspeed_mps)
+    return tank_l / (flow_lpm / 60.0) * speed * math.cos(steepest)
 
 
 class Unreachable(Exception):

@@ -116,7 +116,8 @@ COMPENSATION_FACTORS = (1.0, 0.5, 0.25, 0.125, 0.0625)
 def wind_direction(spec, field_: Field, angle: float, spacing: float, shift) -> tuple[float, float, list, dict]:
     """The lane direction and compensation under wind, chosen by the evaluated deposit.
 
-    Candidates: the still-air direction ``angle``, lanes along the wind and across it, each
+    Candidates: the still-air direction ``angle``, lanes along the wind and across it (``angle`` alone where
+    the settings give the direction: the wind then chooses the compensation only), each
     without compensation and with the largest of :data:`COMPENSATION_FACTORS` of the shift under
     which every lane's spray lands on the field (:func:`lands_on_field`).  Each is scored by
     :func:`lanes_under_wind` over ``field_`` with the lanes as flown; the best is the smallest
@@ -136,7 +137,8 @@ def wind_direction(spec, field_: Field, angle: float, spacing: float, shift) -> 
     """
     along = bearing_to_math(wind_bearing_for_lanes(spec.weather.wind))
     tried = []
-    directions = {round(math_to_bearing(a), 6): a for a in (along + 0.5 * np.pi, along, angle)}  # one per bearing
+    candidates = (along + 0.5 * np.pi, along, angle) if spec.cover.angle_deg is None else (angle,)  # a given one kept
+    directions = {round(math_to_bearing(a), 6): a for a in candidates}  # one per bearing
     for a in directions.values():
         compensated = ((f, wind_lanes(spec, field_, a, spacing, shift, f)) for f in COMPENSATION_FACTORS)
         kept = next(((f, lanes) for f, lanes in compensated if lands_on_field(spec, lanes, field_, shift)), None)

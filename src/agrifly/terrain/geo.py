@@ -56,6 +56,12 @@ def lat_lon_text(text: str, what: str, with_height: bool) -> tuple[float, ...]:
     raise AgriflyInputError(f"{what}: expected {form} in degrees (and metres), got {text!r}")
 
 
+def _wrapped(lon):
+    """Degrees of longitude (or their differences) brought into [-180, 180]; those inside are left to the bit."""
+    lon = np.asarray(lon, dtype=float)
+    return np.where(lon > 180.0, lon - 360.0, np.where(lon < -180.0, lon + 360.0, lon))[()]  # a scalar stays one
+
+
 def radii_of_curvature(lat_deg: float) -> tuple[float, float]:
     """Meridional (M) and prime-vertical (N) radii of curvature (m) at a latitude."""
     s = math.sin(math.radians(lat_deg))
@@ -90,15 +96,16 @@ class GeoReference:
         return n * math.cos(math.radians(self.lat0)) * math.pi / 180.0, m * math.pi / 180.0
 
     def to_geo(self, x, y) -> tuple[np.ndarray, np.ndarray]:
-        """Local metres -> (latitude, longitude) in degrees."""
+        """Local metres -> (latitude, longitude) in degrees, the longitude in [-180, 180] across the antimeridian
+        (181 degrees had been written, and AP_Mission refuses it)."""
         ex, ny = self.metres_per_degree
-        return self.lat0 + np.asarray(y, dtype=float) / ny, self.lon0 + np.asarray(x, dtype=float) / ex
+        return self.lat0 + np.asarray(y, dtype=float) / ny, _wrapped(self.lon0 + np.asarray(x, dtype=float) / ex)
 
     def from_geo(self, lat, lon) -> tuple[np.ndarray, np.ndarray]:
-        """(latitude, longitude) in degrees -> local metres (x east, y north)."""
+        """(latitude, longitude) in degrees -> local metres (x east, y north), the nearer way round the Earth."""
         lat, lon = _checked_lat_lon(lat, lon)
         ex, ny = self.metres_per_degree
-        return (lon - self.lon0) * ex, (lat - self.lat0) * ny
+        return _wrapped(lon - self.lon0) * ex, (lat - self.lat0) * ny
 
     def amsl(self, z) -> np.ndarray:
         """Altitude above mean sea level (m) of local heights ``z``."""
