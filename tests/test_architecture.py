@@ -72,8 +72,9 @@ def test_no_source_file_is_overgrown_and_the_command_line_is_thin():
     # last), an unknown command named as one, --cross-track-allowance on terrain without cell maxima warned,
     # evaluate's path file placed by --origin as export's is; - the text forms of numbers, places and the wind
     # moved beside their types (errors.comma_numbers, terrain.geo.lat_lon_text, Wind.parse), choices declared in
-    # the flag tables' metavar place, simulate's terrain read round its files by simulation.files.files_around
-    assert sum(sizes[p] for p in cli) < 771
+    # the flag tables' metavar place, simulate's terrain read round its files by simulation.files.files_around;
+    # - the verdicts' and listings' words moved to io.report, evaluate's path file scored by io.rundir's
+    assert sum(sizes[p] for p in cli) < 762
     handlers = [n for p in cli for n in ast.parse(p.read_text()).body
                 if isinstance(n, ast.FunctionDef) and n.name.startswith("cmd_")]
     assert handlers and max(n.end_lineno - n.lineno + 1 for n in handlers) <= 30

@@ -7,7 +7,6 @@ import sys
 import webbrowser
 
 from ..experiments import reproduce
-from ..flight.aircraft import FixedWing
 from ..flight.presets import get_aircraft
 from ..flightplan import flight_plan_of
 from ..flightplan.replan import cover_mission, plan_mission
@@ -15,15 +14,14 @@ from ..io import report as text
 from ..io.figures import FigureWorker, render_cover_pngs, render_plan_pngs
 from ..io.jsonio import summary_json
 from ..io.missionfiles import parse_formats
-from ..io.pathcsv import PATH_COLUMNS, check_placed, read_path_csv
+from ..io.pathcsv import PATH_COLUMNS, read_path_csv
 from ..io.progress import SearchProgress, progress_wanted
-from ..io.rundir import view_run, write_cover_outputs, write_export, write_plan_outputs, write_simulation_outputs
-from ..optimizers import algorithm_names, get_algorithm
+from ..io.rundir import (evaluate_path_file, view_run, write_cover_outputs, write_export, write_plan_outputs,
+                         write_simulation_outputs)
 from ..optimizers.bench import run_bench, summary_table
 from ..simulation.files import simulate_files, simulate_result
-from ..spray.evaluate import IrrigationSettings, evaluate_irrigation
+from ..spray.evaluate import IrrigationSettings
 from ..spray.target import parse_vertices
-from ..terrain.presets import MAP_BOUNDS, PRESETS
 from . import spec as build
 from .parser import EXIT_INFEASIBLE
 
@@ -48,11 +46,7 @@ def _report(args, result, describe, what: str, flight: dict | None, plan=None) -
         lines = [describe()] + ([text.flight_plan_line(plan)] if plan else []) + ([text.flight_line(flight)] if flight else [])
         lines += [text.GENERIC_AIRCRAFT] if getattr(args, "aircraft", None) is None else []
         print("\n".join(lines))
-    failed = plan.failed_checks if plan else set()
-    leave = [f for name, f in (("take-off", "--launch air"), ("landing", "--finish rtl")) if name in failed]
-    why = ([f"{what}: {result.why_not_flyable()}"] if not result.feasibility.feasible else []) + \
-        (["the mission files fail their checks: " + "; ".join(plan.problems())] if plan and not plan.ok else []) + \
-        ([f"where the terrain allows no take-off or landing there, {' or '.join(leave)} leaves it out"] if leave else [])
+    why = text.mission_faults(result, what, plan)
     if why and not args.allow_infeasible:
         return _exit([f"{'; '.join(why)} (--allow-infeasible accepts it)"])
     incomplete = getattr(result, "why_incomplete", lambda: "")()
@@ -94,13 +88,12 @@ def cmd_cover(args) -> int:
 
 def cmd_evaluate(args) -> int:
     path, columns = read_path_csv(args.path_csv, PATH_COLUMNS)
-    site, weather, on = build.path_site(args, path), build.weather(args, limit=False), columns["spray"]
-    check_placed(path, columns, site.geo, args.path_csv)  # as export does: else --origin did nothing here
-    settings = IrrigationSettings(swath_m=args.swath, cell_m=args.cell, counting=args.counting,
-                                  c_ideal=args.c_ideal, swath_model=args.swath_model, profile=args.profile)
-    report = evaluate_irrigation(path, site.terrain, FixedWing().overridden(airspeed_mps=args.airspeed), settings,
-                                 parse_vertices(args.polygon, "--polygon") if args.polygon else None, wind=weather.wind,
-                                 spectrum=weather.spectrum, spray=None if on is None else on != 0, count_landed=bool(args.polygon))
+    site = build.path_site(args, path)
+    settings = IrrigationSettings(swath_m=args.swath, cell_m=args.cell, counting=args.counting, c_ideal=args.c_ideal,
+                                  swath_model=args.swath_model, profile=args.profile)
+    report = evaluate_path_file(path, columns, site, settings, source=args.path_csv, airspeed_mps=args.airspeed,
+                                polygon=parse_vertices(args.polygon, "--polygon") if args.polygon else None,
+                                weather=build.weather(args, limit=False))
     sys.stdout.write(summary_json(report) if args.json else
                      text.evaluate_text(args.path_csv, path.shape[0], site.name, report) + "\n")
     return 0
@@ -111,8 +104,7 @@ def cmd_export(args) -> int:
     spec = build.export_spec(args, path)
     written, fp, f = write_export(path, spec, parse_formats(args.export), args.out, source=str(args.path_csv), columns=columns)
     print(text.export_text(repr(str(args.path_csv)), f, fp, written, spec.site.geo))
-    return _exit(([f"the path is not flyable: {'; '.join(f.problems(spec.site.geo))}"] if not f.feasible else [])
-                 + ([f"the mission file fails its checks: {'; '.join(fp.problems())}"] if not fp.ok else []))
+    return _exit(text.export_faults(f, fp, spec.site.geo))
 
 
 def cmd_simulate(args) -> int:
@@ -147,13 +139,12 @@ def cmd_view(args) -> int:
 
 
 def cmd_algorithms(args) -> int:
-    print("\n".join(f"{name}\t{get_algorithm(name).description}" for name in algorithm_names()))
+    print(text.algorithms_text())
     return 0
 
 
 def cmd_maps(args) -> int:
-    size = f"{MAP_BOUNDS.xmax - MAP_BOUNDS.xmin:g} x {MAP_BOUNDS.ymax - MAP_BOUNDS.ymin:g} m"
-    print("\n".join(f"{name}\t{size}, {what}" for name, (what, _) in PRESETS.items()))
+    print(text.maps_text())
     return 0
 
 

@@ -6,7 +6,9 @@ from __future__ import annotations
 from ..flight.aircraft import FixedWing, degrees_text, over_ground_text
 from ..flight.margin import Margin
 from ..flight.presets import aircraft_names
+from ..optimizers import algorithm_names, get_algorithm
 from ..planning.plan import STRAIGHT_LINE
+from ..terrain.presets import MAP_BOUNDS, PRESETS
 
 
 def drift_line(drift: dict | None) -> str:
@@ -350,3 +352,31 @@ def flight_plan_line(plan) -> str:
     first = f"every sortie's checks passed; sortie 1 of {n}: " if n > 1 else ""
     return head + ": " + (first + "; ".join(checks) if plan.ok else "FAILED: " + "; ".join(plan.problems())) + \
         "".join(f"; {f}" for f in failsafe) + ("; summary.json's flight_plan.sorties has each" if n > 1 else "")
+
+
+def mission_faults(result, what: str, plan=None) -> list[str]:
+    """Why a plan or cover is not to be flown as it is: not flyable (``what`` says which), its mission
+    files (``plan``) failing their checks, and, where the terrain allows no take-off or landing, the
+    flag that leaves it out."""
+    failed = plan.failed_checks if plan else set()
+    leave = [f for name, f in (("take-off", "--launch air"), ("landing", "--finish rtl")) if name in failed]
+    return ([f"{what}: {result.why_not_flyable()}"] if not result.feasibility.feasible else []) + \
+        (["the mission files fail their checks: " + "; ".join(plan.problems())] if plan and not plan.ok else []) + \
+        ([f"where the terrain allows no take-off or landing there, {' or '.join(leave)} leaves it out"] if leave else [])
+
+
+def export_faults(f, plan, geo) -> list[str]:
+    """Why ``agrifly export``'s path (its check ``f``) or its mission files (``plan``) are not to be flown."""
+    return ([f"the path is not flyable: {'; '.join(f.problems(geo))}"] if not f.feasible else []) + \
+        ([f"the mission file fails its checks: {'; '.join(plan.problems())}"] if not plan.ok else [])
+
+
+def algorithms_text() -> str:
+    """``agrifly algorithms``: each registered optimiser and what it is, a line each."""
+    return "\n".join(f"{name}\t{get_algorithm(name).description}" for name in algorithm_names())
+
+
+def maps_text() -> str:
+    """``agrifly maps``: each preset map, its size and what it is, a line each."""
+    size = f"{MAP_BOUNDS.xmax - MAP_BOUNDS.xmin:g} x {MAP_BOUNDS.ymax - MAP_BOUNDS.ymin:g} m"
+    return "\n".join(f"{name}\t{size}, {what}" for name, (what, _) in PRESETS.items())

@@ -23,6 +23,7 @@ from ..flightplan.params import rtl_loiter_radius
 from ..flightplan.items import NAV_WAYPOINT
 from ..flightplan.waypoints import thin
 from ..spec import FlightPlanSettings
+from ..spray.drift import Weather
 from ..spray.evaluate import IrrigationSettings, evaluate_irrigation
 from ..terrain.base import height_clamped
 from ..terrain.dem import load_dem
@@ -180,8 +181,7 @@ def write_export(path: np.ndarray, spec, formats, out_dir, *, source: str, colum
     columns = columns or {}
     check_placed(path, columns, site.geo, source)
     agl = path_agl(path, site.terrain, repr(source))
-    spray = None if columns.get("spray") is None else columns["spray"] != 0
-    flight_plan = build_flight_plan(spec, path, spray, columns.get("sortie"))
+    flight_plan = build_flight_plan(spec, path, _sprayer(columns), columns.get("sortie"))
     contents = mission_files(flight_plan, site.geo, site.terrain, formats)
     gp = GeoPath.of(path, agl, site.geo)
     props = {"source": source, "map": site.name, "waypoint_tolerance_m": spec.flight_plan.waypoint_tolerance_m}
@@ -191,6 +191,25 @@ def write_export(path: np.ndarray, spec, formats, out_dir, *, source: str, colum
         contents[FILE_NAMES["kml"]] = kml(gp, f"agrifly path on {site.name}", json.dumps(props)).encode()
     feasibility = check_sorties(path, columns.get("sortie"), site.terrain, spec.flight_aircraft, spec.safety.hazards)
     return write_files(out_directory(out_dir), contents), flight_plan, feasibility
+
+
+def _sprayer(columns: dict):
+    """A path file's sprayer by sample from its ``spray`` column (any value but 0 on); None without one."""
+    return None if columns.get("spray") is None else columns["spray"] != 0
+
+
+def evaluate_path_file(path: np.ndarray, columns: dict, site: Site, settings: IrrigationSettings, *, source: str,
+                       airspeed_mps: float | None = None, polygon=None, weather: Weather | None = None) -> dict:
+    """``agrifly evaluate``: the irrigation report (:func:`~agrifly.spray.evaluate.evaluate_irrigation`) of a
+    path file's samples ``path`` (M, 3) over ``site``, flown at ``airspeed_mps`` (default the generic aircraft's),
+    its sprayer as its ``spray`` column says (on throughout without one).  A file whose ``lat, lon`` put it
+    elsewhere than the site's georeference is refused, as :func:`write_export` refuses it; over a target
+    ``polygon`` the counts are the landed (drifted) deposit's."""
+    check_placed(path, columns, site.geo, source)
+    weather = weather or Weather()
+    return evaluate_irrigation(path, site.terrain, FixedWing().overridden(airspeed_mps=airspeed_mps), settings, polygon,
+                               wind=weather.wind, spectrum=weather.spectrum, spray=_sprayer(columns),
+                               count_landed=polygon is not None)
 
 
 def read_run(run_dir) -> tuple[dict, np.ndarray, dict, object, object]:
