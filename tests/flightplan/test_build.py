@@ -15,7 +15,7 @@ from agrifly.flightplan import items as it
 from agrifly.flightplan.ends import CHECK_STEP_M, CLIMB_OUT_SHARE, FLOAT_S, strip_fall_limit
 from agrifly.flightplan.loiter import rtl_radius
 from agrifly.flightplan.params import l1_period
-from agrifly.flightplan.waypoints import sprayer_waypoints
+from agrifly.flightplan.waypoints import LEG_STEP_M, kept_clear, legs_flown, sprayer_commands, sprayer_waypoints
 from agrifly.spec import FlightPlanSettings, MissionSpec
 from agrifly.terrain.base import GaussianHills, GridTerrain, height_beyond
 from agrifly.terrain.geo import GeoReference
@@ -454,7 +454,8 @@ def test_waypoints_stay_within_the_tolerance_and_keep_the_switching_samples():
     rng = np.random.default_rng(3)
     path = np.cumsum(rng.normal(0, 1, (400, 3)), axis=0)
     spray = rng.random(400) < 0.5
-    kept, cmd = sprayer_waypoints(path, spray, 0.5)
+    kept = sprayer_waypoints(path, spray, 0.5)
+    cmd = sprayer_commands(kept, spray)
     changes = np.nonzero(np.diff(spray[:-1].astype(int)))[0] + 1
     assert set(changes) <= set(kept.tolist())
     assert all(bool(spray[i]) == bool(c) for i, c in zip(kept, cmd) if c >= 0)
@@ -700,3 +701,59 @@ def test_a_px4_mission_s_end_is_not_checked_as_ardupilot_s_and_a_flight_output_t
     with warnings.catch_warnings():
         warnings.simplefilter("error")  # servo 9, the default: nothing to say
         build_flight_plan(spec_of(site, path), path, np.zeros(len(path), bool))
+
+
+# Waypoints thinned from a path: their legs, as the autopilot flies them, keep the margin the path keeps.
+
+def test_legs_are_flown_with_the_altitude_linear_along_each_and_measured_against_the_margin():
+    site = flat_site()
+    spec = spec_of(site, np.array([[500.0, 0, 10], [600, 0, 20]]))
+    legs = legs_flown(spec, np.array([[500.0, 0, 10], [600, 0, 20], [600, 30, 20]]))
+    assert len(legs.xyz) == 1 + 50 + 15  # 100 m and 30 m in 2 m steps
+    assert legs.leg.tolist() == [0] * 51 + [1] * 15  # the first sample starts leg 0; a junction ends its leg
+    assert np.nonzero(legs.at_waypoint)[0].tolist() == [0, 50, 65]
+    assert legs.agl_m[25] == pytest.approx(15.0)  # half way up the climb: flat ground at 0 m
+    assert legs.short_m == pytest.approx(spec.clearance_m - legs.xyz[:, 2])
+    assert legs.along_m[-1] == pytest.approx(130.0)  # measured horizontally
+    assert legs.known.all() and not legs.in_zone.any() and LEG_STEP_M == 2.0
+
+
+def ridge():
+    """Flat ground with a ridge across it at x = 700 m, 10 m high, flanks 1 in 20 from 500 to 900 m; a path 0.5 m above the margin
+    over it, a sample every 5 m."""
+    x = np.arange(2001.0)
+    heights = np.broadcast_to(np.maximum(0.0, 10.0 - np.abs(x - 700.0) / 20.0), (201, 2001)).copy()
+    site = flat_site(heights)
+    xs = np.linspace(500.0, 900.0, 81)
+    spec = spec_of(site, np.array([[500.0, 0, 20], [900, 0, 20]]))  # for its margin
+    path = np.column_stack([xs, np.zeros(81), np.maximum(0.0, 10.0 - np.abs(xs - 700.0) / 20.0) + spec.clearance_m + 0.5])
+    return site, path
+
+
+def test_a_leg_that_cuts_across_a_ridge_keeps_the_sample_on_its_crest():
+    site, path = ridge()
+    spec = spec_of(site, path, waypoint_tolerance_m=20.0)
+    # Douglas-Peucker at 20 m keeps the ends only: the crest is 10 m from their chord, which passes 9.5 m into the
+    # margin over it (10 m of ridge less the path's 0.5 m above the margin)
+    assert legs_flown(spec, path[[0, 80]]).short_m.max() == pytest.approx(9.5)
+    kept = kept_clear(spec, path, np.array([0, 80]))
+    assert kept.tolist() == [0, 40, 80]  # the crest: the flanks are straight, so its two legs are the path
+    assert legs_flown(spec, path[kept]).short_m.max() == pytest.approx(-0.5)
+    (sortie,) = build_flight_plan(spec, path, np.zeros(len(path), bool)).sorties
+    assert [int(i) for i in sortie.waypoint_samples if i >= 0] == [0, 40, 80]
+    check = next(c for c in sortie.checks if c.name == "waypoints")
+    assert check.figures["kept_for_margin"] == 1
+    assert check.line == ("waypoints: 3 within 0.00 m of the path (tolerance 20 m), 1 of them kept where a leg between "
+                          "the others cut into the margin")
+
+
+def test_a_leg_of_one_segment_is_the_path_itself_and_a_clear_leg_is_left_alone():
+    site, path = ridge()
+    spec = spec_of(site, path)
+    low = path.copy()
+    low[40:42, 2] -= 3.0  # the path itself 2.5 m into the margin on its crest: no waypoint can mend that
+    kept = kept_clear(spec, low, np.arange(0, 81, 1))
+    assert kept.tolist() == list(range(81))
+    assert kept_clear(spec, path, np.array([0, 40, 80])).tolist() == [0, 40, 80]
+    (sortie,) = build_flight_plan(spec, path, np.zeros(len(path), bool)).sorties  # 1 m: the flanks' chords
+    assert next(c for c in sortie.checks if c.name == "waypoints").figures["kept_for_margin"] == 0

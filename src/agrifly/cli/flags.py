@@ -98,7 +98,7 @@ def _wind(p, limit: bool) -> None:
 def _exports(p, out: str) -> None:
     _flags(p, [
         ("--export", "all", "FORMATS", "mission files: comma list of plan,waypoints,geojson,kml, or all or none"),
-        ("--waypoint-tolerance", 1.0, "M", "waypoints thinned from the path stay within this distance of it"),
+        ("--waypoint-tolerance", 1.0, "M", "thinned waypoints stay this close to the path (their legs above the margin)"),
         ("--out", out, "DIR", "output directory"),
         ("--autopilot", AUTOPILOTS[0], list(AUTOPILOTS), "the firmware the mission files are for"),
         ("--launch", LAUNCHES[0], list(LAUNCHES), "take off from home (ground) or begin airborne (air)"),

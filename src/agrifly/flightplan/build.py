@@ -69,7 +69,7 @@ from .loiter import rtl_radius
 from .returns import build_climb_return, build_retraced_return, build_return, build_searched_return
 from .items import NAN, Check, Item, yaw_param
 from .params import ardupilot_params
-from .waypoints import max_deviation, sprayer_waypoints
+from .waypoints import kept_clear, max_deviation, sprayer_commands, sprayer_waypoints
 
 
 @dataclass
@@ -167,7 +167,9 @@ def pump_item(settings, on: bool) -> Item:
 
 def _sortie(spec, path, spray, tol: float, rtl_at_least_m: float = -math.inf) -> tuple[Sortie, float | None]:
     settings, ac = spec.flight_plan, spec.flight_aircraft
-    kept, cmd = sprayer_waypoints(path, spray, tol)
+    thinned = sprayer_waypoints(path, spray, tol)
+    kept = kept_clear(spec, path, thinned)  # more where a leg cut into the margin (flightplan.waypoints)
+    cmd = sprayer_commands(kept, spray)
     checks, out, take_off, landing, rtl_alt, rally = [], [], None, None, None, None
     terrain = spec.site.terrain
     home = (float(path[0, 0]), float(path[0, 1]), float(height_beyond(terrain, path[0, 0], path[0, 1])[0]))
@@ -242,9 +244,11 @@ def _sortie(spec, path, spray, tol: float, rtl_at_least_m: float = -math.inf) ->
         checks.append(endurance)
     wp = np.array([item.sample for item in out], dtype=int)
     deviation = max_deviation(path, kept)
+    added = len(kept) - len(thinned)
     checks.append(Check("waypoints", deviation <= tol + 1e-6,
-                        f"waypoints: {len(samples)} within {deviation:.2f} m of the path (tolerance {tol:g} m)",
-                        {"count": len(samples), "max_deviation_m": deviation}))
+                        f"waypoints: {len(samples)} within {deviation:.2f} m of the path (tolerance {tol:g} m)"
+                        + (f", {added} of them kept where a leg between the others cut into the margin" if added else ""),
+                        {"count": len(samples), "max_deviation_m": deviation, "kept_for_margin": added}))
     accept = _acceptance_check(spec, path[kept], bool(np.any(cmd >= 0)))
     if accept is not None:
         checks.append(accept)

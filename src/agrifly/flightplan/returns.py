@@ -27,7 +27,7 @@ from .ends import CHECK_STEP_M, climb_slope_rad, path_heading
 from .items import Check, Item, yaw_param
 from .loiter import CAPTURE_RADII, CAPTURE_SWEEP, above_home, capture_disc, capture_refused, circle_refused, home_circle, rtl_radius, rtl_step
 from .params import roll_limit_deg
-from .waypoints import thin
+from .waypoints import kept_clear, legs_flown, thin
 
 
 def climb_over_ground(spec) -> float:
@@ -467,23 +467,20 @@ def _way_home(spec, track, last, home, over_home: float, radius: float, ref_z: f
                 "ahead within the climb limit")
     z[0] = float(last[2])  # where the aircraft is: the first leg is checked from there
     profile = np.column_stack([track, z])
-    points = profile[thin(profile, tol)]
-    legs = densify_linear(points, CHECK_STEP_M)  # the legs as ArduPlane flies them: altitude linear along each
-    d = along_track(legs)
-    g_legs, known_l = height_beyond(terrain, legs[:, 0], legs[:, 1])
-    short = margin_floor(legs[:, 0], legs[:, 1], g_legs, margin, hz) - legs[:, 2]
-    agl = legs[:, 2] - g_legs
-    if not known_l.all():
+    points = profile[kept_clear(spec, profile, thin(profile, tol))]
+    legs = legs_flown(spec, points, CHECK_STEP_M)  # as ArduPlane flies them: altitude linear along each
+    d, agl, xy = legs.along_m, legs.agl_m, legs.xyz
+    if not legs.known.all():
         return "its legs leave the terrain read"
-    if float(short.max()) > 1e-6:
-        k = int(np.argmax(short))
-        return (f"it comes {short[k]:.1f} m within the margin {d[k]:.0f} m along the way "
-                f"(at {legs[k, 0]:.0f}, {legs[k, 1]:.0f})")
+    if float(legs.short_m.max()) > 1e-6:
+        k = int(np.argmax(legs.short_m))
+        return (f"it comes {legs.short_m[k]:.1f} m within the margin {d[k]:.0f} m along the way "
+                f"(at {xy[k, 0]:.0f}, {xy[k, 1]:.0f})")
     if float(agl.max()) > ac.max_agl_m + 1e-6:
         k = int(np.argmax(agl))
         return (f"it rises more than the ceiling, {ac.max_agl_m:g} m above the ground, {d[k]:.0f} m along the way "
-                f"(at {legs[k, 0]:.0f}, {legs[k, 1]:.0f})")
-    if hz.zones and float(np.max(hz.zone_depth(legs[:, 0], legs[:, 1]))) > 0:
+                f"(at {xy[k, 0]:.0f}, {xy[k, 1]:.0f})")
+    if legs.in_zone.any():
         return "it reaches a no-fly zone's margin"
     # the return to launch from the last waypoint; else from the latest earlier one whose return passes (its
     # turn at home, tangent to the heading the way arrives on, may not keep the margin where a straight run in does)
