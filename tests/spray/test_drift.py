@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 
 from agrifly.errors import AgriflyInputError
-from agrifly.spray.deposit import CoverageGrid, deposition
-from agrifly.spray.drift import (MAX_DRIFT_M, Spectrum, Wind, drift_distances, drifted_deposition, droplet_vmd,
-                                 settling_velocity, stokes_velocity)
+from agrifly.spray.deposit import CoverageGrid, deposition, straight_passes
+from agrifly.spray.drift import (MAX_DRIFT_M, Spectrum, Wind, drift_distances, drifted_deposition, drifted_passes,
+                                 droplet_vmd, settling_velocity, stokes_velocity)
 from agrifly.spray.evaluate import evaluate_irrigation
 from agrifly.terrain.base import Bounds, GridTerrain
 
@@ -62,11 +62,18 @@ def test_rising_ground_shortens_the_drift():
     assert not np.isfinite(down) or down > flat  # downhill the ground falls away faster than the drops
 
 
+def _ground_speed(wind: Wind, airspeed: float, u=(1.0, 0.0)) -> float:
+    """The wind triangle along the unit direction ``u``: g = w.u + sqrt(V^2 - (w x u)^2)."""
+    w = wind.velocity
+    return float(w @ u + np.sqrt(airspeed ** 2 - (u[0] * w[1] - u[1] * w[0]) ** 2))
+
+
 def test_mass_is_conserved():
     big = CoverageGrid(Bounds(-300, 300, -300, 300), 2.0)
     p = _pass()
-    released = 18.0 / 60.0 * 400.0 / 15.0  # litres over 400 m at 15 m/s
     for wind in (None, Wind(3.0, 200.0)):
+        # litres over 400 m at 15 m/s to the air: 15.76 m/s over the ground eastward with 3 m/s from 200 deg
+        released = 18.0 / 60.0 * 400.0 / (15.0 if wind is None else _ground_speed(wind, 15.0))
         r = evaluate_irrigation(p, FLAT, wind=wind, extent="map")
         dose, _ = drifted_deposition(p, big, 20.0, 18.0, 15.0, FLAT, wind)
         assert float(dose.sum()) * big.cell_m**2 / 1e4 == pytest.approx(released, rel=0.02)
@@ -83,11 +90,33 @@ def test_crosswinds_from_either_side_mirror_each_other():
     assert np.allclose(a, b[::-1, :], atol=1e-4 * a.max())  # up to the puffs' cut-off at 5 sigma
 
 
-def test_a_tailwind_changes_nothing_across_the_pass():
+def test_a_tailwind_changes_nothing_across_the_pass_but_the_dose_at_its_ground_speed():
     still = deposition(_pass(), GRID, 20.0, 18.0, 15.0)
-    tail, _ = drifted_deposition(_pass(), GRID, 20.0, 18.0, 15.0, FLAT, Wind(3.0, 270.0))  # from the west
+    tail, fig = drifted_deposition(_pass(), GRID, 20.0, 18.0, 15.0, FLAT, Wind(3.0, 270.0))  # from the west
+    head, _ = drifted_deposition(_pass(), GRID, 20.0, 18.0, 15.0, FLAT, Wind(3.0, 90.0))
     mid = GRID.nx // 2
-    assert np.allclose(tail[:, mid], still[:, mid], rtol=0.02, atol=0.002 * still.max())
+    # Q p(y) / V with V the speed over the ground: 18 m/s with the wind, 12 against it
+    assert np.allclose(tail[:, mid], still[:, mid] * 15.0 / 18.0, rtol=0.02, atol=0.002 * still.max())
+    assert np.allclose(head[:, mid], still[:, mid] * 15.0 / 12.0, rtol=0.02, atol=0.002 * still.max())
+    assert fig["spray_s"] == pytest.approx(400.0 / 18.0)
+
+
+def test_passes_are_dosed_at_their_ground_speed_and_a_wind_that_outruns_the_aircraft_is_refused():
+    lanes = dict(starts=[[-200.0, -20.0], [200.0, 20.0]], ends=[[200.0, -20.0], [-200.0, 20.0]])  # east, then west
+    kw = dict(terrain=FLAT, wind=Wind(3.0, 270.0), spectrum=ONE, flow_lpm=18.0, airspeed_mps=15.0)
+    _, dose, fig = drifted_passes(GRID, **lanes, agl_start=np.full(2, 3.0), agl_end=np.full(2, 3.0),
+                                  count_width_m=20.0, swath_m=20.0, **kw)
+    litres = dose.sum(axis=1) * GRID.cell_m ** 2 / 1e4  # by row: the two lanes apart
+    south, north = litres[GRID.ny // 2 - 20:GRID.ny // 2].sum(), litres[GRID.ny // 2:GRID.ny // 2 + 20].sum()
+    assert fig["carried_off_share"] == 0.0
+    assert south == pytest.approx(18.0 / 60.0 * 400.0 / 18.0, rel=0.02)  # eastward, with the wind
+    assert north == pytest.approx(18.0 / 60.0 * 400.0 / 12.0, rel=0.02)  # westward, against it
+    _, d = straight_passes(GRID, [[-200.0, 0.0]] * 2, [[200.0, 0.0]] * 2, 20.0, 20.0, flow_lpm=18.0,
+                           airspeed_mps=[10.0, 20.0])
+    _, one = straight_passes(GRID, [[-200.0, 0.0]], [[200.0, 0.0]], 20.0, 20.0, flow_lpm=18.0, airspeed_mps=10.0)
+    assert np.allclose(d, one * 1.5)  # 1/10 + 1/20 of the flow per metre, against 1/10
+    with pytest.raises(AgriflyInputError, match="16 m/s wind outruns the 15 m/s airspeed"):
+        drifted_deposition(_pass(), GRID, 20.0, 18.0, 15.0, FLAT, Wind(16.0, 90.0))
 
 
 def test_droplets_too_fine_for_the_fall_are_carried_off():

@@ -26,8 +26,9 @@ over the covered cells.  Degenerate cases are defined: with no covered cell
 Deposition (beyond the paper): the boom's flow ``Q`` (L/min) is spread across the
 flight direction by a profile ``p(y)`` of unit integral whose full width at half
 maximum is the swath (Gaussian, sigma = w / 2.3548; or trapezoid with a flat top of
-w/2 and a base of 3w/2).  Flying at airspeed V the ground below receives
-``Q p(y) / V`` litres per square metre; each cell receives it from the segment whose
+w/2 and a base of 3w/2).  Flying at speed V over the ground the ground below receives
+``Q p(y) / V`` litres per square metre (V the airspeed in still air; in wind each pass's
+speed over the ground, :mod:`agrifly.spray.drift`, so that a pass into a headwind leaves more); each cell receives it from the segment whose
 along-track slice holds the cell's centre, out to 3.5 half-swaths across the track (the
 trapezoid's base; 4.1 sigma of the Gaussian, whose 4e-5 of the mass beyond is dropped).
 Reported in L/ha, with the coefficient of variation CV, Christiansen's uniformity coefficient
@@ -516,7 +517,9 @@ def straight_passes(grid: CoverageGrid, starts, ends, count_width_m: float, swat
         Width of the counted footprint (m).
     swath_m : float or array_like, shape (K,)
         FWHM of the deposit profile (m), one for all passes or one per pass.
-    flow_lpm, airspeed_mps : float
+    flow_lpm : float
+    airspeed_mps : float or array_like, shape (K,)
+        The speed each pass is flown at over the ground (m/s): the airspeed in still air, one per pass in wind.
     profile : {"gaussian", "trapezoid"}
 
     Returns
@@ -527,13 +530,15 @@ def straight_passes(grid: CoverageGrid, starts, ends, count_width_m: float, swat
     A = np.asarray(starts, dtype=float).reshape(-1, 2)
     B = np.asarray(ends, dtype=float).reshape(-1, 2)
     flow = require_positive("flow_lpm", flow_lpm)
-    speed = require_positive("airspeed_mps", airspeed_mps)
+    speeds = np.broadcast_to(np.asarray(airspeed_mps, dtype=float), (len(A),))
+    for v in np.unique(speeds):
+        require_positive("airspeed_mps", float(v))
     counts = np.zeros(grid.shape, dtype=np.int32)
     dose = np.zeros(grid.shape)
-    scale = flow / 60.0 / speed * 1e4  # L/ha per (1/m) of profile
+    scales = flow / 60.0 / speeds * 1e4  # L/ha per (1/m) of profile
     widths = np.broadcast_to(np.asarray(swath_m, dtype=float), (len(A),))
     b, c = grid.bounds, grid.cell_m
-    for a, e, swath_m in zip(A, B, widths):
+    for a, e, swath_m, scale in zip(A, B, widths, scales):
         reach = max(0.5 * count_width_m, (1.75 if profile == "gaussian" else 0.75) * swath_m)
         d = e - a
         length = float(np.hypot(*d))

@@ -44,7 +44,7 @@ from functools import cached_property
 import numpy as np
 
 from ..errors import AgriflyInputError, as_floats, comma_numbers, require_finite, require_type
-from ..flight.aircraft import G
+from ..flight.aircraft import G, segment_times_s
 from ..terrain.base import height_clamped
 from .deposit import CoverageGrid, deposition, straight_passes
 
@@ -317,19 +317,22 @@ def drifted_deposition(path, grid, swath_m, flow_lpm: float, airspeed_mps: float
     -------
     dose : ndarray (ny, nx)
     figures : dict
-        ``distances`` ((bins, M) landing distances), ``carried_off_share``.
+        ``distances`` ((bins, M) landing distances), ``carried_off_share``, ``spray_s`` (the time spraying, over
+        the ground: the liquid released is the flow times it).
     """
     path = np.asarray(path, dtype=float)
     swath = np.broadcast_to(np.asarray(swath_m, dtype=float), (len(path),))
+    on = np.ones(len(path) - 1, bool) if spray is None else np.asarray(spray, bool)[:-1]
     if wind is None or wind.speed_mps == 0:
-        return deposition(path, grid, swath, flow_lpm, airspeed_mps, profile), {"distances": None,
-                                                                                "carried_off_share": 0.0}
+        seconds = np.linalg.norm(np.diff(path, axis=0), axis=1) / airspeed_mps
+        return deposition(path, grid, swath, flow_lpm, airspeed_mps, profile), {
+            "distances": None, "carried_off_share": 0.0, "spray_s": float(seconds[on].sum())}
     spectrum = spectrum or Spectrum()
     dist = release_distances(path, terrain, wind, spectrum) if distances is None else distances
     dose = np.zeros(grid.shape)
     lost = np.isinf(dist)
-    on = np.ones(len(path) - 1, bool) if spray is None else np.asarray(spray, bool)[:-1]
-    seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
+    seconds = _flown_times(path, airspeed_mps, wind, on)
+    spray_s = float(seconds[on].sum())
     base = 0.5 * (swath[:-1] + swath[1:]) / 2.3548200450309493
     on = on & (base > 0)  # a segment of no swath sprays nothing, as in :func:`~agrifly.spray.deposit.deposition`
     for k, frac in enumerate(spectrum.fractions):
@@ -338,14 +341,25 @@ def drifted_deposition(path, grid, swath_m, flow_lpm: float, airspeed_mps: float
         # each segment's release lands as a Gaussian puff at its moved midpoint: the profile's sigma all
         # round, plus the turbulent spread along the wind; puffs closer than sigma add up to the pass's
         # cross profile, and each puff's mass is exact
-        mass = flow_lpm / 60.0 * frac * seg / airspeed_mps  # litres released over each segment
+        mass = flow_lpm / 60.0 * frac * seconds  # litres released over each segment: its time over the ground
         mid = 0.5 * (moved[:-1] + moved[1:])
         keep = on & ~lost[k, :-1] & ~lost[k, 1:]
         along = DISPERSION * 0.5 * (s[:-1] + s[1:])
         dose += _puffs(grid, mid[keep], base[keep], along[keep], wind.toward, mass[keep])
     sprayed = lost if spray is None else lost[:, np.asarray(spray, bool)]
     carried = float(np.mean(sprayed)) if sprayed.size else 0.0  # a sprayer never on carries nothing off
-    return dose, {"distances": dist, "carried_off_share": carried}
+    return dose, {"distances": dist, "carried_off_share": carried, "spray_s": spray_s}
+
+
+def _flown_times(path, airspeed_mps: float, wind: Wind, on=None) -> np.ndarray:
+    """The time (s) each segment of ``path`` ``(N, 3)`` is flown in ``wind`` at ``airspeed_mps``
+    (:func:`~agrifly.flight.aircraft.segment_times_s`); refused where a segment sprayed (``on``, default every
+    one) cannot be flown: the wind outruns the aircraft along it."""
+    t = segment_times_s(path, airspeed_mps, wind.velocity)
+    if not np.all(np.isfinite(t if on is None else t[on])):
+        raise AgriflyInputError(f"a {wind.speed_mps:g} m/s wind outruns the {airspeed_mps:g} m/s airspeed on part of "
+                                "the path: no aircraft flies it there")
+    return t
 
 
 def _puffs(grid, centres: np.ndarray, sigma: np.ndarray, sigma_wind: np.ndarray, toward: np.ndarray,
@@ -422,26 +436,33 @@ def drifted_passes(grid: CoverageGrid, starts, ends, agl_start, agl_end, count_w
     a = np.asarray(starts, float).reshape(-1, 2)
     b = np.asarray(ends, float).reshape(-1, 2)
     w = wind.toward
+    lengths = np.hypot(*(b - a).T)
+    # each run's time and speed over the ground (the wind triangle along it): a run into a headwind takes longer,
+    # so it releases more of the flow and leaves more per metre
+    ends_xyz = np.zeros((2 * len(a), 3))
+    ends_xyz[0::2, :2], ends_xyz[1::2, :2] = a, b
+    runs = np.arange(max(0, 2 * len(a) - 1)) % 2 == 0  # a0-b0, b0-a1 (between runs: not sprayed), a1-b1, ...
+    run_s = _flown_times(ends_xyz, airspeed_mps, wind, runs)[0::2] if len(a) else np.zeros(0)
+    ground = np.divide(lengths, run_s, out=np.full(len(a), float(airspeed_mps)), where=lengths > 0)
     da = drift_distances(a, agl_start, terrain, wind, spectrum)  # (bins, K)
     db = drift_distances(b, agl_end, terrain, wind, spectrum)
     dose = np.zeros(grid.shape)
-    lengths = np.hypot(*(b - a).T)
     lost_mass = 0.0
     direction = (b - a) / np.maximum(lengths, 1e-12)[:, None]
     sin_cross = np.abs(direction[:, 0] * w[1] - direction[:, 1] * w[0])  # |pass x wind|
     for k, frac in enumerate(spectrum.fractions):
         ok = np.isfinite(da[k]) & np.isfinite(db[k])
-        lost_mass += frac * float(np.sum(lengths[~ok]))
+        lost_mass += frac * float(np.sum(run_s[~ok]))
         if ok.any():
             width = widened_swath(swath_m, 0.5 * (da[k, ok] + db[k, ok]), sin_cross[ok])
             _, part = straight_passes(grid, a[ok] + da[k, ok, None] * w, b[ok] + db[k, ok, None] * w, count_width_m,
-                                      width, flow_lpm=flow_lpm * frac, airspeed_mps=airspeed_mps, profile=profile)
+                                      width, flow_lpm=flow_lpm * frac, airspeed_mps=ground[ok], profile=profile)
             dose += part
     both = np.concatenate([da, db], axis=1)
     mean = mean_landing_m(0.5 * (da + db))  # (K,): a run whose every class is carried off is not shifted
     counts, _ = straight_passes(grid, a + mean[:, None] * w, b + mean[:, None] * w, count_width_m, swath_m,
-                                flow_lpm=flow_lpm, airspeed_mps=airspeed_mps, profile=profile)
-    total = float(np.sum(lengths))
+                                flow_lpm=flow_lpm, airspeed_mps=ground, profile=profile)
+    total = float(np.sum(run_s))
     return counts, dose, {"distances": both, "carried_off_share": lost_mass / total if total > 0 else 0.0,
                           "mean_shift_m": mean}
 

@@ -306,8 +306,7 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
         else:
             dose, fig = drifted_deposition(path, grid, swath, settings.flow_lpm, aircraft.airspeed_mps, terrain, wind,
                                            spectrum, settings.profile, spray=sprayed, distances=dist)
-            seg = np.linalg.norm(np.diff(path, axis=0), axis=1)
-            seconds = float(np.sum(seg if sprayed is None else seg[sprayed[:-1]])) / aircraft.airspeed_mps  # spraying
+            seconds = fig["spray_s"]  # spraying, over the ground: a headwind's lanes take longer and release more
             report["drift"] = {"wind": wind.to_dict(), "spectrum": spectrum.to_dict(),
                                **drift_report(fig["distances"], sprayed),
                                **mass_balance(dose, grid, target, settings.flow_lpm / 60.0 * seconds,
