@@ -659,6 +659,13 @@ def test_a_px4_landing_follows_a_waypoint_even_where_the_pump_is_switched_off_at
     assert before.command == it.NAV_WAYPOINT and before.xyz == last.xyz == (900.0, 0.0, 20.0)
     assert pump_off.command == it.DO_SET_ACTUATOR and pump_off.params[2] == -1.0  # off, then the repeat
     assert [i.command for i in items].count(it.DO_LAND_START) == 1 and items[land - 4].command == it.DO_LAND_START
+    fp = build_flight_plan(spec_of(site, path, autopilot="px4", pump_actuator=3), path, spray)
+    counted = next(c for c in fp.sorties[0].checks if c.name == "waypoints").figures["count"]
+    # the repeat is not a waypoint of its own: the summary's and the line's counts are the check's (one more before)
+    assert fp.to_dict(site.geo)["sorties"][0]["waypoints"] == counted == sum(i.command == it.NAV_WAYPOINT
+                                                                             for i in items) - 1
+    from agrifly.io.report import flight_plan_line
+    assert f"1 sortie(s), {counted} waypoints," in flight_plan_line(fp)
     ardupilot = build_flight_plan(spec_of(site, path), path, spray).sorties[0].items  # ArduPlane: from prev_WP
     land = next(k for k, i in enumerate(ardupilot) if i.command == it.NAV_LAND)
     assert ardupilot[land - 1].command == it.DO_SET_SERVO and ardupilot[land - 2].xyz == (900.0, 0.0, 20.0)

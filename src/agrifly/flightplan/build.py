@@ -200,7 +200,8 @@ def _sortie(spec, path, spray, tol: float, rtl_at_least_m: float = -math.inf) ->
             last = max(k for k, item in enumerate(out) if item.command == it.NAV_WAYPOINT)
             out[last:last] = items[:1]
             if settings.autopilot == "px4" and out[-1].command != it.NAV_WAYPOINT:  # the pump-off after the last
-                out.append(replace(out[last + 1], what="waypoint (again: PX4 checks the glide from it)"))
+                # not a waypoint of its own (sample -1): the line's and the summary's counts are the check's
+                out.append(replace(out[last + 1], what="waypoint (again: PX4 checks the glide from it)", sample=-1))
         out += items[1:]
         checks.append(check)
     elif settings.finish == "rtl":
