@@ -6,7 +6,8 @@
 Issue 26, item 3.  Flat ground (a 1.5 km square at 0 m), the default aircraft
 (``agrifly.FixedWing()``), lanes 28.7 m apart on every field; the fields (local metres):
 rectangles 300 x 200 (the issue's case), 600 x 100 and 200 x 600, a 100 x 100 square, an L,
-a 300 x 300 square with a 60 x 60 hole in the middle and a strip 40 m wide and 500 m long.
+a 300 x 300 square with a 60 x 60 hole in the middle, a strip 40 m wide and 500 m long, and the
+300 x 200 rectangle turned 12 deg (its long edges on no 5-deg bearing).
 
 For each field, ``agrifly.cover`` runs twice in this process, with ``turn_radius_factor=1.0``
 (headland turns at R_min, the radius every peer uses) and at its default (1.2 R_min).  Measured
@@ -77,6 +78,12 @@ def _rect(x0, y0, x1, y1):
     return [(x0, y0), (x1, y0), (x1, y1), (x0, y1)]
 
 
+def _turned(points, degrees: float):
+    """``points`` turned ``degrees`` anticlockwise about the origin (its vertices to 0.01 m)."""
+    c, s = math.cos(math.radians(degrees)), math.sin(math.radians(degrees))
+    return [(round(c * x - s * y, 2), round(s * x + c * y, 2)) for x, y in points]
+
+
 # name: (description, exterior, holes)
 FIELDS = {
     "rect-300x200": ("rectangle 300 x 200 m (the issue's case)", _rect(0, 0, 300, 200), []),
@@ -86,6 +93,8 @@ FIELDS = {
     "L": ("L, 300 x 300 m, arms 120 m wide", [(0, 0), (300, 0), (300, 120), (120, 120), (120, 300), (0, 300)], []),
     "hole": ("square 300 x 300 m, a 60 x 60 m hole in the middle", _rect(0, 0, 300, 300), [_rect(120, 120, 180, 180)]),
     "strip-40x500": ("strip 40 x 500 m", _rect(0, 0, 500, 40), []),
+    "rect-300x200-turned": ("rectangle 300 x 200 m turned 12 deg (its long edges on no 5-deg bearing)",
+                            _turned(_rect(0, 0, 300, 200), 12.0), []),
 }
 
 

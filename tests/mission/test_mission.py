@@ -294,6 +294,26 @@ def test_lanes_follow_the_contour_where_the_slope_exceeds_the_climb_limit():
     assert abs(r.direction["bearing_deg"] - r.direction["contour_bearing_deg"]) <= 10.0
 
 
+def test_a_turned_field_is_sprayed_along_its_long_edges_as_the_same_field_unturned():
+    """Every 5 deg, a 300 x 200 m rectangle turned 12 deg has no direction along its long edges (78 deg): it had
+    been flown in 11 lanes across its length (4,806 m) for the 8 along it unturned (benchmarks/coverage_peer.py).
+    Its edges' bearings are candidates too."""
+    from agrifly.mission.direction import edge_bearings
+    from agrifly.terrain.base import GridTerrain
+
+    flat = GridTerrain(np.zeros((151, 151)), origin=(-750.0, -750.0), cell=10.0, name="flat")
+    c, s = math.cos(math.radians(12.0)), math.sin(math.radians(12.0))
+    corners = [(0, 0), (300, 0), (300, 200), (0, 200)]
+    turned = Field.from_vertices([(c * x - s * y, s * x + c * y) for x, y in corners])
+    assert edge_bearings(turned, np.arange(0.0, 180.0, 5.0)) == pytest.approx([78.0, 168.0])
+    assert edge_bearings(Field.from_vertices(corners), np.arange(0.0, 180.0, 5.0)) == []  # on the grid already
+    home = (-100.0, -100.0, 10.0)
+    r, unturned = (cover(flat, f, home=home, lane_spacing_m=28.7) for f in (turned, Field.from_vertices(corners)))
+    assert r.direction["bearing_deg"] == pytest.approx(78.0) and "field's 2 longest edges" in r.direction["why"]
+    assert len(r.lanes) == len(unturned.lanes) == 8
+    assert r.evaluation["lane_length_m"] == pytest.approx(unturned.evaluation["lane_length_m"], rel=1e-3)
+
+
 @pytest.mark.parametrize("slope", [0.0, 12.0, 30.0])
 def test_the_direction_search_scores_in_full_only_what_can_win_and_finds_what_scoring_all_finds(slope):
     from agrifly.mission import direction

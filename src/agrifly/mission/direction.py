@@ -26,8 +26,13 @@ from .lanes import DepositEdge, Lane, extent_across, lane_count, layout, order_l
 from .sorties import VERTICAL_RADIUS_FACTORS
 from .track import PHASES, SAMPLE_STEP_M, Track, add_legs, dubins_samples, resampled, turn_samples
 
-#: Candidate lane directions for ``angle="auto"`` (degrees, every 5).
+#: Candidate lane directions for ``angle="auto"`` (degrees, every 5), with the field's longest edges
+#: (:func:`edge_bearings`).
 AUTO_STEP_DEG = 5.0
+#: The field's edges whose directions are candidates too, longest first: lanes parallel to an edge fit it
+#: with no wedge of misplaced spray, which a direction 2 deg off it leaves (a 300 x 200 m rectangle turned
+#: 12 deg had been flown in 11 lanes across its length, 4,806 m, for the 8 along it, 4,165 m, unturned).
+EDGE_CANDIDATES = 8
 #: Weight (s per s) of lane time the climb/dive limits keep outside the spraying band, in
 #: the direction score: that lane is flown and not sprayed.
 STEEP_WEIGHT = 10.0
@@ -226,25 +231,44 @@ def field_aspect(terrain, field_: Field) -> tuple[float, float]:
     return slope, math_to_bearing(contour)
 
 
+def edge_bearings(field_: Field, grid: np.ndarray, most: int = EDGE_CANDIDATES) -> list[float]:
+    """Bearings (degrees, [0, 180)) of the ``most`` longest edges of the field's outer rings, longest
+    first, leaving out any within 0.25 deg of one in ``grid`` or of a longer edge's."""
+    edges = []
+    for poly in field_.polygons:
+        xy = np.asarray(poly.exterior.coords)[:, :2]
+        d = np.diff(xy, axis=0)
+        edges += [(float(np.hypot(*v)), math_to_bearing(math.atan2(v[1], v[0]))) for v in d if np.hypot(*v) > 0]
+    taken, out = [float(b) for b in grid], []
+    for _, bearing in sorted(edges, key=lambda e: -e[0]):
+        if len(out) < most and all(abs((bearing - t + 90.0) % 180.0 - 90.0) > 0.25 for t in taken):
+            taken.append(bearing)
+            out.append(bearing)
+    return out
+
+
 def _public(score: dict) -> dict:
     return {k: v for k, v in score.items() if k != "angle_rad"}
 
 
 def choose_direction(spec, field_: Field, spacing: float, radius: float, lead: float) -> tuple[float, dict]:
     """The lane direction (rad) over ``field_`` and why: the given one, or the lowest score over
-    every :data:`AUTO_STEP_DEG`."""
+    every :data:`AUTO_STEP_DEG` and the field's longest edges (:func:`edge_bearings`)."""
     c = spec.cover
     if c.angle_deg is not None:
         a = bearing_to_math(c.angle_deg)
         sc = score_direction(spec, field_, a, spacing, radius, lead)
         return a, {"chosen_by": "given", **_public(sc), "why": f"given as {c.angle_deg:g} deg"}
-    bearings = np.arange(0.0, 180.0, AUTO_STEP_DEG)
+    grid = np.arange(0.0, 180.0, AUTO_STEP_DEG)
+    edges = edge_bearings(field_, grid)
+    bearings = np.concatenate([grid, edges])
     scores = best_scores(spec, field_, [bearing_to_math(b) for b in bearings], spacing, radius, lead, keep=4)
     best = scores[0]
     slope, contour = field_aspect(spec.site.terrain, field_)
     off = abs((best["bearing_deg"] - contour + 90.0) % 180.0 - 90.0)
     ac = spec.flight_aircraft
-    why = (f"lowest score of {len(bearings)} directions: {best['flight_time_s']:.0f} s of flight, "
+    among = f"every {AUTO_STEP_DEG:g} deg" + (f" and along the field's {len(edges)} longest edges" if edges else "")
+    why = (f"lowest score of {len(bearings)} directions ({among}): {best['flight_time_s']:.0f} s of flight, "
            f"{best['unsprayable_lane_m']:.0f} m of lane the {ac.climb_dive_text()} "
            f"keep outside the spraying band (steepest lane {best['max_lane_gradient_deg']:.1f} deg, "
            f"{best['lane_height_change_m']:.0f} m of climb and descent on lanes), "
