@@ -761,6 +761,10 @@ def test_a_leg_of_one_segment_is_the_path_itself_and_a_clear_leg_is_left_alone()
     low[40:42, 2] -= 3.0  # the path itself 2.5 m into the margin on its crest: no waypoint can mend that
     kept = kept_clear(spec, low, np.arange(0, 81, 1))
     assert kept.tolist() == list(range(81))
+    # nor can more waypoints mend a leg over it: it is left as thinned (refined, its waypoints had ended 2 m apart,
+    # closer than the acceptance radius allows, on an unflyable cover of map1), 9.5 m into the margin over the crest
+    assert kept_clear(spec, low, np.array([0, 80])).tolist() == [0, 80]
+    assert kept_clear(spec, path, np.array([0, 80])).tolist() == [0, 40, 80]  # where the path keeps it, refined
     assert kept_clear(spec, path, np.array([0, 40, 80])).tolist() == [0, 40, 80]
     (sortie,) = build_flight_plan(spec, path, np.zeros(len(path), bool)).sorties  # 1 m: the flanks' chords
     assert next(c for c in sortie.checks if c.name == "waypoints").figures["kept_for_margin"] == 0

@@ -16,6 +16,7 @@ from it is kept too (:func:`kept_clear`), leg by leg, until none does where the 
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -141,14 +142,19 @@ def kept_clear(spec, path: np.ndarray, kept: np.ndarray) -> np.ndarray:
     """The waypoint indices ``kept`` of ``path`` ``(M, 3)`` with samples added where a leg between them,
     as flown (:func:`legs_flown`), breaks the margin, the ceiling or a no-fly zone's margin: the sample of
     the leg's span farthest from it (Douglas-Peucker's split), round by round, until no leg over more than
-    one of the path's segments does.  A leg of one segment is the path itself, checked as the path."""
+    one of the path's segments does.  A leg of one segment is the path itself, checked as the path; a leg over
+    samples of the path that break them itself is left as it is (the path is not flyable there)."""
     kept = np.asarray(kept, dtype=int)
     ceiling = spec.flight_aircraft.max_agl_m
+    # where the path's own samples break them, the path is not flyable there (its check says so): a leg across them
+    # is left as thinned, since more waypoints would not mend it (and had ended 2 m apart, closer than the
+    # acceptance radius allows, on an unflyable cover of map1's steepest ground)
+    own = np.concatenate([[0], np.cumsum(legs_flown(spec, path, step=math.inf).faults(ceiling))])
     for _ in range(len(path)):  # each round adds a sample: at most every one
         legs = legs_flown(spec, path[kept])
         bad = np.zeros(len(kept) - 1, bool)
         bad[legs.leg[legs.faults(ceiling) & ~legs.at_waypoint]] = True  # one at a waypoint is the path's own sample's
-        bad &= np.diff(kept) > 1
+        bad &= (np.diff(kept) > 1) & (own[kept[1:] + 1] == own[kept[:-1]])  # and the path clear over the leg's span
         if not bad.any():
             return kept
         split = [a + 1 + int(np.argmax(distance_to_segment(path[a + 1:b], path[a], path[b])))
