@@ -294,6 +294,25 @@ def test_lanes_follow_the_contour_where_the_slope_exceeds_the_climb_limit():
     assert abs(r.direction["bearing_deg"] - r.direction["contour_bearing_deg"]) <= 10.0
 
 
+def test_a_cover_flown_again_on_another_heading_keeps_the_lanes_without_choosing_them_again(monkeypatch):
+    """cover_mission flies a cover again on other transit headings, or with more room for the ends; each had chosen
+    the lanes' direction again (0.7 s of a 10 ha field's 1 s, four times), to the same lanes."""
+    import sys
+    from dataclasses import replace
+
+    cover_module = sys.modules["agrifly.mission.cover"]  # the module: the package's ``cover`` is the function
+    ground = hillside(max_slope_deg=1e-9)
+    spec = cover_spec(ground, SQUARE, home=(100.0, 100.0, float(ground.height(100, 100)) + 10.0))
+    first = cover(spec)
+    again = replace(spec, cover=replace(spec.cover, take_off_heading_deg=45.0))
+    fresh = cover(again)
+    monkeypatch.setattr(cover_module, "choose_direction", lambda *a: pytest.fail("chose the direction again"))
+    kept = cover(again, lanes_of=first)
+    assert [(ln.a.tolist(), ln.b.tolist()) for ln in kept.lanes] == [(ln.a.tolist(), ln.b.tolist()) for ln in fresh.lanes]
+    assert kept.direction == fresh.direction and kept.direction is not first.direction  # its own copy
+    assert np.array_equal(kept.path, fresh.path) and kept.evaluation == fresh.evaluation
+
+
 def test_a_turned_field_is_sprayed_along_its_long_edges_as_the_same_field_unturned():
     """Every 5 deg, a 300 x 200 m rectangle turned 12 deg has no direction along its long edges (78 deg): it had
     been flown in 11 lanes across its length (4,806 m) for the 8 along it unturned (benchmarks/coverage_peer.py).

@@ -285,7 +285,7 @@ def _room_for_ends(spec, result, callback):
             break
         again = replace(spec, cover=replace(spec.cover, ends_s=measured))
         try:
-            result, spec, plan = cover(again, callback=callback), again, None
+            result, spec, plan = cover(again, callback=callback, lanes_of=result), again, None  # the same lanes
         except AgriflyInputError:  # no sortie reaches a lane with that much kept
             break
     return result, spec, plan
@@ -351,7 +351,7 @@ def cover_mission(spec, *, callback=None):
             tried = {**asked, "flyable": False, "passes": False}
             record["tried"].append(tried)
             try:
-                again = cover(replace(spec, cover=replace(c, **asked)), callback=callback)
+                again = cover(replace(spec, cover=replace(c, **asked)), callback=callback, lanes_of=first)
             except AgriflyInputError as why:  # no straight transit on it; a longer one no sortie split reaches
                 tried["why"] = str(why)
                 continue

@@ -28,6 +28,7 @@ evaluation over the field.  The stages, one module each:
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 from dataclasses import replace
@@ -57,7 +58,7 @@ from .wind import mean_drift, wind_direction
 from .zones import cut_at_zones
 
 
-def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
+def cover(spec, field=None, *, callback=None, lanes_of=None, **options) -> CoverResult:
     """Plan and evaluate a whole-field spray mission (module docstring).
 
     Parameters
@@ -68,6 +69,11 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     callback : callable, optional
         ``callback(search)`` after every iteration of each transit's search (as
         :func:`agrifly.plan`'s): a progress display.
+    lanes_of : CoverResult, optional
+        An earlier cover of the same field, terrain, aircraft, safety, weather, lane settings and end points,
+        whose lanes, order and direction are flown as they are (its :class:`LanePlan`): a cover flown again on
+        other transit headings, or with other room for take-off and landing
+        (:func:`~agrifly.flightplan.replan.cover_mission`), skips choosing them again.
 
     Examples
     --------
@@ -96,26 +102,9 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     target, excluded = cut_at_zones(c.field, spec.safety.hazards, 0.0, 0.0)
     eff = effective_swath(ac.swath_m, spec.evaluation.profile, c.cv_limit)
     wanted = c.lane_spacing_m if c.lane_spacing_m is not None else eff
-    edge = DepositEdge.of(spec)
-    angle, direction = choose_direction(spec, field_, wanted, radius, lead)
-    if spec.weather.windy:  # lanes turned and moved upwind only where the drifted deposit says so
-        still_angle, shift = angle, mean_drift(spec, field_)
-        angle, factor, lanes, direction["wind"] = wind_direction(spec, field_, angle, wanted, shift)
-        lanes_field = field_.moved(-factor * shift)
-        if angle != still_angle:
-            direction.update(chosen_by="wind", bearing_deg=math_to_bearing(angle),
-                             why=f"under the wind the drift model scores lanes at {math_to_bearing(angle):.0f} deg "
-                                 f"better than the still-air choice ({math_to_bearing(still_angle):.0f} deg): "
-                                 + direction["why"])
-    else:
-        lanes_field, lanes = field_, layout(field_, angle, wanted, edge)
-    spacing = fitted_spacing(lanes_field, angle, wanted, edge)
+    plan = lanes_of.lane_plan if lanes_of is not None else _lane_plan(spec, field_, wanted, radius, lead, home, end)
+    angle, lanes, legs, spacing, direction = plan.angle, plan.lanes, plan.legs, plan.spacing, copy.deepcopy(plan.direction)
     spec = _flow_for(spec, spacing)
-    legs, order_info = order_lanes(lanes, spacing, radius, lead, start_xy=home[:2], end_xy=end[:2],
-                                   turn_penalty=zone_penalty(spec, radius), optimise=True)
-    direction["skip"] = order_info["skip"]
-    direction["order"] = {k: order_info[k] for k in ("order", "turn_length_m", "racetrack_turn_length_m")}
-    direction["lane_count"] = [count_reason(w, wanted, edge) for w in field_widths(lanes_field, angle, wanted)]
     t_lanes = time.perf_counter()
     ends_s = c.ends_s or 0.0  # the take-off and landing fly part of the endurance outside the path
     if ends_s >= c.usable_s - 1e-6:
@@ -185,7 +174,7 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
     evaluation["excluded_by_zones_m2"] = excluded
     evaluation["no_lanes_near_zones_m2"] = target.area_m2 - field_.area_m2
     t_eval = time.perf_counter()
-    return CoverResult(spec=spec, field=target, path=path, agl=agl, phase=phase, spray=spray, sortie=sortie,
+    return CoverResult(spec=spec, field=target, path=path, agl=agl, phase=phase, spray=spray, sortie=sortie, lane_plan=plan,
                        lanes=lanes, legs=legs, spacing_m=spacing, effective_swath_m=eff, turn_radius_m=radius,
                        feasibility=combine_reports(reports, offsets), sortie_reports=reports, evaluation=evaluation,
                        direction=direction, transits=transits, unsprayed=runs, end_raises=raises,
@@ -194,6 +183,44 @@ def cover(spec, field=None, *, callback=None, **options) -> CoverResult:
                                   "profile": t_profile_s + t_profile - t_sorties, "evaluation": t_eval - t_profile,
                                   "total": t_eval - t0},
                        grids=grids)
+
+
+class LanePlan(NamedTuple):
+    """Stages 2 and 3 of a cover (module docstring): the lane direction (rad, the layout's convention), the
+    lanes, the legs in their flown order, the spacing as laid (m) and ``summary.json``'s ``lanes.direction``.
+    They follow from the field, the terrain, the aircraft, the safety, the weather, the lane settings and the
+    ends' places, and from nothing a cover flown again changes (the headings its transits leave and arrive
+    on, the room its sorties keep for take-off and landing)."""
+
+    angle: float
+    lanes: list
+    legs: list
+    spacing: float
+    direction: dict
+
+
+def _lane_plan(spec, field_: Field, wanted: float, radius: float, lead: float, home, end) -> LanePlan:
+    """The lanes over ``field_`` (cut at the zones), ``wanted`` m apart at most, their direction and order."""
+    edge = DepositEdge.of(spec)
+    angle, direction = choose_direction(spec, field_, wanted, radius, lead)
+    if spec.weather.windy:  # lanes turned and moved upwind only where the drifted deposit says so
+        still_angle, shift = angle, mean_drift(spec, field_)
+        angle, factor, lanes, direction["wind"] = wind_direction(spec, field_, angle, wanted, shift)
+        lanes_field = field_.moved(-factor * shift)
+        if angle != still_angle:
+            direction.update(chosen_by="wind", bearing_deg=math_to_bearing(angle),
+                             why=f"under the wind the drift model scores lanes at {math_to_bearing(angle):.0f} deg "
+                                 f"better than the still-air choice ({math_to_bearing(still_angle):.0f} deg): "
+                                 + direction["why"])
+    else:
+        lanes_field, lanes = field_, layout(field_, angle, wanted, edge)
+    spacing = fitted_spacing(lanes_field, angle, wanted, edge)
+    legs, order_info = order_lanes(lanes, spacing, radius, lead, start_xy=home[:2], end_xy=end[:2],
+                                   turn_penalty=zone_penalty(spec, radius), optimise=True)
+    direction["skip"] = order_info["skip"]
+    direction["order"] = {k: order_info[k] for k in ("order", "turn_length_m", "racetrack_turn_length_m")}
+    direction["lane_count"] = [count_reason(w, wanted, edge) for w in field_widths(lanes_field, angle, wanted)]
+    return LanePlan(angle, lanes, legs, spacing, direction)
 
 
 def _flow_for(spec, spacing: float):
