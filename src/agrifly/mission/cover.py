@@ -42,7 +42,7 @@ from ..flight.feasibility import combine_reports
 from ..flight.safety import Safety
 from ..planning.plan import STRAIGHT_LINE
 from ..spec import CoverSettings, MissionSpec, SearchSettings
-from ..spray.drift import Spectrum, Weather
+from ..spray.drift import DEFAULT_MAX_WIND, Spectrum, Weather
 from ..spray.deposit import flow_for_rate
 from ..spray.evaluate import IrrigationSettings
 from ..spray.target import Field
@@ -352,7 +352,7 @@ def cover_spec(terrain, field, *, home=None, end=None, aircraft: FixedWing | Non
                lane_spacing_m=None, angle_deg=None, tank_l=None, flow_lpm=None, profile="gaussian", cv_limit=None,
                min_coverage=None, turn_radius_factor=None, endurance_s=None, reserve=None, rate_lpha=None,
                max_flow_lpm=None, cell_m=1.0, algorithm="dbo", seed=0, geo=None, hazards=None, wind=None, spectrum=None,
-               max_wind_mps=6.0) -> MissionSpec:
+               max_wind_mps=DEFAULT_MAX_WIND) -> MissionSpec:
     """The :class:`~agrifly.spec.MissionSpec` of the keyword form of :func:`cover`.
 
     ``terrain`` is a preset name or a Terrain; ``field`` a :class:`~agrifly.spray.target.Field`
