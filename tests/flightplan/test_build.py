@@ -751,7 +751,7 @@ def test_a_leg_that_cuts_across_a_ridge_keeps_the_sample_on_its_crest():
     check = next(c for c in sortie.checks if c.name == "waypoints")
     assert check.figures["kept_for_margin"] == 1
     assert check.line == ("waypoints: 3 within 0.00 m of the path (tolerance 20 m), 1 of them kept where a leg between "
-                          "the others cut into the margin")
+                          "the others broke the margin, the ceiling or a no-fly zone's")
 
 
 def test_a_leg_of_one_segment_is_the_path_itself_and_a_clear_leg_is_left_alone():

@@ -265,3 +265,16 @@ def test_view_redraws_a_run_over_a_bare_npy_dem(tmp_path):
                  "3", "--allow-infeasible", "--out", str(run)]) == 0
     assert json.loads((run / "summary.json").read_text())["dem_grid"] == [10.0, 10.0, 5.0, 7.0]
     assert main(["view", str(run), "--no-open"]) == 0 and (run / "mission.html").is_file()
+
+
+def test_the_viewer_counts_px4s_repeated_last_waypoint_once():
+    """PX4's last waypoint is written again after the pump-off item (its glide check needs a position before
+    NAV_LAND): the viewer had marked it twice, one more than the mission's 'waypoints' check."""
+    import numpy as np
+
+    from agrifly.flightplan import items as it
+    from agrifly.io.rundir import _waypoints_read
+
+    path = np.column_stack([np.linspace(0.0, 100.0, 11), np.zeros(11), np.full(11, 20.0)])
+    wp = [it.Item(it.NAV_WAYPOINT, (0.0, 2.0, 0.0, 0.0), tuple(path[i]), "waypoint") for i in (0, 5, 10, 10)]
+    assert _waypoints_read([(None, wp, None, None)], path).tolist() == [0, 5, 10]

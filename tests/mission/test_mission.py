@@ -326,6 +326,17 @@ def test_a_turned_field_is_sprayed_along_its_long_edges_as_the_same_field_unturn
     turned = Field.from_vertices([(c * x - s * y, s * x + c * y) for x, y in corners])
     assert edge_bearings(turned, np.arange(0.0, 180.0, 5.0)) == pytest.approx([78.0, 168.0])
     assert edge_bearings(Field.from_vertices(corners), np.arange(0.0, 180.0, 5.0)) == []  # on the grid already
+    # digitised every 10 m along its long sides and 20 m along its short ones, 0.3 m of noise across: its sides'
+    # bearings, not those of the longest short pieces (which had all been near the short sides', a review)
+    rng = np.random.default_rng(1)
+    ring = []
+    for (x0, y0), (x1, y1), n in zip(corners, corners[1:] + corners[:1], (30, 10, 30, 10)):
+        t = np.arange(n) / n
+        normal = np.array([-(y1 - y0), x1 - x0]) / math.hypot(x1 - x0, y1 - y0)
+        pts = np.column_stack([x0 + t * (x1 - x0), y0 + t * (y1 - y0)])
+        pts[1:] += rng.normal(0.0, 0.3, n - 1)[:, None] * normal
+        ring += [(c * x - s * y, s * x + c * y) for x, y in pts]
+    assert edge_bearings(Field.from_vertices(ring), np.arange(0.0, 180.0, 5.0)) == pytest.approx([78.0, 168.0], abs=0.2)
     home = (-100.0, -100.0, 10.0)
     r, unturned = (cover(flat, f, home=home, lane_spacing_m=28.7) for f in (turned, Field.from_vertices(corners)))
     assert r.direction["bearing_deg"] == pytest.approx(78.0) and "field's 2 longest edges" in r.direction["why"]

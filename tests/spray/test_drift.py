@@ -115,7 +115,7 @@ def test_passes_are_dosed_at_their_ground_speed_and_a_wind_that_outruns_the_airc
                            airspeed_mps=[10.0, 20.0])
     _, one = straight_passes(GRID, [[-200.0, 0.0]], [[200.0, 0.0]], 20.0, 20.0, flow_lpm=18.0, airspeed_mps=10.0)
     assert np.allclose(d, one * 1.5)  # 1/10 + 1/20 of the flow per metre, against 1/10
-    with pytest.raises(AgriflyInputError, match="16 m/s wind outruns the 15 m/s airspeed"):
+    with pytest.raises(AgriflyInputError, match="16 m/s wind outruns the aircraft on part of the path: the 15 m/s"):
         drifted_deposition(_pass(), GRID, 20.0, 18.0, 15.0, FLAT, Wind(16.0, 90.0))
 
 
@@ -248,3 +248,48 @@ def test_a_spectrums_settling_velocities_cannot_be_changed_under_it():
     with pytest.raises(ValueError, match="read-only"):
         sp.settling_mps[0] = 1.0
     assert Spectrum(bins=3.0).bins == 3 and len(Spectrum(bins=3.0).fractions) == 3
+
+
+def test_a_run_whose_ends_drift_apart_lands_the_litres_it_releases():
+    """A run along the wind whose ends are released at 5 and 15 m lands stretched (or shrunk, the other way): its
+    deposit had been laid at the stretched length over the run's time, 2.156 L landing of 1.852 released (a
+    review, 2026-12-25)."""
+    flat = GridTerrain(np.zeros((101, 101)), origin=(0.0, 0.0), cell=10.0, name="flat")
+    grid = CoverageGrid(Bounds(0, 1000, 0, 1000), 2.0)
+    released = 10.0 / 60.0 * 200.0 / 18.0  # 200 m with the 3 m/s wind at 15 m/s: 18 m/s over the ground
+    for ha, hb in [(8.0, 8.0), (5.0, 15.0), (15.0, 5.0)]:
+        _, dose, fig = drifted_passes(grid, np.array([[200.0, 500.0]]), np.array([[400.0, 500.0]]), np.array([ha]),
+                                      np.array([hb]), 20.0, 20.0, terrain=flat, wind=Wind(3.0, 270.0),
+                                      spectrum=Spectrum(), flow_lpm=10.0, airspeed_mps=15.0)
+        assert fig["carried_off_share"] == 0.0
+        assert float(dose.sum()) * grid.cell_m ** 2 / 1e4 == pytest.approx(released, rel=2e-3)
+
+
+def test_the_share_carried_off_is_of_the_litres_released_each_pass_at_its_own_speed():
+    """Two 1 km passes into and with a 6 m/s wind, the slow one low (nothing carried off), the fast one 300 m up
+    (the finer classes carried off): the share is of the litres, which the slow pass releases 21/9 times as many
+    of; a plain mean over the samples had weighed both alike (7.94 L carried off for 4.76, a review)."""
+    flat = GridTerrain(np.zeros((401, 401)), origin=(0.0, 0.0), cell=10.0, name="flat")
+    x = np.arange(1000, 2001, 2.0)
+    out = np.column_stack([x, np.full_like(x, 1500.0), np.full_like(x, 8.0)])  # eastward into the wind, low
+    back = np.column_stack([x[::-1], np.full_like(x, 3500.0), np.full_like(x, 300.0)])  # westward with it, high
+    path, spray = np.vstack([out, back]), np.ones(2 * len(x))
+    spray[len(x) - 1] = 0  # not the link between
+    spectrum = Spectrum()
+    _, fig = drifted_deposition(path, CoverageGrid(Bounds(0, 4000, 0, 4000), 10.0), 20.0, 18.0, 15.0, flat,
+                                Wind(6.0, 90.0), spectrum, spray=spray)
+    lost_high = float(np.sum(spectrum.fractions[np.isinf(fig["distances"][:, -1])]))  # every sample of it alike
+    assert np.isfinite(fig["distances"][:, :len(x)]).all()
+    slow, fast = 1000.0 / 9.0, 1000.0 / 21.0
+    assert fig["spray_s"] == pytest.approx(slow + fast, rel=1e-3)
+    assert fig["carried_off_share"] == pytest.approx(lost_high * fast / (slow + fast), rel=1e-3)
+
+
+def test_a_sprayer_never_on_covers_nothing_in_still_air_or_wind():
+    """A cover's path.csv with its spray column all 0 had scored coverage 0.035 (still air) and 0.040 (wind): the
+    counting step counted the cells the track passes over, at zero swath (a review)."""
+    p = _pass()
+    off = np.zeros(len(p))
+    for wind in (None, Wind(3.0, 200.0)):
+        r = evaluate_irrigation(p, FLAT, wind=wind, extent="map", spray=off)
+        assert r["coverage_rate"] == 0.0 and r["deposition"]["mean_lpha"] == 0.0

@@ -248,7 +248,8 @@ def _sortie(spec, path, spray, tol: float, rtl_at_least_m: float = -math.inf) ->
     added = len(kept) - len(thinned)
     checks.append(Check("waypoints", deviation <= tol + 1e-6,
                         f"waypoints: {len(samples)} within {deviation:.2f} m of the path (tolerance {tol:g} m)"
-                        + (f", {added} of them kept where a leg between the others cut into the margin" if added else ""),
+                        + (f", {added} of them kept where a leg between the others broke the margin, the ceiling or a no-fly "
+                           "zone's" if added else ""),
                         {"count": len(samples), "max_deviation_m": deviation, "kept_for_margin": added}))
     accept = _acceptance_check(spec, path[kept], bool(np.any(cmd >= 0)))
     if accept is not None:

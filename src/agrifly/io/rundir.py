@@ -296,8 +296,8 @@ def _waypoints_read(mission: list | None, path: np.ndarray, sortie=None) -> np.n
                 continue
             d = np.linalg.norm(path[start:stop] - np.asarray(item.xyz), axis=1)
             k = int(np.argmin(d))
-            if d[k] <= ON_SAMPLE_M:  # in order along the path: the next is searched from here on
-                out.append(start + k)
+            if d[k] <= ON_SAMPLE_M and (not out or out[-1] != start + k):  # in order along the path (PX4's
+                out.append(start + k)  # last waypoint repeated after the pump-off is the same one)
                 start += k
     return np.array(out, dtype=int)
 

@@ -33,6 +33,8 @@ AUTO_STEP_DEG = 5.0
 #: with no wedge of misplaced spray, which a direction 2 deg off it leaves (a 300 x 200 m rectangle turned
 #: 12 deg had been flown in 11 lanes across its length, 4,806 m, for the 8 along it, 4,165 m, unturned).
 EDGE_CANDIDATES = 8
+#: Tolerance (m) of the Douglas-Peucker simplification of a field's outline before its edges are taken.
+EDGE_SIMPLIFY_M = 2.0
 #: Weight (s per s) of lane time the climb/dive limits keep outside the spraying band, in
 #: the direction score: that lane is flown and not sprayed.
 STEEP_WEIGHT = 10.0
@@ -232,11 +234,13 @@ def field_aspect(terrain, field_: Field) -> tuple[float, float]:
 
 
 def edge_bearings(field_: Field, grid: np.ndarray, most: int = EDGE_CANDIDATES) -> list[float]:
-    """Bearings (degrees, [0, 180)) of the ``most`` longest edges of the field's outer rings, longest
-    first, leaving out any within 0.25 deg of one in ``grid`` or of a longer edge's."""
+    """Bearings (degrees, [0, 180)) of the ``most`` longest edges of the field's outer rings, each ring
+    simplified to :data:`EDGE_SIMPLIFY_M` first (a boundary digitised every few metres is one edge per side,
+    not dozens of short ones whose noise fills every place), longest first, leaving out any within 0.25 deg
+    of one in ``grid`` or of a longer edge's."""
     edges = []
     for poly in field_.polygons:
-        xy = np.asarray(poly.exterior.coords)[:, :2]
+        xy = np.asarray(poly.simplify(EDGE_SIMPLIFY_M, preserve_topology=False).exterior.coords)[:, :2]
         d = np.diff(xy, axis=0)
         edges += [(float(np.hypot(*v)), math_to_bearing(math.atan2(v[1], v[0]))) for v in d if np.hypot(*v) > 0]
     taken, out = [float(b) for b in grid], []

@@ -264,7 +264,7 @@ def _segment_pass(counts, last, xy, j, r, ox, oy, nx, ny, next_d):
         ex = cx - d[:, 0:1].astype(np.float32)
         ey = cy - d[:, 1:2].astype(np.float32)
         within |= (s > L) & (ex * nxt[:, 0:1] + ey * nxt[:, 1:2] < 0.0) & (ex * ex + ey * ey <= rc * rc)
-    within &= inside
+    within &= inside & (rc > 0)  # a segment with the sprayer off (zero swath) counts nothing, as it deposits nothing
     pidx, k = np.nonzero(within)
     flat = pidx * (ny * nx) + iy[pidx, k] * nx + ix[pidx, k]
     lastf = last.reshape(-1)
@@ -282,7 +282,7 @@ def _sample_disc(counts, xy, i, r, ox, oy, nx, ny):
     iy = lo[:, 1:2] + oy
     cx = ix + 0.5 - a[:, 0:1]
     cy = iy + 0.5 - a[:, 1:2]
-    within = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny) & (cx * cx + cy * cy <= (r * r)[:, None])
+    within = (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny) & (cx * cx + cy * cy <= (r * r)[:, None]) & (r > 0)[:, None]
     flat = (np.arange(P)[:, None] * (ny * nx) + iy * nx + ix)[within]
     counts.reshape(-1)[flat] += 1
 

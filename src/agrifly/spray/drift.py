@@ -346,8 +346,12 @@ def drifted_deposition(path, grid, swath_m, flow_lpm: float, airspeed_mps: float
         keep = on & ~lost[k, :-1] & ~lost[k, 1:]
         along = DISPERSION * 0.5 * (s[:-1] + s[1:])
         dose += _puffs(grid, mid[keep], base[keep], along[keep], wind.toward, mass[keep])
-    sprayed = lost if spray is None else lost[:, np.asarray(spray, bool)]
-    carried = float(np.mean(sprayed)) if sprayed.size else 0.0  # a sprayer never on carries nothing off
+    # the share of the litres released that never lands: each class's mass share over the segments it is lost on,
+    # weighed by their time (a plain mean over samples had weighed a slow pass as a fast one)
+    lost_s = sum(frac * float(seconds[on & (lost[k, :-1] | lost[k, 1:])].sum())
+                 for k, frac in enumerate(spectrum.fractions))
+    released_s = float(seconds[on].sum())
+    carried = lost_s / released_s if released_s > 0 else 0.0  # a sprayer never on carries nothing off
     return dose, {"distances": dist, "carried_off_share": carried, "spray_s": spray_s}
 
 
@@ -357,8 +361,9 @@ def _flown_times(path, airspeed_mps: float, wind: Wind, on=None) -> np.ndarray:
     one) cannot be flown: the wind outruns the aircraft along it."""
     t = segment_times_s(path, airspeed_mps, wind.velocity)
     if not np.all(np.isfinite(t if on is None else t[on])):
-        raise AgriflyInputError(f"a {wind.speed_mps:g} m/s wind outruns the {airspeed_mps:g} m/s airspeed on part of "
-                                "the path: no aircraft flies it there")
+        raise AgriflyInputError(f"a {wind.speed_mps:g} m/s wind outruns the aircraft on part of the path: the "
+                                f"{airspeed_mps:g} m/s airspeed, less what its climb or dive there takes, cannot hold "
+                                "the track against it")
     return t
 
 
@@ -455,8 +460,15 @@ def drifted_passes(grid: CoverageGrid, starts, ends, agl_start, agl_end, count_w
         lost_mass += frac * float(np.sum(run_s[~ok]))
         if ok.any():
             width = widened_swath(swath_m, 0.5 * (da[k, ok] + db[k, ok]), sin_cross[ok])
-            _, part = straight_passes(grid, a[ok] + da[k, ok, None] * w, b[ok] + db[k, ok, None] * w, count_width_m,
-                                      width, flow_lpm=flow_lpm * frac, airspeed_mps=ground[ok], profile=profile)
+            a_k, b_k = a[ok] + da[k, ok, None] * w, b[ok] + db[k, ok, None] * w
+            # the class lands along a line as long as the run only where its ends drift alike (a run along the
+            # wind rising or falling over the ground lands stretched or shrunk): laid down at its length over the
+            # run's time, so that it holds the litres released, flow x time (it had held flow x time x its
+            # length over the run's, and a cover in wind had landed more than it released)
+            moved = np.hypot(*(b_k - a_k).T)
+            speed = np.divide(moved, run_s[ok], out=ground[ok].copy(), where=(moved > 0) & (run_s[ok] > 0))
+            _, part = straight_passes(grid, a_k, b_k, count_width_m, width, flow_lpm=flow_lpm * frac,
+                                      airspeed_mps=speed, profile=profile)
             dose += part
     both = np.concatenate([da, db], axis=1)
     mean = mean_landing_m(0.5 * (da + db))  # (K,): a run whose every class is carried off is not shifted
