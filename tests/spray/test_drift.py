@@ -155,6 +155,21 @@ def test_cover_compensates_a_wind_along_its_lanes():
     assert w["shift_m"] > 0 and w["shift_vector_m"][0] > 0  # moved upwind: east, where an east wind comes from
 
 
+def test_under_wind_no_lanes_are_chosen_whose_turns_leave_the_terrain():
+    """A field 40 m from the DEM's east edge in 5 m/s from the north: lanes east-west, moved 82 m upwind, scored best
+    by the deposit, turned off the DEM (to x 1142 of 1000), and the mission was refused as leaving the map where
+    north-south lanes fly (a review, 2026-12-25).  The still-air directions' turns off the terrain had always been
+    ruled out; the wind's candidates now are too."""
+    from agrifly.mission import cover
+
+    dem = GridTerrain(np.full((101, 101), 100.0), origin=(0.0, 0.0), cell=10.0, name="flat")
+    r = cover(dem, "700,300;960,300;960,500;700,500", home=(500.0, 500.0, 110.0), wind=Wind(5.0, 0.0))
+    assert r.feasibility.feasible, r.why_not_flyable()
+    w = r.direction["wind"]
+    assert w["bearing_deg"] == 0.0 and all(c["turns_clear"] for c in w["compared"] if c["bearing_deg"] == 0.0)
+    assert not next(c for c in w["compared"] if c["bearing_deg"] == 90.0 and c["compensation"] > 0)["turns_clear"]
+
+
 @pytest.mark.parametrize("wind", [Wind(5.0, 45.0), Wind(5.0, 200.0)])
 def test_wind_compensation_is_never_worse_than_none_and_no_lane_sprays_wholly_off_the_field(wind):
     from shapely.geometry import LineString

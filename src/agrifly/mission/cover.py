@@ -205,7 +205,7 @@ def _lane_plan(spec, field_: Field, wanted: float, radius: float, lead: float, h
     angle, direction = choose_direction(spec, field_, wanted, radius, lead)
     if spec.weather.windy:  # lanes turned and moved upwind only where the drifted deposit says so
         still_angle, shift = angle, mean_drift(spec, field_)
-        angle, factor, lanes, direction["wind"] = wind_direction(spec, field_, angle, wanted, shift)
+        angle, factor, lanes, direction["wind"] = wind_direction(spec, field_, angle, wanted, shift, radius, lead)
         lanes_field = field_.moved(-factor * shift)
         if angle != still_angle:
             direction.update(chosen_by="wind", bearing_deg=math_to_bearing(angle),

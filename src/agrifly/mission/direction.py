@@ -154,14 +154,6 @@ def _scored(spec, laid: dict, radius: float) -> dict:
     track = Track()
     add_legs(track, legs, radius)
     xy, phase, sprayable, target, ground = resampled(track, terrain, c.spray_agl_m)
-    # a turn between cells through a no-fly zone will be planned around it: not counted here
-    local = Track()
-    turns = turn_samples(legs, radius, 2 * SAMPLE_STEP_M)
-    for j, leg in enumerate(legs):
-        local.add(np.array([leg.entry, leg.exit]), "lane")
-        if j + 1 < len(legs) and lanes[leg.lane].cell == lanes[legs[j + 1].lane].cell:
-            local.add(turns[j], "turn")
-    lxy = np.concatenate(local.xy)
     sd = along_track(xy)
     floor = np.maximum(target, safe_floor(xy[:, 0], xy[:, 1], ground, ac.min_clearance_m, spec.safety.hazards))
     z, _, _ = flyable_profile(floor, sd, ac, VERTICAL_RADIUS_FACTORS[0] * ac.r_min_m, spacing_m=SAMPLE_STEP_M)
@@ -169,14 +161,12 @@ def _scored(spec, laid: dict, radius: float) -> dict:
     out_band = sprayable & ((agl < ac.spray_agl_min_m) | (agl > ac.spray_agl_max_m))
     unsprayable = float(np.sum(np.diff(sd)[out_band[:-1] & sprayable[1:]]))
     lane_rise = float(np.sum(np.abs(np.diff(z))[(phase[1:] == PHASES.index("lane"))]))
-    off_map = float(np.count_nonzero(~terrain.bounds.contains(xy[:, 0], xy[:, 1]))) * SAMPLE_STEP_M
+    off_map, in_zones = _turn_faults(spec, lanes, legs, radius, xy)
     time_s = laid["time_s"]
     climb_time = lane_rise / (ac.airspeed_mps * math.sin(spec.air_aircraft.max_climb_rad))  # its climb rate
     score = time_s + STEEP_WEIGHT * unsprayable / ac.airspeed_mps + LEVEL_WEIGHT * climb_time + laid["area_s"]
     if off_map > 0:  # turns that leave the terrain are not flyable: any other direction first
         score += 1e6 + off_map
-    hz = spec.safety.hazards
-    in_zones = float(np.sum(hz.zone_depth(*densify_linear(lxy, 1.0).T))) if hz.zones else 0.0
     if in_zones > 0:  # nor are turns through a no-fly zone
         score += 1e6 + in_zones
     return {"angle_rad": laid["angle_rad"], "bearing_deg": math_to_bearing(laid["angle_rad"]), "spacing_m": s,
@@ -185,6 +175,36 @@ def _scored(spec, laid: dict, radius: float) -> dict:
             "max_lane_gradient_deg": float(np.degrees(np.arctan(grad.max()))) if grad.size else 0.0,
             "outside_m2": laid["outside"], "missed_m2": laid["missed"], "turns_off_terrain_m": off_map,
             "zone_depth_m": in_zones, "score_s": score}
+
+
+def _turn_faults(spec, lanes: list[Lane], legs, radius: float, xy: np.ndarray) -> tuple[float, float]:
+    """How far (m) the track ``xy`` (its lanes and turns resampled) runs off the terrain, and how deep its
+    lanes and the turns within a cell reach into no-fly zones' margins (summed at 1 m; a turn between cells
+    through a zone is planned around it, not counted)."""
+    off_map = float(np.count_nonzero(~spec.site.terrain.bounds.contains(xy[:, 0], xy[:, 1]))) * SAMPLE_STEP_M
+    hz = spec.safety.hazards
+    if not hz.zones:
+        return off_map, 0.0
+    local = Track()
+    turns = turn_samples(legs, radius, 2 * SAMPLE_STEP_M)
+    for j, leg in enumerate(legs):
+        local.add(np.array([leg.entry, leg.exit]), "lane")
+        if j + 1 < len(legs) and lanes[leg.lane].cell == lanes[legs[j + 1].lane].cell:
+            local.add(turns[j], "turn")
+    return off_map, float(np.sum(hz.zone_depth(*densify_linear(np.concatenate(local.xy), 1.0).T)))
+
+
+def turns_fault_m(spec, lanes: list[Lane], spacing: float, radius: float, lead: float) -> float:
+    """How far (m) lanes laid otherwise than by direction (moved for the wind, :mod:`.wind`), ordered and
+    turned as a direction's are scored, run off the terrain or into no-fly zones (:func:`_turn_faults`);
+    0 where they keep clear of both."""
+    if not lanes:
+        return 0.0
+    legs, _ = order_lanes(lanes, spacing, radius, lead, start_xy=spec.home[:2], turn_penalty=zone_penalty(spec, radius))
+    track = Track()
+    add_legs(track, legs, radius)
+    xy = resampled(track, spec.site.terrain, spec.cover.spray_agl_m)[0]
+    return sum(_turn_faults(spec, lanes, legs, radius, xy))
 
 
 def score_direction(spec, field_: Field, angle_rad: float, spacing: float, radius: float, lead: float) -> dict:

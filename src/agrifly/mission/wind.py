@@ -27,7 +27,7 @@ from ..spray.deposit import nominal_rate_lpha
 from ..spray.indicators import deposition_stats, indicators
 from ..spray.drift import drift_distances, drifted_passes
 from ..spray.target import Field
-from .direction import bearing_to_math, math_to_bearing
+from .direction import bearing_to_math, math_to_bearing, turns_fault_m
 from .evaluate import evaluation_grid
 from .lanes import DepositEdge, Lane, layout
 
@@ -113,14 +113,18 @@ def wind_bearing_for_lanes(wind) -> float:
 COMPENSATION_FACTORS = (1.0, 0.5, 0.25, 0.125, 0.0625)
 
 
-def wind_direction(spec, field_: Field, angle: float, spacing: float, shift) -> tuple[float, float, list, dict]:
+def wind_direction(spec, field_: Field, angle: float, spacing: float, shift, radius: float,
+                   lead: float) -> tuple[float, float, list, dict]:
     """The lane direction and compensation under wind, chosen by the evaluated deposit.
 
     Candidates: the still-air direction ``angle``, lanes along the wind and across it (``angle`` alone where
     the settings give the direction: the wind then chooses the compensation only), each
     without compensation and with the largest of :data:`COMPENSATION_FACTORS` of the shift under
-    which every lane's spray lands on the field (:func:`lands_on_field`).  Each is scored by
-    :func:`lanes_under_wind` over ``field_`` with the lanes as flown; the best is the smallest
+    which every lane's spray lands on the field (:func:`lands_on_field`) and whose turns (at ``radius``,
+    ``lead`` past the lanes' ends) keep to the terrain and out of no-fly zones
+    (:func:`~agrifly.mission.direction.turns_fault_m`).  Each is scored by
+    :func:`lanes_under_wind` over ``field_`` with the lanes as flown; the best is one whose turns keep clear
+    (as the still-air directions are scored: a turn off the terrain is not flown), then the smallest
     coverage shortfall below 0.97, then the lower CV.
 
     Returns
@@ -139,14 +143,24 @@ def wind_direction(spec, field_: Field, angle: float, spacing: float, shift) -> 
     tried = []
     candidates = (along + 0.5 * np.pi, along, angle) if spec.cover.angle_deg is None else (angle,)  # a given one kept
     directions = {round(math_to_bearing(a), 6): a for a in candidates}  # one per bearing
+    faults: dict[int, float] = {}
+
+    def clear(lanes) -> bool:
+        if id(lanes) not in faults:
+            faults[id(lanes)] = turns_fault_m(spec, lanes, spacing, radius, lead)
+        return faults[id(lanes)] == 0.0
+
     for a in directions.values():
         compensated = ((f, wind_lanes(spec, field_, a, spacing, shift, f)) for f in COMPENSATION_FACTORS)
-        kept = next(((f, lanes) for f, lanes in compensated if lands_on_field(spec, lanes, field_, shift)), None)
+        # the largest shift whose spray lands on the field and whose turns keep clear; else the largest that lands
+        landing = [(f, lanes) for f, lanes in compensated if lands_on_field(spec, lanes, field_, shift)]
+        kept = next((c for c in landing if clear(c[1])), landing[0] if landing else None)
         for f, lanes in [(0.0, wind_lanes(spec, field_, a, spacing, shift, 0.0))] + ([kept] if kept else []):
-            fig = lanes_under_wind(spec, field_, lanes, spacing)
-            tried.append((max(0.97 - fig["coverage_rate"], 0.0), fig["cv"], a, f, lanes, fig))
-    best = min(tried, key=lambda t: t[:2])
-    still = next(t for t in tried if t[2] == angle and t[3] == 0.0)
+            fig = {**lanes_under_wind(spec, field_, lanes, spacing), "turns_clear": clear(lanes)}
+            tried.append((not fig["turns_clear"], max(0.97 - fig["coverage_rate"], 0.0), fig["cv"], a, f, lanes, fig))
+    best = min(tried, key=lambda t: t[:3])
+    best, still = best[1:], next(t for t in tried if t[3] == angle and t[4] == 0.0)[1:]
+    tried = [t[1:] for t in tried]
     return best[2], best[3], best[4], {
         "shift_m": best[3] * float(np.hypot(*shift)), "drift_m": float(np.hypot(*shift)),
         "shift_vector_m": [float(v) for v in -best[3] * np.asarray(shift, float)],
