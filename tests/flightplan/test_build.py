@@ -768,3 +768,34 @@ def test_a_leg_of_one_segment_is_the_path_itself_and_a_clear_leg_is_left_alone()
     assert kept_clear(spec, path, np.array([0, 40, 80])).tolist() == [0, 40, 80]
     (sortie,) = build_flight_plan(spec, path, np.zeros(len(path), bool)).sorties  # 1 m: the flanks' chords
     assert next(c for c in sortie.checks if c.name == "waypoints").figures["kept_for_margin"] == 0
+
+
+def test_a_waypoint_reached_at_once_fails_the_acceptance_check_only_where_it_takes_the_aircraft_off_the_path():
+    """ArduPlane completes a waypoint within its acceptance radius r and heads for the next: a waypoint less than 2 r
+    past the one before may be completed at once.  On a straight line that costs nothing (a sprayer's switch
+    waypoint 2 m from a thinned one had failed the Jacksboro cover's files at the default 2 m); round a corner it
+    puts the aircraft off the path by as much as the skipped waypoint lies from its neighbours' line."""
+    site = flat_site()
+    line = straight(n=201)  # 2 m samples, 500 to 900 m
+    spray = np.zeros(201, bool)
+    spray[1:150] = True  # switched on 2 m after the start: waypoints 2 m apart on a straight line
+    fp = build_flight_plan(spec_of(site, line), line, spray)
+    assert "acceptance" not in {c.name for c in fp.sorties[0].checks}, fp.problems()
+    # a dog-leg: 3 m east, then 1.5 m north, then on east; the waypoint at the kink lies 1.2 m off its neighbours' line
+    corner = np.array([[500.0, 0, 20], [600, 0, 20], [603, 0, 20], [604, 1.5, 20], [700, 1.5, 20], [800, 1.5, 20]])
+    spray = np.zeros(len(corner), bool)
+    spray[1:4] = True  # every kink a switch: each a waypoint
+    spec = spec_of(site, corner, acceptance_m=2.0, waypoint_tolerance_m=1.0)
+    (check,) = [c for c in build_flight_plan(spec, corner, spray).sorties[0].checks if c.name == "acceptance"]
+    def off(a, p, b):  # the distance of p from the line a-b: |(b - a) x (a - p)| / |b - a|
+        return float(np.linalg.norm(np.cross(b - a, a - p)) / np.linalg.norm(b - a))
+
+    # waypoints 3 (3 m past 2) and 4 (1.8 m past 3) may be reached at once: 1.05 and 1.48 m off their neighbours' lines
+    cuts = [off(*corner[1:4]), off(*corner[2:5])]
+    assert cuts == pytest.approx([4.5 / math.hypot(4, 1.5), 144.0 / math.hypot(97, 1.5)])
+    assert check.figures["largest_cut_m"] == pytest.approx(max(cuts))
+    assert "the 1.8 m leg to waypoint 4, which may be reached at once, the aircraft then 1.5 m off the path" in check.line
+    roomy = spec_of(site, corner, acceptance_m=2.0, waypoint_tolerance_m=1.5)  # within the tolerance: passes
+    assert "acceptance" not in {c.name for c in build_flight_plan(roomy, corner, spray).sorties[0].checks}
+    wide = build_flight_plan(spec_of(site, line, acceptance_m=11.0), line, np.ones(201, bool))
+    assert "beyond half the swath (10 m)" in next(c.line for c in wide.sorties[0].checks if c.name == "acceptance")

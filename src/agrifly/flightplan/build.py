@@ -69,7 +69,7 @@ from .loiter import rtl_radius
 from .returns import build_climb_return, build_retraced_return, build_return, build_searched_return
 from .items import NAN, Check, Item, yaw_param
 from .params import ardupilot_params
-from .waypoints import kept_clear, max_deviation, sprayer_commands, sprayer_waypoints
+from .waypoints import distance_to_segment, kept_clear, max_deviation, sprayer_commands, sprayer_waypoints
 
 
 @dataclass
@@ -258,19 +258,29 @@ def _sortie(spec, path, spray, tol: float, rtl_at_least_m: float = -math.inf) ->
 
 
 def _acceptance_check(spec, waypoints: np.ndarray, pumped: bool) -> Check | None:
-    """ArduPlane completes a waypoint within its acceptance radius (``verify_nav_wp``: ``wp_distance <= param2``):
-    a radius beyond half the shortest leg reaches two waypoints at once and cuts the turn between, and one beyond
-    half the swath switches the pump that far early.  None where the radius is within both (the default 2 m)."""
-    r = spec.flight_plan.acceptance_m
+    """ArduPlane completes a waypoint within its acceptance radius ``r`` (``verify_nav_wp``: ``wp_distance <=
+    param2``) and flies on to the next: a waypoint less than ``2 r`` past the one before may be completed at once,
+    the aircraft then heading from there for the one after it, off the path by as much as the skipped waypoint
+    lies from the line between its neighbours; that is checked against the waypoint tolerance (the path's own
+    thinning keeps it within; the last waypoint, whose skip starts the landing or return a few metres early, is
+    not judged).  A radius beyond half the swath switches the pump that far early.  None where neither
+    happens.  (Until 2026-12-25 a radius beyond half of any leg failed: the default 2 m failed the Jacksboro
+    cover's files, where a sprayer's switch waypoint 2 m from a thinned one is on a straight line.)"""
+    r, tol = spec.flight_plan.acceptance_m, spec.flight_plan.waypoint_tolerance_m
     legs = np.hypot(*np.diff(waypoints[:, :2], axis=0).T)
     shortest, half_swath = (float(legs.min()) if legs.size else math.inf), 0.5 * spec.aircraft.swath_m
-    why = ([f"beyond half the shortest leg ({shortest:.1f} m): two waypoints are reached at once"]
-           if r > 0.5 * shortest else []) + ([f"beyond half the swath ({half_swath:g} m): the pump switches that far "
-                                               "from where it was planned"] if pumped and r > half_swath else [])
+    cuts = [(float(distance_to_segment(waypoints[j:j + 1], waypoints[j - 1], waypoints[j + 1])[0]), j)
+            for j in np.nonzero(legs < 2 * r)[0] + 1 if j < len(waypoints) - 1]
+    cut, j = max(cuts, default=(0.0, 0))
+    why = ([f"more than half the {legs[j - 1]:.1f} m leg to waypoint {j + 1}, which may be reached at once, the "
+            f"aircraft then {cut:.1f} m off the path at ({waypoints[j, 0]:.0f}, {waypoints[j, 1]:.0f}), beyond the "
+            f"{tol:g} m waypoint tolerance"] if cut > tol + 1e-6 else []) + \
+        ([f"beyond half the swath ({half_swath:g} m): the pump switches that far from where it was planned"]
+         if pumped and r > half_swath else [])
     if not why:
         return None
     return Check("acceptance", False, f"acceptance radius: {r:g} m is " + "; and ".join(why),
-                 {"acceptance_m": r, "shortest_leg_m": shortest})
+                 {"acceptance_m": r, "shortest_leg_m": shortest, "largest_cut_m": cut})
 
 
 def _endurance_check(spec, path, take_off: dict | None, landing: dict | None) -> Check | None:
