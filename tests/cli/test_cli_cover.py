@@ -213,6 +213,20 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, field, extra, messag
     assert not out.exists()
 
 
+def test_a_field_refused_after_the_split_was_shrunk_says_why_its_need_meets_the_budget(tmp_path):
+    """With 1.8 min of endurance the first split's sorties flew 1.13 times their straight estimates, the split was
+    made again with room for that, and the refusal read "needs at least 1109 m (73.9 s) ... more than the 73.9 s a
+    sortie may fly", need and limit one number (a review, 2026-12-25): it now says the need is the estimate scaled."""
+    dem = tmp_path / "flat.npy"
+    np.save(dem, np.full((101, 101), 100.0))
+    code, _, stderr = run_cli("cover", "--dem", str(dem), "--dem-cell", "10", "--dem-origin", "0,0", "--home",
+                              "200,200,110", "--export", "none", "--no-figure", "--field",
+                              "300,300;600,300;600,500;300,500", "--endurance", "1.8", "--out", str(tmp_path / "o"))
+    assert code == 2 and len(stderr.strip().splitlines()) == 1, stderr
+    assert "the sorties planned flew up to 1.13 times their straight estimates, and split with room for that, a " \
+           "sortie that sprays the lane at (587, 488) m needs at least 984 m by its estimate, so about 1109 m" in stderr
+
+
 def test_a_field_file_with_latitude_first_is_called_swapped_and_placed_in_degrees(tmp_path):
     from agrifly.terrain.geo import DEFAULT_ORIGIN, GeoReference
 

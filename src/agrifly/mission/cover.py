@@ -127,7 +127,7 @@ def cover(spec, field=None, *, callback=None, lanes_of=None, **options) -> Cover
             groups, estimates = split_for_sorties(legs, c_shrink * capacity, b_shrink * budget, home[:2],
                                                   joins(legs, radius), sprayed)
         except Unreachable as far:  # in the planned transits' terms
-            raise Unreachable(far.needed_m / b_shrink, far.lane_xy) from None
+            raise Unreachable(far.needed_m / b_shrink, far.lane_xy, b_shrink) from None
         done = _sorties(spec, groups, lanes, radius, callback, planned)
         flown = [float(segment_times_s(p[0], ac.airspeed_mps, wind_v).sum()) * ac.airspeed_mps for p in done[1]]
         liquid = max(_liquid(done[1], ac, spec.evaluation.flow_lpm, wind_v))  # flown in the air: metres at V
@@ -341,6 +341,9 @@ def _unreachable(c: CoverSettings, ac: FixedWing, far: Unreachable) -> str:
 
     what = (f"a sortie that sprays the lane at ({far.lane_xy[0]:.0f}, {far.lane_xy[1]:.0f}) m needs at least"
             if far.lane_xy is not None else "a planned sortie flies")
+    if far.shrink < 1.0 - 1e-9:  # the need is the straight estimate scaled as the planned flights outran theirs
+        what = (f"the sorties planned flew up to {1.0 / far.shrink:.2f} times their straight estimates, and split "
+                f"with room for that, {what} {far.shrink * far.needed_m:.0f} m by its estimate, so about")
     return (f"the field is out of the aircraft's reach: {what} {far.needed_m:.0f} m of flight "
             f"({span(far.needed_m / ac.airspeed_mps)} at {ac.airspeed_mps:g} m/s), more than the "
             f"{span(c.usable_s - (c.ends_s or 0.0))} a sortie may fly ({span(c.endurance_s)} endurance less the "

@@ -43,11 +43,12 @@ def tank_capacity_m(tank_l: float | None, flow_lpm: float, aircraft, ground_mps:
 
 class Unreachable(Exception):
     """No sortie can spray a metre of the next lane and return: its round trip is ``needed_m`` of
-    flight (the straight estimate of :func:`split_for_sorties`)."""
+    flight (the straight estimate of :func:`split_for_sorties`, over ``shrink``: the budget's share the
+    split was given, where an earlier split's sorties had flown longer than their estimates)."""
 
-    def __init__(self, needed_m: float, lane_xy):
+    def __init__(self, needed_m: float, lane_xy, shrink: float = 1.0):
         super().__init__(needed_m)
-        self.needed_m, self.lane_xy = needed_m, lane_xy
+        self.needed_m, self.lane_xy, self.shrink = needed_m, lane_xy, shrink
 
 
 def _length(a, b) -> float:
