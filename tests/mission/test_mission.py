@@ -256,6 +256,19 @@ def test_endurance_cuts_a_lane_where_the_rest_of_the_flight_would_not_bring_the_
     assert estimates[1] == pytest.approx(math.hypot(27.5, 20.0) + 82.5 + math.hypot(110.0, 20.0))
 
 
+def test_the_last_sortie_is_estimated_to_the_end_point_not_home():
+    """The last sortie flies to the mission's end: estimated home, an end 750 m beyond it had made the split's
+    estimate miss the flight by a third and shrink every sortie's budget (9 sorties where 5 do, a review)."""
+    legs, joins_m = _eastward_legs(3), [50.0, 50.0]
+    end = (105.0, 20.0)  # the last lane's exit: nothing to fly after it
+    groups, estimates = split_for_sorties(legs, math.inf, 400.0, (-5.0, 0.0), joins_m, end_xy=end)
+    assert [len(g) for g in groups] == [3, 1]  # cut where the way home runs out, as before
+    assert estimates[1] == pytest.approx(math.hypot(27.5, 20.0) + 82.5)  # then on to the end, 0 m past the lane
+    # 110 + 50 + 110 + 50 + 110 m of lanes and joins, and no way back: one sortie at 431 m, two when it had to go home
+    assert [len(g) for g in split_for_sorties(legs, math.inf, 431.0, (-5.0, 0.0), joins_m, end_xy=end)[0]] == [3]
+    assert len(split_for_sorties(legs, math.inf, 431.0, (-5.0, 0.0), joins_m)[0]) == 2
+
+
 def test_a_lane_no_sortie_can_reach_and_return_from_is_unreachable():
     with pytest.raises(Unreachable) as far:
         split_for_sorties(_eastward_legs(2), math.inf, 1000.0, (-600.0, 0.0), [50.0])

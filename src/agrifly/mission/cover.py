@@ -125,7 +125,7 @@ def cover(spec, field=None, *, callback=None, lanes_of=None, **options) -> Cover
         """One split and its planned sorties; whether a sortie flies over the budget, or sprays over the tank."""
         try:
             groups, estimates = split_for_sorties(legs, c_shrink * capacity, b_shrink * budget, home[:2],
-                                                  joins(legs, radius), sprayed)
+                                                  joins(legs, radius), sprayed, end[:2])
         except Unreachable as far:  # in the planned transits' terms
             raise Unreachable(far.needed_m / b_shrink, far.lane_xy, b_shrink) from None
         done = _sorties(spec, groups, lanes, radius, callback, planned)

@@ -56,7 +56,7 @@ def _length(a, b) -> float:
 
 
 def split_for_sorties(legs: list[Leg], capacity_m: float, budget_m: float = math.inf, home_xy=None,
-                      join_m=None, sprayed=None) -> tuple[list[list[Leg]], list[float]]:
+                      join_m=None, sprayed=None, end_xy=None) -> tuple[list[list[Leg]], list[float]]:
     """Legs grouped into sorties that each spray at most ``capacity_m`` and fly at most ``budget_m``.
 
     Parameters
@@ -71,6 +71,10 @@ def split_for_sorties(legs: list[Leg], capacity_m: float, budget_m: float = math
         first entry, its legs (lead-ins included), the Dubins joins between them (``join_m[i]``
         from leg ``i`` to ``i + 1``, :func:`agrifly.mission.lanes.joins`) and the straight line home.
     home_xy : (2,) array, required with a finite budget
+    end_xy : (2,) array, optional
+        Where the last sortie ends (the mission's end point; default home): the sortie that flies the last
+        leg to its end is estimated back to it (it had been estimated home, and with an end farther away
+        the miss had shrunk every sortie's budget).
     sprayed : list of (ndarray, ndarray), optional
         Per leg, distances ``t`` (m, from its ``spray_from``) and the length sprayed up to each
         (:func:`sprayed_along`): the tank is then spent on what the profile sprays, not on the
@@ -92,6 +96,7 @@ def split_for_sorties(legs: list[Leg], capacity_m: float, budget_m: float = math
     if math.isinf(capacity_m) and math.isinf(budget_m):
         return [legs], [math.nan]
     home = np.zeros(2) if home_xy is None else np.asarray(home_xy, float)[:2]
+    end = home if end_xy is None else np.asarray(end_xy, float)[:2]
     join_m = np.zeros(max(len(legs) - 1, 0)) if join_m is None else np.asarray(join_m, float)
     groups, estimates, current, flown, left = [], [], [], 0.0, capacity_m
     for i, leg in enumerate(legs):
@@ -110,7 +115,8 @@ def split_for_sorties(legs: list[Leg], capacity_m: float, budget_m: float = math
             lead = _length(leg.entry, leg.spray_from)
             o = _length(start, leg.spray_from)  # how far along the whole leg this piece begins
             whole = flown + approach + length + 2.0 * lead
-            if spent(o, o + length) <= left + 1e-9 and whole + _length(leg.exit, home) <= budget_m + 1e-9:
+            back = end if i == len(legs) - 1 else home  # the leg's whole rest flown: the last one's sortie ends there
+            if spent(o, o + length) <= left + 1e-9 and whole + _length(leg.exit, back) <= budget_m + 1e-9:
                 current.append(leg)
                 flown, left = whole, left - spent(o, o + length)
                 break
@@ -134,9 +140,9 @@ def split_for_sorties(legs: list[Leg], capacity_m: float, budget_m: float = math
             current, flown, left = [], 0.0, capacity_m
             if cut > 1e-6:
                 leg = replace(leg, entry=point - lead * d, spray_from=point)
-    if current:
+    if current:  # the last sortie: it flies the last leg to its end, then to the end point
         groups.append(current)
-        estimates.append(flown + _length(current[-1].exit, home))
+        estimates.append(flown + _length(current[-1].exit, end))
     return groups, estimates
 
 
