@@ -71,7 +71,7 @@ def cover(spec, field=None, *, callback=None, lanes_of=None, **options) -> Cover
         :func:`agrifly.plan`'s): a progress display.
     lanes_of : CoverResult, optional
         An earlier cover of the same field, terrain, aircraft, safety, weather, lane settings and end points,
-        whose lanes, order and direction are flown as they are (its :class:`LanePlan`): a cover flown again on
+        whose lanes, order and direction are flown as they are (a :class:`LanePlan` of its own): a cover flown again on
         other transit headings, or with other room for take-off and landing
         (:func:`~agrifly.flightplan.replan.cover_mission`), skips choosing them again.
 
@@ -102,7 +102,8 @@ def cover(spec, field=None, *, callback=None, lanes_of=None, **options) -> Cover
     target, excluded = cut_at_zones(c.field, spec.safety.hazards, 0.0, 0.0)
     eff = effective_swath(ac.swath_m, spec.evaluation.profile, c.cv_limit)
     wanted = c.lane_spacing_m if c.lane_spacing_m is not None else eff
-    plan = lanes_of.lane_plan if lanes_of is not None else _lane_plan(spec, field_, wanted, radius, lead, home, end)
+    plan = _lane_plan(spec, field_, wanted, radius, lead, home, end) if lanes_of is None else \
+        LanePlan(lanes_of.lane_angle_rad, lanes_of.lanes, lanes_of.legs, lanes_of.spacing_m, lanes_of.direction)
     angle, lanes, legs, spacing, direction = plan.angle, plan.lanes, plan.legs, plan.spacing, copy.deepcopy(plan.direction)
     spec = _flow_for(spec, spacing)
     t_lanes = time.perf_counter()
@@ -174,7 +175,7 @@ def cover(spec, field=None, *, callback=None, lanes_of=None, **options) -> Cover
     evaluation["excluded_by_zones_m2"] = excluded
     evaluation["no_lanes_near_zones_m2"] = target.area_m2 - field_.area_m2
     t_eval = time.perf_counter()
-    return CoverResult(spec=spec, field=target, path=path, agl=agl, phase=phase, spray=spray, sortie=sortie, lane_plan=plan,
+    return CoverResult(spec=spec, field=target, path=path, agl=agl, phase=phase, spray=spray, sortie=sortie, lane_angle_rad=angle,
                        lanes=lanes, legs=legs, spacing_m=spacing, effective_swath_m=eff, turn_radius_m=radius,
                        feasibility=combine_reports(reports, offsets), sortie_reports=reports, evaluation=evaluation,
                        direction=direction, transits=transits, unsprayed=runs, end_raises=raises,

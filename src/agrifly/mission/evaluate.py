@@ -204,7 +204,7 @@ def evaluate_cover(spec, field_: Field, path, spray, phase, spacing: float, sort
         "grid": {"bounds_m": [grid.bounds.xmin, grid.bounds.ymin, grid.bounds.xmax, grid.bounds.ymax],
                  "cells": [grid.nx, grid.ny]},
     }
-    ev["sorties"] = sortie_figures(path, spray, sortie, flow, ac.airspeed_mps, spacing, wind_v)
+    ev["sorties"] = sortie_figures(path, spray, sortie, flow, spacing, times)
     hours = ev["flight_time_s"] / 3600.0
     ev["work_rate_ha_per_h"] = field_.area_m2 / 1e4 / hours if hours > 0 else 0.0
     if drift is not None:
@@ -213,14 +213,12 @@ def evaluate_cover(spec, field_: Field, path, spray, phase, spacing: float, sort
     return ev, (grid, counts, dose, inside)
 
 
-def sortie_figures(path, spray, sortie, flow_lpm: float, airspeed_mps: float, spacing_m: float,
-                   wind_velocity=None) -> list[dict]:
-    """Per sortie (home to home): flight time (s, over the ground in ``wind_velocity``:
-    :func:`~agrifly.flight.aircraft.segment_times_s`), spraying time (s), liquid (L, flow x spraying
-    time) and the area its sprayed runs treat (ha: their horizontal length x the lane spacing)."""
+def sortie_figures(path, spray, sortie, flow_lpm: float, spacing_m: float, times: np.ndarray) -> list[dict]:
+    """Per sortie (home to home): flight time (s, the sum of ``times``, each segment's over the ground,
+    :func:`~agrifly.flight.aircraft.segment_times_s`, 0 between sorties), spraying time (s), liquid (L, flow x
+    spraying time) and the area its sprayed runs treat (ha: their horizontal length x the lane spacing)."""
     sortie = np.zeros(len(path), dtype=int) if sortie is None else np.asarray(sortie)
     same = sortie[:-1] == sortie[1:]  # no flight between one sortie's end and the next one's start
-    times = np.where(same, segment_times_s(path, airspeed_mps, wind_velocity), 0.0)
     seg2 = np.hypot(*np.diff(path[:, :2], axis=0).T) * same
     on = np.asarray(spray, bool)[:-1]
     out = []

@@ -49,9 +49,9 @@ class CoverResult:
     end_headings : dict, optional
         What :func:`~agrifly.flightplan.replan.cover_mission` tried where a take-off or landing failed on the
         heading the first cover's transits flew (``summary.json``'s ``end_headings``).
-    lane_plan : LanePlan, optional
-        Its lanes, their order and direction (:class:`~agrifly.mission.cover.LanePlan`), which a cover flown
-        again on other headings keeps (``cover(..., lanes_of=this)``).
+    lane_angle_rad : float, optional
+        The lanes' direction (rad, the layout's convention): with ``lanes``, ``legs``, ``spacing_m`` and
+        ``direction``, what a cover flown again on other headings keeps (``cover(..., lanes_of=this)``).
     """
 
     spec: MissionSpec
@@ -77,7 +77,7 @@ class CoverResult:
     end_raises: list = None
     vertical_radius_m: list = None
     end_headings: dict | None = None
-    lane_plan: tuple | None = None  # its mission.cover.LanePlan: the lanes a cover flown again keeps
+    lane_angle_rad: float | None = None
 
     @property
     def terrain(self):

@@ -143,24 +143,28 @@ def wind_direction(spec, field_: Field, angle: float, spacing: float, shift, rad
     tried = []
     candidates = (along + 0.5 * np.pi, along, angle) if spec.cover.angle_deg is None else (angle,)  # a given one kept
     directions = {round(math_to_bearing(a), 6): a for a in candidates}  # one per bearing
-    faults: dict[int, float] = {}
 
     def clear(lanes) -> bool:
-        if id(lanes) not in faults:
-            faults[id(lanes)] = turns_fault_m(spec, lanes, spacing, radius, lead)
-        return faults[id(lanes)] == 0.0
+        return turns_fault_m(spec, lanes, spacing, radius, lead) == 0.0
 
     for a in directions.values():
-        compensated = ((f, wind_lanes(spec, field_, a, spacing, shift, f)) for f in COMPENSATION_FACTORS)
         # the largest shift whose spray lands on the field and whose turns keep clear; else the largest that lands
-        landing = [(f, lanes) for f, lanes in compensated if lands_on_field(spec, lanes, field_, shift)]
-        kept = next((c for c in landing if clear(c[1])), landing[0] if landing else None)
-        for f, lanes in [(0.0, wind_lanes(spec, field_, a, spacing, shift, 0.0))] + ([kept] if kept else []):
-            fig = {**lanes_under_wind(spec, field_, lanes, spacing), "turns_clear": clear(lanes)}
-            tried.append((not fig["turns_clear"], max(0.97 - fig["coverage_rate"], 0.0), fig["cv"], a, f, lanes, fig))
-    best = min(tried, key=lambda t: t[:3])
-    best, still = best[1:], next(t for t in tried if t[3] == angle and t[4] == 0.0)[1:]
-    tried = [t[1:] for t in tried]
+        kept = first = None
+        for f in COMPENSATION_FACTORS:
+            lanes = wind_lanes(spec, field_, a, spacing, shift, f)
+            if not lands_on_field(spec, lanes, field_, shift):
+                continue
+            ok = clear(lanes)
+            first = first or (f, lanes, ok)
+            if ok:
+                kept = (f, lanes, ok)
+                break
+        uncompensated = wind_lanes(spec, field_, a, spacing, shift, 0.0)
+        for f, lanes, ok in [(0.0, uncompensated, clear(uncompensated))] + ([kept or first] if first else []):
+            fig = {**lanes_under_wind(spec, field_, lanes, spacing), "turns_clear": ok}
+            tried.append((max(0.97 - fig["coverage_rate"], 0.0), fig["cv"], a, f, lanes, fig))
+    best = min(tried, key=lambda t: (not t[5]["turns_clear"], *t[:2]))
+    still = next(t for t in tried if t[2] == angle and t[3] == 0.0)
     return best[2], best[3], best[4], {
         "shift_m": best[3] * float(np.hypot(*shift)), "drift_m": float(np.hypot(*shift)),
         "shift_vector_m": [float(v) for v in -best[3] * np.asarray(shift, float)],
