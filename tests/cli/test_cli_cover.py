@@ -2,6 +2,7 @@
 
 import csv
 import json
+import math
 from dataclasses import replace
 
 import numpy as np
@@ -213,18 +214,52 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, field, extra, messag
     assert not out.exists()
 
 
-def test_a_field_refused_after_the_split_was_shrunk_says_why_its_need_meets_the_budget(tmp_path):
-    """With 1.8 min of endurance the first split's sorties flew 1.13 times their straight estimates, the split was
-    made again with room for that, and the refusal read "needs at least 1109 m (73.9 s) ... more than the 73.9 s a
-    sortie may fly", need and limit one number (a review, 2026-12-25): it now says the need is the estimate scaled."""
+def test_a_field_refused_after_a_sortie_was_kept_short_says_why_its_need_meets_the_budget(tmp_path):
+    """With 1.7 min of endurance a planned sortie flew 112 m beyond its straight estimate, the split was made again
+    with that room kept in that sortie, and the lane then beyond its reach is refused with its need as the estimate
+    and the room (the need and the limit had once read as one number, a review, 2026-12-25).  Flat ground, home
+    100 m from the field's corner: 1.8 and 1.9 min fly it (11 and 7 sorties), where every sortie's budget had been
+    scaled by the worst one's miss and both had been refused."""
     dem = tmp_path / "flat.npy"
     np.save(dem, np.full((101, 101), 100.0))
-    code, _, stderr = run_cli("cover", "--dem", str(dem), "--dem-cell", "10", "--dem-origin", "0,0", "--home",
-                              "200,200,110", "--export", "none", "--no-figure", "--field",
-                              "300,300;600,300;600,500;300,500", "--endurance", "1.8", "--out", str(tmp_path / "o"))
+    argv = ["cover", "--dem", str(dem), "--dem-cell", "10", "--dem-origin", "0,0", "--home", "200,200,110", "--export",
+            "none", "--no-figure", "--field", "300,300;600,300;600,500;300,500", "--out", str(tmp_path / "o")]
+    code, _, stderr = run_cli(*argv, "--endurance", "1.7")
     assert code == 2 and len(stderr.strip().splitlines()) == 1, stderr
-    assert "the sorties planned flew up to 1.13 times their straight estimates, and split with room for that, a " \
-           "sortie that sprays the lane at (587, 488) m needs at least 984 m by its estimate, so about 1109 m" in stderr
+    assert "a sortie that sprays the lane at (563, 488) m needs at least 946 m by its straight estimate, and the " \
+           "sortie planned there had flown 112 m beyond its own: about 1058 m of flight (70.5 s at 15 m/s), more " \
+           "than the 69.1 s a sortie may fly" in stderr
+    assert not (tmp_path / "o").exists()
+    code, stdout, stderr = run_cli(*argv, "--endurance", "1.8", "--json")
+    assert code == 0, stderr
+    s = json.loads(stdout)
+    assert s["sorties"]["count"] == 11
+    usable = s["sorties"]["usable_s"] - s["sorties"]["ends_s"]
+    assert all(x["flight_time_s"] <= usable + 1e-6 for x in s["evaluation"]["sorties"])
+
+
+@pytest.mark.parametrize("limit, sorties", [(["--endurance", "2"], 4), (["--tank", "8"], 6)])
+def test_a_sortie_over_its_limit_is_kept_short_without_cutting_the_others(tmp_path, limit, sorties):
+    """Flat ground, a 300 x 200 m field of 8 lanes (2,400 m sprayed, 48 L at 18 L/min and 15 m/s).  With 2 min of
+    endurance the first split's sorties flew up to 5 % beyond their straight estimates, and every sortie's budget had
+    been scaled by the worst one's miss: 7 sorties, 523 s, where 4 fly it in 312 s.  With an 8 L tank each sortie
+    sprays it full: 6 sorties, the fewest 48 L allow (the tank had been counted at cos 15 deg, as though every lane
+    climbed at the limit: 7, the last spraying 82 m)."""
+    dem = tmp_path / "flat.npy"
+    np.save(dem, np.zeros((161, 161)))
+    code, stdout, stderr = run_cli("cover", "--dem", str(dem), "--dem-cell", "5", "--dem-origin", "-200,-200", "--home",
+                                   "0,0,10", "--field", "50,50;350,50;350,250;50,250", *limit, "--export", "none",
+                                   "--no-figure", "--json", "--out", str(tmp_path / "o"))
+    assert code == 0, stderr
+    s = json.loads(stdout)
+    rows = s["evaluation"]["sorties"]
+    assert s["sorties"]["count"] == len(rows) == sorties
+    assert s["evaluation"]["coverage_rate"] >= 0.99
+    if s["sorties"]["tank_l"] is not None:
+        assert sorties == math.ceil(s["evaluation"]["liquid_l"] / 8.0 - 1e-6)  # 48.0000001 L: rounding
+        assert all(x["liquid_l"] <= 8.0 + 1e-6 for x in rows)
+    else:
+        assert all(x["flight_time_s"] <= s["sorties"]["usable_s"] - s["sorties"]["ends_s"] + 1e-6 for x in rows)
 
 
 def test_a_field_file_with_latitude_first_is_called_swapped_and_placed_in_degrees(tmp_path):
@@ -413,7 +448,7 @@ def test_the_sorties_leave_room_for_their_take_off_and_landing_within_the_endura
              origin=np.array([-84.3, 36.5]), crs="geographic")
     argv = ["cover", "--dem", str(tmp_path / "g.npz"), "--home", "-400,-400,25", "--aircraft", "aerosonde",
             "--spray-agl", "22", "--field", "-150,-150;150,-150;150,150;-150,150", "--no-figure", "--export", "plan"]
-    assert main([*argv, "--endurance", "2.35", "--out", str(tmp_path / "a")]) == 2
+    assert main([*argv, "--endurance", "1.9", "--out", str(tmp_path / "a")]) == 2
     assert "and 32.9 s of take-off and landing); a home nearer the field" in capsys.readouterr().err
     assert not (tmp_path / "a").exists()
     assert main([*argv, "--endurance", "3", "--out", str(tmp_path / "b")]) == 0

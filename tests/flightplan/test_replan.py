@@ -310,7 +310,8 @@ def test_the_report_says_why_no_cover_flown_again_was_kept(record, line):
 def test_a_cover_flown_again_may_split_its_sorties_otherwise_and_one_no_sortie_reaches_is_passed_over():
     """With 146 s of endurance (117 s a sortie, 12 s of it kept for the take-off and landing) the longer transits
     of every heading tried leave a lane no sortie reaches: the first cover stays, each refusal recorded; with
-    149 s, 4 sorties become 8 where the landing passes, and the report says so."""
+    149 s, 4 sorties become 5 where the landing passes, and the report says so (8 when every sortie's budget was
+    scaled by the worst one's miss)."""
     from agrifly.flightplan.replan import cover_mission
     from agrifly.io.report import cover_end_headings_line
 
@@ -320,8 +321,8 @@ def test_a_cover_flown_again_may_split_its_sorties_otherwise_and_one_no_sortie_r
     assert all(t["why"].startswith("the field is out of the aircraft's reach") for t in e["tried"])
     r = cover_mission(edge_cover_spec(endurance_s=149.0))
     e = r.summary()["end_headings"]
-    assert e["found"] and (e["first_sorties"], e["sorties"]) == (4, 8) == (4, int(r.sortie.max()) + 1)
-    assert cover_end_headings_line(e).endswith("where it passes (8 sorties instead of 4: the transits are longer)")
+    assert e["found"] and (e["first_sorties"], e["sorties"]) == (4, 5) == (4, int(r.sortie.max()) + 1)
+    assert cover_end_headings_line(e).endswith("where it passes (5 sorties instead of 4: the transits are longer)")
 
 
 def test_the_headings_tried_again_go_into_the_wind_before_the_least_turn():

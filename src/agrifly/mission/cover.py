@@ -51,7 +51,7 @@ from .direction import bearing_to_math, choose_direction, field_widths, fitted_s
 from .evaluate import evaluate_cover, unsprayed
 from .lanes import DepositEdge, count_reason, effective_swath, joins, layout, order_lanes
 from .result import CoverResult
-from .sorties import Unreachable, sortie_profile, split_for_sorties, sprayed_along, tank_capacity_m
+from .sorties import Unreachable, every_metre, sortie_profile, split_for_sorties, sprayed_along, tank_seconds
 from .track import PHASES, Track, add_legs, resampled, spraying_segments
 from .transit import best_transit, transit_summary, zone_links
 from .wind import mean_drift, wind_direction
@@ -114,42 +114,45 @@ def cover(spec, field=None, *, callback=None, lanes_of=None, **options) -> Cover
                                 "reserve or a lower home would help")
     budget = (c.usable_s - ends_s) * ac.airspeed_mps
     wind_v = spec.weather.wind.velocity if spec.weather.windy else None
-    slowest = None  # the lanes' slower ground speed: a tank lasts fewer metres of lane flown into the wind
-    if wind_v is not None:
-        there_and_back = np.array([[0.0, 0.0, 0.0], [math.cos(angle), math.sin(angle), 0.0], [0.0, 0.0, 0.0]])
-        slowest = 1.0 / float(segment_times_s(there_and_back, ac.airspeed_mps, wind_v).max())
-    capacity = tank_capacity_m(c.tank_l, spec.evaluation.flow_lpm, spec.air_aircraft, slowest)
-    sprayed = sprayed_along(spec, legs, radius) if np.isfinite(capacity) else None
+    tank_s = tank_seconds(c.tank_l, spec.evaluation.flow_lpm)
+    sprayed = sprayed_along(spec, legs, radius, wind_v) if np.isfinite(tank_s) else None
     planned = {}
 
-    def fly(b_shrink: float, c_shrink: float, sprayed):
-        """One split and its planned sorties; whether a sortie flies over the budget, or sprays over the tank."""
-        try:
-            groups, estimates = split_for_sorties(legs, c_shrink * capacity, b_shrink * budget, home[:2],
-                                                  joins(legs, radius), sprayed, end[:2])
-        except Unreachable as far:  # in the planned transits' terms
-            raise Unreachable(far.needed_m / b_shrink, far.lane_xy, b_shrink) from None
+    def fly(room, sprayed):
+        """One split and its planned sorties; per sortie its estimated flight (m) and tank (s), and how far it
+        flies over the budget (m) and sprays over the tank (s), 0 where it keeps them."""
+        groups, estimates, used = split_for_sorties(legs, tank_s, budget, home[:2], joins(legs, radius), sprayed,
+                                                    end[:2], room)
         done = _sorties(spec, groups, lanes, radius, callback, planned)
         flown = [float(segment_times_s(p[0], ac.airspeed_mps, wind_v).sum()) * ac.airspeed_mps for p in done[1]]
-        liquid = max(_liquid(done[1], ac, spec.evaluation.flow_lpm, wind_v))  # flown in the air: metres at V
-        return done, estimates, flown, max(flown) > budget + 1e-6, c.tank_l is not None and liquid > c.tank_l + 1e-9, liquid
+        spent = [x / (spec.evaluation.flow_lpm / 60.0) for x in _liquid(done[1], ac, spec.evaluation.flow_lpm, wind_v)]
+        return done, [(e, u, f - budget if f > budget + 1e-6 else 0.0, x - tank_s if x > tank_s + 1e-6 else 0.0)
+                      for e, u, f, x in zip(estimates, used, flown, spent)]
 
-    try:  # the estimates (straight transits, the lanes' own profile) checked against the planned sorties
-        b_shrink = c_shrink = 1.0
+    # The split's estimates (straight transits, the lanes' profile flown as one sortie) checked against the
+    # planned sorties: a sortie that flew over its budget or sprayed over its tank is kept short by that
+    # much more, and the mission split again; the sorties before it stay as they were (the split is greedy).
+    # A global scale by the worst sortie's miss had cut every sortie (8 one-lane sorties where 7 fly it).
+    try:
+        room, bound = [], lambda: every_metre(legs, spec.air_aircraft, _slowest(ac, angle, wind_v))  # noqa: E731
+        spilt = set()  # sorties that spilt more than 1 % of the tank
         for attempt in range(SORTIE_ATTEMPTS):
-            done, estimates, flown, over, spilt, liquid = fly(b_shrink, c_shrink, sprayed)
-            if not (over or spilt):
+            done, missed = fly(room, sprayed)
+            over, spill = any(m[2] for m in missed), any(m[3] for m in missed)
+            if not (over or spill):
                 break
-            b_shrink *= min([e / f for e, f in zip(estimates, flown) if f > budget] or [1.0])
-            if spilt:
-                c_shrink *= c.tank_l / liquid
-                if attempt >= SORTIE_ATTEMPTS - 2:  # the last try spends the tank on every sprayable metre
-                    sprayed, c_shrink = None, 1.0
+            room = _more_room(room, missed, budget, tank_s)
+            again, spilt = spilt & (now := {k for k, m in enumerate(missed) if m[3] > 0.01 * tank_s}), spilt | now
+            # the last try, or a sortie kept short that spilt again (its own transits' profile sprays far more than
+            # the estimate: steep limits whose climbs reach across lanes), spends the tank on every sprayable metre
+            if spill and (again or attempt >= SORTIE_ATTEMPTS - 2):
+                sprayed, room = bound(), [(r[0], 0.0) for r in room]
         else:
             if not over:  # a spill on the last try: every sprayable metre then, which never spills
-                done, estimates, flown, over, spilt, liquid = fly(b_shrink, 1.0, None)
+                done, missed = fly([(r[0], 0.0) for r in room], bound())
+                over = any(m[2] for m in missed)
             if over:
-                raise Unreachable(max(flown), None)
+                raise Unreachable(budget + max(m[2] for m in missed), None)
     except Unreachable as far:
         raise AgriflyInputError(_unreachable(c, ac, far)) from None
     transits, parts, raises, reports, offsets, vertical_factors, t_profile_s = done
@@ -243,7 +246,7 @@ def _flow_for(spec, spacing: float):
 
 
 #: Splits tried before a mission whose planned transits keep a sortie over its usable endurance is refused.
-SORTIE_ATTEMPTS = 3
+SORTIE_ATTEMPTS = 6
 
 
 class _Sortie(NamedTuple):
@@ -267,9 +270,9 @@ class _Sortie(NamedTuple):
 def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
     """Stages 4-5 for the sorties ``groups``: each one's transits, track and vertical profile.
 
-    ``planned`` keeps the transits planned by earlier splits of the same mission (a transit is
-    a function of its lane end, its other end and its seed), so that a re-split plans only the
-    transits that changed.  A sortie whose transits fly straight lines (:func:`best_transit`) and
+    ``planned`` keeps the transits and sorties planned by earlier splits of the same mission (a transit
+    is a function of its lane end, its other end and its seed, a sortie of its legs, its index and whether
+    it is the last), so that a re-split plans only what changed.  A sortie whose transits fly straight lines (:func:`best_transit`) and
     whose whole profile is then not flyable (the straight line's own checks pass, but its join with
     the lanes may ask a climb or a curve the limits refuse) is flown again with searched transits,
     and that one kept where it is flyable.  Returns the transit records, per sortie ``(path (M, 3),
@@ -290,6 +293,14 @@ def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
         return planned[key]
 
     def flown(k: int, group, straight: bool) -> _Sortie:
+        key = ("sortie", k, k == len(groups) - 1, straight, *((g.lane, g.forward, g.heading, *np.round(np.concatenate(
+            [g.entry, g.exit, g.spray_from, g.spray_to]), 9)) for g in group))
+        if key not in planned:  # a sortie a re-split left as it was (every one before the first it changed)
+            planned[key] = flown_anew(k, group, straight)
+            derived_s.append(planned[key].profile_s)  # the profiles this split derived (not those it reused)
+        return planned[key]
+
+    def flown_anew(k: int, group, straight: bool) -> _Sortie:
         stop = end if k == len(groups) - 1 else home
         p_in, join_in, r_in = transit(group[0], home, seed + 2 * k, True, straight, leave)
         p_out, join_out, r_out = transit(group[-1], stop, seed + 2 * k + 1, False, straight, land)
@@ -308,13 +319,12 @@ def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
         return _Sortie(record, xy, phase_i, sprayable, ground, piece, up, rep, factor, time.perf_counter() - began,
                        STRAIGHT_LINE in (r_in.result.algorithm, r_out.result.algorithm))
 
-    transits, reports, offsets, along, parts, raises, factors, profile_s = [], [], [], 0.0, [], [], [], 0.0
+    transits, reports, offsets, along, parts, raises, factors, derived_s = [], [], [], 0.0, [], [], [], []
     for k, group in enumerate(groups):
         tried = [flown(k, group, straight=True)]
         if not tried[0].report.feasible and tried[0].straight:
             tried.append(flown(k, group, straight=False))
         got = tried[-1] if tried[-1].report.feasible else tried[0]
-        profile_s += sum(t.profile_s for t in tried)  # every profile derived counts
         transits.append(got.record)
         raises.append(got.raise_m)
         reports.append(got.report)
@@ -322,7 +332,31 @@ def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
         offsets.append(along)
         along += float(np.hypot(*np.diff(got.xy, axis=0).T).sum())
         parts.append((got.path, got.phase_i, got.sprayable, got.ground, np.full(len(got.xy), k, dtype=np.int32)))
-    return transits, parts, raises, reports, offsets, factors, profile_s
+    return transits, parts, raises, reports, offsets, factors, sum(derived_s)
+
+
+def _more_room(room: list, missed: list, budget_m: float, tank_s: float) -> list:
+    """``room`` (per sortie: flight m and tank s kept back from ``budget_m`` and ``tank_s``) grown where a planned
+    sortie missed: ``missed`` holds per sortie its estimated flight (m) and tank (s) and how far its planned
+    flight went over the budget and sprayed over the tank (0 where it kept them).  Such a sortie is estimated
+    that much shorter than it was, and a hair (1 m, 0.2 % of the tank) so that rounding does not make the same
+    miss again: measured from its estimate, not from the budget, so that a sortie its tank had cut is kept
+    shorter by its endurance too (room off the budget would not bind until it exceeded the sortie's slack)."""
+    grown = [list(r) for r in room] + [[0.0, 0.0] for _ in range(len(missed) - len(room))]
+    for k, (estimate, used, over, spill) in enumerate(missed):
+        if over:
+            grown[k][0] = max(grown[k][0], budget_m - (estimate - over - 1.0))
+        if spill:
+            grown[k][1] = max(grown[k][1], tank_s - (used - spill - 0.002 * tank_s))
+    return [tuple(r) for r in grown]
+
+
+def _slowest(ac: FixedWing, angle: float, wind_velocity) -> float | None:
+    """The slower ground speed (m/s) of lanes at ``angle`` (rad) flown both ways in the wind (None: still air)."""
+    if wind_velocity is None:
+        return None
+    there_and_back = np.array([[0.0, 0.0, 0.0], [math.cos(angle), math.sin(angle), 0.0], [0.0, 0.0, 0.0]])
+    return 1.0 / float(segment_times_s(there_and_back, ac.airspeed_mps, wind_velocity).max())
 
 
 def _liquid(parts, ac: FixedWing, flow_lpm: float, wind_velocity=None) -> list[float]:
@@ -337,19 +371,21 @@ def _liquid(parts, ac: FixedWing, flow_lpm: float, wind_velocity=None) -> list[f
 
 def _unreachable(c: CoverSettings, ac: FixedWing, far: Unreachable) -> str:
     """The one line refusing a field no sortie can reach and return from."""
+    need_s, limit_s = far.needed_m / ac.airspeed_mps, c.usable_s - (c.ends_s or 0.0)
+
     def span(seconds: float) -> str:  # tenths where whole seconds could show the need and the budget equal
         return f"{seconds:.1f} s" if seconds < 120 else f"{seconds / 60:.2f} min"
 
     what = (f"a sortie that sprays the lane at ({far.lane_xy[0]:.0f}, {far.lane_xy[1]:.0f}) m needs at least"
             if far.lane_xy is not None else "a planned sortie flies")
-    if far.shrink < 1.0 - 1e-9:  # the need is the straight estimate scaled as the planned flights outran theirs
-        what = (f"the sorties planned flew up to {1.0 / far.shrink:.2f} times their straight estimates, and split "
-                f"with room for that, {what} {far.shrink * far.needed_m:.0f} m by its estimate, so about")
+    if far.room_m > 0.0:  # the need is the straight estimate and what that sortie's planned flight had flown over it
+        what = (f"{what} {far.needed_m - far.room_m:.0f} m by its straight estimate, and the sortie planned there had "
+                f"flown {far.room_m:.0f} m beyond its own: about")
+    ends = f" and {span(c.ends_s)} of take-off and landing" if c.ends_s else ""
     return (f"the field is out of the aircraft's reach: {what} {far.needed_m:.0f} m of flight "
-            f"({span(far.needed_m / ac.airspeed_mps)} at {ac.airspeed_mps:g} m/s), more than the "
-            f"{span(c.usable_s - (c.ends_s or 0.0))} a sortie may fly ({span(c.endurance_s)} endurance less the "
-            f"{100 * c.reserve:g} % reserve" + (f" and {span(c.ends_s)} of take-off and landing" if c.ends_s else "")
-            + "); a home nearer the field, a longer endurance or a smaller reserve would help")
+            f"({span(need_s)} at {ac.airspeed_mps:g} m/s), {'just ' * (span(need_s) == span(limit_s))}more than the "
+            f"{span(limit_s)} a sortie may fly ({span(c.endurance_s)} endurance less the {100 * c.reserve:g} % reserve"
+            f"{ends}); a home nearer the field, a longer endurance or a smaller reserve would help")
 
 
 def cover_spec(terrain, field, *, home=None, end=None, aircraft: FixedWing | None = None, spray_agl_m=None,

@@ -1,8 +1,8 @@
 """Sorties of a cover mission: the legs split where the tank runs dry or the endurance would not
 bring the aircraft home, and each sortie's vertical profile.
 
-A tank lasts ``tank / flow`` of spraying; :func:`tank_capacity_m` is the horizontal lane
-length that takes even if every sprayed metre climbed or dived at the limit, and
+A tank lasts ``tank / flow`` seconds of spraying (:func:`tank_seconds`), spent on what each lane's
+flyable profile sprays at its ground speed (:func:`sprayed_along`; :func:`every_metre` bounds it), and
 :func:`split_for_sorties` cuts the ordered legs into sorties of at most that much spraying and
 at most the usable endurance's flight, a leg cut there resumed exactly there by the next sortie.  Each sortie's
 altitudes are the flyable profile (:func:`agrifly.flight.vertical.flyable_profile`) over
@@ -17,6 +17,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from ..flight.aircraft import segment_times_s
 from ..flight.feasibility import check_path
 from ..flight.geometry import along_track
 from ..flight.vertical import flyable_profile, safe_floor
@@ -30,41 +31,47 @@ from .track import Track, add_legs, resampled
 VERTICAL_RADIUS_FACTORS = (2.0, 3.0, 4.0, 1.5)
 
 
-def tank_capacity_m(tank_l: float | None, flow_lpm: float, aircraft, ground_mps: float | None = None) -> float:
-    """Sprayed horizontal length (m) a tank lasts, even if every sprayed metre climbed or dived at
-    the limit (infinite without a tank); ``aircraft``'s limits to the air (a wind may blow against it),
-    flown at ``ground_mps`` over the ground (default the airspeed: still air)."""
-    if tank_l is None:
-        return math.inf
+def tank_seconds(tank_l: float | None, flow_lpm: float) -> float:
+    """Seconds of spraying a tank of ``tank_l`` litres lasts at ``flow_lpm`` (inf without a tank)."""
+    return math.inf if tank_l is None else tank_l / (flow_lpm / 60.0)
+
+
+def every_metre(legs: list[Leg], aircraft, ground_mps: float | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Per leg, the spraying seconds :func:`split_for_sorties` counts when every sprayable metre is sprayed and
+    flown at the climb or dive limit at ``ground_mps`` (default the airspeed; a wind's slower lane): a bound
+    on what any profile sprays, so a split by it never spills (``aircraft``'s limits to the air)."""
     steepest = math.radians(max(aircraft.max_climb_deg, aircraft.max_dive_deg))
     speed = aircraft.airspeed_mps if ground_mps is None else min(ground_mps, aircraft.airspeed_mps)
-    return tank_l / (flow_lpm / 60.0) * speed * math.cos(steepest)
+    rate = speed * math.cos(steepest)  # lane metres per second of spraying, at least
+    lengths = [float(np.hypot(*(leg.spray_to - leg.spray_from))) for leg in legs]
+    return [(np.array([0.0, n]), np.array([0.0, n / rate])) for n in lengths]
 
 
 class Unreachable(Exception):
     """No sortie can spray a metre of the next lane and return: its round trip is ``needed_m`` of
-    flight (the straight estimate of :func:`split_for_sorties`, over ``shrink``: the budget's share the
-    split was given, where an earlier split's sorties had flown longer than their estimates)."""
+    flight (the straight estimate of :func:`split_for_sorties` and ``room_m``, the flight that sortie was
+    kept short by, where an earlier split's sortie had flown longer than its estimate)."""
 
-    def __init__(self, needed_m: float, lane_xy, shrink: float = 1.0):
+    def __init__(self, needed_m: float, lane_xy, room_m: float = 0.0):
         super().__init__(needed_m)
-        self.needed_m, self.lane_xy, self.shrink = needed_m, lane_xy, shrink
+        self.needed_m, self.lane_xy, self.room_m = needed_m, lane_xy, room_m
 
 
 def _length(a, b) -> float:
     return float(np.hypot(*(np.asarray(b, float) - np.asarray(a, float))))
 
 
-def split_for_sorties(legs: list[Leg], capacity_m: float, budget_m: float = math.inf, home_xy=None,
-                      join_m=None, sprayed=None, end_xy=None) -> tuple[list[list[Leg]], list[float]]:
-    """Legs grouped into sorties that each spray at most ``capacity_m`` and fly at most ``budget_m``.
+def split_for_sorties(legs: list[Leg], capacity: float, budget_m: float = math.inf, home_xy=None,
+                      join_m=None, sprayed=None, end_xy=None, room=()) -> tuple[list[list[Leg]], list[float], list[float]]:
+    """Legs grouped into sorties that each spray at most ``capacity`` and fly at most ``budget_m``.
 
     Parameters
     ----------
     legs : list of Leg
         In flying order.
-    capacity_m : float
-        Sprayed horizontal length a tank lasts (:func:`tank_capacity_m`; inf: no tank).
+    capacity : float
+        What a tank lasts, in the unit of ``sprayed``'s amounts (seconds of spraying, :func:`tank_seconds`;
+        without ``sprayed``, sprayed horizontal metres); inf: no tank.
     budget_m : float
         Flight length a sortie may fly, home to home (the usable endurance times the airspeed;
         inf: no limit).  A sortie's length is estimated as the straight line from home to its
@@ -76,29 +83,38 @@ def split_for_sorties(legs: list[Leg], capacity_m: float, budget_m: float = math
         leg to its end is estimated back to it (it had been estimated home, and with an end farther away
         the miss had shrunk every sortie's budget).
     sprayed : list of (ndarray, ndarray), optional
-        Per leg, distances ``t`` (m, from its ``spray_from``) and the length sprayed up to each
-        (:func:`sprayed_along`): the tank is then spent on what the profile sprays, not on the
-        whole sprayable length (the climb and dive limits keep part of a lane out of the band).
+        Per leg, distances ``t`` (m, from its ``spray_from``) and what is sprayed up to each
+        (:func:`sprayed_along`, seconds; :func:`every_metre`, its bound): the tank is then spent on what
+        the profile sprays, not on the whole sprayable length.
+    room : sequence of (float, float)
+        Per sortie (the first ones; none beyond), the flight (m) and the tank (``capacity``'s unit) kept
+        back from its budget and capacity: what a planned sortie needed beyond its estimate
+        (:func:`agrifly.mission.cover.cover` learns them sortie by sortie).
 
     Returns
     -------
     groups : list of list of Leg
         A leg that empties the tank, or would leave too little flight to return, is cut there
-        and resumed exactly there by the next sortie.
+        and resumed exactly there by the next sortie.  The split is greedy, each sortie as long as its
+        budget and capacity allow: a sortie depends only on the ones before it.
     estimates : list of float
         Each sortie's estimated flight length (m).
+    used : list of float
+        What each sortie sprays of its tank, in ``capacity``'s unit.
 
     Raises
     ------
     Unreachable
         When a sortie from home cannot spray any of the next lane and return within the budget.
     """
-    if math.isinf(capacity_m) and math.isinf(budget_m):
-        return [legs], [math.nan]
+    if math.isinf(capacity) and math.isinf(budget_m):
+        return [legs], [math.nan], [math.nan]
     home = np.zeros(2) if home_xy is None else np.asarray(home_xy, float)[:2]
     end = home if end_xy is None else np.asarray(end_xy, float)[:2]
     join_m = np.zeros(max(len(legs) - 1, 0)) if join_m is None else np.asarray(join_m, float)
-    groups, estimates, current, flown, left = [], [], [], 0.0, capacity_m
+    kept = lambda k: room[k] if k < len(room) else (0.0, 0.0)  # noqa: E731
+    tank = lambda k: capacity - kept(k)[1]  # noqa: E731  (sortie k's)
+    groups, estimates, used, current, flown, left = [], [], [], [], 0.0, tank(0)
     for i, leg in enumerate(legs):
         start = leg.spray_from
         if sprayed is None:  # the tank spent on every sprayable metre
@@ -109,6 +125,7 @@ def split_for_sorties(legs: list[Leg], capacity_m: float, budget_m: float = math
             spent = lambda a, b, t=t, cum=cum: float(np.interp(b, t, cum) - np.interp(a, t, cum))  # noqa: E731
             reach = lambda a, amount, t=t, cum=cum: _first_reaching(t, cum, float(np.interp(a, t, cum)) + amount)  # noqa: E731
         while True:
+            budget = budget_m - kept(len(groups))[0]
             approach = float(join_m[i - 1]) if current else _length(home, leg.entry)
             u = leg.spray_to - leg.spray_from
             length = float(np.hypot(*u))
@@ -116,34 +133,36 @@ def split_for_sorties(legs: list[Leg], capacity_m: float, budget_m: float = math
             o = _length(start, leg.spray_from)  # how far along the whole leg this piece begins
             whole = flown + approach + length + 2.0 * lead
             back = end if i == len(legs) - 1 else home  # the leg's whole rest flown: the last one's sortie ends there
-            if spent(o, o + length) <= left + 1e-9 and whole + _length(leg.exit, back) <= budget_m + 1e-9:
+            if spent(o, o + length) <= left + 1e-9 and whole + _length(leg.exit, back) <= budget + 1e-9:
                 current.append(leg)
                 flown, left = whole, left - spent(o, o + length)
                 break
             d = u / max(length, 1e-12)
             trip = lambda s: flown + approach + s + 2.0 * lead + _length(leg.spray_from + (s + lead) * d, home)  # noqa: E731
             cut = min(reach(o, left) - o, length) if left > 1e-9 else 0.0  # an empty tank flies no further
-            if trip(cut) > budget_m:  # the most of this leg that still leaves the way home (trip grows with s)
+            if trip(cut) > budget:  # the most of this leg that still leaves the way home (trip grows with s)
                 lo, hi = 0.0, cut
                 for _ in range(60):
                     mid = 0.5 * (lo + hi)
-                    lo, hi = (mid, hi) if trip(mid) <= budget_m else (lo, mid)
-                cut = lo if trip(lo) <= budget_m else -1.0
+                    lo, hi = (mid, hi) if trip(mid) <= budget else (lo, mid)
+                cut = lo if trip(lo) <= budget else -1.0
             if cut <= 1e-6 and not current:
-                raise Unreachable(trip(0.0), leg.spray_from)
+                raise Unreachable(trip(0.0) + kept(len(groups))[0], leg.spray_from, kept(len(groups))[0])
             if cut > 1e-6:
                 point = leg.spray_from + cut * d
                 current.append(replace(leg, exit=point + lead * d, spray_to=point))
-                flown = trip(cut) - _length(point + lead * d, home)
+                flown, left = trip(cut) - _length(point + lead * d, home), left - spent(o, o + cut)
             groups.append(current)
             estimates.append(flown + _length(current[-1].exit, home))
-            current, flown, left = [], 0.0, capacity_m
+            used.append(tank(len(groups) - 1) - left)
+            current, flown, left = [], 0.0, tank(len(groups))
             if cut > 1e-6:
                 leg = replace(leg, entry=point - lead * d, spray_from=point)
     if current:  # the last sortie: it flies the last leg to its end, then to the end point
         groups.append(current)
         estimates.append(flown + _length(current[-1].exit, end))
-    return groups, estimates
+        used.append(tank(len(groups) - 1) - left)
+    return groups, estimates, used
 
 
 def _first_reaching(t: np.ndarray, cum: np.ndarray, amount: float) -> float:
@@ -158,13 +177,14 @@ def _first_reaching(t: np.ndarray, cum: np.ndarray, amount: float) -> float:
     return float(t[k - 1] + (t[k] - t[k - 1]) * (amount - a) / (b - a)) if b > a else float(t[k])
 
 
-def sprayed_along(spec, legs: list[Leg], radius: float) -> list[tuple[np.ndarray, np.ndarray]]:
+def sprayed_along(spec, legs: list[Leg], radius: float, wind_velocity=None) -> list[tuple[np.ndarray, np.ndarray]]:
     """What the flyable profile of the legs flown as one sortie (no transits) sprays along each leg.
 
-    Returns per leg the distances ``t`` (m from its ``spray_from``) of its samples and the length
-    sprayed up to each: a segment sprays when both its ends are sprayable and in the band, the
-    rule of :func:`agrifly.mission.cover`.  An estimate for :func:`split_for_sorties`: a sortie's
-    ends (its transits) may change the profile near them, which the caller checks afterwards.
+    Returns per leg the distances ``t`` (m from its ``spray_from``) of its samples and the seconds
+    sprayed up to each, each segment flown along the profile at its ground speed in the wind
+    ``wind_velocity`` ``(2,)`` (m/s; None: still air): a segment sprays when both its ends are sprayable
+    and in the band, the rule of :func:`agrifly.mission.cover`.  An estimate for :func:`split_for_sorties`:
+    a sortie's ends (its transits) may change the profile near them, which the caller checks afterwards.
     """
     ac, terrain = spec.flight_aircraft, spec.site.terrain
     track = Track()
@@ -184,7 +204,7 @@ def sprayed_along(spec, legs: list[Leg], radius: float) -> list[tuple[np.ndarray
         idx = np.flatnonzero(mine)
         idx = idx[np.argsort(t[idx], kind="stable")]
         ts, on = t[idx], ok[idx]
-        seg = np.diff(ts) * (on[:-1] & on[1:])
+        seg = segment_times_s(path[idx], ac.airspeed_mps, wind_velocity) * (on[:-1] & on[1:])
         out.append((np.concatenate([[0.0], ts, [length]]) if len(ts) else np.array([0.0, length]),
                     np.concatenate([[0.0, 0.0], np.cumsum(seg), [seg.sum()]]) if len(ts) else np.zeros(2)))
     return out
