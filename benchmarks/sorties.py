@@ -12,7 +12,8 @@ first line of a refusal.  Fields:
 * flat ground (local metres, 5 m cells), a 300 x 200 m field 50 m from home, the default aircraft
   (15 m/s, 20 m swath, 18 L/min): tanks of 5, 8 and 9 L (one tank sprays 250, 400 and 450 m of lane) and
   endurances of 2, 2.5 and 3 min;
-* flat ground, a 6 ha field 140 m from home: endurances of 1.7-2.0 min (sorties of 69-79 s of flight);
+* flat ground, a 6 ha field 140 m from home: endurances of 1.7-2.0 min (sorties of 69-79 s of flight), one
+  in a 4 m/s wind and one ending at a point 700 m east and north of the origin (home at 200, 200);
 * the synthetic valley side of the tests (``agrifly.terrain.presets.hillside``, slopes up to 18 deg) and
   its 10 ha square, with climb and dive limits of 3 and 2 deg and a 7.4 L tank (the profile holds two
   thirds of the lanes out of the band: the tank is spent on what it sprays);
@@ -61,8 +62,13 @@ def grounds(tmp: Path) -> dict[str, list[str]]:
 def cases(g: dict[str, list[str]]) -> list[tuple[str, list[str]]]:
     out = [(f"flat 6 ha, tank {t} L", [*g["flat"], "--field", RECT, "--tank", t]) for t in ("5", "8", "9")]
     out += [(f"flat 6 ha, endurance {e} min", [*g["flat"], "--field", RECT, "--endurance", e]) for e in ("2", "2.5", "3")]
-    out += [(f"flat 6 ha 140 m away, endurance {e} min", [*g["flat100"], "--field", "300,300;600,300;600,500;300,500",
-                                                          "--endurance", e]) for e in ("1.7", "1.8", "1.9", "2.0")]
+    far = [*g["flat100"], "--field", "300,300;600,300;600,500;300,500"]
+    out += [(f"flat 6 ha 140 m away, endurance {e} min", [*far, "--endurance", e]) for e in ("1.7", "1.8", "1.85", "1.9",
+                                                                                              "2.0")]
+    out += [("flat 6 ha 140 m away, endurance 2.2 min, wind 4 m/s from the east",
+             [*far, "--endurance", "2.2", "--wind", "4,90"]),
+            ("flat 6 ha 140 m away, endurance 2 min, the end 700 m east and north", [*far, "--endurance", "2", "--end",
+                                                                                    "700,700,110"])]
     hill_home = ["--home", "100,100,10.5"]  # 10 m above the valley floor at (100, 100), as the tests
     out += [(f"hillside 10 ha, {d} deg limits, tank 7.4 L", [*g["hillside"], *hill_home, "--field",
              "350,350;666,350;666,666;350,666", "--max-climb", d, "--max-dive", d, "--tank", "7.4", "--angle", "0"])

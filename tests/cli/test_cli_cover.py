@@ -215,20 +215,20 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, field, extra, messag
 
 
 def test_a_field_refused_after_a_sortie_was_kept_short_says_why_its_need_meets_the_budget(tmp_path):
-    """With 1.7 min of endurance a planned sortie flew 112 m beyond its straight estimate, the split was made again
-    with that room kept in that sortie, and the lane then beyond its reach is refused with its need as the estimate
-    and the room (the need and the limit had once read as one number, a review, 2026-12-25).  Flat ground, home
-    100 m from the field's corner: 1.8 and 1.9 min fly it (11 and 7 sorties), where every sortie's budget had been
-    scaled by the worst one's miss and both had been refused."""
+    """With 1.7 min of endurance the sortie planned from (582, 462) flew 88 m beyond its straight estimate; split again
+    with 89 m kept for it, it can spray less than a metre of its lane, and the refusal gives the need as the estimate
+    and the room (the need and the limit had once read as one number, a review, 2026-12-25).  Flat ground, home 100 m
+    from the field's corner: 1.8 min flies it in 11 sorties, where every sortie's budget had been scaled by the worst
+    one's miss and it had been refused (so had 1.85 and 1.9 min)."""
     dem = tmp_path / "flat.npy"
     np.save(dem, np.full((101, 101), 100.0))
     argv = ["cover", "--dem", str(dem), "--dem-cell", "10", "--dem-origin", "0,0", "--home", "200,200,110", "--export",
             "none", "--no-figure", "--field", "300,300;600,300;600,500;300,500", "--out", str(tmp_path / "o")]
     code, _, stderr = run_cli(*argv, "--endurance", "1.7")
     assert code == 2 and len(stderr.strip().splitlines()) == 1, stderr
-    assert "a sortie that sprays the lane at (563, 488) m needs at least 946 m by its straight estimate, and the " \
-           "sortie planned there had flown 112 m beyond its own: about 1058 m of flight (70.5 s at 15 m/s), more " \
-           "than the 69.1 s a sortie may fly" in stderr
+    assert "a sortie that sprays the lane at (582, 462) m needs at least 947 m by its straight estimate and the 89 m " \
+           "kept for what the sortie planned from there flew beyond its estimate: about 1036 m of flight (69.1 s at " \
+           "15 m/s), just more than the 69.1 s a sortie may fly" in stderr
     assert not (tmp_path / "o").exists()
     code, stdout, stderr = run_cli(*argv, "--endurance", "1.8", "--json")
     assert code == 0, stderr
@@ -238,13 +238,14 @@ def test_a_field_refused_after_a_sortie_was_kept_short_says_why_its_need_meets_t
     assert all(x["flight_time_s"] <= usable + 1e-6 for x in s["evaluation"]["sorties"])
 
 
-@pytest.mark.parametrize("limit, sorties", [(["--endurance", "2"], 4), (["--tank", "8"], 6)])
+@pytest.mark.parametrize("limit, sorties", [(["--endurance", "2"], 4), (["--tank", "9"], 6)])
 def test_a_sortie_over_its_limit_is_kept_short_without_cutting_the_others(tmp_path, limit, sorties):
     """Flat ground, a 300 x 200 m field of 8 lanes (2,400 m sprayed, 48 L at 18 L/min and 15 m/s).  With 2 min of
     endurance the first split's sorties flew up to 5 % beyond their straight estimates, and every sortie's budget had
-    been scaled by the worst one's miss: 7 sorties, 523 s, where 4 fly it in 312 s.  With an 8 L tank each sortie
-    sprays it full: 6 sorties, the fewest 48 L allow (the tank had been counted at cos 15 deg, as though every lane
-    climbed at the limit: 7, the last spraying 82 m)."""
+    been scaled by the worst one's miss: 7 sorties, 523 s, where 4 fly it in 312 s.  With a 9 L tank each sortie but
+    the last sprays it full: 6 sorties, the fewest 48 L allow (8 L: 7, one spraying 82 m, where the tank had been
+    counted at cos 15 deg, as though every lane climbed at the limit; 6 full tanks of 8 L now fly it but for 1e-4 of
+    the tank kept back for the estimate's rounding, so 7)."""
     dem = tmp_path / "flat.npy"
     np.save(dem, np.zeros((161, 161)))
     code, stdout, stderr = run_cli("cover", "--dem", str(dem), "--dem-cell", "5", "--dem-origin", "-200,-200", "--home",
@@ -256,8 +257,8 @@ def test_a_sortie_over_its_limit_is_kept_short_without_cutting_the_others(tmp_pa
     assert s["sorties"]["count"] == len(rows) == sorties
     assert s["evaluation"]["coverage_rate"] >= 0.99
     if s["sorties"]["tank_l"] is not None:
-        assert sorties == math.ceil(s["evaluation"]["liquid_l"] / 8.0 - 1e-6)  # 48.0000001 L: rounding
-        assert all(x["liquid_l"] <= 8.0 + 1e-6 for x in rows)
+        assert sorties == math.ceil(s["evaluation"]["liquid_l"] / 9.0)
+        assert all(x["liquid_l"] <= 9.0 + 1e-9 for x in rows) and min(x["liquid_l"] for x in rows[:-1]) > 0.99 * 9.0
     else:
         assert all(x["flight_time_s"] <= s["sorties"]["usable_s"] - s["sorties"]["ends_s"] + 1e-6 for x in rows)
 

@@ -13,7 +13,7 @@ from agrifly.flight.hazards import Hazards, Wire
 from agrifly.io.geofiles import read_field
 from agrifly.mission import cover, cover_spec, dubins
 from agrifly.mission.lanes import Leg, effective_swath, lane_count, layout, order_lanes, overlapped_cv, racetrack
-from agrifly.mission.sorties import Unreachable, split_for_sorties
+from agrifly.mission.sorties import MIN_PIECE_M, Unreachable, split_for_sorties, start_of
 from agrifly.mission.track import resample_track
 from agrifly.spray.deposit import CoverageGrid, coverage_counts, deposition, straight_passes
 from agrifly.spray.target import Field
@@ -230,7 +230,7 @@ def test_resampling_keeps_marked_vertices_and_has_no_slivers():
 def test_tank_splits_lanes_where_the_liquid_runs_out_and_resumes_there():
     legs = [Leg(i, np.array([-5.0, 10 * i]), np.array([105.0, 10 * i]), 0.0, np.array([0.0, 10 * i]),
                 np.array([100.0, 10 * i])) for i in range(5)]
-    sorties, _, used = split_for_sorties(legs, 230.0)
+    sorties, _, used, _ = split_for_sorties(legs, 230.0)
     sprayed = [sum(float(np.hypot(*(g.spray_to - g.spray_from))) for g in s) for s in sorties]
     assert sprayed == pytest.approx([230.0, 230.0, 40.0]) == used
     flat = [g for s in sorties for g in s]
@@ -248,7 +248,7 @@ def test_endurance_cuts_a_lane_where_the_rest_of_the_flight_would_not_bring_the_
     # home at the first entry (-5, 0), joins of 50 m, 400 m of flight a sortie: lanes 0 and 1 fly 110 + 50 + 110 m
     # and 110.45 m home (380.45 m); lane 2 adds 50 + 5 + s + 5 and sqrt((s + 10)^2 + 20^2) home, which reaches
     # 400 m at s + sqrt((s + 10)^2 + 400) = 70, s = 27.5 m
-    groups, estimates, _ = split_for_sorties(_eastward_legs(3), math.inf, 400.0, (-5.0, 0.0), [50.0, 50.0])
+    groups, estimates, _, _ = split_for_sorties(_eastward_legs(3), math.inf, 400.0, (-5.0, 0.0), [50.0, 50.0])
     assert [len(g) for g in groups] == [3, 1]
     assert groups[0][-1].spray_to == pytest.approx([27.5, 20.0], abs=1e-9)
     assert groups[1][0].spray_from == pytest.approx([27.5, 20.0], abs=1e-9)  # resumed where it stopped
@@ -261,7 +261,7 @@ def test_the_last_sortie_is_estimated_to_the_end_point_not_home():
     estimate miss the flight by a third and shrink every sortie's budget (9 sorties where 5 do, a review)."""
     legs, joins_m = _eastward_legs(3), [50.0, 50.0]
     end = (105.0, 20.0)  # the last lane's exit: nothing to fly after it
-    groups, estimates, _ = split_for_sorties(legs, math.inf, 400.0, (-5.0, 0.0), joins_m, end_xy=end)
+    groups, estimates, _, _ = split_for_sorties(legs, math.inf, 400.0, (-5.0, 0.0), joins_m, end_xy=end)
     assert [len(g) for g in groups] == [3, 1]  # cut where the way home runs out, as before
     assert estimates[1] == pytest.approx(math.hypot(27.5, 20.0) + 82.5)  # then on to the end, 0 m past the lane
     # 110 + 50 + 110 + 50 + 110 m of lanes and joins, and no way back: one sortie at 431 m, two when it had to go home
@@ -277,24 +277,41 @@ def test_a_lane_no_sortie_can_reach_and_return_from_is_unreachable():
 
 
 def test_the_tank_and_the_endurance_cut_where_the_first_runs_out():
-    groups, _, _ = split_for_sorties(_eastward_legs(2), 60.0, 10_000.0, (-5.0, 0.0), [50.0])  # the tank first
+    groups = split_for_sorties(_eastward_legs(2), 60.0, 10_000.0, (-5.0, 0.0), [50.0]).groups  # the tank first
     assert [float(g[-1].spray_to[0]) for g in groups] == pytest.approx([60.0, 20.0, 80.0, 100.0])
 
 
-def test_room_kept_in_one_sortie_shortens_it_alone():
-    """Room of 20 m in the first sortie: it is cut where 380 m of flight run out, on lane 1 at
-    s + sqrt((s + 10)^2 + 10^2) = 210 (s = 48300 / 440 - 10 m, as the split with a 380 m budget cuts it), and the
-    next sortie has the whole 400 m again; 30 of the tank kept in the first of 230 m tanks: 200, 230, 70 sprayed."""
+def test_room_kept_for_a_sortie_s_start_shortens_that_sortie_alone():
+    """Room of 50 m for a sortie from the first lane's start: it is cut where 350 m of flight run out, on lane 1 at
+    s + sqrt((s + 10)^2 + 10^2) = 180 (s = 36000 / 380 - 10 m, as the split with a 350 m budget cuts it), and the
+    next sortie, which begins there, has the whole 400 m; room for a start no sortie begins at changes nothing.
+    30 of the tank kept in the first of 230 m tanks: 200, 230, 70 sprayed."""
     legs, joins_m = _eastward_legs(3), [50.0, 50.0]
-    groups, estimates, _ = split_for_sorties(legs, math.inf, 400.0, (-5.0, 0.0), joins_m, room=[(20.0, 0.0)])
-    short, short_estimates, _ = split_for_sorties(legs, math.inf, 380.0, (-5.0, 0.0), joins_m)
-    assert groups[0][-1].spray_to == pytest.approx([48300.0 / 440.0 - 10.0, 10.0], abs=1e-9)
-    assert groups[0][-1].spray_to == pytest.approx(short[0][-1].spray_to, abs=1e-12)
-    assert estimates[0] == pytest.approx(380.0, abs=1e-6) == short_estimates[0]
-    assert [len(g) for g in groups] == [2, 2] and groups[1][-1].spray_to == pytest.approx([100.0, 20.0])  # 382 m
-    assert 380.0 < estimates[1] <= 400.0
-    _, _, used = split_for_sorties(_eastward_legs(5), 230.0, room=[(0.0, 30.0)])
+    split = split_for_sorties(legs, math.inf, 400.0, (-5.0, 0.0), joins_m, room={start_of(legs[0]): (50.0, 0.0)})
+    short = split_for_sorties(legs, math.inf, 350.0, (-5.0, 0.0), joins_m)
+    cut = 36000.0 / 380.0 - 10.0
+    assert split.groups[0][-1].spray_to == pytest.approx([cut, 10.0], abs=1e-9)
+    assert split.groups[0][-1].spray_to == pytest.approx(short.groups[0][-1].spray_to, abs=1e-12)
+    assert split.estimates[0] == pytest.approx(350.0, abs=1e-6) == short.estimates[0]
+    assert split.starts == [start_of(legs[0]), (1, True, pytest.approx(cut, abs=1e-6), 10.0)]
+    assert [len(g) for g in split.groups] == [2, 2]
+    assert split.estimates[1] == pytest.approx(math.hypot(cut, 10.0) + (100.0 - cut) + 10.0 + 50.0 + 110.0
+                                               + math.hypot(110.0, 20.0))
+    elsewhere = split_for_sorties(legs, math.inf, 400.0, (-5.0, 0.0), joins_m, room={(1, True, 0.0, 10.0): (50.0, 0.0)})
+    assert elsewhere.estimates == pytest.approx(split_for_sorties(legs, math.inf, 400.0, (-5.0, 0.0), joins_m).estimates)
+    used = split_for_sorties(_eastward_legs(5), 230.0, room={start_of(_eastward_legs(1)[0]): (0.0, 30.0)}).used
     assert used == pytest.approx([200.0, 230.0, 70.0])
+
+
+def test_no_sortie_is_given_a_sliver_of_a_lane():
+    """A tank 1e-6 m short of two whole lanes had left the next sortie a lane of microns (its turn read as a 0 m
+    radius): the cut moves back to leave it MIN_PIECE_M; and a tank that reaches microns into a lane sprays none
+    of it."""
+    groups = split_for_sorties(_eastward_legs(4), 200.0 - 1e-6).groups
+    assert float(groups[0][-1].spray_to[0]) == pytest.approx(100.0 - MIN_PIECE_M)
+    assert float(groups[1][0].spray_from[0]) == pytest.approx(100.0 - MIN_PIECE_M)
+    groups = split_for_sorties(_eastward_legs(3), 200.0 + 1e-6).groups
+    assert [len(g) for g in groups] == [2, 1] and float(groups[1][0].spray_from[0]) == 0.0
 
 
 def test_a_sortie_that_missed_is_kept_shorter_than_its_own_estimate():
@@ -303,9 +320,21 @@ def test_a_sortie_that_missed_is_kept_shorter_than_its_own_estimate():
     a 10 s tank with 9.5 s estimated gets 9.5 - 2 - 0.02 s; sorties that kept both are left as they were."""
     from agrifly.mission.cover import _more_room
 
-    room = _more_room([(5.0, 0.0)], [(380.0, 4.0, 0.0, 0.0), (300.0, 9.5, 10.0, 2.0)], 400.0, 10.0)
-    assert room[0] == (5.0, 0.0)
-    assert room[1] == pytest.approx((400.0 - 289.0, 10.0 - (9.5 - 2.0 - 0.02)))
+    room = _more_room({"a": (5.0, 0.0)}, [("a", 380.0, 4.0, 0.0, 0.0), ("b", 300.0, 9.5, 10.0, 2.0)], 400.0, 10.0)
+    assert room["a"] == (5.0, 0.0)
+    assert room["b"] == pytest.approx((400.0 - 289.0, 10.0 - (9.5 - 2.0 - 0.02)))
+
+
+def test_every_sprayable_metre_bounds_the_spray_at_the_limit_in_the_wind():
+    """A 100 m lane at the default 15 deg limit: 100 / (15 cos 15 deg) s in still air; into 5 m/s, 100 / (15 cos
+    15 deg - 5) s, the slowest any slope can pass (at 15 m/s less the wind it was counted 10.35 s, 10.54 s flown)."""
+    from agrifly.mission.sorties import every_metre
+
+    leg = _eastward_legs(1)
+    ac = FixedWing()
+    c = 15.0 * math.cos(math.radians(15.0))
+    assert every_metre(leg, ac)[0][1][-1] == pytest.approx(100.0 / c, rel=1e-12)
+    assert every_metre(leg, ac, np.array([-5.0, 0.0]))[0][1][-1] == pytest.approx(100.0 / (c - 5.0), rel=1e-12)
 
 
 # --------------------------------------------------------------------------- the mission

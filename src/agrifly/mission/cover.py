@@ -29,7 +29,6 @@ evaluation over the field.  The stages, one module each:
 from __future__ import annotations
 
 import copy
-import math
 import time
 from dataclasses import replace
 from typing import NamedTuple
@@ -119,40 +118,45 @@ def cover(spec, field=None, *, callback=None, lanes_of=None, **options) -> Cover
     planned = {}
 
     def fly(room, sprayed):
-        """One split and its planned sorties; per sortie its estimated flight (m) and tank (s), and how far it
-        flies over the budget (m) and sprays over the tank (s), 0 where it keeps them."""
-        groups, estimates, used = split_for_sorties(legs, tank_s, budget, home[:2], joins(legs, radius), sprayed,
-                                                    end[:2], room)
-        done = _sorties(spec, groups, lanes, radius, callback, planned)
+        """One split and its planned sorties; per sortie where it begins, its estimated flight (m) and tank (s),
+        and how far it flies over the budget (m) and sprays over the tank (s), 0 where it keeps them."""
+        # the tank less 1e-4 of it: the estimate's and the planned sortie's samples differ (up to 1e-5 of a tank
+        # on flat ground), which would otherwise read as a spill and cost a split and 0.2 % of the tank
+        split = split_for_sorties(legs, tank_s * (1.0 - 1e-4), budget, home[:2], joins(legs, radius), sprayed, end[:2],
+                                  room)
+        done = _sorties(spec, split.groups, lanes, radius, callback, planned)
         flown = [float(segment_times_s(p[0], ac.airspeed_mps, wind_v).sum()) * ac.airspeed_mps for p in done[1]]
         spent = [x / (spec.evaluation.flow_lpm / 60.0) for x in _liquid(done[1], ac, spec.evaluation.flow_lpm, wind_v)]
-        return done, [(e, u, f - budget if f > budget + 1e-6 else 0.0, x - tank_s if x > tank_s + 1e-6 else 0.0)
-                      for e, u, f, x in zip(estimates, used, flown, spent)]
+        return done, [(k, e, u, f - budget if f > budget + 1e-6 else 0.0, x - tank_s if x > tank_s + 1e-9 else 0.0)
+                      for k, e, u, f, x in zip(split.starts, split.estimates, split.used, flown, spent)]
 
     # The split's estimates (straight transits, the lanes' profile flown as one sortie) checked against the
     # planned sorties: a sortie that flew over its budget or sprayed over its tank is kept short by that
     # much more, and the mission split again; the sorties before it stay as they were (the split is greedy).
     # A global scale by the worst sortie's miss had cut every sortie (8 one-lane sorties where 7 fly it).
     try:
-        room, bound = [], lambda: every_metre(legs, spec.air_aircraft, _slowest(ac, angle, wind_v))  # noqa: E731
-        spilt = set()  # sorties that spilt more than 1 % of the tank
+        room, bound = {}, lambda: every_metre(legs, spec.air_aircraft, wind_v)  # noqa: E731
+        spilt, spills = set(), 0  # where sorties that spilt more than 1 % of the tank began; splits that spilt
         for attempt in range(SORTIE_ATTEMPTS):
             done, missed = fly(room, sprayed)
-            over, spill = any(m[2] for m in missed), any(m[3] for m in missed)
+            over, spill = any(m[3] for m in missed), any(m[4] for m in missed)
             if not (over or spill):
                 break
-            room = _more_room(room, missed, budget, tank_s)
-            again, spilt = spilt & (now := {k for k, m in enumerate(missed) if m[3] > 0.01 * tank_s}), spilt | now
-            # the last try, or a sortie kept short that spilt again (its own transits' profile sprays far more than
-            # the estimate: steep limits whose climbs reach across lanes), spends the tank on every sprayable metre
-            if spill and (again or attempt >= SORTIE_ATTEMPTS - 2):
-                sprayed, room = bound(), [(r[0], 0.0) for r in room]
+            room, spills = _more_room(room, missed, budget, tank_s), spills + spill
+            again, spilt = spilt & (now := {m[0] for m in missed if m[4] > 0.01 * tank_s}), spilt | now
+            # a sortie kept short that spilt again (its own transits' profile sprays far more than the estimate: steep
+            # limits whose climbs reach across lanes), room for most of a tank, or the last tries: every sprayable metre
+            if spill and (again or spills >= TANK_ATTEMPTS or attempt >= SORTIE_ATTEMPTS - 2
+                          or any(r[1] > 0.5 * tank_s for r in room.values())):
+                sprayed, room = bound(), {k: (r[0], 0.0) for k, r in room.items()}
         else:
             if not over:  # a spill on the last try: every sprayable metre then, which never spills
-                done, missed = fly([(r[0], 0.0) for r in room], bound())
-                over = any(m[2] for m in missed)
+                done, missed = fly({k: (r[0], 0.0) for k, r in room.items()}, bound())
+                over = any(m[3] for m in missed)
             if over:
-                raise Unreachable(budget + max(m[2] for m in missed), None)
+                raise Unreachable(budget + max(m[3] for m in missed), None)
+        if any(m[4] for m in missed):  # every_metre is a bound: a bug if it spills
+            raise RuntimeError(f"a sortie sprays {max(m[4] for m in missed):.3f} s over its tank after the split")
     except Unreachable as far:
         raise AgriflyInputError(_unreachable(c, ac, far)) from None
     transits, parts, raises, reports, offsets, vertical_factors, t_profile_s = done
@@ -245,8 +249,12 @@ def _flow_for(spec, spacing: float):
     return spec
 
 
-#: Splits tried before a mission whose planned transits keep a sortie over its usable endurance is refused.
-SORTIE_ATTEMPTS = 6
+#: Splits tried before a mission whose planned transits keep a sortie over its usable endurance is refused: each
+#: split keeps the sorties before the first that missed and that one shorter, so a mission whose sorties' transits
+#: each outrun their estimates takes about one split per such sortie (a 6 ha field at 1.85 min: 7 splits).
+SORTIE_ATTEMPTS = 30
+#: Splits whose sorties spilt before the tank is spent on every sprayable metre (each takes a whole mission's profiles).
+TANK_ATTEMPTS = 4
 
 
 class _Sortie(NamedTuple):
@@ -335,28 +343,20 @@ def _sorties(spec, groups, lanes, radius: float, callback, planned: dict):
     return transits, parts, raises, reports, offsets, factors, sum(derived_s)
 
 
-def _more_room(room: list, missed: list, budget_m: float, tank_s: float) -> list:
-    """``room`` (per sortie: flight m and tank s kept back from ``budget_m`` and ``tank_s``) grown where a planned
-    sortie missed: ``missed`` holds per sortie its estimated flight (m) and tank (s) and how far its planned
-    flight went over the budget and sprayed over the tank (0 where it kept them).  Such a sortie is estimated
-    that much shorter than it was, and a hair (1 m, 0.2 % of the tank) so that rounding does not make the same
-    miss again: measured from its estimate, not from the budget, so that a sortie its tank had cut is kept
-    shorter by its endurance too (room off the budget would not bind until it exceeded the sortie's slack)."""
-    grown = [list(r) for r in room] + [[0.0, 0.0] for _ in range(len(missed) - len(room))]
-    for k, (estimate, used, over, spill) in enumerate(missed):
-        if over:
-            grown[k][0] = max(grown[k][0], budget_m - (estimate - over - 1.0))
-        if spill:
-            grown[k][1] = max(grown[k][1], tank_s - (used - spill - 0.002 * tank_s))
-    return [tuple(r) for r in grown]
-
-
-def _slowest(ac: FixedWing, angle: float, wind_velocity) -> float | None:
-    """The slower ground speed (m/s) of lanes at ``angle`` (rad) flown both ways in the wind (None: still air)."""
-    if wind_velocity is None:
-        return None
-    there_and_back = np.array([[0.0, 0.0, 0.0], [math.cos(angle), math.sin(angle), 0.0], [0.0, 0.0, 0.0]])
-    return 1.0 / float(segment_times_s(there_and_back, ac.airspeed_mps, wind_velocity).max())
+def _more_room(room: dict, missed: list, budget_m: float, tank_s: float) -> dict:
+    """``room`` (by where a sortie begins: flight m and tank s kept back from ``budget_m`` and ``tank_s``) grown
+    where a planned sortie missed: ``missed`` holds per sortie where it began, its estimated flight (m) and tank
+    (s), and how far its planned flight went over the budget and sprayed over the tank (0 where it kept them).
+    Such a sortie is estimated that much shorter than it was, and a hair (1 m, 0.2 % of the tank) so that
+    rounding does not make the same miss again: measured from its estimate, not from the budget, so that a
+    sortie its tank had cut is kept shorter by its endurance too (room off the budget would not bind until it
+    exceeded the sortie's slack)."""
+    grown = dict(room)
+    for start, estimate, used, over, spill in missed:
+        flight, tank = grown.get(start, (0.0, 0.0))
+        grown[start] = (max(flight, budget_m - (estimate - over - 1.0)) if over else flight,
+                        max(tank, tank_s - (used - spill - 0.002 * tank_s)) if spill else tank)
+    return grown
 
 
 def _liquid(parts, ac: FixedWing, flow_lpm: float, wind_velocity=None) -> list[float]:
@@ -378,9 +378,9 @@ def _unreachable(c: CoverSettings, ac: FixedWing, far: Unreachable) -> str:
 
     what = (f"a sortie that sprays the lane at ({far.lane_xy[0]:.0f}, {far.lane_xy[1]:.0f}) m needs at least"
             if far.lane_xy is not None else "a planned sortie flies")
-    if far.room_m > 0.0:  # the need is the straight estimate and what that sortie's planned flight had flown over it
-        what = (f"{what} {far.needed_m - far.room_m:.0f} m by its straight estimate, and the sortie planned there had "
-                f"flown {far.room_m:.0f} m beyond its own: about")
+    if far.room_m > 0.0:  # the need is the straight estimate and the room kept for the sortie planned from there
+        what = (f"{what} {far.needed_m - far.room_m:.0f} m by its straight estimate and the {far.room_m:.0f} m kept "
+                "for what the sortie planned from there flew beyond its estimate: about")
     ends = f" and {span(c.ends_s)} of take-off and landing" if c.ends_s else ""
     return (f"the field is out of the aircraft's reach: {what} {far.needed_m:.0f} m of flight "
             f"({span(need_s)} at {ac.airspeed_mps:g} m/s), {'just ' * (span(need_s) == span(limit_s))}more than the "

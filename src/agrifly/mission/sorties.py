@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from typing import NamedTuple
 
 import numpy as np
 
@@ -36,15 +37,21 @@ def tank_seconds(tank_l: float | None, flow_lpm: float) -> float:
     return math.inf if tank_l is None else tank_l / (flow_lpm / 60.0)
 
 
-def every_metre(legs: list[Leg], aircraft, ground_mps: float | None = None) -> list[tuple[np.ndarray, np.ndarray]]:
+def every_metre(legs: list[Leg], aircraft, wind_velocity=None) -> list[tuple[np.ndarray, np.ndarray]]:
     """Per leg, the spraying seconds :func:`split_for_sorties` counts when every sprayable metre is sprayed and
-    flown at the climb or dive limit at ``ground_mps`` (default the airspeed; a wind's slower lane): a bound
-    on what any profile sprays, so a split by it never spills (``aircraft``'s limits to the air)."""
-    steepest = math.radians(max(aircraft.max_climb_deg, aircraft.max_dive_deg))
-    speed = aircraft.airspeed_mps if ground_mps is None else min(ground_mps, aircraft.airspeed_mps)
-    rate = speed * math.cos(steepest)  # lane metres per second of spraying, at least
-    lengths = [float(np.hypot(*(leg.spray_to - leg.spray_from))) for leg in legs]
-    return [(np.array([0.0, n]), np.array([0.0, n / rate])) for n in lengths]
+    flown at the steeper of the climb and dive limits in the wind ``wind_velocity`` ``(2,)`` (m/s; None: still
+    air): the slowest a leg's ground can pass (the horizontal airspeed ``V cos(limit)`` the least any slope
+    leaves, the ground speed falling with it whatever the wind), so a split by it never spills
+    (``aircraft``'s limits to the air)."""
+    slope = math.tan(math.radians(max(aircraft.max_climb_deg, aircraft.max_dive_deg)))
+    out = []
+    for leg in legs:
+        u = leg.spray_to - leg.spray_from
+        n = float(np.hypot(*u))
+        step = np.array([[0.0, 0.0, 0.0], [*(u / max(n, 1e-12)), slope]])  # one horizontal metre at the limit
+        per_m = float(segment_times_s(step, aircraft.airspeed_mps, wind_velocity)[0])
+        out.append((np.array([0.0, n]), np.array([0.0, n * per_m])))
+    return out
 
 
 class Unreachable(Exception):
@@ -61,8 +68,31 @@ def _length(a, b) -> float:
     return float(np.hypot(*(np.asarray(b, float) - np.asarray(a, float))))
 
 
+#: The shortest piece of a lane a sortie is given: a cut within this of a leg's end moves back so that the
+#: next sortie's piece is this long, and one within this of its start gives this sortie none of the leg (a
+#: tank that ran dry microns before a lane's end had left the next sortie a leg of microns, whose heading
+#: the turn check read as a 0 m radius).
+MIN_PIECE_M = 1.0
+
+
+def start_of(leg: Leg) -> tuple:
+    """Where a sortie that begins with ``leg`` begins: its lane, direction and spraying start (rounded to a
+    micron), the key of :func:`split_for_sorties`'s ``room``."""
+    return (leg.lane, leg.forward, *np.round(np.asarray(leg.spray_from, float), 6).tolist())
+
+
+class Split(NamedTuple):
+    """:func:`split_for_sorties`'s sorties: per sortie its legs, estimated flight (m), what it sprays of its
+    tank (``capacity``'s unit; nan without a tank) and where it begins (:func:`start_of`)."""
+
+    groups: list
+    estimates: list
+    used: list
+    starts: list
+
+
 def split_for_sorties(legs: list[Leg], capacity: float, budget_m: float = math.inf, home_xy=None,
-                      join_m=None, sprayed=None, end_xy=None, room=()) -> tuple[list[list[Leg]], list[float], list[float]]:
+                      join_m=None, sprayed=None, end_xy=None, room=None) -> Split:
     """Legs grouped into sorties that each spray at most ``capacity`` and fly at most ``budget_m``.
 
     Parameters
@@ -86,21 +116,20 @@ def split_for_sorties(legs: list[Leg], capacity: float, budget_m: float = math.i
         Per leg, distances ``t`` (m, from its ``spray_from``) and what is sprayed up to each
         (:func:`sprayed_along`, seconds; :func:`every_metre`, its bound): the tank is then spent on what
         the profile sprays, not on the whole sprayable length.
-    room : sequence of (float, float)
-        Per sortie (the first ones; none beyond), the flight (m) and the tank (``capacity``'s unit) kept
-        back from its budget and capacity: what a planned sortie needed beyond its estimate
-        (:func:`agrifly.mission.cover.cover` learns them sortie by sortie).
+    room : dict, optional
+        By where a sortie begins (:func:`start_of`), the flight (m) and the tank (``capacity``'s unit) kept
+        back from its budget and capacity: what the sortie planned from there needed beyond its estimate
+        (:func:`agrifly.mission.cover.cover` learns them).  Keyed by the start, not the sortie's number: a
+        sortie from the same place with the same room is the same sortie (the split is greedy), while the
+        sortie numbered as it may begin elsewhere after a re-split.
 
     Returns
     -------
-    groups : list of list of Leg
+    Split
         A leg that empties the tank, or would leave too little flight to return, is cut there
-        and resumed exactly there by the next sortie.  The split is greedy, each sortie as long as its
-        budget and capacity allow: a sortie depends only on the ones before it.
-    estimates : list of float
-        Each sortie's estimated flight length (m).
-    used : list of float
-        What each sortie sprays of its tank, in ``capacity``'s unit.
+        and resumed exactly there by the next sortie (no piece shorter than :data:`MIN_PIECE_M`).  The split
+        is greedy, each sortie as long as its budget and capacity allow: a sortie depends only on where it
+        begins.
 
     Raises
     ------
@@ -108,13 +137,12 @@ def split_for_sorties(legs: list[Leg], capacity: float, budget_m: float = math.i
         When a sortie from home cannot spray any of the next lane and return within the budget.
     """
     if math.isinf(capacity) and math.isinf(budget_m):
-        return [legs], [math.nan], [math.nan]
+        return Split([legs], [math.nan], [math.nan], [start_of(legs[0])] if legs else [])
     home = np.zeros(2) if home_xy is None else np.asarray(home_xy, float)[:2]
     end = home if end_xy is None else np.asarray(end_xy, float)[:2]
     join_m = np.zeros(max(len(legs) - 1, 0)) if join_m is None else np.asarray(join_m, float)
-    kept = lambda k: room[k] if k < len(room) else (0.0, 0.0)  # noqa: E731
-    tank = lambda k: capacity - kept(k)[1]  # noqa: E731  (sortie k's)
-    groups, estimates, used, current, flown, left = [], [], [], [], 0.0, tank(0)
+    room = room or {}
+    groups, estimates, used, starts, current, flown, left, kept = [], [], [], [], [], 0.0, capacity, (0.0, 0.0)
     for i, leg in enumerate(legs):
         start = leg.spray_from
         if sprayed is None:  # the tank spent on every sprayable metre
@@ -125,7 +153,10 @@ def split_for_sorties(legs: list[Leg], capacity: float, budget_m: float = math.i
             spent = lambda a, b, t=t, cum=cum: float(np.interp(b, t, cum) - np.interp(a, t, cum))  # noqa: E731
             reach = lambda a, amount, t=t, cum=cum: _first_reaching(t, cum, float(np.interp(a, t, cum)) + amount)  # noqa: E731
         while True:
-            budget = budget_m - kept(len(groups))[0]
+            if not current:  # a sortie begins here: its room, if one planned from here missed
+                kept = room.get(start_of(leg), (0.0, 0.0))
+                left = capacity - kept[1]
+            budget = budget_m - kept[0]
             approach = float(join_m[i - 1]) if current else _length(home, leg.entry)
             u = leg.spray_to - leg.spray_from
             length = float(np.hypot(*u))
@@ -134,6 +165,8 @@ def split_for_sorties(legs: list[Leg], capacity: float, budget_m: float = math.i
             whole = flown + approach + length + 2.0 * lead
             back = end if i == len(legs) - 1 else home  # the leg's whole rest flown: the last one's sortie ends there
             if spent(o, o + length) <= left + 1e-9 and whole + _length(leg.exit, back) <= budget + 1e-9:
+                if not current:
+                    starts.append(start_of(leg))
                 current.append(leg)
                 flown, left = whole, left - spent(o, o + length)
                 break
@@ -146,23 +179,27 @@ def split_for_sorties(legs: list[Leg], capacity: float, budget_m: float = math.i
                     mid = 0.5 * (lo + hi)
                     lo, hi = (mid, hi) if trip(mid) <= budget else (lo, mid)
                 cut = lo if trip(lo) <= budget else -1.0
-            if cut <= 1e-6 and not current:
-                raise Unreachable(trip(0.0) + kept(len(groups))[0], leg.spray_from, kept(len(groups))[0])
-            if cut > 1e-6:
+            cut = min(cut, length - MIN_PIECE_M)  # no sliver left for the next sortie ...
+            cut = cut if cut >= MIN_PIECE_M else 0.0  # ... nor sprayed by this one
+            if cut <= 0.0 and not current:
+                raise Unreachable(trip(0.0) + kept[0], leg.spray_from, kept[0])
+            if cut > 0.0:
+                if not current:
+                    starts.append(start_of(leg))
                 point = leg.spray_from + cut * d
                 current.append(replace(leg, exit=point + lead * d, spray_to=point))
                 flown, left = trip(cut) - _length(point + lead * d, home), left - spent(o, o + cut)
             groups.append(current)
             estimates.append(flown + _length(current[-1].exit, home))
-            used.append(tank(len(groups) - 1) - left)
-            current, flown, left = [], 0.0, tank(len(groups))
-            if cut > 1e-6:
+            used.append(capacity - kept[1] - left)
+            current, flown = [], 0.0
+            if cut > 0.0:
                 leg = replace(leg, entry=point - lead * d, spray_from=point)
     if current:  # the last sortie: it flies the last leg to its end, then to the end point
         groups.append(current)
         estimates.append(flown + _length(current[-1].exit, end))
-        used.append(tank(len(groups) - 1) - left)
-    return groups, estimates, used
+        used.append(capacity - kept[1] - left)
+    return Split(groups, estimates, used, starts)
 
 
 def _first_reaching(t: np.ndarray, cum: np.ndarray, amount: float) -> float:
