@@ -74,7 +74,9 @@ def test_no_source_file_is_overgrown_and_the_command_line_is_thin():
     # moved beside their types (errors.comma_numbers, terrain.geo.lat_lon_text, Wind.parse), choices declared in
     # the flag tables' metavar place, simulate's terrain read round its files by simulation.files.files_around;
     # - the verdicts' and listings' words moved to io.report, evaluate's path file scored by io.rundir's
-    assert sum(sizes[p] for p in cli) < 762
+    # evaluate_path_file;
+    # - algorithms and maps listed by one handler (cmd_list)
+    assert sum(sizes[p] for p in cli) < 758
     handlers = [n for p in cli for n in ast.parse(p.read_text()).body
                 if isinstance(n, ast.FunctionDef) and n.name.startswith("cmd_")]
     assert handlers and max(n.end_lineno - n.lineno + 1 for n in handlers) <= 30

@@ -23,6 +23,18 @@ class OutsideTerrainError(AgriflyInputError):
     """A point lies outside the area a terrain is defined on."""
 
 
+def install_extra(extra: str) -> str:
+    """How to install agrifly's optional ``extra``: from its source directory, agrifly not being on PyPI
+    (``pip install 'agrifly[geo]'`` would look for it there and fail)."""
+    return f"install agrifly's extra '{extra}': pip install '.[{extra}]' in agrifly's source directory"
+
+
+def needs_extra(what: str, extra: str) -> AgriflyInputError:
+    """The one-line error of a feature whose optional dependency is missing: ``what`` needs it, and the
+    extra that installs it (:func:`install_extra`)."""
+    return AgriflyInputError(f"{what}; {install_extra(extra)}")
+
+
 def require_finite(name: str, value) -> np.ndarray:
     """Return ``value`` as a float array, refusing NaN or infinite entries.
 

@@ -9,6 +9,20 @@ from agrifly.errors import AgriflyInputError
 from support import run_cli
 
 
+def test_the_report_names_the_limits_given_and_a_search_that_gave_up_unflyable(tmp_path):
+    """The last line had said "agrifly's generic limits (the paper's 15 m/s ... unless changed)" after --airspeed
+    12, and the first "stopped at iteration 16 once flyable" of a search that gave up with nothing flyable (the
+    aerosonde's 110 m turns on the 200 m map; a new user's reading of the README)."""
+    code, stdout, _ = run_cli("plan", "--map", "map1", "--airspeed", "12", "--pop", "20", "--iters", "5", "--no-figure",
+                              "--export", "none", "--allow-infeasible", "--out", str(tmp_path / "a"))
+    assert code == 0 and stdout.strip().splitlines()[-1].startswith(
+        "aircraft: agrifly's generic aircraft at the limits given (12 m/s, 15/15 deg climb/dive, 35 deg bank)")
+    code, stdout, _ = run_cli("plan", "--map", "map1", "--aircraft", "aerosonde", "--start", "0,0,20", "--no-figure",
+                              "--export", "none", "--allow-infeasible", "--out", str(tmp_path / "b"))
+    first = stdout.splitlines()[0]
+    assert code == 0 and "INFEASIBLE" in stdout and ", stopped at iteration 16 with nothing flyable)" in first, first
+
+
 def test_plan_writes_its_files(tmp_path):
     out = tmp_path / "run"
     code, stdout, stderr = run_cli("plan", "--map", "map1", "--pop", "20", "--iters", "10", "--out", str(out),

@@ -44,7 +44,7 @@ def _report(args, result, describe, what: str, flight: dict | None, plan=None) -
         sys.stdout.write(summary_json({**summary, **({"simulation": flight} if flight else {})}))
     else:
         lines = [describe()] + ([text.flight_plan_line(plan)] if plan else []) + ([text.flight_line(flight)] if flight else [])
-        lines += [text.GENERIC_AIRCRAFT] if getattr(args, "aircraft", None) is None else []
+        lines += [text.generic_aircraft_line(result.spec.aircraft)] if getattr(args, "aircraft", None) is None else []
         print("\n".join(lines))
     why = text.mission_faults(result, what, plan)
     if why and not args.allow_infeasible:
@@ -138,16 +138,12 @@ def cmd_view(args) -> int:
     return 0
 
 
-def cmd_algorithms(args) -> int:
-    print(text.algorithms_text())
-    return 0
-
-
-def cmd_maps(args) -> int:
-    print(text.maps_text())
+def cmd_list(args) -> int:
+    """``algorithms`` and ``maps``: the registered optimisers or the preset maps, one a line."""
+    print(text.algorithms_text() if args.command == "algorithms" else text.maps_text())
     return 0
 
 
 COMMANDS = {"plan": cmd_plan, "cover": cmd_cover, "bench": cmd_bench, "evaluate": cmd_evaluate, "export": cmd_export,
-            "reproduce": cmd_reproduce, "view": cmd_view, "simulate": cmd_simulate, "algorithms": cmd_algorithms,
-            "maps": cmd_maps}
+            "reproduce": cmd_reproduce, "view": cmd_view, "simulate": cmd_simulate, "algorithms": cmd_list,
+            "maps": cmd_list}

@@ -61,7 +61,7 @@ def _terrain(p) -> None:
 
 def _aircraft(p, simulate: bool = True) -> None:
     _flags(p, [
-        ("--aircraft", str, "NAME", "a simulated aircraft whose limits to plan with (and --simulate flies): "
+        ("--aircraft", str, "NAME", "a simulated aircraft whose limits " + ("to plan with (and --simulate flies)" if simulate else "to check against") + ": "
          + ", ".join(aircraft_names()) + "; the flags below override its values"),
         *((flag, float, metavar, f"{what}, or the --aircraft's)") for flag, metavar, what in (
             ("--airspeed", "M/S", "cruise airspeed (default 15 m/s"), ("--max-bank", "DEG", "largest bank (default 35 deg"),

@@ -14,7 +14,7 @@ import sys
 import time
 from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 
-from ..errors import AgriflyInputError
+from ..errors import AgriflyInputError, needs_extra
 from .configs import RunConfig, execute
 from .store import RunStore
 
@@ -119,7 +119,7 @@ def _run_dask(tasks, record, scheduler: str | None, jobs: int) -> None:
             as_completed,
         )
     except ImportError:
-        raise AgriflyInputError("the Dask executor needs Dask distributed: pip install 'agrifly[dask]'") from None
+        raise needs_extra("the Dask executor needs Dask distributed", "dask") from None
     cluster = None
     if scheduler:
         try:

@@ -24,12 +24,16 @@ def drift_line(drift: dict | None) -> str:
 
 
 
-#: Said under a plan or cover made without ``--aircraft`` (docs/simulate.md, "An aircraft at the paper's limits").
-_PAPER = FixedWing()  # the paper's aircraft: agrifly's defaults
-GENERIC_AIRCRAFT = (f"aircraft: agrifly's generic limits (the paper's {_PAPER.airspeed_mps:g} m/s, "
-                    f"{_PAPER.max_climb_deg:g}/{_PAPER.max_dive_deg:g} deg climb/dive, {_PAPER.max_bank_deg:g} deg bank "
-                    "unless changed); no modelled aircraft flies the paper's limits, so this plan is not checked against "
-                    "a flight model: --aircraft " + "|".join(aircraft_names()) + " plans for one JSBSim flies")
+def generic_aircraft_line(ac: FixedWing) -> str:
+    """Said under a plan or cover made without ``--aircraft`` (docs/simulate.md, "An aircraft at the paper's
+    limits"): the limits ``ac`` planned with, the paper's (agrifly's defaults) or those given."""
+    paper = FixedWing()
+    given = (ac.airspeed_mps, ac.max_climb_deg, ac.max_dive_deg, ac.max_bank_deg)
+    whose = ("agrifly's generic limits, the paper's" if given == (paper.airspeed_mps, paper.max_climb_deg,
+             paper.max_dive_deg, paper.max_bank_deg) else "agrifly's generic aircraft at the limits given")
+    return (f"aircraft: {whose} ({ac.airspeed_mps:g} m/s, {ac.max_climb_deg:g}/{ac.max_dive_deg:g} deg climb/dive, "
+            f"{ac.max_bank_deg:g} deg bank); no modelled aircraft flies the paper's limits, and this plan is not checked "
+            "against a flight model: --aircraft " + "|".join(aircraft_names()) + " plans for one JSBSim flies")
 
 
 def _over_ground(summary: dict) -> str:
@@ -59,7 +63,8 @@ def plan_text(result, written) -> str:
     f = result.feasibility
     t = s["terms"]
     attempts = "" if s["attempts"] == 1 else f", {s['attempts']} attempts"
-    early = f", stopped at iteration {s['iterations_run']} once flyable" if s["stopped_early"] else ""
+    early = (f", stopped at iteration {s['iterations_run']} " + ("once flyable" if f.feasible else "with nothing flyable")
+             if s["stopped_early"] else "")  # a search gives up (--give-up) or runs out of time unflyable too
     lines = [
         f"{s['algorithm']} on {s['map']} ({s['formulation']} formulation, seed {s['seed']}, pop {s['pop']}, "
         f"iters {s['iters']}{attempts}{early}): {s['evaluations']} evaluations in {s['wall_time_s']:.2f} s",

@@ -206,10 +206,8 @@ def evaluate_path_file(path: np.ndarray, columns: dict, site: Site, settings: Ir
     elsewhere than the site's georeference is refused, as :func:`write_export` refuses it; over a target
     ``polygon`` the counts are the landed (drifted) deposit's."""
     check_placed(path, columns, site.geo, source)
-    weather = weather or Weather()
     return evaluate_irrigation(path, site.terrain, FixedWing().overridden(airspeed_mps=airspeed_mps), settings, polygon,
-                               wind=weather.wind, spectrum=weather.spectrum, spray=_sprayer(columns),
-                               count_landed=polygon is not None)
+                               weather=weather or Weather(), spray=_sprayer(columns), count_landed=polygon is not None)
 
 
 def read_run(run_dir) -> tuple[dict, np.ndarray, dict, object, object]:

@@ -13,7 +13,7 @@ one of them visited.  It is solved
 * exactly, for up to :data:`EXACT_LANES` lanes, by Held-Karp dynamic programming over subsets
   of lanes (M. Held and R. M. Karp, "A dynamic programming approach to sequencing problems",
   J. SIAM 10, 1962): ``O(2^n n^2)`` time, vectorised over each layer of subsets of one size;
-* above that, by OR-tools' routing solver (``pip install 'agrifly[routing]'``) with one
+* above that, by OR-tools' routing solver (the extra ``routing``) with one
   disjunction per lane (visit exactly one of its two directions), guided local search from
   the best racetrack order for a bounded number of solutions (so the same order on every
   machine); without OR-tools, by the racetrack orders alone.
@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..errors import install_extra
 from . import dubins
 
 #: Largest number of lanes ordered exactly (Held-Karp: 2^14 subsets x 28 nodes).
@@ -180,7 +181,7 @@ def shortest_tour(costs, start, end, initial) -> tuple[list[int], str]:
     else:
         tour, how = routed(costs, start, end, initial), "OR-tools routing (guided local search)"
         if tour is None:
-            tour, how = list(initial), "best racetrack order (pip install 'agrifly[routing]' to optimise it)"
+            tour, how = list(initial), f"best racetrack order ({install_extra('routing')} to optimise it)"
     if tour_cost(initial, costs, start, end) < tour_cost(tour, costs, start, end):
         tour, how = list(initial), "best racetrack order"
     return tour, how

@@ -101,9 +101,8 @@ class PlanResult:
         """``(report, (grid, counts, dose, target))`` of
         :func:`agrifly.spray.evaluate.evaluate_irrigation` with the spec's evaluation settings
         and weather, computed once."""
-        w = self.spec.weather
         return evaluate_irrigation(self.path, self.terrain, self.problem.aircraft, self.spec.evaluation,
-                                   return_grids=True, wind=w.wind, spectrum=w.spectrum)
+                                   return_grids=True, weather=self.spec.weather)
 
     @property
     def irrigation(self) -> dict:

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from ..errors import AgriflyInputError, require_finite
+from ..errors import AgriflyInputError, needs_extra, require_finite
 from ..flight.geometry import sortie_cuts
 from ..flight.presets import Preset, get_aircraft
 from ..flight.vertical import margin_floor
@@ -43,7 +43,7 @@ def _jsbsim():
     try:
         import jsbsim  # lazy: the extra sim, loaded when a flight starts
     except ImportError:  # pragma: no cover - depends on the environment
-        raise AgriflyInputError("flight simulation needs JSBSim: pip install 'agrifly[sim]'") from None
+        raise needs_extra("flight simulation needs JSBSim", "sim") from None
     return jsbsim
 
 

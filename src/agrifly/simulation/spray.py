@@ -53,8 +53,8 @@ def _score(path, spray, terrain, aircraft, settings, weather, grid, target):
     # over a cover's field, under wind, passes are counted where their spray lands, as the cover's own
     # evaluation counts them; a plan's corridor keeps the footprint its summary counts
     report, (g, counts, dose, _) = evaluate_irrigation(
-        path, terrain, aircraft, settings, mask=target, return_grids=True, wind=weather.wind,
-        spectrum=weather.spectrum, spray=spray, grid=grid, count_landed=target is not None)
+        path, terrain, aircraft, settings, mask=target, return_grids=True, weather=weather, spray=spray, grid=grid,
+        count_landed=target is not None)
     out = _figures(report, target)
     outside = ~target if target is not None else np.zeros(counts.shape, bool)
     out["sprayed_outside_m2"] = float(np.count_nonzero((counts >= 1) & outside)) * g.cell_m ** 2

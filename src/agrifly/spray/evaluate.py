@@ -185,7 +185,7 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
                         settings: IrrigationSettings | None = None, polygon=None, mask=None,
                         return_grids: bool = False, with_deposition: bool = True, extent: str = "auto",
                         wind=None, spectrum=None, spray=None, grid: CoverageGrid | None = None,
-                        count_landed: bool = False):
+                        count_landed: bool = False, weather=None):
     """The ``irrigation`` report of one sampled path.
 
     Parameters
@@ -213,7 +213,10 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
         balance, mean and 90th-percentile drift distance, liquid outside the target).
         The counts (coverage, overlap, uniformity) stay the still-air footprint's, unless ``count_landed``.
     spectrum : agrifly.spray.drift.Spectrum, optional
-        The droplet spectrum (default medium, VMD 275 um).
+        The droplet spectrum (default medium, VMD 275 um); one given in still air is warned of.
+    weather : agrifly.spray.drift.Weather, optional
+        The wind and the spectrum of a mission's weather instead, which warned of a spectrum in still air
+        when it was made (once: the command line had printed the warning twice).
     spray : array_like of bool, shape (M,), optional
         The sprayer's state on the segment from each sample (default on everywhere): a flown
         track with its pump log (:func:`sprayed_samples`).
@@ -271,8 +274,11 @@ def evaluate_irrigation(path, terrain: Terrain, aircraft: FixedWing | None = Non
         bounds, spans = grid_bounds(path, terrain, swath, settings.cell_m, polygon, extent)
     grid = grid or CoverageGrid(bounds, settings.cell_m)
     target = target_mask(grid, polygon, mask)
+    if weather is not None and (wind is not None or spectrum is not None):
+        raise AgriflyInputError("give a weather or a wind and a spectrum, not both")
+    wind, spectrum, given = (weather.wind, weather.spectrum, False) if weather is not None else (wind, spectrum, True)
     windy = wind is not None and wind.speed_mps > 0
-    if spectrum is not None and spectrum != Spectrum() and not windy:  # as Weather says it: nothing given is ignored
+    if given and spectrum is not None and spectrum != Spectrum() and not windy:  # as Weather says: nothing is ignored
         warnings.warn(f"the droplet spectrum (VMD {spectrum.vmd_um:g} um) does nothing in still air: droplets drift "
                       "only in a wind")
     spectrum = spectrum or Spectrum()

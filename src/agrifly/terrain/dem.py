@@ -1,6 +1,6 @@
 """Digital elevation models: GeoTIFF, ESRI ASCII grid and NumPy files -> :class:`GridTerrain`.
 
-* ``.tif``/``.tiff`` — GeoTIFF through rasterio (extra ``geo``: ``pip install agrifly[geo]``).
+* ``.tif``/``.tiff`` — GeoTIFF through rasterio (extra ``geo``: :func:`agrifly.errors.install_extra`).
 * ``.asc`` — ESRI ASCII grid (``ncols``, ``nrows``, ``xllcorner``/``xllcenter``,
   ``yllcorner``/``yllcenter``, ``cellsize``, optional ``NODATA_value``), read without GDAL.
 * ``.npy`` — a bare 2-D array: cell size and origin must be given (``cell``, ``origin``).
@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import MAX_ALTITUDE_M, MAX_HORIZONTAL_M, AgriflyInputError, require_finite, require_positive
+from ..errors import MAX_ALTITUDE_M, MAX_HORIZONTAL_M, AgriflyInputError, needs_extra, require_finite, require_positive
 from .base import Bounds, GridTerrain
 from .geo import GeoReference, ProjectedReference
 
@@ -343,7 +343,7 @@ def _open_geotiff(name: str) -> _Raster:
         import rasterio  # lazy: the extra geo, needed for GeoTIFF only
         from rasterio.windows import Window
     except ImportError:
-        raise AgriflyInputError("reading GeoTIFF needs rasterio: pip install 'agrifly[geo]'") from None
+        raise needs_extra("reading GeoTIFF needs rasterio", "geo") from None
     try:
         with rasterio.open(name) as src:
             height, width, nodata, t, crs = src.height, src.width, src.nodata, src.transform, src.crs

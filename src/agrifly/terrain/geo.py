@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import MAX_ALTITUDE_M, AgriflyInputError, comma_numbers, require_finite
+from ..errors import MAX_ALTITUDE_M, AgriflyInputError, comma_numbers, needs_extra, require_finite
 
 WGS84_A = 6378137.0
 WGS84_F = 1.0 / 298.257223563
@@ -127,7 +127,7 @@ class ProjectedReference:
                 Transformer,  # lazy: the extra geo, for projected DEMs only
             )
         except ImportError:  # pragma: no cover - depends on the environment
-            raise AgriflyInputError("geographic output for a projected DEM needs pyproj: pip install 'agrifly[geo]'") from None
+            raise needs_extra("geographic output for a projected DEM needs pyproj", "geo") from None
         self.crs = crs
         self._to_geo = Transformer.from_crs(crs, "EPSG:4326", always_xy=True)
         self._from_geo = Transformer.from_crs("EPSG:4326", crs, always_xy=True)
