@@ -49,6 +49,7 @@ def test_an_exported_mission_is_flown_from_take_off_to_touchdown(flat, tmp_path,
     assert [w["on"] for w in switches] == [True, False] and max(w["error_m"] for w in switches) < 5.0
     assert s["cross_track_m"]["p95"] < 2.0 and s["min_clearance_en_route_m"] >= s["margin_m"]
     assert s["spray"]["coverage_ratio"] == pytest.approx(1.0, abs=0.05)
+    assert s["spray"]["planned_from"] == "the mission files' track"  # not the plan's path, which it does not have
     header = (out / "flown.csv").read_text().splitlines()[0].split(",")
     assert header[-3:] == ["pump", "item", "phase"]
     phases = {line.split(",")[-1] for line in (out / "flown.csv").read_text().splitlines()[1:]}
@@ -102,7 +103,7 @@ def test_a_cover_missions_flown_spray_is_scored_as_its_plan_is(flat, tmp_path, c
     s = json.loads(capsys.readouterr().out)
     sim, ev = s["simulation"], s["evaluation"]
     assert code == 0 and sim["flown_ok"], sim["reason"]
-    assert sim["spray"]["grid"]["target"] == "field"
+    assert sim["spray"]["grid"]["target"] == "field" and sim["spray"]["planned_from"] == "the plan's path"
     assert sim["spray"]["planned"]["coverage_rate"] == pytest.approx(ev["coverage_rate"], abs=0.03)
     assert sim["spray"]["coverage_ratio"] >= 0.97
 

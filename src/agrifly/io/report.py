@@ -206,7 +206,8 @@ def _spray_line(spray: dict | None) -> str:
     if spray["coverage_ratio"] is None:
         return f"\nflown spray over {where}: coverage {f['coverage_rate']:.3f}; the mission plans no spray"
     cv = lambda d: "-" if d["cv"] is None else f"{d['cv']:.3f}"  # noqa: E731
-    return (f"\nflown spray over {where}: coverage {f['coverage_rate']:.3f} (planned {p['coverage_rate']:.3f}, "
+    basis = f", against {spray['planned_from']}" if spray.get("planned_from") else ""  # what 'planned' is
+    return (f"\nflown spray over {where}{basis}: coverage {f['coverage_rate']:.3f} (planned {p['coverage_rate']:.3f}, "
             f"{spray['coverage_ratio']:.3f} of it), CV {cv(f)} (planned {cv(p)}), outside "
             f"{f['sprayed_outside_m2']:.0f} m2 (planned {p['sprayed_outside_m2']:.0f} m2)")
 

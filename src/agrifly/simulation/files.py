@@ -235,6 +235,9 @@ def simulate_files(spec: FlightSpec, files, planned=None) -> tuple[list, dict]:
         path, on = planned if planned is not None else planned_of(missions, pump)
         summary["spray"] = flown_spray(sims, spec.site.terrain, spec.aircraft, spec.evaluation or IrrigationSettings(),
                                        spec.weather, path, on, spec.field)
+        # the planned spray beside it: the plan's own path (--simulate), or the files' track (their waypoints and
+        # pump commands, the waypoints thinned): the two may differ a little (a CV of 3.149 against 3.127, a review)
+        summary["spray"]["planned_from"] = "the plan's path" if planned is not None else "the mission files' track"
         summary["files"] = files
     margin = spec.margin
     summary["margin_m"] = margin.floor_m
