@@ -216,7 +216,7 @@ def test_bad_input_is_one_line_and_writes_nothing(tmp_path, field, extra, messag
 
 def test_a_field_refused_after_a_sortie_was_kept_short_says_why_its_need_meets_the_budget(tmp_path):
     """With 1.7 min of endurance the sortie planned from (582, 462) flew 88 m beyond its straight estimate; split again
-    with 89 m kept for it, it can spray less than a metre of its lane, and the refusal gives the need as the estimate
+    with 89 m kept for it, a metre of its lane and home is over the budget, and the refusal gives the need as the estimate
     and the room (the need and the limit had once read as one number, a review, 2026-12-25).  Flat ground, home 100 m
     from the field's corner: 1.8 min flies it in 11 sorties, where every sortie's budget had been scaled by the worst
     one's miss and it had been refused (so had 1.85 and 1.9 min)."""
@@ -226,9 +226,16 @@ def test_a_field_refused_after_a_sortie_was_kept_short_says_why_its_need_meets_t
             "none", "--no-figure", "--field", "300,300;600,300;600,500;300,500", "--out", str(tmp_path / "o")]
     code, _, stderr = run_cli(*argv, "--endurance", "1.7")
     assert code == 2 and len(stderr.strip().splitlines()) == 1, stderr
-    assert "a sortie that sprays the lane at (582, 462) m needs at least 947 m by its straight estimate and the 89 m " \
-           "kept for what the sortie planned from there flew beyond its estimate: about 1036 m of flight (69.1 s at " \
-           "15 m/s), just more than the 69.1 s a sortie may fly" in stderr
+    assert "a sortie that sprays the lane at (582, 462) m needs at least 949 m by its straight estimate and the 89 m " \
+           "kept for what the sortie planned from there flew beyond its estimate: about 1038 m of flight (69.2 s at " \
+           "15 m/s), more than the 69.1 s a sortie may fly" in stderr  # a metre of the lane and home (a review: the
+    # need had been the sortie spraying none of it, which fits, and the refusal had read "79.8 s, more than 79.9 s")
+    code, _, stderr = run_cli(*argv, "--endurance", "1.8", "--end", "990,990,110")  # the end, not the field, the limit
+    assert code == 2 and stderr.strip() == (
+        "agrifly: error: the end point at (990, 990) m is out of the aircraft's reach: a sortie that sprays the last "
+        "lane's last metre at (301, 488) m and flies on to it needs at least 1191 m of flight (79.4 s at 15 m/s), more "
+        "than the 73.9 s a sortie may fly (108.0 s endurance less the 20 % reserve and 12.5 s of take-off and "
+        "landing); an end nearer the field, a longer endurance or a smaller reserve would help")
     assert not (tmp_path / "o").exists()
     code, stdout, stderr = run_cli(*argv, "--endurance", "1.8", "--json")
     assert code == 0, stderr

@@ -61,6 +61,8 @@ QUICK = ["plan", "--map", "map1", "--pop", "10", "--iters", "3", "--no-figure", 
 @pytest.mark.parametrize("extra, line", [
     (["--droplet-vmd", "coarse"], "the droplet spectrum (VMD 365 um) does nothing in still air: droplets drift only "
                                   "in a wind"),
+    (["--wind", "0,90", "--droplet-vmd", "coarse"], "the droplet spectrum (VMD 365 um) does nothing in still air: "
+                                                    "droplets drift only in a wind"),
     (["--max-wind", "3"], "the wind limit of 3 m/s does nothing without a wind"),
     (["--obstacle-margin", "7"], "an obstacle margin of 7 m without obstacles does nothing"),
     (["--pump-relay", "2", "--pump-pwm", "1800,1000"], "a pump on a relay is switched on and off, not by PWM: the pump "

@@ -272,7 +272,8 @@ def test_the_last_sortie_is_estimated_to_the_end_point_not_home():
 def test_a_lane_no_sortie_can_reach_and_return_from_is_unreachable():
     with pytest.raises(Unreachable) as far:
         split_for_sorties(_eastward_legs(2), math.inf, 1000.0, (-600.0, 0.0), [50.0])
-    assert far.value.needed_m == pytest.approx(595.0 + 10.0 + 605.0)  # there, both lead-ins, back
+    assert far.value.needed_m == pytest.approx(595.0 + 1.0 + 10.0 + 606.0)  # there, a metre, both lead-ins, back
+    assert far.value.end_xy is None
     assert far.value.lane_xy == pytest.approx([0.0, 0.0])
 
 

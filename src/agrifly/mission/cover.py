@@ -378,14 +378,19 @@ def _unreachable(c: CoverSettings, ac: FixedWing, far: Unreachable) -> str:
 
     what = (f"a sortie that sprays the lane at ({far.lane_xy[0]:.0f}, {far.lane_xy[1]:.0f}) m needs at least"
             if far.lane_xy is not None else "a planned sortie flies")
+    subject, nearer = "the field", "a home nearer the field"
+    if far.end_xy is not None:  # the last lane's last metre reached from home, but not the end from there
+        subject, nearer = f"the end point at ({far.end_xy[0]:.0f}, {far.end_xy[1]:.0f}) m", "an end nearer the field"
+        what = (f"a sortie that sprays the last lane's last metre at ({far.lane_xy[0]:.0f}, {far.lane_xy[1]:.0f}) m "
+                "and flies on to it needs at least")
     if far.room_m > 0.0:  # the need is the straight estimate and the room kept for the sortie planned from there
         what = (f"{what} {far.needed_m - far.room_m:.0f} m by its straight estimate and the {far.room_m:.0f} m kept "
                 "for what the sortie planned from there flew beyond its estimate: about")
     ends = f" and {span(c.ends_s)} of take-off and landing" if c.ends_s else ""
-    return (f"the field is out of the aircraft's reach: {what} {far.needed_m:.0f} m of flight "
+    return (f"{subject} is out of the aircraft's reach: {what} {far.needed_m:.0f} m of flight "
             f"({span(need_s)} at {ac.airspeed_mps:g} m/s), {'just ' * (span(need_s) == span(limit_s))}more than the "
             f"{span(limit_s)} a sortie may fly ({span(c.endurance_s)} endurance less the {100 * c.reserve:g} % reserve"
-            f"{ends}); a home nearer the field, a longer endurance or a smaller reserve would help")
+            f"{ends}); {nearer}, a longer endurance or a smaller reserve would help")
 
 
 def cover_spec(terrain, field, *, home=None, end=None, aircraft: FixedWing | None = None, spray_agl_m=None,

@@ -55,13 +55,14 @@ def every_metre(legs: list[Leg], aircraft, wind_velocity=None) -> list[tuple[np.
 
 
 class Unreachable(Exception):
-    """No sortie can spray a metre of the next lane and return: its round trip is ``needed_m`` of
-    flight (the straight estimate of :func:`split_for_sorties` and ``room_m``, the flight that sortie was
-    kept short by, where an earlier split's sortie had flown longer than its estimate)."""
+    """No sortie can spray a metre of the next lane and return (or, ``end_xy`` given, spray the last lane's last
+    metre and fly on to the mission's end there): its flight is ``needed_m`` (the straight estimate of
+    :func:`split_for_sorties` and ``room_m``, the flight that sortie was kept short by, where an earlier split's
+    sortie had flown longer than its estimate)."""
 
-    def __init__(self, needed_m: float, lane_xy, room_m: float = 0.0):
+    def __init__(self, needed_m: float, lane_xy, room_m: float = 0.0, end_xy=None):
         super().__init__(needed_m)
-        self.needed_m, self.lane_xy, self.room_m = needed_m, lane_xy, room_m
+        self.needed_m, self.lane_xy, self.room_m, self.end_xy = needed_m, lane_xy, room_m, end_xy
 
 
 def _length(a, b) -> float:
@@ -181,8 +182,10 @@ def split_for_sorties(legs: list[Leg], capacity: float, budget_m: float = math.i
                 cut = lo if trip(lo) <= budget else -1.0
             cut = min(cut, length - MIN_PIECE_M)  # no sliver left for the next sortie ...
             cut = cut if cut >= MIN_PIECE_M else 0.0  # ... nor sprayed by this one
-            if cut <= 0.0 and not current:
-                raise Unreachable(trip(0.0) + kept[0], leg.spray_from, kept[0])
+            if cut <= 0.0 and not current and i == len(legs) - 1 and length <= MIN_PIECE_M + 1e-9:  # the end is the limit
+                raise Unreachable(whole + _length(leg.exit, end) + kept[0], leg.spray_from, kept[0], end)
+            if cut <= 0.0 and not current:  # a metre of this lane and home: over the budget (a cut under one is none)
+                raise Unreachable(trip(min(MIN_PIECE_M, length)) + kept[0], leg.spray_from, kept[0])
             if cut > 0.0:
                 if not current:
                     starts.append(start_of(leg))

@@ -229,12 +229,13 @@ class Weather:
     def __post_init__(self):
         require_type("wind", self.wind, (Wind, type(None)))
         require_type("spectrum", self.spectrum, Spectrum)
-        if self.wind is None:  # nothing the user gave is silently ignored: these act on a wind only
-            if self.spectrum != Spectrum():
-                warnings.warn(f"the droplet spectrum (VMD {self.spectrum.vmd_um:g} um) does nothing in still air: "
-                              "droplets drift only in a wind")
-            if self.max_wind_mps not in (None, DEFAULT_MAX_WIND):
-                warnings.warn(f"the wind limit of {self.max_wind_mps:g} m/s does nothing without a wind")
+        # nothing the user gave is silently ignored: these act on a wind only (a spectrum on one that blows:
+        # a 0 m/s wind had let it pass unwarned once the evaluation trusted this warning, a review)
+        if not self.windy and self.spectrum != Spectrum():
+            warnings.warn(f"the droplet spectrum (VMD {self.spectrum.vmd_um:g} um) does nothing in still air: "
+                          "droplets drift only in a wind")
+        if self.wind is None and self.max_wind_mps not in (None, DEFAULT_MAX_WIND):
+            warnings.warn(f"the wind limit of {self.max_wind_mps:g} m/s does nothing without a wind")
         if self.max_wind_mps is not None:
             limit = float(require_finite("the wind limit", self.max_wind_mps))
             if limit < 0:
