@@ -125,8 +125,12 @@ def cover(spec, field=None, *, callback=None, lanes_of=None, **options) -> Cover
         split = split_for_sorties(legs, tank_s * (1.0 - 1e-4), budget, home[:2], joins(legs, radius), sprayed, end[:2],
                                   room)
         done = _sorties(spec, split.groups, lanes, radius, callback, planned)
-        flown = [float(segment_times_s(p[0], ac.airspeed_mps, wind_v).sum()) * ac.airspeed_mps for p in done[1]]
-        spent = [x / (spec.evaluation.flow_lpm / 60.0) for x in _liquid(done[1], ac, spec.evaluation.flow_lpm, wind_v)]
+        # each sortie's segments over the ground once: its flight (in air metres, the budget's) and its spraying
+        # seconds (a segment sprays when both its ends are sprayable and in the band; a headwind's lane takes longer)
+        times = [segment_times_s(path, ac.airspeed_mps, wind_v) for path, *_ in done[1]]
+        flown = [float(t.sum()) * ac.airspeed_mps for t in times]
+        spent = [float(t[spraying_segments(sprayable, path[:, 2] - ground, ac)].sum())
+                 for t, (path, _, sprayable, ground, _) in zip(times, done[1])]
         return done, [(k, e, u, f - budget if f > budget + 1e-6 else 0.0, x - tank_s if x > tank_s + 1e-9 else 0.0)
                       for k, e, u, f, x in zip(split.starts, split.estimates, split.used, flown, spent)]
 
@@ -136,6 +140,7 @@ def cover(spec, field=None, *, callback=None, lanes_of=None, **options) -> Cover
     # A global scale by the worst sortie's miss had cut every sortie (8 one-lane sorties where 7 fly it).
     try:
         room, bound = {}, lambda: every_metre(legs, spec.air_aircraft, wind_v)  # noqa: E731
+        flight_only = lambda room: {k: (r[0], 0.0) for k, r in room.items()}  # noqa: E731  (every_metre never spills)
         spilt, spills = set(), 0  # where sorties that spilt more than 1 % of the tank began; splits that spilt
         for attempt in range(SORTIE_ATTEMPTS):
             done, missed = fly(room, sprayed)
@@ -143,15 +148,16 @@ def cover(spec, field=None, *, callback=None, lanes_of=None, **options) -> Cover
             if not (over or spill):
                 break
             room, spills = _more_room(room, missed, budget, tank_s), spills + spill
-            again, spilt = spilt & (now := {m[0] for m in missed if m[4] > 0.01 * tank_s}), spilt | now
+            now = {m[0] for m in missed if m[4] > 0.01 * tank_s}
+            again, spilt = bool(spilt & now), spilt | now
             # a sortie kept short that spilt again (its own transits' profile sprays far more than the estimate: steep
             # limits whose climbs reach across lanes), room for most of a tank, or the last tries: every sprayable metre
             if spill and (again or spills >= TANK_ATTEMPTS or attempt >= SORTIE_ATTEMPTS - 2
                           or any(r[1] > 0.5 * tank_s for r in room.values())):
-                sprayed, room = bound(), {k: (r[0], 0.0) for k, r in room.items()}
+                sprayed, room = bound(), flight_only(room)
         else:
             if not over:  # a spill on the last try: every sprayable metre then, which never spills
-                done, missed = fly({k: (r[0], 0.0) for k, r in room.items()}, bound())
+                done, missed = fly(flight_only(room), bound())
                 over = any(m[3] for m in missed)
             if over:
                 raise Unreachable(budget + max(m[3] for m in missed), None)
@@ -357,16 +363,6 @@ def _more_room(room: dict, missed: list, budget_m: float, tank_s: float) -> dict
         grown[start] = (max(flight, budget_m - (estimate - over - 1.0)) if over else flight,
                         max(tank, tank_s - (used - spill - 0.002 * tank_s)) if spill else tank)
     return grown
-
-
-def _liquid(parts, ac: FixedWing, flow_lpm: float, wind_velocity=None) -> list[float]:
-    """Litres each sortie of :func:`_sorties` sprays: a segment sprays when both its ends are sprayable
-    and in the band, for as long as it is flown over the ground (a headwind's lane takes longer)."""
-    out = []
-    for path, _, sprayable, ground, _ in parts:
-        t = segment_times_s(path, ac.airspeed_mps, wind_velocity)
-        out.append(flow_lpm / 60.0 * float(t[spraying_segments(sprayable, path[:, 2] - ground, ac)].sum()))
-    return out
 
 
 def _unreachable(c: CoverSettings, ac: FixedWing, far: Unreachable) -> str:
